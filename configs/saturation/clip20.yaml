@@ -1,0 +1,2 @@
+kind: clip
+tau_max: 20.0   # N m

@@ -1,0 +1,13 @@
+"""Exit codes of the ``walkctl`` command."""
+
+OK = 0
+#: an unexpected internal error (a bug): the traceback is shown
+INTERNAL_ERROR = 1
+#: bad input: YAML syntax, unknown or missing field, value out of bounds, unknown plugin, bad option
+CONFIG_ERROR = 2
+#: the run ended early: the robot fell, no impact, singular linearization, fixed point not found
+FELL = 3
+#: a reference trajectory could not be tuned
+TUNING_FAILED = 4
+#: a result file is missing or lacks what the command needs
+RESULT_FILE_ERROR = 5

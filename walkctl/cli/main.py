@@ -1,0 +1,156 @@
+"""The ``walkctl`` command line: thin wrappers over :mod:`walkctl.experiment`.
+
+Each command loads a config and calls one library function.  Errors in the
+input print one paragraph to stderr and exit with a code of
+:mod:`walkctl.cli.exit_codes`; no traceback is shown for them.
+"""
+
+from __future__ import annotations
+
+import functools
+import sys
+from pathlib import Path
+from typing import Any, Callable, Optional
+
+import typer
+
+from ..exceptions import ConfigError, ResultFileError, SingularityError, TuningError
+from . import exit_codes
+
+app = typer.Typer(add_completion=False, no_args_is_help=True,
+                  help="Model, tune and simulate underactuated walking robots (Anderle 2015).")
+
+SetOption = typer.Option(None, "--set", help="Override a field: section.field=value (repeatable).")
+
+
+def _fail(message: str, code: int) -> None:
+    typer.echo(f"error: {message}", err=True)
+    raise typer.Exit(code)
+
+
+def handled(fn: Callable[..., Any]) -> Callable[..., Any]:
+    """Map domain errors to exit codes with a one-paragraph message."""
+
+    @functools.wraps(fn)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        try:
+            return fn(*args, **kwargs)
+        except ConfigError as exc:
+            _fail(str(exc), exit_codes.CONFIG_ERROR)
+        except TuningError as exc:
+            _fail(str(exc), exit_codes.TUNING_FAILED)
+        except ResultFileError as exc:
+            _fail(str(exc), exit_codes.RESULT_FILE_ERROR)
+        except SingularityError as exc:
+            _fail(str(exc), exit_codes.FELL)
+
+    return wrapper
+
+
+def _load(experiment: Path, overrides: Optional[list[str]]):
+    from ..io.experiment import load_experiment
+
+    return load_experiment(experiment, overrides or [])
+
+
+@app.command()
+@handled
+def simulate(
+    experiment: Path = typer.Argument(..., help="Experiment YAML file."),
+    overrides: Optional[list[str]] = SetOption,
+    reference: Optional[Path] = typer.Option(None, "--reference", help="Reuse the tuned reference in this HDF5 file."),
+    output: Optional[Path] = typer.Option(None, "--output", "-o", help="Result file (default: output.path)."),
+    steps: Optional[int] = typer.Option(None, "--steps", min=1, help="Override simulation.steps."),
+    figures: Optional[bool] = typer.Option(None, "--figures/--no-figures", help="Draw the report figures."),
+) -> None:
+    """Walk the robot for N steps and write the result to HDF5 (exit 3 if it falls)."""
+    from ..experiment import run_simulation
+
+    loaded = _load(experiment, overrides)
+    run = run_simulation(loaded, reference_file=reference, output=output, steps=steps)
+    res = run.result
+    ctrl = run.built.controller
+    if hasattr(ctrl, "conditions"):
+        typer.echo(ctrl.conditions.summary())
+    typer.echo(f"{res.status}: {res.message} ({res.steps_completed} impacts, {res.nfev} RHS evaluations)")
+    typer.echo(f"wrote {run.path}")
+    if figures if figures is not None else loaded.config.output.figures:
+        from ..report import report_walk
+
+        for p in report_walk(run.path):
+            typer.echo(f"wrote {p}")
+    if not res.success:
+        raise typer.Exit(exit_codes.FELL)
+
+
+@app.command("tune-trajectory")
+@handled
+def tune_trajectory(
+    experiment: Path = typer.Argument(..., help="Experiment YAML file."),
+    overrides: Optional[list[str]] = SetOption,
+    output: Optional[Path] = typer.Option(None, "--output", "-o", help="HDF5 file for the tuned reference."),
+) -> None:
+    """Tune the reference trajectory, print its parameters and write it to HDF5."""
+    from ..experiment import tune_trajectory as tune
+
+    run = tune(_load(experiment, overrides), output)
+    d = run.reference.describe()
+    for key in ("kind", "step_length", "step_time", "xi2_0", "xi2_bracket", "q0", "qd0", "xi0", "w_coeffs",
+                "landing_error", "t_max"):
+        if key in d:
+            typer.echo(f"{key:>14}: {d[key]}")
+    tau = run.reference.tau(__import__("numpy").linspace(0, run.reference.period, 401))
+    typer.echo(f"{'tau_ref range':>14}: [{tau.min():.4g}, {tau.max():.4g}] N m")
+    typer.echo(f"wrote {run.path}")
+
+
+@app.command()
+@handled
+def report(result: Path = typer.Argument(..., help="Result HDF5 file written by 'walkctl simulate'.")) -> None:
+    """Draw the figures of a walk (PNG and PDF next to the result file)."""
+    from ..report import report_walk
+
+    if not result.is_file():
+        raise ResultFileError(f"{result}: no such result file. Run 'walkctl simulate' first.")
+    for p in report_walk(result):
+        typer.echo(f"wrote {p}")
+
+
+@app.command("list")
+def list_plugins(kind: Optional[str] = typer.Argument(None, help="Only this kind of plugin.")) -> None:
+    """Print the registered plugins."""
+    from .. import registry
+
+    if kind is not None and kind not in registry.KINDS:
+        _fail(f"unknown plugin kind {kind!r}; accepted: {', '.join(registry.KINDS)}", exit_codes.CONFIG_ERROR)
+    for spec in registry.list(kind):
+        ep = spec.describe()["entry_point"]
+        typer.echo(f"{spec.kind:<11} {spec.name:<22} {ep}")
+
+
+@app.command("check-linearization")
+@handled
+def check_linearization(
+    experiment: Path = typer.Argument(..., help="Experiment YAML file (its robot is checked)."),
+    overrides: Optional[list[str]] = SetOption,
+    samples: int = typer.Option(20, min=1, help="Number of sample states."),
+    seed: int = typer.Option(0, help="Seed of the sample states."),
+) -> None:
+    """Check the involutivity argument (3.8) and the relative degree of sigma numerically."""
+    from ..experiment import build_robot
+    from ..linearization.involutivity import check_involutivity
+
+    rep = check_involutivity(build_robot(_load(experiment, overrides)), samples, seed)
+    for line in rep.lines():
+        typer.echo(line)
+    if not rep.delta1_involutive:
+        raise typer.Exit(exit_codes.FELL)
+
+
+def main() -> None:
+    """Console-script entry point."""
+    try:
+        app()
+    except KeyboardInterrupt:
+        typer.echo("interrupted", err=True)
+        sys.exit(130)

@@ -1,0 +1,198 @@
+"""Pydantic models of a walkctl experiment.
+
+An experiment has the sections ``robot``, ``trajectory``, ``controller``,
+``observer``, ``saturation``, ``simulation`` and ``output``.  Each plugin
+section is a discriminated union on ``kind``, assembled from the registry by
+:func:`experiment_model`, so a third-party plugin that registers a config model
+is validated exactly like a built-in one.
+
+Every physical parameter is a field with its units, bounds and source; the
+thesis gives no numeric parameters, so every default is a project assumption
+and says so.  Loading YAML, config blocks and ``--set`` overrides lives in
+:mod:`walkctl.io.experiment`.
+"""
+
+from __future__ import annotations
+
+import functools
+from typing import Annotated, Any, Literal, Union
+
+from pydantic import BaseModel, ConfigDict, Field, create_model, model_validator
+
+ASSUMED = "project default (the thesis gives no numeric parameters)"
+
+
+def quantity(default: Any, units: str, source: str, description: str, **bounds: Any) -> Any:
+    """A field for a physical quantity: units, bounds and source in the schema."""
+    return Field(
+        default,
+        description=f"{description} [{units}]. Source: {source}.",
+        json_schema_extra={"units": units, "source": source},
+        **bounds,
+    )
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+# --------------------------------------------------------------------- robots
+class AcrobotConfig(Strict):
+    """Two identical legs with a point mass at the hip (sections 2.1.1, 2.2).
+
+    Identical legs are required because the legs swap roles at every impact;
+    the hip mass is what turns the Acrobot into the compass gait.
+    """
+
+    kind: Literal["acrobot"] = "acrobot"
+    leg_mass: float = quantity(5.0, "kg", ASSUMED, "mass m of one leg", gt=0, le=1e3)
+    leg_length: float = quantity(1.0, "m", ASSUMED, "length l of one leg", gt=0, le=10)
+    leg_com: float = quantity(0.5, "m", ASSUMED + "; uniform leg",
+                              "distance a from the foot to the leg's centre of mass (lc1 of (2.19); lc2 = l - a)",
+                              ge=0, le=10)
+    leg_inertia: float | None = quantity(None, "kg m^2", ASSUMED + "; null means a uniform rod m l^2/12",
+                                         "moment of inertia of one leg about its centre of mass", ge=0, le=1e3)
+    hip_mass: float = quantity(0.0, "kg", ASSUMED + "; the compass_gait block sets 10",
+                               "point mass at the hip", ge=0, le=1e3)
+    gravity: float = quantity(9.81, "m/s^2", "standard gravity, rounded", "gravitational acceleration g", gt=0, le=100)
+    slope: float = quantity(0.0, "rad", ASSUMED, "ground slope, positive when the ground descends in the walking "
+                            "direction", ge=-0.5, le=0.5)
+
+    @model_validator(mode="after")
+    def _com_on_leg(self) -> "AcrobotConfig":
+        if self.leg_com > self.leg_length:
+            raise ValueError(f"leg_com ({self.leg_com}) must not exceed leg_length ({self.leg_length})")
+        return self
+
+
+# --------------------------------------------------------------- trajectories
+class PseudoPassiveConfig(Strict):
+    """Pseudo-passive reference of section 4.1.1: w_ref = 0, symmetric step."""
+
+    kind: Literal["pseudo_passive"] = "pseudo_passive"
+    step_length: float = quantity(0.5, "m", ASSUMED, "step length D, the distance between the feet at impact",
+                                  gt=0, le=5)
+    step_time: float = quantity(0.7, "s", ASSUMED, "step time T", gt=0, le=10)
+    xi2_bracket: tuple[float, float] | None = quantity(
+        None, "kg m^2/s", "section 4.1.1 (xi2(0) is tuned numerically)",
+        "interval searched for xi2(0); null derives one from the step", )
+    root_tolerance: float = quantity(1e-13, "rad", "project choice", "tolerance on xi1(T) of the root finder",
+                                     gt=0, le=1e-3)
+    rtol: float = quantity(1e-12, "1", "project choice", "relative tolerance of the reference integration",
+                           gt=0, le=1e-3)
+    atol: float = quantity(1e-12, "1", "project choice", "absolute tolerance of the reference integration",
+                           gt=0, le=1e-3)
+    horizon: float = quantity(1.6, "1", "project choice",
+                              "reference is defined on [0, horizon * T] so that late impacts still have one",
+                              ge=1.0, le=5.0)
+    samples: int = Field(2001, ge=101, le=200001, description="grid points of the stored reference on [0, horizon*T]")
+
+
+# ---------------------------------------------------------------- controllers
+class AnalyticalConfig(Strict):
+    """Analytical design of Theorem 5.3.1 (section 5.3)."""
+
+    kind: Literal["analytical"] = "analytical"
+    gains: tuple[float, float, float, float] = Field(
+        (-9.0, -6.0, -12.0, -8.0),
+        description="normalized gains K~ = (K~1..K~4) of (5.18). lambda^3 - K~4 lambda^2 - K~3 lambda - K~2 must be "
+                    "Hurwitz (NOTES.md item 5). Source: the example of section 5.3; a starting point, checked "
+                    "against (5.19)-(5.20) for our robot at build time.")
+    theta: float = quantity(20.0, "1/s", "section 5.3 example", "amplifying parameter Theta", gt=0, le=1e4)
+
+
+class PassiveConfig(Strict):
+    """Zero hip torque: a passive walker."""
+
+    kind: Literal["passive"] = "passive"
+
+
+# ------------------------------------------------------------------ observers
+class NoObserverConfig(Strict):
+    """The controller sees the true state."""
+
+    kind: Literal["none"] = "none"
+
+
+# ----------------------------------------------------------------- saturation
+class NoSaturationConfig(Strict):
+    kind: Literal["none"] = "none"
+
+
+class ClipSaturationConfig(Strict):
+    kind: Literal["clip"] = "clip"
+    tau_max: float = quantity(10.0, "N m", "section 5.2-5.3 use +/-10 Nm", "torque limit +/- tau_max per actuator",
+                              gt=0, le=1e5)
+
+
+# ----------------------------------------------------------------- simulation
+class InitialError(Strict):
+    """Initial error of the plant against the reference's initial state."""
+
+    velocity: float = quantity(0.05, "1", "section 5.2: about 5% of the reference initial velocities",
+                               "relative error on the initial joint velocities", ge=-1, le=1)
+    position: float = quantity(0.0, "rad", "section 5.2 uses zero position error",
+                               "offset added to every initial joint angle", ge=-0.5, le=0.5)
+
+
+class SimulationConfig(Strict):
+    steps: int = Field(10, ge=1, le=100000, description="number of steps (impacts) to simulate")
+    method: Literal["RK45", "DOP853", "Radau", "BDF", "LSODA", "RK23"] = Field(
+        "DOP853", description="scipy.integrate.solve_ivp method of the swing phase")
+    rtol: float = Field(1e-9, gt=0, le=1e-2, description="relative tolerance of solve_ivp")
+    atol: float = Field(1e-10, gt=0, le=1e-2, description="absolute tolerance of solve_ivp")
+    initial_error: InitialError = Field(default_factory=InitialError)
+    max_step_time: float = quantity(2.0, "1", "project choice",
+                                    "a step without impact for longer than this many step times T is a fall",
+                                    gt=1, le=20)
+    min_hip_height: float = quantity(0.5, "1", "project choice",
+                                     "the robot has fallen when the hip is lower than this fraction of the leg length",
+                                     gt=0, lt=1)
+    min_step_forward: float = quantity(0.02, "1", "NOTES.md item 12",
+                                       "the swing foot must be this fraction of the leg length in front of the "
+                                       "stance foot for a ground crossing to count as an impact", ge=0, lt=1)
+    sample_time: float = quantity(0.002, "s", "project choice", "spacing of the recorded samples", gt=0, le=1)
+
+
+class OutputConfig(Strict):
+    path: str = Field("results/{name}.h5", description="result file; {name} is the experiment file's stem")
+    figures: bool = Field(True, description="draw the report figures after the run")
+
+
+# ------------------------------------------------------------- whole experiment
+SECTIONS: tuple[str, ...] = ("robot", "trajectory", "controller", "observer", "saturation")
+
+
+def plugin_union(kind: str) -> Any:
+    """Discriminated union over the config models registered for ``kind``."""
+    from . import registry
+
+    models = tuple(m for m in (s.config_model() for s in registry.list(kind)) if m is not None)
+    if len(models) == 1:
+        return Annotated[models[0], Field(discriminator="kind")]
+    return Annotated[Union[models], Field(discriminator="kind")]  # type: ignore[valid-type]
+
+
+@functools.lru_cache(maxsize=8)
+def _experiment_model(registry_signature: tuple[str, ...]) -> type[BaseModel]:
+    fields: dict[str, Any] = {
+        "name": (str, Field("experiment", description="experiment name, used in output paths")),
+        "description": (str, Field("", description="free text")),
+    }
+    for section in SECTIONS:
+        fields[section] = (plugin_union(section), ...)
+    fields["simulation"] = (SimulationConfig, Field(default_factory=SimulationConfig))
+    fields["output"] = (OutputConfig, Field(default_factory=OutputConfig))
+    return create_model("Experiment", __config__=ConfigDict(extra="forbid", frozen=True), **fields)
+
+
+def experiment_model() -> type[BaseModel]:
+    """The pydantic model of a whole experiment, for the plugins registered now."""
+    from . import registry
+
+    return _experiment_model(tuple(s.id for s in registry.list()))
+
+
+def plugin_params(section: BaseModel) -> dict[str, Any]:
+    """A plugin section as keyword arguments for :func:`walkctl.registry.make`."""
+    return section.model_dump(exclude={"kind"})

@@ -1,0 +1,5 @@
+"""Tracking controllers of Chapter 5 and torque saturation."""
+
+from .base import Controller, Saturation
+
+__all__ = ["Controller", "Saturation"]

@@ -1,0 +1,125 @@
+"""Analytical exponential tracking of Theorem 5.3.1 (section 5.3).
+
+With e = xi - xi_ref and the error dynamics (5.4), the feedback is
+
+.. math::
+    w = w_{ref} + \\Theta^3\\tilde K_1 e_1 + \\Theta^3[\\tilde K_2 - \\tilde K_1\\mu_3(t)]e_2
+        + \\Theta^2\\tilde K_3 e_3 + \\Theta\\tilde K_4 e_4,
+    \\qquad \\tau_2 = (w - \\beta)/\\alpha .
+
+Conditions of the theorem, checked against the reference rather than assumed
+(`NOTES.md` item 5):
+
+* Hurwitz: the chain is e4' = K2 e2 + K3 e3 + K4 e4, so
+  :math:`\\lambda^3 - \\tilde K_4\\lambda^2 - \\tilde K_3\\lambda - \\tilde K_2` must be Hurwitz
+  (the printed :math:`\\lambda^3 + \\tilde K_4\\lambda^2 + \\dots` has the wrong signs);
+* (5.19): :math:`|\\mu_1| \\le M^1` and :math:`0 < M_2 \\le \\bar\\mu_2 \\le M^2` with
+  :math:`\\bar\\mu_2 = \\mu_2 + \\mu_1\\mu_3 - \\dot\\mu_3` (5.17);
+* (5.20): :math:`M^1 - M_2\\tilde K_1/\\tilde K_2 < 0`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+
+from ..exceptions import SingularityError
+from ..linearization.acrobot_xi import AcrobotLinearization
+from ..robots.base import Array
+
+
+@dataclass(frozen=True)
+class Theorem531Conditions:
+    """The constants of (5.19)-(5.20) computed from a reference over [0, T]."""
+
+    M1_upper: float
+    M2_lower: float
+    M2_upper: float
+    hurwitz: bool
+    holds_519: bool
+    margin_520: float
+    samples: int
+
+    @property
+    def holds_520(self) -> bool:
+        return self.margin_520 < 0
+
+    @property
+    def holds(self) -> bool:
+        return self.hurwitz and self.holds_519 and self.holds_520
+
+    def as_dict(self) -> dict[str, Any]:
+        return {**asdict(self), "holds_520": self.holds_520, "holds": self.holds}
+
+    def summary(self) -> str:
+        yn = lambda b: "holds" if b else "FAILS"  # noqa: E731
+        return (f"Theorem 5.3.1: Hurwitz {yn(self.hurwitz)}; (5.19) M^1 = {self.M1_upper:.4g}, "
+                f"M_2 = {self.M2_lower:.4g}, M^2 = {self.M2_upper:.4g} -> {yn(self.holds_519)}; "
+                f"(5.20) M^1 - M_2 K1/K2 = {self.margin_520:.4g} -> {yn(self.holds_520)}")
+
+
+def hurwitz_chain(gains: tuple[float, float, float, float]) -> bool:
+    """Whether lambda^3 - K4 lambda^2 - K3 lambda - K2 is Hurwitz."""
+    roots = np.roots([1.0, -gains[3], -gains[2], -gains[1]])
+    return bool(np.all(roots.real < 0))
+
+
+def theorem_531_conditions(reference: Any, gains: tuple[float, float, float, float], samples: int = 801
+                           ) -> Theorem531Conditions:
+    """Evaluate (5.19)-(5.20) for ``reference`` on ``samples`` points of [0, T]."""
+    t = np.linspace(0.0, reference.period, samples)
+    mu = reference.mu(t)
+    mu_bar2 = mu[:, 1] + mu[:, 0] * mu[:, 2] - reference.mu3_dot(t)
+    M1 = float(np.max(np.abs(mu[:, 0])))
+    lo, hi = float(np.min(mu_bar2)), float(np.max(mu_bar2))
+    return Theorem531Conditions(
+        M1_upper=M1, M2_lower=lo, M2_upper=hi, hurwitz=hurwitz_chain(gains), holds_519=lo > 0,
+        margin_520=M1 - lo * gains[0] / gains[1], samples=samples)
+
+
+class AnalyticalController:
+    """Theorem 5.3.1 tracking law for the Acrobot (registered as ``analytical``).
+
+    Parameters
+    ----------
+    robot : Acrobot
+    reference : Trajectory
+        Anything with ``controller_terms(t)`` and ``mu``/``mu3_dot``.
+    gains : (float, float, float, float)
+        K~1..K~4 of (5.18).
+    theta : float
+        Amplifying parameter Theta [1/s].
+    """
+
+    def __init__(self, robot: Any, reference: Any, gains: tuple[float, float, float, float] = (-9.0, -6.0, -12.0, -8.0),
+                 theta: float = 20.0):
+        self.robot = robot
+        self.reference = reference
+        self.gains = tuple(float(k) for k in gains)
+        self.theta = float(theta)
+        self.lin = AcrobotLinearization(robot)
+        k1, k2, k3, k4 = self.gains
+        th = self.theta
+        self._k = (th**3 * k1, th**3 * k2, th**2 * k3, th * k4)
+        self.conditions = theorem_531_conditions(reference, self.gains)
+
+    def feedback(self, t: float, q: Array, qd: Array) -> tuple[float, float, float]:
+        """(w, alpha, beta) at one instant."""
+        x1, x2, x3, x4, alpha, beta, _ = self.lin._xi_alpha_beta(q[0], q[1], qd[0], qd[1])
+        r1, r2, r3, r4, w_ref, mu3 = self.reference.controller_terms(t)
+        c1, c2, c3, c4 = self._k
+        e1, e2, e3, e4 = x1 - r1, x2 - r2, x3 - r3, x4 - r4
+        w = w_ref + c1 * e1 + (c2 - c1 * mu3) * e2 + c3 * e3 + c4 * e4
+        return w, alpha, beta
+
+    def torque(self, t: float, q: Array, qd: Array) -> Array:
+        w, alpha, beta = self.feedback(t, q, qd)
+        if alpha == 0.0:
+            raise SingularityError(f"alpha(q) = 0 at q = {list(q)}: the linearizing feedback is undefined")
+        return np.array([(w - beta) / alpha])
+
+    def describe(self) -> dict[str, Any]:
+        return {"kind": "analytical", "gains": list(self.gains), "theta": self.theta,
+                "theorem_5_3_1": self.conditions.as_dict()}

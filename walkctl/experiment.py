@@ -1,0 +1,203 @@
+"""Library functions behind the CLI: build an experiment, tune, simulate, write.
+
+Everything ``walkctl simulate`` and ``walkctl tune-trajectory`` do is available
+here::
+
+    from walkctl.io.experiment import load_experiment
+    from walkctl.experiment import run_simulation
+    run = run_simulation(load_experiment("experiments/acrobot_pseudo_passive.yaml"))
+    run.result.status, run.path
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import h5py
+import numpy as np
+
+from . import registry
+from .config import SECTIONS, plugin_params
+from .exceptions import ConfigError, ResultFileError
+from .io.experiment import LoadedExperiment
+from .io.hdf5 import atomic_h5, provenance, reference_arrays, write_group
+from .linearization.acrobot_xi import AcrobotLinearization
+from .simulation import SimulationOptions, WalkResult, simulate_walk
+
+#: trajectory fields that change how a reference is found, not which reference it is
+_TUNING_ONLY = {"xi2_bracket", "root_tolerance", "samples", "horizon"}
+
+
+@dataclass
+class Built:
+    """The plugins of one experiment, built from its config."""
+
+    robot: Any
+    reference: Any
+    controller: Any
+    observer: Any
+    saturation: Any
+
+
+def _section(loaded: LoadedExperiment, name: str) -> Any:
+    return getattr(loaded.config, name)
+
+
+def build_robot(loaded: LoadedExperiment) -> Any:
+    cfg = loaded.config.robot
+    return registry.make("robot", cfg.kind, **plugin_params(cfg))
+
+
+def build_reference(loaded: LoadedExperiment, robot: Any, reference_file: str | Path | None = None) -> Any:
+    """Tune the reference, or rebuild the tuned one stored in ``reference_file``."""
+    cfg = loaded.config.trajectory
+    params = plugin_params(cfg)
+    if reference_file is not None:
+        params["xi2_0"] = _stored_xi2(loaded, Path(reference_file))
+    return registry.make("trajectory", cfg.kind, robot=robot, **params)
+
+
+def _stored_xi2(loaded: LoadedExperiment, path: Path) -> float:
+    try:
+        with h5py.File(path, "r") as f:
+            design = json.loads(f["reference"].attrs["design"])
+            stored_cfg = json.loads(f["reference"].attrs["experiment_sections"])
+    except (OSError, KeyError) as exc:
+        raise ResultFileError(f"{path}: no tuned reference found (/reference with a 'design' attribute): {exc}. "
+                              f"Write one with 'walkctl tune-trajectory'.") from None
+    current = {s: getattr(loaded.config, s).model_dump(mode="json") for s in ("robot", "trajectory")}
+    diffs = []
+    for s in ("robot", "trajectory"):
+        for key, value in current[s].items():
+            if s == "trajectory" and key in _TUNING_ONLY:
+                continue
+            if stored_cfg.get(s, {}).get(key) != value:
+                diffs.append(f"{s}.{key}: file {stored_cfg.get(s, {}).get(key)!r}, experiment {value!r}")
+    if diffs:
+        raise ConfigError(f"{path}: the stored reference was tuned for a different robot or gait ("
+                          + "; ".join(diffs) + "). Re-run 'walkctl tune-trajectory' for this experiment, or drop "
+                          "--reference to tune anew.")
+    return float(design["xi2_0"])
+
+
+def build(loaded: LoadedExperiment, reference_file: str | Path | None = None) -> Built:
+    robot = build_robot(loaded)
+    reference = build_reference(loaded, robot, reference_file)
+    c = loaded.config
+    controller = registry.make("controller", c.controller.kind, robot=robot, reference=reference,
+                               **plugin_params(c.controller))
+    observer = registry.make("observer", c.observer.kind, robot=robot, **plugin_params(c.observer))
+    saturation = registry.make("saturation", c.saturation.kind, **plugin_params(c.saturation))
+    return Built(robot, reference, controller, observer, saturation)
+
+
+def specs_used(loaded: LoadedExperiment) -> list[dict[str, Any]]:
+    return [registry.spec(s, getattr(loaded.config, s).kind).describe() for s in SECTIONS]
+
+
+def output_path(loaded: LoadedExperiment, output: str | Path | None) -> Path:
+    if output is not None:
+        return Path(output)
+    return Path(loaded.config.output.path.format(name=loaded.config.name))
+
+
+def _write_reference(f: h5py.File, loaded: LoadedExperiment, reference: Any) -> None:
+    sections = {s: getattr(loaded.config, s).model_dump(mode="json") for s in ("robot", "trajectory")}
+    write_group(f, "reference", reference_arrays(reference),
+                {"design": reference.describe(), "experiment_sections": sections})
+
+
+@dataclass
+class TuneRun:
+    reference: Any
+    path: Path
+
+
+def tune_trajectory(loaded: LoadedExperiment, output: str | Path | None = None) -> TuneRun:
+    """Tune the experiment's reference and write it to HDF5 (``/reference``)."""
+    robot = build_robot(loaded)
+    reference = build_reference(loaded, robot)
+    path = output_path(loaded, output)
+    if output is None:
+        path = path.with_name(path.stem + "_reference.h5")
+    with atomic_h5(path) as f:
+        f.attrs.update(provenance(loaded.resolved_yaml(), list(loaded.overrides), specs_used(loaded)[:2]))
+        f.attrs["status"] = "tuned"
+        f.attrs["message"] = f"xi2(0) = {reference.meta.get('xi2_0')}"
+        _write_reference(f, loaded, reference)
+    return TuneRun(reference, path)
+
+
+@dataclass
+class SimulationRun:
+    built: Built
+    result: WalkResult
+    path: Path
+    analysis: dict[str, Any]
+
+
+def simulation_options(loaded: LoadedExperiment, period: float, steps: int | None = None) -> SimulationOptions:
+    s = loaded.config.simulation
+    leg = float(getattr(loaded.config.robot, "leg_length", 1.0))
+    return SimulationOptions(
+        steps=steps or s.steps, method=s.method, rtol=s.rtol, atol=s.atol,
+        max_step_duration=s.max_step_time * period, min_hip_height=s.min_hip_height * leg,
+        min_step_forward=s.min_step_forward * leg, sample_time=s.sample_time)
+
+
+def initial_state(loaded: LoadedExperiment, reference: Any) -> tuple[np.ndarray, np.ndarray]:
+    """The reference's initial state with the configured initial error."""
+    err = loaded.config.simulation.initial_error
+    q0, qd0 = reference.initial_state()
+    return q0 + err.position, qd0 * (1.0 + err.velocity)
+
+
+def tracking_errors(built: Built, result: WalkResult) -> dict[str, Any]:
+    """xi - xi_ref right after each impact and at the end of each step (norms per step)."""
+    lin = AcrobotLinearization(built.robot)
+    ref = built.reference
+    post, pre = [], []
+    for qp, qdp in zip(result.impacts.q_plus, result.impacts.qd_plus):
+        post.append(lin.xi(qp, qdp) - ref.xi(0.0))
+    for k, (qm, qdm) in enumerate(zip(result.impacts.q_minus, result.impacts.qd_minus)):
+        tk = result.impacts.t[k] - (result.impacts.t[k - 1] if k else 0.0)
+        pre.append(lin.xi(qm, qdm) - ref.xi(min(tk, ref.t_max)))
+    return {"xi_error_after_impact": np.array(post).reshape(-1, 4),
+            "xi_error_before_impact": np.array(pre).reshape(-1, 4),
+            "step_durations": np.diff(np.concatenate(([0.0], result.impacts.t)))}
+
+
+def run_simulation(loaded: LoadedExperiment, *, reference_file: str | Path | None = None,
+                   output: str | Path | None = None, steps: int | None = None) -> SimulationRun:
+    """Build, walk and write the result file; the walk's status is in ``result.status``."""
+    built = build(loaded, reference_file)
+    q0, qd0 = initial_state(loaded, built.reference)
+    options = simulation_options(loaded, built.reference.period, steps)
+    lin = AcrobotLinearization(built.robot) if loaded.config.controller.kind != "passive" else None
+    result = simulate_walk(built.robot, built.controller, built.saturation, q0, qd0, options, lin)
+    analysis = tracking_errors(built, result)
+    path = output_path(loaded, output)
+    write_simulation(path, loaded, built, result, analysis)
+    return SimulationRun(built, result, path, analysis)
+
+
+def write_simulation(path: Path, loaded: LoadedExperiment, built: Built, result: WalkResult,
+                     analysis: dict[str, Any]) -> None:
+    with atomic_h5(path) as f:
+        f.attrs.update(provenance(loaded.resolved_yaml(), list(loaded.overrides), specs_used(loaded)))
+        f.attrs["status"] = result.status
+        f.attrs["message"] = result.message
+        f.attrs["steps_completed"] = result.steps_completed
+        _write_reference(f, loaded, built.reference)
+        sim = write_group(f, "simulation", {
+            "t": result.t, "q": result.q, "qd": result.qd, "tau": result.tau,
+            "tau_requested": result.tau_requested, "step": result.step, "t_step": result.t_step},
+            {"nfev": result.nfev, "status": result.status})
+        imp = result.impacts
+        write_group(sim, "impacts", {"t": imp.t, "q_minus": imp.q_minus, "qd_minus": imp.qd_minus,
+                                     "q_plus": imp.q_plus, "qd_plus": imp.qd_plus})
+        write_group(f, "analysis", {k: v for k, v in analysis.items()},
+                    {"controller": built.controller.describe(), "saturation": built.saturation.describe()})

@@ -1,0 +1,215 @@
+"""Partial exact feedback linearization of order 3 (section 3.1.3).
+
+The coordinates (3.29) are
+
+.. math::
+    \\xi_1 = p = q_1 + \\gamma(q_2),\\quad \\xi_2 = \\sigma = \\partial\\mathcal L/\\partial\\dot q_1,\\quad
+    \\xi_3 = \\dot\\sigma,\\quad \\xi_4 = \\ddot\\sigma,
+
+with the dynamics (3.30) :math:`\\dot\\xi = (\\xi_2/d_{11}, \\xi_3, \\xi_4, \\alpha\\tau_2 + \\beta)`.
+
+Corrections to the printed text (`NOTES.md`):
+
+* item 3 -- the sign of (3.26): :math:`\\dot\\sigma = \\partial\\mathcal L/\\partial q_1 = -G_1(q)
+  = \\theta_4 g\\sin q_1 + \\theta_5 g\\sin(q_1+q_2) = g(m_1+m_2)x_c`, so (3.27) reads
+  :math:`\\dot\\sigma = g M x_c`;
+* item 4 -- the arctan of (3.24) jumps at :math:`q_2 = \\pi`.  :func:`AcrobotLinearization.gamma`
+  uses ``atan2`` with an explicit branch index, so :math:`\\gamma` is the continuous
+  primitive of :math:`d_{12}/d_{11}` on the whole real line.
+
+The singular set is :math:`\\det\\Phi_2 = 0`.  One finds
+:math:`\\det\\Phi_1 = \\det\\Phi_2/d_{11}` and :math:`\\alpha = \\det\\Phi_2/\\det D`,
+so alpha = 0, Phi_1 singular and Phi_2 singular are the same set, which depends on
+q only.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..exceptions import SingularityError
+from ..robots.acrobot import Acrobot
+from ..robots.base import Array
+
+#: relative size of det(Phi_2) below which the transformation counts as singular
+SINGULAR_TOLERANCE = 1e-6
+
+
+class AcrobotLinearization:
+    """The map T(q, qd) = xi of (3.31)-(3.35), its inverse, alpha and beta.
+
+    Parameters
+    ----------
+    robot : Acrobot
+        The model whose material parameters (2.19) define the coordinates.
+    """
+
+    def __init__(self, robot: Acrobot):
+        self.robot = robot
+        t1, t2, t3, t4, t5 = robot.theta
+        self._t = robot.theta
+        self._g = robot.params.g
+        a, b = t1 + t2, 2.0 * t3
+        self._root = math.sqrt(a * a - b * b)
+        self._k = math.sqrt((a - b) / (a + b))
+        self._gamma_gain = (t2 - t1) / self._root
+        # scale of det(Phi_2) for the relative singularity test
+        self._det_scale = (t1 + t2 + 2 * abs(t3)) * g_scale(t4, t5, self._g)
+
+    # ------------------------------------------------------------ coordinates
+    def gamma(self, q2: float) -> float:
+        """Continuous primitive of d12/d11, (3.23)-(3.24) with the branch fixed.
+
+        .. math:: \\gamma(q_2) = \\frac{q_2}{2} + \\frac{\\theta_2-\\theta_1}{\\sqrt{(\\theta_1+\\theta_2)^2
+                  - 4\\theta_3^2}}\\Big[\\operatorname{atan2}(k\\sin h, \\cos h) + n\\pi\\Big],
+                  \\quad h = q_2/2 - n\\pi,\\ n = \\operatorname{round}(q_2/2\\pi)
+        """
+        n = round(q2 / (2.0 * math.pi))
+        h = 0.5 * q2 - n * math.pi
+        return 0.5 * q2 + self._gamma_gain * (math.atan2(self._k * math.sin(h), math.cos(h)) + n * math.pi)
+
+    def p(self, q: Array) -> float:
+        """xi1 = p(q) of (3.23)."""
+        return float(q[0]) + self.gamma(float(q[1]))
+
+    def xi(self, q: Array, qd: Array) -> Array:
+        """xi = T(q, qd) of (3.29)-(3.32), shape (4,)."""
+        return np.array(self._xi(q[0], q[1], qd[0], qd[1]))
+
+    def _xi(self, q1: float, q2: float, qd1: float, qd2: float) -> tuple[float, float, float, float]:
+        t1, t2, t3, t4, t5 = self._t
+        g = self._g
+        c2 = math.cos(q2)
+        s1, c1 = math.sin(q1), math.cos(q1)
+        s12, c12 = math.sin(q1 + q2), math.cos(q1 + q2)
+        d11 = t1 + t2 + 2 * t3 * c2
+        d12 = t2 + t3 * c2
+        xi1 = q1 + self.gamma(q2)
+        xi2 = d11 * qd1 + d12 * qd2
+        xi3 = g * (t4 * s1 + t5 * s12)
+        xi4 = g * (t4 * c1 + t5 * c12) * qd1 + g * t5 * c12 * qd2
+        return xi1, xi2, xi3, xi4
+
+    def phi1(self, q: Array) -> Array:
+        """Phi_1 = d(xi1, xi3)/dq of (3.34), shape (2, 2)."""
+        t1, t2, t3, t4, t5 = self._t
+        g = self._g
+        c2 = math.cos(q[1])
+        c1, c12 = math.cos(q[0]), math.cos(q[0] + q[1])
+        return np.array([[1.0, (t2 + t3 * c2) / (t1 + t2 + 2 * t3 * c2)],
+                         [g * (t4 * c1 + t5 * c12), g * t5 * c12]])
+
+    def phi2(self, q: Array) -> Array:
+        """Phi_2 with (xi2, xi4) = Phi_2(q) qd, (3.35), shape (2, 2)."""
+        t1, t2, t3, t4, t5 = self._t
+        g = self._g
+        c2 = math.cos(q[1])
+        c1, c12 = math.cos(q[0]), math.cos(q[0] + q[1])
+        return np.array([[t1 + t2 + 2 * t3 * c2, t2 + t3 * c2],
+                         [g * (t4 * c1 + t5 * c12), g * t5 * c12]])
+
+    def singularity_measure(self, q: Array) -> float:
+        """det(Phi_2(q)) relative to its scale; zero on the singular set."""
+        return float(np.linalg.det(self.phi2(q))) / self._det_scale
+
+    def alpha_beta(self, q: Array, qd: Array) -> tuple[float, float]:
+        """alpha(q) and beta(q, qd) of xi4' = alpha tau2 + beta, (3.30).
+
+        .. math::
+            \\alpha = \\nabla s\\, D^{-1} B,\\qquad
+            \\beta = \\dot q^\\top \\nabla^2 s\\, \\dot q - \\nabla s\\, D^{-1}(C\\dot q + G),
+            \\qquad s(q) = \\xi_3 = -G_1(q).
+        """
+        r = self._xi_alpha_beta(q[0], q[1], qd[0], qd[1])
+        return r[4], r[5]
+
+    def _xi_alpha_beta(self, q1: float, q2: float, qd1: float, qd2: float) -> tuple[float, ...]:
+        """(xi1, xi2, xi3, xi4, alpha, beta, d11) in one pass; the controllers' hot path."""
+        t1, t2, t3, t4, t5 = self._t
+        g = self._g
+        c2, s2 = math.cos(q2), math.sin(q2)
+        s1, c1 = math.sin(q1), math.cos(q1)
+        s12, c12 = math.sin(q1 + q2), math.cos(q1 + q2)
+        d11 = t1 + t2 + 2 * t3 * c2
+        d12 = t2 + t3 * c2
+        ds1 = g * (t4 * c1 + t5 * c12)
+        ds2 = g * t5 * c12
+        xi1 = q1 + self.gamma(q2)
+        xi2 = d11 * qd1 + d12 * qd2
+        xi3 = g * (t4 * s1 + t5 * s12)
+        xi4 = ds1 * qd1 + ds2 * qd2
+        det = d11 * t2 - d12 * d12
+        h1 = -t3 * s2 * (2 * qd1 * qd2 + qd2 * qd2) - g * (t4 * s1 + t5 * s12)
+        h2 = t3 * s2 * qd1 * qd1 - g * t5 * s12
+        # D^{-1} rows applied to -h and to B = (0, 1)
+        a1 = (-t2 * h1 + d12 * h2) / det
+        a2 = (-d11 * h2 + d12 * h1) / det
+        alpha = (ds2 * d11 - ds1 * d12) / det
+        hess = -g * (t4 * s1 + t5 * s12) * qd1 * qd1 - g * t5 * s12 * (2 * qd1 * qd2 + qd2 * qd2)
+        beta = hess + ds1 * a1 + ds2 * a2
+        return xi1, xi2, xi3, xi4, alpha, beta, d11
+
+    def check_regular(self, q: Array) -> None:
+        """Raise :class:`SingularityError` on (or near) the singular set."""
+        m = self.singularity_measure(q)
+        if not abs(m) > SINGULAR_TOLERANCE:
+            raise SingularityError(
+                f"the linearizing transformation is singular at q = ({q[0]:.6g}, {q[1]:.6g}): "
+                f"relative det(Phi_2) = {m:.3g} (alpha = 0, Phi_1 and Phi_2 not invertible)")
+
+    # ---------------------------------------------------------------- inverse
+    def inverse(self, xi: Array, q_guess: Array, *, tol: float = 1e-13, max_iter: int = 50) -> tuple[Array, Array]:
+        """(q, qd) from xi: Newton on (xi1, xi3) = (p(q), s(q)), then qd = Phi_2^{-1} (xi2, xi4).
+
+        Raises
+        ------
+        SingularityError
+            If Newton does not converge or Phi_1, Phi_2 are singular on the way.
+        """
+        q = np.array(q_guess, dtype=float)
+        target = np.array([xi[0], xi[2]])
+        for _ in range(max_iter):
+            self.check_regular(q)
+            x1, _, x3, _ = self._xi(q[0], q[1], 0.0, 0.0)
+            r = np.array([x1, x3]) - target
+            step = np.linalg.solve(self.phi1(q), r)
+            q -= step
+            if np.max(np.abs(step)) < tol:
+                break
+        else:
+            raise SingularityError(
+                f"Newton inversion of (xi1, xi3) = ({xi[0]:.6g}, {xi[2]:.6g}) did not converge in {max_iter} "
+                f"iterations from q = {np.asarray(q_guess).tolist()}; last step {np.max(np.abs(step)):.3g} rad")
+        self.check_regular(q)
+        qd = np.linalg.solve(self.phi2(q), np.array([xi[1], xi[3]]))
+        return q, qd
+
+    # ------------------------------------------------------- error dynamics
+    def mu_factors(self, q: Array) -> tuple[float, float, float]:
+        """(mu1/xi2, mu2, mu3/xi2) at q, for (5.5)-(5.7).
+
+        .. math::
+            \\mu_1 = \\xi_2\\frac{\\partial d_{11}^{-1}}{\\partial q_2}\\frac{\\partial q_2}{\\partial\\xi_1},\\quad
+            \\mu_2 = d_{11}^{-1},\\quad
+            \\mu_3 = \\xi_2\\frac{\\partial d_{11}^{-1}}{\\partial q_2}\\frac{\\partial q_2}{\\partial\\xi_3},
+
+        with the second row of :math:`\\Phi_1^{-1}` giving dq2/d(xi1, xi3).
+        """
+        t1, t2, t3, t4, t5 = self._t
+        g = self._g
+        c2, s2 = math.cos(q[1]), math.sin(q[1])
+        c1, c12 = math.cos(q[0]), math.cos(q[0] + q[1])
+        d11 = t1 + t2 + 2 * t3 * c2
+        d12 = t2 + t3 * c2
+        ds1 = g * (t4 * c1 + t5 * c12)
+        ds2 = g * t5 * c12
+        det1 = ds2 - ds1 * d12 / d11
+        dinv = 2 * t3 * s2 / (d11 * d11)
+        return dinv * (-ds1 / det1), 1.0 / d11, dinv / det1
+
+
+def g_scale(t4: float, t5: float, g: float) -> float:
+    """Magnitude of the gravity row of Phi_2, used to normalise det(Phi_2)."""
+    return g * (abs(t4) + abs(t5))

@@ -1,0 +1,8 @@
+"""Hybrid simulation: swing phases with solve_ivp, impacts with the impact map."""
+
+from .guards import HipTooLow, NearSingular, SwingFootImpact
+from .hybrid import ClosedLoop, SimulationOptions, simulate_walk
+from .result import FALL_STATUSES, Impacts, WalkResult
+
+__all__ = ["ClosedLoop", "FALL_STATUSES", "HipTooLow", "Impacts", "NearSingular", "SimulationOptions",
+           "SwingFootImpact", "WalkResult", "simulate_walk"]

@@ -1,0 +1,195 @@
+"""A reference step generated in the linearized coordinates (4.2) / (5.1).
+
+The reference Acrobot obeys :math:`\\dot\\xi_4 = w_{ref}(t) = a + b t`, so
+xi2, xi3 and xi4 are polynomials in t and only xi1 needs the model.  The
+step is integrated in (q, qd) with the torque
+:math:`\\tau_{ref} = (w_{ref} - \\beta)/\\alpha` (the thesis prints
+``(beta - w)/alpha`` in section 4.1; the sign follows from (3.30)), at tight
+tolerance, and tabulated on a uniform grid for cheap evaluation.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from ..exceptions import SingularityError
+from ..linearization.acrobot_xi import AcrobotLinearization
+from ..robots.acrobot import Acrobot
+from ..robots.base import Array
+from ..simulation.guards import NearSingular
+from .interpolation import UniformCubic
+
+_COLUMNS = ("xi1", "mu1", "mu3", "q1", "q2", "qd1", "qd2", "tau")
+
+
+class ReferenceStep:
+    """One reference step of period T, defined on ``[0, t_max]``.
+
+    Parameters
+    ----------
+    robot : Acrobot
+    q0, qd0 : ndarray, shape (2,)
+        Initial state of the step.
+    period : float
+        Step time T [s].
+    w_coeffs : (float, float)
+        ``(a, b)`` of ``w_ref(t) = a + b t``; zero for the pseudo-passive step.
+    horizon : float
+        The step is tabulated up to ``horizon * T`` (earlier if it reaches the
+        singular set), so that a late impact still has a reference.
+    samples : int
+        Grid points of the table.
+    meta : dict
+        Design parameters, stored in result files.
+    """
+
+    def __init__(self, robot: Acrobot, q0: Array, qd0: Array, period: float, *, w_coeffs: tuple[float, float] = (0.0, 0.0),
+                 horizon: float = 1.6, samples: int = 2001, rtol: float = 1e-12, atol: float = 1e-12,
+                 meta: dict[str, Any] | None = None):
+        self.robot = robot
+        self.lin = AcrobotLinearization(robot)
+        self.period = float(period)
+        self.w_coeffs = (float(w_coeffs[0]), float(w_coeffs[1]))
+        self.meta = dict(meta or {})
+        self._q0 = np.array(q0, dtype=float)
+        self._qd0 = np.array(qd0, dtype=float)
+        self.xi0 = self.lin.xi(self._q0, self._qd0)
+        sol = integrate_reference(self.lin, self._q0, self._qd0, self.w_coeffs, horizon * self.period, rtol, atol)
+        self.t_max = float(sol.t[-1])
+        if self.t_max < self.period:
+            raise SingularityError(
+                f"the reference reaches the singular set of the linearization at t = {self.t_max:.4g} s, "
+                f"before the step time T = {self.period:.4g} s")
+        t = np.linspace(0.0, self.t_max, samples)
+        x = sol.sol(t).T
+        table = np.empty((samples, len(_COLUMNS)))
+        for i, (ti, xi) in enumerate(zip(t, x)):
+            m1, _, m3 = self.lin.mu_factors(xi[:2])
+            xi_all = self.lin._xi_alpha_beta(*xi)
+            table[i] = (xi_all[0], m1 * xi_all[1], m3 * xi_all[1], *xi, (self._w(ti) - xi_all[5]) / xi_all[4])
+        self._table = UniformCubic(t, table)
+        self._dense = sol.sol
+
+    # ----------------------------------------------------------- polynomials
+    def _w(self, t: float) -> float:
+        return self.w_coeffs[0] + self.w_coeffs[1] * t
+
+    def _poly(self, t: Array) -> tuple[Array, Array, Array]:
+        """xi2, xi3, xi4 at t (exact polynomials)."""
+        _, x2, x3, x4 = self.xi0
+        a, b = self.w_coeffs
+        xi4 = x4 + a * t + b * t**2 / 2
+        xi3 = x3 + x4 * t + a * t**2 / 2 + b * t**3 / 6
+        xi2 = x2 + x3 * t + x4 * t**2 / 2 + a * t**3 / 6 + b * t**4 / 24
+        return xi2, xi3, xi4
+
+    # ------------------------------------------------------------ interface
+    def initial_state(self) -> tuple[Array, Array]:
+        return self._q0.copy(), self._qd0.copy()
+
+    def q(self, t: float | Array) -> Array:
+        return self._table(t)[..., 3:5]
+
+    def qd(self, t: float | Array) -> Array:
+        return self._table(t)[..., 5:7]
+
+    def state(self, t: float | Array) -> Array:
+        """(q1, q2, qd1, qd2) from the integrator's dense output, shape t.shape + (4,)."""
+        return np.moveaxis(self._dense(np.clip(t, 0.0, self.t_max)), 0, -1)
+
+    def xi(self, t: float | Array) -> Array:
+        t = np.asarray(t, dtype=float)
+        xi2, xi3, xi4 = self._poly(t)
+        return np.stack((self._table(t)[..., 0], xi2, xi3, xi4), axis=-1)
+
+    def w(self, t: float | Array) -> Array:
+        return self.w_coeffs[0] + self.w_coeffs[1] * np.asarray(t, dtype=float)
+
+    def tau(self, t: float | Array) -> Array:
+        return self._table(t)[..., 7:8]
+
+    def mu(self, t: float | Array) -> Array:
+        """(mu1, mu2, mu3) of (5.5)-(5.7), shape t.shape + (3,)."""
+        t = np.asarray(t, dtype=float)
+        tab = self._table(t)
+        mu2 = 1.0 / (self.robot.theta[0] + self.robot.theta[1] + 2 * self.robot.theta[2] * np.cos(tab[..., 4]))
+        return np.stack((tab[..., 1], mu2, tab[..., 2]), axis=-1)
+
+    def mu3_dot(self, t: float | Array) -> Array:
+        """d mu3/dt by the chain rule mu3 = xi2 h(q): mu3' = xi3 h + xi2 grad(h) qd."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        xi2, xi3, _ = self._poly(t)
+        x = self.state(t)
+        out = np.empty(t.shape)
+        eps = 1e-6
+        for i, (xa, a2, a3) in enumerate(zip(x, xi2, xi3)):
+            q, qd = xa[:2], xa[2:]
+            h = self.lin.mu_factors(q)[2]
+            grad = [(self.lin.mu_factors(q + eps * e)[2] - self.lin.mu_factors(q - eps * e)[2]) / (2 * eps)
+                    for e in np.eye(2)]
+            out[i] = a3 * h + a2 * (grad[0] * qd[0] + grad[1] * qd[1])
+        return out
+
+    def controller_terms(self, t: float) -> tuple[float, float, float, float, float, float]:
+        """(xi1, xi2, xi3, xi4, w, mu3) at one time: what a tracking law needs per call."""
+        _, x2, x3, x4 = self.xi0
+        a, b = self.w_coeffs
+        tt = t * t
+        xi4 = x4 + a * t + b * tt / 2
+        xi3 = x3 + x4 * t + a * tt / 2 + b * tt * t / 6
+        xi2 = x2 + x3 * t + x4 * tt / 2 + a * tt * t / 6 + b * tt * tt / 24
+        return self._table.scalar(t, 0), xi2, xi3, xi4, a + b * t, self._table.scalar(t, 2)
+
+    def landing_error(self) -> float:
+        """Swing-foot height at t = T [m]; zero for a tuned step."""
+        return self.robot.swing_foot_height(self.state(self.period)[:2])
+
+    def describe(self) -> dict[str, Any]:
+        return {**self.meta, "period": self.period, "w_coeffs": list(self.w_coeffs),
+                "q0": self._q0.tolist(), "qd0": self._qd0.tolist(), "xi0": self.xi0.tolist(),
+                "t_max": self.t_max, "landing_error": self.landing_error()}
+
+
+def integrate_reference(lin: AcrobotLinearization, q0: Array, qd0: Array, w_coeffs: tuple[float, float],
+                        t_end: float, rtol: float, atol: float) -> Any:
+    """Integrate the reference model with tau_ref = (w_ref - beta)/alpha.
+
+    Stops early, at the event, where the step meets the singular set.
+    """
+    robot = lin.robot
+    a, b = w_coeffs
+
+    def rhs(t: float, x: Array) -> list[float]:
+        r = lin._xi_alpha_beta(x[0], x[1], x[2], x[3])
+        tau = (a + b * t - r[5]) / r[4]
+        qdd1, qdd2 = robot._accel(x[0], x[1], x[2], x[3], tau)
+        return [x[2], x[3], qdd1, qdd2]
+
+    x0 = np.concatenate((q0, qd0))
+    sol = solve_ivp(rhs, (0.0, t_end), x0, method="DOP853", rtol=rtol, atol=atol, dense_output=True,
+                    events=NearSingular(lin))
+    if sol.status == -1:
+        raise SingularityError(f"reference integration failed: {sol.message}")
+    return sol
+
+
+def symmetric_posture(robot: Acrobot, step_length: float) -> tuple[Array, Array]:
+    """Start and end postures of a symmetric step of length D on the robot's slope.
+
+    Both feet are on the ground, a distance D apart along it, and the legs make
+    equal angles theta0 = asin(D / 2l) with the ground normal:
+    q(0) = (slope - theta0, pi + 2 theta0), q(T) = (slope + theta0, pi - 2 theta0).
+    Relabeling maps q(T) onto q(0).
+    """
+    l = robot.leg_length
+    if not robot.symmetric_legs:
+        raise ValueError("a symmetric step needs identical legs")
+    if not 0 < step_length < 2 * l:
+        raise ValueError(f"step length {step_length} m must be in (0, {2 * l}) m for legs of {l} m")
+    th = math.asin(step_length / (2 * l))
+    s = robot.params.slope
+    return np.array([s - th, math.pi + 2 * th]), np.array([s + th, math.pi - 2 * th])
