@@ -1,4 +1,4 @@
-"""Numeric check of the involutivity argument of section 3.1.1.
+r"""Numeric check of the involutivity argument of section 3.1.1.
 
 With x = (q1, qd1, q2, qd2) and the Acrobot in the form (3.1), (3.5), this
 builds f and g symbolically (sympy, with the robot's numbers substituted),

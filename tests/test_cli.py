@@ -1,0 +1,146 @@
+"""The command line through typer's CliRunner: exit codes, messages, files."""
+
+from __future__ import annotations
+
+import json
+
+import h5py
+import pytest
+from typer.testing import CliRunner
+
+from walkctl.cli import exit_codes
+from walkctl.cli.main import app
+
+from .conftest import DEFAULT_EXPERIMENT, ROOT
+
+runner = CliRunner()
+
+
+@pytest.fixture(autouse=True)
+def _config_path(monkeypatch):
+    monkeypatch.setenv("WALKCTL_CONFIG_PATH", str(ROOT / "configs"))
+
+
+def _run(*args: str):
+    return runner.invoke(app, [str(a) for a in args])
+
+
+def _assert_clean_error(result, code: int, *fragments: str):
+    assert result.exit_code == code, result.output
+    assert "Traceback" not in result.output
+    for frag in fragments:
+        assert frag in result.output, result.output
+
+
+def _write(tmp_path, text: str):
+    path = tmp_path / "exp.yaml"
+    path.write_text(text)
+    return path
+
+
+BASE = "robot: acrobot\ntrajectory: pseudo_passive\ncontroller: analytical\n"
+
+
+def test_yaml_syntax_error(tmp_path):
+    path = _write(tmp_path, BASE + "simulation: {steps: 3\n")
+    _assert_clean_error(_run("simulate", path), exit_codes.CONFIG_ERROR, str(path), "YAML syntax error", "line")
+
+
+def test_unknown_field(tmp_path):
+    path = _write(tmp_path, BASE.replace("controller: analytical", "controller: {kind: analytical, thetaa: 3}"))
+    _assert_clean_error(_run("simulate", path), exit_codes.CONFIG_ERROR, str(path), "controller.thetaa",
+                        "did you mean 'theta'", "accepted fields")
+
+
+def test_missing_section(tmp_path):
+    path = _write(tmp_path, "robot: acrobot\ncontroller: analytical\n")
+    _assert_clean_error(_run("simulate", path), exit_codes.CONFIG_ERROR, str(path), "'trajectory'", "required")
+
+
+def test_value_out_of_bounds_from_override(tmp_path):
+    path = _write(tmp_path, BASE)
+    _assert_clean_error(_run("simulate", path, "--set", "controller.theta=-1"), exit_codes.CONFIG_ERROR,
+                        "--set controller.theta=-1", "controller.theta", "> 0")
+
+
+def test_unknown_plugin_gets_suggestion(tmp_path):
+    path = _write(tmp_path, BASE.replace("controller: analytical", "controller: {kind: analitical}"))
+    _assert_clean_error(_run("simulate", path), exit_codes.CONFIG_ERROR, "controller.kind",
+                        "Did you mean 'analytical'")
+
+
+def test_unknown_block(tmp_path):
+    path = _write(tmp_path, BASE.replace("robot: acrobot", "robot: acrobott"))
+    _assert_clean_error(_run("simulate", path), exit_codes.CONFIG_ERROR, "Did you mean 'acrobot'",
+                        "compass_gait")
+
+
+def test_bad_override_syntax(tmp_path):
+    _assert_clean_error(_run("simulate", _write(tmp_path, BASE), "--set", "controller.theta"),
+                        exit_codes.CONFIG_ERROR, "section.field=value")
+
+
+def test_simulate_writes_result_file(tmp_path):
+    out = tmp_path / "walk.h5"
+    res = _run("simulate", DEFAULT_EXPERIMENT, "--steps", "2", "--no-figures", "-o", out)
+    assert res.exit_code == 0, res.output
+    assert "completed" in res.output and "Theorem 5.3.1" in res.output
+    with h5py.File(out) as f:
+        for key in ("walkctl_version", "config", "overrides", "git_revision", "created", "status", "message",
+                    "package_versions", "specs"):
+            assert key in f.attrs
+        assert f.attrs["status"] == "completed"
+        assert "kind: analytical" in f.attrs["config"]
+        assert {s["id"] for s in json.loads(f.attrs["specs"])} >= {"robot/acrobot", "controller/analytical"}
+        for key in ("t", "q", "qd", "xi", "w"):
+            assert key in f["reference"]
+        for key in ("t", "q", "qd", "tau", "tau_requested", "step"):
+            assert key in f["simulation"]
+        assert f["simulation/impacts/q_plus"].shape == (2, 2)
+    assert not list(tmp_path.glob(".*.tmp"))  # atomic write leaves no temporary file
+
+
+def test_fall_exits_3_and_keeps_results(tmp_path):
+    out = tmp_path / "fall.h5"
+    res = _run("simulate", DEFAULT_EXPERIMENT, "--set", "saturation.tau_max=0.5", "--no-figures", "-o", out)
+    assert res.exit_code == exit_codes.FELL, res.output
+    with h5py.File(out) as f:
+        assert f.attrs["status"] in ("fell", "no_impact", "singular")
+        assert len(f["simulation/t"]) > 10
+        assert json.loads(f.attrs["overrides"]) == ["saturation.tau_max=0.5"]
+
+
+def test_tune_then_reuse_reference(tmp_path):
+    ref = tmp_path / "ref.h5"
+    res = _run("tune-trajectory", DEFAULT_EXPERIMENT, "-o", ref)
+    assert res.exit_code == 0, res.output
+    assert "xi2_0" in res.output and "landing_error" in res.output
+    with h5py.File(ref) as f:
+        design = json.loads(f["reference"].attrs["design"])
+    res = _run("simulate", DEFAULT_EXPERIMENT, "--reference", ref, "--steps", "1", "--no-figures",
+               "-o", tmp_path / "w.h5")
+    assert res.exit_code == 0, res.output
+    with h5py.File(tmp_path / "w.h5") as f:
+        assert json.loads(f["reference"].attrs["design"])["xi2_0"] == design["xi2_0"]
+    mismatch = _run("simulate", DEFAULT_EXPERIMENT, "--reference", ref, "--set", "trajectory.step_time=0.8",
+                    "--no-figures", "-o", tmp_path / "w2.h5")
+    _assert_clean_error(mismatch, exit_codes.CONFIG_ERROR, "trajectory.step_time", "tune-trajectory")
+
+
+def test_tuning_failure_exit_code(tmp_path):
+    res = _run("tune-trajectory", DEFAULT_EXPERIMENT, "--set", "trajectory.xi2_bracket=[100, 200]",
+               "-o", tmp_path / "r.h5")
+    _assert_clean_error(res, exit_codes.TUNING_FAILED, "[100, 200]", "step_time")
+    assert not (tmp_path / "r.h5").exists()
+
+
+def test_list_and_check_linearization():
+    res = _run("list")
+    assert res.exit_code == 0 and "analytical" in res.output and "pseudo_passive" in res.output
+    res = _run("check-linearization", DEFAULT_EXPERIMENT, "--samples", "3")
+    assert res.exit_code == 0, res.output
+    assert "Delta_1 involutive" in res.output
+
+
+def test_report_on_missing_file(tmp_path):
+    _assert_clean_error(_run("report", tmp_path / "nope.h5"), exit_codes.RESULT_FILE_ERROR, "nope.h5")

@@ -1,0 +1,66 @@
+"""Analytical controller of Theorem 5.3.1, passive controller and saturation."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from walkctl.controllers.analytical import AnalyticalController, hurwitz_chain, theorem_531_conditions
+from walkctl.controllers.saturation import ClipSaturation, NoSaturation
+from walkctl.linearization import AcrobotLinearization
+from walkctl.simulation import SimulationOptions, simulate_walk
+
+
+def test_hurwitz_condition_uses_corrected_signs():
+    """NOTES item 5: lambda^3 - K4 lambda^2 - K3 lambda - K2 must be Hurwitz."""
+    assert hurwitz_chain((-9, -6, -12, -8))
+    assert not hurwitz_chain((9, 6, 12, 8))
+
+
+def test_conditions_are_computed_from_the_reference(reference):
+    c = theorem_531_conditions(reference, (-9.0, -6.0, -12.0, -8.0))
+    t = np.linspace(0, reference.period, 801)
+    mu = reference.mu(t)
+    assert c.M1_upper == pytest.approx(np.abs(mu[:, 0]).max())
+    mubar = mu[:, 1] + mu[:, 0] * mu[:, 2] - reference.mu3_dot(t)
+    assert c.M2_lower == pytest.approx(mubar.min())
+    assert c.margin_520 == pytest.approx(c.M1_upper - c.M2_lower * 1.5)
+    # a K~1 large enough for (5.20) makes the conditions hold
+    k1 = -6.0 * 1.1 * c.M1_upper / c.M2_lower
+    assert theorem_531_conditions(reference, (k1, -6.0, -12.0, -8.0)).holds_520
+
+
+def test_closed_loop_error_dynamics_match_the_feedback(reference, robot):
+    """With tau from the controller, xi4' = alpha tau + beta equals the designed w."""
+    ctrl = AnalyticalController(robot, reference, theta=10.0)
+    lin = AcrobotLinearization(robot)
+    q0, qd0 = reference.initial_state()
+    tau = ctrl.torque(0.1, q0, qd0 * 1.05)
+    w, alpha, beta = ctrl.feedback(0.1, q0, qd0 * 1.05)
+    a2, b2 = lin.alpha_beta(q0, qd0 * 1.05)
+    assert a2 * tau[0] + b2 == pytest.approx(w, rel=1e-12)
+
+
+def test_tracks_reference_from_5_percent_velocity_error_within_a_step(reference, robot):
+    """Theta = 20 as in section 5.3: the error shrinks by more than 100x within the first step.
+
+    (The slow mode e1 is not asymptotically guaranteed here because (5.20) fails
+    for the printed K~ on our robot; it stays at ~1e-3.)
+    """
+    ctrl = AnalyticalController(robot, reference, theta=20.0)
+    q0, qd0 = reference.initial_state()
+    res = simulate_walk(robot, ctrl, NoSaturation(), q0, qd0 * 1.05, SimulationOptions(steps=1, max_step_duration=1.4),
+                        AcrobotLinearization(robot))
+    assert res.status == "completed"
+    lin = AcrobotLinearization(robot)
+    err = lambda i: np.linalg.norm(lin.xi(res.q[i], res.qd[i]) - reference.xi(res.t_step[i]))  # noqa: E731
+    i_end = int(np.searchsorted(res.t, 0.65))
+    assert err(i_end) < 1e-2 * err(0)
+    assert res.impacts.t[0] == pytest.approx(reference.period, abs=1e-2)  # e1 ~ 1e-3 shifts the landing
+
+
+def test_clip_saturation():
+    sat = ClipSaturation(10.0)
+    np.testing.assert_array_equal(sat.apply(np.array([-30.0, 3.0, 12.0])), [-10.0, 3.0, 10.0])
+    with pytest.raises(ValueError):
+        ClipSaturation(0.0)

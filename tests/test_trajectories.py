@@ -1,0 +1,91 @@
+"""The pseudo-passive reference of section 4.1.1."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from walkctl.exceptions import TuningError
+from walkctl.linearization import AcrobotLinearization
+from walkctl.trajectories.pseudo_passive import PseudoPassiveReference
+from walkctl.trajectories.reference_step import symmetric_posture
+
+
+def test_tuned_reference_lands_at_T(reference, robot):
+    assert abs(reference.landing_error()) < 1e-9
+    qT = reference.state(reference.period)[:2]
+    _, q_end = symmetric_posture(robot, 0.25)
+    np.testing.assert_allclose(qT, q_end, atol=1e-9)
+    # and the swing foot is in front of the stance foot by D
+    assert robot.swing_foot_forward(qT) == pytest.approx(0.25, abs=1e-9)
+
+
+def test_symmetric_posture_is_mapped_onto_itself_by_relabeling(robot):
+    q0, qT = symmetric_posture(robot, 0.4)
+    np.testing.assert_allclose(robot.relabel(qT, np.zeros(2))[0], q0, atol=1e-14)
+    assert robot.swing_foot_height(q0) == pytest.approx(0.0, abs=1e-14)
+    assert robot.swing_foot_forward(q0) == pytest.approx(-0.4)
+
+
+def test_xi_of_integrated_state_matches_polynomials(reference, robot):
+    """w_ref = 0: the integrated (q, qd) must give xi2 quadratic, xi3 linear, xi4 constant."""
+    lin = AcrobotLinearization(robot)
+    t = np.linspace(0, reference.period, 15)
+    from_state = np.array([lin.xi(x[:2], x[2:]) for x in reference.state(t)])
+    np.testing.assert_allclose(from_state, reference.xi(t), rtol=1e-9, atol=1e-9)
+    xi4 = reference.xi(t)[:, 3]
+    np.testing.assert_allclose(xi4, xi4[0], atol=0)
+    # xi4 = g M (x_c(T) - x_c(0)) / T: the centre of mass moves D at constant speed
+    M, g = robot.params.total_mass, robot.params.g
+    assert xi4[0] == pytest.approx(g * M * 0.25 / reference.period, rel=1e-12)
+
+
+def test_reference_torque_makes_w_zero(reference, robot):
+    lin = AcrobotLinearization(robot)
+    for t in np.linspace(0, reference.period, 9):
+        x = reference.state(t)
+        alpha, beta = lin.alpha_beta(x[:2], x[2:])
+        assert alpha * reference.tau(t)[0] + beta == pytest.approx(0.0, abs=1e-8)
+
+
+def test_mu3_dot_matches_finite_differences_of_mu3(reference):
+    t = np.linspace(0.05, reference.period - 0.05, 9)
+    h = 1e-5
+    fd = (reference.mu(t + h)[:, 2] - reference.mu(t - h)[:, 2]) / (2 * h)
+    np.testing.assert_allclose(reference.mu3_dot(t), fd, rtol=1e-5, atol=1e-7)
+
+
+def test_controller_terms_agree_with_vector_interface(reference):
+    for t in np.linspace(0, reference.period, 7):
+        terms = reference.controller_terms(t)
+        np.testing.assert_allclose(terms[:4], reference.xi(t), rtol=1e-12, atol=1e-12)
+        assert terms[5] == pytest.approx(reference.mu(t)[2], rel=1e-9, abs=1e-12)
+
+
+def test_reload_with_stored_xi2_reproduces_reference(reference, robot):
+    again = PseudoPassiveReference.tune(robot, 0.25, 0.7, xi2_0=reference.meta["xi2_0"])
+    t = np.linspace(0, reference.period, 11)
+    np.testing.assert_allclose(again.q(t), reference.q(t), atol=1e-12)
+
+
+def test_unbracketed_tuning_names_interval_and_fix(robot):
+    with pytest.raises(TuningError) as info:
+        PseudoPassiveReference.tune(robot, 0.25, 0.7, xi2_bracket=(100.0, 200.0))
+    msg = str(info.value)
+    assert "[100, 200]" in msg and "step_time" in msg and "xi2_bracket" in msg
+
+
+def test_step_length_out_of_reach(robot):
+    with pytest.raises(ValueError, match="step length"):
+        PseudoPassiveReference.tune(robot, 2.5, 0.7)
+
+
+def test_reference_on_a_slope_lands(robot):
+    from walkctl.robots.acrobot import Acrobot
+
+    sloped = Acrobot.create(slope=0.03)
+    ref = PseudoPassiveReference.tune(sloped, 0.25, 0.7)
+    assert abs(ref.landing_error()) < 1e-9
+    assert math.isfinite(ref.meta["xi2_0"])
