@@ -1,0 +1,358 @@
+"""Report of one walk: read a result file, draw its figures, write PNG and PDF.
+
+::
+
+    from walkctl.report import report_walk
+    paths = report_walk("results/acrobot_pseudo_passive.h5")
+
+writes ``acrobot_pseudo_passive_positions_velocities.png`` (and ``.pdf``),
+``..._torque``, ``..._stick_figures`` and ``..._summary`` next to the result
+file.  Partial walks (status ``fell``, ``no_impact``, ...) are drawn from the
+data that exist, including walks without any impact.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import h5py
+import numpy as np
+import yaml
+from matplotlib.figure import Figure
+
+from ..exceptions import ResultFileError
+from . import figures as F
+
+#: file formats written for every figure
+FORMATS = ("png", "pdf")
+#: resolution of the PNG files [dots per inch]
+PNG_DPI = 120
+
+
+@dataclass
+class WalkData:
+    """Everything the report needs from a result file (arrays as NumPy)."""
+
+    attrs: dict[str, Any]
+    config: dict[str, Any]
+    design: dict[str, Any]
+    controller: dict[str, Any]
+    saturation: dict[str, Any]
+    reference: dict[str, np.ndarray]
+    simulation: dict[str, np.ndarray]
+    impacts: dict[str, np.ndarray]
+    analysis: dict[str, np.ndarray] = field(default_factory=dict)
+
+    @property
+    def name(self) -> str:
+        """Experiment name from the config, else empty."""
+        return str(self.config.get("name", ""))
+
+    @property
+    def status(self) -> str:
+        return str(self.attrs.get("status", "unknown"))
+
+    @property
+    def leg_length(self) -> float:
+        """Leg length ``l`` [m] from the robot section of the config (default 1.0)."""
+        robot = self.config.get("robot")
+        if isinstance(robot, dict) and robot.get("leg_length") is not None:
+            return float(robot["leg_length"])
+        return 1.0
+
+    @property
+    def step_time(self) -> float | None:
+        """Reference step time T [s]: the design's, else the end of the reference."""
+        if self.design.get("step_time") is not None:
+            return float(self.design["step_time"])
+        t = self.reference["t"]
+        return float(t[-1]) if t.size else None
+
+
+# --------------------------------------------------------------------------- reading
+
+#: dataset name -> trailing shape used when the dataset is missing
+_REFERENCE = {"t": (), "q": (2,), "qd": (2,), "tau": (1,)}
+_SIMULATION = {"t": (), "q": (2,), "qd": (2,), "tau": (1,), "tau_requested": (1,), "step": (), "t_step": ()}
+_IMPACTS = {"t": (), "q_minus": (2,), "qd_minus": (2,), "q_plus": (2,), "qd_plus": (2,)}
+_ANALYSIS = {"xi_error_after_impact": (4,), "xi_error_before_impact": (4,), "step_durations": ()}
+
+
+def _json_attr(attrs: h5py.AttributeManager | dict[str, Any], key: str) -> Any:
+    """A JSON-encoded attribute, decoded; ``{}`` if missing or not valid JSON."""
+    raw = attrs.get(key)
+    if raw is None:
+        return {}
+    if isinstance(raw, bytes):
+        raw = raw.decode()
+    try:
+        return json.loads(raw)
+    except (TypeError, ValueError):
+        return {}
+
+
+def _plain(value: Any) -> Any:
+    """HDF5 attribute value as a plain Python object."""
+    if isinstance(value, bytes):
+        return value.decode()
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def _arrays(f: h5py.File, group: str, spec: dict[str, tuple[int, ...]]) -> dict[str, np.ndarray]:
+    """Datasets of ``group``; a missing group or dataset reads as an empty array."""
+    g = f.get(group)
+    out = {}
+    for name, tail in spec.items():
+        ds = g.get(name) if isinstance(g, h5py.Group) else None
+        out[name] = np.asarray(ds[()]) if isinstance(ds, h5py.Dataset) else np.zeros((0, *tail))
+    return out
+
+
+def _parse_config(text: Any) -> dict[str, Any]:
+    """The resolved experiment YAML, or ``{}`` if it cannot be parsed."""
+    try:
+        data = yaml.safe_load(_plain(text) or "")
+    except yaml.YAMLError:
+        return {}
+    return data if isinstance(data, dict) else {}
+
+
+def read_walk(path: str | Path) -> WalkData:
+    """Read a result file written by ``walkctl simulate``.
+
+    Parameters
+    ----------
+    path : str or Path
+        The HDF5 result file.
+
+    Returns
+    -------
+    WalkData
+
+    Raises
+    ------
+    ResultFileError
+        If the file does not exist, is not HDF5 or has no ``/simulation`` group.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ResultFileError(f"{path}: no such result file")
+    try:
+        with h5py.File(path, "r") as f:
+            if "simulation" not in f:
+                raise ResultFileError(f"{path}: no /simulation group (is this a tuned reference only?)")
+            attrs = {k: _plain(v) for k, v in f.attrs.items()}
+            analysis_attrs = f["analysis"].attrs if "analysis" in f else {}
+            reference_attrs = f["reference"].attrs if "reference" in f else {}
+            return WalkData(
+                attrs=attrs,
+                config=_parse_config(attrs.get("config")),
+                design=_json_attr(reference_attrs, "design"),
+                controller=_json_attr(analysis_attrs, "controller"),
+                saturation=_json_attr(analysis_attrs, "saturation"),
+                reference=_arrays(f, "reference", _REFERENCE),
+                simulation=_arrays(f, "simulation", _SIMULATION),
+                impacts=_arrays(f, "simulation/impacts", _IMPACTS),
+                analysis=_arrays(f, "analysis", _ANALYSIS),
+            )
+    except OSError as exc:
+        if isinstance(exc, ResultFileError):
+            raise
+        raise ResultFileError(f"{path}: cannot read as HDF5 ({exc})") from exc
+
+
+# --------------------------------------------------------------------------- figures
+
+
+def _title(data: WalkData, what: str) -> str:
+    name = f"{data.name}: " if data.name else ""
+    status = "" if data.status == "completed" else f" [{data.status}]"
+    return f"{name}{what}\n{F.saturation_label(data.saturation)}{status}"
+
+
+def positions_velocities_figure(data: WalkData) -> Figure:
+    """Fig. 5.7 of a walk: plant against the reference at the controller's clock."""
+    sim, ref = data.simulation, data.reference
+    t_step = sim["t_step"]
+    return F.plot_positions_velocities(
+        sim["t"], sim["q"], sim["qd"],
+        F.reference_at(ref["t"], ref["q"], t_step), F.reference_at(ref["t"], ref["qd"], t_step),
+        data.impacts["t"], F.reference_defined(ref["t"], t_step),
+        title=_title(data, "joint positions and velocities (solid: plant, dotted: reference)"))
+
+
+def torque_figure(data: WalkData) -> Figure:
+    """Fig. 5.8a of a walk: requested and applied torque."""
+    sim = data.simulation
+    return F.plot_torque(sim["t"], sim["tau"], sim["tau_requested"], data.impacts["t"],
+                         F.saturation_limit(data.saturation), title=_title(data, "hip torque"))
+
+
+def stick_figures_figure(data: WalkData) -> Figure:
+    """Fig. 5.3b of a walk: stick figures every 0.08 s, each step at its stance foot."""
+    sim, ref = data.simulation, data.reference
+    return F.plot_stick_figures(
+        sim["t"], sim["q"], sim["step"], data.impacts["q_minus"], data.leg_length,
+        t_ref=ref["t"], q_ref=ref["q"],
+        title=_title(data, f"stick figures every {F.STICK_INTERVAL:g} s"))
+
+
+def _fmt(value: Any) -> str:
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_fmt(v) for v in value) + "]"
+    return str(value)
+
+
+def _theorem_lines(controller: dict[str, Any]) -> list[str]:
+    """Text lines on the conditions of Theorem 5.3.1, if the controller reports them."""
+    cond = controller.get("theorem_5_3_1")
+    if not isinstance(cond, dict):
+        return []
+    yn = lambda key: "holds" if cond.get(key) else "FAILS"  # noqa: E731
+    lines = ["", "Theorem 5.3.1 conditions"]
+    if "hurwitz" in cond:
+        lines.append(f"  gains Hurwitz        {yn('hurwitz')}")
+    if "holds_519" in cond:
+        lines.append(f"  (5.19) M^1={_fmt(cond.get('M1_upper'))}, M_2={_fmt(cond.get('M2_lower'))},")
+        lines.append(f"         M^2={_fmt(cond.get('M2_upper'))}  {yn('holds_519')}")
+    if "holds_520" in cond:
+        lines.append(f"  (5.20) margin {_fmt(cond.get('margin_520'))} (< 0 required)  {yn('holds_520')}")
+    if "holds" in cond:
+        lines.append(f"  all conditions       {yn('holds')}")
+    return lines
+
+
+def _peak(values: np.ndarray) -> str:
+    return f"{np.abs(values).max():.4g} N m" if np.asarray(values).size else "n/a"
+
+
+def summary_lines(data: WalkData) -> list[str]:
+    """The text block of the summary page."""
+    a, d, sim = data.attrs, data.design, data.simulation
+    durations = data.analysis["step_durations"]
+    err = data.analysis["xi_error_after_impact"]
+    lines = [
+        f"experiment       {data.name or '?'}",
+        f"status           {data.status}",
+        f"message          {a.get('message', '')}",
+        f"steps completed  {a.get('steps_completed', len(data.impacts['t']))}",
+        f"simulated time   {sim['t'][-1]:.4g} s" if sim["t"].size else "simulated time   0 s",
+        f"saturation       {F.saturation_label(data.saturation)}",
+        f"controller       {data.controller.get('kind', '?')}"
+        + (f", theta = {_fmt(data.controller['theta'])}" if "theta" in data.controller else ""),
+        "",
+        "reference design",
+        f"  kind           {d.get('kind', '?')}",
+        f"  D (step len.)  {_fmt(d.get('step_length', '?'))} m",
+        f"  T (step time)  {_fmt(d.get('step_time', '?'))} s",
+        f"  xi2_0          {_fmt(d.get('xi2_0', '?'))}",
+        "",
+        "torque",
+        f"  peak |tau| requested  {_peak(sim['tau_requested'])}",
+        f"  peak |tau| applied    {_peak(sim['tau'])}",
+        "",
+        "steps",
+    ]
+    if durations.size:
+        lines.append(f"  durations [s]  {durations.min():.4g} .. {durations.max():.4g} "
+                     f"(last {durations[-1]:.4g})")
+        norms = np.linalg.norm(err.reshape(len(err), -1), axis=1) if err.size else np.zeros(0)
+        if norms.size:
+            lines.append(f"  ||xi err|| after impact  first {norms[0]:.3g}, last {norms[-1]:.3g}")
+    else:
+        lines.append("  no impact")
+    lines += _theorem_lines(data.controller)
+    lines += [
+        "",
+        "provenance",
+        f"  walkctl        {a.get('walkctl_version', '?')}",
+        f"  git revision   {a.get('git_revision', '?')}",
+        f"  created        {a.get('created', '?')}",
+        f"  overrides      {a.get('overrides', '[]')}",
+    ]
+    return lines
+
+
+def summary_figure(data: WalkData) -> Figure:
+    """One-page summary of a walk."""
+    sim = data.simulation
+    return F.plot_summary(
+        summary_lines(data), data.analysis["step_durations"], data.analysis["xi_error_after_impact"],
+        data.analysis["xi_error_before_impact"], sim["tau"], sim["tau_requested"], sim["step"],
+        step_time=data.step_time, tau_max=F.saturation_limit(data.saturation),
+        title=_title(data, "summary"))
+
+
+#: figure suffix -> function drawing it
+FIGURES: dict[str, Callable[[WalkData], Figure]] = {
+    "positions_velocities": positions_velocities_figure,
+    "torque": torque_figure,
+    "stick_figures": stick_figures_figure,
+    "summary": summary_figure,
+}
+
+
+# --------------------------------------------------------------------------- writing
+
+
+def save_figure(fig: Figure, stem: Path) -> list[Path]:
+    """Write ``fig`` as ``stem.png`` and ``stem.pdf``, then clear it.
+
+    Parameters
+    ----------
+    fig : Figure
+    stem : Path
+        Output path without suffix.
+
+    Returns
+    -------
+    list of Path
+        The written files.
+    """
+    paths = []
+    for fmt in FORMATS:
+        out = stem.with_name(f"{stem.name}.{fmt}")
+        fig.savefig(out, dpi=PNG_DPI if fmt == "png" else None)
+        paths.append(out)
+    fig.clear()
+    return paths
+
+
+def report_walk(path: str | Path, out_dir: Path | None = None) -> list[Path]:
+    """Draw the figures of a walk and write each as PNG and PDF.
+
+    Parameters
+    ----------
+    path : str or Path
+        Result file written by ``walkctl simulate``.
+    out_dir : Path, optional
+        Directory for the figures; default: the result file's directory.
+        Files are named ``<stem>_<figure>.png`` / ``.pdf`` with the figures
+        ``positions_velocities``, ``torque``, ``stick_figures`` and ``summary``.
+
+    Returns
+    -------
+    list of Path
+        The written files, PNG before PDF for each figure.
+
+    Raises
+    ------
+    ResultFileError
+        If the result file is missing or unreadable.
+    """
+    path = Path(path)
+    data = read_walk(path)
+    out_dir = Path(out_dir) if out_dir is not None else path.parent
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written: list[Path] = []
+    for suffix, draw in FIGURES.items():
+        written += save_figure(draw(data), out_dir / f"{path.stem}_{suffix}")
+    return written

@@ -1,0 +1,71 @@
+"""Cyclic multi-step reference of section 4.2.1, registered as ``multi_step``.
+
+The step uses w_ref = a + b t and is designed through the impact so that the
+velocities after impact and relabeling equal those at the start (4.6).  With
+xi3(T) - xi3(0) = Delta (= g M D for the symmetric step, (4.9)) and the
+polynomials of section 4.2.1, derived again (`NOTES.md` item 6):
+
+.. math::
+    \\xi_4(0) = (\\Delta - aT^2/2 - bT^3/6)/T,\\qquad
+    \\begin{bmatrix}\\xi_2(T)\\\\ \\xi_4(T)\\end{bmatrix} = v_0 + N\\begin{bmatrix}a\\\\ b\\end{bmatrix},\\quad
+    v_0 = \\begin{bmatrix}\\xi_2(0) + \\xi_3(0)T + \\Delta T/2\\\\ \\Delta/T\\end{bmatrix},\\quad
+    N = \\begin{bmatrix}-T^3/12 & -T^4/24\\\\ T/2 & T^2/3\\end{bmatrix}.
+
+Cyclicity :math:`(\\xi_2, \\xi_4)(0) = M (\\xi_2, \\xi_4)(T^-)` with
+:math:`M = \\Phi_2(q(0))\\,\\Phi_{Imp}(q(T))\\,\\Phi_2^{-1}(q(T))` gives the linear system
+
+.. math::
+    (M N - P)\\begin{bmatrix}a\\\\ b\\end{bmatrix} = \\begin{bmatrix}\\xi_2(0)\\\\ \\Delta/T\\end{bmatrix} - M v_0,
+    \\qquad P = \\begin{bmatrix}0 & 0\\\\ -T/2 & -T^2/6\\end{bmatrix},
+
+which is (4.13)-(4.14) with the T/6 of (4.14) corrected to T/2.  xi2(0) is then
+tuned by Brent's method so that the swing foot lands at t = T.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..robots.acrobot import Acrobot
+from .reference_step import ReferenceStep
+from .tuning import StepGeometry, tune_step
+
+
+class MultiStepReference:
+    """Namespace of the multi-step design; :meth:`tune` returns a :class:`ReferenceStep`."""
+
+    @staticmethod
+    def design(geometry: StepGeometry):
+        robot, T = geometry.robot, geometry.step_time
+        lin = geometry.lin
+        q0, qT = geometry.postures
+        x3_0, x3_T = geometry.xi3()
+        delta = x3_T - x3_0
+        lin.check_regular(qT)
+        M = lin.phi2(q0) @ robot.impact_velocity_matrix(qT) @ np.linalg.inv(lin.phi2(qT))
+        N = np.array([[-T**3 / 12, -T**4 / 24], [T / 2, T**2 / 3]])
+        P = np.array([[0.0, 0.0], [-T / 2, -T**2 / 6]])
+        A = M @ N - P
+
+        def coefficients(xi2_0: float) -> tuple[float, float]:
+            v0 = np.array([xi2_0 + x3_0 * T + delta * T / 2, delta / T])
+            a, b = np.linalg.solve(A, np.array([xi2_0, delta / T]) - M @ v0)
+            return float(a), float(b)
+
+        def design(xi2_0: float):
+            a, b = coefficients(xi2_0)
+            xi4_0 = (delta - a * T**2 / 2 - b * T**3 / 6) / T
+            return geometry.velocities(xi2_0, xi4_0), (a, b)
+
+        return design
+
+    @classmethod
+    def tune(cls, robot: Acrobot, step_length: float = 0.25, step_time: float = 0.7,
+             xi2_bracket: tuple[float, float] | None = None, root_tolerance: float = 1e-13,
+             rtol: float = 1e-12, atol: float = 1e-12, horizon: float = 1.6, samples: int = 2001,
+             xi2_0: float | None = None) -> ReferenceStep:
+        """Tune xi2(0) (unless given) so that the cyclic step lands at T; see the module docstring."""
+        geometry = StepGeometry(robot, step_length, step_time)
+        return tune_step(geometry, cls.design(geometry), kind="multi_step", xi2_bracket=xi2_bracket,
+                         root_tolerance=root_tolerance, rtol=rtol, atol=atol, horizon=horizon, samples=samples,
+                         xi2_0=xi2_0)
