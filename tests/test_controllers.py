@@ -5,10 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+
 from walkctl.controllers.analytical import AnalyticalController, hurwitz_chain, theorem_531_conditions
 from walkctl.controllers.saturation import ClipSaturation, NoSaturation
 from walkctl.linearization import AcrobotLinearization
 from walkctl.simulation import SimulationOptions, simulate_walk
+
+THESIS_GAINS = (-9.0, -6.0, -12.0, -8.0)  # the example of section 5.3
 
 
 def test_hurwitz_condition_uses_corrected_signs():
@@ -32,7 +35,7 @@ def test_conditions_are_computed_from_the_reference(reference):
 
 def test_closed_loop_error_dynamics_match_the_feedback(reference, robot):
     """With tau from the controller, xi4' = alpha tau + beta equals the designed w."""
-    ctrl = AnalyticalController(robot, reference, theta=10.0)
+    ctrl = AnalyticalController(robot, reference, gains=THESIS_GAINS, theta=10.0)
     lin = AcrobotLinearization(robot)
     q0, qd0 = reference.initial_state()
     tau = ctrl.torque(0.1, q0, qd0 * 1.05)
@@ -47,7 +50,7 @@ def test_tracks_reference_from_5_percent_velocity_error_within_a_step(reference,
     (The slow mode e1 is not asymptotically guaranteed here because (5.20) fails
     for the printed K~ on our robot; it stays at ~1e-3.)
     """
-    ctrl = AnalyticalController(robot, reference, theta=20.0)
+    ctrl = AnalyticalController(robot, reference, gains=THESIS_GAINS, theta=20.0)
     q0, qd0 = reference.initial_state()
     res = simulate_walk(robot, ctrl, NoSaturation(), q0, qd0 * 1.05, SimulationOptions(steps=1, max_step_duration=1.4),
                         AcrobotLinearization(robot))

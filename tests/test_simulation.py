@@ -5,16 +5,19 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+
 from walkctl.controllers.analytical import AnalyticalController
 from walkctl.controllers.passive import PassiveController
 from walkctl.controllers.saturation import ClipSaturation, NoSaturation
 from walkctl.linearization import AcrobotLinearization
 from walkctl.simulation import SimulationOptions, SwingFootImpact, simulate_walk
 
+THESIS_GAINS = (-9.0, -6.0, -12.0, -8.0)  # the example of section 5.3
+
 
 @pytest.fixture(scope="module")
 def walk(robot, reference):
-    ctrl = AnalyticalController(robot, reference, theta=10.0)
+    ctrl = AnalyticalController(robot, reference, gains=THESIS_GAINS, theta=10.0)
     q0, qd0 = reference.initial_state()
     return simulate_walk(robot, ctrl, NoSaturation(), q0, qd0 * 1.05, SimulationOptions(steps=3, max_step_duration=1.4),
                          AcrobotLinearization(robot))
@@ -50,7 +53,7 @@ def test_samples_are_consistent(walk):
 
 
 def test_saturation_records_requested_and_applied(robot, reference):
-    ctrl = AnalyticalController(robot, reference, theta=10.0)
+    ctrl = AnalyticalController(robot, reference, gains=THESIS_GAINS, theta=10.0)
     q0, qd0 = reference.initial_state()
     res = simulate_walk(robot, ctrl, ClipSaturation(5.0), q0, qd0 * 1.05, SimulationOptions(steps=2, max_step_duration=1.4),
                         AcrobotLinearization(robot))

@@ -66,11 +66,10 @@ class AcrobotConfig(Strict):
 
 
 # --------------------------------------------------------------- trajectories
-class PseudoPassiveConfig(Strict):
-    """Pseudo-passive reference of section 4.1.1: w_ref = 0, symmetric step."""
+class StepDesignConfig(Strict):
+    """A symmetric reference step of length D and time T, tuned to land at T."""
 
-    kind: Literal["pseudo_passive"] = "pseudo_passive"
-    step_length: float = quantity(0.5, "m", ASSUMED, "step length D, the distance between the feet at impact",
+    step_length: float = quantity(0.25, "m", ASSUMED, "step length D, the distance between the feet at impact",
                                   gt=0, le=5)
     step_time: float = quantity(0.7, "s", ASSUMED, "step time T", gt=0, le=10)
     xi2_bracket: tuple[float, float] | None = quantity(
@@ -86,6 +85,18 @@ class PseudoPassiveConfig(Strict):
                               "reference is defined on [0, horizon * T] so that late impacts still have one",
                               ge=1.0, le=5.0)
     samples: int = Field(2001, ge=101, le=200001, description="grid points of the stored reference on [0, horizon*T]")
+
+
+class PseudoPassiveConfig(StepDesignConfig):
+    """Pseudo-passive reference of section 4.1.1: w_ref = 0."""
+
+    kind: Literal["pseudo_passive"] = "pseudo_passive"
+
+
+class MultiStepConfig(StepDesignConfig):
+    """Cyclic multi-step reference of section 4.2.1: w_ref = a + b t, designed through the impact map."""
+
+    kind: Literal["multi_step"] = "multi_step"
 
 
 # ---------------------------------------------------------------- controllers

@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 from importlib import metadata
 from typing import Any, Callable
 
-from .exceptions import PluginNotFoundError
+from .exceptions import ConfigError, PluginNotFoundError
 
 KINDS: tuple[str, ...] = ("robot", "trajectory", "controller", "observer", "saturation")
 ENTRY_POINT_GROUP = "walkctl.plugins"
@@ -134,9 +134,34 @@ def spec(kind: str, name: str) -> PluginSpec:
 
 
 def make(kind: str, name: str, **params: Any) -> Any:
-    """Build the plugin ``(kind, name)`` with its defaults updated by ``params``."""
+    """Build the plugin ``(kind, name)``.
+
+    Keyword arguments are the spec's defaults updated by ``params``.  Those that
+    are fields of the plugin's config model are validated by it, and its
+    defaults fill the ones not given; the others (``robot=``, ``reference=``, ...)
+    pass through unchanged.
+
+    Raises
+    ------
+    PluginNotFoundError
+        For an unknown name, with a "did you mean" suggestion.
+    ConfigError
+        If a parameter fails the config model's validation.
+    """
     s = spec(kind, name)
-    return s.load()(**{**s.defaults, **params})
+    merged = {**s.defaults, **params}
+    model = s.config_model()
+    if model is not None:
+        from pydantic import ValidationError
+
+        fields = {k: v for k, v in merged.items() if k in model.model_fields and k != "kind"}
+        try:
+            validated = model(**fields).model_dump(exclude={"kind"})
+        except ValidationError as exc:
+            details = "; ".join(f"{'.'.join(map(str, e['loc']))}: {e['msg']}" for e in exc.errors())
+            raise ConfigError(f"{kind} plugin {name!r}: invalid parameters: {details}") from None
+        merged = {**{k: v for k, v in merged.items() if k not in fields}, **validated}
+    return s.load()(**merged)
 
 
 def list(kind: str | None = None) -> builtins.list[PluginSpec]:  # noqa: A001 - the registry's public name
@@ -150,6 +175,8 @@ def _register_builtins() -> None:
     r("robot", "acrobot", "walkctl.robots.acrobot:Acrobot.create", config="walkctl.config:AcrobotConfig")
     r("trajectory", "pseudo_passive", "walkctl.trajectories.pseudo_passive:PseudoPassiveReference.tune",
       config="walkctl.config:PseudoPassiveConfig")
+    r("trajectory", "multi_step", "walkctl.trajectories.multi_step:MultiStepReference.tune",
+      config="walkctl.config:MultiStepConfig")
     r("controller", "analytical", "walkctl.controllers.analytical:AnalyticalController",
       config="walkctl.config:AnalyticalConfig")
     r("controller", "passive", "walkctl.controllers.passive:PassiveController", config="walkctl.config:PassiveConfig")

@@ -93,8 +93,7 @@ class AnalyticalController:
         Amplifying parameter Theta [1/s].
     """
 
-    def __init__(self, robot: Any, reference: Any, gains: tuple[float, float, float, float] = (-9.0, -6.0, -12.0, -8.0),
-                 theta: float = 20.0):
+    def __init__(self, robot: Any, reference: Any, gains: tuple[float, float, float, float], theta: float):
         self.robot = robot
         self.reference = reference
         self.gains = tuple(float(k) for k in gains)

@@ -9,7 +9,7 @@ crossing.  A fall ends the walk and keeps every sample up to that point.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -60,8 +60,68 @@ class ClosedLoop:
         return np.concatenate((x[self.n:], self.robot.acceleration(x[: self.n], x[self.n:], tau)))
 
 
+@dataclass
+class _Phase:
+    """Outcome of integrating one swing phase until a guard or a time limit."""
+
+    kind: str  # "impact", "limit", or a guard's fall status
+    x: Array
+    t_end: float
+    message: str = ""
+
+
+@dataclass
+class _Recorder:
+    loop: ClosedLoop
+    options: SimulationOptions
+    guards: list[Any]
+    impact: SwingFootImpact
+    chunks: list[tuple[Array, Any, int, float]] = field(default_factory=list)
+    nfev: int = 0
+
+    def phase(self, x: Array, t0: float, t_limit: float, k: int, t_offset: float) -> _Phase:
+        """Integrate from controller time ``t0`` to the first accepted guard or ``t_limit``."""
+        o = self.options
+        while True:
+            try:
+                sol = solve_ivp(self.loop, (t0, t_limit), x, method=o.method, rtol=o.rtol, atol=o.atol,
+                                dense_output=True, events=self.guards)
+            except SingularityError as exc:
+                return _Phase("singular", x, t0, str(exc))
+            self.nfev += sol.nfev
+            t_end = float(sol.t[-1])
+            self.chunks.append((_sample_times(t0, t_end, o.sample_time), sol.sol, k, t_offset))
+            x = sol.y[:, -1]
+            if sol.status == -1:
+                return _Phase("integration_failed", x, t_end, sol.message)
+            fired = [i for i, te in enumerate(sol.t_events) if len(te)]
+            if not fired:
+                return _Phase("limit", x, t_end)
+            guard = self.guards[fired[0]]
+            if guard is not self.impact:
+                return _Phase(guard.status, x, t_end)
+            if self.impact.accepts(x):
+                return _Phase("impact", x, t_end)
+            # the foot crossed the ground behind or at the stance foot: not an impact
+            nudge = solve_ivp(self.loop, (t_end, t_end + _REARM_TIME), x, method=o.method, rtol=o.rtol, atol=o.atol)
+            self.nfev += nudge.nfev
+            t0, x = float(nudge.t[-1]), nudge.y[:, -1]
+
+
+def _fall_message(kind: str, k: int, t: float, options: SimulationOptions, robot: Robot, x: Array, detail: str) -> str:
+    if kind == "fell":
+        return f"step {k}: hip below {options.min_hip_height:.3g} m at t = {t:.4g} s after the last impact"
+    if kind == "singular":
+        return (f"step {k}: the state reached the singular set of the linearization at t = {t:.4g} s after the last "
+                f"impact{': ' + detail if detail else ''}")
+    if kind == "no_impact":
+        return (f"step {k}: no impact within {options.max_step_duration:.3g} s "
+                f"(swing-foot height {robot.swing_foot_height(x[:robot.n_dof]):.3g} m)")
+    return f"step {k}: integration failed at t = {t:.4g} s: {detail}"
+
+
 def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0: Array, options: SimulationOptions,
-                  linearization: Any = None) -> WalkResult:
+                  linearization: Any = None, *, t_start: float = 0.0, end_at: float | None = None) -> WalkResult:
     """Walk ``options.steps`` steps from ``(q0, qd0)``.
 
     Parameters
@@ -71,16 +131,23 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
         Indexed by the time since the last impact.
     saturation : Saturation
     q0, qd0 : ndarray, shape (n,)
-        Initial state of the first step.
+        Initial state.
     options : SimulationOptions
     linearization : optional
         If given, a :class:`NearSingular` guard stops the walk before the
         linearizing feedback becomes undefined.
+    t_start : float
+        Controller time of the initial state (0 is just after an impact).
+    end_at : float, optional
+        After the last impact, integrate on to this controller time and stop
+        there (the time section of the Poincaré map).  An impact before it ends
+        the walk with status ``section_missed``.
 
     Returns
     -------
     WalkResult
-        ``status`` is ``completed`` or tells why the walk ended early.
+        ``status`` is ``completed`` or tells why the walk ended early; the
+        state at the end is ``result.x_final``.
     """
     loop = ClosedLoop(robot, controller, saturation)
     n = robot.n_dof
@@ -88,61 +155,39 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
     guards: list[Any] = [impact, HipTooLow(robot, options.min_hip_height)]
     if linearization is not None:
         guards.append(NearSingular(linearization))
-
-    chunks: list[tuple[Array, Array, int, float]] = []  # (t_local, states, step, t_offset)
+    rec = _Recorder(loop, options, guards, impact)
     imp_rows: list[tuple[float, Array, Array, Array, Array]] = []
     x = np.concatenate((q0, qd0)).astype(float)
-    t_global = 0.0
-    nfev = 0
+    t_offset = -t_start  # global time = t_offset + controller time
     status, message = "completed", f"walked {options.steps} steps"
 
     for k in range(options.steps):
-        t_local = 0.0
-        outcome = None
-        while outcome is None:
-            try:
-                sol = solve_ivp(loop, (t_local, options.max_step_duration), x, method=options.method,
-                                rtol=options.rtol, atol=options.atol, dense_output=True, events=guards)
-            except SingularityError as exc:
-                status, message = "singular", f"step {k}: {exc}"
-                outcome = "stop"
-                break
-            nfev += sol.nfev
-            fired = [i for i, te in enumerate(sol.t_events) if len(te)]
-            t_end = sol.t[-1]
-            chunks.append((_sample_times(t_local, t_end, options.sample_time), sol.sol, k, t_global))
-            x = sol.y[:, -1]
-            if sol.status == -1:
-                status, message, outcome = "integration_failed", f"step {k}: {sol.message}", "stop"
-            elif not fired:
-                status = "no_impact"
-                message = (f"step {k}: no impact within {options.max_step_duration:.3g} s "
-                           f"(swing-foot height {robot.swing_foot_height(x[:n]):.3g} m)")
-                outcome = "stop"
-            else:
-                guard = guards[fired[0]]
-                if guard is impact and not impact.accepts(x):
-                    # the foot crossed the ground behind or at the stance foot: not an impact
-                    nudge = solve_ivp(loop, (t_end, t_end + _REARM_TIME), x, method=options.method,
-                                      rtol=options.rtol, atol=options.atol)
-                    nfev += nudge.nfev
-                    t_local, x = float(nudge.t[-1]), nudge.y[:, -1]
-                    continue
-                if guard is impact:
-                    q_plus, qd_plus = robot.impact_map(x[:n], x[n:])
-                    imp_rows.append((t_global + t_end, x[:n].copy(), x[n:].copy(), q_plus, qd_plus))
-                    x = np.concatenate((q_plus, qd_plus))
-                    t_global += t_end
-                    outcome = "impact"
-                else:
-                    status = guard.status
-                    message = (f"step {k}: {'hip below ' + format(options.min_hip_height, '.3g') + ' m' if status == 'fell' else 'state reached the singular set of the linearization'}"
-                               f" at t = {t_end:.4g} s after the last impact")
-                    outcome = "stop"
-        if outcome == "stop":
+        t0 = t_start if k == 0 else 0.0
+        ph = rec.phase(x, t0, options.max_step_duration, k, t_offset)
+        x = ph.x
+        if ph.kind != "impact":
+            status = "no_impact" if ph.kind == "limit" else ph.kind
+            message = _fall_message(status, k, ph.t_end, options, robot, x, ph.message)
             break
+        q_plus, qd_plus = robot.impact_map(x[:n], x[n:])
+        imp_rows.append((t_offset + ph.t_end, x[:n].copy(), x[n:].copy(), q_plus, qd_plus))
+        x = np.concatenate((q_plus, qd_plus))
+        t_offset += ph.t_end
+    else:
+        if end_at is not None:
+            k = options.steps
+            ph = rec.phase(x, 0.0, end_at, k, t_offset)
+            x = ph.x
+            if ph.kind == "impact":
+                status, message = "section_missed", f"step {k}: impact at t = {ph.t_end:.4g} s before the section t = {end_at:.4g} s"
+            elif ph.kind != "limit":
+                status = ph.kind
+                message = _fall_message(status, k, ph.t_end, options, robot, x, ph.message)
+            else:
+                message += f", then on to t = {end_at:.4g} s"
 
-    result = _assemble(loop, chunks, imp_rows, n, status, message, nfev)
+    result = _assemble(loop, rec.chunks, imp_rows, n, status, message, rec.nfev)
+    result.x_final = x
     return result
 
 

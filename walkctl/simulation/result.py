@@ -10,7 +10,7 @@ import numpy as np
 from ..robots.base import Array
 
 #: statuses that end a walk early; every one keeps what was simulated
-FALL_STATUSES = ("fell", "no_impact", "singular", "integration_failed")
+FALL_STATUSES = ("fell", "no_impact", "singular", "integration_failed", "section_missed")
 
 
 @dataclass
@@ -69,6 +69,7 @@ class WalkResult:
     status: str
     message: str
     nfev: int = 0
+    x_final: Array | None = None
     info: dict[str, Any] = field(default_factory=dict)
 
     @property

@@ -60,7 +60,7 @@ class MultiStepReference:
         return design
 
     @classmethod
-    def tune(cls, robot: Acrobot, step_length: float = 0.25, step_time: float = 0.7,
+    def tune(cls, robot: Acrobot, step_length: float, step_time: float, *,
              xi2_bracket: tuple[float, float] | None = None, root_tolerance: float = 1e-13,
              rtol: float = 1e-12, atol: float = 1e-12, horizon: float = 1.6, samples: int = 2001,
              xi2_0: float | None = None) -> ReferenceStep:
