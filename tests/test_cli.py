@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import h5py
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
@@ -144,3 +145,28 @@ def test_list_and_check_linearization():
 
 def test_report_on_missing_file(tmp_path):
     _assert_clean_error(_run("report", tmp_path / "nope.h5"), exit_codes.RESULT_FILE_ERROR, "nope.h5")
+
+
+def test_poincare_command_on_passive_compass_gait(tmp_path):
+    out = tmp_path / "c.h5"
+    res = _run("poincare", ROOT / "experiments" / "compass_gait_passive.yaml", "--steps", "10", "--no-figures",
+               "-o", out)
+    assert res.exit_code == 0, res.output
+    assert "post_impact" in res.output and "STABLE" in res.output
+    with h5py.File(out) as f:
+        assert f["poincare/eigenvalues"].shape == (3,)
+
+
+def test_poincare_without_fixed_point_exits_3_and_writes_partial_results(tmp_path):
+    out = tmp_path / "p.h5"
+    res = _run("poincare", DEFAULT_EXPERIMENT, "--set", "poincare.max_iterations=1", "--steps", "2",
+               "--workers", "1", "--no-figures", "-o", out)
+    _assert_clean_error(res, exit_codes.FELL, "no fixed point")
+    with h5py.File(out) as f:
+        assert f.attrs["status"] == "not_converged"
+        assert np.all(np.isfinite(f["poincare/jacobian"][()]))  # the last Jacobian is kept
+
+
+def test_poincare_rejects_unknown_section():
+    res = _run("poincare", DEFAULT_EXPERIMENT, "--section", "sideways")
+    _assert_clean_error(res, exit_codes.CONFIG_ERROR, "post_impact")

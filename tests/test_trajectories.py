@@ -89,3 +89,49 @@ def test_reference_on_a_slope_lands(robot):
     ref = PseudoPassiveReference.tune(sloped, 0.25, 0.7)
     assert abs(ref.landing_error()) < 1e-9
     assert math.isfinite(ref.meta["xi2_0"])
+
+
+# ------------------------------------------------------------------ multi-step (4.2.1)
+@pytest.fixture(scope="module")
+def multi_step(robot):
+    from walkctl.trajectories.multi_step import MultiStepReference
+
+    return MultiStepReference.tune(robot, 0.25, 0.7)
+
+
+def test_multi_step_reference_is_cyclic_through_the_impact(multi_step, robot):
+    xT = multi_step.state(multi_step.period)
+    q_plus, qd_plus = robot.impact_map(xT[:2], xT[2:])
+    q0, qd0 = multi_step.initial_state()
+    np.testing.assert_allclose(q_plus, q0, atol=1e-9)
+    np.testing.assert_allclose(qd_plus, qd0, atol=1e-9)
+
+
+def test_multi_step_lands_at_T(multi_step, robot):
+    xT = multi_step.state(multi_step.period)
+    height = robot.swing_foot_height(xT[:2])
+    _, Jj = robot.chain._point_jacobians(xT[:2])
+    descent_speed = -(Jj[-1] @ xT[2:])[1]
+    assert descent_speed > 0
+    assert abs(height / descent_speed) < 1e-9  # landing-time error [s]
+
+
+def test_multi_step_design_equations(multi_step, robot):
+    """xi3 moves by g M D over the step, (4.9); w_ref = a + b t is linear."""
+    xi = multi_step.xi(np.array([0.0, multi_step.period]))
+    M, g = robot.params.total_mass, robot.params.g
+    assert xi[1, 2] - xi[0, 2] == pytest.approx(g * M * 0.25, rel=1e-12)
+    a, b = multi_step.w_coeffs
+    assert multi_step.w(0.3) == pytest.approx(a + 0.3 * b)
+    lin = AcrobotLinearization(robot)
+    for t in np.linspace(0, multi_step.period, 7):
+        x = multi_step.state(t)
+        alpha, beta = lin.alpha_beta(x[:2], x[2:])
+        assert alpha * multi_step.tau(t)[0] + beta == pytest.approx(a + b * t, abs=1e-7)
+
+
+def test_multi_step_and_pseudo_passive_share_the_interface(multi_step, reference):
+    for ref in (multi_step, reference):
+        t = np.linspace(0, ref.period, 5)
+        assert ref.xi(t).shape == (5, 4) and ref.mu(t).shape == (5, 3) and ref.tau(t).shape == (5, 1)
+        assert len(ref.controller_terms(0.1)) == 6

@@ -146,6 +146,13 @@ class InitialError(Strict):
                                "offset added to every initial joint angle", ge=-0.5, le=0.5)
 
 
+class InitialState(Strict):
+    """An explicit initial state, used instead of the reference's (e.g. for a passive walker)."""
+
+    q: tuple[float, float] = Field(..., description="joint angles (q1, q2) [rad]")
+    qd: tuple[float, float] = Field(..., description="joint rates (qd1, qd2) [rad/s]")
+
+
 class SimulationConfig(Strict):
     steps: int = Field(10, ge=1, le=100000, description="number of steps (impacts) to simulate")
     method: Literal["RK45", "DOP853", "Radau", "BDF", "LSODA", "RK23"] = Field(
@@ -153,6 +160,8 @@ class SimulationConfig(Strict):
     rtol: float = Field(1e-9, gt=0, le=1e-2, description="relative tolerance of solve_ivp")
     atol: float = Field(1e-10, gt=0, le=1e-2, description="absolute tolerance of solve_ivp")
     initial_error: InitialError = Field(default_factory=InitialError)
+    initial_state: InitialState | None = Field(
+        None, description="start here instead of at the reference's initial state (initial_error still applies)")
     max_step_time: float = quantity(2.0, "1", "project choice",
                                     "a step without impact for longer than this many step times T is a fall",
                                     gt=1, le=20)
@@ -163,6 +172,26 @@ class SimulationConfig(Strict):
                                        "the swing foot must be this fraction of the leg length in front of the "
                                        "stance foot for a ground crossing to count as an impact", ge=0, lt=1)
     sample_time: float = quantity(0.002, "s", "project choice", "spacing of the recorded samples", gt=0, le=1)
+
+
+class PoincareConfig(Strict):
+    """Settings of ``walkctl poincare`` (sections 7.1-7.2)."""
+
+    section: Literal["time", "post_impact"] = Field(
+        "time", description="time section t = phase * T within each step (thesis), or just after each impact")
+    phase: float = quantity(0.5, "1", "section 7.1 (T/2)", "section time as a fraction of the step time T",
+                            ge=0, le=1)
+    guess: tuple[float, ...] | None = Field(
+        None, description="initial guess of the fixed point in section coordinates: (q1, q2, qd1, qd2) for the "
+                          "time section, (q1, qd1, qd2) for the post-impact section; null: from the reference")
+    tolerance: float = Field(1e-10, gt=0, le=1e-3, description="Newton stops when max|P(x) - x| is below this")
+    max_iterations: int = Field(12, ge=1, le=200, description="Newton iterations")
+    step: float = Field(1e-5, gt=0, le=1e-1, description="relative central-difference step of the Jacobian")
+    check_step: float = Field(1e-6, gt=0, le=1e-1, description="second step, to check the Jacobian")
+    rtol: float = Field(1e-12, gt=0, le=1e-3, description="solve_ivp relative tolerance for P")
+    atol: float = Field(1e-12, gt=0, le=1e-3, description="solve_ivp absolute tolerance for P")
+    steps: int = Field(150, ge=0, le=100000, description="steps of the long walk that shows the convergence")
+    workers: int = Field(2, ge=1, le=256, description="processes evaluating P in parallel")
 
 
 class OutputConfig(Strict):
@@ -193,6 +222,7 @@ def _experiment_model(registry_signature: tuple[str, ...]) -> type[BaseModel]:
     for section in SECTIONS:
         fields[section] = (plugin_union(section), ...)
     fields["simulation"] = (SimulationConfig, Field(default_factory=SimulationConfig))
+    fields["poincare"] = (PoincareConfig, Field(default_factory=PoincareConfig))
     fields["output"] = (OutputConfig, Field(default_factory=OutputConfig))
     return create_model("Experiment", __config__=ConfigDict(extra="forbid", frozen=True), **fields)
 

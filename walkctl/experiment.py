@@ -149,10 +149,13 @@ def simulation_options(loaded: LoadedExperiment, period: float, steps: int | Non
 
 
 def initial_state(loaded: LoadedExperiment, reference: Any) -> tuple[np.ndarray, np.ndarray]:
-    """The reference's initial state with the configured initial error."""
-    err = loaded.config.simulation.initial_error
-    q0, qd0 = reference.initial_state()
-    return q0 + err.position, qd0 * (1.0 + err.velocity)
+    """The initial state (the reference's, or ``simulation.initial_state``) with the configured error."""
+    sim = loaded.config.simulation
+    if sim.initial_state is not None:
+        q0, qd0 = np.array(sim.initial_state.q), np.array(sim.initial_state.qd)
+    else:
+        q0, qd0 = reference.initial_state()
+    return q0 + sim.initial_error.position, qd0 * (1.0 + sim.initial_error.velocity)
 
 
 def tracking_errors(built: Built, result: WalkResult) -> dict[str, Any]:
@@ -176,7 +179,7 @@ def run_simulation(loaded: LoadedExperiment, *, reference_file: str | Path | Non
     built = build(loaded, reference_file)
     q0, qd0 = initial_state(loaded, built.reference)
     options = simulation_options(loaded, built.reference.period, steps)
-    lin = AcrobotLinearization(built.robot) if loaded.config.controller.kind != "passive" else None
+    lin = _linearization_for(loaded, built.robot)
     result = simulate_walk(built.robot, built.controller, built.saturation, q0, qd0, options, lin)
     analysis = tracking_errors(built, result)
     path = output_path(loaded, output)
@@ -201,3 +204,102 @@ def write_simulation(path: Path, loaded: LoadedExperiment, built: Built, result:
                                      "q_plus": imp.q_plus, "qd_plus": imp.qd_plus})
         write_group(f, "analysis", {k: v for k, v in analysis.items()},
                     {"controller": built.controller.describe(), "saturation": built.saturation.describe()})
+
+
+@dataclass
+class PoincareRun:
+    built: Built
+    result: Any  # analysis.poincare.PoincareResult
+    walk: WalkResult
+    distances: np.ndarray
+    fitted_rate: float
+    path: Path
+
+
+def _linearization_for(loaded: LoadedExperiment, robot: Any) -> Any:
+    return AcrobotLinearization(robot) if loaded.config.controller.kind != "passive" else None
+
+
+def run_poincare(loaded: LoadedExperiment, *, section: str | None = None, workers: int | None = None,
+                 steps: int | None = None, reference_file: str | Path | None = None,
+                 output: str | Path | None = None) -> PoincareRun:
+    """Fixed point, Jacobian and eigenvalues of the return map, plus a long walk (sections 7.1-7.2).
+
+    The long walk starts at the experiment's initial state; its distance to the
+    fixed point on the section, step by step, is stored with the fitted rate.
+    """
+    from .analysis.poincare import (Evaluator, PostImpactSection, ReturnMap, TimeSection, convergence_rate,
+                                    find_fixed_point)
+
+    cfg = loaded.config.poincare
+    built = build(loaded, reference_file)
+    period = built.reference.period
+    kind = section or cfg.section
+    sec = TimeSection(cfg.phase * period) if kind == "time" else PostImpactSection()
+    base = simulation_options(loaded, period)
+    opts = SimulationOptions(**{**base.__dict__, "rtol": cfg.rtol, "atol": cfg.atol})
+    lin = _linearization_for(loaded, built.robot)
+    rmap = ReturnMap(built.robot, built.controller, built.saturation, opts, sec, lin)
+    if cfg.guess is not None:
+        if len(cfg.guess) != rmap.dim:
+            raise ConfigError(f"{loaded.source}: field 'poincare.guess' has {len(cfg.guess)} values; the {kind} "
+                              f"section needs {rmap.dim}.")
+        guess = np.array(cfg.guess, dtype=float)
+    elif isinstance(sec, TimeSection):
+        guess = built.reference.state(sec.phase)
+    else:
+        q0, qd0 = initial_state(loaded, built.reference)
+        guess = rmap.from_state(np.concatenate((q0, qd0)))
+    with Evaluator(rmap, workers or cfg.workers) as ev:
+        result = find_fixed_point(ev, guess, tol=cfg.tolerance, max_iter=cfg.max_iterations, h=cfg.step,
+                                  h_check=cfg.check_step)
+
+    n_steps = cfg.steps if steps is None else steps
+    q0, qd0 = initial_state(loaded, built.reference)
+    walk_opts = SimulationOptions(**{**base.__dict__, "steps": max(n_steps, 1)})  # the walk uses simulation tolerances
+    if isinstance(sec, TimeSection):
+        walk = simulate_walk(built.robot, built.controller, built.saturation, q0, qd0, walk_opts, lin,
+                             section_time=sec.phase)
+        states = walk.section_states
+    else:
+        walk = simulate_walk(built.robot, built.controller, built.saturation, q0, qd0, walk_opts, lin)
+        states = np.vstack((np.concatenate((q0, qd0))[None, :],
+                            np.hstack((walk.impacts.q_plus, walk.impacts.qd_plus))))
+    reduced = np.array([rmap.from_state(x) for x in states]).reshape(-1, rmap.dim)
+    distances = np.linalg.norm(reduced - result.fixed_point, axis=1) if result.converged else np.full(len(reduced), np.nan)
+    floor = max(1e-10, 100 * walk_opts.rtol)  # below this the distance is integration noise
+    rate = convergence_rate(distances, floor=floor) if result.converged else float("nan")
+    path = output_path(loaded, output)
+    if output is None:
+        path = path.with_name(path.stem + "_poincare.h5")
+    _write_poincare(path, loaded, built, walk, result, sec, states, distances, rate)
+    return PoincareRun(built, result, walk, distances, rate, path)
+
+
+def _write_poincare(path: Path, loaded: LoadedExperiment, built: Built, walk: WalkResult, result: Any, sec: Any,
+                    states: np.ndarray, distances: np.ndarray, rate: float) -> None:
+    analysis = tracking_errors(built, walk)
+    with atomic_h5(path) as f:
+        f.attrs.update(provenance(loaded.resolved_yaml(), list(loaded.overrides), specs_used(loaded)))
+        f.attrs["status"] = ("stable" if result.stable else "unstable") if result.converged else "not_converged"
+        f.attrs["message"] = result.message
+        f.attrs["steps_completed"] = walk.steps_completed
+        _write_reference(f, loaded, built.reference)
+        sim = write_group(f, "simulation", {
+            "t": walk.t, "q": walk.q, "qd": walk.qd, "tau": walk.tau, "tau_requested": walk.tau_requested,
+            "step": walk.step, "t_step": walk.t_step}, {"nfev": walk.nfev, "status": walk.status,
+                                                          "message": walk.message})
+        imp = walk.impacts
+        write_group(sim, "impacts", {"t": imp.t, "q_minus": imp.q_minus, "qd_minus": imp.qd_minus,
+                                     "q_plus": imp.q_plus, "qd_plus": imp.qd_plus})
+        write_group(f, "analysis", analysis, {"controller": built.controller.describe(),
+                                              "saturation": built.saturation.describe()})
+        g = write_group(f, "poincare", {
+            "fixed_point": result.fixed_point, "jacobian": result.jacobian,
+            "jacobian_small_step": result.jacobian_small_step, "eigenvalues": result.eigenvalues.astype(complex),
+            "residual": result.residual, "iterates": result.iterates, "residuals": result.residuals}, {
+            "section": sec.name, "phase": float(getattr(sec, "phase", float("nan"))),
+            "spectral_radius": result.spectral_radius, "stable": result.stable, "converged": result.converged,
+            "message": result.message, "jacobian_agreement": result.jacobian_agreement, "fitted_rate": rate,
+            "evaluations": result.evaluations, "steps": list(result.steps)})
+        write_group(g, "convergence", {"k": np.arange(len(distances)), "distance": distances, "states": states})

@@ -106,6 +106,46 @@ def tune_trajectory(
 
 @app.command()
 @handled
+def poincare(
+    experiment: Path = typer.Argument(..., help="Experiment YAML file."),
+    overrides: Optional[list[str]] = SetOption,
+    section: Optional[str] = typer.Option(None, "--section", help="'time' (t = phase*T, default) or 'post_impact'."),
+    workers: Optional[int] = typer.Option(None, "--workers", min=1, help="Processes evaluating the return map."),
+    steps: Optional[int] = typer.Option(None, "--steps", min=0, help="Steps of the long walk (poincare.steps)."),
+    reference: Optional[Path] = typer.Option(None, "--reference", help="Reuse the tuned reference in this file."),
+    output: Optional[Path] = typer.Option(None, "--output", "-o", help="Result file."),
+    figures: Optional[bool] = typer.Option(None, "--figures/--no-figures", help="Draw the report figures."),
+) -> None:
+    """Fixed point, Jacobian and eigenvalues of the Poincaré return map (exit 3 if no fixed point)."""
+    from ..experiment import run_poincare
+
+    if section is not None and section not in ("time", "post_impact"):
+        raise ConfigError(f"--section {section!r}: accepted values are 'time' and 'post_impact'.")
+    loaded = _load(experiment, overrides)
+    run = run_poincare(loaded, section=section, workers=workers, steps=steps, reference_file=reference,
+                       output=output)
+    r = run.result
+    typer.echo(f"section: {r.section}; {r.message}")
+    if r.converged:
+        typer.echo(f"fixed point: {r.fixed_point.tolist()}")
+        typer.echo(f"residual max|P(x*) - x*| = {r.residual:.3e}")
+        typer.echo("eigenvalues: " + ", ".join(f"{e:.6g} (|.| = {abs(e):.6g})" for e in r.eigenvalues))
+        typer.echo(f"Jacobian steps {r.steps[0]:g} and {r.steps[1]:g} agree to {r.jacobian_agreement:.2e} (relative)")
+        typer.echo(f"spectral radius {r.spectral_radius:.6g} -> {'STABLE' if r.stable else 'UNSTABLE'}")
+        typer.echo(f"long walk: {run.walk.status}, {run.walk.steps_completed} steps; fitted rate of "
+                   f"||x_k - x*|| = {run.fitted_rate:.6g}")
+    typer.echo(f"wrote {run.path}")
+    if figures if figures is not None else loaded.config.output.figures:
+        from ..report import report_walk
+
+        for p in report_walk(run.path):
+            typer.echo(f"wrote {p}")
+    if not r.converged:
+        raise typer.Exit(exit_codes.FELL)
+
+
+@app.command()
+@handled
 def report(result: Path = typer.Argument(..., help="Result HDF5 file written by 'walkctl simulate'.")) -> None:
     """Draw the figures of a walk (PNG and PDF next to the result file)."""
     from ..report import report_walk

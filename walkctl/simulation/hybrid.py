@@ -103,8 +103,10 @@ class _Recorder:
             if self.impact.accepts(x):
                 return _Phase("impact", x, t_end)
             # the foot crossed the ground behind or at the stance foot: not an impact
-            nudge = solve_ivp(self.loop, (t_end, t_end + _REARM_TIME), x, method=o.method, rtol=o.rtol, atol=o.atol)
+            nudge = solve_ivp(self.loop, (t_end, t_end + _REARM_TIME), x, method=o.method, rtol=o.rtol, atol=o.atol,
+                              dense_output=True)
             self.nfev += nudge.nfev
+            self.chunks.append((np.array([t_end, float(nudge.t[-1])]), nudge.sol, k, t_offset))
             t0, x = float(nudge.t[-1]), nudge.y[:, -1]
 
 
@@ -121,7 +123,8 @@ def _fall_message(kind: str, k: int, t: float, options: SimulationOptions, robot
 
 
 def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0: Array, options: SimulationOptions,
-                  linearization: Any = None, *, t_start: float = 0.0, end_at: float | None = None) -> WalkResult:
+                  linearization: Any = None, *, t_start: float = 0.0, end_at: float | None = None,
+                  section_time: float | None = None) -> WalkResult:
     """Walk ``options.steps`` steps from ``(q0, qd0)``.
 
     Parameters
@@ -142,6 +145,9 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
         After the last impact, integrate on to this controller time and stop
         there (the time section of the Poincaré map).  An impact before it ends
         the walk with status ``section_missed``.
+    section_time : float, optional
+        Record the exact state at this controller time in every step that
+        reaches it (``result.section_states``, ``result.section_steps``).
 
     Returns
     -------
@@ -188,6 +194,14 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
 
     result = _assemble(loop, rec.chunks, imp_rows, n, status, message, rec.nfev)
     result.x_final = x
+    if section_time is not None:
+        found: dict[int, Array] = {}
+        for t_local, dense, k, _ in rec.chunks:
+            if k not in found and t_local[0] <= section_time <= t_local[-1]:
+                found[k] = dense(section_time)
+        hits = sorted(found.items())
+        result.section_steps = np.array([k for k, _ in hits], dtype=int)
+        result.section_states = np.array([xs for _, xs in hits]).reshape(-1, 2 * n)
     return result
 
 

@@ -70,6 +70,8 @@ class WalkResult:
     message: str
     nfev: int = 0
     x_final: Array | None = None
+    section_states: Array | None = None
+    section_steps: Array | None = None
     info: dict[str, Any] = field(default_factory=dict)
 
     @property

@@ -1,0 +1,14 @@
+# The Acrobot tracks the cyclic multi-step reference (4.2.1) with the analytical controller.
+# Because the reference is designed through the impact map, the post-impact error vanishes;
+# `walkctl poincare` finds the fixed point on the section t = T/2 and its eigenvalues.
+name: acrobot_multi_step
+description: Acrobot, multi-step reference (4.2.1), analytical tracking (5.3), no saturation.
+robot: acrobot
+trajectory: {kind: multi_step, step_length: 0.25, step_time: 0.7}
+controller: analytical
+observer: none
+saturation: none
+simulation:
+  steps: 20
+  initial_error: {velocity: 0.05, position: 0.0}
+poincare: {section: time, phase: 0.5, steps: 150}

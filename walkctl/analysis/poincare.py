@@ -1,0 +1,266 @@
+"""Poincaré return map, fixed point and Jacobian (sections 7.1-7.2).
+
+Two sections are offered:
+
+* :class:`TimeSection` -- the thesis's S = {t = phase within a step}, with the
+  controllers indexed by the time since the last impact (`NOTES.md` item 10).
+  The section state is the full (q, qd), dimension 2n.
+* :class:`PostImpactSection` -- the state just after impact and relabeling,
+  the usual choice for autonomous (passive) walkers.  The swing foot is then on
+  the ground, one constraint on q, so the map is reduced by one dimension: the
+  section coordinates are (q1, qd) and q2 solves swing_foot_height(q) = 0.
+
+The Jacobian follows (7.3)-(7.4): central differences over the section
+coordinates, 2 d evaluations of P, computed in parallel processes.
+"""
+
+from __future__ import annotations
+
+import math
+import multiprocessing
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field
+from typing import Any, Sequence
+
+import numpy as np
+
+from ..exceptions import WalkctlError
+from ..robots.base import Array
+from ..simulation import SimulationOptions, simulate_walk
+
+
+class ReturnMapError(WalkctlError, RuntimeError):
+    """The return map is undefined at a point: the walk fell or missed the section."""
+
+
+@dataclass(frozen=True)
+class TimeSection:
+    """S = {controller time = phase} within each step [s]."""
+
+    phase: float
+    name: str = "time"
+
+
+@dataclass(frozen=True)
+class PostImpactSection:
+    """S = {just after impact and relabeling}, reduced by the ground constraint."""
+
+    name: str = "post_impact"
+
+
+class ReturnMap:
+    """P: section -> section of a closed-loop walker.
+
+    Parameters
+    ----------
+    robot, controller, saturation :
+        The closed loop.
+    options : SimulationOptions
+        Integrator settings; ``steps`` is ignored (P is one step).
+    section : TimeSection or PostImpactSection
+    linearization : optional
+        Enables the near-singular guard.
+    """
+
+    def __init__(self, robot: Any, controller: Any, saturation: Any, options: SimulationOptions,
+                 section: TimeSection | PostImpactSection, linearization: Any = None):
+        self.robot = robot
+        self.controller = controller
+        self.saturation = saturation
+        self.options = SimulationOptions(**{**options.__dict__, "steps": 1})
+        self.section = section
+        self.linearization = linearization
+        self.n = robot.n_dof
+
+    @property
+    def dim(self) -> int:
+        return 2 * self.n if isinstance(self.section, TimeSection) else 2 * self.n - 1
+
+    # ------------------------------------------------------------ coordinates
+    def to_state(self, z: Array) -> Array:
+        """Section coordinates -> plant state (q, qd)."""
+        z = np.asarray(z, dtype=float)
+        if isinstance(self.section, TimeSection):
+            return z.copy()
+        q1, qd = z[0], z[1:]
+        return np.concatenate(([q1, self.ground_q2(q1)], qd))
+
+    def from_state(self, x: Array) -> Array:
+        x = np.asarray(x, dtype=float)
+        if isinstance(self.section, TimeSection):
+            return x.copy()
+        return np.concatenate(([x[0]], x[self.n:]))
+
+    def ground_q2(self, q1: float) -> float:
+        """q2 with the swing foot on the ground behind the stance foot (Newton from the symmetric guess)."""
+        slope = getattr(self.robot.params, "slope", 0.0)
+        q2 = math.pi + 2.0 * (slope - q1)
+        for _ in range(30):
+            h = self.robot.swing_foot_height(np.array([q1, q2]))
+            dh = (self.robot.swing_foot_height(np.array([q1, q2 + 1e-7]))
+                  - self.robot.swing_foot_height(np.array([q1, q2 - 1e-7]))) / 2e-7
+            step = h / dh
+            q2 -= step
+            if abs(step) < 1e-15:
+                break
+        return q2
+
+    # ----------------------------------------------------------------- map
+    def walk(self, x: Array, steps: int) -> Any:
+        """Walk ``steps`` steps from a section state and stop on the section again."""
+        n = self.n
+        opts = SimulationOptions(**{**self.options.__dict__, "steps": steps})
+        if isinstance(self.section, TimeSection):
+            ph = self.section.phase
+            return simulate_walk(self.robot, self.controller, self.saturation, x[:n], x[n:], opts, self.linearization,
+                                 t_start=ph, end_at=ph, section_time=ph)
+        return simulate_walk(self.robot, self.controller, self.saturation, x[:n], x[n:], opts, self.linearization)
+
+    def __call__(self, z: Array) -> Array:
+        res = self.walk(self.to_state(z), 1)
+        if not res.success:
+            raise ReturnMapError(res.message)
+        if isinstance(self.section, TimeSection):
+            return self.from_state(res.x_final)
+        return self.from_state(np.concatenate((res.impacts.q_plus[-1], res.impacts.qd_plus[-1])))
+
+
+# --------------------------------------------------------- parallel evaluation
+_WORKER_MAP: ReturnMap | None = None
+
+
+def _init_worker(rmap: ReturnMap) -> None:
+    global _WORKER_MAP
+    _WORKER_MAP = rmap
+
+
+def _evaluate(z: Array) -> tuple[Array | None, str]:
+    assert _WORKER_MAP is not None
+    try:
+        return _WORKER_MAP(z), ""
+    except ReturnMapError as exc:
+        return None, str(exc)
+
+
+class Evaluator:
+    """Evaluates P at many points, in ``workers`` processes (1: in this process)."""
+
+    def __init__(self, rmap: ReturnMap, workers: int = 2):
+        self.rmap = rmap
+        self.workers = max(1, int(workers))
+        self._pool: ProcessPoolExecutor | None = None
+        self.evaluations = 0
+
+    def __enter__(self) -> "Evaluator":
+        if self.workers > 1:
+            ctx = multiprocessing.get_context("fork")
+            self._pool = ProcessPoolExecutor(self.workers, mp_context=ctx, initializer=_init_worker,
+                                             initargs=(self.rmap,))
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        if self._pool is not None:
+            self._pool.shutdown()
+
+    def map(self, points: Sequence[Array]) -> list[Array]:
+        self.evaluations += len(points)
+        if self._pool is None:
+            _init_worker(self.rmap)
+            out = [_evaluate(z) for z in points]
+        else:
+            out = list(self._pool.map(_evaluate, points))
+        for value, message in out:
+            if value is None:
+                raise ReturnMapError(message)
+        return [value for value, _ in out]  # type: ignore[misc]
+
+
+def central_jacobian(ev: Evaluator, z: Array, h: float) -> Array:
+    """(7.3)-(7.4): J[:, i] = (P(z + h_i e_i) - P(z - h_i e_i)) / (2 h_i), h_i = h max(1, |z_i|)."""
+    d = len(z)
+    steps = h * np.maximum(1.0, np.abs(z))
+    pts = [z + s * e for s, e in zip(steps, np.eye(d))] + [z - s * e for s, e in zip(steps, np.eye(d))]
+    vals = ev.map(pts)
+    return np.column_stack([(vals[i] - vals[d + i]) / (2 * steps[i]) for i in range(d)])
+
+
+@dataclass
+class PoincareResult:
+    """Fixed point, Jacobian and stability verdict of a return map."""
+
+    section: str
+    fixed_point: Array
+    residual: float
+    jacobian: Array
+    jacobian_small_step: Array
+    jacobian_agreement: float
+    eigenvalues: Array
+    converged: bool
+    message: str
+    iterates: Array
+    residuals: Array
+    evaluations: int
+    steps: tuple[float, float] = (1e-5, 1e-6)
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def spectral_radius(self) -> float:
+        return float(np.max(np.abs(self.eigenvalues))) if self.eigenvalues.size else math.nan
+
+    @property
+    def stable(self) -> bool:
+        return bool(self.converged and self.spectral_radius < 1.0)
+
+
+def find_fixed_point(ev: Evaluator, z0: Array, *, tol: float = 1e-10, max_iter: int = 12,
+                     h: float = 1e-5, h_check: float = 1e-6) -> PoincareResult:
+    """Newton's method on P(z) - z with central-difference Jacobians.
+
+    The returned Jacobian is evaluated at the final point with step ``h`` and
+    checked against one with ``h_check``.  A failure (the walk falls, no
+    convergence) returns ``converged=False`` with the iterates so far.
+    """
+    z = np.asarray(z0, dtype=float)
+    iterates, residuals = [z.copy()], []
+    J = np.full((len(z), len(z)), np.nan)
+    message = ""
+    converged = False
+    try:
+        for it in range(max_iter):
+            Pz = ev.map([z])[0]
+            F = Pz - z
+            residuals.append(float(np.max(np.abs(F))))
+            if residuals[-1] < tol:
+                converged = True
+                message = f"fixed point found in {it} Newton iterations, residual {residuals[-1]:.2e}"
+                break
+            J = central_jacobian(ev, z, h)
+            z = z - np.linalg.solve(J - np.eye(len(z)), F)
+            iterates.append(z.copy())
+        else:
+            message = f"no fixed point within {max_iter} Newton iterations; last residual {residuals[-1]:.2e}"
+        if converged:
+            J = central_jacobian(ev, z, h)
+            J2 = central_jacobian(ev, z, h_check)
+        else:
+            J2 = np.full_like(J, np.nan)
+    except ReturnMapError as exc:
+        message = f"the return map is undefined near z = {np.array2string(z, precision=6)}: {exc}"
+        J2 = np.full_like(J, np.nan)
+    agreement = float(np.linalg.norm(J - J2) / np.linalg.norm(J)) if converged else math.nan
+    eig = np.linalg.eigvals(J) if np.all(np.isfinite(J)) else np.array([], dtype=complex)
+    return PoincareResult(section=ev.rmap.section.name, fixed_point=z, residual=residuals[-1] if residuals else math.nan,
+                          jacobian=J, jacobian_small_step=J2, jacobian_agreement=agreement, eigenvalues=eig,
+                          converged=converged, message=message, iterates=np.array(iterates),
+                          residuals=np.array(residuals), evaluations=ev.evaluations, steps=(h, h_check))
+
+
+def convergence_rate(distances: Array, floor: float = 1e-9, ceiling: float = 1e-2) -> float:
+    """Geometric rate of ||x_k - x*|| fitted on log scale where it lies in (floor, ceiling)."""
+    d = np.asarray(distances, dtype=float)
+    k = np.arange(len(d))
+    mask = (d > floor) & (d < ceiling)
+    if mask.sum() < 3:
+        return math.nan
+    slope = np.polyfit(k[mask], np.log(d[mask]), 1)[0]
+    return float(math.exp(slope))
