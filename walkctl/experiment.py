@@ -170,7 +170,24 @@ def tracking_errors(built: Built, result: WalkResult) -> dict[str, Any]:
         pre.append(lin.xi(qm, qdm) - ref.xi(min(tk, ref.t_max)))
     return {"xi_error_after_impact": np.array(post).reshape(-1, 4),
             "xi_error_before_impact": np.array(pre).reshape(-1, 4),
-            "step_durations": np.diff(np.concatenate(([0.0], result.impacts.t)))}
+            "step_durations": np.diff(np.concatenate(([0.0], result.impacts.t))),
+            "swing_foot_clearance": swing_foot_clearance(built.robot, result, ref.period)}
+
+
+def swing_foot_clearance(robot: Any, result: WalkResult, period: float, margin: float = 0.1) -> np.ndarray:
+    """Lowest swing-foot height [m] of each step, away from lift-off and touch-down.
+
+    Samples with ``margin * T < t_step < (1 - margin) * T`` count.  A negative
+    value means the foot passed through the ground, which a straight-legged
+    Acrobot must do at mid-step (`NOTES.md` item 12).
+    """
+    steps = np.unique(result.step)
+    out = np.full(len(steps), np.nan)
+    for i, k in enumerate(steps):
+        mask = (result.step == k) & (result.t_step > margin * period) & (result.t_step < (1 - margin) * period)
+        if mask.any():
+            out[i] = min(robot.swing_foot_height(q) for q in result.q[mask])
+    return out
 
 
 def run_simulation(loaded: LoadedExperiment, *, reference_file: str | Path | None = None,

@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 from typing import Any, Callable, Optional
 
+import numpy as np
 import typer
 
 from ..exceptions import ConfigError, ResultFileError, SingularityError, TuningError
@@ -73,6 +74,10 @@ def simulate(
     if hasattr(ctrl, "conditions"):
         typer.echo(ctrl.conditions.summary())
     typer.echo(f"{res.status}: {res.message} ({res.steps_completed} impacts, {res.nfev} RHS evaluations)")
+    clearance = run.analysis["swing_foot_clearance"]
+    if clearance.size:
+        typer.echo(f"lowest swing-foot height away from lift-off and touch-down: {np.nanmin(clearance):.4g} m"
+                   " (negative: the straight swing leg passes through the ground)")
     typer.echo(f"wrote {run.path}")
     if figures if figures is not None else loaded.config.output.figures:
         from ..report import report_walk
@@ -99,7 +104,7 @@ def tune_trajectory(
                 "landing_error", "t_max"):
         if key in d:
             typer.echo(f"{key:>14}: {d[key]}")
-    tau = run.reference.tau(__import__("numpy").linspace(0, run.reference.period, 401))
+    tau = run.reference.tau(np.linspace(0, run.reference.period, 401))
     typer.echo(f"{'tau_ref range':>14}: [{tau.min():.4g}, {tau.max():.4g}] N m")
     typer.echo(f"wrote {run.path}")
 

@@ -7,13 +7,16 @@
 
 writes ``acrobot_pseudo_passive_positions_velocities.png`` (and ``.pdf``),
 ``..._torque``, ``..._stick_figures`` and ``..._summary`` next to the result
-file.  Partial walks (status ``fell``, ``no_impact``, ...) are drawn from the
-data that exist, including walks without any impact.
+file, and for a file written by ``walkctl poincare`` (with a ``/poincare``
+group) also ``..._phase_planes`` and ``..._convergence``.  Partial walks
+(status ``fell``, ``no_impact``, ...) are drawn from the data that exist,
+including walks without any impact.
 """
 
 from __future__ import annotations
 
 import json
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -26,11 +29,50 @@ from matplotlib.figure import Figure
 
 from ..exceptions import ResultFileError
 from . import figures as F
+from . import poincare_figures as PF
 
 #: file formats written for every figure
 FORMATS = ("png", "pdf")
 #: resolution of the PNG files [dots per inch]
 PNG_DPI = 120
+
+
+@dataclass
+class PoincareData:
+    """The ``/poincare`` group of a result file written by ``walkctl poincare``.
+
+    Missing datasets read as empty arrays, missing numbers as NaN.
+    """
+
+    section: str
+    phase: float
+    spectral_radius: float
+    stable: bool
+    converged: bool
+    message: str
+    jacobian_agreement: float
+    fitted_rate: float
+    fixed_point: np.ndarray
+    jacobian: np.ndarray
+    jacobian_small_step: np.ndarray
+    eigenvalues: np.ndarray
+    iterates: np.ndarray
+    residuals: np.ndarray
+    k: np.ndarray
+    distance: np.ndarray
+    states: np.ndarray
+
+    @property
+    def residual(self) -> float:
+        """Last residual of the fixed-point search (NaN if none)."""
+        return float(self.residuals[-1]) if self.residuals.size else math.nan
+
+    @property
+    def section_label(self) -> str:
+        """E.g. ``"post-impact section"`` or ``"time section t = 0.35 s"``."""
+        if self.section == "time":
+            return f"time section t = {self.phase:.4g} s" if math.isfinite(self.phase) else "time section"
+        return "post-impact section" if self.section == "post_impact" else f"{self.section} section"
 
 
 @dataclass
@@ -46,6 +88,7 @@ class WalkData:
     simulation: dict[str, np.ndarray]
     impacts: dict[str, np.ndarray]
     analysis: dict[str, np.ndarray] = field(default_factory=dict)
+    poincare: PoincareData | None = None
 
     @property
     def name(self) -> str:
@@ -114,6 +157,34 @@ def _arrays(f: h5py.File, group: str, spec: dict[str, tuple[int, ...]]) -> dict[
     return out
 
 
+_POINCARE = {"fixed_point": (), "jacobian": (0,), "jacobian_small_step": (0,), "eigenvalues": (),
+             "iterates": (0,), "residuals": ()}
+_CONVERGENCE = {"k": (), "distance": (), "states": (4,)}
+
+
+def _float_attr(attrs: h5py.AttributeManager, key: str) -> float:
+    try:
+        return float(attrs[key])
+    except (KeyError, TypeError, ValueError):
+        return math.nan
+
+
+def _read_poincare(f: h5py.File) -> PoincareData | None:
+    """The ``/poincare`` group, or ``None`` if the file has none."""
+    g = f.get("poincare")
+    if not isinstance(g, h5py.Group):
+        return None
+    a = g.attrs
+    arrays = _arrays(f, "poincare", _POINCARE)
+    conv = _arrays(f, "poincare/convergence", _CONVERGENCE)
+    return PoincareData(
+        section=str(_plain(a.get("section", "?"))), phase=_float_attr(a, "phase"),
+        spectral_radius=_float_attr(a, "spectral_radius"), stable=bool(a.get("stable", False)),
+        converged=bool(a.get("converged", False)), message=str(_plain(a.get("message", ""))),
+        jacobian_agreement=_float_attr(a, "jacobian_agreement"), fitted_rate=_float_attr(a, "fitted_rate"),
+        **arrays, **conv)
+
+
 def _parse_config(text: Any) -> dict[str, Any]:
     """The resolved experiment YAML, or ``{}`` if it cannot be parsed."""
     try:
@@ -160,6 +231,7 @@ def read_walk(path: str | Path) -> WalkData:
                 simulation=_arrays(f, "simulation", _SIMULATION),
                 impacts=_arrays(f, "simulation/impacts", _IMPACTS),
                 analysis=_arrays(f, "analysis", _ANALYSIS),
+                poincare=_read_poincare(f),
             )
     except OSError as exc:
         if isinstance(exc, ResultFileError):
@@ -234,6 +306,24 @@ def _peak(values: np.ndarray) -> str:
     return f"{np.abs(values).max():.4g} N m" if np.asarray(values).size else "n/a"
 
 
+def _poincare_lines(p: PoincareData | None) -> list[str]:
+    """Text lines on the Poincaré map, if the file has a ``/poincare`` group."""
+    if p is None:
+        return []
+    moduli = np.sort(np.abs(p.eigenvalues))[::-1]
+    yn = lambda flag: "yes" if flag else "NO"  # noqa: E731
+    return [
+        "",
+        "Poincaré map (chapter 7)",
+        f"  section        {p.section_label}",
+        f"  converged      {yn(p.converged)}, residual {p.residual:.3g}",
+        f"  spectral rad.  {p.spectral_radius:.6g}  -> stable: {yn(p.stable)}",
+        "  |eigenvalues|  " + (", ".join(f"{m:.4g}" for m in moduli) if moduli.size else "n/a"),
+        f"  Jacobian agr.  {p.jacobian_agreement:.3g} (rel. difference, two FD steps)",
+        f"  fitted rate    {p.fitted_rate:.4g}",
+    ]
+
+
 def summary_lines(data: WalkData) -> list[str]:
     """The text block of the summary page."""
     a, d, sim = data.attrs, data.design, data.simulation
@@ -270,6 +360,7 @@ def summary_lines(data: WalkData) -> list[str]:
     else:
         lines.append("  no impact")
     lines += _theorem_lines(data.controller)
+    lines += _poincare_lines(data.poincare)
     lines += [
         "",
         "provenance",
@@ -291,12 +382,38 @@ def summary_figure(data: WalkData) -> Figure:
         title=_title(data, "summary"))
 
 
+def phase_planes_figure(data: WalkData) -> Figure:
+    """Figs. 7.1-7.5 of a walk with a ``/poincare`` group: phase planes, section states, fixed point."""
+    p = data.poincare
+    if p is None:
+        raise ValueError("the walk has no /poincare group")
+    sim = data.simulation
+    return PF.plot_phase_planes(sim["q"], sim["qd"], p.states, p.fixed_point, step=sim["step"],
+                                section_label=f"states on the {p.section_label}",
+                                title=_title(data, "phase planes and Poincaré fixed point"))
+
+
+def convergence_figure(data: WalkData) -> Figure:
+    """Distance to the fixed point per step on the Poincaré section, against ``rho^k``."""
+    p = data.poincare
+    if p is None:
+        raise ValueError("the walk has no /poincare group")
+    return PF.plot_convergence(p.k, p.distance, p.spectral_radius, p.fitted_rate, stable=p.stable,
+                               converged=p.converged,
+                               title=_title(data, f"convergence to the fixed point, {p.section_label}"))
+
+
 #: figure suffix -> function drawing it
 FIGURES: dict[str, Callable[[WalkData], Figure]] = {
     "positions_velocities": positions_velocities_figure,
     "torque": torque_figure,
     "stick_figures": stick_figures_figure,
     "summary": summary_figure,
+}
+#: figures drawn in addition when the result file has a ``/poincare`` group
+POINCARE_FIGURES: dict[str, Callable[[WalkData], Figure]] = {
+    "phase_planes": phase_planes_figure,
+    "convergence": convergence_figure,
 }
 
 
@@ -336,7 +453,9 @@ def report_walk(path: str | Path, out_dir: Path | None = None) -> list[Path]:
     out_dir : Path, optional
         Directory for the figures; default: the result file's directory.
         Files are named ``<stem>_<figure>.png`` / ``.pdf`` with the figures
-        ``positions_velocities``, ``torque``, ``stick_figures`` and ``summary``.
+        ``positions_velocities``, ``torque``, ``stick_figures`` and ``summary``,
+        and ``phase_planes`` and ``convergence`` if the file has a ``/poincare``
+        group.
 
     Returns
     -------
@@ -353,6 +472,7 @@ def report_walk(path: str | Path, out_dir: Path | None = None) -> list[Path]:
     out_dir = Path(out_dir) if out_dir is not None else path.parent
     out_dir.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
-    for suffix, draw in FIGURES.items():
+    figures = {**FIGURES, **(POINCARE_FIGURES if data.poincare is not None else {})}
+    for suffix, draw in figures.items():
         written += save_figure(draw(data), out_dir / f"{path.stem}_{suffix}")
     return written

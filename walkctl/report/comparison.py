@@ -1,0 +1,233 @@
+"""Comparison of several walks (thesis Figs. 4.7-4.8).
+
+::
+
+    from walkctl.report import report_comparison
+    files = report_comparison(["results/a.h5", "results/b.h5"], Path("results/comparison"))
+    print("\\n".join(files.table))
+
+writes ``results/comparison.png``, ``.pdf`` and ``.txt``: the norm of the
+tracking error ``xi - xi_ref`` right after each impact, one line per file, and
+the steps completed and status of each file; the ``.txt`` file (also
+``files.table``) lists the error norms per step and file.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from matplotlib import colormaps
+from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
+
+from .poincare_figures import positive
+from .walk import WalkData, read_walk, save_figure
+
+#: colour of the status text of a walk that did not complete
+_FAILED_COLOR = "tab:red"
+
+
+@dataclass(frozen=True)
+class WalkSummary:
+    """What the comparison needs of one result file."""
+
+    label: str
+    path: Path
+    status: str
+    steps_completed: int
+    error_norms: np.ndarray
+
+
+class ComparisonFiles(list):
+    """The files written by :func:`report_comparison` (a ``list`` of ``Path``), with the text table.
+
+    Attributes
+    ----------
+    table : list of str
+        The lines written to ``<out>.txt``.
+    """
+
+    table: list[str]
+
+    def __init__(self, paths: Sequence[Path], table: Sequence[str]):
+        super().__init__(paths)
+        self.table = list(table)
+
+
+def error_norms(data: WalkData) -> np.ndarray:
+    """``||xi - xi_ref||`` right after each impact, shape (K,)."""
+    err = np.asarray(data.analysis["xi_error_after_impact"], dtype=float)
+    return np.linalg.norm(err.reshape(len(err), -1), axis=1) if err.size else np.zeros(0)
+
+
+def walk_label(data: WalkData) -> str:
+    """``"<experiment name> (<trajectory kind>)"``, with what is known."""
+    name = data.name or "?"
+    kind = data.design.get("kind")
+    return f"{name} ({kind})" if kind else name
+
+
+def summarize(paths: Sequence[str | Path]) -> list[WalkSummary]:
+    """Read the result files; equal labels are told apart by the file name.
+
+    Parameters
+    ----------
+    paths : sequence of str or Path
+        Result files written by ``walkctl simulate`` (or ``walkctl poincare``).
+
+    Returns
+    -------
+    list of WalkSummary
+
+    Raises
+    ------
+    ResultFileError
+        If a file is missing or unreadable.
+    """
+    walks = [(Path(p), read_walk(p)) for p in paths]
+    labels = [walk_label(d) for _, d in walks]
+    out = []
+    for (path, data), label in zip(walks, labels):
+        if labels.count(label) > 1:
+            label = f"{label} [{path.stem}]"
+        steps = int(data.attrs.get("steps_completed", len(data.impacts["t"])))
+        out.append(WalkSummary(label, path, data.status, steps, error_norms(data)))
+    return out
+
+
+def comparison_table(walks: Sequence[WalkSummary]) -> list[str]:
+    """Plain-text table of the error norms right after each impact, one column per file.
+
+    Parameters
+    ----------
+    walks : sequence of WalkSummary
+
+    Returns
+    -------
+    list of str
+        A legend ``[i] label: status, steps, file`` and then one row per step
+        ``k`` (the error right after the k-th impact); ``-`` where a walk has
+        no such impact.
+    """
+    lines = ["tracking error ||xi - xi_ref|| right after impact k", ""]
+    for i, w in enumerate(walks, 1):
+        lines.append(f"[{i}] {w.label}: {w.status}, {w.steps_completed} steps, {w.path}")
+    lines.append("")
+    width = 11
+    lines.append("     k" + "".join(f"[{i}]".rjust(width) for i in range(1, len(walks) + 1)))
+    n = max((len(w.error_norms) for w in walks), default=0)
+    for k in range(n):
+        cells = [f"{w.error_norms[k]:.4e}" if k < len(w.error_norms) else "-" for w in walks]
+        lines.append(f"{k + 1:6d}" + "".join(c.rjust(width) for c in cells))
+    if n == 0:
+        lines.append("  (no impacts)")
+    return lines
+
+
+def plot_comparison(labels: Sequence[str], error_norms: Sequence[np.ndarray], steps_completed: Sequence[int],
+                    statuses: Sequence[str], title: str = "") -> Figure:
+    """Tracking error after each impact of several walks, and their steps completed (Figs. 4.7-4.8).
+
+    Parameters
+    ----------
+    labels : sequence of str
+        One label per walk.
+    error_norms : sequence of ndarray, shape (K_i,)
+        ``||xi - xi_ref||`` right after each impact of each walk; drawn on a
+        log scale against the impact number ``1..K_i`` (non-positive values
+        are not drawn).
+    steps_completed : sequence of int
+        Steps completed by each walk, drawn as horizontal bars.
+    statuses : sequence of str
+        Status of each walk, written next to its bar; bars of walks that did
+        not complete are hatched, their status is written in red.
+    title : str
+        Figure title.
+
+    Returns
+    -------
+    Figure
+    """
+    n = len(labels)
+    colors = [colormaps["tab10"](i % 10) for i in range(n)]
+    fig = Figure(figsize=(12, 5.5 + 0.22 * n), layout="constrained")
+    ax_e, ax_s = fig.subplots(1, 2, width_ratios=(2.4, 1.0))
+
+    drawn = False
+    for i, (label, norms, color) in enumerate(zip(labels, error_norms, colors)):
+        v = positive(norms)
+        drawn |= bool(np.isfinite(v).any())
+        suffix = "" if len(v) else " (no impact)"
+        ax_e.semilogy(np.arange(1, len(v) + 1), v, "o-", color=color, markersize=3.5, linewidth=1.2,
+                      label=f"[{i + 1}] {label}{suffix}")
+    if not drawn:
+        ax_e.text(0.5, 0.5, "no impacts", ha="center", va="center", transform=ax_e.transAxes, color="0.4")
+    ax_e.xaxis.set_major_locator(MaxNLocator(integer=True))
+    ax_e.set_xlabel("impact k")
+    ax_e.set_ylabel(r"$\|\xi - \xi_{ref}\|$ right after impact k")
+    ax_e.set_title("tracking error after each impact", fontsize="medium")
+    ax_e.grid(True, which="both", alpha=0.3)
+    fig.legend(*ax_e.get_legend_handles_labels(), loc="outside lower center", fontsize="small", frameon=False,
+               ncols=1 if n < 4 else 2)
+
+    y = np.arange(n)
+    failed = [s != "completed" for s in statuses]
+    ax_s.barh(y, steps_completed, color=colors, height=0.6, hatch=["//" if f else "" for f in failed],
+              edgecolor="white", linewidth=0)
+    top = max(max(steps_completed, default=0), 1)
+    for yi, steps, status, bad in zip(y, steps_completed, statuses, failed):
+        ax_s.text(steps + 0.02 * top, yi, f"{steps} ({status})", va="center", fontsize="small",
+                  color=_FAILED_COLOR if bad else "k", fontweight="bold" if bad else "normal")
+    ax_s.set_yticks(y, [f"[{i + 1}]" for i in range(n)])
+    for tick, color in zip(ax_s.get_yticklabels(), colors):
+        tick.set_color(color)
+        tick.set_fontweight("bold")
+    ax_s.set_ylim(n - 0.5, -0.5)
+    ax_s.set_xlim(0, top * 1.6)
+    ax_s.xaxis.set_major_locator(MaxNLocator(integer=True))
+    ax_s.set_xlabel("steps completed")
+    ax_s.set_title("steps completed (status)", fontsize="medium")
+    ax_s.grid(True, axis="x", alpha=0.3)
+    fig.suptitle(title or "comparison of walks")
+    return fig
+
+
+def report_comparison(paths: Sequence[str | Path], out: str | Path) -> ComparisonFiles:
+    """Compare several walks in one figure and a text table.
+
+    Parameters
+    ----------
+    paths : sequence of str or Path
+        Result files written by ``walkctl simulate`` (or ``walkctl poincare``).
+    out : str or Path
+        Output path without suffix, e.g. ``results/comparison``; writes
+        ``<out>.png``, ``<out>.pdf`` and ``<out>.txt`` (its directory is created).
+
+    Returns
+    -------
+    ComparisonFiles
+        The written files (a list of Path: PNG, PDF, TXT) with the text table
+        as its ``table`` attribute.
+
+    Raises
+    ------
+    ValueError
+        If ``paths`` is empty.
+    ResultFileError
+        If a result file is missing or unreadable.
+    """
+    if not paths:
+        raise ValueError("report_comparison needs at least one result file")
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    walks = summarize(paths)
+    fig = plot_comparison([w.label for w in walks], [w.error_norms for w in walks],
+                          [w.steps_completed for w in walks], [w.status for w in walks])
+    written = save_figure(fig, out)
+    table = comparison_table(walks)
+    txt = out.with_name(f"{out.name}.txt")
+    txt.write_text("\n".join(table) + "\n")
+    return ComparisonFiles([*written, txt], table)
