@@ -144,6 +144,23 @@ class InitialError(Strict):
                                "relative error on the initial joint velocities", ge=-1, le=1)
     position: float = quantity(0.0, "rad", "section 5.2 uses zero position error",
                                "offset added to every initial joint angle", ge=-0.5, le=0.5)
+    dq1: float = quantity(0.0, "rad", "project choice (perturbation studies)", "offset added to q1", ge=-1, le=1)
+    dq2: float = quantity(0.0, "rad", "project choice (perturbation studies)", "offset added to q2", ge=-1, le=1)
+    dqd1: float = quantity(0.0, "rad/s", "project choice (perturbation studies)", "offset added to qd1",
+                           ge=-20, le=20)
+    dqd2: float = quantity(0.0, "rad/s", "project choice (perturbation studies)", "offset added to qd2",
+                           ge=-20, le=20)
+
+
+class Push(Strict):
+    """An impulsive push at the hip during one step."""
+
+    step: int = Field(..., ge=0, description="index of the step (0-based) in which the push acts")
+    phase: float = quantity(0.5, "1", "project choice", "time of the push as a fraction of the step time T",
+                            ge=0, le=2)
+    impulse: tuple[float, float] = Field(
+        (0.0, 0.0), description="impulse (horizontal, vertical) applied at the hip [N s]; positive pushes forward/up",
+        json_schema_extra={"units": "N s", "source": "project choice"})
 
 
 class InitialState(Strict):
@@ -162,6 +179,10 @@ class SimulationConfig(Strict):
     initial_error: InitialError = Field(default_factory=InitialError)
     initial_state: InitialState | None = Field(
         None, description="start here instead of at the reference's initial state (initial_error still applies)")
+    start_phase: float = quantity(0.0, "1", "section 7.1 (the Poincare section t = T/2 is 0.5)",
+                                  "start at the reference state at t = start_phase * T, with the controller clock "
+                                  "there (ignored with initial_state)", ge=0, le=1)
+    pushes: tuple[Push, ...] = Field((), description="impulsive pushes at the hip (disturbance studies)")
     max_step_time: float = quantity(2.0, "1", "project choice",
                                     "a step without impact for longer than this many step times T is a fall",
                                     gt=1, le=20)
@@ -222,6 +243,9 @@ def _experiment_model(registry_signature: tuple[str, ...]) -> type[BaseModel]:
     for section in SECTIONS:
         fields[section] = (plugin_union(section), ...)
     fields["simulation"] = (SimulationConfig, Field(default_factory=SimulationConfig))
+    fields["plant"] = (dict[str, float], Field(
+        default_factory=dict, description="model mismatch: robot fields whose values differ in the simulated plant "
+                                          "(e.g. leg_mass: 5.5); the controller and reference keep the robot's"))
     fields["poincare"] = (PoincareConfig, Field(default_factory=PoincareConfig))
     fields["output"] = (OutputConfig, Field(default_factory=OutputConfig))
     return create_model("Experiment", __config__=ConfigDict(extra="forbid", frozen=True), **fields)

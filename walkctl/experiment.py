@@ -25,7 +25,7 @@ from .exceptions import ConfigError, ResultFileError
 from .io.experiment import LoadedExperiment
 from .io.hdf5 import atomic_h5, provenance, reference_arrays, write_group
 from .linearization.acrobot_xi import AcrobotLinearization
-from .simulation import SimulationOptions, WalkResult, simulate_walk
+from .simulation import PushEvent, SimulationOptions, WalkResult, simulate_walk
 
 #: trajectory fields that change how a reference is found, not which reference it is
 _TUNING_ONLY = {"xi2_bracket", "root_tolerance", "samples", "horizon"}
@@ -33,13 +33,22 @@ _TUNING_ONLY = {"xi2_bracket", "root_tolerance", "samples", "horizon"}
 
 @dataclass
 class Built:
-    """The plugins of one experiment, built from its config."""
+    """The plugins of one experiment, built from its config.
+
+    ``robot`` is the model the reference and the controller use; ``plant`` is
+    the simulated robot, which differs from it under model mismatch (``plant:``).
+    """
 
     robot: Any
     reference: Any
     controller: Any
     observer: Any
     saturation: Any
+    plant: Any = None
+
+    def __post_init__(self) -> None:
+        if self.plant is None:
+            self.plant = self.robot
 
 
 def _section(loaded: LoadedExperiment, name: str) -> Any:
@@ -49,6 +58,19 @@ def _section(loaded: LoadedExperiment, name: str) -> Any:
 def build_robot(loaded: LoadedExperiment) -> Any:
     cfg = loaded.config.robot
     return registry.make("robot", cfg.kind, **plugin_params(cfg))
+
+
+def build_plant(loaded: LoadedExperiment, robot: Any) -> Any:
+    """The simulated robot: the model with the ``plant:`` fields changed (model mismatch)."""
+    mismatch = dict(loaded.config.plant)
+    if not mismatch:
+        return robot
+    cfg = loaded.config.robot
+    unknown = sorted(set(mismatch) - set(cfg.model_fields) - {"kind"}) + (["kind"] if "kind" in mismatch else [])
+    if unknown:
+        raise ConfigError(f"{loaded.source}: field 'plant' names {', '.join(unknown)}, which the {cfg.kind} robot does "
+                          f"not have or which cannot differ; accepted: {', '.join(f for f in cfg.model_fields if f != 'kind')}.")
+    return registry.make("robot", cfg.kind, **{**plugin_params(cfg), **mismatch})
 
 
 def build_reference(loaded: LoadedExperiment, robot: Any, reference_file: str | Path | None = None) -> Any:
@@ -91,7 +113,7 @@ def build(loaded: LoadedExperiment, reference_file: str | Path | None = None) ->
                                **plugin_params(c.controller))
     observer = registry.make("observer", c.observer.kind, robot=robot, **plugin_params(c.observer))
     saturation = registry.make("saturation", c.saturation.kind, **plugin_params(c.saturation))
-    return Built(robot, reference, controller, observer, saturation)
+    return Built(robot, reference, controller, observer, saturation, build_plant(loaded, robot))
 
 
 def specs_used(loaded: LoadedExperiment) -> list[dict[str, Any]]:
@@ -148,14 +170,33 @@ def simulation_options(loaded: LoadedExperiment, period: float, steps: int | Non
         min_step_forward=s.min_step_forward * leg, sample_time=s.sample_time)
 
 
-def initial_state(loaded: LoadedExperiment, reference: Any) -> tuple[np.ndarray, np.ndarray]:
-    """The initial state (the reference's, or ``simulation.initial_state``) with the configured error."""
+def start_time(loaded: LoadedExperiment, reference: Any) -> float:
+    """Controller time of the initial state: ``start_phase * T`` (0 with an explicit initial state)."""
     sim = loaded.config.simulation
+    return 0.0 if sim.initial_state is not None else sim.start_phase * reference.period
+
+
+def initial_state(loaded: LoadedExperiment, reference: Any) -> tuple[np.ndarray, np.ndarray]:
+    """The initial state with the configured errors.
+
+    The base is ``simulation.initial_state`` if given, else the reference's state
+    at ``start_phase * T``; then the relative velocity error, the common angle
+    offset and the per-joint offsets dq1, dq2, dqd1, dqd2 are applied.
+    """
+    sim = loaded.config.simulation
+    err = sim.initial_error
     if sim.initial_state is not None:
         q0, qd0 = np.array(sim.initial_state.q), np.array(sim.initial_state.qd)
     else:
-        q0, qd0 = reference.initial_state()
-    return q0 + sim.initial_error.position, qd0 * (1.0 + sim.initial_error.velocity)
+        x = reference.state(start_time(loaded, reference))
+        q0, qd0 = x[:2].copy(), x[2:].copy()
+    q = q0 + err.position + np.array([err.dq1, err.dq2])
+    qd = qd0 * (1.0 + err.velocity) + np.array([err.dqd1, err.dqd2])
+    return q, qd
+
+
+def push_events(loaded: LoadedExperiment, reference: Any) -> tuple[PushEvent, ...]:
+    return tuple(PushEvent(p.step, p.phase * reference.period, p.impulse) for p in loaded.config.simulation.pushes)
 
 
 def tracking_errors(built: Built, result: WalkResult) -> dict[str, Any]:
@@ -166,12 +207,12 @@ def tracking_errors(built: Built, result: WalkResult) -> dict[str, Any]:
     for qp, qdp in zip(result.impacts.q_plus, result.impacts.qd_plus):
         post.append(lin.xi(qp, qdp) - ref.xi(0.0))
     for k, (qm, qdm) in enumerate(zip(result.impacts.q_minus, result.impacts.qd_minus)):
-        tk = result.impacts.t[k] - (result.impacts.t[k - 1] if k else 0.0)
+        tk = float(result.t_step[result.step == k].max())  # controller time at the impact
         pre.append(lin.xi(qm, qdm) - ref.xi(min(tk, ref.t_max)))
     return {"xi_error_after_impact": np.array(post).reshape(-1, 4),
             "xi_error_before_impact": np.array(pre).reshape(-1, 4),
             "step_durations": np.diff(np.concatenate(([0.0], result.impacts.t))),
-            "swing_foot_clearance": swing_foot_clearance(built.robot, result, ref.period)}
+            "swing_foot_clearance": swing_foot_clearance(built.plant, result, ref.period)}
 
 
 def swing_foot_clearance(robot: Any, result: WalkResult, period: float, margin: float = 0.1) -> np.ndarray:
@@ -197,7 +238,8 @@ def run_simulation(loaded: LoadedExperiment, *, reference_file: str | Path | Non
     q0, qd0 = initial_state(loaded, built.reference)
     options = simulation_options(loaded, built.reference.period, steps)
     lin = _linearization_for(loaded, built.robot)
-    result = simulate_walk(built.robot, built.controller, built.saturation, q0, qd0, options, lin)
+    result = simulate_walk(built.plant, built.controller, built.saturation, q0, qd0, options, lin,
+                           t_start=start_time(loaded, built.reference), pushes=push_events(loaded, built.reference))
     analysis = tracking_errors(built, result)
     path = output_path(loaded, output)
     write_simulation(path, loaded, built, result, analysis)
@@ -256,7 +298,7 @@ def run_poincare(loaded: LoadedExperiment, *, section: str | None = None, worker
     base = simulation_options(loaded, period)
     opts = SimulationOptions(**{**base.__dict__, "rtol": cfg.rtol, "atol": cfg.atol})
     lin = _linearization_for(loaded, built.robot)
-    rmap = ReturnMap(built.robot, built.controller, built.saturation, opts, sec, lin)
+    rmap = ReturnMap(built.plant, built.controller, built.saturation, opts, sec, lin)
     if cfg.guess is not None:
         if len(cfg.guess) != rmap.dim:
             raise ConfigError(f"{loaded.source}: field 'poincare.guess' has {len(cfg.guess)} values; the {kind} "
@@ -275,11 +317,11 @@ def run_poincare(loaded: LoadedExperiment, *, section: str | None = None, worker
     q0, qd0 = initial_state(loaded, built.reference)
     walk_opts = SimulationOptions(**{**base.__dict__, "steps": max(n_steps, 1)})  # the walk uses simulation tolerances
     if isinstance(sec, TimeSection):
-        walk = simulate_walk(built.robot, built.controller, built.saturation, q0, qd0, walk_opts, lin,
-                             section_time=sec.phase)
+        walk = simulate_walk(built.plant, built.controller, built.saturation, q0, qd0, walk_opts, lin,
+                             t_start=start_time(loaded, built.reference), section_time=sec.phase)
         states = walk.section_states
     else:
-        walk = simulate_walk(built.robot, built.controller, built.saturation, q0, qd0, walk_opts, lin)
+        walk = simulate_walk(built.plant, built.controller, built.saturation, q0, qd0, walk_opts, lin)
         states = np.vstack((np.concatenate((q0, qd0))[None, :],
                             np.hstack((walk.impacts.q_plus, walk.impacts.qd_plus))))
     reduced = np.array([rmap.from_state(x) for x in states]).reshape(-1, rmap.dim)

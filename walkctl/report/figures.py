@@ -463,6 +463,9 @@ def _plot_peak_torque(ax: Axes, tau: np.ndarray, tau_requested: np.ndarray, step
     ax.set_title(r"peak $|\tau|$ per step", fontsize="medium")
     if _bar_or_note(ax, np.asarray(step), "no samples"):
         req, app = peak_per_step(tau_requested, step), peak_per_step(tau, step)
+        if not (req.any() or app.any()):
+            _bar_or_note(ax, np.zeros(0), "zero torque throughout")
+            return
         x = np.arange(len(req))
         ax.bar(x - 0.2, req, width=0.4, color="tab:orange", label="requested")
         ax.bar(x + 0.2, app, width=0.4, color="tab:blue", label="applied")

@@ -34,7 +34,7 @@ from matplotlib.ticker import MaxNLocator
 #: colours of the steps: viridis without its pale yellow end, so late steps stay visible on white
 _CMAP = ListedColormap(colormaps["viridis"](np.linspace(0.0, 0.82, 256)), name="viridis_dark")
 _JUMP_STYLE = {"color": "0.55", "linewidth": 0.5, "linestyle": ":", "zorder": 1}
-_SECTION_STYLE = {"s": 7, "color": "tab:red", "edgecolors": "none", "zorder": 4}
+_SECTION_STYLE = {"s": 7, "color": "tab:red", "edgecolors": "none", "zorder": 7}  # above the star
 _FIXED_STYLE = {"marker": "*", "markersize": 17, "color": "gold", "markeredgecolor": "k",
                 "markeredgewidth": 0.9, "linestyle": "none", "zorder": 6}
 _INITIAL_STYLE = {"marker": "o", "markersize": 8, "color": "none", "markeredgecolor": "k",

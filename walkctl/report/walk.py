@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import json
 import math
+import textwrap
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -266,13 +267,25 @@ def torque_figure(data: WalkData) -> Figure:
                          F.saturation_limit(data.saturation), title=_title(data, "hip torque"))
 
 
+#: stick figures of longer walks (e.g. the long walk of ``walkctl poincare``) show only the first steps
+STICK_MAX_STEPS = 12
+
+
 def stick_figures_figure(data: WalkData) -> Figure:
-    """Fig. 5.3b of a walk: stick figures every 0.08 s, each step at its stance foot."""
+    """Fig. 5.3b of a walk: stick figures every 0.08 s, each step at its stance foot.
+
+    Only the first :data:`STICK_MAX_STEPS` steps of a longer walk are drawn.
+    """
     sim, ref = data.simulation, data.reference
-    return F.plot_stick_figures(
-        sim["t"], sim["q"], sim["step"], data.impacts["q_minus"], data.leg_length,
-        t_ref=ref["t"], q_ref=ref["q"],
-        title=_title(data, f"stick figures every {F.STICK_INTERVAL:g} s"))
+    t, q, step, q_minus = sim["t"], sim["q"], sim["step"], data.impacts["q_minus"]
+    what = f"stick figures every {F.STICK_INTERVAL:g} s"
+    n_steps = int(step.max()) + 1 if step.size else 0
+    if n_steps > STICK_MAX_STEPS:
+        keep = step < STICK_MAX_STEPS
+        t, q, step, q_minus = t[keep], q[keep], step[keep], q_minus[:STICK_MAX_STEPS]
+        what += f", first {STICK_MAX_STEPS} of {n_steps} steps"
+    return F.plot_stick_figures(t, q, step, q_minus, data.leg_length, t_ref=ref["t"], q_ref=ref["q"],
+                                title=_title(data, what))
 
 
 def _fmt(value: Any) -> str:
@@ -281,6 +294,16 @@ def _fmt(value: Any) -> str:
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(_fmt(v) for v in value) + "]"
     return str(value)
+
+
+#: width of the text block of the summary page [characters]
+SUMMARY_WIDTH = 64
+
+
+def _wrapped(head: str, text: str) -> list[str]:
+    """``head + text`` wrapped to :data:`SUMMARY_WIDTH`, continuation lines indented under the text."""
+    return textwrap.wrap(text, SUMMARY_WIDTH, initial_indent=head, subsequent_indent=" " * len(head),
+                         break_long_words=True) or [head.rstrip()]
 
 
 def _theorem_lines(controller: dict[str, Any]) -> list[str]:
@@ -332,7 +355,7 @@ def summary_lines(data: WalkData) -> list[str]:
     lines = [
         f"experiment       {data.name or '?'}",
         f"status           {data.status}",
-        f"message          {a.get('message', '')}",
+        *_wrapped("message          ", str(a.get("message", ""))),
         f"steps completed  {a.get('steps_completed', len(data.impacts['t']))}",
         f"simulated time   {sim['t'][-1]:.4g} s" if sim["t"].size else "simulated time   0 s",
         f"saturation       {F.saturation_label(data.saturation)}",

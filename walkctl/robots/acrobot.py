@@ -188,6 +188,11 @@ class Acrobot:
         l1 = self.params.l1
         return float(l1 * (math.sin(q[0]) * self._sin_slope + math.cos(q[0]) * self._cos_slope))
 
+    def hip_jacobian(self, q: Array) -> Array:
+        """d(hip position)/dq, shape (2, 2)."""
+        _, Jj = self.chain._point_jacobians(q)
+        return Jj[1]
+
     @property
     def leg_length(self) -> float:
         return self.params.l1

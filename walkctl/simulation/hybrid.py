@@ -42,6 +42,24 @@ class SimulationOptions:
     sample_time: float = 0.002
 
 
+@dataclass(frozen=True)
+class PushEvent:
+    r"""An impulse ``impulse`` [N s] (horizontal, vertical) at the hip, ``time`` [s] into step ``step``.
+
+    The joint rates jump by :math:`\Delta\dot q = D(q)^{-1} J_{hip}(q)^\top P`.
+    """
+
+    step: int
+    time: float
+    impulse: tuple[float, float]
+
+    def apply(self, robot: Robot, x: Array) -> Array:
+        n = robot.n_dof
+        q = x[:n]
+        dqd = np.linalg.solve(robot.mass_matrix(q), robot.hip_jacobian(q).T @ np.asarray(self.impulse, dtype=float))
+        return np.concatenate((q, x[n:] + dqd))
+
+
 class ClosedLoop:
     """Right-hand side of the plant with controller and saturation."""
 
@@ -124,7 +142,7 @@ def _fall_message(kind: str, k: int, t: float, options: SimulationOptions, robot
 
 def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0: Array, options: SimulationOptions,
                   linearization: Any = None, *, t_start: float = 0.0, end_at: float | None = None,
-                  section_time: float | None = None) -> WalkResult:
+                  section_time: float | None = None, pushes: tuple[PushEvent, ...] = ()) -> WalkResult:
     """Walk ``options.steps`` steps from ``(q0, qd0)``.
 
     Parameters
@@ -148,6 +166,8 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
     section_time : float, optional
         Record the exact state at this controller time in every step that
         reaches it (``result.section_states``, ``result.section_steps``).
+    pushes : tuple of PushEvent
+        Impulsive disturbances; a push scheduled after its step's impact is skipped.
 
     Returns
     -------
@@ -169,7 +189,15 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
 
     for k in range(options.steps):
         t0 = t_start if k == 0 else 0.0
-        ph = rec.phase(x, t0, options.max_step_duration, k, t_offset)
+        ph = None
+        for push in sorted((p for p in pushes if p.step == k and p.time >= t0), key=lambda p: p.time):
+            ph = rec.phase(x, t0, min(push.time, options.max_step_duration), k, t_offset)
+            if ph.kind != "limit" or push.time >= options.max_step_duration:
+                break
+            x, t0 = push.apply(robot, ph.x), push.time
+            ph = None
+        if ph is None:
+            ph = rec.phase(x, t0, options.max_step_duration, k, t_offset)
         x = ph.x
         if ph.kind != "impact":
             status = "no_impact" if ph.kind == "limit" else ph.kind
