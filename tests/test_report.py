@@ -1,9 +1,16 @@
-"""Figures of a walk: every PNG and PDF is written, also for partial walks."""
+"""Figures of a walk: every PNG and PDF is written, also for partial walks.
+
+Also the Poincaré figures (from a ``/poincare`` group) and the comparison of
+several walks.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
 from typing import Any
+
+import math
+import shutil
 
 import h5py
 import numpy as np
@@ -11,14 +18,19 @@ import pytest
 from matplotlib.figure import Figure
 from matplotlib.image import imread
 
+import walkctl.experiment
 from walkctl.experiment import run_simulation
 from walkctl.exceptions import ResultFileError
 from walkctl.io.experiment import load_experiment
-from walkctl.report import read_walk, report_walk
+from walkctl.report import read_walk, report_comparison, report_walk
 from walkctl.report import figures as F
+from walkctl.report import poincare_figures as PF
+from walkctl.report.walk import STICK_MAX_STEPS, stick_figures_figure, summary_lines
 
 EXPERIMENT = Path(__file__).parents[1] / "experiments" / "acrobot_pseudo_passive.yaml"
+MULTI_STEP_EXPERIMENT = Path(__file__).parents[1] / "experiments" / "acrobot_multi_step.yaml"
 FIGURES = ("positions_velocities", "torque", "stick_figures", "summary")
+POINCARE_FIGURES = ("phase_planes", "convergence")
 
 
 def _walk(directory: Path, name: str, overrides: list[str], steps: int) -> Any:
@@ -39,9 +51,9 @@ def walks(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
     return {"completed": completed.path, "fell": fell.path, "no_impact": no_impact.path}
 
 
-def _expected(path: Path, out_dir: Path | None = None) -> set[Path]:
+def _expected(path: Path, out_dir: Path | None = None, names: tuple[str, ...] = FIGURES) -> set[Path]:
     out_dir = out_dir or path.parent
-    return {out_dir / f"{path.stem}_{name}.{ext}" for name in FIGURES for ext in ("png", "pdf")}
+    return {out_dir / f"{path.stem}_{name}.{ext}" for name in names for ext in ("png", "pdf")}
 
 
 def _check_png(path: Path) -> None:
@@ -121,3 +133,191 @@ def test_saturation_label() -> None:
     assert F.saturation_label({"kind": "none"}) == "without saturation"
     assert F.saturation_label(None) == "without saturation"
     assert F.saturation_limit({"kind": "none"}) is None
+
+
+# --------------------------------------------------------------------------- Poincaré figures
+
+
+def _spiral(n_steps: int = 6, per_step: int = 40) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A synthetic walk: each step an arc, contracting towards a limit cycle."""
+    s = np.linspace(0.0, 1.0, per_step)
+    q, qd, step = [], [], []
+    for k in range(n_steps):
+        a = 1.0 + 0.5 ** k
+        q.append(np.column_stack((0.15 * a * np.cos(np.pi * s), np.pi + 0.3 * a * np.sin(np.pi * s))))
+        qd.append(np.column_stack((a * np.sin(np.pi * s), -a * np.cos(np.pi * s))))
+        step.append(np.full(per_step, k))
+    return np.vstack(q), np.vstack(qd), np.concatenate(step)
+
+
+def test_fixed_point_state_full_and_reduced() -> None:
+    np.testing.assert_array_equal(PF.fixed_point_state(np.array([1.0, 2.0, 3.0, 4.0])), [1, 2, 3, 4])
+    np.testing.assert_array_equal(PF.fixed_point_state(np.array([1.0, 3.0, 4.0])), [1, np.nan, 3, 4])
+    assert np.isnan(PF.fixed_point_state(np.zeros(0))).all()
+
+
+def _legend_texts(fig: Figure) -> list[str]:
+    return [t.get_text() for legend in fig.legends for t in legend.get_texts()]
+
+
+@pytest.mark.parametrize("d", [4, 3])
+def test_plot_phase_planes_synthetic(d: int) -> None:
+    q, qd, step = _spiral()
+    first = np.flatnonzero(np.diff(step)) + 1
+    states = np.column_stack((q[first], qd[first]))
+    x_star = states[-1] if d == 4 else states[-1, [0, 2, 3]]
+    fig = PF.plot_phase_planes(q, qd, states, x_star, step=step, section_label="post-impact states")
+    ax1, ax2 = fig.axes[:2]
+    labels = _legend_texts(fig)
+    assert "initial state" in labels and "fixed point" in labels
+    assert f"post-impact states ({len(states)})" in labels
+    # initial state and (for d == 4) the fixed point are drawn as single markers
+    for ax, j in ((ax1, 0), (ax2, 1)):
+        markers = {line.get_marker(): line.get_xydata()[0] for line in ax.lines if len(line.get_xydata()) == 1}
+        np.testing.assert_allclose(markers["o"], [q[0, j], qd[0, j]])
+        if d == 4 or j == 0:
+            np.testing.assert_allclose(markers["*"], [x_star[j], x_star[2 + j] if d == 4 else x_star[1 + j]])
+    if d == 3:  # q2 of the fixed point is unknown: its qd2 is a horizontal line
+        assert "*" not in {line.get_marker() for line in ax2.lines}
+        assert any(np.allclose(line.get_ydata(), x_star[2]) for line in ax2.lines if line.get_linestyle() == "--")
+    # one polyline per step, impact jumps separate
+    assert len(ax1.collections[0].get_paths()) == step.max() + 1
+    assert len(ax1.collections[1].get_paths()) == step.max()
+
+
+def test_plot_phase_planes_without_step_or_fixed_point() -> None:
+    q, qd, _ = _spiral(2)
+    fig = PF.plot_phase_planes(q, qd, np.zeros((0, 4)), np.full(4, np.nan))
+    assert "fixed point" not in _legend_texts(fig)
+    fig = PF.plot_phase_planes(np.zeros((0, 2)), np.zeros((0, 2)), np.zeros((0, 4)), np.zeros(0))
+    assert isinstance(fig, Figure)
+
+
+def test_plot_convergence_synthetic() -> None:
+    k = np.arange(3, 13)
+    distance = 0.1 * 0.5 ** (k - 3)
+    distance[0] = np.nan      # k0 falls back to the first drawable step
+    distance[5] = 0.0         # masked on the log axis
+    fig = PF.plot_convergence(k, distance, spectral_radius=0.5, fitted_rate=0.49, stable=True)
+    ax = fig.axes[0]
+    assert ax.get_yscale() == "log"
+    data, prediction = ax.lines[0], ax.lines[1]
+    assert np.isnan(data.get_ydata()[[0, 5]]).all()
+    np.testing.assert_allclose(prediction.get_xdata(), k[1:])
+    np.testing.assert_allclose(prediction.get_ydata(), 0.05 * 0.5 ** (k[1:] - 4))
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert any("0.5" in t and "spectral radius" in t for t in labels)
+    assert "fitted rate 0.49" in labels
+    assert "stable" in fig.get_suptitle() and "NOT" not in fig.get_suptitle()
+    fig = PF.plot_convergence(k, distance, spectral_radius=1.3, fitted_rate=math.nan, stable=False)
+    assert "NOT stable" in fig.get_suptitle()
+    assert "fitted rate: n/a" in [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+
+
+def test_plot_convergence_nothing_to_draw() -> None:
+    fig = PF.plot_convergence(np.arange(3), np.array([0.0, np.nan, -1.0]), math.nan, converged=False)
+    assert "no fixed point found" in fig.get_suptitle()
+    assert not fig.axes[0].lines
+
+
+@pytest.fixture(scope="module")
+def short_walk(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A real 3-step walk file."""
+    d = tmp_path_factory.mktemp("short")
+    run = run_simulation(load_experiment(EXPERIMENT), output=d / "short.h5", steps=3)
+    assert run.result.status == "completed"
+    return run.path
+
+
+def _add_synthetic_poincare(src: Path, dst: Path, section: str) -> np.ndarray:
+    """Copy a walk file and add a ``/poincare`` group built from its impacts; returns the fixed point."""
+    shutil.copy(src, dst)
+    with h5py.File(dst, "a") as f:
+        imp = f["simulation/impacts"]
+        states = np.column_stack((imp["q_plus"][()], imp["qd_plus"][()]))
+        x_star = states[-1] if section == "time" else states[-1, [0, 2, 3]]
+        coords = states if section == "time" else states[:, [0, 2, 3]]
+        g = f.create_group("poincare")
+        jac = np.diag(np.linspace(0.6, 0.1, x_star.size))
+        for name, value in {"fixed_point": x_star, "jacobian": jac, "jacobian_small_step": jac,
+                            "eigenvalues": np.linalg.eigvals(jac).astype(np.complex128),
+                            "iterates": np.vstack((states[0, :x_star.size], x_star)),
+                            "residuals": np.array([1e-3, 1e-11])}.items():
+            g[name] = value
+        c = g.create_group("convergence")
+        c["k"] = np.arange(1, len(states) + 1)
+        c["distance"] = np.linalg.norm(coords - x_star, axis=1)  # last one is 0: masked
+        c["states"] = states
+        g.attrs.update(section=section, spectral_radius=0.6, stable=True, converged=True, message="synthetic",
+                       jacobian_agreement=2e-7, fitted_rate=math.nan)
+        if section == "time":
+            g.attrs["phase"] = 0.0
+    return x_star
+
+
+@pytest.mark.parametrize("section", ["post_impact", "time"])
+def test_report_poincare_synthetic(short_walk: Path, tmp_path: Path, section: str) -> None:
+    path = tmp_path / f"poincare_{section}.h5"
+    x_star = _add_synthetic_poincare(short_walk, path, section)
+    data = read_walk(path)
+    assert data.poincare is not None and data.poincare.section == section
+    np.testing.assert_allclose(data.poincare.fixed_point, x_star)
+    assert data.poincare.states.shape == (3, 4)
+    text = "\n".join(summary_lines(data))
+    assert "spectral rad.  0.6" in text and "stable: yes" in text
+    moduli = ", ".join(f"{m:.4g}" for m in np.linspace(0.6, 0.1, x_star.size))
+    assert f"|eigenvalues|  {moduli}" in text
+    assert "time section t = 0 s" in text if section == "time" else "post-impact section" in text
+    written = report_walk(path, out_dir=tmp_path / "fig")
+    assert set(written) == _expected(path, tmp_path / "fig", FIGURES + POINCARE_FIGURES)
+    for p in written:
+        if p.suffix == ".png":
+            _check_png(p)
+
+
+def test_report_without_poincare_has_no_poincare_figures(short_walk: Path, tmp_path: Path) -> None:
+    assert read_walk(short_walk).poincare is None
+    assert set(report_walk(short_walk, out_dir=tmp_path)) == _expected(short_walk, tmp_path)
+
+
+def test_report_poincare_real(tmp_path: Path) -> None:
+    run_poincare = getattr(walkctl.experiment, "run_poincare", None)
+    if run_poincare is None:
+        pytest.skip("walkctl.experiment.run_poincare does not exist yet")
+    if not MULTI_STEP_EXPERIMENT.is_file():
+        pytest.skip(f"{MULTI_STEP_EXPERIMENT.name} does not exist yet")
+    path = tmp_path / "poincare.h5"
+    run_poincare(load_experiment(MULTI_STEP_EXPERIMENT), output=path, steps=20)
+    data = read_walk(path)
+    assert data.poincare is not None
+    assert data.poincare.states.shape[1] == 4
+    assert data.poincare.fixed_point.size in (3, 4)
+    assert f"first {STICK_MAX_STEPS} of" in stick_figures_figure(data).axes[0].get_title()
+    written = report_walk(path, out_dir=tmp_path / "fig")
+    assert set(written) == _expected(path, tmp_path / "fig", FIGURES + POINCARE_FIGURES)
+    for p in written:
+        if p.suffix == ".png":
+            _check_png(p)
+
+
+# --------------------------------------------------------------------------- comparison
+
+
+def test_report_comparison(walks: dict[str, Path], short_walk: Path, tmp_path: Path) -> None:
+    paths = [short_walk, walks["fell"], walks["no_impact"]]
+    out = tmp_path / "cmp" / "comparison"
+    written = report_comparison(paths, out)
+    assert list(written) == [out.with_name(f"comparison.{ext}") for ext in ("png", "pdf", "txt")]
+    _check_png(written[0])
+    assert written[1].read_bytes()[:5] == b"%PDF-"
+    table = written.table
+    assert written[2].read_text().splitlines() == table
+    assert "[1] acrobot_pseudo_passive (pseudo_passive) [short]: completed, 3 steps" in table[2]
+    assert ": fell, " in table[3] and ": no_impact, 0 steps" in table[4]
+    rows = [line.split() for line in table[7:]]
+    assert [r[0] for r in rows] == ["1", "2", "3"]
+    norms = np.linalg.norm(read_walk(short_walk).analysis["xi_error_after_impact"], axis=1)
+    np.testing.assert_allclose([float(r[1]) for r in rows], norms, rtol=1e-4)
+    assert rows[1][2] == "-" and all(r[3] == "-" for r in rows)
+    with pytest.raises(ValueError):
+        report_comparison([], out)
