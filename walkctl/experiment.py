@@ -66,10 +66,10 @@ def build_plant(loaded: LoadedExperiment, robot: Any) -> Any:
     if not mismatch:
         return robot
     cfg = loaded.config.robot
-    unknown = sorted(set(mismatch) - set(cfg.model_fields) - {"kind"}) + (["kind"] if "kind" in mismatch else [])
+    unknown = sorted(set(mismatch) - set(type(cfg).model_fields) - {"kind"}) + (["kind"] if "kind" in mismatch else [])
     if unknown:
         raise ConfigError(f"{loaded.source}: field 'plant' names {', '.join(unknown)}, which the {cfg.kind} robot does "
-                          f"not have or which cannot differ; accepted: {', '.join(f for f in cfg.model_fields if f != 'kind')}.")
+                          f"not have or which cannot differ; accepted: {', '.join(f for f in type(cfg).model_fields if f != 'kind')}.")
     return registry.make("robot", cfg.kind, **{**plugin_params(cfg), **mismatch})
 
 
@@ -287,32 +287,12 @@ def run_poincare(loaded: LoadedExperiment, *, section: str | None = None, worker
     The long walk starts at the experiment's initial state; its distance to the
     fixed point on the section, step by step, is stored with the fitted rate.
     """
-    from .analysis.poincare import (Evaluator, PostImpactSection, ReturnMap, TimeSection, convergence_rate,
-                                    find_fixed_point)
+    from .analysis.poincare import TimeSection, convergence_rate
 
     cfg = loaded.config.poincare
     built = build(loaded, reference_file)
-    period = built.reference.period
-    kind = section or cfg.section
-    sec = TimeSection(cfg.phase * period) if kind == "time" else PostImpactSection()
-    base = simulation_options(loaded, period)
-    opts = SimulationOptions(**{**base.__dict__, "rtol": cfg.rtol, "atol": cfg.atol})
-    lin = _linearization_for(loaded, built.robot)
-    rmap = ReturnMap(built.plant, built.controller, built.saturation, opts, sec, lin)
-    if cfg.guess is not None:
-        if len(cfg.guess) != rmap.dim:
-            raise ConfigError(f"{loaded.source}: field 'poincare.guess' has {len(cfg.guess)} values; the {kind} "
-                              f"section needs {rmap.dim}.")
-        guess = np.array(cfg.guess, dtype=float)
-    elif isinstance(sec, TimeSection):
-        guess = built.reference.state(sec.phase)
-    else:
-        q0, qd0 = initial_state(loaded, built.reference)
-        guess = rmap.from_state(np.concatenate((q0, qd0)))
-    with Evaluator(rmap, workers or cfg.workers) as ev:
-        result = find_fixed_point(ev, guess, tol=cfg.tolerance, max_iter=cfg.max_iterations, h=cfg.step,
-                                  h_check=cfg.check_step)
-
+    result, rmap, sec, opts, lin = poincare_analysis(loaded, built, section=section, workers=workers)
+    base = simulation_options(loaded, built.reference.period)
     n_steps = cfg.steps if steps is None else steps
     q0, qd0 = initial_state(loaded, built.reference)
     walk_opts = SimulationOptions(**{**base.__dict__, "steps": max(n_steps, 1)})  # the walk uses simulation tolerances
@@ -333,6 +313,38 @@ def run_poincare(loaded: LoadedExperiment, *, section: str | None = None, worker
         path = path.with_name(path.stem + "_poincare.h5")
     _write_poincare(path, loaded, built, walk, result, sec, states, distances, rate)
     return PoincareRun(built, result, walk, distances, rate, path)
+
+
+def poincare_analysis(loaded: LoadedExperiment, built: Built, *, section: str | None = None,
+                      workers: int | None = None) -> tuple[Any, Any, Any, SimulationOptions, Any]:
+    """Fixed point and Jacobian of the return map of a built experiment.
+
+    Returns ``(result, return_map, section, options, linearization)``.
+    """
+    from .analysis.poincare import Evaluator, ReturnMap, TimeSection, PostImpactSection, find_fixed_point
+
+    cfg = loaded.config.poincare
+    period = built.reference.period
+    kind = section or cfg.section
+    sec = TimeSection(cfg.phase * period) if kind == "time" else PostImpactSection()
+    base = simulation_options(loaded, period)
+    opts = SimulationOptions(**{**base.__dict__, "rtol": cfg.rtol, "atol": cfg.atol})
+    lin = _linearization_for(loaded, built.robot)
+    rmap = ReturnMap(built.plant, built.controller, built.saturation, opts, sec, lin)
+    if cfg.guess is not None:
+        if len(cfg.guess) != rmap.dim:
+            raise ConfigError(f"{loaded.source}: field 'poincare.guess' has {len(cfg.guess)} values; the {kind} "
+                              f"section needs {rmap.dim}.")
+        guess = np.array(cfg.guess, dtype=float)
+    elif isinstance(sec, TimeSection):
+        guess = built.reference.state(sec.phase)
+    else:
+        q0, qd0 = initial_state(loaded, built.reference)
+        guess = rmap.from_state(np.concatenate((q0, qd0)))
+    with Evaluator(rmap, workers or cfg.workers) as ev:
+        result = find_fixed_point(ev, guess, tol=cfg.tolerance, max_iter=cfg.max_iterations, h=cfg.step,
+                                  h_check=cfg.check_step)
+    return result, rmap, sec, opts, lin
 
 
 def _write_poincare(path: Path, loaded: LoadedExperiment, built: Built, walk: WalkResult, result: Any, sec: Any,

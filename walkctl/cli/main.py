@@ -151,14 +151,66 @@ def poincare(
 
 @app.command()
 @handled
-def report(result: Path = typer.Argument(..., help="Result HDF5 file written by 'walkctl simulate'.")) -> None:
-    """Draw the figures of a walk (PNG and PDF next to the result file)."""
-    from ..report import report_walk
+def sweep(
+    sweep_file: Path = typer.Argument(..., help="Sweep YAML file (base experiment + axes)."),
+    resume: bool = typer.Option(False, "--resume", help="Continue an interrupted sweep: run only what is missing."),
+    fresh: bool = typer.Option(False, "--fresh", help="Discard the runs of an interrupted sweep and start again."),
+    dask: Optional[str] = typer.Option(None, "--dask", help="'local': run on a Dask LocalCluster."),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Address of a Dask scheduler, tcp://HOST:PORT."),
+    workers: Optional[int] = typer.Option(None, "--workers", min=1, help="Worker processes (default: all cores)."),
+    limit: Optional[int] = typer.Option(None, "--limit", min=1, help="Only the first N runs (a shortened sweep)."),
+    output: Optional[Path] = typer.Option(None, "--output", "-o", help="Result file (default: the sweep's output)."),
+    figures: bool = typer.Option(True, "--figures/--no-figures", help="Draw the sweep's report figures."),
+) -> None:
+    """Run a grid or Monte Carlo study; exit 0 if every run walked, 3 if some fell or failed."""
+    from ..sweep import load_sweep, run_sweep
 
-    if not result.is_file():
-        raise ResultFileError(f"{result}: no such result file. Run 'walkctl simulate' first.")
-    for p in report_walk(result):
-        typer.echo(f"wrote {p}")
+    if dask is not None and dask != "local":
+        raise ConfigError(f"--dask {dask!r}: the accepted value is 'local'; use --scheduler tcp://HOST:PORT for a "
+                          f"running cluster.")
+    if resume and fresh:
+        raise ConfigError("--resume and --fresh exclude each other.")
+    target = scheduler or dask
+    outcome = run_sweep(load_sweep(sweep_file), output=output, resume=resume, fresh=fresh, scheduler=target,
+                        workers=workers, limit=limit)
+    typer.echo(f"{outcome.total} runs ({outcome.ran} run now): "
+               + ", ".join(f"{v} {k}" for k, v in sorted(outcome.counts.items())))
+    typer.echo(f"wrote {outcome.path}")
+    if outcome.interrupted:
+        typer.echo(f"{outcome.interrupted}; continue with: walkctl sweep {sweep_file} --resume", err=True)
+        raise typer.Exit(exit_codes.INTERRUPTED)
+    if figures:
+        from ..report import report_sweep
+
+        for p in report_sweep(outcome.path):
+            typer.echo(f"wrote {p}")
+    if not outcome.all_walked:
+        raise typer.Exit(exit_codes.FELL)
+
+
+@app.command()
+@handled
+def report(
+    results: list[Path] = typer.Argument(..., help="Result HDF5 files (walks, Poincaré results or sweeps)."),
+    compare: Optional[Path] = typer.Option(None, "--compare", help="With several walks: path (no suffix) of the "
+                                           "comparison figure and table; default: <first>_comparison."),
+) -> None:
+    """Draw the figures of results (PNG and PDF next to each file); several walks are also compared."""
+    from ..report import report_any, report_comparison
+
+    for result in results:
+        if not result.is_file():
+            raise ResultFileError(f"{result}: no such result file. Run 'walkctl simulate' first.")
+    for result in results:
+        for p in report_any(result):
+            typer.echo(f"wrote {p}")
+    if len(results) > 1:
+        out = compare or results[0].with_name(results[0].stem + "_comparison")
+        files = report_comparison(results, out)
+        for line in getattr(files, "table", []):
+            typer.echo(line)
+        for p in files:
+            typer.echo(f"wrote {p}")
 
 
 @app.command("list")

@@ -1,0 +1,134 @@
+"""``walkctl sweep``: expansion, determinism, Dask against the local pool, failures, kill and resume."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+import pytest
+
+from walkctl.exceptions import ConfigError
+from walkctl.sweep import load_sweep, run_sweep
+from walkctl.sweep.store import journal_path
+
+from .conftest import ROOT
+
+BASE = ROOT / "experiments" / "acrobot_multi_step.yaml"
+
+
+def _sweep_file(tmp_path, axes: str, steps: int = 2, name: str = "s", extra: str = "") -> object:
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(f"name: {name}\nbase: {BASE}\noverrides: ['simulation.steps={steps}']\nseed: 7\n{extra}"
+                    f"axes:\n{axes}\nmetrics: [steps_walked, walked, peak_torque, rms_tracking_error]\n")
+    return path
+
+
+MC_AXIS = "  - {path: plant.leg_mass, distribution: uniform, low: 4.5, high: 5.5, samples: 4}\n"
+
+
+def _results(path):
+    with h5py.File(path) as f:
+        return f["runs/metrics"][()], [s.decode() if isinstance(s, bytes) else s for s in f["runs/status"][()]]
+
+
+def test_expansion_is_deterministic_and_combines(tmp_path):
+    a = load_sweep(_sweep_file(tmp_path, MC_AXIS + "  - {path: controller.theta, values: [5, 10]}\n"))
+    b = load_sweep(_sweep_file(tmp_path, MC_AXIS + "  - {path: controller.theta, values: [5, 10]}\n"))
+    assert a.runs() == b.runs() and len(a.runs()) == 8
+    masses = [r[0] for r in a.runs()]
+    assert all(4.5 <= m <= 5.5 for m in masses)
+    z = load_sweep(_sweep_file(tmp_path, MC_AXIS + "  - {path: controller.theta, grid: {start: 5, stop: 20, num: 4}}\n",
+                               extra="combine: zip\n"))
+    assert len(z.runs()) == 4
+    with pytest.raises(ConfigError, match="equal length"):
+        load_sweep(_sweep_file(tmp_path, MC_AXIS + "  - {path: controller.theta, values: [5, 10]}\n",
+                               extra="combine: zip\n"))
+
+
+def test_one_and_two_local_workers_give_identical_results(tmp_path):
+    sweep = load_sweep(_sweep_file(tmp_path, MC_AXIS))
+    one = run_sweep(sweep, output=tmp_path / "one.h5", workers=1, progress=False)
+    two = run_sweep(sweep, output=tmp_path / "two.h5", workers=2, progress=False)
+    m1, s1 = _results(one.path)
+    m2, s2 = _results(two.path)
+    assert s1 == s2
+    np.testing.assert_array_equal(m1, m2)  # bit for bit, whatever the order of completion
+    assert not journal_path(one.path).exists()  # a complete sweep leaves only its HDF5 file
+
+
+def test_dask_local_cluster_matches_local_pool(tmp_path):
+    pytest.importorskip("dask.distributed")
+    sweep = load_sweep(_sweep_file(tmp_path, MC_AXIS))
+    local = run_sweep(sweep, output=tmp_path / "local.h5", workers=2, progress=False)
+    cluster = run_sweep(sweep, output=tmp_path / "dask.h5", scheduler="local", workers=2, progress=False)
+    ml, sl = _results(local.path)
+    md, sd = _results(cluster.path)
+    assert sl == sd
+    np.testing.assert_array_equal(ml, md)
+
+
+def test_failures_stay_per_run(tmp_path):
+    sweep = load_sweep(_sweep_file(tmp_path, "  - {path: controller.theta, values: [10, -1, 10]}\n"))
+    out = run_sweep(sweep, output=tmp_path / "f.h5", workers=1, progress=False)
+    metrics, status = _results(out.path)
+    assert status == ["completed", "error", "completed"]
+    assert np.isnan(metrics[1]).all() and np.isfinite(metrics[0]).all()
+    assert not out.all_walked and out.complete
+    with h5py.File(out.path) as f:
+        assert "controller.theta" in f["runs/message"][1].decode()
+
+
+def _journal_records(path) -> int:
+    try:
+        return max(0, len(path.read_text().splitlines()) - 1)
+    except FileNotFoundError:
+        return 0
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGKILL])
+def test_killed_sweep_resumes_to_the_same_result(tmp_path, sig):
+    axes = "  - {path: plant.leg_mass, distribution: uniform, low: 4.5, high: 5.5, samples: 10}\n"
+    sweep_file = _sweep_file(tmp_path, axes, steps=4)
+    out = tmp_path / "k.h5"
+    journal = journal_path(out)
+    cmd = [sys.executable, "-m", "walkctl.cli", "sweep", str(sweep_file), "-o", str(out), "--workers", "2",
+           "--no-figures"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
+    deadline = time.time() + 120
+    while _journal_records(journal) < 3 and time.time() < deadline and proc.poll() is None:
+        time.sleep(0.05)
+    if sig == signal.SIGKILL:
+        os.killpg(proc.pid, sig)  # the whole process group: parent and workers die at once
+    else:
+        proc.send_signal(sig)
+    proc.wait(timeout=60)
+    done_before = _journal_records(journal)
+    assert 3 <= done_before < 10, "the sweep was not interrupted in the middle"
+    if sig == signal.SIGTERM:
+        assert proc.returncode == 130
+        assert out.exists()  # partial results written on a graceful stop
+    resumed = subprocess.run(cmd + ["--resume"], capture_output=True, text=True, timeout=300)
+    assert resumed.returncode == 0, resumed.stderr
+    assert f"{10 - done_before} run now" in resumed.stdout or "run now" in resumed.stdout
+    reference = run_sweep(load_sweep(sweep_file), output=tmp_path / "ref.h5", workers=1, progress=False)
+    m_res, s_res = _results(out)
+    m_ref, s_ref = _results(reference.path)
+    assert s_res == s_ref
+    np.testing.assert_array_equal(m_res, m_ref)
+
+
+def test_resume_refuses_a_changed_sweep(tmp_path):
+    sweep_file = _sweep_file(tmp_path, MC_AXIS)
+    out = tmp_path / "c.h5"
+    journal = journal_path(out)
+    journal.write_text(json.dumps({"fingerprint": "something else"}) + "\n")
+    with pytest.raises(ConfigError, match="changed"):
+        run_sweep(load_sweep(sweep_file), output=out, resume=True, progress=False)
+    with pytest.raises(ConfigError, match="--resume"):
+        run_sweep(load_sweep(sweep_file), output=out, progress=False)

@@ -1,0 +1,53 @@
+"""Figures of merit of one walk, as used by ``walkctl sweep``."""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Callable
+
+import numpy as np
+
+from ..simulation import WalkResult
+
+#: metric name -> one-line description with units
+METRICS: dict[str, str] = {
+    "steps_walked": "impacts before the walk ended (up to simulation.steps)",
+    "walked": "1 if every step was walked, else 0",
+    "spectral_radius": "largest |eigenvalue| of the Poincare map at its fixed point (time section t = T/2)",
+    "peak_torque": "largest |applied torque| [N m]",
+    "rms_torque": "RMS applied torque over the walk [N m]",
+    "rms_tracking_error": "RMS of ||q - q_ref(t_step)|| over the walk [rad]",
+    "min_clearance": "lowest swing-foot height away from lift-off and touch-down [m]",
+    "estimation_error": "RMS observer estimation error [rad, rad/s]; NaN without an observer in the loop",
+    "cost_of_transport": "positive mechanical work / (total weight x distance walked) [1]",
+}
+
+
+def _rms(a: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(np.square(a)))) if a.size else math.nan
+
+
+def walk_metrics(built: Any, result: WalkResult, clearance: np.ndarray) -> dict[str, float]:
+    """Every metric of :data:`METRICS` except ``spectral_radius``."""
+    ref = built.reference
+    plant = built.plant
+    tau = result.tau
+    q_ref = ref.q(np.minimum(result.t_step, ref.t_max)) if len(result.t) else np.zeros((0, 2))
+    dt = np.diff(result.t, prepend=result.t[:1]) if len(result.t) else np.zeros(0)
+    actuated = result.qd[:, 1:] if result.qd.size else np.zeros((0, 1))
+    work = float(np.sum(np.clip(np.sum(tau * actuated, axis=1), 0, None) * dt)) if tau.size else 0.0
+    distance = float(sum(plant.swing_foot_forward(q) for q in result.impacts.q_minus))
+    weight = plant.params.total_mass * plant.params.g
+    return {
+        "steps_walked": float(result.steps_completed),
+        "walked": float(result.success),
+        "peak_torque": float(np.max(np.abs(tau))) if tau.size else math.nan,
+        "rms_torque": _rms(tau),
+        "rms_tracking_error": _rms(np.linalg.norm(result.q - q_ref, axis=1)) if len(result.t) else math.nan,
+        "min_clearance": float(np.nanmin(clearance)) if np.isfinite(clearance).any() else math.nan,
+        "estimation_error": math.nan,
+        "cost_of_transport": work / (weight * distance) if distance > 0 else math.nan,
+    }
+
+
+MetricFn = Callable[..., float]

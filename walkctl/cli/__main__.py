@@ -1,0 +1,5 @@
+"""``python -m walkctl.cli``: the same as the ``walkctl`` command."""
+
+from .main import main
+
+main()

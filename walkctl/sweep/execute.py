@@ -1,0 +1,60 @@
+"""Running the cases of a sweep: a local process pool by default, Dask on request.
+
+Both executors yield :class:`RunRecord` objects as runs finish; the order does
+not matter because every record carries its index and every run is a pure
+function of its case.
+"""
+
+from __future__ import annotations
+
+import os
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from typing import Iterator, Sequence
+
+from .runner import RunCase, RunRecord, run_case
+
+
+def local_records(cases: Sequence[RunCase], workers: int | None = None) -> Iterator[RunRecord]:
+    """Run ``cases`` in a pool of ``workers`` processes (default: all cores); 1 runs in this process."""
+    workers = workers or os.cpu_count() or 1
+    if workers == 1:
+        for case in cases:
+            yield run_case(case)
+        return
+    pool = ProcessPoolExecutor(max_workers=workers)
+    try:
+        futures = [pool.submit(run_case, c) for c in cases]
+        for fut in as_completed(futures):
+            yield fut.result()
+    finally:
+        pool.shutdown(wait=False, cancel_futures=True)
+
+
+def dask_records(cases: Sequence[RunCase], scheduler: str, workers: int | None = None) -> Iterator[RunRecord]:
+    """Run ``cases`` on a Dask cluster: ``scheduler`` is ``tcp://host:port`` or ``local``.
+
+    ``local`` starts a ``LocalCluster`` of ``workers`` single-threaded processes.
+    Requires the optional dependency ``dask[distributed]`` (``pip install walkctl[dask]``).
+    """
+    try:
+        from dask.distributed import Client, LocalCluster
+        from dask.distributed import as_completed as dask_as_completed
+    except ImportError as exc:  # pragma: no cover - depends on the environment
+        from ..exceptions import ConfigError
+
+        raise ConfigError("the Dask executor needs dask[distributed]: pip install 'walkctl[dask]'") from exc
+    cluster = None
+    if scheduler == "local":
+        cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
+                               dashboard_address=None)
+        client = Client(cluster)
+    else:
+        client = Client(scheduler)
+    try:
+        futures = client.map(run_case, list(cases), pure=False)
+        for fut in dask_as_completed(futures):
+            yield fut.result()
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()

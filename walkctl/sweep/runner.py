@@ -1,0 +1,80 @@
+"""One run of a sweep: a pure function of its case, so any worker anywhere gives the same record."""
+
+from __future__ import annotations
+
+import math
+import time
+import traceback
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..analysis.metrics import walk_metrics
+from ..exceptions import WalkctlError
+from ..io.experiment import load_experiment
+
+
+@dataclass(frozen=True)
+class RunCase:
+    """What a worker needs: the base experiment, the run's overrides and the wanted metrics."""
+
+    index: int
+    base_path: str
+    overrides: tuple[str, ...]
+    metrics: tuple[str, ...]
+    keep_trajectory: bool = False
+
+
+@dataclass
+class RunRecord:
+    """Outcome of one run; ``status`` is the walk's status, or ``error`` if the run raised."""
+
+    index: int
+    status: str
+    message: str
+    metrics: dict[str, float]
+    wall_time: float
+    trajectory: dict[str, Any] | None = field(default=None)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"index": self.index, "status": self.status, "message": self.message,
+                "metrics": {k: (None if not math.isfinite(v) else v) for k, v in self.metrics.items()},
+                "wall_time": self.wall_time}
+
+    @classmethod
+    def from_json(cls, d: dict[str, Any]) -> "RunRecord":
+        return cls(d["index"], d["status"], d["message"],
+                   {k: (math.nan if v is None else float(v)) for k, v in d["metrics"].items()}, d["wall_time"])
+
+
+def run_case(case: RunCase) -> RunRecord:
+    """Simulate one case and compute its metrics; never raises for a bad run."""
+    from ..experiment import (build, initial_state, poincare_analysis, push_events, simulation_options, start_time,
+                              swing_foot_clearance, _linearization_for)
+    from ..simulation import simulate_walk
+
+    t0 = time.perf_counter()
+    nan = {m: math.nan for m in case.metrics}
+    try:
+        loaded = load_experiment(case.base_path, list(case.overrides))
+        built = build(loaded)
+        q0, qd0 = initial_state(loaded, built.reference)
+        opts = simulation_options(loaded, built.reference.period)
+        lin = _linearization_for(loaded, built.robot)
+        res = simulate_walk(built.plant, built.controller, built.saturation, q0, qd0, opts, lin,
+                            t_start=start_time(loaded, built.reference), pushes=push_events(loaded, built.reference))
+        values = walk_metrics(built, res, swing_foot_clearance(built.plant, res, built.reference.period))
+        if "spectral_radius" in case.metrics:
+            pr = poincare_analysis(loaded, built, workers=1)[0]
+            values["spectral_radius"] = pr.spectral_radius if pr.converged else math.nan
+        traj = None
+        if case.keep_trajectory:
+            traj = {"t": res.t, "q": res.q, "qd": res.qd, "tau": res.tau, "step": res.step}
+        return RunRecord(case.index, res.status, res.message, {m: float(values[m]) for m in case.metrics},
+                         time.perf_counter() - t0, traj)
+    except (WalkctlError, ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
+        return RunRecord(case.index, "error", f"{type(exc).__name__}: {exc}", nan, time.perf_counter() - t0)
+    except Exception as exc:  # noqa: BLE001 - a failing run must not stop the sweep; the trace is kept
+        tb = traceback.format_exc(limit=3)
+        return RunRecord(case.index, "error", f"{type(exc).__name__}: {exc}\n{tb}", nan, time.perf_counter() - t0)
