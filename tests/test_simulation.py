@@ -84,3 +84,43 @@ def test_guard_is_a_frozen_dataclass(robot):
     assert g.terminal and g.direction == -1.0
     with pytest.raises(AttributeError):
         g.min_forward = 0.5  # type: ignore[misc]
+
+
+def test_push_changes_angular_momentum_by_the_impulse_moment(robot, rng):
+    from walkctl.simulation import PushEvent
+
+    for _ in range(5):
+        q = np.array([rng.uniform(-0.3, 0.3), np.pi + rng.uniform(-0.5, 0.5)])
+        qd = rng.uniform(-1, 1, size=2)
+        impulse = rng.uniform(-3, 3, size=2)
+        x_new = PushEvent(0, 0.1, tuple(impulse)).apply(robot, np.concatenate((q, qd)))
+        before = robot.chain.angular_momentum(q, qd, about=np.zeros(2))
+        after = robot.chain.angular_momentum(q, x_new[2:], about=np.zeros(2))
+        hip = robot.joint_positions(q)[1]
+        assert after - before == pytest.approx(hip[0] * impulse[1] - hip[1] * impulse[0], rel=1e-10, abs=1e-12)
+        np.testing.assert_array_equal(x_new[:2], q)  # positions do not jump
+
+
+def test_push_is_applied_during_its_step(robot, reference):
+    from walkctl.simulation import PushEvent
+
+    ctrl = AnalyticalController(robot, reference, gains=THESIS_GAINS, theta=10.0)
+    q0, qd0 = reference.initial_state()
+    opts = SimulationOptions(steps=2, max_step_duration=1.4)
+    calm = simulate_walk(robot, ctrl, NoSaturation(), q0, qd0, opts)
+    pushed = simulate_walk(robot, ctrl, NoSaturation(), q0, qd0, opts, pushes=(PushEvent(1, 0.3, (0.2, 0.0)),))
+    assert pushed.success, pushed.message
+    assert calm.impacts.t[0] == pytest.approx(pushed.impacts.t[0], abs=1e-12)  # step 0 untouched
+    assert abs(calm.impacts.t[1] - pushed.impacts.t[1]) > 1e-4
+
+
+def test_model_mismatch_builds_a_different_plant():
+    from walkctl.experiment import build
+    from walkctl.io.experiment import load_experiment
+
+    from .conftest import ROOT
+
+    loaded = load_experiment(ROOT / "experiments" / "acrobot_multi_step.yaml", ["plant={leg_mass: 5.5}"])
+    built = build(loaded)
+    assert built.plant.params.m1 == 5.5 and built.robot.params.m1 == 5.0
+    assert built.controller.robot is built.robot
