@@ -112,6 +112,20 @@ class AnalyticalConfig(Strict):
     theta: float = quantity(20.0, "1/s", "section 5.3 example", "amplifying parameter Theta", gt=0, le=1e4)
 
 
+class LMIConfig(Strict):
+    """LMI design of section 5.2: quadratic stability over a polytope containing mu(t)."""
+
+    kind: Literal["lmi"] = "lmi"
+    polytope: Literal["box", "prism"] = Field("prism", description="box: 8 vertices from the bounds of mu "
+                                              "(Fig. 5.1a); prism: convex hull of the samples of mu (Fig. 5.1b)")
+    decay_rate: float = quantity(1.0, "1/s", "project choice (section 5.2 has none)",
+                                 "guaranteed decay rate lambda of the Lyapunov function", ge=0, le=100)
+    gain_bound: float | None = Field(None, gt=0, description="bound on ||K||; null minimises ||K||")
+    margin: float = Field(1e-3, gt=0, le=1, description="epsilon replacing the strict inequalities (5.11)-(5.12)")
+    solver: Literal["CLARABEL", "SCS"] = Field("CLARABEL", description="cvxpy SDP solver (both install from pip)")
+    gain: tuple[float, float, float, float] | None = Field(None, description="use this K instead of solving")
+
+
 class PassiveConfig(Strict):
     """Zero hip torque: a passive walker."""
 

@@ -31,3 +31,7 @@ class TuningError(WalkctlError, RuntimeError):
 
 class ResultFileError(WalkctlError, OSError):
     """A result file is missing, unreadable or lacks the expected groups."""
+
+
+class DesignError(WalkctlError, ValueError):
+    """A controller design has no solution (an infeasible LMI, a violated theorem condition, ...)."""

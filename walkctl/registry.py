@@ -179,6 +179,7 @@ def _register_builtins() -> None:
       config="walkctl.config:MultiStepConfig")
     r("controller", "analytical", "walkctl.controllers.analytical:AnalyticalController",
       config="walkctl.config:AnalyticalConfig")
+    r("controller", "lmi", "walkctl.controllers.lmi:LMIController", config="walkctl.config:LMIConfig")
     r("controller", "passive", "walkctl.controllers.passive:PassiveController", config="walkctl.config:PassiveConfig")
     r("observer", "none", "walkctl.observers.none:NoObserver", config="walkctl.config:NoObserverConfig")
     r("saturation", "none", "walkctl.controllers.saturation:NoSaturation", config="walkctl.config:NoSaturationConfig")

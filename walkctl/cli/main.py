@@ -100,7 +100,9 @@ def tune_trajectory(
 
     run = tune(_load(experiment, overrides), output)
     d = run.reference.describe()
-    for key in ("kind", "step_length", "step_time", "xi2_0", "xi2_bracket", "q0", "qd0", "xi0", "w_coeffs",
+    a, b = d["w_coeffs"]
+    d = {**d, "a": a, "b": b}
+    for key in ("kind", "step_length", "step_time", "xi2_0", "xi2_bracket", "a", "b", "q0", "qd0", "xi0",
                 "landing_error", "t_max"):
         if key in d:
             typer.echo(f"{key:>14}: {d[key]}")

@@ -26,6 +26,7 @@ q only.
 from __future__ import annotations
 
 import math
+from typing import Any, Callable
 
 import numpy as np
 
@@ -127,29 +128,8 @@ class AcrobotLinearization:
 
     def _xi_alpha_beta(self, q1: float, q2: float, qd1: float, qd2: float) -> tuple[float, ...]:
         """(xi1, xi2, xi3, xi4, alpha, beta, d11) in one pass; the controllers' hot path."""
-        t1, t2, t3, t4, t5 = self._t
-        g = self._g
-        c2, s2 = math.cos(q2), math.sin(q2)
-        s1, c1 = math.sin(q1), math.cos(q1)
-        s12, c12 = math.sin(q1 + q2), math.cos(q1 + q2)
-        d11 = t1 + t2 + 2 * t3 * c2
-        d12 = t2 + t3 * c2
-        ds1 = g * (t4 * c1 + t5 * c12)
-        ds2 = g * t5 * c12
-        xi1 = q1 + self.gamma(q2)
-        xi2 = d11 * qd1 + d12 * qd2
-        xi3 = g * (t4 * s1 + t5 * s12)
-        xi4 = ds1 * qd1 + ds2 * qd2
-        det = d11 * t2 - d12 * d12
-        h1 = -t3 * s2 * (2 * qd1 * qd2 + qd2 * qd2) - g * (t4 * s1 + t5 * s12)
-        h2 = t3 * s2 * qd1 * qd1 - g * t5 * s12
-        # D^{-1} rows applied to -h and to B = (0, 1)
-        a1 = (-t2 * h1 + d12 * h2) / det
-        a2 = (-d11 * h2 + d12 * h1) / det
-        alpha = (ds2 * d11 - ds1 * d12) / det
-        hess = -g * (t4 * s1 + t5 * s12) * qd1 * qd1 - g * t5 * s12 * (2 * qd1 * qd2 + qd2 * qd2)
-        beta = hess + ds1 * a1 + ds2 * a2
-        return xi1, xi2, xi3, xi4, alpha, beta, d11
+        xi2, xi3, xi4, alpha, beta, d11 = xi_alpha_beta_terms(self._t, self._g, q1, q2, qd1, qd2)
+        return q1 + self.gamma(q2), xi2, xi3, xi4, alpha, beta, d11
 
     def check_regular(self, q: Array) -> None:
         """Raise :class:`SingularityError` on (or near) the singular set."""
@@ -197,19 +177,50 @@ class AcrobotLinearization:
 
         with the second row of :math:`\\Phi_1^{-1}` giving dq2/d(xi1, xi3).
         """
-        t1, t2, t3, t4, t5 = self._t
-        g = self._g
-        c2, s2 = math.cos(q[1]), math.sin(q[1])
-        c1, c12 = math.cos(q[0]), math.cos(q[0] + q[1])
-        d11 = t1 + t2 + 2 * t3 * c2
-        d12 = t2 + t3 * c2
-        ds1 = g * (t4 * c1 + t5 * c12)
-        ds2 = g * t5 * c12
-        det1 = ds2 - ds1 * d12 / d11
-        dinv = 2 * t3 * s2 / (d11 * d11)
-        return dinv * (-ds1 / det1), 1.0 / d11, dinv / det1
+        return mu_factor_terms(self._t, self._g, q[0], q[1])
 
 
 def g_scale(t4: float, t5: float, g: float) -> float:
     """Magnitude of the gravity row of Phi_2, used to normalise det(Phi_2)."""
     return g * (abs(t4) + abs(t5))
+
+
+def xi_alpha_beta_terms(theta: tuple[float, ...], g: float, q1: Any, q2: Any, qd1: Any, qd2: Any,
+                        sin: Callable[[Any], Any] = math.sin, cos: Callable[[Any], Any] = math.cos) -> tuple[Any, ...]:
+    """(xi2, xi3, xi4, alpha, beta, d11) for floats or jets (pass the jet sin/cos)."""
+    t1, t2, t3, t4, t5 = theta
+    c2, s2 = cos(q2), sin(q2)
+    s1, c1 = sin(q1), cos(q1)
+    s12, c12 = sin(q1 + q2), cos(q1 + q2)
+    d11 = t1 + t2 + 2 * t3 * c2
+    d12 = t2 + t3 * c2
+    ds1 = g * (t4 * c1 + t5 * c12)
+    ds2 = g * t5 * c12
+    xi2 = d11 * qd1 + d12 * qd2
+    xi3 = g * (t4 * s1 + t5 * s12)
+    xi4 = ds1 * qd1 + ds2 * qd2
+    det = d11 * t2 - d12 * d12
+    h1 = -t3 * s2 * (2 * qd1 * qd2 + qd2 * qd2) - g * (t4 * s1 + t5 * s12)
+    h2 = t3 * s2 * qd1 * qd1 - g * t5 * s12
+    # D^{-1} rows applied to -h and to B = (0, 1)
+    a1 = (-t2 * h1 + d12 * h2) / det
+    a2 = (-d11 * h2 + d12 * h1) / det
+    alpha = (ds2 * d11 - ds1 * d12) / det
+    hess = -g * (t4 * s1 + t5 * s12) * qd1 * qd1 - g * t5 * s12 * (2 * qd1 * qd2 + qd2 * qd2)
+    beta = hess + ds1 * a1 + ds2 * a2
+    return xi2, xi3, xi4, alpha, beta, d11
+
+
+def mu_factor_terms(theta: tuple[float, ...], g: float, q1: Any, q2: Any,
+                    sin: Callable[[Any], Any] = math.sin, cos: Callable[[Any], Any] = math.cos) -> tuple[Any, Any, Any]:
+    """(psi1, psi2, psi3) of (5.46): mu1 = xi2 psi1, mu2 = psi2, mu3 = xi2 psi3; floats or jets."""
+    t1, t2, t3, t4, t5 = theta
+    c2, s2 = cos(q2), sin(q2)
+    c1, c12 = cos(q1), cos(q1 + q2)
+    d11 = t1 + t2 + 2 * t3 * c2
+    d12 = t2 + t3 * c2
+    ds1 = g * (t4 * c1 + t5 * c12)
+    ds2 = g * t5 * c12
+    det1 = ds2 - ds1 * d12 / d11
+    dinv = 2 * t3 * s2 / (d11 * d11)
+    return dinv * (-ds1 / det1), 1.0 / d11, dinv / det1

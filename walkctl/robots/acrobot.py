@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
@@ -142,17 +142,7 @@ class Acrobot:
         return np.array([a1, a2])
 
     def _accel(self, q1: float, q2: float, qd1: float, qd2: float, tau: float) -> tuple[float, float]:
-        t1, t2, t3, t4, t5 = self.theta
-        g = self.params.g
-        c2, s2 = math.cos(q2), math.sin(q2)
-        s1, s12 = math.sin(q1), math.sin(q1 + q2)
-        d11 = t1 + t2 + 2 * t3 * c2
-        d12 = t2 + t3 * c2
-        h1 = -t3 * s2 * (2 * qd1 * qd2 + qd2 * qd2) - t4 * g * s1 - t5 * g * s12
-        h2 = t3 * s2 * qd1 * qd1 - t5 * g * s12
-        det = d11 * t2 - d12 * d12
-        r1, r2 = -h1, tau - h2
-        return (t2 * r1 - d12 * r2) / det, (d11 * r2 - d12 * r1) / det
+        return acrobot_acceleration(self.theta, self.params.g, q1, q2, qd1, qd2, tau)
 
     # ------------------------------------------------------------------ kinematics
     def joint_positions(self, q: Array) -> Array:
@@ -223,3 +213,23 @@ class Acrobot:
         """Phi_Imp(q) of (2.40): qd_plus = Phi_Imp(q) qd_minus, shape (2, 2)."""
         cols = [self.impact_map(q, e)[1] for e in np.eye(2)]
         return np.column_stack(cols)
+
+
+def acrobot_acceleration(theta: tuple[float, ...], g: float, q1: Any, q2: Any, qd1: Any, qd2: Any, tau: Any,
+                         sin: Callable[[Any], Any] = math.sin, cos: Callable[[Any], Any] = math.cos) -> tuple[Any, Any]:
+    """qdd of (2.7) with D inverted in closed form.
+
+    Written once for floats and for :class:`~walkctl.trajectories.jets.Jet`
+    arguments (pass the jet ``sin``/``cos``), so derivatives through the model
+    use the very same formula.
+    """
+    t1, t2, t3, t4, t5 = theta
+    c2, s2 = cos(q2), sin(q2)
+    s1, s12 = sin(q1), sin(q1 + q2)
+    d11 = t1 + t2 + 2 * t3 * c2
+    d12 = t2 + t3 * c2
+    h1 = -t3 * s2 * (2 * qd1 * qd2 + qd2 * qd2) - t4 * g * s1 - t5 * g * s12
+    h2 = t3 * s2 * qd1 * qd1 - t5 * g * s12
+    det = d11 * t2 - d12 * d12
+    r1, r2 = -h1, tau - h2
+    return (t2 * r1 - d12 * r2) / det, (d11 * r2 - d12 * r1) / det

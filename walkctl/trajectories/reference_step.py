@@ -120,19 +120,14 @@ class ReferenceStep:
         return np.stack((tab[..., 1], mu2, tab[..., 2]), axis=-1)
 
     def mu3_dot(self, t: float | Array) -> Array:
-        """d mu3/dt by the chain rule mu3 = xi2 h(q): mu3' = xi3 h + xi2 grad(h) qd."""
-        t = np.atleast_1d(np.asarray(t, dtype=float))
-        xi2, xi3, _ = self._poly(t)
-        x = self.state(t)
-        out = np.empty(t.shape)
-        eps = 1e-6
-        for i, (xa, a2, a3) in enumerate(zip(x, xi2, xi3)):
-            q, qd = xa[:2], xa[2:]
-            h = self.lin.mu_factors(q)[2]
-            grad = [(self.lin.mu_factors(q + eps * e)[2] - self.lin.mu_factors(q - eps * e)[2]) / (2 * eps)
-                    for e in np.eye(2)]
-            out[i] = a3 * h + a2 * (grad[0] * qd[0] + grad[1] * qd[1])
-        return out
+        """d mu3/dt, exact through the reference model (:mod:`.derivatives`)."""
+        return self.mu_derivatives(t, 1)[..., 2, 1]
+
+    def mu_derivatives(self, t: float | Array, order: int = 4) -> Array:
+        """d^k mu_i/dt^k for k = 0..order, shape ``t.shape + (3, order + 1)``."""
+        from .derivatives import mu_derivatives
+
+        return mu_derivatives(self, t, order)
 
     def controller_terms(self, t: float) -> tuple[float, float, float, float, float, float]:
         """(xi1, xi2, xi3, xi4, w, mu3) at one time: what a tracking law needs per call."""

@@ -1,0 +1,159 @@
+"""LMI-based quadratic stabilization of the error dynamics (section 5.2), registered as ``lmi``.
+
+mu(t) is treated as an unknown parameter inside a polytope that contains its
+samples over the step.  With Q = S^{-1}, Y = K S^{-1} (5.13), the LMIs (5.14)
+
+.. math::
+    Q \\succeq I,\\qquad A(\\mu_i) Q + Q A(\\mu_i)^\\top + B Y + Y^\\top B^\\top + 2\\lambda Q
+    \\preceq -\\epsilon I \\quad\\text{at every vertex } \\mu_i,
+
+are solved with cvxpy; the strict inequalities of (5.11)-(5.12) become the
+margin epsilon, lambda is an optional decay rate, and the gain is bounded by
+:math:`\\|Y\\| \\le \\kappa` (so :math:`\\|K\\| \\le \\kappa`), with kappa minimised
+when no bound is given.  Polytopes: ``box`` (8 vertices from the bounds of mu,
+Fig. 5.1a) and ``prism`` (the convex hull of the samples, which contains every
+sample and hugs the curve, in the spirit of Fig. 5.1b).  After the solve the
+inequalities are re-checked at every vertex with numpy eigenvalues.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..exceptions import DesignError, SingularityError
+from ..linearization.acrobot_xi import AcrobotLinearization
+from ..robots.base import Array
+from .error_dynamics import B, controllability_measure, error_coordinates, error_matrix, mu_summary
+
+
+def polytope_vertices(reference: Any, kind: str, samples: int = 201) -> Array:
+    """Vertices (m, 3) of a polytope containing mu(t), t in [0, T]."""
+    mu = reference.mu(np.linspace(0.0, reference.period, samples))
+    if kind == "box":
+        lo, hi = mu.min(axis=0), mu.max(axis=0)
+        return np.array(list(itertools.product(*zip(lo, hi))))
+    if kind == "prism":
+        from scipy.spatial import ConvexHull
+
+        hull = ConvexHull(mu)
+        return mu[hull.vertices]
+    raise ValueError(f"unknown polytope {kind!r}; accepted: box, prism")
+
+
+@dataclass(frozen=True)
+class LMIDesign:
+    gain: Array
+    Q: Array
+    vertices: Array
+    worst_margin: float
+    solver: str
+    status: str
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"gain": self.gain.tolist(), "vertices": len(self.vertices), "worst_margin": self.worst_margin,
+                "solver": self.solver, "status": self.status}
+
+
+def lyapunov_margins(Q: Array, Y: Array, vertices: Array, decay: float) -> Array:
+    """Largest eigenvalue of the LMI matrix of (5.14) at each vertex (should be <= -margin)."""
+    out = []
+    for mu in vertices:
+        A = error_matrix(mu)
+        M = A @ Q + Q @ A.T + B @ Y + Y.T @ B.T + 2 * decay * Q
+        out.append(np.linalg.eigvalsh(0.5 * (M + M.T)).max())
+    return np.array(out)
+
+
+def solve_lmi(vertices: Array, *, decay: float = 0.0, margin: float = 1e-6, gain_bound: float | None = None,
+              solver: str = "CLARABEL") -> LMIDesign:
+    """Solve (5.14) at ``vertices``; raise :class:`DesignError` naming the failing condition."""
+    import cvxpy as cp
+
+    n = 4
+    Q = cp.Variable((n, n), symmetric=True)
+    Y = cp.Variable((1, n))
+    kappa = cp.Variable(nonneg=True)
+    cons = [Q >> np.eye(n)]
+    for mu in vertices:
+        A = error_matrix(mu)
+        M = A @ Q + Q @ A.T + B @ Y + Y.T @ B.T + 2 * decay * Q
+        # twice the margin for the solver, so that its tolerance cannot eat the margin re-checked below
+        cons.append(0.5 * (M + M.T) << -2 * margin * np.eye(n))
+    cons.append(cp.bmat([[kappa * np.eye(n), Y.T], [Y, kappa * np.eye(1)]]) >> 0)
+    if gain_bound is not None:
+        cons.append(kappa <= gain_bound)
+    prob = cp.Problem(cp.Minimize(kappa), cons)
+    try:
+        opts = {"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10} if solver == "CLARABEL" else {}
+        prob.solve(solver=solver, **opts)
+    except cp.error.SolverError as exc:
+        raise DesignError(f"LMI (5.14): the solver {solver} failed: {exc}") from None
+    if prob.status not in ("optimal", "optimal_inaccurate"):
+        ctrl = controllability_measure(vertices)
+        near = np.argmin(np.abs(ctrl))
+        hint = (f" The polytope reaches the uncontrollable set (5.15): at the vertex mu = "
+                f"{np.round(vertices[near], 5).tolist()} mu1 mu3 + mu2 = {ctrl[near]:.3g}."
+                if np.any(ctrl <= 0) or np.min(np.abs(ctrl)) < 1e-3 else "")
+        bound = f" with the gain bound ||K|| <= {gain_bound:g}" if gain_bound is not None else ""
+        raise DesignError(f"LMI (5.14) is {prob.status} at the {len(vertices)} vertices{bound} and decay rate "
+                          f"{decay:g}.{hint} Try the prism polytope, a smaller decay rate or a larger gain bound.")
+    Qv, Yv = Q.value, Y.value
+    K = Yv @ np.linalg.inv(Qv)
+    worst = float(lyapunov_margins(Qv, Yv, vertices, decay).max())
+    q_min = float(np.linalg.eigvalsh(Qv).min())
+    if worst > -margin or q_min <= 0:
+        raise DesignError(f"LMI (5.14): the solver reported {prob.status}, but the re-check with numpy finds the "
+                          f"largest vertex eigenvalue {worst:.3g} (needs <= -{margin:g}) and min eig(Q) = {q_min:.3g} "
+                          f"(needs > 0); the solution is not trustworthy. Try solver SCS or a larger margin.")
+    return LMIDesign(K.ravel(), Qv, vertices, worst, solver, prob.status)
+
+
+class LMIController:
+    """w = w_ref + K e with K from the LMI design (registered as ``lmi``).
+
+    Parameters
+    ----------
+    robot, reference :
+    polytope : {"box", "prism"}
+    decay_rate : float
+        lambda [1/s] of the decay condition.
+    gain_bound : float or None
+        Bound on ||K||; None minimises it.
+    margin : float
+        epsilon replacing the strict inequality.
+    gain : sequence of 4 floats, optional
+        Skip the design and use this gain.
+    """
+
+    def __init__(self, robot: Any, reference: Any, polytope: str, decay_rate: float, gain_bound: float | None,
+                 margin: float, solver: str, gain: tuple[float, float, float, float] | None = None):
+        self.robot = robot
+        self.reference = reference
+        self.lin = AcrobotLinearization(robot)
+        self.mu = mu_summary(reference)
+        vertices = polytope_vertices(reference, polytope)
+        if gain is None:
+            self.design: LMIDesign | None = solve_lmi(vertices, decay=decay_rate, margin=margin,
+                                                       gain_bound=gain_bound, solver=solver)
+            self.gain = self.design.gain
+        else:
+            self.design = None
+            self.gain = np.asarray(gain, dtype=float)
+        self.polytope = polytope
+        self._k = tuple(float(k) for k in self.gain)
+
+    def torque(self, t: float, q: Array, qd: Array) -> Array:
+        e, w_ref, alpha, beta = error_coordinates(self.lin, self.reference, t, q, qd)
+        k1, k2, k3, k4 = self._k
+        w = w_ref + k1 * e[0] + k2 * e[1] + k3 * e[2] + k4 * e[3]
+        if alpha == 0.0:
+            raise SingularityError(f"alpha(q) = 0 at q = {list(q)}")
+        return np.array([(w - beta) / alpha])
+
+    def describe(self) -> dict[str, Any]:
+        return {"kind": "lmi", "polytope": self.polytope, "gain": self.gain.tolist(),
+                "design": self.design.as_dict() if self.design else "given", **self.mu.as_dict()}

@@ -1,0 +1,52 @@
+"""Exact time derivatives of mu1, mu2, mu3 (5.5)-(5.7) along a reference step.
+
+Taylor-mode automatic differentiation through the reference model: at a time
+t0 the reference state (q, qd)(t0) is expanded by the Taylor method on
+:math:`\\ddot q = f(q, \\dot q, \\tau_{ref})`, :math:`\\tau_{ref} = (w_{ref}(t) - \\beta)/\\alpha`,
+with the same formulas as the simulation (written once for floats and jets).
+Then :math:`\\mu_1 = \\xi_2\\psi_1(q)`, :math:`\\mu_2 = \\psi_2(q)`, :math:`\\mu_3 = \\xi_2\\psi_3(q)`
+are evaluated on the jets.  Section 5.4 needs mu1, mu3 to order 3 and mu2 to
+order 4 (Fig. 5.9).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..linearization.acrobot_xi import mu_factor_terms, xi_alpha_beta_terms
+from ..robots.acrobot import acrobot_acceleration
+from .jets import Jet, cos, ode_jet, sin
+
+
+def state_jets(reference: Any, t0: float, order: int) -> list[Jet]:
+    """Jets of (q1, q2, qd1, qd2) of the reference at t0, up to ``order``."""
+    robot = reference.robot
+    theta, g = robot.theta, robot.params.g
+    a, b = reference.w_coeffs
+
+    def rhs(t: Jet, x: list[Jet]) -> list[Jet]:
+        q1, q2, qd1, qd2 = x
+        _, _, _, alpha, beta, _ = xi_alpha_beta_terms(theta, g, q1, q2, qd1, qd2, sin, cos)
+        tau = (a + b * t - beta) / alpha
+        qdd1, qdd2 = acrobot_acceleration(theta, g, q1, q2, qd1, qd2, tau, sin, cos)
+        return [qd1, qd2, qdd1, qdd2]
+
+    return ode_jet(rhs, t0, reference.state(t0), order)
+
+
+def mu_jets(reference: Any, t0: float, order: int = 4) -> tuple[Jet, Jet, Jet]:
+    """Jets of mu1, mu2, mu3 at t0 (``order`` derivatives)."""
+    robot = reference.robot
+    q1, q2, qd1, qd2 = state_jets(reference, t0, order)
+    xi2, *_ = xi_alpha_beta_terms(robot.theta, robot.params.g, q1, q2, qd1, qd2, sin, cos)
+    psi1, psi2, psi3 = mu_factor_terms(robot.theta, robot.params.g, q1, q2, sin, cos)
+    return xi2 * psi1, psi2, xi2 * psi3
+
+
+def mu_derivatives(reference: Any, t: float | np.ndarray, order: int = 4) -> np.ndarray:
+    """d^k mu_i / dt^k, shape ``t.shape + (3, order + 1)``."""
+    ts = np.atleast_1d(np.asarray(t, dtype=float))
+    out = np.array([[j.derivatives() for j in mu_jets(reference, float(ti), order)] for ti in ts])
+    return out.reshape(np.shape(t) + (3, order + 1))
