@@ -126,6 +126,37 @@ class LMIConfig(Strict):
     gain: tuple[float, float, float, float] | None = Field(None, description="use this K instead of solving")
 
 
+class TildeAnalyticalConfig(Strict):
+    """Theorem 5.6.1 (section 5.6): e~1 = (e1 - mu3 e2)/mu_bar2 and a pole-placed chain."""
+
+    kind: Literal["tilde_analytical"] = "tilde_analytical"
+    rate_factor: float = quantity(3.0, "1", "project choice", "poles at -max(min_rate, rate_factor * M1), M1 the "
+                                  "bound of |mu~1| (5.58) over the reference", gt=0, le=1000)
+    min_rate: float = quantity(8.0, "1/s", "project choice", "slowest allowed closed-loop rate", gt=0, le=1e4)
+    poles: tuple[float, float, float, float] | None = Field(None, description="explicit closed-loop poles [1/s]")
+    gains: tuple[float, float, float, float] | None = Field(None, description="explicit K, overrides the poles")
+
+
+class ExtendedAnalyticalConfig(Strict):
+    """Theorem 5.4.1 (section 5.4): time-varying transformation to a chain of integrators."""
+
+    kind: Literal["extended_analytical"] = "extended_analytical"
+    poles: tuple[float, float, float, float] = Field(
+        (-8.0, -9.0, -10.0, -11.0), description="closed-loop poles of (5.34) [1/s]. Source: project choice, about "
+        "the speed of the analytical design with Theta = 10", json_schema_extra={"units": "1/s", "source": "project choice"})
+    samples: int = Field(201, ge=21, le=100001, description="grid points of the tabulated gain K^(t) (5.35)")
+
+
+class ApproximateAnalyticalConfig(Strict):
+    """Theorem 5.5.1 (section 5.5): eta5..eta8 and mu, the chain (5.41) stabilized by (5.42)."""
+
+    kind: Literal["approximate_analytical"] = "approximate_analytical"
+    poles: tuple[float, float, float, float] = Field(
+        (-8.0, -9.0, -10.0, -11.0), description="poles of the chain (5.43) [1/s]. Source: project choice, like "
+        "extended_analytical", json_schema_extra={"units": "1/s", "source": "project choice"})
+    samples: int = Field(201, ge=21, le=100001, description="grid points of the tabulated reference functions")
+
+
 class PassiveConfig(Strict):
     """Zero hip torque: a passive walker."""
 
@@ -219,7 +250,7 @@ class PoincareConfig(Strict):
     guess: tuple[float, ...] | None = Field(
         None, description="initial guess of the fixed point in section coordinates: (q1, q2, qd1, qd2) for the "
                           "time section, (q1, qd1, qd2) for the post-impact section; null: from the reference")
-    tolerance: float = Field(1e-10, gt=0, le=1e-3, description="Newton stops when max|P(x) - x| is below this")
+    tolerance: float = Field(1e-9, gt=0, le=1e-3, description="Newton stops when max|P(x) - x| is below this")
     max_iterations: int = Field(12, ge=1, le=200, description="Newton iterations")
     step: float = Field(1e-5, gt=0, le=1e-1, description="relative central-difference step of the Jacobian")
     check_step: float = Field(1e-6, gt=0, le=1e-1, description="second step, to check the Jacobian")

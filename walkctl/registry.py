@@ -180,6 +180,13 @@ def _register_builtins() -> None:
     r("controller", "analytical", "walkctl.controllers.analytical:AnalyticalController",
       config="walkctl.config:AnalyticalConfig")
     r("controller", "lmi", "walkctl.controllers.lmi:LMIController", config="walkctl.config:LMIConfig")
+    r("controller", "tilde_analytical", "walkctl.controllers.tilde_analytical:TildeAnalyticalController",
+      config="walkctl.config:TildeAnalyticalConfig")
+    r("controller", "extended_analytical", "walkctl.controllers.extended_analytical:ExtendedAnalyticalController",
+      config="walkctl.config:ExtendedAnalyticalConfig")
+    r("controller", "approximate_analytical",
+      "walkctl.controllers.approximate_analytical:ApproximateAnalyticalController",
+      config="walkctl.config:ApproximateAnalyticalConfig")
     r("controller", "passive", "walkctl.controllers.passive:PassiveController", config="walkctl.config:PassiveConfig")
     r("observer", "none", "walkctl.observers.none:NoObserver", config="walkctl.config:NoObserverConfig")
     r("saturation", "none", "walkctl.controllers.saturation:NoSaturation", config="walkctl.config:NoSaturationConfig")

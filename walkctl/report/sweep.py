@@ -42,7 +42,7 @@ import numpy as np
 import yaml
 from matplotlib import colormaps
 from matplotlib.axes import Axes
-from matplotlib.colors import BoundaryNorm, ListedColormap, Normalize
+from matplotlib.colors import BoundaryNorm, ListedColormap, LogNorm, Normalize
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
@@ -522,9 +522,13 @@ def _cell_edges(values: np.ndarray) -> tuple[np.ndarray, np.ndarray, list[str] |
     return pos, np.arange(v.size + 1) - 0.5, [f"{x:.4g}" for x in v]
 
 
+#: heat-map axes with at most this many values get a tick at every value
+LABEL_EVERY_VALUE = 8
+
+
 def _set_cell_ticks(ax: Axes, which: str, centres: np.ndarray, labels: list[str] | None) -> None:
     if labels is None:
-        if centres.size <= 12:
+        if centres.size <= LABEL_EVERY_VALUE:
             getattr(ax, f"set_{which}ticks")(centres, [f"{c:.4g}" for c in centres])
         return
     getattr(ax, f"set_{which}ticks")(centres, labels)
@@ -532,6 +536,8 @@ def _set_cell_ticks(ax: Axes, which: str, centres: np.ndarray, labels: list[str]
 
 #: integer-valued metrics with at most this many distinct levels get a discrete colour scale
 DISCRETE_MAX_LEVELS = 25
+#: positive metrics whose largest value exceeds the smallest this many times get a log colour scale
+LOG_SCALE_RATIO = 1e3
 
 
 def _color_scale(finite: np.ndarray, name: str = "") -> tuple[Normalize, np.ndarray | None]:
@@ -556,6 +562,8 @@ def _color_scale(finite: np.ndarray, name: str = "") -> tuple[Normalize, np.ndar
         return BoundaryNorm(np.append(levels, levels[-1] + 1) - 0.5, 256), ticks
     if hi == lo:
         lo, hi = lo - 0.5 * max(abs(lo), 1.0), hi + 0.5 * max(abs(hi), 1.0)
+    if lo > 0 and hi / lo > LOG_SCALE_RATIO:
+        return LogNorm(lo, hi), None
     return Normalize(lo, hi), None
 
 
@@ -745,6 +753,9 @@ def _scatter_outcomes(ax: Axes, x: np.ndarray, y: np.ndarray, walked: np.ndarray
     if nan.any():
         ax.plot(x[nan], np.full(int(nan.sum()), 0.03), "|", markersize=14, markeredgewidth=1.5, color=NAN_COLOR,
                 transform=ax.get_xaxis_transform(), zorder=5)
+    finite = y[w | f]
+    if finite.size and finite.min() > 0 and finite.max() / finite.min() > LOG_SCALE_RATIO:
+        ax.set_yscale("log")
     if ok_x.any() and not (w | f).any():
         lo, hi = float(np.min(x[ok_x])), float(np.max(x[ok_x]))
         pad = 0.05 * (hi - lo) if hi > lo else 0.5 * max(abs(lo), 1.0)

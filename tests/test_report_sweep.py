@@ -1,0 +1,274 @@
+"""Figures of sweeps: heat maps, basin, Monte Carlo curves, failures, summary; and ``report_any``.
+
+The sweep files are made with the library on short walks (two steps, a
+handful of runs), so the whole module runs in well under a minute.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+import yaml
+from matplotlib.image import imread
+
+from walkctl.exceptions import ResultFileError
+from walkctl.experiment import run_simulation
+from walkctl.io.experiment import load_experiment
+from walkctl.report import read_sweep, report_any, report_sweep
+from walkctl.report import sweep as S
+from walkctl.sweep import load_sweep, run_sweep
+from walkctl.sweep.runner import RunRecord
+from walkctl.sweep.store import write_sweep
+
+ROOT = Path(__file__).resolve().parents[1]
+MULTI_STEP = ROOT / "experiments" / "acrobot_multi_step.yaml"
+GRID_FIGURES = ("heatmaps", "basin", "failures", "summary")
+MC_FIGURES = ("monte_carlo", "failures", "summary")
+CURVE_FIGURES = ("curves", "failures", "summary")
+WALK_FIGURES = ("positions_velocities", "torque", "stick_figures", "summary")
+
+
+def _sweep_file(directory: Path, name: str, body: dict) -> Path:
+    path = directory / f"{name}.yaml"
+    path.write_text(yaml.safe_dump({"name": name, "base": str(MULTI_STEP), **body}, sort_keys=False))
+    return path
+
+
+def _run(sweep_path: Path, out: Path, limit: int | None = None) -> Path:
+    outcome = run_sweep(load_sweep(sweep_path), output=out, limit=limit, fresh=True, progress=False, workers=1)
+    return outcome.path
+
+
+def _pending_copy(source: Path, sweep_path: Path, out: Path, keep: int) -> Path:
+    """Rewrite a finished sweep with only its first ``keep`` records: the other runs are ``pending``."""
+    data = read_sweep(source)
+    records = {i: RunRecord(i, str(data.status[i]), data.message[i],
+                            dict(zip(data.metric_names, map(float, data.metrics[i]))), float(data.wall_time[i]))
+               for i in range(keep)}
+    sweep = load_sweep(sweep_path)
+    write_sweep(out, sweep, sweep.runs(), records, {}, str(data.attrs["base_config"]))
+    return out
+
+
+@pytest.fixture(scope="module")
+def files(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+    """Sweep files: full 3 x 2 grid, shortened 12 x 9 grid, grid with pending runs, Monte Carlo, all errors; a walk."""
+    d = tmp_path_factory.mktemp("sweeps")
+    grid_yaml = _sweep_file(d, "small_grid", {
+        "description": "Torque limit against initial velocity error, 3 x 2 grid, 2 steps.",
+        "overrides": ["simulation.steps=2", "saturation={kind: clip, tau_max: 20.0}"],
+        "axes": [{"path": "saturation.tau_max", "grid": {"start": 2.0, "stop": 24.0, "num": 3}},
+                 {"path": "simulation.initial_error.velocity", "grid": {"start": -0.2, "stop": 0.2, "num": 2}}],
+        "metrics": ["steps_walked", "walked", "peak_torque", "rms_tracking_error"]})
+    mc = yaml.safe_load((ROOT / "experiments/sweeps/mass_mismatch_analytical.yaml").read_text())
+    mc.update(base=str(MULTI_STEP), overrides=["simulation.steps=2"])
+    mc_yaml = d / "mass_mismatch.yaml"
+    mc_yaml.write_text(yaml.safe_dump(mc, sort_keys=False))
+    error_yaml = _sweep_file(d, "all_error", {
+        "overrides": ["simulation.steps=2"], "axes": [{"path": "controller.theta", "values": [-1, -2]}],
+        "metrics": ["steps_walked", "walked", "peak_torque"]})
+    grid = _run(grid_yaml, d / "grid.h5")
+    walk = run_simulation(load_experiment(ROOT / "experiments/acrobot_pseudo_passive.yaml"), output=d / "walk.h5",
+                          steps=1)
+    return {
+        "grid": grid,
+        "limited": _run(ROOT / "experiments/sweeps/torque_limit_vs_error.yaml", d / "limited.h5", limit=6),
+        "pending": _pending_copy(grid, grid_yaml, d / "pending.h5", keep=4),
+        "mc": _run(mc_yaml, d / "mc.h5", limit=6),
+        "error": _run(error_yaml, d / "error.h5"),
+        "walk": walk.path,
+    }
+
+
+@pytest.fixture(scope="module")
+def reports(files: dict[str, Path], tmp_path_factory: pytest.TempPathFactory) -> dict[str, list[Path]]:
+    """``report_sweep`` of every sweep file, each into its own directory."""
+    out = {}
+    for name in ("grid", "limited", "pending", "mc", "error"):
+        out[name] = report_sweep(files[name], out_dir=tmp_path_factory.mktemp(f"report_{name}"))
+    return out
+
+
+def _expected(path: Path, out_dir: Path, names: tuple[str, ...]) -> set[Path]:
+    return ({out_dir / f"{path.stem}_{n}.{ext}" for n in names for ext in ("png", "pdf")}
+            | {out_dir / f"{path.stem}_failures.txt"})
+
+
+def _check_png(path: Path) -> None:
+    assert path.stat().st_size > 10_000, path
+    img = imread(path)
+    assert img.ndim == 3 and img.shape[0] > 200 and img.shape[1] > 200
+    rgb = (img[..., :3] * 255).astype(np.uint32)
+    colors = np.unique((rgb[..., 0] << 16) | (rgb[..., 1] << 8) | rgb[..., 2])
+    assert colors.size > 10, f"{path} looks blank"
+
+
+def _figure_colors(path: Path) -> set[tuple[int, int, int]]:
+    rgb = (imread(path)[..., :3] * 255).round().astype(int)
+    return set(map(tuple, rgb.reshape(-1, 3)))
+
+
+def _hex_rgb(color: str) -> tuple[int, int, int]:
+    return tuple(int(color[i:i + 2], 16) for i in (1, 3, 5))  # type: ignore[return-value]
+
+
+@pytest.mark.parametrize("name, figures", [("grid", GRID_FIGURES), ("limited", GRID_FIGURES),
+                                           ("pending", GRID_FIGURES), ("mc", MC_FIGURES),
+                                           ("error", CURVE_FIGURES)])
+def test_report_writes_the_figures_that_apply(files: dict[str, Path], reports: dict[str, list[Path]], name: str,
+                                              figures: tuple[str, ...]) -> None:
+    written = reports[name]
+    out_dir = written[0].parent
+    assert set(written) == _expected(files[name], out_dir, figures)
+    assert len(written) == len(set(written))
+    for p in written:
+        assert p.is_file()
+        if p.suffix == ".png":
+            _check_png(p)
+        elif p.suffix == ".pdf":
+            assert p.read_bytes()[:5] == b"%PDF-"
+
+
+def test_report_defaults_next_to_the_sweep_file(files: dict[str, Path]) -> None:
+    written = report_sweep(str(files["error"]))
+    assert {p.parent for p in written} == {files["error"].parent}
+    assert files["error"].parent / "error_curves.png" in written
+
+
+def test_read_sweep(files: dict[str, Path]) -> None:
+    grid = read_sweep(files["grid"])
+    assert grid.name == "small_grid" and grid.is_2d_grid and not grid.random_axes
+    assert grid.n_runs == grid.n_combinations == 6 and grid.complete
+    assert [a.path for a in grid.axes] == ["saturation.tau_max", "simulation.initial_error.velocity"]
+    assert grid.metrics.shape == (6, 4) and sum(grid.counts.values()) == 6
+    np.testing.assert_array_equal(grid.walked, grid.metric("walked") == 1)
+
+    pending = read_sweep(files["pending"])
+    assert not pending.complete and pending.counts["pending"] == 2
+    assert pending.ran.tolist() == [True] * 4 + [False] * 2
+
+    limited = read_sweep(files["limited"])
+    assert limited.n_runs == 6 and limited.n_combinations == 12 * 9
+
+    mc = read_sweep(files["mc"])
+    assert mc.random_axes == [0] and not mc.is_2d_grid and not mc.is_1d_grid
+    with pytest.raises(ResultFileError):
+        read_sweep(files["walk"])
+
+
+def test_grid_cells_follow_product_order(files: dict[str, Path]) -> None:
+    data = read_sweep(files["grid"])
+    cells = S.grid_cells(data, np.arange(data.n_runs, dtype=float))
+    assert cells.shape == (2, 3)  # (len(axis 1), len(axis 0))
+    x, y = data.axes[0].values, data.axes[1].values
+    for i, (p0, p1) in enumerate(data.params):
+        assert cells[int(np.flatnonzero(y == p1)[0]), int(np.flatnonzero(x == p0)[0])] == i
+    limited = read_sweep(files["limited"])
+    filled = np.isfinite(S.grid_cells(limited, limited.metric("steps_walked")))
+    assert filled.sum() == 6 and filled[:6, 0].all()  # the first six runs: tau_max = 2, first six velocities
+
+
+def test_basin_shows_walked_fell_and_pending(files: dict[str, Path], reports: dict[str, list[Path]]) -> None:
+    walked, fell = _hex_rgb(S.WALKED_COLOR), _hex_rgb(S.FELL_COLOR)
+    pending = (round(255 * float(S.PENDING_COLOR)),) * 3
+    grid = read_sweep(files["grid"])
+    assert grid.walked.any() and not grid.walked.all()
+    grid_png = next(p for p in reports["grid"] if p.name.endswith("_basin.png"))
+    assert {walked, fell} <= _figure_colors(grid_png)
+    assert pending not in _figure_colors(grid_png)
+    pending_png = next(p for p in reports["pending"] if p.name.endswith("_basin.png"))
+    assert pending in _figure_colors(pending_png)
+
+
+def test_failure_table_lists_every_status(files: dict[str, Path], reports: dict[str, list[Path]]) -> None:
+    for name in ("grid", "pending", "mc", "error"):
+        data = read_sweep(files[name])
+        txt = next(p for p in reports[name] if p.suffix == ".txt").read_text()
+        for status, count in data.counts.items():
+            assert any(line.split() == [status, str(count), f"{100 * count / data.n_runs:.1f}", "%"]
+                       for line in txt.splitlines()), (status, txt)
+    error_txt = next(p for p in reports["error"] if p.suffix == ".txt").read_text()
+    assert "error (2 runs)" in error_txt
+    assert "      2  ConfigError: acrobot_multi_step.yaml (--set controller.theta=#)" in error_txt
+    limited_txt = next(p for p in reports["limited"] if p.suffix == ".txt").read_text()
+    assert "6 runs written of 108 combinations" in limited_txt
+
+
+def test_summary_lines(files: dict[str, Path]) -> None:
+    mc = "\n".join(S.summary_lines(read_sweep(files["mc"])))
+    assert "sweep            mass_mismatch_analytical" in mc
+    assert "10 % leg-mass mismatch" in mc
+    assert "uniform in [4.5, 5.5], 200 samples" in mc
+    assert "fraction walked" in mc and "seed             2026" in mc
+    for name in ("rms_torque", "cost_of_transport"):
+        assert any(line.split()[:2] == [name, "6"] for line in mc.splitlines() if line.strip())
+    pending = "\n".join(S.summary_lines(read_sweep(files["pending"])))
+    assert "complete         NO" in pending and "pending 2" in pending
+    error = S.summary_lines(read_sweep(files["error"]))
+    assert "  fraction walked  0 of 2 = 0.0 %" in error
+    assert any(line.split() == ["peak_torque", "0", "-", "-", "-", "-"] for line in error)
+
+
+def test_message_pattern_groups_numbers() -> None:
+    a = S.message_pattern("step 3: hip below 0.5 m at t = 0.97 s after the last impact")
+    b = S.message_pattern("step 4: hip below 0.5 m at t = 1.2e-3 s after the last impact")
+    assert a == b == "step #: hip below # m at t = # s after the last impact"
+    assert S.message_pattern("ValueError: q1 = -0.25\nTraceback (most recent call last)") == "ValueError: q1 = #"
+    assert S.message_pattern("") == ""
+    lines = S.failure_lines(["fell", "fell", "completed", "pending"],
+                            ["step 3: hip below 0.5 m", "step 14: hip below 0.5 m", "walked 2 steps", ""])
+    assert "      2  step #: hip below # m" in lines
+    long = S.failure_lines(["error"], ["x" * 300])
+    assert max(len(line) for line in long) < S.MESSAGE_WIDTH + 10
+
+
+def test_binned_mean() -> None:
+    x = np.arange(20, dtype=float)
+    y = np.where(x < 10, 1.0, 3.0) + np.tile([0.1, -0.1], 10)
+    b = S.binned_mean(x, y, n_bins=2)
+    np.testing.assert_allclose(b.x, [4.5, 14.5])
+    np.testing.assert_allclose(b.mean, [1.0, 3.0])
+    np.testing.assert_allclose(b.half_width, 1.96 * np.std(y[:10], ddof=1) / np.sqrt(10))
+    assert b.count.tolist() == [10, 10]
+    # NaNs are dropped; with 3 finite values there is one bin of 3 (bins of < 2 are skipped)
+    b = S.binned_mean(np.array([0.0, 1.0, 2.0, 3.0]), np.array([1.0, np.nan, 2.0, 3.0]))
+    assert b.count.tolist() == [3]
+    assert S.binned_mean(np.array([1.0]), np.array([1.0])).x.size == 0
+
+
+def test_report_any_dispatches(files: dict[str, Path], tmp_path: Path) -> None:
+    sweep_out = report_any(files["grid"], out_dir=tmp_path / "sweep")
+    assert set(sweep_out) == _expected(files["grid"], tmp_path / "sweep", GRID_FIGURES)
+    walk_out = report_any(files["walk"], out_dir=tmp_path / "walk")
+    assert {p.name for p in walk_out} == {f"walk_{n}.{ext}" for n in WALK_FIGURES for ext in ("png", "pdf")}
+    with h5py.File(files["walk"], "r") as f:
+        assert f.attrs.get("kind") != "sweep"
+    with pytest.raises(ResultFileError):
+        report_any(tmp_path / "missing.h5")
+    with pytest.raises(ResultFileError):
+        report_sweep(files["walk"])
+
+
+def test_report_of_a_sweep_without_runs_or_metrics(tmp_path: Path) -> None:
+    """A hand-made degenerate file (no metrics, one pending run) still gives the failures and the summary."""
+    path = tmp_path / "empty.h5"
+    with h5py.File(path, "w") as f:
+        f.attrs.update({"kind": "sweep", "sweep": "name: empty\n", "combine": "zip", "seed": 0, "metrics": "[]",
+                        "axes": json.dumps([{"path": "a.b", "values": ["x"]}, {"path": "c", "values": [1]}]),
+                        "complete": False, "counts": '{"pending": 1}', "status": "incomplete", "message": ""})
+        f.create_dataset("axes/axis_0", data=np.array(['"x"'], dtype=h5py.string_dtype())).attrs["path"] = "a.b"
+        f.create_dataset("axes/axis_1", data=np.array([1.0])).attrs["path"] = "c"
+        f.create_dataset("runs/params", data=np.array([[np.nan, 1.0]]))
+        f.create_dataset("runs/params_json", data=np.array(['["x", 1]'], dtype=h5py.string_dtype()))
+        f.create_dataset("runs/metrics", data=np.zeros((1, 0))).attrs["names"] = "[]"
+        f.create_dataset("runs/status", data=np.array(["pending"], dtype=h5py.string_dtype()))
+        f.create_dataset("runs/message", data=np.array([""], dtype=h5py.string_dtype()))
+        f.create_dataset("runs/wall_time", data=np.array([np.nan]))
+    written = report_any(path)
+    assert {p.name for p in written} == {"empty_failures.png", "empty_failures.pdf", "empty_failures.txt",
+                                         "empty_summary.png", "empty_summary.pdf"}
+    assert "pending" in (tmp_path / "empty_failures.txt").read_text()

@@ -1,0 +1,128 @@
+"""Approximate analytical design, Theorem 5.5.1 (section 5.5), registered as ``approximate_analytical``.
+
+With :math:`\\psi_{1,2,3}(q^r)` of (5.46) (so that mu_i = psi_i along the reference, up to the
+factor xi2), the coordinates are
+
+.. math::
+    \\eta_5 = e_1 - \\psi_3\\,\\frac{(\\xi_2^r + e_2)^2 - (\\xi_2^r)^2}{2}\\quad (5.48),\\qquad
+    \\eta_6 = \\psi_1(\\xi_2^r + e_2)e_1 + \\psi_2 e_2 - \\psi_3 e_2\\dot\\xi_2^r
+              - \\dot\\psi_3\\,\\frac{(\\xi_2^r + e_2)^2 - (\\xi_2^r)^2}{2}\\quad (5.51),
+
+and :math:`\\eta_7 = \\dot\\eta_6`, :math:`\\eta_8 = \\dot\\eta_7`, :math:`\\mu = \\dot\\eta_8`, the derivatives
+taken along the full nonlinear error dynamics (5.3), in which
+:math:`\\dot e_1 = \\xi_2/d_{11}(q_2) - \\xi_2^r/d_{11}(q_2^r)` exactly.  The thesis leaves eta7, eta8
+and mu out "for shortness" (`NOTES.md` item 9); here they are computed exactly, not
+truncated, by Taylor-mode differentiation: eta6 is evaluated on the jets of the
+plant and the reference at the current time, and its Taylor coefficients are eta7,
+eta8/2 and mu/6.  mu is affine in the torque, :math:`\\mu = a + b\\tau`, so the law
+(5.42) :math:`\\mu = k_1\\eta_5 + k_2\\eta_6 + k_3\\eta_7 + k_4\\eta_8` gives
+:math:`\\tau = (k\\cdot\\eta - a)/b`.  The reference's psi_i and their derivatives are
+tabulated on a grid (exact, through the reference model) and interpolated.
+Then (5.41): :math:`\\dot\\eta_5 = \\eta_6 + o(e)`, :math:`\\dot\\eta_6 = \\eta_7`, :math:`\\dot\\eta_7 = \\eta_8`,
+:math:`\\dot\\eta_8 = \\mu`.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from ..exceptions import SingularityError
+from ..linearization.acrobot_xi import AcrobotLinearization, mu_factor_terms, xi_alpha_beta_terms
+from ..robots.acrobot import acrobot_acceleration
+from ..robots.base import Array
+from ..trajectories.derivatives import state_jets
+from ..trajectories.interpolation import UniformCubic
+from ..trajectories.jets import Jet, cos, sin
+from .error_dynamics import mu_summary
+from .tilde_analytical import chain_gains
+
+_FACT = [1.0, 1.0, 2.0, 6.0, 24.0]
+
+
+def reference_psi_table(reference: Any, samples: int) -> tuple[Array, Array]:
+    """Grid and columns psi1^(0..3), psi2^(0..3), psi3^(0..4) along the reference."""
+    robot = reference.robot
+    t = np.linspace(0.0, reference.t_max, samples)
+    rows = []
+    for ti in t:
+        q1, q2, _, _ = state_jets(reference, float(ti), 4)
+        p1, p2, p3 = mu_factor_terms(robot.theta, robot.params.g, q1, q2, sin, cos)
+        rows.append(np.concatenate((p1.derivatives()[:4], p2.derivatives()[:4], p3.derivatives()[:5])))
+    return t, np.array(rows)
+
+
+class ApproximateAnalyticalController:
+    """Theorem 5.5.1 tracking law (registered as ``approximate_analytical``).
+
+    Parameters
+    ----------
+    poles : sequence of 4 floats
+        Poles of the chain (5.43) [1/s]; k = (k1..k4) by ``control.acker``.
+    samples : int
+        Grid points of the tabulated reference functions.
+    """
+
+    def __init__(self, robot: Any, reference: Any, poles: tuple[float, float, float, float], samples: int):
+        self.robot = robot
+        self.reference = reference
+        self.lin = AcrobotLinearization(robot)
+        self.poles = np.asarray(poles, dtype=float)
+        self.k = chain_gains(self.poles)
+        t, table = reference_psi_table(reference, samples)
+        self._psi = UniformCubic(t, table)
+        self.mu = mu_summary(reference)
+
+    # --------------------------------------------------------------- jets
+    def _reference_jets(self, t: float) -> tuple[Jet, Jet, Jet, Jet, Jet, Jet]:
+        """psi1, psi2, psi3 (order 3), psi3' (order 3), xi2r, xi3r (order 3) at t."""
+        row = self._psi(t)
+        inv = 1.0 / np.array(_FACT)
+        p1 = Jet(row[0:4] * inv[:4])
+        p2 = Jet(row[4:8] * inv[:4])
+        p3 = Jet(row[8:12] * inv[:4])
+        p3d = Jet(row[9:13] * inv[:4])
+        _, x2, x3, x4 = self.reference.xi0
+        a, b = self.reference.w_coeffs
+        xi4 = x4 + a * t + b * t * t / 2
+        xi3 = x3 + x4 * t + a * t * t / 2 + b * t**3 / 6
+        xi2 = x2 + x3 * t + x4 * t * t / 2 + a * t**3 / 6 + b * t**4 / 24
+        w = a + b * t
+        xi2r = Jet([xi2, xi3, xi4 / 2, w / 6])
+        xi3r = Jet([xi3, xi4, w / 2, b / 6])
+        return p1, p2, p3, p3d, xi2r, xi3r
+
+    def coordinates(self, t: float, q: Array, qd: Array, tau: float) -> tuple[Array, float]:
+        """(eta5, eta6, eta7, eta8) and mu at one instant, for a torque tau."""
+        th, g = self.robot.theta, self.robot.params.g
+        p1, p2, p3, p3d, xi2r, xi3r = self._reference_jets(t)
+        x1, x2, x3, x4, alpha, beta, _ = self.lin._xi_alpha_beta(q[0], q[1], qd[0], qd[1])
+        r1 = self.reference.controller_terms(t)[0]
+        qdd1, qdd2 = acrobot_acceleration(th, g, q[0], q[1], qd[0], qd[1], tau)
+        q2 = Jet([q[1], qd[1], qdd2 / 2])
+        d11 = th[0] + th[1] + 2 * th[2] * cos(q2)
+        xi2 = Jet([x2, x3, x4 / 2, (alpha * tau + beta) / 6])
+        # d11 of the reference along q2r(t): 1/d11 = psi2
+        e1_dot = xi2.truncate(2) / d11 - xi2r.truncate(2) * p2.truncate(2)
+        e1 = e1_dot.integral(x1 - r1)
+        e2 = xi2 - xi2r
+        s = xi2r + e2
+        half = (s * s - xi2r * xi2r) * 0.5
+        eta6 = p1 * s * e1 + p2 * e2 - p3 * e2 * xi3r - p3d * half
+        eta5 = e1.c[0] - p3.c[0] * half.c[0]
+        c = eta6.c
+        return np.array([eta5, c[0], c[1], 2 * c[2]]), 6 * c[3]
+
+    def torque(self, t: float, q: Array, qd: Array) -> Array:
+        eta0, mu0 = self.coordinates(t, q, qd, 0.0)
+        _, mu1 = self.coordinates(t, q, qd, 1.0)
+        b = mu1 - mu0
+        if b == 0.0 or not math.isfinite(b):
+            raise SingularityError(f"Theorem 5.5.1: d mu/d tau = {b} at t = {t:.4g}; the law is undefined")
+        return np.array([(float(self.k @ eta0) - mu0) / b])
+
+    def describe(self) -> dict[str, Any]:
+        return {"kind": "approximate_analytical", "poles": self.poles.tolist(), "gains": self.k.tolist(),
+                **self.mu.as_dict()}

@@ -1,0 +1,103 @@
+"""Extended analytical design, Theorem 5.4.1 (section 5.4), registered as ``extended_analytical``.
+
+A time-varying change of coordinates :math:`\\bar e = X(t) e` and feedback
+:math:`\\bar w = \\tilde K(t) e + L(t)(w - w_{ref})` (5.27) turn (5.8) into a chain of
+four integrators (5.26).  The rows of X are built by the recursion
+
+.. math::
+    c_1 = (1, -\\mu_3, 0, 0),\\qquad c_{k+1} = \\dot c_k + c_k A(t)\\ (k = 1, 2, 3),\\qquad
+    \\tilde K = \\dot c_4 + c_4 A(t),\\quad L = c_4 B = \\bar\\mu_2,
+
+valid because :math:`c_k B = 0` for k <= 3.  It reproduces (5.21)-(5.23); the printed
+(5.24), (5.29) and (5.30) contain misprints (e.g. :math:`\\ddot\\mu_2` for :math:`\\ddot\\mu_3`),
+so they are not used.  The derivatives of mu come exactly from Taylor-mode
+differentiation through the reference model (:mod:`walkctl.trajectories.derivatives`).
+With :math:`\\bar w = K\\bar e`, K placing the chain's poles (``control.acker``), the
+feedback is (5.35) :math:`w - w_{ref} = L^{-1}(K X - \\tilde K) e = \\hat K(t) e`, tabulated on a
+grid and interpolated by cubic splines during the simulation, as in the thesis.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..exceptions import DesignError, SingularityError
+from ..linearization.acrobot_xi import AcrobotLinearization
+from ..robots.base import Array
+from ..trajectories.derivatives import mu_jets
+from ..trajectories.interpolation import UniformCubic
+from ..trajectories.jets import Jet
+from .error_dynamics import error_coordinates, mu_summary
+from .tilde_analytical import chain_gains
+
+
+def transformation_at(reference: Any, t: float) -> tuple[Array, Array, float, Array]:
+    """X(t) (4, 4), K~(t) (4,), L(t) and dX/dt (4, 4) at one time."""
+    mu1, mu2, mu3 = mu_jets(reference, t, 5)
+    zero = Jet.constant(0.0, 5)
+    one = Jet.constant(1.0, 5)
+
+    def times_A(c: list[Jet]) -> list[Jet]:
+        # row vector c times A(mu): A[0, :3] = mu, A[1, 2] = A[2, 3] = 1
+        return [c[0] * mu1, c[0] * mu2, c[0] * mu3 + c[1], c[2]]
+
+    rows = [[one, -mu3, zero, zero]]
+    for _ in range(3):
+        c = rows[-1]
+        rows.append([ci.derivative() + ai for ci, ai in zip(c, times_A(c))])
+    c4 = rows[-1]
+    ktilde = [ci.derivative() + ai for ci, ai in zip(c4, times_A(c4))]
+    X = np.array([[ci.c[0] for ci in row] for row in rows])
+    Xdot = np.array([[ci.c[1] for ci in row] for row in rows])
+    return X, np.array([k.c[0] for k in ktilde]), float(c4[3].c[0]), Xdot
+
+
+class ExtendedAnalyticalController:
+    """Theorem 5.4.1 tracking law (registered as ``extended_analytical``).
+
+    Parameters
+    ----------
+    poles : sequence of 4 floats
+        Closed-loop poles of (5.34) [1/s].
+    samples : int
+        Grid points of the gain table on [0, t_max].
+    """
+
+    def __init__(self, robot: Any, reference: Any, poles: tuple[float, float, float, float], samples: int):
+        self.robot = robot
+        self.reference = reference
+        self.lin = AcrobotLinearization(robot)
+        self.poles = np.asarray(poles, dtype=float)
+        self.K = chain_gains(self.poles)
+        t = np.linspace(0.0, reference.t_max, samples)
+        table = []
+        L_min = np.inf
+        for ti in t:
+            X, Kt, L, _ = transformation_at(reference, float(ti))
+            if ti <= reference.period:
+                L_min = min(L_min, abs(L))
+            table.append((self.K @ X - Kt) / L)
+        if not L_min > 1e-6:
+            raise DesignError(f"Theorem 5.4.1: L(t) = mu_bar2 = mu2 + mu1 mu3 - mu3' comes within {L_min:.2e} of zero "
+                              f"on the step, so the transformation (5.27) is singular there.")
+        self.L_min = float(L_min)
+        self._gain = UniformCubic(t, np.array(table))
+        self.mu = mu_summary(reference)
+
+    def gain(self, t: float | Array) -> Array:
+        """K^(t) of (5.35), shape t.shape + (4,)."""
+        return self._gain(t)
+
+    def torque(self, t: float, q: Array, qd: Array) -> Array:
+        e, w_ref, alpha, beta = error_coordinates(self.lin, self.reference, t, q, qd)
+        g = self._gain
+        w = w_ref + g.scalar(t, 0) * e[0] + g.scalar(t, 1) * e[1] + g.scalar(t, 2) * e[2] + g.scalar(t, 3) * e[3]
+        if alpha == 0.0:
+            raise SingularityError(f"alpha(q) = 0 at q = {list(q)}")
+        return np.array([(w - beta) / alpha])
+
+    def describe(self) -> dict[str, Any]:
+        return {"kind": "extended_analytical", "poles": self.poles.tolist(), "chain_gain": self.K.tolist(),
+                "min_abs_L": self.L_min, **self.mu.as_dict()}

@@ -1,0 +1,117 @@
+"""Yet another analytical design, Theorem 5.6.1 (section 5.6), registered as ``tilde_analytical``.
+
+With :math:`\\bar\\mu_2 = \\mu_2 + \\mu_1\\mu_3 - \\dot\\mu_3` and
+:math:`\\tilde e_1 = (e_1 - \\mu_3 e_2)/\\bar\\mu_2`, the error dynamics become (5.57)
+
+.. math::
+    \\dot{\\tilde e}_1 = \\tilde\\mu_1\\tilde e_1 + e_2,\\quad \\dot e_2 = e_3,\\quad \\dot e_3 = e_4,\\quad
+    \\dot e_4 = w - w_{ref},\\qquad
+    \\tilde\\mu_1 = \\mu_1 - \\frac{\\dot\\mu_1\\mu_3 + \\mu_1\\dot\\mu_3 - \\ddot\\mu_3 + \\dot\\mu_2}{\\bar\\mu_2}
+    = \\mu_1 - \\dot{\\bar\\mu}_2/\\bar\\mu_2 \\quad (5.58),
+
+checked here by differentiating :math:`\\tilde e_1` (the printed (5.57) writes w for w - w_ref).
+The feedback :math:`w - w_{ref} = K_1\\tilde e_1 + K_2 e_2 + K_3 e_3 + K_4 e_4` places the poles of
+the nominal chain (mu~1 = 0) with ``control.acker``; by default all four poles sit at
+:math:`-p` with :math:`p = \\max(p_{min}, c\\,M_1)`, a rate that dominates the bounded
+perturbation :math:`|\\tilde\\mu_1| \\le M_1`.  The theorem needs
+:math:`0 < M_2 \\le \\bar\\mu_2 \\le M^2`; the design refuses a reference where that fails.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+
+from ..exceptions import DesignError, SingularityError
+from ..linearization.acrobot_xi import AcrobotLinearization
+from ..robots.base import Array
+from ..trajectories.interpolation import UniformCubic
+from .error_dynamics import error_coordinates, mu_summary
+
+
+def chain_gains(poles: Array) -> Array:
+    """K with eig([[0,1,0,0],[0,0,1,0],[0,0,0,1],K]) = poles, by ``control.acker``."""
+    import control
+
+    A = np.diag(np.ones(3), 1)
+    Bc = np.array([[0.0], [0.0], [0.0], [1.0]])
+    return -np.asarray(control.acker(A, Bc, poles), dtype=float).ravel()
+
+
+@dataclass(frozen=True)
+class Theorem561Bounds:
+    M1: float
+    M2_lower: float
+    M2_upper: float
+
+    @property
+    def holds(self) -> bool:
+        return self.M2_lower > 0
+
+    def as_dict(self) -> dict[str, Any]:
+        return {**asdict(self), "holds": self.holds}
+
+    def summary(self) -> str:
+        return (f"Theorem 5.6.1: |mu~1| <= M1 = {self.M1:.4g}; mu_bar2 in [{self.M2_lower:.4g}, {self.M2_upper:.4g}]"
+                f" -> {'holds' if self.holds else 'FAILS (mu_bar2 must stay positive)'}")
+
+
+def tilde_tables(reference: Any, samples: int = 601) -> tuple[Array, Array]:
+    """Grid t and columns (mu3, mu_bar2, mu~1) on [0, t_max], exact through the reference model."""
+    t = np.linspace(0.0, reference.t_max, samples)
+    d = reference.mu_derivatives(t, 2)  # (N, 3, 3)
+    mu1, mu2, mu3 = d[:, 0, 0], d[:, 1, 0], d[:, 2, 0]
+    mu1d, mu2d, mu3d, mu3dd = d[:, 0, 1], d[:, 1, 1], d[:, 2, 1], d[:, 2, 2]
+    mubar2 = mu2 + mu1 * mu3 - mu3d
+    mubar2d = mu2d + mu1d * mu3 + mu1 * mu3d - mu3dd
+    return t, np.column_stack((mu3, mubar2, mu1 - mubar2d / mubar2))
+
+
+class TildeAnalyticalController:
+    """Theorem 5.6.1 tracking law (registered as ``tilde_analytical``).
+
+    Parameters
+    ----------
+    poles : sequence of 4 floats, optional
+        Closed-loop poles of the nominal chain [1/s]; default: 4 x (-p).
+    rate_factor, min_rate : float
+        p = max(min_rate, rate_factor * M1).
+    gains : sequence of 4 floats, optional
+        Use this K instead of placing poles.
+    """
+
+    def __init__(self, robot: Any, reference: Any, rate_factor: float, min_rate: float,
+                 poles: tuple[float, float, float, float] | None = None,
+                 gains: tuple[float, float, float, float] | None = None):
+        self.robot = robot
+        self.reference = reference
+        self.lin = AcrobotLinearization(robot)
+        t, table = tilde_tables(reference)
+        in_step = t <= reference.period
+        self.bounds = Theorem561Bounds(float(np.abs(table[in_step, 2]).max()), float(table[in_step, 1].min()),
+                                       float(table[in_step, 1].max()))
+        if not self.bounds.holds:
+            raise DesignError(f"{self.bounds.summary()}: the transformation e~1 = (e1 - mu3 e2)/mu_bar2 is singular "
+                              f"on this reference. Use another controller or another gait.")
+        rate = max(min_rate, rate_factor * self.bounds.M1)
+        self.poles = np.asarray(poles if poles is not None else [-rate] * 4, dtype=float)
+        self.gains = np.asarray(gains, dtype=float) if gains is not None else chain_gains(self.poles)
+        self._table = UniformCubic(t, table[:, :2])
+        self._k = tuple(float(k) for k in self.gains)
+        self.mu = mu_summary(reference)
+
+    def torque(self, t: float, q: Array, qd: Array) -> Array:
+        e, w_ref, alpha, beta = error_coordinates(self.lin, self.reference, t, q, qd)
+        mu3 = self._table.scalar(t, 0)
+        mubar2 = self._table.scalar(t, 1)
+        k1, k2, k3, k4 = self._k
+        w = w_ref + k1 * (e[0] - mu3 * e[1]) / mubar2 + k2 * e[1] + k3 * e[2] + k4 * e[3]
+        if alpha == 0.0:
+            raise SingularityError(f"alpha(q) = 0 at q = {list(q)}")
+        return np.array([(w - beta) / alpha])
+
+    def describe(self) -> dict[str, Any]:
+        return {"kind": "tilde_analytical", "gains": self.gains.tolist(), "poles": self.poles.tolist(),
+                "theorem_5_6_1": self.bounds.as_dict(), **self.mu.as_dict()}
