@@ -107,9 +107,10 @@ def _check_png(path: Path) -> None:
     assert colors.size > 10, f"{path} looks blank"
 
 
-def _figure_colors(path: Path) -> set[tuple[int, int, int]]:
+def _color_fraction(path: Path, color: tuple[int, int, int]) -> float:
+    """Fraction of the pixels of a PNG that have exactly ``color``."""
     rgb = (imread(path)[..., :3] * 255).round().astype(int)
-    return set(map(tuple, rgb.reshape(-1, 3)))
+    return float(np.all(rgb == np.array(color), axis=-1).mean())
 
 
 def _hex_rgb(color: str) -> tuple[int, int, int]:
@@ -178,10 +179,10 @@ def test_basin_shows_walked_fell_and_pending(files: dict[str, Path], reports: di
     grid = read_sweep(files["grid"])
     assert grid.walked.any() and not grid.walked.all()
     grid_png = next(p for p in reports["grid"] if p.name.endswith("_basin.png"))
-    assert {walked, fell} <= _figure_colors(grid_png)
-    assert pending not in _figure_colors(grid_png)
+    assert _color_fraction(grid_png, walked) > 0.02 and _color_fraction(grid_png, fell) > 0.02
+    assert _color_fraction(grid_png, pending) < 0.001
     pending_png = next(p for p in reports["pending"] if p.name.endswith("_basin.png"))
-    assert pending in _figure_colors(pending_png)
+    assert _color_fraction(pending_png, pending) > 0.05  # 2 of 6 cells
 
 
 def test_failure_table_lists_every_status(files: dict[str, Path], reports: dict[str, list[Path]]) -> None:

@@ -874,7 +874,8 @@ def plot_curves(x: np.ndarray, values: np.ndarray, walked: np.ndarray, ran: np.n
         ax = axes.ravel()[j]
         y = np.where(ran, values[:, j], np.nan)
         keep = order[np.isfinite(y[order]) & np.isfinite(xs[order])]
-        ax.plot(xs[keep], y[keep], "-", color="0.35", linewidth=1.2, zorder=2)
+        if labels is None:  # no line between unordered categories
+            ax.plot(xs[keep], y[keep], "-", color="0.35", linewidth=1.2, zorder=2)
         drawn |= _scatter_outcomes(ax, np.where(ran, xs, np.nan), y, walked)  # pending runs are not drawn
         if not keep.size:
             _no_data(ax, "no finite value")
