@@ -104,12 +104,16 @@ class AnalyticalConfig(Strict):
     """Analytical design of Theorem 5.3.1 (section 5.3)."""
 
     kind: Literal["analytical"] = "analytical"
-    gains: tuple[float, float, float, float] = Field(
-        (-9.0, -6.0, -12.0, -8.0),
-        description="normalized gains K~ = (K~1..K~4) of (5.18). lambda^3 - K~4 lambda^2 - K~3 lambda - K~2 must be "
-                    "Hurwitz (NOTES.md item 5). Source: the example of section 5.3; a starting point, checked "
-                    "against (5.19)-(5.20) for our robot at build time.")
-    theta: float = quantity(20.0, "1/s", "section 5.3 example", "amplifying parameter Theta", gt=0, le=1e4)
+    gains: tuple[float, float, float, float] | None = Field(
+        None, description="normalized gains K~ = (K~1..K~4) of (5.18); null designs them from the reference: "
+                          "K~2..K~4 from normalized_poles, K~1 so that (5.20) holds with k1_margin. "
+                          "lambda^3 - K~4 lambda^2 - K~3 lambda - K~2 must be Hurwitz (NOTES.md item 5)")
+    theta: float = quantity(10.0, "1/s", "project choice for our robot (section 5.3 uses 20 for its own)",
+                            "amplifying parameter Theta", gt=0, le=1e4)
+    normalized_poles: tuple[float, float, float] = Field(
+        (-1.0, -2.0, -3.0), description="roots of the normalized chain polynomial; Theta scales them [1]")
+    k1_margin: float = quantity(1.5, "1", "project choice", "K~1/K~2 = k1_margin * M^1/M_2, so that (5.20) holds",
+                                gt=1, le=100)
 
 
 class LMIConfig(Strict):
@@ -121,7 +125,8 @@ class LMIConfig(Strict):
     decay_rate: float = quantity(1.0, "1/s", "project choice (section 5.2 has none)",
                                  "guaranteed decay rate lambda of the Lyapunov function", ge=0, le=100)
     gain_bound: float | None = Field(None, gt=0, description="bound on ||K||; null minimises ||K||")
-    margin: float = Field(1e-3, gt=0, le=1, description="epsilon replacing the strict inequalities (5.11)-(5.12)")
+    margin: float = quantity(1e-3, "1", "project choice", "epsilon replacing the strict inequalities (5.11)-(5.12)",
+                             gt=0, le=1)
     solver: Literal["CLARABEL", "SCS"] = Field("CLARABEL", description="cvxpy SDP solver (both install from pip)")
     gain: tuple[float, float, float, float] | None = Field(None, description="use this K instead of solving")
 

@@ -1,5 +1,7 @@
-# Theorem 5.3.1.  K~ is the example of section 5.3; Theta = 10 is chosen for our robot
-# (Theta = 20 of the thesis makes the post-impact transients of our gait reach the singular set).
+# Theorem 5.3.1 with gains designed from the reference: K~2..K~4 from the normalized poles,
+# K~1 so that (5.20) holds with a 1.5 margin.  Theta = 10 is chosen for our robot.
 kind: analytical
-gains: [-9.0, -6.0, -12.0, -8.0]
+gains: null
 theta: 10.0
+normalized_poles: [-1.0, -2.0, -3.0]
+k1_margin: 1.5

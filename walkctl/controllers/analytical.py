@@ -79,6 +79,30 @@ def theorem_531_conditions(reference: Any, gains: tuple[float, float, float, flo
         margin_520=M1 - lo * gains[0] / gains[1], samples=samples)
 
 
+def design_gains(reference: Any, normalized_poles: tuple[float, float, float], k1_margin: float
+                 ) -> tuple[float, float, float, float]:
+    """K~ from the reference: K~2..K~4 place the roots of lambda^3 - K4 lambda^2 - K3 lambda - K2 at
+    ``normalized_poles`` (scaled by Theta in the loop), and K~1 = k1_margin * K~2 * M^1 / M_2, so that
+    (5.20) holds with the margin: M^1 - M_2 K~1/K~2 = M^1 (1 - k1_margin) < 0.
+
+    Raises
+    ------
+    DesignError
+        If M_2 <= 0, i.e. (5.19) fails and no K~1 can satisfy (5.20).
+    """
+    from ..exceptions import DesignError
+
+    c = np.real(np.poly(normalized_poles))  # lambda^3 + c1 lambda^2 + c2 lambda + c3
+    k2, k3, k4 = -c[3], -c[2], -c[1]
+    cond = theorem_531_conditions(reference, (-1.0, k2, k3, k4))
+    if not cond.M2_lower > 0:
+        raise DesignError(f"Theorem 5.3.1: M_2 = min(mu2 + mu1 mu3 - mu3') = {cond.M2_lower:.4g} <= 0 on this "
+                          f"reference, so (5.19) fails and no K~1 satisfies (5.20); give controller.gains explicitly "
+                          f"to run the law anyway.")
+    k1 = k1_margin * k2 * cond.M1_upper / cond.M2_lower
+    return float(k1), float(k2), float(k3), float(k4)
+
+
 class AnalyticalController:
     """Theorem 5.3.1 tracking law for the Acrobot (registered as ``analytical``).
 
@@ -93,10 +117,13 @@ class AnalyticalController:
         Amplifying parameter Theta [1/s].
     """
 
-    def __init__(self, robot: Any, reference: Any, gains: tuple[float, float, float, float], theta: float):
+    def __init__(self, robot: Any, reference: Any, gains: tuple[float, float, float, float] | None, theta: float,
+                 normalized_poles: tuple[float, float, float] = (-1.0, -2.0, -3.0), k1_margin: float = 1.5):
         self.robot = robot
         self.reference = reference
-        self.gains = tuple(float(k) for k in gains)
+        self.gains = tuple(float(k) for k in gains) if gains is not None else design_gains(
+            reference, normalized_poles, k1_margin)
+        self.designed = gains is None
         self.theta = float(theta)
         self.lin = AcrobotLinearization(robot)
         k1, k2, k3, k4 = self.gains
@@ -120,5 +147,5 @@ class AnalyticalController:
         return np.array([(w - beta) / alpha])
 
     def describe(self) -> dict[str, Any]:
-        return {"kind": "analytical", "gains": list(self.gains), "theta": self.theta,
+        return {"kind": "analytical", "gains": list(self.gains), "designed": self.designed, "theta": self.theta,
                 "theorem_5_3_1": self.conditions.as_dict()}

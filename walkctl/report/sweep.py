@@ -72,7 +72,7 @@ MC_MIN_PER_BIN = 2
 Z_95 = 1.96
 #: messages of the failure table: groups listed per status, and characters per message
 TOP_MESSAGES = 3
-MESSAGE_WIDTH = 80
+MESSAGE_WIDTH = 110
 #: heat-map cells are labelled with their value up to this many cells per panel
 ANNOTATE_MAX_CELLS = 64
 #: width of the text pages [characters]

@@ -93,7 +93,7 @@ def run_sweep(sweep: Sweep, *, output: str | Path | None = None, resume: bool = 
         finally:
             if hasattr(records, "close"):
                 records.close()
-    counts = write_sweep(path, sweep, runs, journal.records, trajectories, base.resolved_yaml())
+    counts = write_sweep(path, sweep, runs, journal.records, trajectories, base.resolved_yaml(), len(sweep.runs()))
     journal.close(remove="pending" not in counts and not sweep.spec.keep_trajectories)
     return SweepOutcome(path, counts, len(runs), ran, interrupted)
 

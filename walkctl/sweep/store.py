@@ -9,7 +9,8 @@ HDF5 layout::
 
     /            attrs: kind = "sweep", sweep (the sweep file), base_config (resolved YAML of the base
                         experiment with the sweep's overrides), combine, seed, metrics (JSON), axes (JSON),
-                        complete, counts (JSON: runs per status), + the usual provenance attributes
+                        complete (every run of the file was made), combinations (runs of the full sweep),
+                        shortened (--limit kept fewer), counts (JSON: runs per status), + provenance
     /axes/axis_<i>                 values of axis i (float, or JSON text for non-numeric values)
     /runs/params (N, n_axes)       numeric parameters (NaN where not numeric); params_json (N,) as text
     /runs/metrics (N, n_metrics)   attrs names (JSON), descriptions (JSON)
@@ -88,7 +89,7 @@ def _numeric(v: Any) -> float:
 
 
 def write_sweep(path: Path, sweep: Sweep, runs: list[tuple[Any, ...]], records: dict[int, RunRecord],
-                trajectories: dict[int, dict[str, Any]], base_config: str) -> dict[str, int]:
+                trajectories: dict[int, dict[str, Any]], base_config: str, total: int | None = None) -> dict[str, int]:
     """Write the sweep's HDF5 file from its records; returns the count of runs per status."""
     metrics = list(sweep.spec.metrics)
     n = len(runs)
@@ -102,6 +103,7 @@ def write_sweep(path: Path, sweep: Sweep, runs: list[tuple[Any, ...]], records: 
                         "combine": sweep.spec.combine, "seed": sweep.spec.seed, "metrics": json.dumps(metrics),
                         "axes": json.dumps([ax.model_dump(mode="json", by_alias=True) for ax in sweep.spec.axes]),
                         "complete": "pending" not in counts, "counts": json.dumps(counts),
+                        "combinations": total if total is not None else n, "shortened": total is not None and total > n,
                         "status": "complete" if "pending" not in counts else "incomplete",
                         "message": ", ".join(f"{v} {k}" for k, v in sorted(counts.items()))})
         axes = f.create_group("axes")

@@ -1,0 +1,2 @@
+kind: approximate_analytical
+poles: [-8.0, -9.0, -10.0, -11.0]

@@ -1,0 +1,2 @@
+kind: extended_analytical
+poles: [-8.0, -9.0, -10.0, -11.0]

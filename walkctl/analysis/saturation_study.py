@@ -1,0 +1,181 @@
+"""Saturation study (Chapter 5): the lowest torque limit with which each design still walks.
+
+For every controller and reference, bisection on tau_max finds the smallest
+limit with which the robot, started from the experiment's initial error, walks
+``steps`` steps *and* has a stable Poincaré fixed point with that limit.  Each
+case is a pure function of its overrides, so the cases run in parallel
+processes.
+"""
+
+from __future__ import annotations
+
+import math
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+#: the Chapter 5 designs compared by default: (label, controller section)
+DEFAULT_CONTROLLERS: tuple[tuple[str, dict[str, Any]], ...] = (
+    ("lmi_box", {"kind": "lmi", "polytope": "box"}),
+    ("lmi_prism", {"kind": "lmi", "polytope": "prism"}),
+    ("analytical", {"use": "analytical"}),
+    ("extended_analytical", {"kind": "extended_analytical"}),
+    ("approximate_analytical", {"kind": "approximate_analytical"}),
+    ("tilde_analytical", {"kind": "tilde_analytical"}),
+)
+DEFAULT_REFERENCES: tuple[str, ...] = ("pseudo_passive", "multi_step")
+#: torque limits ranked by the thesis (section 5.2-5.6) [N m]
+THESIS_LIMITS = {"lmi_box": 25.0, "lmi_prism": 10.0, "analytical": 10.0, "extended_analytical": 15.0,
+                 "approximate_analytical": 10.0, "tilde_analytical": 15.0}
+
+
+@dataclass
+class StudyRow:
+    controller: str
+    reference: str
+    lowest_limit: float
+    walks_unsaturated: bool
+    peak_torque: float
+    spectral_radius: float
+    spectral_radius_at_limit: float
+    rms_tracking_error: float
+    evaluations: int
+    message: str = ""
+
+    def as_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+def _case_overrides(controller: dict[str, Any], reference: str) -> list[str]:
+    import json
+
+    return [f"controller={json.dumps(controller)}", f"trajectory.kind={reference}"]
+
+
+def _verdict(base: str, overrides: list[str], tau_max: float | None, steps: int,
+             poincare: bool = False) -> tuple[bool, dict[str, float]]:
+    """Walk ``steps`` steps with the limit tau_max (None: unsaturated); optionally the Poincaré verdict too."""
+    from ..experiment import build, initial_state, poincare_analysis, simulation_options, start_time
+    from ..experiment import swing_foot_clearance, _linearization_for
+    from ..io.experiment import load_experiment
+    from ..simulation import simulate_walk
+    from .metrics import walk_metrics
+
+    sat = "saturation={kind: none}" if tau_max is None else f"saturation={{kind: clip, tau_max: {tau_max!r}}}"
+    loaded = load_experiment(base, overrides + [sat, f"simulation.steps={steps}"])
+    built = build(loaded)
+    q0, qd0 = initial_state(loaded, built.reference)
+    res = simulate_walk(built.plant, built.controller, built.saturation, q0, qd0,
+                        simulation_options(loaded, built.reference.period), _linearization_for(loaded, built.robot),
+                        t_start=start_time(loaded, built.reference))
+    m = walk_metrics(built, res, swing_foot_clearance(built.plant, res, built.reference.period))
+    rho = math.nan
+    if res.success and poincare:
+        pr = poincare_analysis(loaded, built, workers=1)[0]
+        rho = pr.spectral_radius if pr.converged else math.nan
+    m["spectral_radius"] = rho
+    return bool(res.success and (rho < 1 or not poincare)), m
+
+
+def study_case(base: str, label: str, controller: dict[str, Any], reference: str, steps: int, lo: float, hi: float,
+               tol: float) -> StudyRow:
+    """Bisection for one (controller, reference) pair; a failing design becomes a row with its message."""
+    from ..exceptions import WalkctlError
+
+    overrides = _case_overrides(controller, reference)
+    try:
+        ok_free, free = _verdict(base, overrides, None, steps, poincare=True)
+        count = 1
+        if not ok_free:
+            return StudyRow(label, reference, math.nan, False, free["peak_torque"], free["spectral_radius"], math.nan,
+                            free["rms_tracking_error"], count, "does not walk even without saturation")
+        ok_hi, at = _verdict(base, overrides, hi, steps)
+        count += 1
+        if not ok_hi:
+            return StudyRow(label, reference, math.nan, True, free["peak_torque"], free["spectral_radius"], math.nan,
+                            free["rms_tracking_error"], count, f"does not walk with tau_max = {hi:g} N m")
+        while hi - lo > tol:
+            mid = 0.5 * (lo + hi)
+            ok, m = _verdict(base, overrides, mid, steps)
+            count += 1
+            if ok:
+                hi, at = mid, m
+            else:
+                lo = mid
+        # the Poincaré verdict at the limit found; walking 20 steps is necessary, stability is the criterion
+        stable, at = _verdict(base, overrides, hi, steps, poincare=True)
+        note = "" if stable else "walks the steps, but the fixed point with this limit is not stable"
+        return StudyRow(label, reference, hi, True, free["peak_torque"], free["spectral_radius"],
+                        at["spectral_radius"], free["rms_tracking_error"], count + 1, note)
+    except (WalkctlError, ValueError, ArithmeticError) as exc:
+        return StudyRow(label, reference, math.nan, False, math.nan, math.nan, math.nan, math.nan, 0,
+                        f"{type(exc).__name__}: {exc}")
+
+
+def saturation_study(base: str | Path, *, controllers: Sequence[tuple[str, dict[str, Any]]] = DEFAULT_CONTROLLERS,
+                     references: Sequence[str] = DEFAULT_REFERENCES, steps: int = 20, lo: float = 0.5,
+                     hi: float = 100.0, tol: float = 0.25, workers: int = 2) -> list[StudyRow]:
+    """All (controller, reference) pairs, in ``workers`` processes."""
+    cases = [(str(base), label, ctrl, ref, steps, lo, hi, tol) for label, ctrl in controllers for ref in references]
+    if workers <= 1:
+        return [study_case(*c) for c in cases]
+    with ProcessPoolExecutor(workers) as pool:
+        return list(pool.map(study_case, *zip(*cases)))
+
+
+def study_table(rows: Sequence[StudyRow]) -> list[str]:
+    """Plain-text table, with the thesis's limits for comparison."""
+    head = (f"{'controller':<24}{'reference':<16}{'lowest limit':>13}{'thesis':>8}{'peak |tau|':>12}"
+            f"{'rho':>8}{'rho@limit':>10}{'RMS err':>10}  note")
+    lines = [head, "-" * len(head)]
+    for r in rows:
+        thesis = THESIS_LIMITS.get(r.controller, math.nan)
+        lines.append(f"{r.controller:<24}{r.reference:<16}{r.lowest_limit:>11.2f} N{thesis:>6.0f} N{r.peak_torque:>10.1f} N"
+                     f"{r.spectral_radius:>8.3f}{r.spectral_radius_at_limit:>10.3f}{r.rms_tracking_error:>10.4f}  "
+                     f"{r.message[:60]}")
+    return lines
+
+
+def ranking(rows: Sequence[StudyRow], reference: str) -> list[tuple[str, float]]:
+    """Controllers sorted by their lowest walking limit on one reference (NaN last)."""
+    sel = [(r.controller, r.lowest_limit) for r in rows if r.reference == reference]
+    return sorted(sel, key=lambda x: (math.isnan(x[1]), x[1]))
+
+
+def plot_study(rows: Sequence[StudyRow], path: Path) -> list[Path]:
+    """Bar charts of lowest limit, peak torque, spectral radius and RMS error per design (PNG and PDF)."""
+    from matplotlib.figure import Figure
+
+    labels = sorted({r.controller for r in rows}, key=[c for c, _ in DEFAULT_CONTROLLERS].index
+                    if all(r.controller in dict(DEFAULT_CONTROLLERS) for r in rows) else None)
+    refs = sorted({r.reference for r in rows})
+    fig = Figure(figsize=(12, 8), constrained_layout=True)
+    axes = fig.subplots(2, 2)
+    fields = [("lowest_limit", "lowest walking limit [N m]"), ("peak_torque", "peak |tau| without saturation [N m]"),
+              ("spectral_radius", "Poincaré spectral radius"), ("rms_tracking_error", "RMS tracking error [rad]")]
+    x = np.arange(len(labels))
+    width = 0.8 / max(len(refs), 1)
+    for ax, (field, title) in zip(axes.flat, fields):
+        for j, ref in enumerate(refs):
+            vals = [next((getattr(r, field) for r in rows if r.controller == c and r.reference == ref), math.nan)
+                    for c in labels]
+            ax.bar(x + j * width - 0.4 + width / 2, vals, width, label=ref)
+        if field == "lowest_limit":
+            ax.scatter(x, [THESIS_LIMITS.get(c, math.nan) for c in labels], marker="_", s=400, color="k",
+                       label="thesis", zorder=3)
+        ax.set_title(title)
+        ax.set_xticks(x)
+        ax.set_xticklabels(labels, rotation=25, ha="right", fontsize=8)
+        if field in ("peak_torque",):
+            ax.set_yscale("log")
+        ax.legend(fontsize=8)
+    fig.suptitle("Saturation study: lowest torque limit that still walks (20 steps and a stable Poincaré fixed point)")
+    out = []
+    for ext in ("png", "pdf"):
+        p = path.with_suffix(f".{ext}")
+        fig.savefig(p, dpi=120)
+        out.append(p)
+    return out
