@@ -19,6 +19,7 @@ inequalities are re-checked at every vertex with numpy eigenvalues.
 from __future__ import annotations
 
 import itertools
+import warnings
 from dataclasses import dataclass
 from typing import Any
 
@@ -89,7 +90,10 @@ def solve_lmi(vertices: Array, *, decay: float = 0.0, margin: float = 1e-6, gain
     prob = cp.Problem(cp.Minimize(kappa), cons)
     try:
         opts = {"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10} if solver == "CLARABEL" else {}
-        prob.solve(solver=solver, **opts)
+        with warnings.catch_warnings():
+            # "optimal_inaccurate" is judged by the numpy re-check below, not by the solver's warning
+            warnings.simplefilter("ignore", UserWarning)
+            prob.solve(solver=solver, **opts)
     except cp.error.SolverError as exc:
         raise DesignError(f"LMI (5.14): the solver {solver} failed: {exc}") from None
     if prob.status not in ("optimal", "optimal_inaccurate"):
