@@ -179,3 +179,24 @@ def plot_study(rows: Sequence[StudyRow], path: Path) -> list[Path]:
         fig.savefig(p, dpi=120)
         out.append(p)
     return out
+
+
+def write_study(path: Path, rows: Sequence[StudyRow], provenance_attrs: dict[str, str]) -> None:
+    """HDF5 ``/saturation_study`` with one dataset per column, written atomically."""
+    import h5py
+
+    from ..io.hdf5 import atomic_h5
+
+    with atomic_h5(path) as f:
+        f.attrs.update(provenance_attrs)
+        f.attrs["kind"] = "saturation_study"
+        f.attrs["status"] = "complete"
+        f.attrs["message"] = f"{len(rows)} (controller, reference) pairs"
+        g = f.create_group("saturation_study")
+        for name in StudyRow.__dataclass_fields__:
+            values = [getattr(r, name) for r in rows]
+            if isinstance(values[0], str):
+                g.create_dataset(name, data=np.array(values, dtype=h5py.string_dtype()))
+            else:
+                g.create_dataset(name, data=np.array(values, dtype=float))
+        g.attrs["thesis_limits"] = __import__("json").dumps(THESIS_LIMITS)

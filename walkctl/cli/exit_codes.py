@@ -11,5 +11,7 @@ FELL = 3
 TUNING_FAILED = 4
 #: a result file is missing or lacks what the command needs
 RESULT_FILE_ERROR = 5
+#: a controller design has no solution (infeasible LMI, a theorem's condition fails)
+DESIGN_FAILED = 6
 #: a sweep was interrupted (Ctrl-C, SIGTERM, a crashed worker); resume it with --resume
 INTERRUPTED = 130

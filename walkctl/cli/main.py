@@ -15,7 +15,7 @@ from typing import Any, Callable, Optional
 import numpy as np
 import typer
 
-from ..exceptions import ConfigError, ResultFileError, SingularityError, TuningError
+from ..exceptions import ConfigError, DesignError, ResultFileError, SingularityError, TuningError
 from . import exit_codes
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
@@ -44,6 +44,8 @@ def handled(fn: Callable[..., Any]) -> Callable[..., Any]:
             _fail(str(exc), exit_codes.RESULT_FILE_ERROR)
         except SingularityError as exc:
             _fail(str(exc), exit_codes.FELL)
+        except DesignError as exc:
+            _fail(str(exc), exit_codes.DESIGN_FAILED)
 
     return wrapper
 
@@ -139,6 +141,14 @@ def poincare(
         typer.echo("eigenvalues: " + ", ".join(f"{e:.6g} (|.| = {abs(e):.6g})" for e in r.eigenvalues))
         typer.echo(f"Jacobian steps {r.steps[0]:g} and {r.steps[1]:g} agree to {r.jacobian_agreement:.2e} (relative)")
         typer.echo(f"spectral radius {r.spectral_radius:.6g} -> {'STABLE' if r.stable else 'UNSTABLE'}")
+        if loaded.config.controller.kind == "extended_analytical" and loaded.config.trajectory.kind == "multi_step":
+            from ..analysis.hybrid_stability import analytic_stability
+
+            a = analytic_stability(run.built.controller)
+            fmt = lambda ev: ", ".join(f"{abs(e):.6g}" for e in sorted(ev, key=abs, reverse=True))  # noqa: E731
+            typer.echo(f"analytic test (7.9), |eigenvalues|: {fmt(a.eigenvalues_79)}")
+            typer.echo(f"analytic test with the moving impact time (saltation), |eigenvalues|: {fmt(a.eigenvalues)}")
+            typer.echo(f"numeric Poincaré, |eigenvalues|: {fmt(r.eigenvalues)}")
         typer.echo(f"long walk: {run.walk.status}, {run.walk.steps_completed} steps; fitted rate of "
                    f"||x_k - x*|| = {run.fitted_rate:.6g}")
     typer.echo(f"wrote {run.path}")
@@ -188,6 +198,63 @@ def sweep(
             typer.echo(f"wrote {p}")
     if not outcome.all_walked:
         raise typer.Exit(exit_codes.FELL)
+
+
+@app.command("saturation-study")
+@handled
+def saturation_study_command(
+    experiment: Path = typer.Argument(..., help="Base experiment (robot, gait, initial error)."),
+    overrides: Optional[list[str]] = SetOption,
+    controllers: Optional[list[str]] = typer.Option(None, "--controller", help="Only these designs (repeatable): "
+                                                    "lmi_box, lmi_prism, analytical, extended_analytical, "
+                                                    "approximate_analytical, tilde_analytical."),
+    references: Optional[list[str]] = typer.Option(None, "--reference-kind", help="pseudo_passive and/or multi_step."),
+    steps: int = typer.Option(20, "--steps", min=1, help="Steps that must be walked."),
+    tolerance: float = typer.Option(0.25, "--tolerance", min=1e-3, help="Bisection tolerance on tau_max [N m]."),
+    upper: float = typer.Option(100.0, "--upper", min=0.1, help="Largest tau_max searched [N m]."),
+    workers: int = typer.Option(2, "--workers", min=1, help="Processes (one case each)."),
+    output: Optional[Path] = typer.Option(None, "--output", "-o", help="Result file (.h5); the table and the plot "
+                                          "are written beside it."),
+) -> None:
+    """Lowest torque limit with which each Chapter 5 design still walks, for each reference."""
+    import tempfile
+
+    from ..analysis.saturation_study import (DEFAULT_CONTROLLERS, DEFAULT_REFERENCES, plot_study, ranking,
+                                             saturation_study, study_table, write_study)
+    from ..io.hdf5 import provenance
+
+    loaded = _load(experiment, overrides)
+    known = dict(DEFAULT_CONTROLLERS)
+    chosen = controllers or list(known)
+    unknown = [c for c in chosen if c not in known]
+    if unknown:
+        raise ConfigError(f"--controller {', '.join(unknown)}: accepted designs are {', '.join(known)}.")
+    refs = references or list(DEFAULT_REFERENCES)
+    bad = [r for r in refs if r not in DEFAULT_REFERENCES]
+    if bad:
+        raise ConfigError(f"--reference-kind {', '.join(bad)}: accepted are {', '.join(DEFAULT_REFERENCES)}.")
+    # the study applies the overrides by writing the resolved experiment to a file of its own
+    with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False, dir=experiment.parent) as tmp:
+        tmp.write(loaded.resolved_yaml())
+    try:
+        rows = saturation_study(tmp.name, controllers=[(c, known[c]) for c in chosen], references=refs, steps=steps,
+                                hi=upper, tol=tolerance, workers=workers)
+    finally:
+        Path(tmp.name).unlink(missing_ok=True)
+    lines = study_table(rows)
+    for ref in refs:
+        order = ", ".join(f"{c} {v:.1f}" for c, v in ranking(rows, ref))
+        lines.append(f"ranking on {ref} (lowest limit first): {order}")
+    lines.append("thesis: LMI box ~25 N m; LMI prism and analytical ~10 N m; extended analytical ~15 N m")
+    for line in lines:
+        typer.echo(line)
+    path = output or Path(f"results/{loaded.config.name}_saturation_study.h5")
+    write_study(path, rows, provenance(loaded.resolved_yaml(), list(loaded.overrides), []))
+    path.with_suffix(".txt").write_text("\n".join(lines) + "\n")
+    typer.echo(f"wrote {path}")
+    typer.echo(f"wrote {path.with_suffix('.txt')}")
+    for p in plot_study(rows, path.with_name(path.stem + "_plot")):
+        typer.echo(f"wrote {p}")
 
 
 @app.command()
