@@ -128,8 +128,27 @@ def output_path(loaded: LoadedExperiment, output: str | Path | None) -> Path:
 
 def _write_reference(f: h5py.File, loaded: LoadedExperiment, reference: Any) -> None:
     sections = {s: getattr(loaded.config, s).model_dump(mode="json") for s in ("robot", "trajectory")}
-    write_group(f, "reference", reference_arrays(reference),
-                {"design": reference.describe(), "experiment_sections": sections})
+    arrays = reference_arrays(reference)
+    t_d = np.linspace(0.0, reference.period, 141)
+    arrays["mu_derivatives_t"] = t_d
+    arrays["mu_derivatives"] = reference.mu_derivatives(t_d, 4)  # (N, 3, 5): d^k mu_i / dt^k
+    g = write_group(f, "reference", arrays, {"design": reference.describe(), "experiment_sections": sections})
+    _write_polytopes(g, reference)
+
+
+def _write_polytopes(group: h5py.Group, reference: Any) -> None:
+    """The box and prism polytopes around mu(t) (Fig. 5.1), for the report."""
+    from scipy.spatial import ConvexHull
+
+    from .controllers.error_dynamics import mu_summary
+    from .controllers.lmi import polytope_vertices
+
+    box = polytope_vertices(reference, "box")
+    prism = polytope_vertices(reference, "prism")
+    group.create_dataset("polytope_box", data=box)
+    group.create_dataset("polytope_prism", data=prism)
+    group.create_dataset("polytope_prism_simplices", data=ConvexHull(prism).simplices)
+    group.attrs["mu_summary"] = json.dumps(mu_summary(reference).as_dict())
 
 
 @dataclass
@@ -232,22 +251,33 @@ def swing_foot_clearance(robot: Any, result: WalkResult, period: float, margin: 
 
 
 def run_simulation(loaded: LoadedExperiment, *, reference_file: str | Path | None = None,
-                   output: str | Path | None = None, steps: int | None = None) -> SimulationRun:
-    """Build, walk and write the result file; the walk's status is in ``result.status``."""
+                   output: str | Path | None = None, steps: int | None = None,
+                   unsaturated: bool = True) -> SimulationRun:
+    """Build, walk and write the result file; the walk's status is in ``result.status``.
+
+    With a saturation in the loop and ``unsaturated`` set, the same walk without
+    saturation is also simulated and stored (``/unsaturated``), as the thesis's
+    figures compare both.
+    """
+    from .controllers.saturation import NoSaturation
+
     built = build(loaded, reference_file)
     q0, qd0 = initial_state(loaded, built.reference)
     options = simulation_options(loaded, built.reference.period, steps)
     lin = _linearization_for(loaded, built.robot)
-    result = simulate_walk(built.plant, built.controller, built.saturation, q0, qd0, options, lin,
-                           t_start=start_time(loaded, built.reference), pushes=push_events(loaded, built.reference))
+    kw = dict(t_start=start_time(loaded, built.reference), pushes=push_events(loaded, built.reference))
+    result = simulate_walk(built.plant, built.controller, built.saturation, q0, qd0, options, lin, **kw)
+    free = None
+    if unsaturated and loaded.config.saturation.kind != "none":
+        free = simulate_walk(built.plant, built.controller, NoSaturation(), q0, qd0, options, lin, **kw)
     analysis = tracking_errors(built, result)
     path = output_path(loaded, output)
-    write_simulation(path, loaded, built, result, analysis)
+    write_simulation(path, loaded, built, result, analysis, free)
     return SimulationRun(built, result, path, analysis)
 
 
 def write_simulation(path: Path, loaded: LoadedExperiment, built: Built, result: WalkResult,
-                     analysis: dict[str, Any]) -> None:
+                     analysis: dict[str, Any], unsaturated: WalkResult | None = None) -> None:
     with atomic_h5(path) as f:
         f.attrs.update(provenance(loaded.resolved_yaml(), list(loaded.overrides), specs_used(loaded)))
         f.attrs["status"] = result.status
@@ -263,6 +293,11 @@ def write_simulation(path: Path, loaded: LoadedExperiment, built: Built, result:
                                      "q_plus": imp.q_plus, "qd_plus": imp.qd_plus})
         write_group(f, "analysis", {k: v for k, v in analysis.items()},
                     {"controller": built.controller.describe(), "saturation": built.saturation.describe()})
+        if unsaturated is not None:
+            write_group(f, "unsaturated", {"t": unsaturated.t, "q": unsaturated.q, "qd": unsaturated.qd,
+                                           "tau": unsaturated.tau, "step": unsaturated.step,
+                                           "t_step": unsaturated.t_step, "impact_t": unsaturated.impacts.t},
+                        {"status": unsaturated.status, "message": unsaturated.message})
 
 
 @dataclass

@@ -94,8 +94,7 @@ class Jet:
         if not isinstance(other, Jet):
             return Jet(self.c * float(other))
         a, b = self._match(other)
-        n = len(a)
-        return Jet(np.array([np.dot(a[: k + 1], b[k::-1]) for k in range(n)]))
+        return Jet(np.convolve(a, b)[: len(a)])
 
     __rmul__ = __mul__
 
@@ -103,11 +102,11 @@ class Jet:
         if not isinstance(other, Jet):
             return Jet(self.c / float(other))
         a, b = self._match(other)
-        n = len(a)
-        q = np.zeros(n)
-        for k in range(n):
-            q[k] = (a[k] - np.dot(q[:k], b[k:0:-1])) / b[0]
-        return Jet(q)
+        al, bl = a.tolist(), b.tolist()
+        q: list[float] = []
+        for k in range(len(al)):
+            q.append((al[k] - sum(q[j] * bl[k - j] for j in range(k))) / bl[0])
+        return Jet(np.array(q))
 
     def __rtruediv__(self, other: float) -> "Jet":
         return Jet.constant(float(other), self.order) / self
@@ -125,15 +124,13 @@ def sincos(x: Jet | float) -> tuple[Jet | float, Jet | float]:
     """sin and cos of a jet by the coupled recurrences s' = c x', c' = -s x'."""
     if not isinstance(x, Jet):
         return math.sin(x), math.cos(x)
-    n = len(x.c)
-    s, c = np.zeros(n), np.zeros(n)
-    s[0], c[0] = math.sin(x.c[0]), math.cos(x.c[0])
-    k = np.arange(n)
+    xc = x.c.tolist()
+    n = len(xc)
+    s, c = [math.sin(xc[0])], [math.cos(xc[0])]
     for m in range(1, n):
-        j = k[1 : m + 1]
-        s[m] = np.dot(j * x.c[1 : m + 1], c[m - 1 :: -1][: m]) / m
-        c[m] = -np.dot(j * x.c[1 : m + 1], s[m - 1 :: -1][: m]) / m
-    return Jet(s), Jet(c)
+        s.append(sum(j * xc[j] * c[m - j] for j in range(1, m + 1)) / m)
+        c.append(-sum(j * xc[j] * s[m - j] for j in range(1, m + 1)) / m)
+    return Jet(np.array(s)), Jet(np.array(c))
 
 
 def sin(x: Jet | float) -> Jet | float:
