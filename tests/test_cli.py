@@ -170,3 +170,27 @@ def test_poincare_without_fixed_point_exits_3_and_writes_partial_results(tmp_pat
 def test_poincare_rejects_unknown_section():
     res = _run("poincare", DEFAULT_EXPERIMENT, "--section", "sideways")
     _assert_clean_error(res, exit_codes.CONFIG_ERROR, "post_impact")
+
+
+def test_saturation_study_command(tmp_path):
+    out = tmp_path / "study.h5"
+    res = _run("saturation-study", ROOT / "experiments" / "acrobot_multi_step.yaml", "--controller", "analytical",
+               "--reference-kind", "multi_step", "--steps", "3", "--tolerance", "4", "--upper", "40",
+               "--workers", "1", "-o", out)
+    assert res.exit_code == 0, res.output
+    assert "ranking on multi_step" in res.output and "thesis" in res.output
+    with h5py.File(out) as f:
+        limit = f["saturation_study/lowest_limit"][0]
+    assert 0.5 < limit <= 40
+    assert out.with_suffix(".txt").exists() and (tmp_path / "study_plot.png").exists()
+
+
+def test_saturation_study_rejects_unknown_design():
+    res = _run("saturation-study", DEFAULT_EXPERIMENT, "--controller", "pid")
+    _assert_clean_error(res, exit_codes.CONFIG_ERROR, "lmi_box")
+
+
+def test_infeasible_design_has_its_own_exit_code(tmp_path):
+    res = _run("simulate", DEFAULT_EXPERIMENT, "--set", "controller={kind: lmi, polytope: box, decay_rate: 50}",
+               "--no-figures", "-o", tmp_path / "x.h5")
+    _assert_clean_error(res, exit_codes.DESIGN_FAILED, "infeasible")
