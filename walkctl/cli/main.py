@@ -73,8 +73,15 @@ def simulate(
     run = run_simulation(loaded, reference_file=reference, output=output, steps=steps)
     res = run.result
     ctrl = run.built.controller
-    if hasattr(ctrl, "conditions"):
-        typer.echo(ctrl.conditions.summary())
+    for name in ("conditions", "bounds"):  # Theorem 5.3.1 constants, Theorem 5.6.1 bounds
+        if hasattr(ctrl, name):
+            typer.echo(getattr(ctrl, name).summary())
+    desc = ctrl.describe()
+    if "min_controllability_515" in desc:
+        typer.echo(f"(5.15) min |mu1 mu3 + mu2| over the reference: {desc['min_controllability_515']:.4g}")
+    if isinstance(desc.get("design"), dict) and "worst_margin" in desc["design"]:
+        typer.echo(f"LMI re-check: worst vertex eigenvalue {desc['design']['worst_margin']:.3g} "
+                   f"({desc['design']['vertices']} vertices), K = {desc['gain']}")
     typer.echo(f"{res.status}: {res.message} ({res.steps_completed} impacts, {res.nfev} RHS evaluations)")
     clearance = run.analysis["swing_foot_clearance"]
     if clearance.size:
@@ -233,14 +240,26 @@ def saturation_study_command(
     bad = [r for r in refs if r not in DEFAULT_REFERENCES]
     if bad:
         raise ConfigError(f"--reference-kind {', '.join(bad)}: accepted are {', '.join(DEFAULT_REFERENCES)}.")
-    # the study applies the overrides by writing the resolved experiment to a file of its own
-    with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False, dir=experiment.parent) as tmp:
-        tmp.write(loaded.resolved_yaml())
-    try:
-        rows = saturation_study(tmp.name, controllers=[(c, known[c]) for c in chosen], references=refs, steps=steps,
-                                hi=upper, tol=tolerance, workers=workers)
-    finally:
-        Path(tmp.name).unlink(missing_ok=True)
+    # the study applies the overrides by writing the resolved experiment to a file of its own; the
+    # experiment's config blocks stay reachable through WALKCTL_CONFIG_PATH
+    import os
+
+    from ..io.experiment import CONFIG_PATH_ENV, config_dirs
+
+    blocks = os.pathsep.join(str(d) for d in config_dirs(experiment))
+    previous = os.environ.get(CONFIG_PATH_ENV)
+    os.environ[CONFIG_PATH_ENV] = blocks if not previous else previous + os.pathsep + blocks
+    with tempfile.TemporaryDirectory() as tmpdir:
+        resolved = Path(tmpdir) / experiment.name
+        resolved.write_text(loaded.resolved_yaml())
+        try:
+            rows = saturation_study(resolved, controllers=[(c, known[c]) for c in chosen], references=refs,
+                                    steps=steps, hi=upper, tol=tolerance, workers=workers)
+        finally:
+            if previous is None:
+                os.environ.pop(CONFIG_PATH_ENV, None)
+            else:
+                os.environ[CONFIG_PATH_ENV] = previous
     lines = study_table(rows)
     for ref in refs:
         order = ", ".join(f"{c} {v:.1f}" for c, v in ranking(rows, ref))

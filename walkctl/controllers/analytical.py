@@ -130,6 +130,9 @@ class AnalyticalController:
         th = self.theta
         self._k = (th**3 * k1, th**3 * k2, th**2 * k3, th * k4)
         self.conditions = theorem_531_conditions(reference, self.gains)
+        from .error_dynamics import mu_summary
+
+        self.mu = mu_summary(reference)
 
     def feedback(self, t: float, q: Array, qd: Array) -> tuple[float, float, float]:
         """(w, alpha, beta) at one instant."""
@@ -148,4 +151,4 @@ class AnalyticalController:
 
     def describe(self) -> dict[str, Any]:
         return {"kind": "analytical", "gains": list(self.gains), "designed": self.designed, "theta": self.theta,
-                "theorem_5_3_1": self.conditions.as_dict()}
+                "theorem_5_3_1": self.conditions.as_dict(), **self.mu.as_dict()}

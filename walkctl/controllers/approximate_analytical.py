@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from ..exceptions import SingularityError
-from ..linearization.acrobot_xi import AcrobotLinearization, mu_factor_terms, xi_alpha_beta_terms
+from ..linearization.acrobot_xi import AcrobotLinearization, mu_factor_terms
 from ..robots.acrobot import acrobot_acceleration
 from ..robots.base import Array
 from ..trajectories.derivatives import state_jets
