@@ -24,12 +24,17 @@ from walkctl.exceptions import ResultFileError
 from walkctl.io.experiment import load_experiment
 from walkctl.report import read_walk, report_comparison, report_walk
 from walkctl.report import figures as F
+from walkctl.report import mu_figures as MF
 from walkctl.report import poincare_figures as PF
-from walkctl.report.walk import STICK_MAX_STEPS, stick_figures_figure, summary_lines
+from walkctl.report.walk import (STICK_MAX_STEPS, mu_figure, mu_polytopes_figure, positions_velocities_figure,
+                                 stick_figures_figure, summary_lines, torque_figure)
 
 EXPERIMENT = Path(__file__).parents[1] / "experiments" / "acrobot_pseudo_passive.yaml"
 MULTI_STEP_EXPERIMENT = Path(__file__).parents[1] / "experiments" / "acrobot_multi_step.yaml"
-FIGURES = ("positions_velocities", "torque", "stick_figures", "summary")
+BASE_FIGURES = ("positions_velocities", "torque", "stick_figures", "summary")
+MU_FIGURES = ("mu_polytopes", "mu", "mu_derivatives")
+#: the figures of a walk written by the current ``run_simulation`` (with /reference/mu and its polytopes)
+FIGURES = BASE_FIGURES + MU_FIGURES
 POINCARE_FIGURES = ("phase_planes", "convergence")
 
 
@@ -321,3 +326,146 @@ def test_report_comparison(walks: dict[str, Path], short_walk: Path, tmp_path: P
     assert rows[1][2] == "-" and all(r[3] == "-" for r in rows)
     with pytest.raises(ValueError):
         report_comparison([], out)
+
+
+# --------------------------------------------------------------------------- mu, polytopes, saturation overlay
+
+
+#: datasets and groups that files written before the mu figures do not have
+_NEW_DATASETS = ("reference/mu", "reference/mu_derivatives", "reference/mu_derivatives_t", "reference/polytope_box",
+                 "reference/polytope_prism", "reference/polytope_prism_simplices", "unsaturated")
+
+
+@pytest.fixture(scope="module")
+def mu_walk(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A real 2-step walk with the 20 N m clip, so the file has ``/unsaturated``."""
+    d = tmp_path_factory.mktemp("mu")
+    run = run_simulation(load_experiment(EXPERIMENT), output=d / "w.h5", steps=2)
+    return run.path
+
+
+def _strip(src: Path, dst: Path, names: tuple[str, ...] = _NEW_DATASETS) -> Path:
+    """Copy a walk file without ``names`` (and without the ``mu_summary`` attribute)."""
+    shutil.copy(src, dst)
+    with h5py.File(dst, "a") as f:
+        for name in names:
+            if name in f:
+                del f[name]
+        f["reference"].attrs.pop("mu_summary", None)
+    return dst
+
+
+def test_read_walk_mu_and_unsaturated(mu_walk: Path) -> None:
+    data = read_walk(mu_walk)
+    assert data.mu is not None and data.unsaturated is not None
+    assert data.mu.mu.shape == (len(data.reference["t"]), 3)
+    assert data.mu.derivatives.shape == (len(data.mu.derivatives_t), 3, 5)
+    assert data.mu.derivative_order == 4 and data.mu.has_polytopes
+    assert data.mu.box.shape == (8, 3)
+    assert data.mu.simplices.max() < len(data.mu.prism)
+    assert set(data.mu.summary) >= {"mu_lower", "mu_upper", "min_controllability_515"}
+    np.testing.assert_allclose(data.mu.derivatives[:, :, 0],
+                               F.reference_at(data.mu.t, data.mu.mu, data.mu.derivatives_t), atol=1e-6)
+    free = data.unsaturated.arrays
+    assert free["q"].shape == (len(free["t"]), 2) and free["tau"].shape[0] == len(free["t"])
+    # without the 20 N m limit the walk uses more torque than the saturated one applies
+    assert np.abs(free["tau"]).max() > 20.0 >= np.abs(data.simulation["tau"]).max() - 1e-9
+    assert any(line.startswith("without sat.") for line in summary_lines(data))
+
+
+def test_report_mu_figures(mu_walk: Path, tmp_path: Path) -> None:
+    written = report_walk(mu_walk, out_dir=tmp_path)
+    assert set(written) == _expected(mu_walk, tmp_path)
+    for name in MU_FIGURES:
+        png, pdf = (tmp_path / f"{mu_walk.stem}_{name}.{ext}" for ext in ("png", "pdf"))
+        _check_png(png)
+        assert pdf.read_bytes()[:5] == b"%PDF-" and pdf.stat().st_size > 5_000
+
+
+def test_saturation_overlay(mu_walk: Path) -> None:
+    data = read_walk(mu_walk)
+    fig = positions_velocities_figure(data)
+    for ax in fig.axes[:2]:
+        labels = [t.get_text() for t in ax.get_legend().get_texts()]
+        assert sum("with saturation ±20 N m" in t for t in labels) == 2
+        assert sum(t.endswith(", without saturation") for t in labels) == 2
+        dashed = [line for line in ax.lines if line.get_linestyle() == "--"]
+        assert len(dashed) == 2 and all(len(line.get_xdata()) == len(data.unsaturated.arrays["t"])
+                                        for line in dashed)
+    labels = [t.get_text() for t in torque_figure(data).axes[0].get_legend().get_texts()]
+    assert any(t.startswith("requested") for t in labels) and any(t.startswith("applied") for t in labels)
+    assert r"$\tau$, without saturation" in labels
+
+
+def test_mu_figure_bounds(mu_walk: Path) -> None:
+    data = read_walk(mu_walk)
+    cond = data.controller["theorem_5_3_1"]
+    ax_bar = mu_figure(data).axes[-1]
+    labels = [t.get_text() for t in ax_bar.get_legend().get_texts()]
+    assert f"$M_2$ = {cond['M2_lower']:.4g}" in labels and f"$M^2$ = {cond['M2_upper']:.4g}" in labels
+    bar = next(line for line in ax_bar.lines if line.get_label().startswith(r"$\bar\mu_2"))
+    # mu_bar2 from the stored mu and the interpolated exact mu3' agrees with the controller's check
+    np.testing.assert_allclose([np.min(bar.get_ydata()), np.max(bar.get_ydata())],
+                               [cond["M2_lower"], cond["M2_upper"]], rtol=1e-4)
+
+
+def test_mu_polytopes_figure(mu_walk: Path) -> None:
+    data = read_walk(mu_walk)
+    fig = mu_polytopes_figure(data)
+    fig.draw_without_rendering()  # projects the 3-D collections
+    ax_box, ax_prism = fig.axes[:2]
+    assert ax_box.name == ax_prism.name == "3d"
+    assert len(ax_box.collections[0].get_segments()) == 12
+    assert len(ax_prism.collections[0].get_paths()) == len(data.mu.simplices)
+
+
+def test_old_file_without_mu_or_unsaturated(mu_walk: Path, tmp_path: Path) -> None:
+    old = _strip(mu_walk, tmp_path / "old.h5")
+    data = read_walk(old)
+    assert data.mu is None and data.unsaturated is None
+    written = report_walk(old, out_dir=tmp_path / "fig")
+    assert set(written) == _expected(old, tmp_path / "fig", BASE_FIGURES)
+    for p in written:
+        if p.suffix == ".png":
+            _check_png(p)
+    labels = [t.get_text() for t in positions_velocities_figure(data).axes[0].get_legend().get_texts()]
+    assert not any("saturation" in t for t in labels)
+
+
+def test_file_with_mu_only(mu_walk: Path, tmp_path: Path) -> None:
+    """mu without derivatives and polytopes: only the mu figure, without mu_bar2."""
+    path = _strip(mu_walk, tmp_path / "mu_only.h5", tuple(n for n in _NEW_DATASETS if n != "reference/mu"))
+    data = read_walk(path)
+    assert data.mu is not None and data.mu.derivative_order == -1 and not data.mu.has_polytopes
+    written = report_walk(path, out_dir=tmp_path)
+    assert set(written) == _expected(path, tmp_path, BASE_FIGURES + ("mu",))
+    assert not any("bar" in line.get_label() for line in mu_figure(data).axes[-1].lines)
+
+
+def test_box_edges_unit_cube() -> None:
+    corners = np.array([[x, y, z] for x in (0.0, 1.0) for y in (0.0, 2.0) for z in (-1e-3, 1e-3)])
+    edges = MF.box_edges(corners[::-1])
+    assert edges.shape == (12, 2, 3)
+    steps = np.abs(edges[:, 1] - edges[:, 0])
+    assert ((steps > 0).sum(axis=1) == 1).all()
+    np.testing.assert_array_equal(np.sort((steps > 0).argmax(axis=1)), np.repeat([0, 1, 2], 4))
+
+
+def test_derivative_at_hermite_exact_for_cubics() -> None:
+    t_d = np.linspace(0.0, 1.0, 6)
+    d = np.zeros((6, 3, 5))
+    d[:, 2, 0], d[:, 2, 1], d[:, 2, 2], d[:, 2, 3] = t_d**4, 4 * t_d**3, 12 * t_d**2, 24 * t_d
+    t = np.linspace(0.0, 1.0, 37)
+    np.testing.assert_allclose(MF.derivative_at(t_d, d, t, 2, 2), 12 * t**2, atol=1e-12)
+    np.testing.assert_allclose(MF.derivative_at(t_d, d[:, :, :2], t, 2, 1), np.interp(t, t_d, 4 * t_d**3))
+    assert np.isnan(MF.derivative_at(t_d, np.zeros((0, 3, 5)), t, 2, 1)).all()
+    mu = np.column_stack((t, np.full_like(t, 0.3), 0.1 * t))
+    np.testing.assert_allclose(MF.mu_bar2(mu, np.full_like(t, 0.1)), 0.3 + 0.1 * t**2 - 0.1)
+    np.testing.assert_allclose(MF.controllability_measure(mu), 0.1 * t**2 + 0.3)
+
+
+def test_plot_mu_derivatives_needs_fourth_order() -> None:
+    t = np.linspace(0.0, 1.0, 11)
+    with pytest.raises(ValueError, match="order 4"):
+        MF.plot_mu_derivatives(t, np.zeros((11, 3, 3)))
+    assert len(MF.plot_mu_derivatives(t, np.ones((11, 3, 5))).axes) == 8  # 4 panels and their twins

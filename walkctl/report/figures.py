@@ -6,8 +6,10 @@ strings) and returns a :class:`matplotlib.figure.Figure` built without
 to be closed.  The figures follow the thesis (Anderle 2015):
 
 * :func:`plot_positions_velocities` -- Fig. 5.7, joint positions and velocities
-  of the plant against the reference,
+  of the plant against the reference, optionally with the same walk without
+  saturation (Figs. 5.2, 5.4, 5.10, 5.12, 5.14),
 * :func:`plot_torque` -- Fig. 5.8a, requested and applied hip torque,
+  optionally with the torque of the walk without saturation,
 * :func:`plot_stick_figures` -- Fig. 5.3b, stick-figure sequence of the walk,
 * :func:`plot_summary` -- one page of numbers and small per-step plots.
 
@@ -32,6 +34,9 @@ from matplotlib.ticker import MaxNLocator
 STICK_INTERVAL = 0.08
 
 _PLANT_COLORS = ("tab:blue", "tab:red")
+#: colours of the walk without saturation, overlaid thin and dashed
+_FREE_COLORS = ("tab:cyan", "tab:purple")
+_FREE_STYLE = {"linewidth": 0.9, "linestyle": "--", "zorder": 1}
 _IMPACT_STYLE = {"color": "0.6", "linewidth": 0.6, "zorder": 0}
 
 
@@ -127,19 +132,30 @@ def _shade(ax: Axes, spans: Sequence[tuple[float, float]]) -> None:
 
 
 def _plot_tracked(ax: Axes, t: np.ndarray, y: np.ndarray, y_ref: np.ndarray, names: Sequence[str],
-                  unit: str) -> None:
+                  unit: str, main_label: str = "") -> None:
     """Plant (solid) against reference (dotted), one colour per coordinate."""
+    suffix = f", {main_label}" if main_label else ""
     for j, name in enumerate(names):
         color = _PLANT_COLORS[j % len(_PLANT_COLORS)]
-        ax.plot(t, y[:, j], color=color, linewidth=1.2, label=f"${name}$")
+        ax.plot(t, y[:, j], color=color, linewidth=1.2, label=f"${name}${suffix}")
         ax.plot(t, y_ref[:, j], color=color, linewidth=1.2, linestyle=":", label=f"${name}$ reference")
     ax.set_ylabel(unit)
     ax.grid(True, alpha=0.3)
 
 
+def _plot_free(ax: Axes, t: np.ndarray, y: np.ndarray, names: Sequence[str], label: str) -> None:
+    """The walk without saturation: thin dashed, in its own colours."""
+    y = np.asarray(y, dtype=float).reshape(len(t), -1)
+    for j, name in enumerate(names[:y.shape[1]]):
+        ax.plot(t, y[:, j], color=_FREE_COLORS[j % len(_FREE_COLORS)], **_FREE_STYLE, label=f"${name}$, {label}")
+
+
 def plot_positions_velocities(t: np.ndarray, q: np.ndarray, qd: np.ndarray, q_ref: np.ndarray,
                               qd_ref: np.ndarray, impact_times: np.ndarray,
-                              ref_defined: np.ndarray | None = None, title: str = "") -> Figure:
+                              ref_defined: np.ndarray | None = None, title: str = "",
+                              t_free: np.ndarray | None = None, q_free: np.ndarray | None = None,
+                              qd_free: np.ndarray | None = None, main_label: str = "",
+                              free_label: str = "without saturation") -> Figure:
     """Joint positions and velocities of the plant against the reference (Fig. 5.7).
 
     Parameters
@@ -157,6 +173,14 @@ def plot_positions_velocities(t: np.ndarray, q: np.ndarray, qd: np.ndarray, q_re
         background is shaded.
     title : str
         Figure title.
+    t_free, q_free, qd_free : ndarray, optional
+        Time (M',), positions and velocities (M', 2) of the same walk without
+        saturation, overlaid thin and dashed (Figs. 5.2, 5.4, 5.10, 5.12, 5.14).
+    main_label : str
+        Appended to the legend entries of the plant, e.g. ``"with saturation
+        ±20 N m"``.
+    free_label : str
+        Appended to the legend entries of the walk without saturation.
 
     Returns
     -------
@@ -168,11 +192,14 @@ def plot_positions_velocities(t: np.ndarray, q: np.ndarray, qd: np.ndarray, q_re
     q_ref = np.where(defined[:, None], q_ref, np.nan)
     qd_ref = np.where(defined[:, None], qd_ref, np.nan)
     spans = _true_spans(np.asarray(t), ~defined)
-    for ax, y, y_ref, names, unit in ((ax_q, q, q_ref, ("q_1", "q_2"), "position [rad]"),
-                                      (ax_qd, qd, qd_ref, (r"\dot q_1", r"\dot q_2"), "velocity [rad/s]")):
+    for ax, y, y_ref, y_free, names, unit in (
+            (ax_q, q, q_ref, q_free, ("q_1", "q_2"), "position [rad]"),
+            (ax_qd, qd, qd_ref, qd_free, (r"\dot q_1", r"\dot q_2"), "velocity [rad/s]")):
         _shade(ax, spans)
         _mark_impacts(ax, impact_times)
-        _plot_tracked(ax, t, y, y_ref, names, unit)
+        _plot_tracked(ax, t, y, y_ref, names, unit, main_label)
+        if t_free is not None and y_free is not None and len(t_free):
+            _plot_free(ax, np.asarray(t_free), y_free, names, free_label)
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
     ax_q.set_title("joint positions")
     ax_qd.set_title("joint velocities")
@@ -203,8 +230,10 @@ def _clamp_torque_axis(ax: Axes, tau: np.ndarray, tau_requested: np.ndarray, tau
 
 
 def plot_torque(t: np.ndarray, tau: np.ndarray, tau_requested: np.ndarray, impact_times: np.ndarray,
-                tau_max: float | None = None, title: str = "") -> Figure:
-    """Requested and applied hip torque (Fig. 5.8a).
+                tau_max: float | None = None, title: str = "", t_free: np.ndarray | None = None,
+                tau_free: np.ndarray | None = None, main_label: str = "",
+                free_label: str = "without saturation") -> Figure:
+    """Requested and applied hip torque (Fig. 5.8a), optionally with the walk without saturation.
 
     Parameters
     ----------
@@ -218,6 +247,14 @@ def plot_torque(t: np.ndarray, tau: np.ndarray, tau_requested: np.ndarray, impac
         Symmetric saturation limit, drawn as dashed lines.
     title : str
         Figure title.
+    t_free, tau_free : ndarray, optional
+        Time (M',) and torque (M',) or (M', 1) of the same walk without
+        saturation, overlaid thin and dashed.
+    main_label : str
+        Appended to the legend entries of the requested and applied torque, e.g. ``"with
+        saturation ±20 N m"``.
+    free_label : str
+        Legend entry of the walk without saturation.
 
     Returns
     -------
@@ -230,8 +267,15 @@ def plot_torque(t: np.ndarray, tau: np.ndarray, tau_requested: np.ndarray, impac
     _mark_impacts(ax, impact_times)
     for j in range(tau.shape[1]):
         sub = f"_{j + 1}" if tau.shape[1] > 1 else ""
-        ax.plot(t, tau_requested[:, j], color="tab:orange", linewidth=1.0, label=rf"requested $\tau{sub}$")
-        ax.plot(t, tau[:, j], color="tab:blue", linewidth=1.4, label=rf"applied $\tau{sub}$")
+        ax.plot(t, tau_requested[:, j], color="tab:orange", linewidth=1.0,
+                label=rf"requested $\tau{sub}$" + (f", {main_label}" if main_label else ""))
+        ax.plot(t, tau[:, j], color="tab:blue", linewidth=1.4,
+                label=rf"applied $\tau{sub}$" + (f", {main_label}" if main_label else ""))
+    if t_free is not None and tau_free is not None and len(t_free):
+        free = np.asarray(tau_free, dtype=float).reshape(len(t_free), -1)
+        for j in range(free.shape[1]):
+            sub = f"_{j + 1}" if free.shape[1] > 1 else ""
+            ax.plot(t_free, free[:, j], color="tab:green", **_FREE_STYLE, label=rf"$\tau{sub}$, {free_label}")
     if tau_max is not None:
         for sign in (1, -1):
             ax.axhline(sign * tau_max, color="k", linestyle="--", linewidth=0.9,

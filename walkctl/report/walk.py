@@ -8,9 +8,13 @@
 writes ``acrobot_pseudo_passive_positions_velocities.png`` (and ``.pdf``),
 ``..._torque``, ``..._stick_figures`` and ``..._summary`` next to the result
 file, and for a file written by ``walkctl poincare`` (with a ``/poincare``
-group) also ``..._phase_planes`` and ``..._convergence``.  Partial walks
-(status ``fell``, ``no_impact``, ...) are drawn from the data that exist,
-including walks without any impact.
+group) also ``..._phase_planes`` and ``..._convergence``.  A file with the
+functions mu of the error dynamics (``/reference/mu``, ...) also gets
+``..._mu_polytopes`` (Fig. 5.1), ``..._mu`` (Figs. 5.6, 5.16-5.17) and
+``..._mu_derivatives`` (Fig. 5.9); with an ``/unsaturated`` group (the same
+walk without the torque limit) the positions/velocities and torque figures
+overlay it.  Partial walks (status ``fell``, ``no_impact``, ...) are drawn
+from the data that exist, including walks without any impact.
 """
 
 from __future__ import annotations
@@ -30,6 +34,7 @@ from matplotlib.figure import Figure
 
 from ..exceptions import ResultFileError
 from . import figures as F
+from . import mu_figures as MF
 from . import poincare_figures as PF
 
 #: file formats written for every figure
@@ -77,6 +82,44 @@ class PoincareData:
 
 
 @dataclass
+class MuData:
+    """The functions mu of the error dynamics stored in ``/reference`` (Figs. 5.1, 5.6, 5.9).
+
+    Missing datasets read as empty arrays.
+    """
+
+    t: np.ndarray
+    mu: np.ndarray
+    derivatives_t: np.ndarray
+    derivatives: np.ndarray
+    box: np.ndarray
+    prism: np.ndarray
+    simplices: np.ndarray
+    summary: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def has_polytopes(self) -> bool:
+        return bool(self.box.size and self.prism.size and self.simplices.size)
+
+    @property
+    def derivative_order(self) -> int:
+        """Highest stored derivative order (-1 if none, or if the shapes do not fit ``derivatives_t``)."""
+        d = self.derivatives
+        if d.ndim != 3 or d.shape[0] != len(self.derivatives_t) or d.shape[0] < 2 or d.shape[1] != 3:
+            return -1
+        return d.shape[2] - 1
+
+
+@dataclass
+class UnsaturatedWalk:
+    """The ``/unsaturated`` group: the same walk simulated without the torque limit."""
+
+    status: str
+    message: str
+    arrays: dict[str, np.ndarray]
+
+
+@dataclass
 class WalkData:
     """Everything the report needs from a result file (arrays as NumPy)."""
 
@@ -90,6 +133,8 @@ class WalkData:
     impacts: dict[str, np.ndarray]
     analysis: dict[str, np.ndarray] = field(default_factory=dict)
     poincare: PoincareData | None = None
+    mu: MuData | None = None
+    unsaturated: UnsaturatedWalk | None = None
 
     @property
     def name(self) -> str:
@@ -124,6 +169,9 @@ _REFERENCE = {"t": (), "q": (2,), "qd": (2,), "tau": (1,)}
 _SIMULATION = {"t": (), "q": (2,), "qd": (2,), "tau": (1,), "tau_requested": (1,), "step": (), "t_step": ()}
 _IMPACTS = {"t": (), "q_minus": (2,), "qd_minus": (2,), "q_plus": (2,), "qd_plus": (2,)}
 _ANALYSIS = {"xi_error_after_impact": (4,), "xi_error_before_impact": (4,), "step_durations": ()}
+_MU = {"mu": (3,), "mu_derivatives_t": (), "mu_derivatives": (3, 5), "polytope_box": (3,),
+       "polytope_prism": (3,), "polytope_prism_simplices": (3,)}
+_UNSATURATED = {"t": (), "q": (2,), "qd": (2,), "tau": (1,), "step": (), "t_step": (), "impact_t": ()}
 
 
 def _json_attr(attrs: h5py.AttributeManager | dict[str, Any], key: str) -> Any:
@@ -186,6 +234,29 @@ def _read_poincare(f: h5py.File) -> PoincareData | None:
         **arrays, **conv)
 
 
+def _read_mu(f: h5py.File) -> MuData | None:
+    """The functions mu in ``/reference``, or ``None`` if the file has no ``/reference/mu`` on ``/reference/t``."""
+    a = _arrays(f, "reference", {"t": (), **_MU})
+    if a["mu"].size == 0 or a["mu"].shape != (len(a["t"]), 3):
+        return None
+    return MuData(t=a["t"], mu=a["mu"], derivatives_t=a["mu_derivatives_t"], derivatives=a["mu_derivatives"],
+                  box=a["polytope_box"], prism=a["polytope_prism"],
+                  simplices=a["polytope_prism_simplices"].astype(int),
+                  summary=_json_attr(f["reference"].attrs, "mu_summary"))
+
+
+def _read_unsaturated(f: h5py.File) -> UnsaturatedWalk | None:
+    """The ``/unsaturated`` group, or ``None`` if the file has none (or it has no samples)."""
+    g = f.get("unsaturated")
+    if not isinstance(g, h5py.Group):
+        return None
+    arrays = _arrays(f, "unsaturated", _UNSATURATED)
+    if arrays["t"].size == 0:
+        return None
+    return UnsaturatedWalk(status=str(_plain(g.attrs.get("status", "unknown"))),
+                           message=str(_plain(g.attrs.get("message", ""))), arrays=arrays)
+
+
 def _parse_config(text: Any) -> dict[str, Any]:
     """The resolved experiment YAML, or ``{}`` if it cannot be parsed."""
     try:
@@ -233,6 +304,8 @@ def read_walk(path: str | Path) -> WalkData:
                 impacts=_arrays(f, "simulation/impacts", _IMPACTS),
                 analysis=_arrays(f, "analysis", _ANALYSIS),
                 poincare=_read_poincare(f),
+                mu=_read_mu(f),
+                unsaturated=_read_unsaturated(f),
             )
     except OSError as exc:
         if isinstance(exc, ResultFileError):
@@ -249,22 +322,43 @@ def _title(data: WalkData, what: str) -> str:
     return f"{name}{what}\n{F.saturation_label(data.saturation)}{status}"
 
 
+def _free_label(free: UnsaturatedWalk) -> str:
+    """Legend label of the walk without saturation, with its status unless it completed."""
+    return "without saturation" + ("" if free.status == "completed" else f" [{free.status}]")
+
+
+def _overlay(data: WalkData, *names: str) -> dict[str, Any]:
+    """Keyword arguments overlaying the walk without saturation (none if the file has no ``/unsaturated``)."""
+    free = data.unsaturated
+    if free is None:
+        return {}
+    return {"t_free": free.arrays["t"], **{f"{n}_free": free.arrays[n] for n in names},
+            "main_label": F.saturation_label(data.saturation), "free_label": _free_label(free)}
+
+
 def positions_velocities_figure(data: WalkData) -> Figure:
-    """Fig. 5.7 of a walk: plant against the reference at the controller's clock."""
+    """Fig. 5.7 of a walk: plant against the reference at the controller's clock.
+
+    With an ``/unsaturated`` group the walk without saturation is overlaid
+    (Figs. 5.2, 5.4, 5.10, 5.12, 5.14).
+    """
     sim, ref = data.simulation, data.reference
     t_step = sim["t_step"]
+    what = "joint positions and velocities (solid: plant, dotted: reference"
+    what += ", dashed: without saturation)" if data.unsaturated is not None else ")"
     return F.plot_positions_velocities(
         sim["t"], sim["q"], sim["qd"],
         F.reference_at(ref["t"], ref["q"], t_step), F.reference_at(ref["t"], ref["qd"], t_step),
         data.impacts["t"], F.reference_defined(ref["t"], t_step),
-        title=_title(data, "joint positions and velocities (solid: plant, dotted: reference)"))
+        title=_title(data, what), **_overlay(data, "q", "qd"))
 
 
 def torque_figure(data: WalkData) -> Figure:
-    """Fig. 5.8a of a walk: requested and applied torque."""
+    """Fig. 5.8a of a walk: requested and applied torque, and the torque of the walk without saturation."""
     sim = data.simulation
+    what = "hip torque" + (" (dashed: without saturation)" if data.unsaturated is not None else "")
     return F.plot_torque(sim["t"], sim["tau"], sim["tau_requested"], data.impacts["t"],
-                         F.saturation_limit(data.saturation), title=_title(data, "hip torque"))
+                         F.saturation_limit(data.saturation), title=_title(data, what), **_overlay(data, "tau"))
 
 
 #: stick figures of longer walks (e.g. the long walk of ``walkctl poincare``) show only the first steps
@@ -359,6 +453,8 @@ def summary_lines(data: WalkData) -> list[str]:
         f"steps completed  {a.get('steps_completed', len(data.impacts['t']))}",
         f"simulated time   {sim['t'][-1]:.4g} s" if sim["t"].size else "simulated time   0 s",
         f"saturation       {F.saturation_label(data.saturation)}",
+        *(_wrapped("without sat.     ", f"{data.unsaturated.status}: {data.unsaturated.message}")
+          if data.unsaturated is not None else []),
         f"controller       {data.controller.get('kind', '?')}"
         + (f", theta = {_fmt(data.controller['theta'])}" if "theta" in data.controller else ""),
         "",
@@ -426,6 +522,56 @@ def convergence_figure(data: WalkData) -> Figure:
                                title=_title(data, f"convergence to the fixed point, {p.section_label}"))
 
 
+def _mu_data(data: WalkData) -> MuData:
+    if data.mu is None:
+        raise ValueError("the walk has no /reference/mu")
+    return data.mu
+
+
+def mu_polytopes_figure(data: WalkData) -> Figure:
+    """Fig. 5.1 of a walk: the curve mu(t) in its box and in its prism polytope."""
+    m = _mu_data(data)
+    return MF.plot_mu_polytopes(m.mu, m.box, m.prism, m.simplices,
+                                title=_title(data, r"polytopes around $\mu(t)$ over one reference step"))
+
+
+def mu_figure(data: WalkData) -> Figure:
+    """Figs. 5.6, 5.16-5.17 of a walk: mu1, mu2, mu3, mu_bar2 with M_2, M^2, and (5.15).
+
+    The bounds ``M^1``, ``M_2``, ``M^2`` are the controller's (Theorem 5.3.1)
+    if it reports them, else those of the drawn curves.
+    """
+    m = _mu_data(data)
+    cond = data.controller.get("theorem_5_3_1")
+    cond = cond if isinstance(cond, dict) else {}
+    bounds = (float(cond["M2_lower"]), float(cond["M2_upper"])) if {"M2_lower", "M2_upper"} <= cond.keys() else None
+    m1 = float(cond["M1_upper"]) if "M1_upper" in cond else None
+    has_d = m.derivative_order >= 1
+    return MF.plot_mu(m.t, m.mu, m.derivatives_t if has_d else None, m.derivatives if has_d else None,
+                      m1_upper=m1, m2_bounds=bounds if has_d else None,
+                      title=_title(data, r"the functions $\mu_1, \mu_2, \mu_3$ of the error dynamics over one step"))
+
+
+def mu_derivatives_figure(data: WalkData) -> Figure:
+    """Fig. 5.9 of a walk: first to fourth time derivatives of mu."""
+    m = _mu_data(data)
+    return MF.plot_mu_derivatives(m.derivatives_t, m.derivatives,
+                                  title=_title(data, r"time derivatives of $\mu_1, \mu_2, \mu_3$ (exact)"))
+
+
+def mu_figures(data: WalkData) -> dict[str, Callable[[WalkData], Figure]]:
+    """The figures of mu that the data of ``data`` allow (none for an old file without ``/reference/mu``)."""
+    if data.mu is None:
+        return {}
+    out: dict[str, Callable[[WalkData], Figure]] = {}
+    if data.mu.has_polytopes:
+        out["mu_polytopes"] = mu_polytopes_figure
+    out["mu"] = mu_figure
+    if data.mu.derivative_order >= 4:
+        out["mu_derivatives"] = mu_derivatives_figure
+    return out
+
+
 #: figure suffix -> function drawing it
 FIGURES: dict[str, Callable[[WalkData], Figure]] = {
     "positions_velocities": positions_velocities_figure,
@@ -477,8 +623,9 @@ def report_walk(path: str | Path, out_dir: Path | None = None) -> list[Path]:
         Directory for the figures; default: the result file's directory.
         Files are named ``<stem>_<figure>.png`` / ``.pdf`` with the figures
         ``positions_velocities``, ``torque``, ``stick_figures`` and ``summary``,
-        and ``phase_planes`` and ``convergence`` if the file has a ``/poincare``
-        group.
+        ``phase_planes`` and ``convergence`` if the file has a ``/poincare``
+        group, and ``mu_polytopes``, ``mu``, ``mu_derivatives`` if it has the
+        functions mu, their polytopes and derivatives (see :func:`mu_figures`).
 
     Returns
     -------
@@ -495,7 +642,7 @@ def report_walk(path: str | Path, out_dir: Path | None = None) -> list[Path]:
     out_dir = Path(out_dir) if out_dir is not None else path.parent
     out_dir.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
-    figures = {**FIGURES, **(POINCARE_FIGURES if data.poincare is not None else {})}
+    figures = {**FIGURES, **(POINCARE_FIGURES if data.poincare is not None else {}), **mu_figures(data)}
     for suffix, draw in figures.items():
         written += save_figure(draw(data), out_dir / f"{path.stem}_{suffix}")
     return written
