@@ -97,7 +97,8 @@ def study_case(base: str, label: str, controller: dict[str, Any], reference: str
         if not ok_hi:
             return StudyRow(label, reference, math.nan, True, free["peak_torque"], free["spectral_radius"], math.nan,
                             free["rms_tracking_error"], count, f"does not walk with tau_max = {hi:g} N m")
-        while hi - lo > tol:
+        top = hi
+        while hi - lo > tol:  # walking the steps is necessary: bisect on it first (cheap)
             mid = 0.5 * (lo + hi)
             ok, m = _verdict(base, overrides, mid, steps)
             count += 1
@@ -105,11 +106,31 @@ def study_case(base: str, label: str, controller: dict[str, Any], reference: str
                 hi, at = mid, m
             else:
                 lo = mid
-        # the Poincaré verdict at the limit found; walking 20 steps is necessary, stability is the criterion
+        walk_only = hi
         stable, at = _verdict(base, overrides, hi, steps, poincare=True)
-        note = "" if stable else "walks the steps, but the fixed point with this limit is not stable"
+        count += 1
+        note = ""
+        if not stable:
+            # walking but no stable fixed point at that limit: bisect above it on the full criterion
+            lo, hi = hi, top
+            stable_top, at_top = _verdict(base, overrides, hi, steps, poincare=True)
+            count += 1
+            if not stable_top:
+                return StudyRow(label, reference, math.nan, True, free["peak_torque"], free["spectral_radius"],
+                                at_top["spectral_radius"], free["rms_tracking_error"], count,
+                                f"walks from {walk_only:.2f} N m, but no limit up to {top:g} N m gives a stable fixed point")
+            at = at_top
+            while hi - lo > tol:
+                mid = 0.5 * (lo + hi)
+                ok, m = _verdict(base, overrides, mid, steps, poincare=True)
+                count += 1
+                if ok:
+                    hi, at = mid, m
+                else:
+                    lo = mid
+            note = f"walks {steps} steps from {walk_only:.2f} N m; stable fixed point from {hi:.2f} N m"
         return StudyRow(label, reference, hi, True, free["peak_torque"], free["spectral_radius"],
-                        at["spectral_radius"], free["rms_tracking_error"], count + 1, note)
+                        at["spectral_radius"], free["rms_tracking_error"], count, note)
     except (WalkctlError, ValueError, ArithmeticError) as exc:
         return StudyRow(label, reference, math.nan, False, math.nan, math.nan, math.nan, math.nan, 0,
                         f"{type(exc).__name__}: {exc}")
