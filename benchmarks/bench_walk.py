@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from walkctl.experiment import build, initial_state, simulation_options
+from walkctl.experiment import build, build_reference, build_robot, initial_state, simulation_options
 from walkctl.io.experiment import load_experiment
 from walkctl.linearization import AcrobotLinearization
 from walkctl.simulation import ClosedLoop, simulate_walk
@@ -40,10 +40,13 @@ def main() -> None:
     args = parser.parse_args()
     loaded = load_experiment(args.experiment)
 
-    t_tune = best_of(lambda: build(loaded))
+    robot = build_robot(loaded)
+    t_tune = best_of(lambda: build_reference(loaded, robot))
+    t_build = best_of(lambda: build(loaded))
     built = build(loaded)
     print(f"trajectory tuning (pseudo-passive, D = {loaded.config.trajectory.step_length} m, "
-          f"T = {loaded.config.trajectory.step_time} s): {t_tune * 1e3:.1f} ms")
+          f"T = {loaded.config.trajectory.step_time} s): {t_tune * 1e3:.1f} ms; whole experiment with the "
+          f"controller's gain design: {t_build * 1e3:.1f} ms")
 
     loop = ClosedLoop(built.robot, built.controller, built.saturation)
     q0, qd0 = initial_state(loaded, built.reference)

@@ -129,9 +129,18 @@ class ReturnMap:
 _WORKER_MAP: ReturnMap | None = None
 
 
+def single_threaded_blas() -> None:
+    """Limit BLAS to one thread in a worker process: the matrices here are tiny, and idle BLAS
+    threads of two processes compete for the same two cores."""
+    from threadpoolctl import threadpool_limits
+
+    threadpool_limits(1)
+
+
 def _init_worker(rmap: ReturnMap) -> None:
     global _WORKER_MAP
     _WORKER_MAP = rmap
+    single_threaded_blas()
 
 
 def _evaluate(z: Array) -> tuple[Array | None, str]:
@@ -165,7 +174,8 @@ class Evaluator:
     def map(self, points: Sequence[Array]) -> list[Array]:
         self.evaluations += len(points)
         if self._pool is None:
-            _init_worker(self.rmap)
+            global _WORKER_MAP
+            _WORKER_MAP = self.rmap
             out = [_evaluate(z) for z in points]
         else:
             out = list(self._pool.map(_evaluate, points))

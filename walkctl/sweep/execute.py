@@ -21,7 +21,9 @@ def local_records(cases: Sequence[RunCase], workers: int | None = None) -> Itera
         for case in cases:
             yield run_case(case)
         return
-    pool = ProcessPoolExecutor(max_workers=workers)
+    from ..analysis.poincare import single_threaded_blas
+
+    pool = ProcessPoolExecutor(max_workers=workers, initializer=single_threaded_blas)
     try:
         futures = [pool.submit(run_case, c) for c in cases]
         for fut in as_completed(futures):
@@ -51,6 +53,9 @@ def dask_records(cases: Sequence[RunCase], scheduler: str, workers: int | None =
     else:
         client = Client(scheduler)
     try:
+        from ..analysis.poincare import single_threaded_blas
+
+        client.run(single_threaded_blas)
         futures = client.map(run_case, list(cases), pure=False)
         for fut in dask_as_completed(futures):
             yield fut.result()

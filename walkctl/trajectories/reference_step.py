@@ -124,10 +124,19 @@ class ReferenceStep:
         return self.mu_derivatives(t, 1)[..., 2, 1]
 
     def mu_derivatives(self, t: float | Array, order: int = 4) -> Array:
-        """d^k mu_i/dt^k for k = 0..order, shape ``t.shape + (3, order + 1)``."""
+        """d^k mu_i/dt^k for k = 0..order, shape ``t.shape + (3, order + 1)``.
+
+        Results are memoised per time grid: several designs ask for the same one.
+        """
         from .derivatives import mu_derivatives
 
-        return mu_derivatives(self, t, order)
+        key = (order, np.asarray(t, dtype=float).tobytes(), np.shape(t))
+        cache = self.__dict__.setdefault("_mu_cache", {})
+        if key not in cache:
+            if len(cache) > 16:
+                cache.clear()
+            cache[key] = mu_derivatives(self, t, order)
+        return cache[key].copy()
 
     def controller_terms(self, t: float) -> tuple[float, float, float, float, float, float]:
         """(xi1, xi2, xi3, xi4, w, mu3) at one time: what a tracking law needs per call."""
