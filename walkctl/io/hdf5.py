@@ -41,18 +41,30 @@ def package_versions() -> dict[str, str]:
     return out
 
 
-def git_revision() -> str:
-    """The git revision of the walkctl source tree, or 'unknown'."""
-    here = Path(__file__).resolve().parent
+def _revision_of(directory: Path) -> str | None:
     try:
-        rev = subprocess.run(["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, timeout=5)
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=here,
+        rev = subprocess.run(["git", "rev-parse", "HEAD"], cwd=directory, capture_output=True, text=True, timeout=5)
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=directory,
                                capture_output=True, text=True, timeout=5)
     except (OSError, subprocess.SubprocessError):
-        return "unknown"
+        return None
     if rev.returncode != 0:
-        return "unknown"
+        return None
     return rev.stdout.strip() + ("-dirty" if dirty.stdout.strip() else "")
+
+
+def git_revision() -> str:
+    """The git revision of the walkctl source tree.
+
+    For an installed (non-editable) package, whose files are outside any
+    checkout, the revision of the working directory's checkout is given
+    instead, marked as such; 'unknown' if neither exists.
+    """
+    own = _revision_of(Path(__file__).resolve().parent)
+    if own is not None:
+        return own
+    cwd = _revision_of(Path.cwd())
+    return f"installed package; working directory at {cwd}" if cwd is not None else "unknown"
 
 
 def provenance(config_yaml: str, overrides: list[str], specs: list[dict[str, Any]]) -> dict[str, str]:
