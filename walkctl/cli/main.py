@@ -50,6 +50,14 @@ def handled(fn: Callable[..., Any]) -> Callable[..., Any]:
     return wrapper
 
 
+def _draw(path: Path) -> None:
+    """Write the report figures of a result file and list them."""
+    from ..report import report_any
+
+    for p in report_any(path):
+        typer.echo(f"wrote {p}")
+
+
 def _load(experiment: Path, overrides: Optional[list[str]]):
     from ..io.experiment import load_experiment
 
@@ -89,10 +97,7 @@ def simulate(
                    " (negative: the straight swing leg passes through the ground)")
     typer.echo(f"wrote {run.path}")
     if figures if figures is not None else loaded.config.output.figures:
-        from ..report import report_walk
-
-        for p in report_walk(run.path):
-            typer.echo(f"wrote {p}")
+        _draw(run.path)
     if not res.success:
         raise typer.Exit(exit_codes.FELL)
 
@@ -160,10 +165,7 @@ def poincare(
                    f"||x_k - x*|| = {run.fitted_rate:.6g}")
     typer.echo(f"wrote {run.path}")
     if figures if figures is not None else loaded.config.output.figures:
-        from ..report import report_walk
-
-        for p in report_walk(run.path):
-            typer.echo(f"wrote {p}")
+        _draw(run.path)
     if not r.converged:
         raise typer.Exit(exit_codes.FELL)
 
@@ -199,10 +201,7 @@ def sweep(
         typer.echo(f"{outcome.interrupted}; continue with: walkctl sweep {sweep_file} --resume", err=True)
         raise typer.Exit(exit_codes.INTERRUPTED)
     if figures:
-        from ..report import report_sweep
-
-        for p in report_sweep(outcome.path):
-            typer.echo(f"wrote {p}")
+        _draw(outcome.path)
     if not outcome.all_walked:
         raise typer.Exit(exit_codes.FELL)
 
@@ -284,14 +283,13 @@ def report(
                                            "comparison figure and table; default: <first>_comparison."),
 ) -> None:
     """Draw the figures of results (PNG and PDF next to each file); several walks are also compared."""
-    from ..report import report_any, report_comparison
+    from ..report import report_comparison
 
     for result in results:
         if not result.is_file():
             raise ResultFileError(f"{result}: no such result file. Run 'walkctl simulate' first.")
     for result in results:
-        for p in report_any(result):
-            typer.echo(f"wrote {p}")
+        _draw(result)
     if len(results) > 1:
         out = compare or results[0].with_name(results[0].stem + "_comparison")
         files = report_comparison(results, out)
