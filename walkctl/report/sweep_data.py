@@ -1,0 +1,475 @@
+"""Reading a sweep result file and the numbers its report shows (failures, statistics, summary).
+
+The figures are drawn by :mod:`walkctl.report.sweep`.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+import textwrap
+from collections import Counter
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import h5py
+import numpy as np
+import yaml
+
+from ..exceptions import ResultFileError
+from .walk import _plain
+
+#: status of a run that walked every step
+COMPLETED = "completed"
+#: status of a run that was never made
+PENDING = "pending"
+
+#: colours of the run outcomes
+WALKED_COLOR = "#1f77b4"
+FELL_COLOR = "#d62728"
+#: a cell without a run (pending, or not written by a shortened sweep)
+PENDING_COLOR = "0.88"
+#: a run that was made but whose metric is NaN (or that raised an error)
+NAN_COLOR = "0.55"
+#: colour of each status in the failure table
+STATUS_COLORS = {COMPLETED: WALKED_COLOR, PENDING: "0.45", "error": "#7f3b08"}
+
+#: binned mean of the Monte Carlo curves: number of quantile bins and fewest finite values per bin
+MC_BINS = 10
+MC_MIN_PER_BIN = 2
+#: z value of the 95 % confidence band of a bin mean
+Z_95 = 1.96
+#: messages of the failure table: groups listed per status, and characters per message
+TOP_MESSAGES = 3
+MESSAGE_WIDTH = 110
+#: heat-map cells are labelled with their value up to this many cells per panel
+ANNOTATE_MAX_CELLS = 64
+#: width of the text pages [characters]
+TEXT_WIDTH = 92
+
+
+# --------------------------------------------------------------------------- reading
+
+
+@dataclass
+class SweepAxis:
+    """One axis of a sweep.
+
+    Attributes
+    ----------
+    path : str
+        Config field swept, e.g. ``"saturation.tau_max"``.
+    spec : dict
+        The axis as written in the sweep file (``grid``, ``values`` or
+        ``distribution`` with its parameters).
+    values : ndarray
+        The axis values: float if numeric, else the JSON text of each value.
+    """
+
+    path: str
+    spec: dict[str, Any]
+    values: np.ndarray
+
+    @property
+    def kind(self) -> str:
+        """``"grid"``, ``"values"`` or ``"random"``."""
+        return "grid" if "grid" in self.spec else "values" if "values" in self.spec else "random"
+
+    @property
+    def numeric(self) -> bool:
+        return self.values.dtype.kind in "fiu"
+
+    @property
+    def random(self) -> bool:
+        return self.kind == "random"
+
+    def describe(self) -> str:
+        """E.g. ``"grid 2 .. 24, 12 values"`` or ``"uniform in [4.5, 5.5], 200 samples"``."""
+        s = self.spec
+        if self.kind == "grid":
+            g = s["grid"]
+            return f"grid {_num(g.get('start'))} .. {_num(g.get('stop'))}, {g.get('num')} values"
+        if self.kind == "values":
+            vals = s.get("values", [])
+            text = ", ".join(json.dumps(v) for v in vals)
+            return f"values [{text}]" if len(text) < 60 else f"{len(vals)} values [{text[:50]}...]"
+        dist = s.get("distribution", "?")
+        if dist == "normal":
+            law = f"normal, mean {_num(s.get('mean'))}, std {_num(s.get('std'))}"
+        else:
+            law = f"{dist} in [{_num(s.get('low'))}, {_num(s.get('high'))}]"
+        return f"{law}, {s.get('samples', len(self.values))} samples"
+
+
+@dataclass
+class SweepData:
+    """Everything the report needs from a sweep file (arrays as NumPy).
+
+    ``params``, ``metrics``, ``status``, ``message`` and ``wall_time`` have one
+    row per run written to the file, ordered as the sweep's runs
+    (``itertools.product`` over the axes, last axis fastest, for
+    ``combine: product``).
+    """
+
+    path: Path
+    attrs: dict[str, Any]
+    spec: dict[str, Any]
+    axes: list[SweepAxis]
+    metric_names: list[str]
+    metric_descriptions: list[str]
+    params: np.ndarray
+    params_json: list[str]
+    metrics: np.ndarray
+    status: np.ndarray
+    message: list[str]
+    wall_time: np.ndarray
+    counts: dict[str, int] = field(default_factory=dict)
+
+    @property
+    def name(self) -> str:
+        """The sweep's name (from its sweep file), else the file stem."""
+        return str(self.spec.get("name") or self.path.stem)
+
+    @property
+    def description(self) -> str:
+        return str(self.spec.get("description") or "")
+
+    @property
+    def combine(self) -> str:
+        return str(self.attrs.get("combine", self.spec.get("combine", "product")))
+
+    @property
+    def n_runs(self) -> int:
+        """Runs written to the file (made or pending)."""
+        return len(self.status)
+
+    @property
+    def n_combinations(self) -> int:
+        """Runs of the whole sweep: the product (or, for zip, the common length) of the axis lengths."""
+        lengths = [len(a.values) for a in self.axes]
+        if not lengths:
+            return self.n_runs
+        return int(np.prod(lengths)) if self.combine == "product" else min(lengths)
+
+    @property
+    def complete(self) -> bool:
+        return bool(self.attrs.get("complete", PENDING not in self.counts))
+
+    @property
+    def ran(self) -> np.ndarray:
+        """Whether each run was made (its status is not ``pending``), shape (N,)."""
+        return self.status != PENDING
+
+    @property
+    def walked(self) -> np.ndarray:
+        """Whether each run walked every step: the ``walked`` metric if recorded, else the status."""
+        if "walked" in self.metric_names:
+            w = self.metrics[:, self.metric_names.index("walked")]
+            return np.isfinite(w) & (w > 0.5) & self.ran
+        return self.status == COMPLETED
+
+    def metric(self, name: str) -> np.ndarray:
+        """The values of one metric, shape (N,)."""
+        return self.metrics[:, self.metric_names.index(name)]
+
+    @property
+    def random_axes(self) -> list[int]:
+        """Indices of the Monte Carlo axes."""
+        return [i for i, a in enumerate(self.axes) if a.random]
+
+    @property
+    def is_2d_grid(self) -> bool:
+        """A product of exactly two numeric grid or list axes."""
+        return (self.combine == "product" and len(self.axes) == 2
+                and all(a.numeric and not a.random for a in self.axes))
+
+    @property
+    def is_1d_grid(self) -> bool:
+        """A single grid or list axis."""
+        return len(self.axes) == 1 and not self.axes[0].random
+
+
+def _num(value: Any) -> str:
+    return f"{value:.6g}" if isinstance(value, float) else str(value)
+
+
+def _strings(ds: h5py.Dataset) -> list[str]:
+    return [str(s) for s in ds.asstr()[()]] if ds.shape else []
+
+
+def _json(value: Any, default: Any) -> Any:
+    try:
+        out = json.loads(_plain(value))
+    except (TypeError, ValueError):
+        return default
+    return out if isinstance(out, type(default)) else default
+
+
+def _count(status: Sequence[str]) -> dict[str, int]:
+    return dict(Counter(str(s) for s in status))
+
+
+def read_sweep(path: str | Path) -> SweepData:
+    """Read a sweep file written by ``walkctl sweep``.
+
+    Parameters
+    ----------
+    path : str or Path
+        The HDF5 sweep file.
+
+    Returns
+    -------
+    SweepData
+
+    Raises
+    ------
+    ResultFileError
+        If the file does not exist, is not HDF5, is not a sweep file or has no
+        ``/runs`` group.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ResultFileError(f"{path}: no such sweep file")
+    try:
+        with h5py.File(path, "r") as f:
+            attrs = {k: _plain(v) for k, v in f.attrs.items()}
+            if attrs.get("kind") != "sweep":
+                raise ResultFileError(f"{path}: not a sweep file (root attribute kind = {attrs.get('kind')!r})")
+            if "runs" not in f:
+                raise ResultFileError(f"{path}: no /runs group")
+            try:
+                spec = yaml.safe_load(str(attrs.get("sweep", "")) or "") or {}
+            except yaml.YAMLError:
+                spec = {}
+            axis_specs = _json(attrs.get("axes"), [])
+            axes = []
+            for i in range(len(f["axes"]) if "axes" in f else 0):
+                ds = f[f"axes/axis_{i}"]
+                values = np.asarray(ds[()], dtype=float) if ds.dtype.kind in "fiu" else np.array(_strings(ds))
+                a_spec = axis_specs[i] if i < len(axis_specs) and isinstance(axis_specs[i], dict) else {}
+                axes.append(SweepAxis(str(_plain(ds.attrs.get("path", a_spec.get("path", f"axis {i}")))),
+                                      a_spec, values))
+            runs = f["runs"]
+            status = np.array(_strings(runs["status"]), dtype=object)
+            n = len(status)
+            m = runs["metrics"]
+            names = _json(m.attrs.get("names"), _json(attrs.get("metrics"), []))
+            descriptions = _json(m.attrs.get("descriptions"), [])
+            descriptions += [""] * (len(names) - len(descriptions))
+            return SweepData(
+                path=path, attrs=attrs, spec=spec if isinstance(spec, dict) else {}, axes=axes,
+                metric_names=[str(x) for x in names], metric_descriptions=[str(x) for x in descriptions],
+                params=np.asarray(runs["params"][()], dtype=float).reshape(n, -1),
+                params_json=_strings(runs["params_json"]) if "params_json" in runs else [""] * n,
+                metrics=np.asarray(m[()], dtype=float).reshape(n, len(names)),
+                status=status,
+                message=_strings(runs["message"]) if "message" in runs else [""] * n,
+                wall_time=np.asarray(runs["wall_time"][()], dtype=float) if "wall_time" in runs
+                else np.full(n, math.nan),
+                counts=_count(status))
+    except OSError as exc:
+        if isinstance(exc, ResultFileError):
+            raise
+        raise ResultFileError(f"{path}: cannot read as HDF5 ({exc})") from exc
+    except KeyError as exc:
+        raise ResultFileError(f"{path}: incomplete sweep file ({exc})") from exc
+
+
+# --------------------------------------------------------------------------- analysis
+
+
+def message_pattern(message: str) -> str:
+    """A run's message with its numbers replaced by ``#``, to group messages that differ only in numbers.
+
+    Only the first line is kept and directories of absolute paths are dropped,
+    so ``"step 3: hip below 0.5 m at t = 0.97 s"`` and ``"step 4: hip below
+    0.5 m at t = 1.2 s"`` both give ``"step #: hip below # m at t = # s"``.
+    """
+    first = (message or "").strip().splitlines()[0] if (message or "").strip() else ""
+    first = re.sub(r"(?<![\w.])/(?:[^\s/]+/)+", "", first)
+    first = re.sub(r"(?<![A-Za-z_])[-+]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?", "#", first)
+    return re.sub(r"\s+", " ", first)
+
+
+def _truncate(text: str, width: int = MESSAGE_WIDTH) -> str:
+    return text if len(text) <= width else text[:width - 1] + "…"
+
+
+def _status_order(counts: dict[str, int]) -> list[str]:
+    """``completed`` first, ``pending`` last, the failures in between by decreasing count."""
+    middle = sorted((s for s in counts if s not in (COMPLETED, PENDING)), key=lambda s: (-counts[s], s))
+    return [s for s in (COMPLETED,) if s in counts] + middle + [s for s in (PENDING,) if s in counts]
+
+
+def failure_lines(status: Sequence[str], message: Sequence[str], n_combinations: int | None = None,
+                  top: int = TOP_MESSAGES) -> list[str]:
+    """The failure table: runs per status and the most frequent messages of each status.
+
+    Parameters
+    ----------
+    status, message : sequence of str
+        Status and message of each run.
+    n_combinations : int, optional
+        Runs of the whole sweep, if more than were written (a shortened sweep).
+    top : int
+        Message groups listed per status (see :func:`message_pattern`).
+
+    Returns
+    -------
+    list of str
+    """
+    counts = _count(status)
+    n = len(status)
+    head = f"runs per status ({n} runs"
+    if n_combinations is not None and n_combinations > n:
+        head += f" written of {n_combinations} combinations; the others were never run"
+    lines = [head + ")", ""]
+    for s in _status_order(counts):
+        lines.append(f"  {s:<20s} {counts[s]:6d}   {100 * counts[s] / max(n, 1):5.1f} %")
+    if not counts:
+        lines.append("  (no runs)")
+    lines += ["", "most frequent messages per status (numbers replaced by #)"]
+    for s in _status_order(counts):
+        if s == PENDING:
+            continue
+        groups = Counter(message_pattern(m) for st, m in zip(status, message) if st == s)
+        lines += ["", f"{s} ({counts[s]} run{'s' if counts[s] != 1 else ''})"]
+        for pattern, k in groups.most_common(top):
+            lines.append(f"  {k:5d}  {_truncate(pattern or '(no message)')}")
+        rest = groups.most_common()[top:]
+        if rest:
+            lines.append(f"         ... and {len(rest)} other message(s) in {sum(k for _, k in rest)} run(s)")
+    return lines
+
+
+@dataclass(frozen=True)
+class BinnedMean:
+    """Mean of ``y`` in quantile bins of ``x`` with a 95 % confidence half-width per bin."""
+
+    x: np.ndarray
+    mean: np.ndarray
+    half_width: np.ndarray
+    count: np.ndarray
+
+
+def binned_mean(x: np.ndarray, y: np.ndarray, n_bins: int = MC_BINS,
+                min_count: int = MC_MIN_PER_BIN) -> BinnedMean:
+    """Mean of ``y`` in about ``n_bins`` quantile bins of ``x``, with ``mean ± 1.96 std / sqrt(n)``.
+
+    Parameters
+    ----------
+    x, y : ndarray, shape (N,)
+        Pairs with a non-finite member are dropped.
+    n_bins : int
+        Wanted number of bins; fewer if there are fewer than ``min_count``
+        values per bin, or if quantiles coincide.
+    min_count : int
+        Bins with fewer finite values are skipped.
+
+    Returns
+    -------
+    BinnedMean
+        Per kept bin: mean ``x``, mean ``y``, the half-width ``1.96 s / sqrt(n)``
+        of its 95 % confidence band (sample standard deviation ``s``) and ``n``.
+    """
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    ok = np.isfinite(x) & np.isfinite(y)
+    x, y = x[ok], y[ok]
+    empty = np.zeros(0)
+    if x.size < max(min_count, 1):
+        return BinnedMean(empty, empty, empty, np.zeros(0, dtype=int))
+    nb = max(1, min(n_bins, x.size // max(min_count, 1)))
+    edges = np.unique(np.quantile(x, np.linspace(0.0, 1.0, nb + 1)))
+    if edges.size < 2:
+        edges = np.array([x.min(), x.max()])
+    idx = np.clip(np.searchsorted(edges, x, side="right") - 1, 0, edges.size - 2)
+    rows = []
+    for b in range(edges.size - 1):
+        sel = idx == b
+        k = int(sel.sum())
+        if k < min_count:
+            continue
+        std = float(np.std(y[sel], ddof=1)) if k > 1 else 0.0
+        rows.append((float(x[sel].mean()), float(y[sel].mean()), Z_95 * std / math.sqrt(k), k))
+    if not rows:
+        return BinnedMean(empty, empty, empty, np.zeros(0, dtype=int))
+    cx, cm, hw, cn = (np.array(c) for c in zip(*rows))
+    return BinnedMean(cx, cm, hw, cn.astype(int))
+
+
+def metric_statistics(data: SweepData) -> list[str]:
+    """Text lines: mean, std, min and max of every metric over the runs made, and the fraction walked."""
+    ran = data.ran
+    n_ran = int(ran.sum())
+    n_walked = int(data.walked.sum())
+    lines = [f"metric statistics over the {n_ran} run(s) made (finite values only)"]
+    frac = f"{n_walked} of {n_ran} = {100 * n_walked / n_ran:.1f} %" if n_ran else "n/a (no run made)"
+    lines.append(f"  fraction walked  {frac}")
+    lines.append(f"  {'metric':<20s} {'n':>5s} {'mean':>11s} {'std':>11s} {'min':>11s} {'max':>11s}")
+    for j, name in enumerate(data.metric_names):
+        v = data.metrics[ran, j]
+        v = v[np.isfinite(v)]
+        if v.size:
+            std = float(np.std(v, ddof=1)) if v.size > 1 else 0.0
+            cells = [f"{x:11.4g}" for x in (v.mean(), std, v.min(), v.max())]
+        else:
+            cells = [f"{'-':>11s}"] * 4
+        lines.append(f"  {name:<20s} {v.size:5d} " + " ".join(cells))
+    if not data.metric_names:
+        lines.append("  (no metrics recorded)")
+    return lines
+
+
+def _wrap(head: str, text: str, width: int = TEXT_WIDTH) -> list[str]:
+    return textwrap.wrap(text, width, initial_indent=head, subsequent_indent=" " * len(head),
+                         break_long_words=True) or [head.rstrip()]
+
+
+def summary_lines(data: SweepData) -> list[str]:
+    """The text block of the summary page."""
+    a, s = data.attrs, data.spec
+    counts = ", ".join(f"{data.counts[k]} {k}" for k in _status_order(data.counts)) or "none"
+    runs = f"{data.n_runs}"
+    if data.n_combinations > data.n_runs:
+        runs += f" written of {data.n_combinations} combinations (a shortened sweep, e.g. --limit)"
+    n_pending = data.counts.get(PENDING, 0)
+    wall = data.wall_time[np.isfinite(data.wall_time)]
+    width = max((len(ax.path) for ax in data.axes), default=0)
+    complete = "yes" if data.complete else "NO"
+    if data.n_combinations > data.n_runs:
+        complete += f", of the {data.n_runs} runs written"
+    lines = [
+        f"sweep            {data.name}",
+        *_wrap("description      ", data.description or "-"),
+        *_wrap("base experiment  ", str(s.get("base", "?"))),
+        *_wrap("overrides        ", ", ".join(map(str, s.get("overrides", []))) or "none"),
+        f"combine          {data.combine}",
+        f"seed             {a.get('seed', s.get('seed', '?'))}",
+        "",
+        "axes",
+        *[line for i, ax in enumerate(data.axes)
+          for line in _wrap(f"  [{i}] {ax.path:<{width}s}  ", ax.describe())],
+        *_wrap("metrics          ", ", ".join(data.metric_names) or "none"),
+        "",
+        f"runs             {runs}",
+        f"  made           {int(data.ran.sum())}" + (f", pending {n_pending}" if n_pending else ""),
+        *_wrap("  per status     ", counts),
+        f"complete         {complete} (file status: {a.get('status', '?')})",
+        (f"wall time        {wall.sum():.4g} s in total, {wall.mean():.3g} s per run" if wall.size
+         else "wall time        n/a"),
+        "",
+        *metric_statistics(data),
+        "",
+        "provenance",
+        f"  walkctl        {a.get('walkctl_version', '?')}",
+        f"  git revision   {a.get('git_revision', '?')}",
+        f"  created        {a.get('created', '?')}",
+        f"  file           {data.path.name}",
+    ]
+    return lines
+
+
+# --------------------------------------------------------------------------- plotting helpers
