@@ -250,6 +250,18 @@ def swing_foot_clearance(robot: Any, result: WalkResult, period: float, margin: 
     return out
 
 
+def walk(loaded: LoadedExperiment, built: Built, *, steps: int | None = None, saturation: Any = None) -> WalkResult:
+    """The experiment's walk: its plant, initial state and start phase, pushes and fall detection.
+
+    ``saturation`` replaces the configured one (e.g. to compare with no limit).
+    """
+    q0, qd0 = initial_state(loaded, built.reference)
+    return simulate_walk(built.plant, built.controller, built.saturation if saturation is None else saturation,
+                         q0, qd0, simulation_options(loaded, built.reference.period, steps),
+                         _linearization_for(loaded, built.robot), t_start=start_time(loaded, built.reference),
+                         pushes=push_events(loaded, built.reference))
+
+
 def run_simulation(loaded: LoadedExperiment, *, reference_file: str | Path | None = None,
                    output: str | Path | None = None, steps: int | None = None,
                    unsaturated: bool = True) -> SimulationRun:
@@ -262,14 +274,10 @@ def run_simulation(loaded: LoadedExperiment, *, reference_file: str | Path | Non
     from .controllers.saturation import NoSaturation
 
     built = build(loaded, reference_file)
-    q0, qd0 = initial_state(loaded, built.reference)
-    options = simulation_options(loaded, built.reference.period, steps)
-    lin = _linearization_for(loaded, built.robot)
-    kw = dict(t_start=start_time(loaded, built.reference), pushes=push_events(loaded, built.reference))
-    result = simulate_walk(built.plant, built.controller, built.saturation, q0, qd0, options, lin, **kw)
+    result = walk(loaded, built, steps=steps)
     free = None
     if unsaturated and loaded.config.saturation.kind != "none":
-        free = simulate_walk(built.plant, built.controller, NoSaturation(), q0, qd0, options, lin, **kw)
+        free = walk(loaded, built, steps=steps, saturation=NoSaturation())
     analysis = tracking_errors(built, result)
     path = output_path(loaded, output)
     write_simulation(path, loaded, built, result, analysis, free)

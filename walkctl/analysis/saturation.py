@@ -5,10 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..controllers.saturation import ClipSaturation
-from ..experiment import build, initial_state, simulation_options
+from ..experiment import build, walk
 from ..io.experiment import LoadedExperiment
-from ..linearization.acrobot_xi import AcrobotLinearization
-from ..simulation import simulate_walk
 
 
 @dataclass(frozen=True)
@@ -29,16 +27,12 @@ def lowest_walking_limit(loaded: LoadedExperiment, steps: int = 10, lo: float = 
     Assumes walking is monotone in the limit; ``walks`` is false if even ``hi`` falls.
     """
     built = build(loaded)
-    q0, qd0 = initial_state(loaded, built.reference)
-    opts = simulation_options(loaded, built.reference.period, steps)
-    lin = AcrobotLinearization(built.robot)
     count = 0
 
     def walks(limit: float) -> bool:
         nonlocal count
         count += 1
-        res = simulate_walk(built.robot, built.controller, ClipSaturation(limit), q0, qd0, opts, lin)
-        return res.success
+        return walk(loaded, built, steps=steps, saturation=ClipSaturation(limit)).success
 
     if not walks(hi):
         return LimitSearch(lo, hi, steps, False, count)

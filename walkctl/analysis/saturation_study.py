@@ -58,19 +58,14 @@ def _case_overrides(controller: dict[str, Any], reference: str) -> list[str]:
 def _verdict(base: str, overrides: list[str], tau_max: float | None, steps: int,
              poincare: bool = False) -> tuple[bool, dict[str, float]]:
     """Walk ``steps`` steps with the limit tau_max (None: unsaturated); optionally the Poincaré verdict too."""
-    from ..experiment import build, initial_state, poincare_analysis, simulation_options, start_time
-    from ..experiment import swing_foot_clearance, _linearization_for
+    from ..experiment import build, poincare_analysis, swing_foot_clearance, walk
     from ..io.experiment import load_experiment
-    from ..simulation import simulate_walk
     from .metrics import walk_metrics
 
     sat = "saturation={kind: none}" if tau_max is None else f"saturation={{kind: clip, tau_max: {tau_max!r}}}"
     loaded = load_experiment(base, overrides + [sat, f"simulation.steps={steps}"])
     built = build(loaded)
-    q0, qd0 = initial_state(loaded, built.reference)
-    res = simulate_walk(built.plant, built.controller, built.saturation, q0, qd0,
-                        simulation_options(loaded, built.reference.period), _linearization_for(loaded, built.robot),
-                        t_start=start_time(loaded, built.reference))
+    res = walk(loaded, built)
     m = walk_metrics(built, res, swing_foot_clearance(built.plant, res, built.reference.period))
     rho = math.nan
     if res.success and poincare:

@@ -50,20 +50,14 @@ class RunRecord:
 
 def run_case(case: RunCase) -> RunRecord:
     """Simulate one case and compute its metrics; never raises for a bad run."""
-    from ..experiment import (build, initial_state, poincare_analysis, push_events, simulation_options, start_time,
-                              swing_foot_clearance, _linearization_for)
-    from ..simulation import simulate_walk
+    from ..experiment import build, poincare_analysis, swing_foot_clearance, walk
 
     t0 = time.perf_counter()
     nan = {m: math.nan for m in case.metrics}
     try:
         loaded = load_experiment(case.base_path, list(case.overrides))
         built = build(loaded)
-        q0, qd0 = initial_state(loaded, built.reference)
-        opts = simulation_options(loaded, built.reference.period)
-        lin = _linearization_for(loaded, built.robot)
-        res = simulate_walk(built.plant, built.controller, built.saturation, q0, qd0, opts, lin,
-                            t_start=start_time(loaded, built.reference), pushes=push_events(loaded, built.reference))
+        res = walk(loaded, built)
         values = walk_metrics(built, res, swing_foot_clearance(built.plant, res, built.reference.period))
         if "spectral_radius" in case.metrics:
             pr = poincare_analysis(loaded, built, workers=1)[0]
