@@ -76,30 +76,30 @@ class ApproximateAnalyticalController:
         self.mu = mu_summary(reference)
 
     # --------------------------------------------------------------- jets
-    def _reference_jets(self, t: float) -> tuple[Jet, Jet, Jet, Jet, Jet, Jet]:
-        """psi1, psi2, psi3 (order 3), psi3' (order 3), xi2r, xi3r (order 3) at t."""
+    def _reference_jets(self, t: float) -> tuple[Any, ...]:
+        """psi1, psi2, psi3 (order 3), psi3' (order 3), xi2r, xi3r (order 3) and xi1r at t."""
         row = self._psi(t)
         inv = 1.0 / np.array(_FACT)
         p1 = Jet(row[0:4] * inv[:4])
         p2 = Jet(row[4:8] * inv[:4])
         p3 = Jet(row[8:12] * inv[:4])
         p3d = Jet(row[9:13] * inv[:4])
-        _, x2, x3, x4 = self.reference.xi0
-        a, b = self.reference.w_coeffs
-        xi4 = x4 + a * t + b * t * t / 2
-        xi3 = x3 + x4 * t + a * t * t / 2 + b * t**3 / 6
-        xi2 = x2 + x3 * t + x4 * t * t / 2 + a * t**3 / 6 + b * t**4 / 24
-        w = a + b * t
+        xi1, xi2, xi3, xi4, w, _ = self.reference.controller_terms(t)
+        b = self.reference.w_coeffs[1]
         xi2r = Jet([xi2, xi3, xi4 / 2, w / 6])
         xi3r = Jet([xi3, xi4, w / 2, b / 6])
-        return p1, p2, p3, p3d, xi2r, xi3r
+        return p1, p2, p3, p3d, xi2r, xi3r, xi1
 
-    def coordinates(self, t: float, q: Array, qd: Array, tau: float) -> tuple[Array, float]:
-        """(eta5, eta6, eta7, eta8) and mu at one instant, for a torque tau."""
+    def coordinates(self, t: float, q: Array, qd: Array, tau: float,
+                    reference_jets: tuple[Any, ...] | None = None) -> tuple[Array, float]:
+        """(eta5, eta6, eta7, eta8) and mu at one instant, for a torque tau.
+
+        ``reference_jets`` (from :meth:`_reference_jets`) saves their evaluation when the
+        same instant is evaluated for several torques.
+        """
         th, g = self.robot.theta, self.robot.params.g
-        p1, p2, p3, p3d, xi2r, xi3r = self._reference_jets(t)
+        p1, p2, p3, p3d, xi2r, xi3r, r1 = reference_jets or self._reference_jets(t)
         x1, x2, x3, x4, alpha, beta, _ = self.lin._xi_alpha_beta(q[0], q[1], qd[0], qd[1])
-        r1 = self.reference.controller_terms(t)[0]
         qdd1, qdd2 = acrobot_acceleration(th, g, q[0], q[1], qd[0], qd[1], tau)
         q2 = Jet([q[1], qd[1], qdd2 / 2])
         d11 = th[0] + th[1] + 2 * th[2] * cos(q2)
@@ -116,8 +116,9 @@ class ApproximateAnalyticalController:
         return np.array([eta5, c[0], c[1], 2 * c[2]]), 6 * c[3]
 
     def torque(self, t: float, q: Array, qd: Array) -> Array:
-        eta0, mu0 = self.coordinates(t, q, qd, 0.0)
-        _, mu1 = self.coordinates(t, q, qd, 1.0)
+        ref = self._reference_jets(t)
+        eta0, mu0 = self.coordinates(t, q, qd, 0.0, ref)
+        _, mu1 = self.coordinates(t, q, qd, 1.0, ref)
         b = mu1 - mu0
         if b == 0.0 or not math.isfinite(b):
             raise SingularityError(f"Theorem 5.5.1: d mu/d tau = {b} at t = {t:.4g}; the law is undefined")
