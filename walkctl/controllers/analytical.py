@@ -28,7 +28,6 @@ import numpy as np
 from ..exceptions import SingularityError
 from ..linearization.acrobot_xi import AcrobotLinearization
 from ..robots.base import Array
-from .error_dynamics import error_coordinates
 
 
 @dataclass(frozen=True)
@@ -137,10 +136,12 @@ class AnalyticalController:
 
     def feedback(self, t: float, q: Array, qd: Array) -> tuple[float, float, float]:
         """(w, alpha, beta) at one instant."""
-        e, w_ref, alpha, beta = error_coordinates(self.lin, self.reference, t, q, qd)
-        mu3 = self.reference.controller_terms(t)[5]
+        x1, x2, x3, x4, alpha, beta, _ = self.lin._xi_alpha_beta(q[0], q[1], qd[0], qd[1])
+        # not error_coordinates(): the law also needs mu3 from the same controller_terms() call (hot path)
+        r1, r2, r3, r4, w_ref, mu3 = self.reference.controller_terms(t)
         c1, c2, c3, c4 = self._k
-        w = w_ref + c1 * e[0] + (c2 - c1 * mu3) * e[1] + c3 * e[2] + c4 * e[3]
+        e1, e2, e3, e4 = x1 - r1, x2 - r2, x3 - r3, x4 - r4
+        w = w_ref + c1 * e1 + (c2 - c1 * mu3) * e2 + c3 * e3 + c4 * e4
         return w, alpha, beta
 
     def torque(self, t: float, q: Array, qd: Array) -> Array:

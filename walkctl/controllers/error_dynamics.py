@@ -54,8 +54,12 @@ def mu_summary(reference: Any, samples: int = 801) -> MuSummary:
     return MuSummary(mu.min(axis=0), mu.max(axis=0), float(np.min(np.abs(controllability_measure(mu)))), samples)
 
 
-def error_coordinates(lin: Any, reference: Any, t: float, q: Array, qd: Array) -> tuple[Array, float, float, float]:
-    """(e, w_ref, alpha, beta) at one instant, with e = xi(q, qd) - xi_ref(t)."""
+def error_coordinates(lin: Any, reference: Any, t: float, q: Array, qd: Array
+                      ) -> tuple[tuple[float, float, float, float], float, float, float]:
+    """(e, w_ref, alpha, beta) at one instant, with e = xi(q, qd) - xi_ref(t).
+
+    e is a tuple of floats: this runs in every right-hand-side evaluation.
+    """
     x1, x2, x3, x4, alpha, beta, _ = lin._xi_alpha_beta(q[0], q[1], qd[0], qd[1])
     r1, r2, r3, r4, w_ref, _ = reference.controller_terms(t)
-    return np.array([x1 - r1, x2 - r2, x3 - r3, x4 - r4]), w_ref, alpha, beta
+    return (x1 - r1, x2 - r2, x3 - r3, x4 - r4), w_ref, alpha, beta
