@@ -50,13 +50,11 @@ def saltation_projection(robot: Any, reference: Any) -> Array:
     T = reference.period
     xT = reference.state(T)
     q = xT[:2]
-    _, Jj = robot.chain._point_jacobians(q)
-    s, c = np.sin(robot.params.slope), np.cos(robot.params.slope)
-    grad_q = s * Jj[-1][0] + c * Jj[-1][1]
+    grad_q = robot.swing_foot_height_gradient(q)
     dq_dxi13 = np.linalg.inv(lin.phi1(q))  # columns: d q / d xi1, d q / d xi3
     grad_xi = np.array([grad_q @ dq_dxi13[:, 0], 0.0, grad_q @ dq_dxi13[:, 1], 0.0])
     xi = reference.xi(T)
-    d11 = robot.mass_matrix(q)[0, 0]
+    d11 = robot.phi_terms(q[0], q[1])[0]
     xi_dot = np.array([xi[1] / d11, xi[2], xi[3], float(reference.w(T))])
     return np.eye(4) - np.outer(xi_dot, grad_xi) / (grad_xi @ xi_dot)
 

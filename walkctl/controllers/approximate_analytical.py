@@ -30,8 +30,7 @@ from typing import Any
 import numpy as np
 
 from ..exceptions import SingularityError
-from ..linearization.acrobot_xi import AcrobotLinearization, mu_factor_terms
-from ..robots.acrobot import acrobot_acceleration
+from ..linearization.acrobot_xi import AcrobotLinearization
 from ..robots.base import Array
 from ..trajectories.derivatives import state_jets
 from ..trajectories.interpolation import UniformCubic
@@ -49,7 +48,7 @@ def reference_psi_table(reference: Any, samples: int) -> tuple[Array, Array]:
     rows = []
     for ti in t:
         q1, q2, _, _ = state_jets(reference, float(ti), 4)
-        p1, p2, p3 = mu_factor_terms(robot.theta, robot.params.g, q1, q2, sin, cos)
+        p1, p2, p3 = robot.mu_factor_terms(q1, q2, sin, cos)
         rows.append(np.concatenate((p1.derivatives()[:4], p2.derivatives()[:4], p3.derivatives()[:5])))
     return t, np.array(rows)
 
@@ -97,12 +96,11 @@ class ApproximateAnalyticalController:
         ``reference_jets`` (from :meth:`_reference_jets`) saves their evaluation when the
         same instant is evaluated for several torques.
         """
-        th, g = self.robot.theta, self.robot.params.g
         p1, p2, p3, p3d, xi2r, xi3r, r1 = reference_jets or self._reference_jets(t)
         x1, x2, x3, x4, alpha, beta, _ = self.lin._xi_alpha_beta(q[0], q[1], qd[0], qd[1])
-        qdd1, qdd2 = acrobot_acceleration(th, g, q[0], q[1], qd[0], qd[1], tau)
+        qdd1, qdd2 = self.robot.reduced_acceleration(q[0], q[1], qd[0], qd[1], tau)
         q2 = Jet([q[1], qd[1], qdd2 / 2])
-        d11 = th[0] + th[1] + 2 * th[2] * cos(q2)
+        d11 = 1.0 / self.robot.mu_factor_terms(q[0], q2, sin, cos)[1]
         xi2 = Jet([x2, x3, x4 / 2, (alpha * tau + beta) / 6])
         # d11 of the reference along q2r(t): 1/d11 = psi2
         e1_dot = xi2.truncate(2) / d11 - xi2r.truncate(2) * p2.truncate(2)

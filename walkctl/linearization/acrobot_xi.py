@@ -25,13 +25,12 @@ q only.
 
 from __future__ import annotations
 
-import math
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
 from ..exceptions import SingularityError
-from ..robots.acrobot import Acrobot
+from ..robots.acrobot import g_scale, mu_factor_terms, xi_alpha_beta_terms  # noqa: F401  (re-exported)
 from ..robots.base import Array
 
 #: relative size of det(Phi_2) below which the transformation counts as singular
@@ -43,34 +42,20 @@ class AcrobotLinearization:
 
     Parameters
     ----------
-    robot : Acrobot
-        The model whose material parameters (2.19) define the coordinates.
+    robot : generalized Acrobot
+        The :class:`~walkctl.robots.acrobot.Acrobot`, or the Acrobot embedded in
+        the 4-link (:class:`~walkctl.linearization.embedding.EmbeddedAcrobot`,
+        (3.40) and (3.48)); anything with ``gamma``, ``xi_alpha_beta_terms``,
+        ``phi_terms``, ``mu_factor_terms`` and ``singularity_scale``.
     """
 
-    def __init__(self, robot: Acrobot):
+    def __init__(self, robot: Any):
         self.robot = robot
-        t1, t2, t3, t4, t5 = robot.theta
-        self._t = robot.theta
-        self._g = robot.params.g
-        a, b = t1 + t2, 2.0 * t3
-        self._root = math.sqrt(a * a - b * b)
-        self._k = math.sqrt((a - b) / (a + b))
-        self._gamma_gain = (t2 - t1) / self._root
-        # scale of det(Phi_2) for the relative singularity test
-        self._det_scale = (t1 + t2 + 2 * abs(t3)) * g_scale(t4, t5, self._g)
+        self._terms = robot.xi_alpha_beta_terms
+        self.gamma = robot.gamma
+        self._det_scale = robot.singularity_scale
 
     # ------------------------------------------------------------ coordinates
-    def gamma(self, q2: float) -> float:
-        """Continuous primitive of d12/d11, (3.23)-(3.24) with the branch fixed.
-
-        .. math:: \\gamma(q_2) = \\frac{q_2}{2} + \\frac{\\theta_2-\\theta_1}{\\sqrt{(\\theta_1+\\theta_2)^2
-                  - 4\\theta_3^2}}\\Big[\\operatorname{atan2}(k\\sin h, \\cos h) + n\\pi\\Big],
-                  \\quad h = q_2/2 - n\\pi,\\ n = \\operatorname{round}(q_2/2\\pi)
-        """
-        n = round(q2 / (2.0 * math.pi))
-        h = 0.5 * q2 - n * math.pi
-        return 0.5 * q2 + self._gamma_gain * (math.atan2(self._k * math.sin(h), math.cos(h)) + n * math.pi)
-
     def p(self, q: Array) -> float:
         """xi1 = p(q) of (3.23)."""
         return float(q[0]) + self.gamma(float(q[1]))
@@ -80,40 +65,23 @@ class AcrobotLinearization:
         return np.array(self._xi(q[0], q[1], qd[0], qd[1]))
 
     def _xi(self, q1: float, q2: float, qd1: float, qd2: float) -> tuple[float, float, float, float]:
-        t1, t2, t3, t4, t5 = self._t
-        g = self._g
-        c2 = math.cos(q2)
-        s1, c1 = math.sin(q1), math.cos(q1)
-        s12, c12 = math.sin(q1 + q2), math.cos(q1 + q2)
-        d11 = t1 + t2 + 2 * t3 * c2
-        d12 = t2 + t3 * c2
-        xi1 = q1 + self.gamma(q2)
-        xi2 = d11 * qd1 + d12 * qd2
-        xi3 = g * (t4 * s1 + t5 * s12)
-        xi4 = g * (t4 * c1 + t5 * c12) * qd1 + g * t5 * c12 * qd2
-        return xi1, xi2, xi3, xi4
+        xi2, xi3, xi4, *_ = self._terms(q1, q2, qd1, qd2)
+        return q1 + self.gamma(q2), xi2, xi3, xi4
 
     def phi1(self, q: Array) -> Array:
         """Phi_1 = d(xi1, xi3)/dq of (3.34), shape (2, 2)."""
-        t1, t2, t3, t4, t5 = self._t
-        g = self._g
-        c2 = math.cos(q[1])
-        c1, c12 = math.cos(q[0]), math.cos(q[0] + q[1])
-        return np.array([[1.0, (t2 + t3 * c2) / (t1 + t2 + 2 * t3 * c2)],
-                         [g * (t4 * c1 + t5 * c12), g * t5 * c12]])
+        d11, d12, ds1, ds2 = self.robot.phi_terms(float(q[0]), float(q[1]))
+        return np.array([[1.0, d12 / d11], [ds1, ds2]])
 
     def phi2(self, q: Array) -> Array:
         """Phi_2 with (xi2, xi4) = Phi_2(q) qd, (3.35), shape (2, 2)."""
-        t1, t2, t3, t4, t5 = self._t
-        g = self._g
-        c2 = math.cos(q[1])
-        c1, c12 = math.cos(q[0]), math.cos(q[0] + q[1])
-        return np.array([[t1 + t2 + 2 * t3 * c2, t2 + t3 * c2],
-                         [g * (t4 * c1 + t5 * c12), g * t5 * c12]])
+        d11, d12, ds1, ds2 = self.robot.phi_terms(float(q[0]), float(q[1]))
+        return np.array([[d11, d12], [ds1, ds2]])
 
     def singularity_measure(self, q: Array) -> float:
         """det(Phi_2(q)) relative to its scale; zero on the singular set."""
-        return float(np.linalg.det(self.phi2(q))) / self._det_scale
+        d11, d12, ds1, ds2 = self.robot.phi_terms(float(q[0]), float(q[1]))
+        return float(d11 * ds2 - d12 * ds1) / self._det_scale
 
     def alpha_beta(self, q: Array, qd: Array) -> tuple[float, float]:
         """alpha(q) and beta(q, qd) of xi4' = alpha tau2 + beta, (3.30).
@@ -128,7 +96,7 @@ class AcrobotLinearization:
 
     def _xi_alpha_beta(self, q1: float, q2: float, qd1: float, qd2: float) -> tuple[float, ...]:
         """(xi1, xi2, xi3, xi4, alpha, beta, d11) in one pass; the controllers' hot path."""
-        xi2, xi3, xi4, alpha, beta, d11 = xi_alpha_beta_terms(self._t, self._g, q1, q2, qd1, qd2)
+        xi2, xi3, xi4, alpha, beta, d11 = self._terms(q1, q2, qd1, qd2)
         return q1 + self.gamma(q2), xi2, xi3, xi4, alpha, beta, d11
 
     def check_regular(self, q: Array) -> None:
@@ -177,50 +145,6 @@ class AcrobotLinearization:
 
         with the second row of :math:`\\Phi_1^{-1}` giving dq2/d(xi1, xi3).
         """
-        return mu_factor_terms(self._t, self._g, q[0], q[1])
+        return self.robot.mu_factor_terms(q[0], q[1])
 
 
-def g_scale(t4: float, t5: float, g: float) -> float:
-    """Magnitude of the gravity row of Phi_2, used to normalise det(Phi_2)."""
-    return g * (abs(t4) + abs(t5))
-
-
-def xi_alpha_beta_terms(theta: tuple[float, ...], g: float, q1: Any, q2: Any, qd1: Any, qd2: Any,
-                        sin: Callable[[Any], Any] = math.sin, cos: Callable[[Any], Any] = math.cos) -> tuple[Any, ...]:
-    """(xi2, xi3, xi4, alpha, beta, d11) for floats or jets (pass the jet sin/cos)."""
-    t1, t2, t3, t4, t5 = theta
-    c2, s2 = cos(q2), sin(q2)
-    s1, c1 = sin(q1), cos(q1)
-    s12, c12 = sin(q1 + q2), cos(q1 + q2)
-    d11 = t1 + t2 + 2 * t3 * c2
-    d12 = t2 + t3 * c2
-    ds1 = g * (t4 * c1 + t5 * c12)
-    ds2 = g * t5 * c12
-    xi2 = d11 * qd1 + d12 * qd2
-    xi3 = g * (t4 * s1 + t5 * s12)
-    xi4 = ds1 * qd1 + ds2 * qd2
-    det = d11 * t2 - d12 * d12
-    h1 = -t3 * s2 * (2 * qd1 * qd2 + qd2 * qd2) - g * (t4 * s1 + t5 * s12)
-    h2 = t3 * s2 * qd1 * qd1 - g * t5 * s12
-    # D^{-1} rows applied to -h and to B = (0, 1)
-    a1 = (-t2 * h1 + d12 * h2) / det
-    a2 = (-d11 * h2 + d12 * h1) / det
-    alpha = (ds2 * d11 - ds1 * d12) / det
-    hess = -g * (t4 * s1 + t5 * s12) * qd1 * qd1 - g * t5 * s12 * (2 * qd1 * qd2 + qd2 * qd2)
-    beta = hess + ds1 * a1 + ds2 * a2
-    return xi2, xi3, xi4, alpha, beta, d11
-
-
-def mu_factor_terms(theta: tuple[float, ...], g: float, q1: Any, q2: Any,
-                    sin: Callable[[Any], Any] = math.sin, cos: Callable[[Any], Any] = math.cos) -> tuple[Any, Any, Any]:
-    """(psi1, psi2, psi3) of (5.46): mu1 = xi2 psi1, mu2 = psi2, mu3 = xi2 psi3; floats or jets."""
-    t1, t2, t3, t4, t5 = theta
-    c2, s2 = cos(q2), sin(q2)
-    c1, c12 = cos(q1), cos(q1 + q2)
-    d11 = t1 + t2 + 2 * t3 * c2
-    d12 = t2 + t3 * c2
-    ds1 = g * (t4 * c1 + t5 * c12)
-    ds2 = g * t5 * c12
-    det1 = ds2 - ds1 * d12 / d11
-    dinv = 2 * t3 * s2 / (d11 * d11)
-    return dinv * (-ds1 / det1), 1.0 / d11, dinv / det1

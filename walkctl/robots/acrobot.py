@@ -92,6 +92,10 @@ class Acrobot:
             gravity=params.g,
         )
         self._sin_slope = math.sin(params.slope)
+        t1, t2, t3 = self.theta[:3]
+        a, b = t1 + t2, 2.0 * t3
+        self._gamma_k = math.sqrt((a - b) / (a + b))
+        self._gamma_gain = (t2 - t1) / math.sqrt(a * a - b * b)
         self._cos_slope = math.cos(params.slope)
 
     @classmethod
@@ -187,6 +191,64 @@ class Acrobot:
     def leg_length(self) -> float:
         return self.params.l1
 
+    # ------------------------------------------ generalized-Acrobot interface (3.29)-(3.35)
+    # The linearization, the references and the controllers see a robot only
+    # through these methods, so the embedded Acrobot of the 4-link
+    # (:class:`walkctl.linearization.embedding.EmbeddedAcrobot`) can stand in for it.
+    def gamma(self, q2: float) -> float:
+        """Continuous primitive of d12/d11, (3.23)-(3.24) with the branch fixed (`NOTES.md` item 4).
+
+        .. math:: \\gamma(q_2) = \\frac{q_2}{2} + \\frac{\\theta_2-\\theta_1}{\\sqrt{(\\theta_1+\\theta_2)^2
+                  - 4\\theta_3^2}}\\Big[\\operatorname{atan2}(k\\sin h, \\cos h) + n\\pi\\Big],
+                  \\quad h = q_2/2 - n\\pi,\\ n = \\operatorname{round}(q_2/2\\pi)
+        """
+        n = round(q2 / (2.0 * math.pi))
+        h = 0.5 * q2 - n * math.pi
+        return 0.5 * q2 + self._gamma_gain * (math.atan2(self._gamma_k * math.sin(h), math.cos(h)) + n * math.pi)
+
+    def xi_alpha_beta_terms(self, q1: Any, q2: Any, qd1: Any, qd2: Any,
+                            sin: Callable[[Any], Any] = math.sin, cos: Callable[[Any], Any] = math.cos) -> tuple[Any, ...]:
+        """(xi2, xi3, xi4, alpha, beta, d11), floats or jets; see :func:`xi_alpha_beta_terms`."""
+        return xi_alpha_beta_terms(self.theta, self.params.g, q1, q2, qd1, qd2, sin, cos)
+
+    def reduced_acceleration(self, q1: Any, q2: Any, qd1: Any, qd2: Any, tau: Any,
+                             sin: Callable[[Any], Any] = math.sin, cos: Callable[[Any], Any] = math.cos) -> tuple[Any, Any]:
+        """(qdd1, qdd2) for the hip input ``tau``, floats or jets."""
+        return acrobot_acceleration(self.theta, self.params.g, q1, q2, qd1, qd2, tau, sin, cos)
+
+    def mu_factor_terms(self, q1: Any, q2: Any, sin: Callable[[Any], Any] = math.sin,
+                        cos: Callable[[Any], Any] = math.cos) -> tuple[Any, Any, Any]:
+        """(psi1, psi2, psi3) of (5.46), floats or jets; see :func:`mu_factor_terms`."""
+        return mu_factor_terms(self.theta, self.params.g, q1, q2, sin, cos)
+
+    def phi_terms(self, q1: float, q2: float) -> tuple[float, float, float, float]:
+        """(d11, d12, ds/dq1, ds/dq2) with s = xi3 = -G1: the entries of Phi_1 and Phi_2, (3.34)-(3.35)."""
+        t1, t2, t3, t4, t5 = self.theta
+        g = self.params.g
+        c2, c1, c12 = math.cos(q2), math.cos(q1), math.cos(q1 + q2)
+        return t1 + t2 + 2 * t3 * c2, t2 + t3 * c2, g * (t4 * c1 + t5 * c12), g * t5 * c12
+
+    @property
+    def singularity_scale(self) -> float:
+        """Scale of det(Phi_2), for the relative singularity test."""
+        t1, t2, t3, t4, t5 = self.theta
+        return (t1 + t2 + 2 * abs(t3)) * g_scale(t4, t5, self.params.g)
+
+    def symmetric_posture(self, step_length: float) -> tuple[Array, Array]:
+        """q(0) and q(T) of a symmetric step; see :func:`walkctl.trajectories.reference_step.symmetric_posture`."""
+        from ..trajectories.reference_step import symmetric_posture
+
+        return symmetric_posture(self, step_length)
+
+    def swing_foot_height_gradient(self, q: Array) -> Array:
+        """d(swing-foot height)/dq, shape (2,)."""
+        _, Jj = self.chain._point_jacobians(q)
+        return self._sin_slope * Jj[-1][0] + self._cos_slope * Jj[-1][1]
+
+    def lift_state(self, x: Array) -> Array:
+        """The full state from the (q1, q2, qd1, qd2) of the generalized Acrobot: the identity here."""
+        return np.asarray(x, dtype=float)
+
     # ---------------------------------------------------------------------- impact
     def relabel(self, q: Array, qd: Array) -> tuple[Array, Array]:
         """Swap the legs, corrected form of (2.37)-(2.38) (`NOTES.md` item 1).
@@ -233,3 +295,49 @@ def acrobot_acceleration(theta: tuple[float, ...], g: float, q1: Any, q2: Any, q
     det = d11 * t2 - d12 * d12
     r1, r2 = -h1, tau - h2
     return (t2 * r1 - d12 * r2) / det, (d11 * r2 - d12 * r1) / det
+
+
+def g_scale(t4: float, t5: float, g: float) -> float:
+    """Magnitude of the gravity row of Phi_2, used to normalise det(Phi_2)."""
+    return g * (abs(t4) + abs(t5))
+
+
+def xi_alpha_beta_terms(theta: tuple[float, ...], g: float, q1: Any, q2: Any, qd1: Any, qd2: Any,
+                        sin: Callable[[Any], Any] = math.sin, cos: Callable[[Any], Any] = math.cos) -> tuple[Any, ...]:
+    """(xi2, xi3, xi4, alpha, beta, d11) for floats or jets (pass the jet sin/cos)."""
+    t1, t2, t3, t4, t5 = theta
+    c2, s2 = cos(q2), sin(q2)
+    s1, c1 = sin(q1), cos(q1)
+    s12, c12 = sin(q1 + q2), cos(q1 + q2)
+    d11 = t1 + t2 + 2 * t3 * c2
+    d12 = t2 + t3 * c2
+    ds1 = g * (t4 * c1 + t5 * c12)
+    ds2 = g * t5 * c12
+    xi2 = d11 * qd1 + d12 * qd2
+    xi3 = g * (t4 * s1 + t5 * s12)
+    xi4 = ds1 * qd1 + ds2 * qd2
+    det = d11 * t2 - d12 * d12
+    h1 = -t3 * s2 * (2 * qd1 * qd2 + qd2 * qd2) - g * (t4 * s1 + t5 * s12)
+    h2 = t3 * s2 * qd1 * qd1 - g * t5 * s12
+    # D^{-1} rows applied to -h and to B = (0, 1)
+    a1 = (-t2 * h1 + d12 * h2) / det
+    a2 = (-d11 * h2 + d12 * h1) / det
+    alpha = (ds2 * d11 - ds1 * d12) / det
+    hess = -g * (t4 * s1 + t5 * s12) * qd1 * qd1 - g * t5 * s12 * (2 * qd1 * qd2 + qd2 * qd2)
+    beta = hess + ds1 * a1 + ds2 * a2
+    return xi2, xi3, xi4, alpha, beta, d11
+
+
+def mu_factor_terms(theta: tuple[float, ...], g: float, q1: Any, q2: Any,
+                    sin: Callable[[Any], Any] = math.sin, cos: Callable[[Any], Any] = math.cos) -> tuple[Any, Any, Any]:
+    """(psi1, psi2, psi3) of (5.46): mu1 = xi2 psi1, mu2 = psi2, mu3 = xi2 psi3; floats or jets."""
+    t1, t2, t3, t4, t5 = theta
+    c2, s2 = cos(q2), sin(q2)
+    c1, c12 = cos(q1), cos(q1 + q2)
+    d11 = t1 + t2 + 2 * t3 * c2
+    d12 = t2 + t3 * c2
+    ds1 = g * (t4 * c1 + t5 * c12)
+    ds2 = g * t5 * c12
+    det1 = ds2 - ds1 * d12 / d11
+    dinv = 2 * t3 * s2 / (d11 * d11)
+    return dinv * (-ds1 / det1), 1.0 / d11, dinv / det1

@@ -15,22 +15,19 @@ from typing import Any
 
 import numpy as np
 
-from ..linearization.acrobot_xi import mu_factor_terms, xi_alpha_beta_terms
-from ..robots.acrobot import acrobot_acceleration
 from .jets import Jet, cos, ode_jet, sin
 
 
 def state_jets(reference: Any, t0: float, order: int) -> list[Jet]:
     """Jets of (q1, q2, qd1, qd2) of the reference at t0, up to ``order``."""
     robot = reference.robot
-    theta, g = robot.theta, robot.params.g
     a, b = reference.w_coeffs
 
     def rhs(t: Jet, x: list[Jet]) -> list[Jet]:
         q1, q2, qd1, qd2 = x
-        _, _, _, alpha, beta, _ = xi_alpha_beta_terms(theta, g, q1, q2, qd1, qd2, sin, cos)
+        _, _, _, alpha, beta, _ = robot.xi_alpha_beta_terms(q1, q2, qd1, qd2, sin, cos)
         tau = (a + b * t - beta) / alpha
-        qdd1, qdd2 = acrobot_acceleration(theta, g, q1, q2, qd1, qd2, tau, sin, cos)
+        qdd1, qdd2 = robot.reduced_acceleration(q1, q2, qd1, qd2, tau, sin, cos)
         return [qd1, qd2, qdd1, qdd2]
 
     return ode_jet(rhs, t0, reference.state(t0), order)
@@ -40,8 +37,8 @@ def mu_jets(reference: Any, t0: float, order: int = 4) -> tuple[Jet, Jet, Jet]:
     """Jets of mu1, mu2, mu3 at t0 (``order`` derivatives)."""
     robot = reference.robot
     q1, q2, qd1, qd2 = state_jets(reference, t0, order)
-    xi2, *_ = xi_alpha_beta_terms(robot.theta, robot.params.g, q1, q2, qd1, qd2, sin, cos)
-    psi1, psi2, psi3 = mu_factor_terms(robot.theta, robot.params.g, q1, q2, sin, cos)
+    xi2, *_ = robot.xi_alpha_beta_terms(q1, q2, qd1, qd2, sin, cos)
+    psi1, psi2, psi3 = robot.mu_factor_terms(q1, q2, sin, cos)
     return xi2 * psi1, psi2, xi2 * psi3
 
 

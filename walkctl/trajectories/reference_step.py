@@ -23,7 +23,7 @@ from ..robots.base import Array
 from ..simulation.guards import NearSingular
 from .interpolation import UniformCubic
 
-_COLUMNS = ("xi1", "mu1", "mu3", "q1", "q2", "qd1", "qd2", "tau")
+_COLUMNS = ("xi1", "mu1", "mu3", "q1", "q2", "qd1", "qd2", "tau", "mu2")
 
 
 class ReferenceStep:
@@ -68,9 +68,9 @@ class ReferenceStep:
         x = sol.sol(t).T
         table = np.empty((samples, len(_COLUMNS)))
         for i, (ti, xi) in enumerate(zip(t, x)):
-            m1, _, m3 = self.lin.mu_factors(xi[:2])
+            m1, m2, m3 = self.lin.mu_factors(xi[:2])
             xi_all = self.lin._xi_alpha_beta(*xi)
-            table[i] = (xi_all[0], m1 * xi_all[1], m3 * xi_all[1], *xi, (self._w(ti) - xi_all[5]) / xi_all[4])
+            table[i] = (xi_all[0], m1 * xi_all[1], m3 * xi_all[1], *xi, (self._w(ti) - xi_all[5]) / xi_all[4], m2)
         self._table = UniformCubic(t, table)
         self._dense = sol.sol
 
@@ -101,6 +101,11 @@ class ReferenceStep:
         """(q1, q2, qd1, qd2) from the integrator's dense output, shape t.shape + (4,)."""
         return np.moveaxis(self._dense(np.clip(t, 0.0, self.t_max)), 0, -1)
 
+    def full_state(self, t: float | Array) -> Array:
+        """The state of the simulated robot, shape ``t.shape + (2 n,)``: for the 4-link the knees
+        follow their constraints (:meth:`~walkctl.linearization.embedding.EmbeddedAcrobot.lift_state`)."""
+        return self.robot.lift_state(self.state(t))
+
     def xi(self, t: float | Array) -> Array:
         t = np.asarray(t, dtype=float)
         xi2, xi3, xi4 = self._poly(t)
@@ -116,8 +121,7 @@ class ReferenceStep:
         """(mu1, mu2, mu3) of (5.5)-(5.7), shape t.shape + (3,)."""
         t = np.asarray(t, dtype=float)
         tab = self._table(t)
-        mu2 = 1.0 / (self.robot.theta[0] + self.robot.theta[1] + 2 * self.robot.theta[2] * np.cos(tab[..., 4]))
-        return np.stack((tab[..., 1], mu2, tab[..., 2]), axis=-1)
+        return np.stack((tab[..., 1], tab[..., 8], tab[..., 2]), axis=-1)
 
     def mu3_dot(self, t: float | Array) -> Array:
         """d mu3/dt, exact through the reference model (:mod:`.derivatives`)."""
@@ -170,7 +174,7 @@ def integrate_reference(lin: AcrobotLinearization, q0: Array, qd0: Array, w_coef
     def rhs(t: float, x: Array) -> list[float]:
         r = lin._xi_alpha_beta(x[0], x[1], x[2], x[3])
         tau = (a + b * t - r[5]) / r[4]
-        qdd1, qdd2 = robot._accel(x[0], x[1], x[2], x[3], tau)
+        qdd1, qdd2 = robot.reduced_acceleration(x[0], x[1], x[2], x[3], tau)
         return [x[2], x[3], qdd1, qdd2]
 
     x0 = np.concatenate((q0, qd0))

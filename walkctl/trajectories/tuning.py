@@ -20,7 +20,7 @@ from ..exceptions import SingularityError, TuningError
 from ..linearization.acrobot_xi import AcrobotLinearization
 from ..robots.acrobot import Acrobot
 from ..robots.base import Array
-from .reference_step import ReferenceStep, integrate_reference, symmetric_posture
+from .reference_step import ReferenceStep, integrate_reference
 
 #: maps xi2(0) to (qd(0), (a, b))
 Design = Callable[[float], tuple[Array, tuple[float, float]]]
@@ -40,7 +40,7 @@ class StepGeometry:
 
     @property
     def postures(self) -> tuple[Array, Array]:
-        return symmetric_posture(self.robot, self.step_length)
+        return self.robot.symmetric_posture(self.step_length)
 
     def xi3(self) -> tuple[float, float]:
         """xi3 at the start and at the end of the step (xi3 = g M x_c)."""
@@ -102,10 +102,9 @@ def tune_step(geometry: StepGeometry, design: Design, *, kind: str, xi2_bracket:
 
 def _estimate(geometry: StepGeometry, design: Design) -> float:
     """xi2(0) from mean(xi1') ~ mean(xi2)/mean(d11), with the polynomial xi2(t) of the pseudo-passive step."""
-    t1, t2, t3 = geometry.robot.theta[:3]
     q0, qT = geometry.postures
     T = geometry.step_time
-    d11_mean = np.mean([t1 + t2 + 2 * t3 * math.cos(x) for x in np.linspace(q0[1], qT[1], 9)])
+    d11_mean = np.mean([geometry.robot.phi_terms(q0[0], x)[0] for x in np.linspace(q0[1], qT[1], 9)])
     x3_0, x3_T = geometry.xi3()
     x4 = (x3_T - x3_0) / T
     mean_xi2 = d11_mean * (geometry.lin.p(qT) - geometry.lin.p(q0)) / T
