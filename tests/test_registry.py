@@ -105,16 +105,19 @@ def test_every_registered_plugin_builds_and_honours_its_protocol(spec, deps):
     if spec.kind == "robot":
         obj = walkctl.make("robot", spec.name, **params)
         assert isinstance(obj, Robot)
-        q, qd = np.array([0.2, np.pi - 0.4]), np.array([1.0, -0.5])
+        q = np.concatenate(([0.2, np.pi - 0.4], np.full(obj.n_dof - 2, 0.1)))
+        qd = np.concatenate(([1.0, -0.5], np.full(obj.n_dof - 2, 0.3)))
         assert np.all(np.linalg.eigvalsh(obj.mass_matrix(q)) > 0)
         qp, qdp = obj.impact_map(q, qd)
         assert qp.shape == q.shape and qdp.shape == qd.shape
         assert obj.joint_positions(q).shape == (obj.n_dof + 1, 2)
     elif spec.kind == "trajectory":
-        obj = walkctl.make("trajectory", spec.name, robot=robot, **params)
+        robot_kind = getattr(spec.config_model(), "robots", ("acrobot",))[0]
+        walker = walkctl.make("robot", robot_kind)
+        obj = walkctl.make("trajectory", spec.name, robot=walker, **params)
         assert isinstance(obj, Trajectory)
         q0, qd0 = obj.initial_state()
-        assert q0.shape == (robot.n_dof,) and obj.period > 0 and obj.t_max >= obj.period
+        assert obj.full_state(0.0).shape == (2 * walker.n_dof,) and obj.period > 0 and obj.t_max >= obj.period
         assert np.all(np.isfinite(obj.mu(np.linspace(0, obj.period, 5))))
     elif spec.kind == "controller":
         obj = walkctl.make("controller", spec.name, robot=robot, reference=reference, **params)

@@ -15,7 +15,7 @@ and says so.  Loading YAML, config blocks and ``--set`` overrides lives in
 from __future__ import annotations
 
 import functools
-from typing import Annotated, Any, Literal, Union
+from typing import Annotated, Any, ClassVar, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field, create_model, model_validator
 
@@ -65,9 +65,50 @@ class AcrobotConfig(Strict):
         return self
 
 
+class FourLinkConfig(Strict):
+    """The 4-link of section 2.1.2: two identical legs of a shank and a thigh, knees actuated.
+
+    Defaults are uniform rods of 2.5 kg and 0.5 m, so that with the knees locked
+    straight each leg is the default Acrobot leg.
+    """
+
+    kind: Literal["four_link"] = "four_link"
+    shank_mass: float = quantity(2.5, "kg", ASSUMED, "mass of one shank", gt=0, le=1e3)
+    shank_length: float = quantity(0.5, "m", ASSUMED, "length of one shank", gt=0, le=10)
+    shank_com: float = quantity(0.25, "m", ASSUMED + "; uniform rod", "distance from the foot to the shank's "
+                                "centre of mass", ge=0, le=10)
+    shank_inertia: float | None = quantity(None, "kg m^2", ASSUMED + "; null means a uniform rod m l^2/12",
+                                           "moment of inertia of one shank about its centre of mass", ge=0, le=1e3)
+    thigh_mass: float = quantity(2.5, "kg", ASSUMED, "mass of one thigh", gt=0, le=1e3)
+    thigh_length: float = quantity(0.5, "m", ASSUMED, "length of one thigh", gt=0, le=10)
+    thigh_com: float = quantity(0.25, "m", ASSUMED + "; uniform rod", "distance from the knee to the thigh's "
+                                "centre of mass", ge=0, le=10)
+    thigh_inertia: float | None = quantity(None, "kg m^2", ASSUMED + "; null means a uniform rod m l^2/12",
+                                           "moment of inertia of one thigh about its centre of mass", ge=0, le=1e3)
+    hip_mass: float = quantity(0.0, "kg", ASSUMED, "point mass at the hip", ge=0, le=1e3)
+    gravity: float = quantity(9.81, "m/s^2", "standard gravity, rounded", "gravitational acceleration g", gt=0, le=100)
+    slope: float = quantity(0.0, "rad", ASSUMED, "ground slope, positive when the ground descends in the walking "
+                            "direction", ge=-0.5, le=0.5)
+
+    @property
+    def leg_length(self) -> float:
+        return self.shank_length + self.thigh_length
+
+    @model_validator(mode="after")
+    def _com_on_segments(self) -> "FourLinkConfig":
+        for seg in ("shank", "thigh"):
+            if getattr(self, f"{seg}_com") > getattr(self, f"{seg}_length"):
+                raise ValueError(f"{seg}_com ({getattr(self, f'{seg}_com')}) must not exceed {seg}_length "
+                                 f"({getattr(self, f'{seg}_length')})")
+        return self
+
+
 # --------------------------------------------------------------- trajectories
 class StepDesignConfig(Strict):
     """A symmetric reference step of length D and time T, tuned to land at T."""
+
+    #: robot kinds this gait is designed for
+    robots: ClassVar[tuple[str, ...]] = ("acrobot",)
 
     step_length: float = quantity(0.25, "m", ASSUMED, "step length D, the distance between the feet at impact",
                                   gt=0, le=5)
@@ -97,6 +138,41 @@ class MultiStepConfig(StepDesignConfig):
     """Cyclic multi-step reference of section 4.2.1: w_ref = a + b t, designed through the impact map."""
 
     kind: Literal["multi_step"] = "multi_step"
+
+
+class FourLinkStepConfig(StepDesignConfig):
+    """A 4-link step: the Acrobot design on the embedded Acrobot, plus the knee constraints (4.3).
+
+    The defaults are the gait picked by a scan over D, T, the knee bend and
+    b_stance, b_swing (docs/four-link.md): larger swing bends or slower steps
+    reach the singular set of the embedded linearization before landing.
+    """
+
+    robots: ClassVar[tuple[str, ...]] = ("four_link",)
+    step_length: float = quantity(0.2, "m", ASSUMED + "; picked by a scan", "step length D, the distance "
+                                  "between the feet at impact", gt=0, le=5)
+    step_time: float = quantity(0.5, "s", ASSUMED + "; picked by a scan", "step time T", gt=0, le=10)
+
+    knee_bend: float = quantity(0.2, "rad", ASSUMED + "; picked by a scan", "knee bend c at both ends of the step (stance q3 = -c, "
+                                "swing q4 = c)", ge=0, le=1.0)
+    stance_bend: float = quantity(-0.1, "rad", ASSUMED + "; b_stance of (4.3), picked by a scan", "mid-step change of the stance "
+                                  "knee (negative bends it)", ge=-1.0, le=1.0)
+    swing_bend: float = quantity(0.3, "rad", ASSUMED + "; b_swing of (4.3), picked by a scan", "mid-step bend of the swing knee; "
+                                 "positive lifts the foot backwards", ge=-1.5, le=1.5)
+    knee_poles: tuple[float, float] = quantity((-20.0, -20.0), "1/s", "project choice (section 3.2 leaves "
+                                               "the knee loop open)", "poles of the knee constraint-error loop")
+
+    @model_validator(mode="after")
+    def _stable_knees(self) -> "FourLinkStepConfig":
+        if not all(p < 0 for p in self.knee_poles):
+            raise ValueError(f"knee_poles {list(self.knee_poles)} must be negative (a stable knee loop)")
+        return self
+
+
+class FourLinkPseudoPassiveConfig(FourLinkStepConfig):
+    """Pseudo-passive 4-link step of section 4.1.2: knees on (4.3), w_ref = 0."""
+
+    kind: Literal["four_link_pseudo_passive"] = "four_link_pseudo_passive"
 
 
 # ---------------------------------------------------------------- controllers
@@ -200,6 +276,12 @@ class InitialError(Strict):
                            ge=-20, le=20)
     dqd2: float = quantity(0.0, "rad/s", "project choice (perturbation studies)", "offset added to qd2",
                            ge=-20, le=20)
+    dq3: float = quantity(0.0, "rad", "project choice (4-link only)", "offset added to the stance knee q3",
+                          ge=-1, le=1)
+    dq4: float = quantity(0.0, "rad", "project choice (4-link only)", "offset added to the swing knee q4",
+                          ge=-1, le=1)
+    dqd3: float = quantity(0.0, "rad/s", "project choice (4-link only)", "offset added to qd3", ge=-20, le=20)
+    dqd4: float = quantity(0.0, "rad/s", "project choice (4-link only)", "offset added to qd4", ge=-20, le=20)
 
 
 class Push(Strict):

@@ -76,6 +76,10 @@ def build_plant(loaded: LoadedExperiment, robot: Any) -> Any:
 def build_reference(loaded: LoadedExperiment, robot: Any, reference_file: str | Path | None = None) -> Any:
     """Tune the reference, or rebuild the tuned one stored in ``reference_file``."""
     cfg = loaded.config.trajectory
+    robots = getattr(type(cfg), "robots", None)
+    if robots is not None and loaded.config.robot.kind not in robots:
+        raise ConfigError(f"{loaded.source}: trajectory.kind {cfg.kind!r} is designed for the robot "
+                          f"{' or '.join(robots)}, but robot.kind is {loaded.config.robot.kind!r}; change one of them.")
     params = plugin_params(cfg)
     if reference_file is not None:
         params["xi2_0"] = _stored_xi2(loaded, Path(reference_file))
@@ -109,8 +113,14 @@ def build(loaded: LoadedExperiment, reference_file: str | Path | None = None) ->
     robot = build_robot(loaded)
     reference = build_reference(loaded, robot, reference_file)
     c = loaded.config
-    controller = registry.make("controller", c.controller.kind, robot=robot, reference=reference,
+    # the gait lives on a generalized Acrobot: the robot itself, or the Acrobot embedded in the 4-link
+    model = getattr(reference, "robot", robot)
+    controller = registry.make("controller", c.controller.kind, robot=model, reference=reference,
                                **plugin_params(c.controller))
+    if model is not robot:
+        from .controllers.embedded import KneeConstraintController
+
+        controller = KneeConstraintController(robot, model, controller)
     observer = registry.make("observer", c.observer.kind, robot=robot, **plugin_params(c.observer))
     saturation = registry.make("saturation", c.saturation.kind, **plugin_params(c.saturation))
     return Built(robot, reference, controller, observer, saturation, build_plant(loaded, robot))
@@ -207,10 +217,17 @@ def initial_state(loaded: LoadedExperiment, reference: Any) -> tuple[np.ndarray,
     if sim.initial_state is not None:
         q0, qd0 = np.array(sim.initial_state.q), np.array(sim.initial_state.qd)
     else:
-        x = reference.state(start_time(loaded, reference))
-        q0, qd0 = x[:2].copy(), x[2:].copy()
-    q = q0 + err.position + np.array([err.dq1, err.dq2])
-    qd = qd0 * (1.0 + err.velocity) + np.array([err.dqd1, err.dqd2])
+        x = reference.full_state(start_time(loaded, reference))
+        n = len(x) // 2
+        q0, qd0 = x[:n].copy(), x[n:].copy()
+    n = len(q0)
+    dq = np.array([err.dq1, err.dq2, err.dq3, err.dq4])
+    dqd = np.array([err.dqd1, err.dqd2, err.dqd3, err.dqd4])
+    if np.any(dq[n:]) or np.any(dqd[n:]):
+        raise ConfigError(f"{loaded.source}: simulation.initial_error sets knee offsets (dq3, dq4, dqd3, dqd4), "
+                          f"but the {loaded.config.robot.kind} robot has {n} joints; remove them.")
+    q = q0 + err.position + dq[:n]
+    qd = qd0 * (1.0 + err.velocity) + dqd[:n]
     return q, qd
 
 
@@ -220,7 +237,7 @@ def push_events(loaded: LoadedExperiment, reference: Any) -> tuple[PushEvent, ..
 
 def tracking_errors(built: Built, result: WalkResult) -> dict[str, Any]:
     """xi - xi_ref right after each impact and at the end of each step (norms per step)."""
-    lin = AcrobotLinearization(built.robot)
+    lin = AcrobotLinearization(built.reference.robot)
     ref = built.reference
     post, pre = [], []
     for qp, qdp in zip(result.impacts.q_plus, result.impacts.qd_plus):
@@ -258,7 +275,7 @@ def walk(loaded: LoadedExperiment, built: Built, *, steps: int | None = None, sa
     q0, qd0 = initial_state(loaded, built.reference)
     return simulate_walk(built.plant, built.controller, built.saturation if saturation is None else saturation,
                          q0, qd0, simulation_options(loaded, built.reference.period, steps),
-                         _linearization_for(loaded, built.robot), t_start=start_time(loaded, built.reference),
+                         _linearization_for(loaded, built.robot, built.reference), t_start=start_time(loaded, built.reference),
                          pushes=push_events(loaded, built.reference))
 
 
@@ -318,8 +335,9 @@ class PoincareRun:
     path: Path
 
 
-def _linearization_for(loaded: LoadedExperiment, robot: Any) -> Any:
-    return AcrobotLinearization(robot) if loaded.config.controller.kind != "passive" else None
+def _linearization_for(loaded: LoadedExperiment, robot: Any, built_reference: Any = None) -> Any:
+    model = getattr(built_reference, "robot", robot)
+    return AcrobotLinearization(model) if loaded.config.controller.kind != "passive" else None
 
 
 def run_poincare(loaded: LoadedExperiment, *, section: str | None = None, workers: int | None = None,
@@ -372,7 +390,7 @@ def poincare_analysis(loaded: LoadedExperiment, built: Built, *, section: str | 
     sec = TimeSection(cfg.phase * period) if kind == "time" else PostImpactSection()
     base = simulation_options(loaded, period)
     opts = SimulationOptions(**{**base.__dict__, "rtol": cfg.rtol, "atol": cfg.atol})
-    lin = _linearization_for(loaded, built.robot)
+    lin = _linearization_for(loaded, built.robot, built.reference)
     rmap = ReturnMap(built.plant, built.controller, built.saturation, opts, sec, lin)
     if cfg.guess is not None:
         if len(cfg.guess) != rmap.dim:

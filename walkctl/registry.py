@@ -173,6 +173,9 @@ def list(kind: str | None = None) -> builtins.list[PluginSpec]:  # noqa: A001 - 
 def _register_builtins() -> None:
     r = register
     r("robot", "acrobot", "walkctl.robots.acrobot:Acrobot.create", config="walkctl.config:AcrobotConfig")
+    r("robot", "four_link", "walkctl.robots.four_link:FourLink.create", config="walkctl.config:FourLinkConfig")
+    r("trajectory", "four_link_pseudo_passive", "walkctl.trajectories.four_link_gaits:FourLinkPseudoPassive.tune",
+      config="walkctl.config:FourLinkPseudoPassiveConfig")
     r("trajectory", "pseudo_passive", "walkctl.trajectories.pseudo_passive:PseudoPassiveReference.tune",
       config="walkctl.config:PseudoPassiveConfig")
     r("trajectory", "multi_step", "walkctl.trajectories.multi_step:MultiStepReference.tune",

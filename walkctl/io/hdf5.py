@@ -111,7 +111,9 @@ def write_group(parent: h5py.Group, name: str, arrays: dict[str, Any], attrs: di
 def reference_arrays(reference: Any, n: int = 701) -> dict[str, Any]:
     """The sampled reference over [0, T] as stored in ``/reference``."""
     t = np.linspace(0.0, reference.period, n)
-    return {"t": t, "q": reference.q(t), "qd": reference.qd(t), "xi": reference.xi(t), "w": reference.w(t),
+    full = reference.full_state(t)  # the 4-link's knees follow their constraints
+    dof = full.shape[-1] // 2
+    return {"t": t, "q": full[:, :dof], "qd": full[:, dof:], "xi": reference.xi(t), "w": reference.w(t),
             "tau": reference.tau(t), "mu": reference.mu(t)}
 
 

@@ -294,27 +294,47 @@ def plot_torque(t: np.ndarray, tau: np.ndarray, tau_requested: np.ndarray, impac
 # --------------------------------------------------------------------------- stick figures
 
 
-def joint_positions(q: np.ndarray, leg_length: float = 1.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Stance foot, hip and swing foot relative to the stance foot.
+def chain_points(q: np.ndarray, leg_length: float | Sequence[float] = 1.0) -> np.ndarray:
+    """Joint positions of the Acrobot or the 4-link, relative to the stance foot.
 
     Parameters
     ----------
-    q : ndarray, shape (M, 2)
-        Joint angles ``(q1, q2)`` [rad].
-    leg_length : float
-        Leg length ``l`` [m].
+    q : ndarray, shape (M, n)
+        Joint angles, n = 2 (q1, q2) or n = 4 (q1, q2, q3, q4 in the order of (2.26)).
+    leg_length : float or sequence of n floats
+        A leg length ``l`` (Acrobot) or the segment lengths along the chain
+        (stance shank, stance thigh, swing thigh, swing shank) [m].
 
     Returns
     -------
-    foot, hip, swing : ndarray, shape (M, 2)
-        Cartesian positions [m].
+    ndarray, shape (M, n + 1, 2)
+        Stance foot, (stance knee,) hip, (swing knee,) swing foot.
     """
-    q = np.asarray(q, dtype=float).reshape(-1, 2)
-    foot = np.zeros_like(q)
-    hip = leg_length * np.column_stack((np.sin(q[:, 0]), np.cos(q[:, 0])))
-    a = q[:, 0] + q[:, 1]
-    swing = hip + leg_length * np.column_stack((np.sin(a), np.cos(a)))
-    return foot, hip, swing
+    q = np.asarray(q, dtype=float)
+    n = q.shape[-1] if q.ndim > 1 else 2
+    q = q.reshape(-1, n)
+    lengths = np.broadcast_to(np.asarray(leg_length, dtype=float), (n,))
+    if n == 2:
+        angles = np.column_stack((q[:, 0], q[:, 0] + q[:, 1]))
+    elif n == 4:
+        a1, a2 = q[:, 0], q[:, 0] + q[:, 2]
+        angles = np.column_stack((a1, a2, a2 + q[:, 1], a2 + q[:, 1] + q[:, 3]))
+    else:
+        raise ValueError(f"stick figures need 2 or 4 joint angles, got {n}")
+    steps = lengths * np.stack((np.sin(angles), np.cos(angles)), axis=-1).transpose(2, 0, 1)
+    steps = steps.transpose(1, 2, 0)  # (M, n, 2)
+    return np.concatenate((np.zeros((len(q), 1, 2)), np.cumsum(steps, axis=1)), axis=1)
+
+
+def joint_positions(q: np.ndarray, leg_length: float | Sequence[float] = 1.0
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Stance foot, hip and swing foot relative to the stance foot, each shape (M, 2).
+
+    See :func:`chain_points` for the arguments.
+    """
+    pts = chain_points(q, leg_length)
+    n = pts.shape[1] - 1
+    return pts[:, 0], pts[:, n // 2], pts[:, n]
 
 
 def step_origins(q_minus: np.ndarray, leg_length: float = 1.0) -> np.ndarray:
@@ -346,11 +366,12 @@ def stick_sample_indices(t: np.ndarray, interval: float = STICK_INTERVAL) -> np.
     return np.unique(np.clip(np.searchsorted(t, grid), 0, t.size - 1))
 
 
-def _segments(q: np.ndarray, origins: np.ndarray, leg_length: float) -> tuple[np.ndarray, np.ndarray]:
-    """Stance-leg and swing-leg segments, shape (M, 2, 2) each, in world coordinates."""
-    foot, hip, swing = joint_positions(q, leg_length)
-    foot, hip, swing = foot + origins, hip + origins, swing + origins
-    return np.stack((foot, hip), axis=1), np.stack((hip, swing), axis=1)
+def _segments(q: np.ndarray, origins: np.ndarray, leg_length: float | Sequence[float]
+              ) -> tuple[np.ndarray, np.ndarray]:
+    """Stance-leg and swing-leg polylines in world coordinates, shape (M, n/2 + 1, 2) each (knees included)."""
+    pts = chain_points(q, leg_length) + np.asarray(origins, dtype=float).reshape(-1, 1, 2)
+    half = (pts.shape[1] - 1) // 2
+    return pts[:, : half + 1], pts[:, half:]
 
 
 def _stick_figsize(width: float, height: float, axes_height: float = 4.0,
@@ -401,7 +422,7 @@ def plot_stick_figures(t: np.ndarray, q: np.ndarray, step: np.ndarray, q_minus: 
     xmin, xmax = min(points[:, 0].min(), 0.0) - 0.15, points[:, 0].max() + 0.15
     width = max(xmax - xmin, 0.5)
     ymin = min(points[:, 1].min(), origins[:, 1].min()) - 0.1
-    height = max(points[:, 1].max(), leg_length) + 0.2
+    height = max(points[:, 1].max(), float(np.sum(leg_length)) / (1 if np.ndim(leg_length) == 0 else 2)) + 0.2
     fig = Figure(figsize=_stick_figsize(width, height - ymin), layout="constrained")
     ax = fig.subplots()
 
@@ -413,15 +434,15 @@ def plot_stick_figures(t: np.ndarray, q: np.ndarray, step: np.ndarray, q_minus: 
     if t_ref is not None and q_ref is not None and len(t_ref):
         ridx = stick_sample_indices(t_ref, interval)
         r_stance, r_swing = _segments(np.asarray(q_ref)[ridx], np.zeros(2), leg_length)
-        ax.add_collection(LineCollection(np.concatenate((r_stance, r_swing)), colors="0.45",
+        ax.add_collection(LineCollection(list(r_stance) + list(r_swing), colors="0.45",
                                          linestyles="--", linewidths=0.8, zorder=1,
                                          label="reference, first step"))
 
     colors = np.where((k % 2 == 0)[:, None], np.array([[0.12, 0.47, 0.71]]), np.array([[0.84, 0.15, 0.16]]))
-    ax.add_collection(LineCollection(stance, colors=colors, linewidths=1.2, zorder=2))
-    ax.add_collection(LineCollection(swing, colors=colors, linewidths=1.2, alpha=0.45, zorder=2))
+    ax.add_collection(LineCollection(list(stance), colors=colors, linewidths=1.2, zorder=2))
+    ax.add_collection(LineCollection(list(swing), colors=colors, linewidths=1.2, alpha=0.45, zorder=2))
     if idx.size:
-        hips = stance[:, 1, :]
+        hips = stance[:, -1, :]
         ax.scatter(hips[:, 0], hips[:, 1], s=6, c=colors, zorder=3)
     ax.plot(origins[:, 0], origins[:, 1], "k^", markersize=5, zorder=4, label="stance foot at each step")
 

@@ -146,9 +146,13 @@ class WalkData:
         return str(self.attrs.get("status", "unknown"))
 
     @property
-    def leg_length(self) -> float:
-        """Leg length ``l`` [m] from the robot section of the config (default 1.0)."""
+    def leg_length(self) -> float | tuple[float, float, float, float]:
+        """Leg length ``l`` [m] of the Acrobot (default 1.0), or the 4-link's segment lengths along the
+        chain (stance shank, stance thigh, swing thigh, swing shank)."""
         robot = self.config.get("robot")
+        if isinstance(robot, dict) and robot.get("kind") == "four_link":
+            shank, thigh = float(robot.get("shank_length", 0.5)), float(robot.get("thigh_length", 0.5))
+            return (shank, thigh, thigh, shank)
         if isinstance(robot, dict) and robot.get("leg_length") is not None:
             return float(robot["leg_length"])
         return 1.0

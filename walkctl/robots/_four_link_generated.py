@@ -22,121 +22,86 @@ def mass_matrix_terms(p, q1, q2, q3, q4, sin=math.sin, cos=math.cos):
     """Upper triangle of D(q), row-major: (d00, d01, d02, d03, d11, d12, d13, d22, d23, d33)."""
     m0, l0, c0, I0, m1, l1, c1, I1, m2, l2, c2, I2, m3, _, c3, I3, m_hip, _ = p
     x0 = (l0*l0)
-    x1 = l0*cos(q3)
-    x2 = c1*m1*x1
-    x3 = c2*m2
-    x4 = q2 + q3
-    x5 = l0*cos(x4)
-    x6 = x3*x5
-    x7 = c3*m3
-    x8 = l0*x7*cos(q4 + x4)
-    x9 = l1*x1
-    x10 = m2*x9
-    x11 = m3*x9
-    x12 = m_hip*x9
-    x13 = l2*m3
-    x14 = x13*x5
-    x15 = (l1*l1)
-    x16 = l1*cos(q2)
-    x17 = x16*x3
-    x18 = l1*x7*cos(q2 + q4)
-    x19 = x13*x16
-    x20 = l2*x7*cos(q4)
-    x21 = I3 + (c3*c3)*m3
-    x22 = I2 + (c2*c2)*m2 + (l2*l2)*m3 + 2*x20 + x21
-    x23 = I1 + (c1*c1)*m1 + m2*x15 + m3*x15 + m_hip*x15 + 2*x17 + 2*x18 + 2*x19 + x22
-    x24 = x17 + x18 + x19 + x22
-    x25 = x14 + x6 + x8
-    x26 = x20 + x21
-    x27 = x18 + x26
+    x1 = q2 + q3
+    x2 = l2*m3
+    x3 = c2*m2 + x2
+    x4 = l0*x3*cos(x1)
+    x5 = l1*m3
+    x6 = l0*(c1*m1 + l1*m2 + l1*m_hip + x5)*cos(q3)
+    x7 = c3*l0*m3*cos(q4 + x1)
+    x8 = (l1*l1)
+    x9 = l1*x3*cos(q2)
+    x10 = c3*x5*cos(q2 + q4)
+    x11 = c3*x2*cos(q4)
+    x12 = I3 + (c3*c3)*m3
+    x13 = I2 + (c2*c2)*m2 + (l2*l2)*m3 + 2*x11 + x12
+    x14 = I1 + (c1*c1)*m1 + m2*x8 + m3*x8 + m_hip*x8 + 2*x10 + x13 + 2*x9
+    x15 = x10 + x13 + x9
+    x16 = x4 + x7
+    x17 = x11 + x12
+    x18 = x10 + x17
     return (
-        I0 + (c0*c0)*m0 + m1*x0 + m2*x0 + m3*x0 + m_hip*x0 + 2*x10 + 2*x11 + 2*x12 + 2*x14 + 2*x2 + x23 + 2*x6 + 2*x8,
-        x24 + x25,
-        x10 + x11 + x12 + x2 + x23 + x25,
-        x27 + x8,
-        x22,
-        x24,
-        x26,
-        x23,
-        x27,
-        x21,
+        I0 + (c0*c0)*m0 + m1*x0 + m2*x0 + m3*x0 + m_hip*x0 + x14 + 2*x4 + 2*x6 + 2*x7,
+        x15 + x16,
+        x14 + x16 + x6,
+        x18 + x7,
+        x13,
+        x15,
+        x17,
+        x14,
+        x18,
+        x12,
     )
 
 
 def bias_terms(p, q1, q2, q3, q4, qd1, qd2, qd3, qd4, sin=math.sin, cos=math.cos):
     """h = C(q, qd) qd + G(q), 4 entries."""
     m0, l0, c0, _, m1, l1, c1, _, m2, l2, c2, _, m3, _, c3, _, m_hip, g = p
-    x0 = g*sin(q1)
-    x1 = l0*x0
-    x2 = c1*m1
-    x3 = sin(q3)
-    x4 = (qd3*qd3)
-    x5 = l0*x4
-    x6 = x3*x5
+    x0 = (qd2*qd2)
+    x1 = l1*m3
+    x2 = c3*x1*sin(q2 + q4)
+    x3 = l2*m3
+    x4 = c2*m2 + x3
+    x5 = l1*x4*sin(q2)
+    x6 = x2 + x5
     x7 = q2 + q3
-    x8 = sin(x7)
-    x9 = c2*m2
-    x10 = x8*x9
-    x11 = (qd2*qd2)
-    x12 = l0*x11
-    x13 = sin(q4 + x7)
-    x14 = c3*m3
-    x15 = x13*x14
-    x16 = (qd4*qd4)
-    x17 = l0*x15
-    x18 = l1*x6
-    x19 = l2*m3
-    x20 = x19*x8
-    x21 = 2*qd1
-    x22 = l0*x21
-    x23 = qd3*x22
-    x24 = x23*x3
-    x25 = qd2*x10
-    x26 = 2*qd3
-    x27 = l0*x26
-    x28 = x17*x21
-    x29 = qd2*x17
-    x30 = 2*qd4
-    x31 = qd4*x26
-    x32 = l1*x24
-    x33 = qd2*x20
-    x34 = q1 + q3
-    x35 = g*sin(x34)
-    x36 = g*sin(q2 + x34)
-    x37 = x36*x9
-    x38 = q2 + q4
-    x39 = g*x14*sin(x34 + x38)
-    x40 = l1*x35
-    x41 = x19*x36
-    x42 = sin(q2)
-    x43 = l1*x11
-    x44 = x42*x43
-    x45 = x14*sin(x38)
-    x46 = l1*x45
-    x47 = l2*x14*sin(q4)
-    x48 = x16*x47
-    x49 = l1*x42
-    x50 = x49*x9
-    x51 = qd2*x50
-    x52 = x21*x46
-    x53 = qd2*x46
-    x54 = x21*x47
-    x55 = qd4*x54
-    x56 = qd2*x47
-    x57 = x30*x56
-    x58 = x31*x47
-    x59 = x19*x49
-    x60 = qd2*x59
-    x61 = m2*x40 + m3*x40 + m_hip*x40 + qd2*x52 + qd4*x52 + x16*x46 + x19*x44 + x2*x35 + x21*x51 + x21*x60 + x26*x51 + x26*x53 + x26*x60 + x30*x53 + x31*x46 + x37 + x39 + x41 + x43*x45 + x44*x9 + x48 + x55 + x57 + x58
-    x62 = (qd1*qd1)
-    x63 = l0*x62
-    x64 = qd3*x21
-    x65 = qd3*x52 + x17*x62 - x39 + x4*x46 + x46*x62
+    x8 = l0*x4*sin(x7)
+    x9 = q4 + x7
+    x10 = l0*m3
+    x11 = c3*x10*sin(x9)
+    x12 = x11 + x8
+    x13 = x12 + x6
+    x14 = (qd3*qd3)
+    x15 = c1*m1 + l1*m2 + l1*m_hip + x1
+    x16 = l0*x15*sin(q3)
+    x17 = x12 + x16
+    x18 = (qd4*qd4)
+    x19 = c3*x3*sin(q4)
+    x20 = x19 + x2
+    x21 = x11 + x20
+    x22 = 2*x2
+    x23 = x22 + 2*x5
+    x24 = 2*x11
+    x25 = x24 + 2*x8
+    x26 = qd2*(-x23 - x25)
+    x27 = qd1*qd3
+    x28 = 2*x19
+    x29 = x22 + x28
+    x30 = qd4*(-x24 - x29)
+    x31 = c3*g*m3*sin(q1 + x9)
+    x32 = -x31
+    x33 = g*x4*sin(q1 + x7)
+    x34 = -g*x15*sin(q1 + q3) + x32 - x33
+    x35 = qd4*x28
+    x36 = (qd1*qd1)
+    x37 = -qd2*x23
+    x38 = -qd4*x29
+    x39 = qd2*x28
     return (
-        -c0*m0*x0 - m1*x1 - m2*x1 - m2*x18 - m2*x32 - m3*x1 - m3*x18 - m3*x32 - m_hip*x1 - m_hip*x18 - m_hip*x32 - qd2*x28 - qd3*x28 - qd4*x28 - x10*x12 - x10*x23 - x10*x5 - x12*x15 - x12*x20 - x15*x5 - x16*x17 - x17*x31 - x2*x24 - x2*x6 - x20*x23 - x20*x5 - x22*x25 - x22*x33 - x25*x27 - x26*x29 - x27*x33 - x29*x30 - x61,
-        x10*x63 + x20*x63 - x37 + x4*x50 + x4*x59 - x41 - x48 + x50*x62 + x50*x64 - x55 - x57 - x58 + x59*x62 + x59*x64 + x65,
-        c1*l0*m1*x3*x62 + c2*l0*m2*x62*x8 + c3*l0*m3*x13*x62 + l0*l1*m2*x3*x62 + l0*l1*m3*x3*x62 + l0*l1*m_hip*x3*x62 + l0*l2*m3*x62*x8 - x61,
-        qd2*x54 + qd3*x54 + x11*x47 + x26*x56 + x4*x47 + x47*x62 + x65,
+        -g*(c0*m0 + l0*m1 + l0*m2 + l0*m_hip + x10)*sin(q1) + qd1*x26 + qd1*x30 + qd2*x30 + qd3*x26 + qd3*x30 - x0*x13 - x14*x17 - x18*x21 + x27*(-2*x16 - x25) + x34,
+        qd1*qd3*x23 - qd1*x35 - qd2*x35 - qd3*x35 + x13*x36 + x14*x6 - x18*x19 - x31 - x33,
+        qd1*x37 + qd1*x38 + qd2*x38 + qd3*x37 + qd3*x38 - x0*x6 + x17*x36 - x18*x20 + x34,
+        qd1*x39 + qd3*x39 + x0*x19 + x14*x20 + x21*x36 + x27*x29 + x32,
     )
 
 
@@ -144,180 +109,133 @@ def dynamics_terms(p, q1, q2, q3, q4, qd1, qd2, qd3, qd4, sin=math.sin, cos=math
     """mass_matrix_terms followed by bias_terms (14 entries), sharing subexpressions."""
     m0, l0, c0, I0, m1, l1, c1, I1, m2, l2, c2, I2, m3, _, c3, I3, m_hip, g = p
     x0 = (l0*l0)
-    x1 = l0*cos(q3)
-    x2 = c1*m1
-    x3 = x1*x2
-    x4 = c2*m2
-    x5 = q2 + q3
-    x6 = l0*cos(x5)
-    x7 = x4*x6
-    x8 = q4 + x5
-    x9 = c3*m3
-    x10 = l0*x9
-    x11 = x10*cos(x8)
-    x12 = l1*x1
-    x13 = m2*x12
-    x14 = m3*x12
-    x15 = m_hip*x12
-    x16 = l2*m3
-    x17 = x16*x6
-    x18 = (l1*l1)
-    x19 = l1*cos(q2)
-    x20 = x19*x4
-    x21 = q2 + q4
-    x22 = l1*x9
-    x23 = x22*cos(x21)
-    x24 = x16*x19
-    x25 = l2*x9
-    x26 = x25*cos(q4)
-    x27 = I3 + (c3*c3)*m3
-    x28 = I2 + (c2*c2)*m2 + (l2*l2)*m3 + 2*x26 + x27
-    x29 = I1 + (c1*c1)*m1 + m2*x18 + m3*x18 + m_hip*x18 + 2*x20 + 2*x23 + 2*x24 + x28
-    x30 = x20 + x23 + x24 + x28
-    x31 = x11 + x17 + x7
-    x32 = x26 + x27
-    x33 = x23 + x32
-    x34 = g*sin(q1)
-    x35 = l0*x34
-    x36 = sin(q3)
+    x1 = q2 + q3
+    x2 = l2*m3
+    x3 = c2*m2 + x2
+    x4 = l0*x3
+    x5 = x4*cos(x1)
+    x6 = l1*m3
+    x7 = c1*m1 + l1*m2 + l1*m_hip + x6
+    x8 = l0*x7
+    x9 = x8*cos(q3)
+    x10 = q4 + x1
+    x11 = l0*m3
+    x12 = c3*x11
+    x13 = x12*cos(x10)
+    x14 = (l1*l1)
+    x15 = l1*x3
+    x16 = x15*cos(q2)
+    x17 = q2 + q4
+    x18 = c3*x6
+    x19 = x18*cos(x17)
+    x20 = c3*x2
+    x21 = x20*cos(q4)
+    x22 = I3 + (c3*c3)*m3
+    x23 = I2 + (c2*c2)*m2 + (l2*l2)*m3 + 2*x21 + x22
+    x24 = I1 + (c1*c1)*m1 + m2*x14 + m3*x14 + m_hip*x14 + 2*x16 + 2*x19 + x23
+    x25 = x16 + x19 + x23
+    x26 = x13 + x5
+    x27 = x21 + x22
+    x28 = x19 + x27
+    x29 = (qd2*qd2)
+    x30 = x18*sin(x17)
+    x31 = x15*sin(q2)
+    x32 = x30 + x31
+    x33 = x4*sin(x1)
+    x34 = x12*sin(x10)
+    x35 = x33 + x34
+    x36 = x32 + x35
     x37 = (qd3*qd3)
-    x38 = l0*x37
-    x39 = x36*x38
-    x40 = sin(x5)
-    x41 = x4*x40
-    x42 = (qd2*qd2)
-    x43 = l0*x42
-    x44 = sin(x8)
-    x45 = x10*x44
-    x46 = (qd4*qd4)
-    x47 = l1*x39
-    x48 = x16*x40
-    x49 = 2*qd1
-    x50 = l0*x49
-    x51 = qd3*x50
-    x52 = x36*x51
-    x53 = qd2*x41
-    x54 = 2*qd3
-    x55 = l0*x54
-    x56 = x45*x49
-    x57 = qd2*x45
-    x58 = 2*qd4
-    x59 = qd4*x54
-    x60 = l1*x52
-    x61 = qd2*x48
-    x62 = g*sin(q1 + q3)
-    x63 = g*sin(q1 + x5)
-    x64 = x4*x63
-    x65 = g*x9*sin(q1 + x8)
-    x66 = l1*x62
-    x67 = x16*x63
-    x68 = l1*sin(q2)
-    x69 = x42*x68
-    x70 = x22*sin(x21)
-    x71 = x25*sin(q4)
-    x72 = x46*x71
-    x73 = x4*x68
-    x74 = qd2*x73
-    x75 = x49*x70
-    x76 = qd2*x70
-    x77 = x49*x71
-    x78 = qd4*x77
-    x79 = qd2*x71
-    x80 = x58*x79
-    x81 = x59*x71
-    x82 = x16*x68
-    x83 = qd2*x82
-    x84 = m2*x66 + m3*x66 + m_hip*x66 + qd2*x75 + qd4*x75 + x16*x69 + x2*x62 + x4*x69 + x42*x70 + x46*x70 + x49*x74 + x49*x83 + x54*x74 + x54*x76 + x54*x83 + x58*x76 + x59*x70 + x64 + x65 + x67 + x72 + x78 + x80 + x81
-    x85 = (qd1*qd1)
-    x86 = l0*x85
-    x87 = qd3*x49
-    x88 = qd3*x75 + x37*x70 + x45*x85 - x65 + x70*x85
+    x38 = x8*sin(q3)
+    x39 = x35 + x38
+    x40 = (qd4*qd4)
+    x41 = x20*sin(q4)
+    x42 = x30 + x41
+    x43 = x34 + x42
+    x44 = 2*x30
+    x45 = 2*x31 + x44
+    x46 = 2*x34
+    x47 = 2*x33 + x46
+    x48 = qd2*(-x45 - x47)
+    x49 = qd1*qd3
+    x50 = 2*x41
+    x51 = x44 + x50
+    x52 = qd4*(-x46 - x51)
+    x53 = c3*g*m3*sin(q1 + x10)
+    x54 = -x53
+    x55 = g*x3*sin(q1 + x1)
+    x56 = -g*x7*sin(q1 + q3) + x54 - x55
+    x57 = qd4*x50
+    x58 = (qd1*qd1)
+    x59 = -qd2*x45
+    x60 = -qd4*x51
+    x61 = qd2*x50
     return (
-        I0 + (c0*c0)*m0 + m1*x0 + m2*x0 + m3*x0 + m_hip*x0 + 2*x11 + 2*x13 + 2*x14 + 2*x15 + 2*x17 + x29 + 2*x3 + 2*x7,
-        x30 + x31,
-        x13 + x14 + x15 + x29 + x3 + x31,
-        x11 + x33,
-        x28,
-        x30,
-        x32,
-        x29,
-        x33,
+        I0 + (c0*c0)*m0 + m1*x0 + m2*x0 + m3*x0 + m_hip*x0 + 2*x13 + x24 + 2*x5 + 2*x9,
+        x25 + x26,
+        x24 + x26 + x9,
+        x13 + x28,
+        x23,
+        x25,
         x27,
-        -c0*m0*x34 - m1*x35 - m2*x35 - m2*x47 - m2*x60 - m3*x35 - m3*x47 - m3*x60 - m_hip*x35 - m_hip*x47 - m_hip*x60 - qd2*x56 - qd3*x56 - qd4*x56 - x2*x39 - x2*x52 - x37*x45 - x38*x41 - x38*x48 - x41*x43 - x41*x51 - x42*x45 - x43*x48 - x45*x46 - x45*x59 - x48*x51 - x50*x53 - x50*x61 - x53*x55 - x54*x57 - x55*x61 - x57*x58 - x84,
-        x37*x73 + x37*x82 + x41*x86 + x48*x86 - x64 - x67 - x72 + x73*x85 + x73*x87 - x78 - x80 - x81 + x82*x85 + x82*x87 + x88,
-        c1*l0*m1*x36*x85 + c2*l0*m2*x40*x85 + c3*l0*m3*x44*x85 + l0*l1*m2*x36*x85 + l0*l1*m3*x36*x85 + l0*l1*m_hip*x36*x85 + l0*l2*m3*x40*x85 - x84,
-        qd2*x77 + qd3*x77 + x37*x71 + x42*x71 + x54*x79 + x71*x85 + x88,
+        x24,
+        x28,
+        x22,
+        -g*(c0*m0 + l0*m1 + l0*m2 + l0*m_hip + x11)*sin(q1) + qd1*x48 + qd1*x52 + qd2*x52 + qd3*x48 + qd3*x52 - x29*x36 - x37*x39 - x40*x43 + x49*(-2*x38 - x47) + x56,
+        qd1*qd3*x45 - qd1*x57 - qd2*x57 - qd3*x57 + x32*x37 + x36*x58 - x40*x41 - x53 - x55,
+        qd1*x59 + qd1*x60 + qd2*x60 + qd3*x59 + qd3*x60 - x29*x32 + x39*x58 - x40*x42 + x56,
+        qd1*x61 + qd3*x61 + x29*x41 + x37*x42 + x43*x58 + x49*x51 + x54,
     )
 
 
 def coriolis_terms(p, q1, q2, q3, q4, qd1, qd2, qd3, qd4, sin=math.sin, cos=math.cos):
     """C(q, qd) from the Christoffel symbols of D, row-major, 16 entries."""
     _, l0, _, _, m1, l1, c1, _, m2, l2, c2, _, m3, _, c3, _, m_hip, _ = p
-    x0 = sin(q3)
-    x1 = l0*qd3
-    x2 = x0*x1
-    x3 = c1*m1
-    x4 = l1*x2
-    x5 = c3*m3
-    x6 = l2*x5*sin(q4)
-    x7 = qd4*x6
-    x8 = c2*m2
-    x9 = sin(q2)
-    x10 = l1*qd2
-    x11 = x10*x9
-    x12 = x11*x8
-    x13 = l2*m3
-    x14 = x11*x13
-    x15 = x5*sin(q2 + q4)
-    x16 = x10*x15
-    x17 = l1*x15
-    x18 = qd4*x17
-    x19 = x16 + x18
-    x20 = x12 + x14 + x19 + x7
-    x21 = l0*qd2
-    x22 = q2 + q3
-    x23 = sin(x22)
-    x24 = x23*x8
-    x25 = x13*x23
-    x26 = x5*sin(q4 + x22)
-    x27 = l0*x26
-    x28 = qd4*x27 + x1*x26 + x21*x26
-    x29 = x1*x24 + x1*x25 + x21*x24 + x21*x25 + x28
-    x30 = m2*x4 + m3*x4 + m_hip*x4 + x2*x3 + x20 + x29
-    x31 = qd1*x27
-    x32 = l0*qd1
-    x33 = x24*x32 + x25*x32 + x31
-    x34 = l1*x9
-    x35 = x34*x8
-    x36 = x13*x34
-    x37 = qd1*x17 + qd3*x17
-    x38 = qd1*x35 + qd1*x36 + qd3*x35 + qd3*x36 + x37
-    x39 = x20 + x38
-    x40 = x0*x32
-    x41 = l1*x40
-    x42 = m2*x41 + m3*x41 + m_hip*x41 + x3*x40 + x33
-    x43 = qd1*x6 + qd2*x6 + qd3*x6
-    x44 = x43 + x7
-    x45 = x19 + x37 + x44
-    x46 = -x7
-    x47 = x38 + x46
-    x48 = x37 + x43
+    x0 = l1*m3
+    x1 = q2 + q3
+    x2 = l2*m3
+    x3 = c2*m2 + x2
+    x4 = c3*l0*m3*sin(q4 + x1)
+    x5 = l0*x3*sin(x1) + x4
+    x6 = l0*(c1*m1 + l1*m2 + l1*m_hip + x0)*sin(q3) + x5
+    x7 = -x6
+    x8 = c3*x0*sin(q2 + q4)
+    x9 = l1*x3*sin(q2) + x8
+    x10 = x5 + x9
+    x11 = -x10
+    x12 = c3*x2*sin(q4)
+    x13 = x12 + x8
+    x14 = x13 + x4
+    x15 = -x14
+    x16 = qd4*x15
+    x17 = qd2*x11 + x16
+    x18 = qd3*x7 + x17
+    x19 = qd4*x12
+    x20 = -x19
+    x21 = qd3*x9 + x20
+    x22 = qd2*x12
+    x23 = qd1*x12 + qd3*x12 + x22
+    x24 = -x13
+    x25 = qd4*x24
+    x26 = -x9
+    x27 = qd2*x26 + x25
+    x28 = qd3*x13 + x22
     return (
-        -x30,
-        -x29 - x33 - x39,
-        -x30 - x42,
-        -x28 - x31 - x45,
-        x33 + x47,
-        x46,
-        x47,
-        -x44,
-        -x12 - x14 - x16 - x18 + x42 + x46,
-        -x39,
-        -x20,
-        -x45,
-        x31 + x48,
-        x43,
-        x48,
+        x18,
+        qd1*x11 + qd3*x11 + x17,
+        qd1*x7 + x18,
+        qd1*x15 + qd2*x15 + qd3*x15 + x16,
+        qd1*x10 + x21,
+        x20,
+        qd1*x9 + x21,
+        -x19 - x23,
+        qd1*x6 + x27,
+        qd1*x26 + qd3*x26 + x27,
+        x27,
+        qd1*x24 + qd2*x24 + qd3*x24 + x25,
+        qd1*x14 + x28,
+        x23,
+        qd1*x13 + x28,
         0,
     )
 
@@ -325,21 +243,16 @@ def coriolis_terms(p, q1, q2, q3, q4, qd1, qd2, qd3, qd4, sin=math.sin, cos=math
 def gravity_terms(p, q1, q2, q3, q4, sin=math.sin, cos=math.cos):
     """G(q) = dV/dq of the potential (2.26), 4 entries."""
     m0, l0, c0, _, m1, l1, c1, _, m2, l2, c2, _, m3, _, c3, _, m_hip, g = p
-    x0 = g*sin(q1)
-    x1 = l0*x0
-    x2 = q1 + q3
-    x3 = g*sin(x2)
-    x4 = l1*x3
-    x5 = q2 + x2
-    x6 = g*sin(x5)
-    x7 = c3*g*m3*sin(q4 + x5)
-    x8 = c2*m2*x6 + l2*m3*x6 + x7
-    x9 = c1*m1*x3 + m2*x4 + m3*x4 + m_hip*x4 + x8
+    x0 = q1 + q3
+    x1 = q2 + x0
+    x2 = c3*g*m3*sin(q4 + x1)
+    x3 = g*(c2*m2 + l2*m3)*sin(x1) + x2
+    x4 = g*(c1*m1 + l1*m2 + l1*m3 + l1*m_hip)*sin(x0) + x3
     return (
-        -c0*m0*x0 - m1*x1 - m2*x1 - m3*x1 - m_hip*x1 - x9,
-        -x8,
-        -x9,
-        -x7,
+        -g*(c0*m0 + l0*m1 + l0*m2 + l0*m3 + l0*m_hip)*sin(q1) - x4,
+        -x3,
+        -x4,
+        -x2,
     )
 
 
@@ -352,147 +265,109 @@ def embedded_terms(p, q1, q2, qd1, qd2, f3, df3, ddf3, f4, df4, ddf4, sin=math.s
     """
     m0, l0, c0, I0, m1, l1, c1, I1, m2, l2, c2, I2, m3, _, c3, I3, m_hip, g = p
     x0 = (l0*l0)
-    x1 = l0*cos(f3)
-    x2 = c1*m1
-    x3 = x1*x2
-    x4 = f3 + q2
-    x5 = l0*cos(x4)
-    x6 = c2*m2
-    x7 = x5*x6
-    x8 = f4 + x4
-    x9 = c3*m3
-    x10 = l0*x9
-    x11 = x10*cos(x8)
-    x12 = l1*x1
-    x13 = m2*x12
-    x14 = m3*x12
-    x15 = m_hip*x12
-    x16 = l2*m3
-    x17 = x16*x5
-    x18 = (l1*l1)
-    x19 = l1*cos(q2)
-    x20 = x19*x6
-    x21 = f4 + q2
-    x22 = l1*x9
-    x23 = x22*cos(x21)
-    x24 = x16*x19
-    x25 = l2*x9
-    x26 = x25*cos(f4)
-    x27 = I3 + (c3*c3)*m3
-    x28 = I2 + (c2*c2)*m2 + (l2*l2)*m3 + 2*x26 + x27
-    x29 = I1 + (c1*c1)*m1 + m2*x18 + m3*x18 + m_hip*x18 + 2*x20 + 2*x23 + 2*x24 + x28
-    x30 = x11 + x17 + x7
-    x31 = x13 + x14 + x15 + x29 + x3 + x30
-    x32 = x26 + x27
-    x33 = x23 + x32
-    x34 = x11 + x33
-    x35 = x20 + x23 + x24 + x28
-    x36 = l1*sin(q2)
-    x37 = 2*x6
-    x38 = x36*x37
-    x39 = x16*x36
-    x40 = 2*x39
-    x41 = sin(f3)
-    x42 = l0*x41
-    x43 = x2*x42
-    x44 = 2*df3
-    x45 = x43*x44
-    x46 = x25*sin(f4)
-    x47 = 2*df4
-    x48 = x46*x47
-    x49 = l1*x42
-    x50 = x44*x49
-    x51 = m2*x50
-    x52 = m3*x50
-    x53 = m_hip*x50
-    x54 = df3 + 1
-    x55 = sin(x4)
-    x56 = l0*x55
-    x57 = x37*x56
-    x58 = x22*sin(x21)
-    x59 = 2*x58
-    x60 = x16*x56
-    x61 = 2*x54
-    x62 = sin(x8)
-    x63 = x10*x62
-    x64 = df4 + x54
-    x65 = 2*x64
-    x66 = (qd2*qd2)
-    x67 = x6*x66
-    x68 = x56*x67
-    x69 = x63*x66
-    x70 = x60*x66
-    x71 = (df3*df3)
-    x72 = x66*x71
-    x73 = (df4*df4)
-    x74 = x49*x72
-    x75 = df3*x66
-    x76 = qd1*qd2
-    x77 = x57*x76
-    x78 = x44*x69
-    x79 = 2*x76
-    x80 = x63*x76
-    x81 = x44*x76
-    x82 = g*sin(q1)
-    x83 = c0*m0
-    x84 = l0*x82
-    x85 = f3 + q1
-    x86 = g*sin(x85)
-    x87 = x2*x86
-    x88 = q1 + x4
-    x89 = g*sin(x88)
-    x90 = x6*x89
-    x91 = q1 + x8
-    x92 = g*x9
-    x93 = x92*sin(x91)
-    x94 = l1*x86
-    x95 = m2*x94
-    x96 = m3*x94
-    x97 = m_hip*x94
-    x98 = x16*x89
-    x99 = x87 + x90 + x93 + x95 + x96 + x97 + x98
-    x100 = m1*x84 + m2*x84 + m3*x84 + m_hip*x84 + x82*x83 + x99
-    x101 = x36*x67
-    x102 = x58*x66
-    x103 = x39*x66
-    x104 = x46*x66
-    x105 = x104*x73
-    x106 = x38*x76
-    x107 = x102*x44
-    x108 = x104*x47
-    x109 = x40*x76
-    x110 = x104*x44
-    x111 = df4*x110
-    x112 = x58*x76
-    x113 = x48*x76
-    x114 = df4*x107 + x101 + x102*x47 + x102*x73 + x102 + x103 + x105 + x106 + x107 + x108 + x109 + x111 + x112*x47 + x113 + x38*x75 + x40*x75 + x59*x76
-    x115 = (qd1*qd1)
-    x116 = ddf3*x66
-    x117 = ddf4*x66
-    x118 = x102*x71 + x112*x44 + x115*x58 + x115*x63 - x93
-    x119 = x115*x6
-    x120 = g*cos(q1)
-    x121 = l0*x120
-    x122 = g*cos(x85)
-    x123 = x122*x2
-    x124 = l1*x122
-    x125 = m2*x124
-    x126 = m3*x124
-    x127 = m_hip*x124
-    x128 = g*cos(x88)
-    x129 = x128*x6
-    x130 = x128*x16
-    x131 = x92*cos(x91)
-    x132 = (x54*x54)
+    x1 = f3 + q2
+    x2 = l2*m3
+    x3 = c2*m2 + x2
+    x4 = l0*x3
+    x5 = x4*cos(x1)
+    x6 = l1*m3
+    x7 = c1*m1 + l1*m2 + l1*m_hip + x6
+    x8 = l0*x7
+    x9 = x8*cos(f3)
+    x10 = f4 + x1
+    x11 = l0*m3
+    x12 = c3*x11
+    x13 = x12*cos(x10)
+    x14 = (l1*l1)
+    x15 = f4 + q2
+    x16 = c3*x6
+    x17 = x16*cos(x15)
+    x18 = 2*x17
+    x19 = l1*x3
+    x20 = x19*cos(q2)
+    x21 = x18 + 2*x20
+    x22 = c3*x2
+    x23 = x22*cos(f4)
+    x24 = 2*x23
+    x25 = I3 + (c3*c3)*m3
+    x26 = I2 + (c2*c2)*m2 + (l2*l2)*m3 + x25
+    x27 = x24 + x26
+    x28 = I1 + (c1*c1)*m1 + m2*x14 + m3*x14 + m_hip*x14 + x21 + x27
+    x29 = x13 + x5
+    x30 = x28 + x29 + x9
+    x31 = x23 + x25
+    x32 = x17 + x31
+    x33 = x13 + x32
+    x34 = x17 + x20 + x27
+    x35 = x24 + 2*x25
+    x36 = (df3*df3)
+    x37 = (df4*df4)
+    x38 = df3*df4
+    x39 = x8*sin(f3)
+    x40 = x4*sin(x1)
+    x41 = x12*sin(x10)
+    x42 = 2*x41
+    x43 = 2*x40 + x42
+    x44 = -2*x39 - x43
+    x45 = x22*sin(f4)
+    x46 = x16*sin(x15)
+    x47 = 2*x46
+    x48 = 2*x45 + x47
+    x49 = -x42 - x48
+    x50 = x19*sin(q2)
+    x51 = x43 + x47 + 2*x50
+    x52 = (qd2*qd2)
+    x53 = x46 + x50
+    x54 = x40 + x41
+    x55 = x53 + x54
+    x56 = ddf3*x52
+    x57 = ddf4*x52
+    x58 = -x51
+    x59 = df3*x52
+    x60 = df4*x49
+    x61 = qd1*qd2
+    x62 = x39 + x54
+    x63 = x36*x52
+    x64 = x45 + x46
+    x65 = x41 + x64
+    x66 = x37*x52
+    x67 = f3 + q1
+    x68 = g*x7
+    x69 = x68*sin(x67)
+    x70 = g*(c0*m0 + l0*m1 + l0*m2 + l0*m_hip + x11)
+    x71 = x70*sin(q1)
+    x72 = q1 + x1
+    x73 = g*x3
+    x74 = x73*sin(x72)
+    x75 = q1 + x10
+    x76 = c3*g*m3
+    x77 = x76*sin(x75)
+    x78 = -x74 - x77
+    x79 = x74 + x77
+    x80 = x69 + x79
+    x81 = -x80
+    x82 = (qd1*qd1)
+    x83 = -x53
+    x84 = x38*x52
+    x85 = -x64
+    x86 = df4*x77
+    x87 = x71 + x80
+    x88 = x76*cos(x75)
+    x89 = x73*cos(x72) + x88
+    x90 = x68*cos(x67) + x89
+    x91 = 2*x86
+    x92 = 2*x77
+    x93 = 2*x74 + x92
+    x94 = -x93
     return (
-        I0 + (c0*c0)*m0 + m1*x0 + m2*x0 + m3*x0 + m_hip*x0 + 2*x11 + 2*x13 + 2*x14 + 2*x15 + 2*x17 + x29 + 2*x3 + 2*x7,
-        df3*x31 + df4*x34 + x30 + x35,
-        df3*x35 + df3*(df3*x29 + df4*x33 + x35) + df4*x32 + df4*(df3*x33 + df4*x27 + x32) + x28,
-        -x38 - x40 - x45 - x48 - x51 - x52 - x53 - x54*x57 - x59*(df4 + 1) - x60*x61 - x63*x65,
-        ddf3*x31*x66 + ddf4*x34*x66 - df3*x77 - df4*x78 - m2*x74 - m3*x74 - m_hip*x74 - x100 - x114 - x43*x72 - x44*x70 - x44*x80 - x45*x76 - x47*x69 - x47*x80 - x51*x76 - x52*x76 - x53*x76 - x57*x75 - x60*x79 - x60*x81 - x63*x79 - x68*x71 - x68 - x69*x71 - x69*x73 - x69 - x70*x71 - x70 - x77 - x78,
-        df3*x106 + df3*x109 + df3*(c1*l0*m1*x115*x41 + c2*l0*m2*x115*x55 + c3*l0*m3*x115*x62 + ddf3*x29*x66 + ddf4*x33*x66 + l0*l1*m2*x115*x41 + l0*l1*m3*x115*x41 + l0*l1*m_hip*x115*x41 + l0*l2*m3*x115*x55 - x114 - x99) + df4*(x104*x71 + x104 + x110 + x115*x46 + x116*x33 + x117*x27 + x118 + x46*x79 + x46*x81) + x101*x71 + x103*x71 - x105 - x108 - x111 - x113 + x115*x39 + x115*x60 + x116*x35 + x117*x32 + x118 + x119*x36 + x119*x56 - x90 - x98,
-        x100,
-        m1*x121 + m2*x121 + m3*x121 + m_hip*x121 + x120*x83 + x123 + x125 + x126 + x127 + x129 + x130 + x131,
-        df3*x123 + df3*x125 + df3*x126 + df3*x127 + x129*x54 + x130*x54 + x131*x64,
-        -x100*x115 + x66*(ddf3*x123 + ddf3*x125 + ddf3*x126 + ddf3*x127 + ddf3*x129 + ddf3*x130 + x131*(ddf3 + ddf4) - x132*x90 - x132*x98 - (x64*x64)*x93 - x71*x87 - x71*x95 - x71*x96 - x71*x97) + x76*(-x44*x87 - x44*x95 - x44*x96 - x44*x97 - x61*x90 - x61*x98 - x65*x93),
+        I0 + (c0*c0)*m0 + m1*x0 + m2*x0 + m3*x0 + m_hip*x0 + 2*x13 + x28 + 2*x5 + 2*x9,
+        df3*x30 + df4*x33 + x29 + x34,
+        df3*(x21 + 4*x23 + 2*x26) + df4*x35 + x25*x37 + x27 + x28*x36 + x38*(x18 + x35),
+        df3*x44 + df4*x49 - x51,
+        df3*x44*x61 + x30*x56 + x33*x57 - x52*x55 + x52*x60 + x58*x59 + x58*x61 + x59*x60 + x60*x61 - x62*x63 - x65*x66 - x69 - x71 + x78,
+        df3*x28*x56 + df3*x32*x57 + df3*x62*x82 + df3*x81 + df4*x25*x57 + df4*x32*x56 - df4*x45*x52 + df4*x63*x85 + df4*x65*x82 + x31*x57 + x34*x56 + x37*x59*x85 - x45*x66 - x48*x84 + x55*x82 + x59*x83 + x63*x83 + x78 - x86,
+        x87,
+        x70*cos(q1) + x90,
+        df3*x90 + df4*x88 + x89,
+        df3*x61*(-2*x69 - x93) - x52*x79 - x52*x91 + x56*x90 + x57*x88 + x59*x94 - x61*x91 + x61*x94 + x63*x81 - x66*x77 - x82*x87 - x84*x92,
     )

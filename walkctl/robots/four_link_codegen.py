@@ -39,9 +39,9 @@ from __future__ import annotations
 
 import sys
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Sequence
 
 import sympy as sp
 from sympy.printing.precedence import PRECEDENCE
@@ -183,6 +183,33 @@ def _derive_embedded(q: Sequence[sp.Symbol], qd: Sequence[sp.Symbol], D: sp.Matr
     return (q1, q2, qd1, qd2, f3, df3, ddf3, f4, df4, ddf4), tuple(out)
 
 
+# ---------------------------------------------------------------- arrangement
+def _by_trig(expr: sp.Expr, params: set[sp.Symbol]) -> sp.Expr:
+    """Sum over products of sines and cosines, each with a factored parameter coefficient."""
+    expr = sp.expand(expr)
+    gens = sorted(expr.atoms(sp.sin, sp.cos) | (expr.free_symbols - params), key=sp.default_sort_key)
+    if not gens:
+        return sp.factor(expr)
+    poly = sp.Poly(expr, *gens)
+    return sp.Add(*[sp.factor(c) * sp.Mul(*[g ** k for g, k in zip(gens, mono)]) for mono, c in poly.terms()])
+
+
+def _arrange(expr: sp.Expr, outer: Sequence[sp.Symbol], params: set[sp.Symbol]) -> sp.Expr:
+    """Polynomial in the velocities (``outer``) with coefficients grouped by :func:`_by_trig`.
+
+    Grouping before :func:`sympy.cse` lets it share the parameter products and
+    roughly halves the operation count of h and of the embedded terms, which
+    matters most when the code runs on jets.
+    """
+    expr = sp.expand(expr)
+    gens = [g for g in outer if expr.has(g)]
+    if not gens:
+        return _by_trig(expr, params)
+    poly = sp.Poly(expr, *gens)
+    return sp.Add(*[_by_trig(c, params) * sp.Mul(*[g ** k for g, k in zip(gens, mono)])
+                    for mono, c in poly.terms()])
+
+
 # ------------------------------------------------------------------------ printing
 class _ProductPrinter(StrPrinter):
     """Python source with integer powers written out as products.
@@ -255,7 +282,15 @@ def generate_source() -> str:
     model = derive()
     q = [str(x) for x in model.q]
     qd = [str(x) for x in model.qd]
-    upper = [model.D[i, j] for i in range(4) for j in range(i, 4)]
+    params = set(model.params)
+    _, _, qd1, qd2, _, df3, ddf3, _, df4, ddf4 = model.embedded_args
+
+    def arrange(exprs: Sequence[sp.Expr], outer: Sequence[sp.Symbol] = ()) -> list[sp.Expr]:
+        return [_arrange(e, outer, params) for e in exprs]
+
+    upper = arrange([model.D[i, j] for i in range(4) for j in range(i, 4)])
+    h = arrange(model.h, model.qd)
+    embedded = arrange(model.embedded, (qd1, qd2, df3, df4, ddf3, ddf4))
     blocks = [
         _function_source(
             "mass_matrix_terms", q,
@@ -264,26 +299,26 @@ def generate_source() -> str:
         _function_source(
             "bias_terms", q + qd,
             "h = C(q, qd) qd + G(q), 4 entries.",
-            list(model.h), model.params),
+            h, model.params),
         _function_source(
             "dynamics_terms", q + qd,
             "mass_matrix_terms followed by bias_terms (14 entries), sharing subexpressions.",
-            upper + list(model.h), model.params),
+            upper + h, model.params),
         _function_source(
             "coriolis_terms", q + qd,
             "C(q, qd) from the Christoffel symbols of D, row-major, 16 entries.",
-            list(model.C), model.params),
+            arrange(model.C, model.qd), model.params),
         _function_source(
             "gravity_terms", q,
             "G(q) = dV/dq of the potential (2.26), 4 entries.",
-            list(model.G), model.params),
+            arrange(model.G), model.params),
         _function_source(
             "embedded_terms", [str(x) for x in model.embedded_args],
             "Embedded generalized Acrobot, section 3.2: (d11, d12, d22, dd11, h1, h2, s, ds1, ds2, hess).\n\n"
             "    f3, df3, ddf3 (f4, df4, ddf4) are phi3 (phi4) and its first two derivatives at q2.\n"
             "    Dbar = J^T D J, dd11 = d(dbar11)/dq2 along the constraint, hbar = J^T (C qd + G + D qdd_curv),\n"
             "    s = -G1, ds = ds/dqbar and hess = qbar_dot^T d2s/dqbar2 qbar_dot, all total in q2.\n    ",
-            list(model.embedded), model.params),
+            embedded, model.params),
     ]
     names = ", ".join(f'"{n}"' for n in PARAMETER_NAMES)
     return _HEADER + f"PARAMETER_NAMES = ({names})\n\n\n" + "\n\n\n".join(blocks) + "\n"

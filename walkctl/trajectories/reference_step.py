@@ -180,8 +180,10 @@ def integrate_reference(lin: AcrobotLinearization, q0: Array, qd0: Array, w_coef
     x0 = np.concatenate((q0, qd0))
     sol = solve_ivp(rhs, (0.0, t_end), x0, method="DOP853", rtol=rtol, atol=atol, dense_output=True,
                     events=NearSingular(lin))
-    if sol.status == -1:
+    if sol.status == -1 and (sol.sol is None or len(sol.t) < 2):
         raise SingularityError(f"reference integration failed: {sol.message}")
+    # a failure past the step (the extrapolated knee constraints of the 4-link) only shortens the
+    # table; ReferenceStep insists on reaching T
     return sol
 
 

@@ -22,6 +22,9 @@ from ..robots.acrobot import Acrobot
 from ..robots.base import Array
 from .reference_step import ReferenceStep, integrate_reference
 
+#: a tuned step ending farther than this [rad] from the landing posture matched (xi1, xi3) on a wrong branch
+WRONG_POSTURE = 1e-6
+
 #: maps xi2(0) to (qd(0), (a, b))
 Design = Callable[[float], tuple[Array, tuple[float, float]]]
 
@@ -93,6 +96,13 @@ def tune_step(geometry: StepGeometry, design: Design, *, kind: str, xi2_bracket:
         xi2_0 = brentq(residual, lo, hi, xtol=root_tolerance, rtol=4 * np.finfo(float).eps, maxiter=200)
         meta["xi2_bracket"] = [lo, hi]
     qd0, w = design(xi2_0)
+    end = integrate_reference(lin, q0, qd0, w, T, rtol, atol).y[:2, -1]
+    if np.max(np.abs(end - qT)) > WRONG_POSTURE:
+        # (xi1, xi3) = (p, s)(q) is invertible only locally: the 4-link with folding knees can meet them elsewhere
+        raise TuningError(
+            f"{kind} tuning (D = {geometry.step_length} m, T = {T} s): xi2(0) = {xi2_0:.6g} matches xi1(T) and "
+            f"xi3(T) at q(T) = ({end[0]:.4g}, {end[1]:.4g}) rad, not at the landing posture ({qT[0]:.4g}, "
+            f"{qT[1]:.4g}) rad: a spurious root. Give trajectory.xi2_bracket around the intended step.")
     meta["xi2_0"] = float(xi2_0)
     ref = ReferenceStep(robot, q0, qd0, T, w_coeffs=w, horizon=horizon, samples=samples, rtol=rtol, atol=atol,
                         meta=meta)

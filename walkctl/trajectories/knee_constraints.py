@@ -1,0 +1,102 @@
+"""Constraining functions phi3(q2), phi4(q2) for the 4-link knees (sections 4.1.2 and 4.2.2).
+
+The printed family (4.3),
+
+.. math:: \\phi = 16 b\\,\\frac{(q_2-q_{2_0})^2(q_2-q_{2_T})^2}{(q_{2_T}-q_{2_0})^4} + q_{0},
+
+has zero slope at both ends of the step, so it cannot give the end slopes
+b3, b4, f3, f4 of (4.27)-(4.28) that the multi-step gait needs (`NOTES.md`
+item 7).  :class:`KneeConstraint` is the quartic in the step fraction
+:math:`s = (q_2 - q_{2_0})/(q_{2_T} - q_{2_0})` that matches the two end values, the two end
+slopes and a mid-step bend:
+
+.. math:: \\phi(s) = H(s) + 16 b\\, s^2 (1-s)^2,
+
+with H the cubic Hermite interpolant of the end values and slopes.  The bump
+vanishes with zero slope at both ends, so it leaves them alone and adds b at
+mid-step; with zero slopes and equal end values this is exactly (4.3).
+Every evaluation works on floats, numpy arrays and Taylor jets.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class KneeConstraint:
+    """phi(q2) = sum_k c_k s^k, s = (q2 - q2_start)/(q2_end - q2_start).
+
+    Attributes
+    ----------
+    q2_start, q2_end : float
+        Hip angle at the start and at the end of the step [rad].
+    coefficients : tuple of 5 floats
+        c_0..c_4 of the quartic in s [rad].
+    """
+
+    q2_start: float
+    q2_end: float
+    coefficients: tuple[float, float, float, float, float]
+
+    @classmethod
+    def matching(cls, q2_start: float, q2_end: float, *, start_value: float, end_value: float,
+                 start_slope: float = 0.0, end_slope: float = 0.0, bend: float = 0.0) -> "KneeConstraint":
+        """The quartic through the end values with the end slopes dphi/dq2 and the bend ``b`` [rad]."""
+        span = q2_end - q2_start
+        if span == 0.0:
+            raise ValueError("a knee constraint needs q2_start != q2_end")
+        m0, m1 = start_slope * span, end_slope * span  # slopes in s
+        # ascending powers of s: Hermite basis h00, h10, h01, h11 and the bump 16 s^2 (1-s)^2
+        h00 = np.array([1.0, 0.0, -3.0, 2.0, 0.0])
+        h10 = np.array([0.0, 1.0, -2.0, 1.0, 0.0])
+        h01 = np.array([0.0, 0.0, 3.0, -2.0, 0.0])
+        h11 = np.array([0.0, 0.0, -1.0, 1.0, 0.0])
+        bump = 16.0 * np.array([0.0, 0.0, 1.0, -2.0, 1.0])
+        c = start_value * h00 + m0 * h10 + end_value * h01 + m1 * h11 + bend * bump
+        return cls(float(q2_start), float(q2_end), tuple(float(x) for x in c))  # type: ignore[arg-type]
+
+    @classmethod
+    def printed(cls, q2_start: float, q2_end: float, value: float, bend: float) -> "KneeConstraint":
+        """(4.3): equal end values ``value``, zero end slopes, bend ``b``."""
+        return cls.matching(q2_start, q2_end, start_value=value, end_value=value, bend=bend)
+
+    def evaluate(self, q2: Any) -> tuple[Any, Any, Any]:
+        """(phi, dphi/dq2, d^2 phi/dq2^2) at q2 (float, array or jet).
+
+        Outside the step (s < 0 or s > 1) phi continues as the tangent line of
+        its end: a late or overshooting step keeps finite knee commands instead
+        of following the quartic's s^4 growth.
+        """
+        inv = 1.0 / (self.q2_end - self.q2_start)
+        s = (q2 - self.q2_start) * inv
+        s0 = s.c[0] if hasattr(s, "c") else s
+        if isinstance(s0, np.ndarray):
+            inside = self._quartic(s, inv)
+            out = [np.where((s0 >= 0) & (s0 <= 1), a, b) for a, b in zip(inside, self._tangent(s, inv))]
+            return out[0], out[1], out[2]
+        if 0.0 <= s0 <= 1.0:
+            return self._quartic(s, inv)
+        return self._tangent(s, inv)
+
+    def _quartic(self, s: Any, inv: float) -> tuple[Any, Any, Any]:
+        c0, c1, c2, c3, c4 = self.coefficients
+        value = (((c4 * s + c3) * s + c2) * s + c1) * s + c0
+        slope = (((4.0 * c4 * s + 3.0 * c3) * s + 2.0 * c2) * s + c1) * inv
+        curvature = ((12.0 * c4 * s + 6.0 * c3) * s + 2.0 * c2) * (inv * inv)
+        return value, slope, curvature
+
+    def _tangent(self, s: Any, inv: float) -> tuple[Any, Any, Any]:
+        s0 = s.c[0] if hasattr(s, "c") else s
+        end = np.where(np.asarray(s0) > 1.0, 1.0, 0.0) if isinstance(s0, np.ndarray) else (1.0 if s0 > 1 else 0.0)
+        v, d, _ = self._quartic(end, inv)
+        return v + d * (s - end) / inv, d + 0.0 * s, 0.0 * s
+
+    def __call__(self, q2: Any) -> Any:
+        return self.evaluate(q2)[0]
+
+    def describe(self) -> dict[str, Any]:
+        return {"q2_start": self.q2_start, "q2_end": self.q2_end, "coefficients": list(self.coefficients)}
