@@ -1,0 +1,127 @@
+"""The Acrobot embedded in the 4-link (section 3.2) and the 4-link gaits (sections 4.1.2, 4.2.2)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import walkctl
+from walkctl.controllers.embedded import KneeConstraintController
+from walkctl.exceptions import TuningError
+from walkctl.linearization.acrobot_xi import AcrobotLinearization
+from walkctl.trajectories.four_link_gaits import FourLinkPseudoPassive, embed, knee_end_slopes, step_postures
+from walkctl.trajectories.knee_constraints import KneeConstraint
+from walkctl.trajectories.pseudo_passive import PseudoPassiveReference
+
+
+@pytest.fixture(scope="module")
+def four_link():
+    return walkctl.make("robot", "four_link")
+
+
+@pytest.fixture(scope="module")
+def gait(four_link):
+    return walkctl.make("trajectory", "four_link_pseudo_passive", robot=four_link)
+
+
+def test_knee_constraint_matches_ends_slopes_and_bend_and_contains_4_3():
+    k = KneeConstraint.matching(3.3, 2.9, start_value=-0.2, end_value=0.1, start_slope=1.5, end_slope=-2.0, bend=0.3)
+    assert k.evaluate(3.3)[:2] == pytest.approx((-0.2, 1.5), abs=1e-12)
+    assert k.evaluate(2.9)[:2] == pytest.approx((0.1, -2.0), abs=1e-12)
+    hermite = KneeConstraint.matching(3.3, 2.9, start_value=-0.2, end_value=0.1, start_slope=1.5, end_slope=-2.0)
+    assert k(3.1) - hermite(3.1) == pytest.approx(0.3, abs=1e-12)
+    # (4.3) as printed
+    q20, q2T, b, v = 3.3, 2.9, 0.4, 0.05
+    printed = lambda q2: 16 * b * (q2 - q20) ** 2 * (q2 - q2T) ** 2 / (q2T - q20) ** 4 + v  # noqa: E731
+    k43 = KneeConstraint.printed(q20, q2T, v, b)
+    for q2 in np.linspace(q2T, q20, 7):
+        assert k43(q2) == pytest.approx(printed(q2), abs=1e-12)
+    # derivatives by central differences, and the tangent continuation past the ends
+    for q2 in (3.2, 3.05, 2.95, 3.4, 2.7):
+        f, df, ddf = k.evaluate(q2)
+        h = 1e-5
+        assert df == pytest.approx((k(q2 + h) - k(q2 - h)) / (2 * h), abs=1e-7)
+        assert ddf == pytest.approx((k(q2 + h) - 2 * f + k(q2 - h)) / h**2, abs=2e-3)
+
+
+def test_postures_relabel_onto_each_other(four_link):
+    for bend in (0.0, 0.2):
+        q0, qT = step_postures(four_link, 0.2, bend)
+        qp, _ = four_link.relabel(qT, np.zeros(4))
+        assert np.max(np.abs(qp - q0)) < 1e-14
+        assert four_link.swing_foot_height(q0) == pytest.approx(0.0, abs=1e-14)
+        assert four_link.swing_foot_forward(qT) == pytest.approx(0.2, abs=1e-14)
+
+
+def test_straight_knees_give_back_the_acrobot(four_link):
+    acrobot = walkctl.make("robot", "acrobot")
+    model = embed(four_link, 0.25, knee_bend=0.0, stance_bend=0.0, swing_bend=0.0, cyclic=False,
+                  knee_poles=(-20.0, -20.0))
+    la, lm = AcrobotLinearization(acrobot), AcrobotLinearization(model)
+    for q1, q2, qd1, qd2 in [(-0.1, math.pi + 0.2, 1.0, -0.5), (0.12, math.pi - 0.3, 0.7, -1.2)]:
+        a, m = la._xi_alpha_beta(q1, q2, qd1, qd2), lm._xi_alpha_beta(q1, q2, qd1, qd2)
+        assert np.allclose(a[1:], m[1:], rtol=1e-12, atol=1e-12)
+        assert np.allclose(la.mu_factors([q1, q2]), lm.mu_factors([q1, q2]), rtol=1e-12)
+        # gamma agrees up to its constant
+        assert (a[0] - m[0]) - (la.p([0.0, math.pi]) - lm.p([0.0, math.pi])) == pytest.approx(0.0, abs=1e-10)
+    ref_a = PseudoPassiveReference.tune(acrobot, 0.25, 0.7)
+    ref_m = PseudoPassiveReference.tune(model, 0.25, 0.7)
+    assert ref_m.meta["xi2_0"] == pytest.approx(ref_a.meta["xi2_0"], rel=1e-10)
+
+
+def test_embedded_xi_obeys_3_48_along_a_constrained_4_link_motion(four_link, gait):
+    """Integrate the full 4-link with the knee-constraint controller and check xi' = (xi2/d11, xi3, xi4, w)."""
+    model = gait.robot
+    ctrl = walkctl.make("controller", "analytical", robot=model, reference=gait)
+    full = KneeConstraintController(four_link, model, ctrl)
+    lin = AcrobotLinearization(model)
+    x0 = gait.full_state(0.0)
+    x0[4:] *= 1.05
+
+    def rhs(t, x):
+        return np.concatenate((x[4:], four_link.acceleration(x[:4], x[4:], full.torque(t, x[:4], x[4:]))))
+
+    sol = solve_ivp(rhs, (0.0, 0.3), x0, method="DOP853", rtol=1e-12, atol=1e-12, dense_output=True)
+    h = 1e-5
+    for t in (0.05, 0.15, 0.25):
+        x = sol.sol(t)
+        assert np.max(np.abs(model.constraint_error(x[:4], x[4:]))) < 1e-9  # the knees stay on phi
+        xi = lin.xi(x[:2], x[4:6])
+        dxi = (lin.xi(sol.sol(t + h)[:2], sol.sol(t + h)[4:6]) - lin.xi(sol.sol(t - h)[:2], sol.sol(t - h)[4:6])) / (2 * h)
+        alpha, beta = lin.alpha_beta(x[:2], x[4:6])
+        u = ctrl.torque(t, x[:2], x[4:6])[0]
+        d11 = model.mass_matrix(x[:2])[0, 0]
+        expected = np.array([xi[1] / d11, xi[2], xi[3], alpha * u + beta])
+        assert np.allclose(dxi, expected, rtol=1e-6, atol=1e-6 * np.abs(expected).max())
+
+
+def test_zero_error_closed_loop_reproduces_the_reference(four_link, gait):
+    model = gait.robot
+    ctrl = KneeConstraintController(four_link, model, walkctl.make("controller", "analytical", robot=model,
+                                                                    reference=gait))
+    x0 = gait.full_state(0.0)
+    sol = solve_ivp(lambda t, x: np.concatenate((x[4:], four_link.acceleration(x[:4], x[4:], ctrl.torque(t, x[:4], x[4:])))),
+                    (0.0, gait.period), x0, method="DOP853", rtol=1e-11, atol=1e-11)
+    assert np.max(np.abs(sol.y[:, -1] - gait.full_state(gait.period))) < 1e-7
+
+
+def test_pseudo_passive_gait_lands_clears_the_ground_and_scuffing_is_rejected(four_link, gait):
+    q0, qT = gait.robot.full_postures
+    assert np.max(np.abs(gait.full_state(gait.period)[:4] - qT)) < 1e-8
+    assert gait.meta["interior_min_foot"] > 0
+    assert gait.meta["foot_clearance"] > 0.005 and gait.meta["knee_clearance"] > 0.4
+    with pytest.raises(TuningError, match="scuffs"):
+        FourLinkPseudoPassive.tune(four_link, 0.2, 0.5, knee_bend=0.2, stance_bend=-0.1, swing_bend=0.0)
+
+
+def test_knee_end_slopes_keep_the_constraints_through_the_impact(four_link):
+    """(4.27)-(4.28): any (qd1, qd2)(T) with qd3,4 = f3,4 qd2 maps to qd3,4(0) = b3,4 qd2(0)."""
+    _, qT = step_postures(four_link, 0.2, 0.2)
+    b3, b4, f3, f4 = knee_end_slopes(four_link, qT)
+    rng = np.random.default_rng(3)
+    for qd1, qd2 in rng.normal(size=(4, 2)):
+        _, qdp = four_link.impact_map(qT, np.array([qd1, qd2, f3 * qd2, f4 * qd2]))
+        assert qdp[2] == pytest.approx(b3 * qdp[1], abs=1e-12) and qdp[3] == pytest.approx(b4 * qdp[1], abs=1e-12)
