@@ -21,6 +21,7 @@ from the hip along ``(sin(q1 + q2), cos(q1 + q2))``; both legs have length
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -576,7 +577,9 @@ def plot_summary(lines: Sequence[str], step_durations: np.ndarray, xi_error_afte
     left, right = fig.subfigures(1, 2, width_ratios=(1.1, 1.0))
     ax_text = left.subplots()
     ax_text.axis("off")
-    ax_text.text(0.0, 1.0, "\n".join(lines), ha="left", va="top", family="monospace", fontsize=9.5,
+    # long lines (an installed package's provenance) would squeeze the plots to nothing
+    wrapped = [w for line in lines for w in (textwrap.wrap(line, 78, subsequent_indent=" " * 17) or [""])]
+    ax_text.text(0.0, 1.0, "\n".join(wrapped), ha="left", va="top", family="monospace", fontsize=9.5,
                  transform=ax_text.transAxes)
     ax_d, ax_e, ax_t = right.subplots(3, 1)
     _plot_step_durations(ax_d, np.asarray(step_durations), step_time)
