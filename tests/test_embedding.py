@@ -48,8 +48,8 @@ def test_knee_constraint_matches_ends_slopes_and_bend_and_contains_4_3():
 
 
 def test_postures_relabel_onto_each_other(four_link):
-    for bend in (0.0, 0.2):
-        q0, qT = step_postures(four_link, 0.2, bend)
+    for bend, end_bend in ((0.0, None), (0.2, None), (0.5, 0.05)):
+        q0, qT = step_postures(four_link, 0.2, bend, end_bend)
         qp, _ = four_link.relabel(qT, np.zeros(4))
         assert np.max(np.abs(qp - q0)) < 1e-14
         assert four_link.swing_foot_height(q0) == pytest.approx(0.0, abs=1e-14)
@@ -125,3 +125,20 @@ def test_knee_end_slopes_keep_the_constraints_through_the_impact(four_link):
     for qd1, qd2 in rng.normal(size=(4, 2)):
         _, qdp = four_link.impact_map(qT, np.array([qd1, qd2, f3 * qd2, f4 * qd2]))
         assert qdp[2] == pytest.approx(b3 * qdp[1], abs=1e-12) and qdp[3] == pytest.approx(b4 * qdp[1], abs=1e-12)
+
+
+def test_cyclic_knee_slopes_put_the_singular_set_across_every_step(four_link):
+    """The finding behind the missing multi-step 4-link gait (docs/four-link.md).
+
+    det(Phi_2) is affine in the knee slopes; with the slopes (4.27)-(4.28) it has one sign at the landing
+    posture for every q1 in [-0.8, 0.8] and the other sign at mid-step for every q1, so every step from
+    mid-step to landing crosses alpha = 0.
+    """
+    model = embed(four_link, 0.2, knee_bend=0.2, stance_bend=0.0, swing_bend=0.0, cyclic=True,
+                  knee_poles=(-20.0, -20.0))
+    lin = AcrobotLinearization(model)
+    q0, qT = model.full_postures
+    q1s = np.linspace(-0.8, 0.8, 17)
+    end = [lin.singularity_measure([q1, qT[1]]) for q1 in q1s]
+    mid = [lin.singularity_measure([q1, 0.5 * (q0[1] + qT[1])]) for q1 in q1s]
+    assert min(end) > 0 and max(mid) < 0

@@ -48,21 +48,42 @@ from .reference_step import ReferenceStep
 from .tuning import StepGeometry, tune_step
 
 
-def step_postures(robot: Any, step_length: float, knee_bend: float) -> tuple[Array, Array]:
-    """Full start and end postures of a symmetric 4-link step; see the module docstring."""
+def step_postures(robot: Any, step_length: float, knee_bend: float, end_knee_bend: float | None = None
+                  ) -> tuple[Array, Array]:
+    """Full start and end postures of a 4-link step; see the module docstring.
+
+    ``knee_bend`` is the stance-knee bend at the start (and the swing knee's at
+    the end); ``end_knee_bend`` (default: the same) is the swing knee's at the
+    start (and the stance knee's at the end).  Both feet are on the ground, D
+    apart, and the relabeling maps the end posture onto the start posture.
+    """
     p = robot.params
     ls, lt = p.l_shank, p.l_thigh
     if not robot.symmetric_legs:
         raise ValueError("a symmetric step needs identical legs")
-    L = math.sqrt(ls * ls + lt * lt + 2 * ls * lt * math.cos(knee_bend))
-    if not 0 < step_length < 2 * L:
-        raise ValueError(f"step length {step_length} m must be in (0, {2 * L:.4g}) m for a virtual leg of {L:.4g} m "
-                         f"(knee bend {knee_bend} rad)")
-    th = math.asin(step_length / (2 * L))
-    delta = math.atan2(lt * math.sin(knee_bend), ls + lt * math.cos(knee_bend))
+    c1 = float(knee_bend)
+    c2 = c1 if end_knee_bend is None else float(end_knee_bend)
+    L1 = math.sqrt(ls * ls + lt * lt + 2 * ls * lt * math.cos(c1))  # stance virtual leg at the start
+    L2 = math.sqrt(ls * ls + lt * lt + 2 * ls * lt * math.cos(c2))  # swing virtual leg at the start
+    D = float(step_length)
+    if not (0 < D < L1 + L2 and abs(L1 - L2) < D):
+        raise ValueError(f"step length {D} m does not fit virtual legs of {L1:.4g} and {L2:.4g} m "
+                         f"(knee bends {c1}, {c2} rad)")
+    # hip in the ground frame (along, normal), stance foot at 0 and swing foot D behind
+    hu = (L2 * L2 - L1 * L1 - D * D) / (2 * D)
+    hv = math.sqrt(L1 * L1 - hu * hu)
     s = p.slope
-    return (np.array([s - th + delta, math.pi + 2 * th, -knee_bend, knee_bend]),
-            np.array([s + th + delta, math.pi - 2 * th, -knee_bend, knee_bend]))
+    along, normal = np.array([math.cos(s), -math.sin(s)]), np.array([math.sin(s), math.cos(s)])
+    hip = hu * along + hv * normal
+    to_foot = -D * along - hip
+    delta1 = math.atan2(lt * math.sin(c1), ls + lt * math.cos(c1))  # shank to virtual stance leg
+    delta2 = math.atan2(ls * math.sin(c2), lt + ls * math.cos(c2))  # thigh to virtual swing leg
+    q1 = math.atan2(hip[0], hip[1]) + delta1
+    thigh = math.atan2(to_foot[0], to_foot[1]) - delta2
+    q2 = (thigh - q1 + c1) % (2 * math.pi)
+    q0 = np.array([q1, q2, -c1, c2])
+    qT, _ = robot.relabel(q0, np.zeros(4))  # the relabeling is an involution
+    return q0, qT
 
 
 def knee_end_slopes(robot: Any, q_end: Array) -> tuple[float, float, float, float]:
@@ -79,9 +100,9 @@ def knee_end_slopes(robot: Any, q_end: Array) -> tuple[float, float, float, floa
 
 
 def embed(robot: Any, step_length: float, *, knee_bend: float, stance_bend: float, swing_bend: float,
-          cyclic: bool, knee_poles: tuple[float, float]) -> EmbeddedAcrobot:
+          cyclic: bool, knee_poles: tuple[float, float], end_knee_bend: float | None = None) -> EmbeddedAcrobot:
     """The embedded Acrobot of one step: (4.3) when not ``cyclic``, else the slopes of (4.27)-(4.28)."""
-    q0, qT = step_postures(robot, step_length, knee_bend)
+    q0, qT = step_postures(robot, step_length, knee_bend, end_knee_bend)
     b3 = b4 = f3 = f4 = 0.0
     if cyclic:
         b3, b4, f3, f4 = knee_end_slopes(robot, qT)
