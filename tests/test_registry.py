@@ -127,14 +127,25 @@ def test_every_registered_plugin_builds_and_honours_its_protocol(spec, deps):
         assert tau.shape == (robot.n_inputs,) and np.all(np.isfinite(tau))
         assert obj.describe()["kind"] == spec.name
     elif spec.kind == "observer":
-        obj = walkctl.make("observer", spec.name, robot=robot, **params)
+        obj = walkctl.make("observer", spec.name, robot=robot, model=robot, reference=reference, **params)
         assert isinstance(obj, Observer)
         q0, qd0 = reference.initial_state()
-        qh, qdh = obj.estimate(0.0, q0, qd0, np.zeros(obj.n_states))
+        obj.latch(0.0, q0, qd0)
+        z0 = obj.initial_state(0.0, q0, qd0)
+        assert z0.shape == (obj.n_states,)
+        qh, qdh = obj.estimate(0.0, q0, qd0, z0)
         assert qh.shape == q0.shape and qdh.shape == qd0.shape
+        assert obj.derivative(0.0, q0, qd0, z0, np.zeros(robot.n_inputs)).shape == (obj.n_states,)
+        assert obj.impact(q0, qd0, z0).shape == (obj.n_states,)
+        assert obj.describe()["kind"] == spec.name
     elif spec.kind == "saturation":
         obj = walkctl.make("saturation", spec.name, **params)
         assert isinstance(obj, Saturation)
         assert obj.apply(np.array([1e6])).shape == (1,)
+    elif spec.kind == "sensor":
+        obj = walkctl.make("sensor", spec.name, **params)
+        q0, qd0 = reference.initial_state()
+        obj.latch(0.0, q0, qd0)
+        assert np.isfinite(obj.read(q0, qd0)) and obj.describe()["kind"] == spec.name
     else:  # pragma: no cover - a new kind must get a contract here
         pytest.fail(f"no contract for plugin kind {spec.kind}")

@@ -251,6 +251,79 @@ class NoObserverConfig(Strict):
     kind: Literal["none"] = "none"
 
 
+class SensorModelConfig(Strict):
+    """Bias, noise and sample-and-hold of one sensor; the defaults are an ideal, continuous sensor."""
+
+    bias: float = quantity(0.0, "sensor units (rad, rad/s, or m for the laser)", "project choice",
+                           "constant offset added to the output", ge=-10, le=10)
+    noise_std: float = quantity(0.0, "sensor units", "project choice", "standard deviation of the Gaussian noise "
+                                "drawn once per sample (needs sample_rate)", ge=0, le=10)
+    sample_rate: float | None = quantity(None, "Hz", "project choice", "sample-and-hold rate; null is continuous",
+                                         gt=0, le=1e6)
+    seed: int = Field(0, ge=0, description="seed of the noise; the noise of sample k depends only on (seed, k)")
+
+    @model_validator(mode="after")
+    def _noise_needs_rate(self) -> "SensorModelConfig":
+        if self.noise_std > 0 and self.sample_rate is None:
+            raise ValueError(f"noise_std = {self.noise_std} needs a sample_rate: the noise is drawn once per sample")
+        return self
+
+
+class EncoderConfig(SensorModelConfig):
+    """Rotary encoder on an actuated joint (q2, the 4-link knees)."""
+
+    kind: Literal["encoder"] = "encoder"
+
+
+class GyroscopeConfig(SensorModelConfig):
+    """Rate sensor: the gyroscope on the stance leg (qd1), or a tachometer on an actuated joint."""
+
+    kind: Literal["gyroscope"] = "gyroscope"
+
+
+class LaserTriangulationConfig(SensorModelConfig):
+    """Laser-beam distance l1 on the stance leg, converted to q1 by (6.5); level ground."""
+
+    kind: Literal["laser_triangulation"] = "laser_triangulation"
+    mounting_angle: float = quantity(1.0471975511965976, "rad", "section 6.1.1 (alpha = pi/3)",
+                                     "angle alpha between the beam and the stance leg", gt=0, lt=1.5707963267948966)
+
+
+SensorConfig = Annotated[Union[EncoderConfig, GyroscopeConfig, LaserTriangulationConfig], Field(discriminator="kind")]
+
+
+class ReducedObserverConfig(Strict):
+    """Reduced observer of section 6.1.1: measures q1 (laser) and q2 (encoder), estimates xi2, xi4."""
+
+    kind: Literal["reduced"] = "reduced"
+    k2: float = quantity(10.0, "kg m^2/s", "section 6.1.1 (k2 = 10)", "gain of the xi2 estimate; e2 decays at "
+                         "k2/d11", gt=0, le=1e5)
+    k4: float = quantity(10.0, "1/s", "section 6.1.1 (k4 = 10)", "gain of the xi4 estimate", gt=0, le=1e5)
+    initial_error: float = quantity(0.5, "1", "section 6.1.1 (about 50 %)", "relative error of the initial "
+                                    "estimates of xi2 and xi4", ge=-2, le=2)
+    sensors: dict[Literal["q1", "q2"], SensorConfig] = Field(
+        default_factory=dict, description="sensor models by measured signal; q1 defaults to an ideal "
+        "laser_triangulation, q2 to an ideal encoder")
+
+
+class HighGainObserverConfig(Strict):
+    """High-gain observer of sections 6.1.2-6.1.3: measures q2 and qd1 (and the 4-link's actuated joints)."""
+
+    kind: Literal["high_gain"] = "high_gain"
+    theta: float = quantity(20.0, "1/s", "section 6.1.2 (Theta = 20)", "amplifying parameter Theta of (6.25)",
+                            gt=0, le=1e4)
+    normalized_poles: tuple[float, float, float, float] = Field(
+        (-1.0, -1.5, -2.0, -2.5), description="roots of the error polynomial for Theta = 1, placed by L~ [1]")
+    gains: tuple[float, float, float, float] | None = Field(
+        None, description="L~ given explicitly instead of placed (the thesis prints -1e4 (0.0046, 0.0791, 0.6026, "
+                          "1.7160))")
+    initial_error: float = quantity(0.2, "1", "section 6.1.2 (about 20 %)", "relative error of the initial "
+                                    "estimates of eta2..eta4", ge=-2, le=2)
+    sensors: dict[Literal["q2", "qd1", "q3", "q4", "qd2", "qd3", "qd4"], SensorConfig] = Field(
+        default_factory=dict, description="sensor models by measured signal (ideal by default); q3..qd4 are the "
+        "4-link's")
+
+
 # ----------------------------------------------------------------- saturation
 class NoSaturationConfig(Strict):
     kind: Literal["none"] = "none"

@@ -121,7 +121,8 @@ def build(loaded: LoadedExperiment, reference_file: str | Path | None = None) ->
         from .controllers.embedded import KneeConstraintController
 
         controller = KneeConstraintController(robot, model, controller)
-    observer = registry.make("observer", c.observer.kind, robot=robot, **plugin_params(c.observer))
+    observer = registry.make("observer", c.observer.kind, robot=robot, model=model, reference=reference,
+                             **plugin_params(c.observer))
     saturation = registry.make("saturation", c.saturation.kind, **plugin_params(c.saturation))
     return Built(robot, reference, controller, observer, saturation, build_plant(loaded, robot))
 
@@ -276,7 +277,7 @@ def walk(loaded: LoadedExperiment, built: Built, *, steps: int | None = None, sa
     return simulate_walk(built.plant, built.controller, built.saturation if saturation is None else saturation,
                          q0, qd0, simulation_options(loaded, built.reference.period, steps),
                          _linearization_for(loaded, built.robot, built.reference), t_start=start_time(loaded, built.reference),
-                         pushes=push_events(loaded, built.reference))
+                         pushes=push_events(loaded, built.reference), observer=built.observer)
 
 
 def run_simulation(loaded: LoadedExperiment, *, reference_file: str | Path | None = None,
@@ -301,6 +302,17 @@ def run_simulation(loaded: LoadedExperiment, *, reference_file: str | Path | Non
     return SimulationRun(built, result, path, analysis)
 
 
+def _observer_arrays(built: Built, result: WalkResult) -> dict[str, np.ndarray]:
+    """Estimates and estimation errors (estimated minus true, in the observer's coordinates) per sample."""
+    if result.z is None:
+        return {}
+    obs = built.observer
+    n = result.q.shape[1]
+    err = np.array([obs.estimation_error(q, qd, z) for q, qd, z in zip(result.q, result.qd, result.z)])
+    return {"observer_state": result.z, "q_hat": result.q_hat, "qd_hat": result.qd_hat,
+            "estimation_error": err.reshape(len(result.t), -1), "qd_error": (result.qd_hat - result.qd).reshape(-1, n)}
+
+
 def write_simulation(path: Path, loaded: LoadedExperiment, built: Built, result: WalkResult,
                      analysis: dict[str, Any], unsaturated: WalkResult | None = None) -> None:
     with atomic_h5(path) as f:
@@ -311,8 +323,9 @@ def write_simulation(path: Path, loaded: LoadedExperiment, built: Built, result:
         _write_reference(f, loaded, built.reference)
         sim = write_group(f, "simulation", {
             "t": result.t, "q": result.q, "qd": result.qd, "tau": result.tau,
-            "tau_requested": result.tau_requested, "step": result.step, "t_step": result.t_step},
-            {"nfev": result.nfev, "status": result.status})
+            "tau_requested": result.tau_requested, "step": result.step, "t_step": result.t_step,
+            **_observer_arrays(built, result)},
+            {"nfev": result.nfev, "status": result.status, "observer": built.observer.describe()})
         imp = result.impacts
         write_group(sim, "impacts", {"t": imp.t, "q_minus": imp.q_minus, "qd_minus": imp.qd_minus,
                                      "q_plus": imp.q_plus, "qd_plus": imp.qd_plus})
@@ -359,7 +372,8 @@ def run_poincare(loaded: LoadedExperiment, *, section: str | None = None, worker
     walk_opts = SimulationOptions(**{**base.__dict__, "steps": max(n_steps, 1)})  # the walk uses simulation tolerances
     if isinstance(sec, TimeSection):
         walk = simulate_walk(built.plant, built.controller, built.saturation, q0, qd0, walk_opts, lin,
-                             t_start=start_time(loaded, built.reference), section_time=sec.phase)
+                             t_start=start_time(loaded, built.reference), section_time=sec.phase,
+                             observer=built.observer)
         states = walk.section_states
     else:
         walk = simulate_walk(built.plant, built.controller, built.saturation, q0, qd0, walk_opts, lin)
@@ -391,14 +405,16 @@ def poincare_analysis(loaded: LoadedExperiment, built: Built, *, section: str | 
     base = simulation_options(loaded, period)
     opts = SimulationOptions(**{**base.__dict__, "rtol": cfg.rtol, "atol": cfg.atol})
     lin = _linearization_for(loaded, built.robot, built.reference)
-    rmap = ReturnMap(built.plant, built.controller, built.saturation, opts, sec, lin)
+    rmap = ReturnMap(built.plant, built.controller, built.saturation, opts, sec, lin, observer=built.observer)
     if cfg.guess is not None:
         if len(cfg.guess) != rmap.dim:
             raise ConfigError(f"{loaded.source}: field 'poincare.guess' has {len(cfg.guess)} values; the {kind} "
                               f"section needs {rmap.dim}.")
         guess = np.array(cfg.guess, dtype=float)
     elif isinstance(sec, TimeSection):
-        guess = built.reference.state(sec.phase)
+        x_ref = built.reference.full_state(sec.phase)
+        n = len(x_ref) // 2
+        guess = np.concatenate((x_ref, _exact_estimate(built.observer, x_ref[:n], x_ref[n:])))
     else:
         q0, qd0 = initial_state(loaded, built.reference)
         guess = rmap.from_state(np.concatenate((q0, qd0)))
@@ -406,6 +422,18 @@ def poincare_analysis(loaded: LoadedExperiment, built: Built, *, section: str | 
         result = find_fixed_point(ev, guess, tol=cfg.tolerance, max_iter=cfg.max_iterations, h=cfg.step,
                                   h_check=cfg.check_step)
     return result, rmap, sec, opts, lin
+
+
+def _exact_estimate(observer: Any, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+    """The observer state of an exact estimate of (q, qd): the initial state without its initial error."""
+    if observer.n_states == 0:
+        return np.zeros(0)
+    saved = observer.initial_error
+    observer.initial_error = 0.0
+    try:
+        return observer.initial_state(0.0, q, qd)
+    finally:
+        observer.initial_error = saved
 
 
 def _write_poincare(path: Path, loaded: LoadedExperiment, built: Built, walk: WalkResult, result: Any, sec: Any,
@@ -419,8 +447,9 @@ def _write_poincare(path: Path, loaded: LoadedExperiment, built: Built, walk: Wa
         _write_reference(f, loaded, built.reference)
         sim = write_group(f, "simulation", {
             "t": walk.t, "q": walk.q, "qd": walk.qd, "tau": walk.tau, "tau_requested": walk.tau_requested,
-            "step": walk.step, "t_step": walk.t_step}, {"nfev": walk.nfev, "status": walk.status,
-                                                          "message": walk.message})
+            "step": walk.step, "t_step": walk.t_step, **_observer_arrays(built, walk)},
+            {"nfev": walk.nfev, "status": walk.status, "message": walk.message,
+             "observer": built.observer.describe()})
         imp = walk.impacts
         write_group(sim, "impacts", {"t": imp.t, "q_minus": imp.q_minus, "qd_minus": imp.qd_minus,
                                      "q_plus": imp.q_plus, "qd_plus": imp.qd_plus})

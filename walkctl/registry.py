@@ -25,7 +25,7 @@ from typing import Any, Callable
 
 from .exceptions import ConfigError, PluginNotFoundError
 
-KINDS: tuple[str, ...] = ("robot", "trajectory", "controller", "observer", "saturation")
+KINDS: tuple[str, ...] = ("robot", "trajectory", "controller", "observer", "saturation", "sensor")
 ENTRY_POINT_GROUP = "walkctl.plugins"
 
 
@@ -192,6 +192,12 @@ def _register_builtins() -> None:
       config="walkctl.config:ApproximateAnalyticalConfig")
     r("controller", "passive", "walkctl.controllers.passive:PassiveController", config="walkctl.config:PassiveConfig")
     r("observer", "none", "walkctl.observers.none:NoObserver", config="walkctl.config:NoObserverConfig")
+    r("observer", "reduced", "walkctl.observers.factory:reduced", config="walkctl.config:ReducedObserverConfig")
+    r("observer", "high_gain", "walkctl.observers.factory:high_gain", config="walkctl.config:HighGainObserverConfig")
+    r("sensor", "encoder", "walkctl.observers.sensors:Encoder", config="walkctl.config:EncoderConfig")
+    r("sensor", "gyroscope", "walkctl.observers.sensors:RateSensor", config="walkctl.config:GyroscopeConfig")
+    r("sensor", "laser_triangulation", "walkctl.observers.sensors:LaserTriangulation",
+      config="walkctl.config:LaserTriangulationConfig")
     r("saturation", "none", "walkctl.controllers.saturation:NoSaturation", config="walkctl.config:NoSaturationConfig")
     r("saturation", "clip", "walkctl.controllers.saturation:ClipSaturation", config="walkctl.config:ClipSaturationConfig")
 

@@ -18,13 +18,21 @@ METRICS: dict[str, str] = {
     "rms_torque": "RMS applied torque over the walk [N m]",
     "rms_tracking_error": "RMS of ||q - q_ref(t_step)|| over the walk [rad]",
     "min_clearance": "lowest swing-foot height away from lift-off and touch-down [m]",
-    "estimation_error": "RMS observer estimation error [rad, rad/s]; NaN without an observer in the loop",
+    "estimation_error": "RMS norm of the observer's joint-rate error qd_hat - qd over the second half of the walk "
+                        "(after the initial transient) [rad/s]; NaN without an observer",
     "cost_of_transport": "positive mechanical work / (total weight x distance walked) [1]",
 }
 
 
 def _rms(a: np.ndarray) -> float:
     return float(np.sqrt(np.mean(np.square(a)))) if a.size else math.nan
+
+
+def _steady_estimation_error(result: WalkResult) -> float:
+    if result.qd_hat is None or not len(result.t):
+        return math.nan
+    late = result.t >= 0.5 * (result.t[0] + result.t[-1])
+    return _rms(np.linalg.norm(result.qd_hat[late] - result.qd[late], axis=1))
 
 
 def walk_metrics(built: Any, result: WalkResult, clearance: np.ndarray) -> dict[str, float]:
@@ -45,7 +53,7 @@ def walk_metrics(built: Any, result: WalkResult, clearance: np.ndarray) -> dict[
         "rms_torque": _rms(tau),
         "rms_tracking_error": _rms(np.linalg.norm(result.q - q_ref, axis=1)) if len(result.t) else math.nan,
         "min_clearance": float(np.nanmin(clearance)) if np.isfinite(clearance).any() else math.nan,
-        "estimation_error": math.nan,
+        "estimation_error": _steady_estimation_error(result),
         "cost_of_transport": work / (weight * distance) if distance > 0 else math.nan,
     }
 

@@ -63,18 +63,24 @@ class ReturnMap:
     """
 
     def __init__(self, robot: Any, controller: Any, saturation: Any, options: SimulationOptions,
-                 section: TimeSection | PostImpactSection, linearization: Any = None):
+                 section: TimeSection | PostImpactSection, linearization: Any = None, observer: Any = None):
         self.robot = robot
         self.controller = controller
         self.saturation = saturation
         self.options = SimulationOptions(**{**options.__dict__, "steps": 1})
         self.section = section
         self.linearization = linearization
+        self.observer = observer
         self.n = robot.n_dof
+        self.nz = 0 if observer is None else observer.n_states
+        if self.nz and not isinstance(section, TimeSection):
+            raise ValueError("with an observer in the loop use the time section: its state (the estimation error) "
+                             "is part of the section state")
 
     @property
     def dim(self) -> int:
-        return 2 * self.n if isinstance(self.section, TimeSection) else 2 * self.n - 1
+        """2n (+ the observer's state) on the time section; 2n - 1 after the impact (q2 follows from q1)."""
+        return 2 * self.n + self.nz if isinstance(self.section, TimeSection) else 2 * self.n - 1
 
     # ------------------------------------------------------------ coordinates
     def to_state(self, z: Array) -> Array:
@@ -112,8 +118,9 @@ class ReturnMap:
         opts = SimulationOptions(**{**self.options.__dict__, "steps": steps})
         if isinstance(self.section, TimeSection):
             ph = self.section.phase
-            return simulate_walk(self.robot, self.controller, self.saturation, x[:n], x[n:], opts, self.linearization,
-                                 t_start=ph, end_at=ph, section_time=ph)
+            return simulate_walk(self.robot, self.controller, self.saturation, x[:n], x[n:2 * n], opts,
+                                 self.linearization, t_start=ph, end_at=ph, section_time=ph, observer=self.observer,
+                                 z0=x[2 * n:] if self.nz else None)
         return simulate_walk(self.robot, self.controller, self.saturation, x[:n], x[n:], opts, self.linearization)
 
     def __call__(self, z: Array) -> Array:

@@ -1,4 +1,4 @@
-"""The interface of a state observer in the hybrid loop."""
+"""The interface of a state observer in the hybrid loop (Chapter 6)."""
 
 from __future__ import annotations
 
@@ -9,13 +9,23 @@ from ..robots.base import Array
 
 @runtime_checkable
 class Observer(Protocol):
-    """Estimates the plant state ``(q, qd)`` for the controller.
+    """Estimates the plant state ``(q, qd)`` for the controller from sensor outputs.
 
-    ``n_states`` is the size of the observer's own state ``z``, integrated
-    with the plant; ``estimate`` returns ``(q_hat, qd_hat)``.
+    The observer's own state ``z`` (``n_states`` entries) is integrated with the
+    plant: ``derivative`` gives z' from the measurements and the applied torque,
+    ``estimate`` turns z and the measurements into ``(q_hat, qd_hat)``, and
+    ``impact`` maps z through the impact by applying the impact map to the
+    estimated state (never to the true one).  ``latch`` samples the sensors;
+    the simulation calls it at every sample instant (``sample_period``, None
+    for continuous sensors) and at the start of every integration.
     """
 
     n_states: int
+    sample_period: float | None
 
+    def initial_state(self, t: float, q: Array, qd: Array) -> Array: ...
+    def derivative(self, t: float, q: Array, qd: Array, z: Array, tau: Array) -> Array: ...
     def estimate(self, t: float, q: Array, qd: Array, z: Array) -> tuple[Array, Array]: ...
+    def impact(self, q: Array, qd: Array, z: Array) -> Array: ...
+    def latch(self, t_global: float, q: Array, qd: Array) -> None: ...
     def describe(self) -> dict[str, Any]: ...

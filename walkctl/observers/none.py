@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+
 from ..robots.base import Array
 
 
@@ -11,12 +13,25 @@ class NoObserver:
     """Passes the true state through; the controller works on (q, qd)."""
 
     n_states = 0
+    sample_period = None
 
-    def __init__(self, robot: Any = None):
+    def __init__(self, robot: Any = None, model: Any = None, reference: Any = None):
         pass
+
+    def initial_state(self, t: float, q: Array, qd: Array) -> Array:
+        return np.zeros(0)
+
+    def derivative(self, t: float, q: Array, qd: Array, z: Array, tau: Array) -> Array:
+        return np.zeros(0)
 
     def estimate(self, t: float, q: Array, qd: Array, z: Array) -> tuple[Array, Array]:
         return q, qd
+
+    def impact(self, q: Array, qd: Array, z: Array) -> Array:
+        return np.zeros(0)
+
+    def latch(self, t_global: float, q: Array, qd: Array) -> None:
+        pass
 
     def describe(self) -> dict[str, Any]:
         return {"kind": "none"}

@@ -170,7 +170,8 @@ class WalkData:
 
 #: dataset name -> trailing shape used when the dataset is missing
 _REFERENCE = {"t": (), "q": (2,), "qd": (2,), "tau": (1,)}
-_SIMULATION = {"t": (), "q": (2,), "qd": (2,), "tau": (1,), "tau_requested": (1,), "step": (), "t_step": ()}
+_SIMULATION = {"t": (), "q": (2,), "qd": (2,), "tau": (1,), "tau_requested": (1,), "step": (), "t_step": (),
+               "q_hat": (2,), "qd_hat": (2,), "estimation_error": (2,)}
 _IMPACTS = {"t": (), "q_minus": (2,), "qd_minus": (2,), "q_plus": (2,), "qd_plus": (2,)}
 _ANALYSIS = {"xi_error_after_impact": (4,), "xi_error_before_impact": (4,), "step_durations": ()}
 _MU = {"mu": (3,), "mu_derivatives_t": (), "mu_derivatives": (3, 5), "polytope_box": (3,),
@@ -646,7 +647,10 @@ def report_walk(path: str | Path, out_dir: Path | None = None) -> list[Path]:
     out_dir = Path(out_dir) if out_dir is not None else path.parent
     out_dir.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
-    figures = {**FIGURES, **(POINCARE_FIGURES if data.poincare is not None else {}), **mu_figures(data)}
+    from .observer_figures import observer_figures
+
+    figures = {**FIGURES, **(POINCARE_FIGURES if data.poincare is not None else {}), **mu_figures(data),
+               **observer_figures(data)}
     for suffix, draw in figures.items():
         written += save_figure(draw(data), out_dir / f"{path.stem}_{suffix}")
     return written

@@ -57,25 +57,47 @@ class PushEvent:
         n = robot.n_dof
         q = x[:n]
         dqd = np.linalg.solve(robot.mass_matrix(q), robot.hip_jacobian(q).T @ np.asarray(self.impulse, dtype=float))
-        return np.concatenate((q, x[n:] + dqd))
+        return np.concatenate((q, x[n:2 * n] + dqd, x[2 * n:]))  # an observer's state does not jump
 
 
 class ClosedLoop:
-    """Right-hand side of the plant with controller and saturation."""
+    """Right-hand side of the plant with observer, controller and saturation.
 
-    def __init__(self, robot: Robot, controller: Any, saturation: Any):
+    The state is ``x = (q, qd, z)``: the plant's, then the observer's own state
+    (empty without an observer).  The controller sees the observer's estimate.
+    """
+
+    def __init__(self, robot: Robot, controller: Any, saturation: Any, observer: Any = None):
+        from ..observers.none import NoObserver
+
         self.robot = robot
         self.controller = controller
         self.saturation = saturation
+        self.observer = observer if observer is not None else NoObserver()
         self.n = robot.n_dof
+        self._plain = self.observer.n_states == 0
 
     def torques(self, t: float, x: Array) -> tuple[Array, Array]:
-        requested = self.controller.torque(t, x[: self.n], x[self.n:])
+        n = self.n
+        if self._plain:
+            requested = self.controller.torque(t, x[:n], x[n:])
+        else:
+            qh, qdh = self.observer.estimate(t, x[:n], x[n:2 * n], x[2 * n:])
+            requested = self.controller.torque(t, qh, qdh)
         return requested, self.saturation.apply(requested)
 
     def __call__(self, t: float, x: Array) -> Array:
         _, tau = self.torques(t, x)
-        return np.concatenate((x[self.n:], self.robot.acceleration(x[: self.n], x[self.n:], tau)))
+        n = self.n
+        qdd = self.robot.acceleration(x[:n], x[n:2 * n], tau)
+        if self._plain:
+            return np.concatenate((x[n:], qdd))
+        zd = self.observer.derivative(t, x[:n], x[n:2 * n], x[2 * n:], tau)
+        return np.concatenate((x[n:2 * n], qdd, zd))
+
+    def latch(self, t_global: float, x: Array) -> None:
+        """Sample the observer's sensors at the global time ``t_global``."""
+        self.observer.latch(t_global, x[: self.n], x[self.n:2 * self.n])
 
 
 @dataclass
@@ -94,21 +116,44 @@ class _Recorder:
     options: SimulationOptions
     guards: list[Any]
     impact: SwingFootImpact
-    chunks: list[tuple[Array, Any, int, float]] = field(default_factory=list)
+    #: (t_local, dense output, step, t_offset, latch) per integrated piece; ``latch`` = (t_global, x) of
+    #: the sensor sample in force when the piece starts, so the estimates can be replayed exactly
+    chunks: list[tuple[Array, Any, int, float, tuple[float, Array]]] = field(default_factory=list)
     nfev: int = 0
+    latched: tuple[float, Array] = (0.0, np.zeros(0))
+
+    def latch(self, t_global: float, x: Array) -> None:
+        self.loop.latch(t_global, x)
+        self.latched = (t_global, x.copy())
+
+    def _solve(self, t0: float, t1: float, x: Array, k: int, t_offset: float, events: bool) -> Any:
+        """solve_ivp from t0 to t1, cut at the sensors' sample instants (sample-and-hold)."""
+        o = self.options
+        period = self.loop.observer.sample_period
+        while True:
+            t_seg = t1
+            if period is not None:
+                nxt = (np.floor((t_offset + t0) / period + 1e-9) + 1.0) * period - t_offset
+                t_seg = min(t1, float(nxt))
+            sol = solve_ivp(self.loop, (t0, t_seg), x, method=o.method, rtol=o.rtol, atol=o.atol,
+                            dense_output=True, events=self.guards if events else None)
+            self.nfev += sol.nfev
+            t_end = float(sol.t[-1])
+            self.chunks.append((_sample_times(t0, t_end, o.sample_time), sol.sol, k, t_offset, self.latched))
+            fired = events and any(len(te) for te in sol.t_events)
+            if sol.status != 0 or fired or t_seg >= t1:
+                return sol
+            t0, x = t_end, sol.y[:, -1]
+            self.latch(t_offset + t0, x)
 
     def phase(self, x: Array, t0: float, t_limit: float, k: int, t_offset: float) -> _Phase:
         """Integrate from controller time ``t0`` to the first accepted guard or ``t_limit``."""
-        o = self.options
         while True:
             try:
-                sol = solve_ivp(self.loop, (t0, t_limit), x, method=o.method, rtol=o.rtol, atol=o.atol,
-                                dense_output=True, events=self.guards)
+                sol = self._solve(t0, t_limit, x, k, t_offset, events=True)
             except SingularityError as exc:
                 return _Phase("singular", x, t0, str(exc))
-            self.nfev += sol.nfev
             t_end = float(sol.t[-1])
-            self.chunks.append((_sample_times(t0, t_end, o.sample_time), sol.sol, k, t_offset))
             x = sol.y[:, -1]
             if sol.status == -1:
                 return _Phase("integration_failed", x, t_end, sol.message)
@@ -121,10 +166,7 @@ class _Recorder:
             if self.impact.accepts(x):
                 return _Phase("impact", x, t_end)
             # the foot crossed the ground behind or at the stance foot: not an impact
-            nudge = solve_ivp(self.loop, (t_end, t_end + _REARM_TIME), x, method=o.method, rtol=o.rtol, atol=o.atol,
-                              dense_output=True)
-            self.nfev += nudge.nfev
-            self.chunks.append((np.array([t_end, float(nudge.t[-1])]), nudge.sol, k, t_offset))
+            nudge = self._solve(t_end, t_end + _REARM_TIME, x, k, t_offset, events=False)
             t0, x = float(nudge.t[-1]), nudge.y[:, -1]
 
 
@@ -142,7 +184,8 @@ def _fall_message(kind: str, k: int, t: float, options: SimulationOptions, robot
 
 def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0: Array, options: SimulationOptions,
                   linearization: Any = None, *, t_start: float = 0.0, end_at: float | None = None,
-                  section_time: float | None = None, pushes: tuple[PushEvent, ...] = ()) -> WalkResult:
+                  section_time: float | None = None, pushes: tuple[PushEvent, ...] = (), observer: Any = None,
+                  z0: Array | None = None) -> WalkResult:
     """Walk ``options.steps`` steps from ``(q0, qd0)``.
 
     Parameters
@@ -168,6 +211,12 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
         reaches it (``result.section_states``, ``result.section_steps``).
     pushes : tuple of PushEvent
         Impulsive disturbances; a push scheduled after its step's impact is skipped.
+    observer : Observer, optional
+        The controller then sees its estimate; its state z is integrated with
+        the plant and mapped at each impact by :meth:`Observer.impact`.
+    z0 : ndarray, optional
+        Initial observer state; default ``observer.initial_state`` (with its
+        configured initial estimation error).
 
     Returns
     -------
@@ -175,16 +224,20 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
         ``status`` is ``completed`` or tells why the walk ended early; the
         state at the end is ``result.x_final``.
     """
-    loop = ClosedLoop(robot, controller, saturation)
+    loop = ClosedLoop(robot, controller, saturation, observer)
     n = robot.n_dof
+    obs = loop.observer
     impact = SwingFootImpact(robot, options.min_step_forward)
     guards: list[Any] = [impact, HipTooLow(robot, options.min_hip_height)]
     if linearization is not None:
         guards.append(NearSingular(linearization))
     rec = _Recorder(loop, options, guards, impact)
     imp_rows: list[tuple[float, Array, Array, Array, Array]] = []
-    x = np.concatenate((q0, qd0)).astype(float)
+    if z0 is None:
+        z0 = obs.initial_state(t_start, np.asarray(q0, dtype=float), np.asarray(qd0, dtype=float))
+    x = np.concatenate((q0, qd0, z0)).astype(float)
     t_offset = -t_start  # global time = t_offset + controller time
+    rec.latch(0.0, x)
     status, message = "completed", f"walked {options.steps} steps"
 
     for k in range(options.steps):
@@ -203,10 +256,12 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
             status = "no_impact" if ph.kind == "limit" else ph.kind
             message = _fall_message(status, k, ph.t_end, options, robot, x, ph.message)
             break
-        q_plus, qd_plus = robot.impact_map(x[:n], x[n:])
-        imp_rows.append((t_offset + ph.t_end, x[:n].copy(), x[n:].copy(), q_plus, qd_plus))
-        x = np.concatenate((q_plus, qd_plus))
+        q_plus, qd_plus = robot.impact_map(x[:n], x[n:2 * n])
+        z_plus = obs.impact(x[:n], x[n:2 * n], x[2 * n:])  # the estimate goes through the impact map itself
+        imp_rows.append((t_offset + ph.t_end, x[:n].copy(), x[n:2 * n].copy(), q_plus, qd_plus))
+        x = np.concatenate((q_plus, qd_plus, z_plus))
         t_offset += ph.t_end
+        rec.latch(t_offset, x)  # the sensors re-read the relabeled robot
     else:
         if end_at is not None:
             k = options.steps
@@ -224,12 +279,12 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
     result.x_final = x
     if section_time is not None:
         found: dict[int, Array] = {}
-        for t_local, dense, k, _ in rec.chunks:
+        for t_local, dense, k, _, _ in rec.chunks:
             if k not in found and t_local[0] <= section_time <= t_local[-1]:
                 found[k] = dense(section_time)
         hits = sorted(found.items())
         result.section_steps = np.array([k for k, _ in hits], dtype=int)
-        result.section_states = np.array([xs for _, xs in hits]).reshape(-1, 2 * n)
+        result.section_states = np.array([xs for _, xs in hits]).reshape(-1, 2 * n + obs.n_states)
     return result
 
 
@@ -240,14 +295,21 @@ def _sample_times(t0: float, t1: float, dt: float) -> Array:
 
 def _assemble(loop: ClosedLoop, chunks: list, imp_rows: list, n: int, status: str, message: str,
               nfev: int) -> WalkResult:
-    ts, qs, qds, taus, reqs, steps, tsteps = [], [], [], [], [], [], []
-    for t_local, dense, k, offset in chunks:
+    nz = loop.observer.n_states
+    ts, qs, qds, zs, qhs, qdhs, taus, reqs, steps, tsteps = [], [], [], [], [], [], [], [], [], []
+    for t_local, dense, k, offset, (t_latch, x_latch) in chunks:
         states = dense(t_local).T
+        if nz:
+            loop.latch(t_latch, x_latch)  # the sensor sample in force for this piece
+            est = [loop.observer.estimate(t, s[:n], s[n:2 * n], s[2 * n:]) for t, s in zip(t_local, states)]
+            qhs.append(np.array([e[0] for e in est]).reshape(len(t_local), n))
+            qdhs.append(np.array([e[1] for e in est]).reshape(len(t_local), n))
         req_app = [loop.torques(t, s) for t, s in zip(t_local, states)]
         ts.append(offset + t_local)
         tsteps.append(t_local)
         qs.append(states[:, :n])
-        qds.append(states[:, n:])
+        qds.append(states[:, n:2 * n])
+        zs.append(states[:, 2 * n:])
         reqs.append(np.array([r for r, _ in req_app]).reshape(len(t_local), -1))
         taus.append(np.array([a for _, a in req_app]).reshape(len(t_local), -1))
         steps.append(np.full(len(t_local), k))
@@ -257,8 +319,11 @@ def _assemble(loop: ClosedLoop, chunks: list, imp_rows: list, n: int, status: st
         t=np.array([r[0] for r in imp_rows]),
         q_minus=np.array([r[1] for r in imp_rows]), qd_minus=np.array([r[2] for r in imp_rows]),
         q_plus=np.array([r[3] for r in imp_rows]), qd_plus=np.array([r[4] for r in imp_rows]))
-    return WalkResult(
+    result = WalkResult(
         t=np.concatenate(ts) if ts else np.zeros(0), q=cat(qs, n), qd=cat(qds, n), tau=cat(taus, m),
         tau_requested=cat(reqs, m), step=np.concatenate(steps) if steps else np.zeros(0, int),
         t_step=np.concatenate(tsteps) if tsteps else np.zeros(0), impacts=impacts,
         status=status, message=message, nfev=nfev)
+    if nz:
+        result.z, result.q_hat, result.qd_hat = cat(zs, nz), cat(qhs, n), cat(qdhs, n)
+    return result

@@ -73,6 +73,10 @@ class WalkResult:
     section_states: Array | None = None
     section_steps: Array | None = None
     info: dict[str, Any] = field(default_factory=dict)
+    #: with an observer: its state (N, n_z) and the estimates the controller saw (N, n)
+    z: Array | None = None
+    q_hat: Array | None = None
+    qd_hat: Array | None = None
 
     @property
     def success(self) -> bool:

@@ -1,0 +1,175 @@
+"""Observers and sensors of Chapter 6."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import walkctl
+from walkctl.io.experiment import load_experiment
+from walkctl.linearization.acrobot_xi import AcrobotLinearization
+from walkctl.observers.sensors import LaserTriangulation
+
+
+@pytest.fixture(scope="module")
+def acrobot():
+    return walkctl.make("robot", "acrobot")
+
+
+@pytest.fixture(scope="module")
+def reference(acrobot):
+    return walkctl.make("trajectory", "pseudo_passive", robot=acrobot)
+
+
+def _observe_along_reference(observer, reference, t_end):
+    """Integrate the observer alone along the reference step (a known trajectory with its own torque)."""
+    def rhs(t, z):
+        x = reference.state(t)
+        return observer.derivative(t, x[:2], x[2:], z, reference.tau(t))
+
+    x0 = reference.state(0.0)
+    z0 = observer.initial_state(0.0, x0[:2], x0[2:])
+    t = np.linspace(0.0, t_end, 201)
+    sol = solve_ivp(rhs, (0.0, t_end), z0, method="DOP853", rtol=1e-11, atol=1e-11, t_eval=t)
+    errors = np.array([observer.estimation_error(reference.state(ti)[:2], reference.state(ti)[2:], zi)
+                       for ti, zi in zip(sol.t, sol.y.T)])
+    return sol.t, errors
+
+
+def _rate(t, e):
+    return -np.polyfit(t, np.log(np.abs(e)), 1)[0]
+
+
+def test_triangulation_is_continuous_at_the_switch_and_within_the_sensitivity_bound():
+    s = LaserTriangulation(leg_length=1.0, mounting_angle=math.pi / 3)
+    l_switch = s.l / math.cos(s.alpha)
+    assert s.ground_angle(l_switch * (1 + 1e-12)) == pytest.approx(math.pi / 2, abs=1e-5)
+    assert s.ground_angle(l_switch * (1 - 1e-12)) == pytest.approx(math.pi / 2, abs=1e-5)
+    for l1 in np.linspace(1.05, 6.0, 60):
+        h = 1e-6
+        numeric = (s.ground_angle(l1 + h) - s.ground_angle(l1 - h)) / (2 * h)
+        assert numeric == pytest.approx(s.sensitivity(l1), rel=1e-5, abs=1e-8)  # (6.7)
+        assert abs(s.sensitivity(l1)) <= 1 / (s.l * math.sin(s.alpha)) + 1e-12  # (6.8)
+    for q1 in np.linspace(-0.4, 0.4, 9):
+        assert s.to_state(s.beam_length(q1)) == pytest.approx(q1, abs=1e-12)
+
+
+def test_reduced_observer_error_decays_at_k2_over_d11(acrobot, reference):
+    obs = walkctl.make("observer", "reduced", robot=acrobot, k2=10.0, k4=10.0, initial_error=0.5)
+    t, e = _observe_along_reference(obs, reference, reference.period)
+    lin = AcrobotLinearization(acrobot)
+    inv_d11 = np.array([lin.mu_factors(reference.state(ti)[:2])[1] for ti in t])
+    designed = obs.k2 * np.mean(inv_d11)
+    assert _rate(t, e[:, 0]) == pytest.approx(designed, rel=0.02)
+    # (6.13) exactly: e2 = e2(0) exp(-k2 int 1/d11)
+    integral = np.concatenate(([0.0], np.cumsum(0.5 * (inv_d11[1:] + inv_d11[:-1]) * np.diff(t))))
+    assert np.allclose(e[:, 0], e[0, 0] * np.exp(-obs.k2 * integral), rtol=1e-3, atol=1e-9)
+    assert abs(e[-1, 1]) < 0.01 * abs(e[0, 1])  # e4 follows at about k4, driven by beta(qd_hat) - beta(qd)
+
+
+def test_high_gain_observer_error_decays_at_theta_times_the_placed_poles(acrobot, reference):
+    """After the peaking, ||e|| decays at about Theta min|p~|; the nonlinear terms of (6.23) do not scale
+    with Theta, so the agreement improves as Theta grows (measured: 0.69 of the design at Theta = 20,
+    0.93 at Theta = 40)."""
+    ratios = {}
+    for theta in (20.0, 40.0):
+        obs = walkctl.make("observer", "high_gain", robot=acrobot, model=acrobot, reference=reference, theta=theta,
+                           initial_error=0.2)
+        assert np.allclose(np.sort(np.linalg.eigvals(obs.error_matrix).real), theta * np.sort(obs.normalized_poles))
+        t, e = _observe_along_reference(obs, reference, 0.5)
+        norm = np.linalg.norm(e, axis=1)
+        late = t > 0.2
+        ratios[theta] = _rate(t[late], norm[late]) / (theta * min(abs(p) for p in obs.normalized_poles))
+        assert norm[-1] < 0.1 * norm[0]
+    assert 0.5 < ratios[20.0] < 1.0
+    assert abs(ratios[40.0] - 1.0) < 0.15 and abs(ratios[40.0] - 1.0) < abs(ratios[20.0] - 1.0)
+
+
+def _experiment(tmp_path, observer: str, steps: int = 3, controller: str = "analytical",
+                saturation: str = "none", trajectory: str = "pseudo_passive", robot: str = "acrobot"):
+    path = tmp_path / "obs.yaml"
+    path.write_text(f"""name: obs
+robot: {robot}
+trajectory: {trajectory}
+controller: {controller}
+observer: {observer}
+saturation: {saturation}
+simulation: {{steps: {steps}, initial_error: {{velocity: 0.05}}}}
+output: {{path: "{tmp_path}/{{name}}.h5"}}
+""")
+    return load_experiment(path)
+
+
+def _walk(loaded):
+    from walkctl.experiment import build, walk
+
+    built = build(loaded)
+    return built, walk(loaded, built)
+
+
+@pytest.mark.parametrize("observer", ["{kind: reduced, initial_error: 0.0}", "{kind: high_gain, initial_error: 0.0}"])
+def test_exact_initial_estimate_reproduces_the_state_feedback_walk(tmp_path, observer):
+    _, plain = _walk(_experiment(tmp_path, "none"))
+    _, observed = _walk(_experiment(tmp_path, observer))
+    assert observed.steps_completed == plain.steps_completed == 3
+    assert np.max(np.abs(observed.impacts.qd_minus - plain.impacts.qd_minus)) < 1e-6
+    assert np.max(np.abs(observed.qd_hat[-1] - observed.qd[-1])) < 1e-6
+
+
+def test_estimation_error_through_an_impact_is_bounded_by_the_impact_jacobian(tmp_path, acrobot):
+    """Reduced observer: q is measured, so e+ = J e- with J the (xi2, xi4) block of d xi+/d xi- at the impact."""
+    built, res = _walk(_experiment(tmp_path, "{kind: reduced, k2: 30, k4: 30, initial_error: 0.05}", steps=2,
+                                   saturation="{kind: clip, tau_max: 20}"))
+    assert res.steps_completed >= 1
+    lin, obs = AcrobotLinearization(acrobot), built.observer
+    i = int(np.flatnonzero(res.step == 0)[-1])
+    q, qd, z = res.q[i], res.qd[i], res.z[i]
+    e_minus = obs.estimation_error(q, qd, z)
+    xi = lin.xi(q, qd)
+
+    def post(x2, x4):
+        qd_ = np.linalg.solve(lin.phi2(q), [x2, x4])
+        qp, qdp = acrobot.impact_map(q, qd_)
+        return lin.xi(qp, qdp)[[1, 3]]
+
+    h = 1e-6
+    J = np.column_stack([(post(xi[1] + h * d[0], xi[3] + h * d[1]) - post(xi[1] - h * d[0], xi[3] - h * d[1])) / (2 * h)
+                         for d in np.eye(2)])
+    qp, qdp = acrobot.impact_map(q, qd)
+    e_plus = obs.impact(q, qd, z) + np.array([obs.k2 * lin.xi(qp, qdp)[0], obs.k4 * lin.xi(qp, qdp)[2]]) \
+        - lin.xi(qp, qdp)[[1, 3]]
+    assert np.linalg.norm(e_plus) <= np.linalg.norm(J, 2) * np.linalg.norm(e_minus) * (1 + 1e-3) + 1e-9
+    assert np.allclose(e_plus, J @ e_minus, rtol=1e-3, atol=1e-6 * np.linalg.norm(e_minus))
+
+
+def test_noise_seeds_make_runs_reproducible_bit_for_bit(tmp_path):
+    noisy = ("{kind: reduced, initial_error: 0.1, sensors: {q2: {kind: encoder, noise_std: 0.001, sample_rate: 500, "
+             "seed: SEED}}}")
+    _, a = _walk(_experiment(tmp_path, noisy.replace("SEED", "7"), steps=1))
+    _, b = _walk(_experiment(tmp_path, noisy.replace("SEED", "7"), steps=1))
+    _, c = _walk(_experiment(tmp_path, noisy.replace("SEED", "8"), steps=1))
+    assert np.array_equal(a.q, b.q) and np.array_equal(a.qd_hat, b.qd_hat) and np.array_equal(a.t, b.t)
+    assert not np.array_equal(a.qd_hat[-1], c.qd_hat[-1])
+
+
+def test_four_link_high_gain_observer_estimates_q1(tmp_path):
+    """Section 6.1.3 through the embedding: q1 is estimated, everything else is measured.  (With 20 % initial
+    error the peaking of the estimate throws this 4-link gait off in its first step; 5 % is used here.)"""
+    loaded = _experiment(tmp_path, "{kind: high_gain, theta: 20, initial_error: 0.05}", steps=1,
+                         trajectory="four_link_pseudo_passive", robot="four_link")
+    built, res = _walk(loaded)
+    assert res.steps_completed == 1 and res.q_hat.shape[1] == 4
+    err = np.abs(res.q_hat[:, 0] - res.q[:, 0])
+    early, late = res.t_step < 0.1, res.t_step > 0.4
+    assert err[early].max() > 1e-3 and err[late].max() < 0.05 * err[early].max()
+    assert np.array_equal(res.q_hat[:, 1:], res.q[:, 1:])  # the actuated angles are measured
+
+
+def test_noise_without_a_sample_rate_is_a_config_error_naming_the_field(tmp_path):
+    from walkctl.exceptions import ConfigError
+
+    with pytest.raises(ConfigError, match="sample_rate"):
+        _experiment(tmp_path, "{kind: reduced, sensors: {q2: {kind: encoder, noise_std: 0.001}}}")

@@ -1,0 +1,173 @@
+"""High-gain observers of sections 6.1.2 (Acrobot) and 6.1.3 (4-link), registered as ``high_gain``.
+
+With :math:`\\eta_1 = p - q_1 = \\gamma(q_2)` (6.19) and :math:`\\eta_{2,3,4} = \\xi_{2,3,4}` (6.20),
+the robot reads (6.21) and the observer (6.22) is
+
+.. math::
+    \\dot{\\hat\\eta}_1 = -L_1(\\eta_1 - \\hat\\eta_1) + d_{11}^{-1}(q_2)\\hat\\eta_2 - \\dot q_1,\\quad
+    \\dot{\\hat\\eta}_{2,3} = -L_{2,3}(\\eta_1 - \\hat\\eta_1) + \\hat\\eta_{3,4},\\quad
+    \\dot{\\hat\\eta}_4 = -L_4(\\eta_1 - \\hat\\eta_1) + \\beta(\\hat\\eta) + \\alpha\\tau_2,
+
+measuring q2 (encoder) and qd1 (gyroscope).  The error e = eta_hat - eta obeys (6.23),
+whose linear part is
+
+.. math:: \\dot e = \\begin{bmatrix}L_1 & d_{11}^{-1} & 0 & 0\\\\ L_2 & 0 & 1 & 0\\\\ L_3 & 0 & 0 & 1\\\\
+          L_4 & 0 & 0 & 0\\end{bmatrix} e .
+
+(6.24) drops the :math:`d_{11}^{-1}`; here it is kept at its mean m over the reference, so the
+characteristic polynomial is :math:`\\lambda^4 - L_1\\lambda^3 - mL_2\\lambda^2 - mL_3\\lambda - mL_4`,
+and :math:`\\tilde L` places its roots at the normalized poles; (6.25) scales them by Theta.
+The estimate returned to the controller is :math:`\\hat q_1` from :math:`\\hat\\eta_3 = s(\\hat q_1, q_2)`
+(s is :math:`a\\sin q_1 + b\\cos q_1` at fixed q2, solved in closed form) and
+:math:`\\hat{\\dot q}_2` from :math:`\\Phi_2(\\hat q)^{-1}(\\hat\\eta_2, \\hat\\eta_4)` (dividing by
+:math:`d_{12}` alone fails where :math:`d_{12} = 0`, which a swinging leg reaches).
+
+For the 4-link (6.1.3) the observer runs on the embedded Acrobot: the knee
+angles and all actuated rates are measured too, so only q1 is estimated, and
+the hip input is the embedded one, :math:`u = \\tau_2 + \\phi_3'\\tau_3 + \\phi_4'\\tau_4`.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from ..linearization.acrobot_xi import AcrobotLinearization
+from ..robots.base import Array
+from .sensors import Encoder, RateSensor, Sensor
+
+
+def high_gain_design(normalized_poles: tuple[float, ...], m: float) -> Array:
+    """L~ with the roots of lambda^4 - L1 lambda^3 - m L2 lambda^2 - m L3 lambda - m L4 at the poles (Theta = 1)."""
+    c = np.real(np.poly(normalized_poles))  # lambda^4 + c1 lambda^3 + ... + c4
+    return np.array([-c[1], -c[2] / m, -c[3] / m, -c[4] / m])
+
+
+class HighGainObserver:
+    """Estimates eta = (gamma(q2), xi2, xi3, xi4), hence q1 (and qd2 on the Acrobot).
+
+    Parameters
+    ----------
+    robot : Acrobot or FourLink
+        The plant model (impact map).
+    theta : float
+        Amplifying parameter Theta of (6.25) [1/s].
+    normalized_poles : 4 floats
+        Roots placed by L~ (Theta = 1) [1]; ignored when ``gains`` is given.
+    gains : 4 floats, optional
+        L~ given explicitly (the thesis uses -1e4 (0.0046, 0.0791, 0.6026, 1.7160)).
+    initial_error : float
+        Relative error of the initial estimates of eta2..eta4.
+    sensors : dict
+        ``q2`` and ``qd1``; for the 4-link also ``q3``, ``q4``, ``qd2``, ``qd3``, ``qd4``.
+    model, reference :
+        The generalized Acrobot the gait lives on (the embedded one for the 4-link) and the reference,
+        whose mean 1/d11 enters the design.
+    """
+
+    n_states = 4
+
+    def __init__(self, robot: Any, theta: float, normalized_poles: tuple[float, float, float, float] = (-1.0, -1.5, -2.0, -2.5),
+                 gains: tuple[float, float, float, float] | None = None, initial_error: float = 0.2,
+                 sensors: dict[str, Sensor] | None = None, model: Any = None, reference: Any = None):
+        self.robot = robot
+        self.model = model if model is not None else robot
+        self.lin = AcrobotLinearization(self.model)
+        self.theta = float(theta)
+        self.initial_error = float(initial_error)
+        self.four_link = robot.n_dof == 4
+        if reference is not None:
+            t = np.linspace(0.0, reference.period, 101)
+            self.mean_inv_d11 = float(np.mean(reference.mu(t)[:, 1]))
+        else:
+            self.mean_inv_d11 = 1.0 / self.model.phi_terms(0.0, math.pi)[0]
+        self.normalized_poles = tuple(float(p) for p in normalized_poles)
+        self.gains_normalized = (np.asarray(gains, dtype=float) if gains is not None
+                                 else high_gain_design(self.normalized_poles, self.mean_inv_d11))
+        self.designed = gains is None
+        self.L = self.gains_normalized * self.theta ** np.arange(1, 5)
+        names = ["q2", "qd1"] + (["q3", "q4", "qd2", "qd3", "qd4"] if self.four_link else [])
+        sensors = dict(sensors or {})
+        defaults = {"q2": Encoder(joint=1), "q3": Encoder(joint=2), "q4": Encoder(joint=3), "qd1": RateSensor(joint=0),
+                    "qd2": RateSensor(joint=1), "qd3": RateSensor(joint=2), "qd4": RateSensor(joint=3)}
+        self.sensors = {n: sensors.pop(n, None) or defaults[n] for n in names}
+        if sensors:
+            raise ValueError(f"high_gain observer: unknown sensors {sorted(sensors)}; it uses {', '.join(names)}")
+        rates = [s.sample_rate for s in self.sensors.values() if s.sample_rate]
+        self.sample_period = 1.0 / max(rates) if rates else None
+
+    @property
+    def error_matrix(self) -> Array:
+        """The linear part of (6.23) with d11^-1 at its mean, shape (4, 4)."""
+        L = self.L
+        return np.array([[L[0], self.mean_inv_d11, 0, 0], [L[1], 0, 1, 0], [L[2], 0, 0, 1], [L[3], 0, 0, 0]])
+
+    # ------------------------------------------------------------ helpers
+    def latch(self, t_global: float, q: Array, qd: Array) -> None:
+        for s in self.sensors.values():
+            s.latch(t_global, q, qd)
+
+    def _read(self, name: str, q: Array, qd: Array) -> float:
+        return self.sensors[name].read(q, qd)
+
+    def _q1_from_s(self, s: float, q2: float) -> float:
+        """q1 with s(q1, q2) = s: s = a sin q1 + b cos q1 at fixed q2."""
+        b = self.model.xi_alpha_beta_terms(0.0, q2, 0.0, 0.0)[1]
+        a = self.model.xi_alpha_beta_terms(0.5 * math.pi, q2, 0.0, 0.0)[1]
+        r, phase = math.hypot(a, b), math.atan2(b, a)
+        return math.asin(max(-1.0, min(1.0, s / r))) - phase
+
+    def _estimate(self, q: Array, qd: Array, z: Array) -> tuple[Array, Array]:
+        q2, qd1 = self._read("q2", q, qd), self._read("qd1", q, qd)
+        q1 = self._q1_from_s(float(z[2]), q2)
+        if self.four_link:
+            qh = np.array([q1, q2, self._read("q3", q, qd), self._read("q4", q, qd)])
+            qdh = np.array([qd1, self._read("qd2", q, qd), self._read("qd3", q, qd), self._read("qd4", q, qd)])
+            return qh, qdh
+        # qd2 from both estimated rates: Phi_2 is regular off the singular set, d12 alone is not
+        qd = np.linalg.solve(self.lin.phi2((q1, q2)), np.array([float(z[1]), float(z[3])]))
+        return np.array([q1, q2]), np.array([qd1, qd[1]])
+
+    def _eta(self, q: Array, qd: Array) -> Array:
+        _, x2, x3, x4 = self.lin.xi(q, qd)
+        return np.array([self.model.gamma(float(q[1])), x2, x3, x4])
+
+    # ---------------------------------------------------------- interface
+    def initial_state(self, t: float, q: Array, qd: Array) -> Array:
+        eta = self._eta(q, qd)
+        eta[1:] *= 1.0 + self.initial_error
+        return eta
+
+    def estimate(self, t: float, q: Array, qd: Array, z: Array) -> tuple[Array, Array]:
+        return self._estimate(q, qd, z)
+
+    def derivative(self, t: float, q: Array, qd: Array, z: Array, tau: Array) -> Array:
+        qh, qdh = self._estimate(q, qd, z)
+        q2m, qd1m = float(qh[1]), float(qdh[0])
+        _, _, _, _, alpha, beta, d11 = self.lin._xi_alpha_beta(qh[0], q2m, qdh[0], qdh[1])
+        if self.four_link:
+            _, df3, _, _, df4, _ = self.model.knees(q2m)
+            u = float(tau[0]) + df3 * float(tau[1]) + df4 * float(tau[2])
+        else:
+            u = float(tau[0])
+        r = self.model.gamma(q2m) - float(z[0])  # eta1 - eta1_hat
+        L = self.L
+        return np.array([-L[0] * r + z[1] / d11 - qd1m, -L[1] * r + z[2], -L[2] * r + z[3],
+                         -L[3] * r + beta + alpha * u])
+
+    def impact(self, q: Array, qd: Array, z: Array) -> Array:
+        qh, qdh = self._estimate(q, qd, z)
+        qp, qdp = self.robot.impact_map(qh, qdh)
+        return self._eta(qp, qdp)
+
+    def estimation_error(self, q: Array, qd: Array, z: Array) -> Array:
+        """e = eta_hat - eta, shape (4,)."""
+        return np.asarray(z, dtype=float) - self._eta(q, qd)
+
+    def describe(self) -> dict[str, Any]:
+        return {"kind": "high_gain", "theta": self.theta, "normalized_poles": list(self.normalized_poles),
+                "gains_normalized": self.gains_normalized.tolist(), "designed": self.designed,
+                "L": self.L.tolist(), "mean_inv_d11": self.mean_inv_d11, "initial_error": self.initial_error,
+                "sensors": {k: s.describe() for k, s in self.sensors.items()}}

@@ -1,0 +1,107 @@
+"""Reduced observer of section 6.1.1, registered as ``reduced``.
+
+q1 (laser triangulation) and q2 (encoder) are measured, so xi1 and xi3 are
+known; xi2 and xi4 are estimated through the auxiliary states
+
+.. math::
+    \\dot{\\tilde\\xi}_2 = \\xi_3 - k_2^2\\xi_1 d_{11}^{-1}(q_2) - k_2\\tilde\\xi_2 d_{11}^{-1}(q_2),\\qquad
+    \\dot{\\tilde\\xi}_4 = \\alpha(q)\\tau_2 + \\beta(q, \\hat{\\dot q}) - k_4^2\\xi_3 - k_4\\tilde\\xi_4,
+
+(6.9) and (6.14), with :math:`\\hat\\xi_2 = \\tilde\\xi_2 + k_2\\xi_1` and
+:math:`\\hat\\xi_4 = \\tilde\\xi_4 + k_4\\xi_3`.  The errors obey (6.12) and (6.17):
+:math:`\\dot e_2 = -k_2 d_{11}^{-1} e_2` exactly and :math:`\\dot e_4 = -k_4 e_4 + \\beta(q, \\hat{\\dot q}) - \\beta(q, \\dot q)`.
+The controller gets :math:`\\hat{\\dot q} = \\Phi_2(q)^{-1}(\\hat\\xi_2, \\hat\\xi_4)`.  At an
+impact the estimated state (measured q, estimated qd) goes through the impact map.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..linearization.acrobot_xi import AcrobotLinearization
+from ..robots.base import Array
+from .sensors import Encoder, LaserTriangulation, Sensor
+
+
+class ReducedObserver:
+    """Estimates (xi2, xi4), hence qd, from measured (q1, q2).
+
+    Parameters
+    ----------
+    robot : Acrobot
+        The model (and plant kinematics for the impact).
+    k2, k4 : float
+        Observer gains [kg m^2 / s and 1/s]; e2 decays at the rate k2 / d11(q2).
+    initial_error : float
+        Relative error of the initial estimates of xi2 and xi4.
+    sensors : dict
+        ``q1`` and ``q2`` sensors (built :class:`~.sensors.Sensor` objects).
+    """
+
+    n_states = 2
+
+    def __init__(self, robot: Any, k2: float, k4: float, initial_error: float = 0.5,
+                 sensors: dict[str, Sensor] | None = None, model: Any = None, reference: Any = None):
+        self.robot = robot
+        self.model = model if model is not None else robot
+        if self.model is not robot or robot.n_dof != 2:
+            raise ValueError("the reduced observer of section 6.1.1 is for the Acrobot; use high_gain for the 4-link")
+        self.lin = AcrobotLinearization(self.model)
+        self.k2, self.k4 = float(k2), float(k4)
+        self.initial_error = float(initial_error)
+        sensors = dict(sensors or {})
+        self.sensors = {"q1": sensors.pop("q1", None) or LaserTriangulation(leg_length=robot.leg_length),
+                        "q2": sensors.pop("q2", None) or Encoder(joint=1)}
+        if sensors:
+            raise ValueError(f"reduced observer: unknown sensors {sorted(sensors)}; it uses q1 and q2")
+        rates = [s.sample_rate for s in self.sensors.values() if s.sample_rate]
+        self.sample_period = 1.0 / max(rates) if rates else None
+
+    # ------------------------------------------------------------ helpers
+    def measured_q(self, q: Array, qd: Array) -> Array:
+        return np.array([self.sensors["q1"].read(q, qd), self.sensors["q2"].read(q, qd)])
+
+    def _xi_hat(self, qm: Array, z: Array) -> tuple[float, float, float, float]:
+        x1, _, x3, _ = self.lin._xi(qm[0], qm[1], 0.0, 0.0)
+        return x1, z[0] + self.k2 * x1, x3, z[1] + self.k4 * x3
+
+    def latch(self, t_global: float, q: Array, qd: Array) -> None:
+        for s in self.sensors.values():
+            s.latch(t_global, q, qd)
+
+    # ---------------------------------------------------------- interface
+    def initial_state(self, t: float, q: Array, qd: Array) -> Array:
+        """z(0) from the true (xi2, xi4) with the relative ``initial_error``."""
+        x1, x2, x3, x4 = self.lin.xi(q, qd)
+        e = 1.0 + self.initial_error
+        return np.array([e * x2 - self.k2 * x1, e * x4 - self.k4 * x3])
+
+    def estimate(self, t: float, q: Array, qd: Array, z: Array) -> tuple[Array, Array]:
+        qm = self.measured_q(q, qd)
+        _, x2, _, x4 = self._xi_hat(qm, z)
+        return qm, np.linalg.solve(self.lin.phi2(qm), np.array([x2, x4]))
+
+    def derivative(self, t: float, q: Array, qd: Array, z: Array, tau: Array) -> Array:
+        qm, qdh = self.estimate(t, q, qd, z)
+        x1, x2, x3, x4, alpha, beta, d11 = self.lin._xi_alpha_beta(qm[0], qm[1], qdh[0], qdh[1])
+        k2, k4 = self.k2, self.k4
+        return np.array([x3 - k2 * k2 * x1 / d11 - k2 * z[0] / d11,
+                         alpha * float(tau[0]) + beta - k4 * k4 * x3 - k4 * z[1]])
+
+    def impact(self, q: Array, qd: Array, z: Array) -> Array:
+        qm, qdh = self.estimate(0.0, q, qd, z)
+        qp, qdp = self.robot.impact_map(qm, qdh)
+        x1, x2, x3, x4 = self.lin.xi(qp, qdp)
+        return np.array([x2 - self.k2 * x1, x4 - self.k4 * x3])
+
+    def estimation_error(self, q: Array, qd: Array, z: Array) -> Array:
+        """(e2, e4) of (6.11), (6.16): estimated minus true (xi2, xi4)."""
+        _, x2, _, x4 = self.lin.xi(q, qd)
+        _, h2, _, h4 = self._xi_hat(self.measured_q(q, qd), z)
+        return np.array([h2 - x2, h4 - x4])
+
+    def describe(self) -> dict[str, Any]:
+        return {"kind": "reduced", "k2": self.k2, "k4": self.k4, "initial_error": self.initial_error,
+                "sensors": {k: s.describe() for k, s in self.sensors.items()}}
