@@ -53,10 +53,11 @@ class KneeConstraintController:
         kp, kd = self.kp, self.kd
         a3 = df3 * a2 + ddf3 * qd2 * qd2 - kp * (q3 - f3) - kd * (qd3 - df3 * qd2)
         a4 = df4 * a2 + ddf4 * qd2 * qd2 - kp * (q4 - f4) - kd * (qd4 - df4 * qd2)
-        D = self.robot.mass_matrix(q)
-        h = self.robot.bias(q, qd)
-        a1 = -(D[0, 1] * a2 + D[0, 2] * a3 + D[0, 3] * a4 + h[0]) / D[0, 0]
-        return D[1:] @ np.array([a1, a2, a3, a4]) + h[1:]
+        d00, d01, d02, d03, d11, d12, d13, d22, d23, d33, h0, h1, h2, h3 = self.robot.dynamics_terms(q, qd)
+        a1 = -(d01 * a2 + d02 * a3 + d03 * a4 + h0) / d00
+        return np.array([d01 * a1 + d11 * a2 + d12 * a3 + d13 * a4 + h1,
+                         d02 * a1 + d12 * a2 + d22 * a3 + d23 * a4 + h2,
+                         d03 * a1 + d13 * a2 + d23 * a3 + d33 * a4 + h3])
 
     def describe(self) -> dict[str, Any]:
         return {**self.inner.describe(), "embedding": {"knee_poles": list(self.model.knee_poles),

@@ -123,10 +123,11 @@ class EmbeddedAcrobot:
         :meth:`walkctl.robots.four_link.FourLink.embedded_terms`.  The last float call is memoised:
         a controller and the knee loop ask for the same state within one right-hand side."""
         if sin is math.sin:
-            key = (q1, q2, qd1, qd2)
+            # plain floats: the generated code is several times slower on numpy scalars
+            key = (float(q1), float(q2), float(qd1), float(qd2))
             if key == self._last_key:
                 return self._last_terms
-            out = self.four_link.embedded_terms(q1, q2, qd1, qd2, *self.knees(q2))
+            out = self.four_link.embedded_terms(*key, *self.knees(key[1]))
             self._last_key, self._last_terms = key, out
             return out
         return self.four_link.embedded_terms(q1, q2, qd1, qd2, *self.knees(q2), sin=sin, cos=cos)

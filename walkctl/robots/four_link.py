@@ -209,8 +209,12 @@ class FourLink:
         d00, d01, d02, d03, d11, d12, d13, d22, d23, d33, h0, h1, h2, h3 = gen.dynamics_terms(
             self.p, *_floats(q), *_floats(qd))
         t1, t2, t3 = _floats(tau)
-        D = np.array([[d00, d01, d02, d03], [d01, d11, d12, d13], [d02, d12, d22, d23], [d03, d13, d23, d33]])
-        return np.linalg.solve(D, np.array([-h0, t1 - h1, t2 - h2, t3 - h3]))
+        return np.array(spd_solve4((d00, d01, d02, d03, d11, d12, d13, d22, d23, d33),
+                                   (-h0, t1 - h1, t2 - h2, t3 - h3)))
+
+    def dynamics_terms(self, q: Array, qd: Array) -> tuple[float, ...]:
+        """The 10 upper-triangle entries of D and the 4 of h = C qd + G, one generated pass (floats)."""
+        return gen.dynamics_terms(self.p, *_floats(q), *_floats(qd))
 
     def energy(self, q: Array, qd: Array) -> float:
         """Kinetic plus potential energy (2.25)-(2.26) [J]."""
@@ -332,6 +336,30 @@ class FourLink:
           ``xi4' = hess + ds1 qdd1 + ds2 qdd2``.
         """
         return gen.embedded_terms(self.p, q1, q2, qd1, qd2, f3, df3, ddf3, f4, df4, ddf4, sin, cos)
+
+
+def spd_solve4(d: tuple[float, ...], b: tuple[float, ...]) -> tuple[float, float, float, float]:
+    """Solve D x = b for a symmetric positive definite 4x4 D (upper triangle ``d``, row-major) by Cholesky.
+
+    Scalar code: about 3 times faster than building an array for ``numpy.linalg.solve`` at this size.
+    """
+    d00, d01, d02, d03, d11, d12, d13, d22, d23, d33 = d
+    l00 = math.sqrt(d00)
+    l10, l20, l30 = d01 / l00, d02 / l00, d03 / l00
+    l11 = math.sqrt(d11 - l10 * l10)
+    l21, l31 = (d12 - l20 * l10) / l11, (d13 - l30 * l10) / l11
+    l22 = math.sqrt(d22 - l20 * l20 - l21 * l21)
+    l32 = (d23 - l30 * l20 - l31 * l21) / l22
+    l33 = math.sqrt(d33 - l30 * l30 - l31 * l31 - l32 * l32)
+    y0 = b[0] / l00
+    y1 = (b[1] - l10 * y0) / l11
+    y2 = (b[2] - l20 * y0 - l21 * y1) / l22
+    y3 = (b[3] - l30 * y0 - l31 * y1 - l32 * y2) / l33
+    x3 = y3 / l33
+    x2 = (y2 - l32 * x3) / l22
+    x1 = (y1 - l21 * x2 - l31 * x3) / l11
+    x0 = (y0 - l10 * x1 - l20 * x2 - l30 * x3) / l00
+    return x0, x1, x2, x3
 
 
 def _floats(v: Any) -> list[float]:

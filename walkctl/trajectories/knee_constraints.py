@@ -73,6 +73,8 @@ class KneeConstraint:
         """
         inv = 1.0 / (self.q2_end - self.q2_start)
         s = (q2 - self.q2_start) * inv
+        if isinstance(s, float) and 0.0 <= s <= 1.0:  # the hot path: a float inside the step
+            return self._quartic(s, inv)
         s0 = s.c[0] if hasattr(s, "c") else s
         if isinstance(s0, np.ndarray):
             inside = self._quartic(s, inv)
