@@ -194,3 +194,19 @@ def test_infeasible_design_has_its_own_exit_code(tmp_path):
     res = _run("simulate", DEFAULT_EXPERIMENT, "--set", "controller={kind: lmi, polytope: box, decay_rate: 50}",
                "--no-figures", "-o", tmp_path / "x.h5")
     _assert_clean_error(res, exit_codes.DESIGN_FAILED, "infeasible")
+
+
+def test_trajectory_for_another_robot_is_a_config_error(tmp_path):
+    path = _write(tmp_path, BASE.replace("trajectory: pseudo_passive", "trajectory: four_link_pseudo_passive"))
+    _assert_clean_error(_run("simulate", path), exit_codes.CONFIG_ERROR, str(path), "four_link_pseudo_passive",
+                        "'acrobot'", "four_link")
+
+
+def test_check_linearization_refuses_the_four_link(tmp_path):
+    path = _write(tmp_path, "robot: four_link\ntrajectory: four_link_pseudo_passive\ncontroller: analytical\n")
+    _assert_clean_error(_run("check-linearization", path), exit_codes.CONFIG_ERROR, str(path), "not an Acrobot")
+
+
+def test_knee_offsets_on_the_acrobot_are_a_config_error(tmp_path):
+    path = _write(tmp_path, BASE + "simulation: {steps: 1, initial_error: {dq3: 0.1}}\n")
+    _assert_clean_error(_run("simulate", path), exit_codes.CONFIG_ERROR, str(path), "dq3", "2 joints")

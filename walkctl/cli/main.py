@@ -323,7 +323,15 @@ def check_linearization(
     from ..experiment import build_robot
     from ..linearization.involutivity import check_involutivity
 
-    rep = check_involutivity(build_robot(_load(experiment, overrides)), samples, seed)
+    from ..exceptions import ConfigError
+
+    loaded = _load(experiment, overrides)
+    robot = build_robot(loaded)
+    if robot.n_dof != 2:
+        raise ConfigError(f"{experiment}: check-linearization evaluates the Acrobot's brackets (3.8) symbolically; "
+                          f"robot.kind {loaded.config.robot.kind!r} is not an Acrobot. (The 4-link's embedded "
+                          f"Acrobot is checked along simulated motions by tests/test_embedding.py.)")
+    rep = check_involutivity(robot, samples, seed)
     for line in rep.lines():
         typer.echo(line)
     if not rep.delta1_involutive:
