@@ -3,7 +3,9 @@
 # d11^-1 kept at its mean in (6.24). 20 % initial estimate error as in the thesis. The estimate peaks
 # (|e4| reaches about 70 from 7) before it converges, the classic high-gain transient: with the designed
 # analytical controller at Theta = 10, or without the torque limit, that peak throws the walk off in its
-# first step. Theta = 5 with a 20 N m clip walks.
+# first step. Theta = 5 with a 20 N m clip walks; so does the LMI design (lmi_prism) without a torque limit.
+# Clipping the estimates the controller sees to the reference's range (the usual remedy for peaking) was tried
+# and made every case tried fall, so it is not offered.
 name: acrobot_high_gain_observer
 description: Acrobot, pseudo-passive reference, analytical tracking (Theta 5) on high-gain-observer estimates, clip 20 N m.
 robot: acrobot
