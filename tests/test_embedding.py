@@ -142,3 +142,24 @@ def test_cyclic_knee_slopes_put_the_singular_set_across_every_step(four_link):
     end = [lin.singularity_measure([q1, qT[1]]) for q1 in q1s]
     mid = [lin.singularity_measure([q1, 0.5 * (q0[1] + qT[1])]) for q1 in q1s]
     assert min(end) > 0 and max(mid) < 0
+
+
+def test_four_link_pseudo_passive_walk_settles_on_its_own_periodic_walk(tmp_path):
+    """Analytical law (Theta = 20) through the embedding: 12 steps, post-impact error converging."""
+    from walkctl.experiment import build, walk
+    from walkctl.io.experiment import load_experiment
+
+    path = tmp_path / "fl.yaml"
+    path.write_text("robot: four_link\ntrajectory: four_link_pseudo_passive\n"
+                    "controller: {kind: analytical, theta: 20}\nsaturation: none\n"
+                    "simulation: {steps: 12, max_step_time: 1.5, initial_error: {velocity: 0.05}}\n")
+    loaded = load_experiment(path)
+    built = build(loaded)
+    res = walk(loaded, built)
+    assert res.success and res.steps_completed == 12
+    lin = AcrobotLinearization(built.reference.robot)
+    err = [np.linalg.norm(lin.xi(q, qd) - built.reference.xi(0.0)) for q, qd in zip(res.impacts.q_plus,
+                                                                                    res.impacts.qd_plus)]
+    assert abs(err[-1] - err[-2]) < 1e-3 * err[-1] and abs(err[-1] - err[-2]) < abs(err[1] - err[0])
+    durations = np.diff(res.impacts.t)
+    assert abs(durations[-1] - durations[-2]) < 1e-4
