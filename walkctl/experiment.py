@@ -414,7 +414,7 @@ def poincare_analysis(loaded: LoadedExperiment, built: Built, *, section: str | 
     elif isinstance(sec, TimeSection):
         x_ref = built.reference.full_state(sec.phase)
         n = len(x_ref) // 2
-        guess = np.concatenate((x_ref, _exact_estimate(built.observer, x_ref[:n], x_ref[n:])))
+        guess = np.concatenate((x_ref, built.observer.exact_state(x_ref[:n], x_ref[n:])))
     else:
         q0, qd0 = initial_state(loaded, built.reference)
         guess = rmap.from_state(np.concatenate((q0, qd0)))
@@ -422,18 +422,6 @@ def poincare_analysis(loaded: LoadedExperiment, built: Built, *, section: str | 
         result = find_fixed_point(ev, guess, tol=cfg.tolerance, max_iter=cfg.max_iterations, h=cfg.step,
                                   h_check=cfg.check_step)
     return result, rmap, sec, opts, lin
-
-
-def _exact_estimate(observer: Any, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-    """The observer state of an exact estimate of (q, qd): the initial state without its initial error."""
-    if observer.n_states == 0:
-        return np.zeros(0)
-    saved = observer.initial_error
-    observer.initial_error = 0.0
-    try:
-        return observer.initial_state(0.0, q, qd)
-    finally:
-        observer.initial_error = saved
 
 
 def _write_poincare(path: Path, loaded: LoadedExperiment, built: Built, walk: WalkResult, result: Any, sec: Any,

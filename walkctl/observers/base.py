@@ -13,7 +13,7 @@ class Observer(Protocol):
 
     The observer's own state ``z`` (``n_states`` entries) is integrated with the
     plant: ``derivative`` gives z' from the measurements and the applied torque,
-    ``estimate`` turns z and the measurements into ``(q_hat, qd_hat)``, and
+    ``exact_state`` is the z whose estimate is exactly (q, qd), ``estimate`` turns z and the measurements into ``(q_hat, qd_hat)``, and
     ``impact`` maps z through the impact by applying the impact map to the
     estimated state (never to the true one).  ``latch`` samples the sensors;
     the simulation calls it at every sample instant (``sample_period``, None
@@ -24,6 +24,7 @@ class Observer(Protocol):
     sample_period: float | None
 
     def initial_state(self, t: float, q: Array, qd: Array) -> Array: ...
+    def exact_state(self, q: Array, qd: Array) -> Array: ...
     def derivative(self, t: float, q: Array, qd: Array, z: Array, tau: Array) -> Array: ...
     def estimate(self, t: float, q: Array, qd: Array, z: Array) -> tuple[Array, Array]: ...
     def impact(self, q: Array, qd: Array, z: Array) -> Array: ...

@@ -130,15 +130,17 @@ class HighGainObserver:
         qd = np.linalg.solve(self.lin.phi2((q1, q2)), np.array([float(z[1]), float(z[3])]))
         return np.array([q1, q2]), np.array([qd1, qd[1]])
 
-    def _eta(self, q: Array, qd: Array) -> Array:
-        _, x2, x3, x4 = self.lin.xi(q, qd)
-        return np.array([self.model.gamma(float(q[1])), x2, x3, x4])
-
     # ---------------------------------------------------------- interface
     def initial_state(self, t: float, q: Array, qd: Array) -> Array:
-        eta = self._eta(q, qd)
+        """eta of the true state with eta2..eta4 scaled by 1 + ``initial_error``."""
+        eta = self.exact_state(q, qd)
         eta[1:] *= 1.0 + self.initial_error
         return eta
+
+    def exact_state(self, q: Array, qd: Array) -> Array:
+        """The observer state of an exact estimate: eta(q, qd)."""
+        _, x2, x3, x4 = self.lin.xi(q, qd)
+        return np.array([self.model.gamma(float(q[1])), x2, x3, x4])
 
     def estimate(self, t: float, q: Array, qd: Array, z: Array) -> tuple[Array, Array]:
         return self._estimate(q, qd, z)
@@ -160,11 +162,11 @@ class HighGainObserver:
     def impact(self, q: Array, qd: Array, z: Array) -> Array:
         qh, qdh = self._estimate(q, qd, z)
         qp, qdp = self.robot.impact_map(qh, qdh)
-        return self._eta(qp, qdp)
+        return self.exact_state(qp, qdp)
 
     def estimation_error(self, q: Array, qd: Array, z: Array) -> Array:
         """e = eta_hat - eta, shape (4,)."""
-        return np.asarray(z, dtype=float) - self._eta(q, qd)
+        return np.asarray(z, dtype=float) - self.exact_state(q, qd)
 
     def describe(self) -> dict[str, Any]:
         return {"kind": "high_gain", "theta": self.theta, "normalized_poles": list(self.normalized_poles),

@@ -21,6 +21,9 @@ class NoObserver:
     def initial_state(self, t: float, q: Array, qd: Array) -> Array:
         return np.zeros(0)
 
+    def exact_state(self, q: Array, qd: Array) -> Array:
+        return np.zeros(0)
+
     def derivative(self, t: float, q: Array, qd: Array, z: Array, tau: Array) -> Array:
         return np.zeros(0)
 

@@ -74,9 +74,12 @@ class ReducedObserver:
     # ---------------------------------------------------------- interface
     def initial_state(self, t: float, q: Array, qd: Array) -> Array:
         """z(0) from the true (xi2, xi4) with the relative ``initial_error``."""
+        return self.exact_state(q, qd, 1.0 + self.initial_error)
+
+    def exact_state(self, q: Array, qd: Array, scale: float = 1.0) -> Array:
+        """The observer state whose estimate is (q, qd), with xi2 and xi4 scaled by ``scale``."""
         x1, x2, x3, x4 = self.lin.xi(q, qd)
-        e = 1.0 + self.initial_error
-        return np.array([e * x2 - self.k2 * x1, e * x4 - self.k4 * x3])
+        return np.array([scale * x2 - self.k2 * x1, scale * x4 - self.k4 * x3])
 
     def estimate(self, t: float, q: Array, qd: Array, z: Array) -> tuple[Array, Array]:
         qm = self.measured_q(q, qd)
@@ -92,9 +95,7 @@ class ReducedObserver:
 
     def impact(self, q: Array, qd: Array, z: Array) -> Array:
         qm, qdh = self.estimate(0.0, q, qd, z)
-        qp, qdp = self.robot.impact_map(qm, qdh)
-        x1, x2, x3, x4 = self.lin.xi(qp, qdp)
-        return np.array([x2 - self.k2 * x1, x4 - self.k4 * x3])
+        return self.exact_state(*self.robot.impact_map(qm, qdh))
 
     def estimation_error(self, q: Array, qd: Array, z: Array) -> Array:
         """(e2, e4) of (6.11), (6.16): estimated minus true (xi2, xi4)."""

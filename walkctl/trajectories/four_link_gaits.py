@@ -33,6 +33,7 @@ columns in the order q1, q2, q3, q4.)
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import Any
 
@@ -142,10 +143,13 @@ def clearance(reference: ReferenceStep, samples: int = 801) -> dict[str, float]:
             "interior_min_foot_time": float(t[i]), "knee_clearance": float(knee.min())}
 
 
-def _tune(design_cls: Any, kind: str, robot: Any, step_length: float, step_time: float, *, knee_bend: float,
-          stance_bend: float, swing_bend: float, knee_poles: tuple[float, float], cyclic: bool,
-          xi2_bracket: tuple[float, float] | None, root_tolerance: float, rtol: float, atol: float,
-          horizon: float, samples: int, xi2_0: float | None) -> ReferenceStep:
+def _tune(design_cls: Any, kind: str, cyclic: bool, robot: Any, step_length: float, step_time: float, *,
+          knee_bend: float = 0.0, stance_bend: float = 0.0, swing_bend: float = 0.5,
+          knee_poles: tuple[float, float] = (-20.0, -20.0), xi2_bracket: tuple[float, float] | None = None,
+          root_tolerance: float = 1e-13, rtol: float = 1e-12, atol: float = 1e-12, horizon: float = 1.6,
+          samples: int = 2001, xi2_0: float | None = None) -> ReferenceStep:
+    """Embed the Acrobot for the step, tune xi2(0) with ``design_cls`` so that the swing foot lands at T,
+    and reject scuffing gaits."""
     model = embed(robot, step_length, knee_bend=knee_bend, stance_bend=stance_bend, swing_bend=swing_bend,
                   cyclic=cyclic, knee_poles=knee_poles)
     geometry = StepGeometry(model, step_length, step_time)
@@ -164,32 +168,15 @@ def _tune(design_cls: Any, kind: str, robot: Any, step_length: float, step_time:
 
 
 class FourLinkPseudoPassive:
-    """Pseudo-passive 4-link step of section 4.1.2: knees on (4.3), w_ref = 0."""
+    """Pseudo-passive 4-link step of section 4.1.2: knees on (4.3), w_ref = 0; :meth:`tune` as :func:`_tune`."""
 
-    @staticmethod
-    def tune(robot: Any, step_length: float, step_time: float, *, knee_bend: float = 0.0,
-             stance_bend: float = 0.0, swing_bend: float = 0.5, knee_poles: tuple[float, float] = (-20.0, -20.0),
-             xi2_bracket: tuple[float, float] | None = None, root_tolerance: float = 1e-13, rtol: float = 1e-12,
-             atol: float = 1e-12, horizon: float = 1.6, samples: int = 2001, xi2_0: float | None = None
-             ) -> ReferenceStep:
-        """Tune xi2(0) of the embedded Acrobot so that the swing foot lands at T; reject scuffing gaits."""
-        return _tune(PseudoPassiveReference, "four_link_pseudo_passive", robot, step_length, step_time,
-                     knee_bend=knee_bend, stance_bend=stance_bend, swing_bend=swing_bend, knee_poles=knee_poles,
-                     cyclic=False, xi2_bracket=xi2_bracket, root_tolerance=root_tolerance, rtol=rtol, atol=atol,
-                     horizon=horizon, samples=samples, xi2_0=xi2_0)
+    tune = staticmethod(functools.partial(_tune, PseudoPassiveReference, "four_link_pseudo_passive", False))
 
 
 class FourLinkMultiStep:
-    """Cyclic 4-link step of section 4.2.2: constraint end slopes from (4.27)-(4.28), a, b from (4.29)-(4.32)."""
+    """Cyclic 4-link step of section 4.2.2: constraint end slopes from (4.27)-(4.28), a, b from (4.29)-(4.32).
 
-    @staticmethod
-    def tune(robot: Any, step_length: float, step_time: float, *, knee_bend: float = 0.0,
-             stance_bend: float = 0.0, swing_bend: float = 0.5, knee_poles: tuple[float, float] = (-20.0, -20.0),
-             xi2_bracket: tuple[float, float] | None = None, root_tolerance: float = 1e-13, rtol: float = 1e-12,
-             atol: float = 1e-12, horizon: float = 1.6, samples: int = 2001, xi2_0: float | None = None
-             ) -> ReferenceStep:
-        """Tune xi2(0) of the cyclic design so that the swing foot lands at T; reject scuffing gaits."""
-        return _tune(MultiStepReference, "four_link_multi_step", robot, step_length, step_time,
-                     knee_bend=knee_bend, stance_bend=stance_bend, swing_bend=swing_bend, knee_poles=knee_poles,
-                     cyclic=True, xi2_bracket=xi2_bracket, root_tolerance=root_tolerance, rtol=rtol, atol=atol,
-                     horizon=horizon, samples=samples, xi2_0=xi2_0)
+    Not registered: with our parameters every such step meets the singular set (docs/four-link.md).
+    """
+
+    tune = staticmethod(functools.partial(_tune, MultiStepReference, "four_link_multi_step", True))

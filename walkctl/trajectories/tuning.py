@@ -96,16 +96,16 @@ def tune_step(geometry: StepGeometry, design: Design, *, kind: str, xi2_bracket:
         xi2_0 = brentq(residual, lo, hi, xtol=root_tolerance, rtol=4 * np.finfo(float).eps, maxiter=200)
         meta["xi2_bracket"] = [lo, hi]
     qd0, w = design(xi2_0)
-    end = integrate_reference(lin, q0, qd0, w, T, rtol, atol).y[:2, -1]
+    meta["xi2_0"] = float(xi2_0)
+    ref = ReferenceStep(robot, q0, qd0, T, w_coeffs=w, horizon=horizon, samples=samples, rtol=rtol, atol=atol,
+                        meta=meta)
+    end = ref.state(T)[:2]
     if np.max(np.abs(end - qT)) > WRONG_POSTURE:
         # (xi1, xi3) = (p, s)(q) is invertible only locally: the 4-link with folding knees can meet them elsewhere
         raise TuningError(
             f"{kind} tuning (D = {geometry.step_length} m, T = {T} s): xi2(0) = {xi2_0:.6g} matches xi1(T) and "
             f"xi3(T) at q(T) = ({end[0]:.4g}, {end[1]:.4g}) rad, not at the landing posture ({qT[0]:.4g}, "
             f"{qT[1]:.4g}) rad: a spurious root. Give trajectory.xi2_bracket around the intended step.")
-    meta["xi2_0"] = float(xi2_0)
-    ref = ReferenceStep(robot, q0, qd0, T, w_coeffs=w, horizon=horizon, samples=samples, rtol=rtol, atol=atol,
-                        meta=meta)
     ref.meta["landing_residual_xi1"] = float(residual(xi2_0))
     return ref
 
