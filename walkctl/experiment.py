@@ -276,7 +276,7 @@ def walk(loaded: LoadedExperiment, built: Built, *, steps: int | None = None, sa
     q0, qd0 = initial_state(loaded, built.reference)
     return simulate_walk(built.plant, built.controller, built.saturation if saturation is None else saturation,
                          q0, qd0, simulation_options(loaded, built.reference.period, steps),
-                         _linearization_for(loaded, built.robot, built.reference), t_start=start_time(loaded, built.reference),
+                         _linearization_for(loaded, built), t_start=start_time(loaded, built.reference),
                          pushes=push_events(loaded, built.reference), observer=built.observer)
 
 
@@ -348,9 +348,9 @@ class PoincareRun:
     path: Path
 
 
-def _linearization_for(loaded: LoadedExperiment, robot: Any, built_reference: Any = None) -> Any:
-    model = getattr(built_reference, "robot", robot)
-    return AcrobotLinearization(model) if loaded.config.controller.kind != "passive" else None
+def _linearization_for(loaded: LoadedExperiment, built: Built) -> Any:
+    """The near-singular guard's linearization: that of the generalized Acrobot the gait lives on."""
+    return AcrobotLinearization(built.reference.robot) if loaded.config.controller.kind != "passive" else None
 
 
 def run_poincare(loaded: LoadedExperiment, *, section: str | None = None, workers: int | None = None,
@@ -404,7 +404,7 @@ def poincare_analysis(loaded: LoadedExperiment, built: Built, *, section: str | 
     sec = TimeSection(cfg.phase * period) if kind == "time" else PostImpactSection()
     base = simulation_options(loaded, period)
     opts = SimulationOptions(**{**base.__dict__, "rtol": cfg.rtol, "atol": cfg.atol})
-    lin = _linearization_for(loaded, built.robot, built.reference)
+    lin = _linearization_for(loaded, built)
     rmap = ReturnMap(built.plant, built.controller, built.saturation, opts, sec, lin, observer=built.observer)
     if cfg.guess is not None:
         if len(cfg.guess) != rmap.dim:
