@@ -13,7 +13,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from walkctl.sweep import load_sweep, run_sweep
+from walkctl.studies.sweep import load_sweep, run_sweep
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -6,7 +6,7 @@
 name: four_link_high_gain_observer
 description: 4-link, pseudo-passive reference, analytical tracking through the embedding on high-gain estimates of q1.
 robot: four_link
-trajectory: {kind: four_link_pseudo_passive, step_length: 0.2, step_time: 0.5, knee_bend: 0.2, stance_bend: -0.1, swing_bend: 0.3}
+trajectory: four_link_pseudo_passive
 controller: {kind: analytical, theta: 20}
 observer: {kind: high_gain, theta: 20, initial_error: 0.05}
 saturation: none

@@ -11,7 +11,7 @@
 name: four_link_pseudo_passive
 description: 4-link, pseudo-passive reference (4.1.2), analytical tracking (Theta 20) through the embedding, no saturation.
 robot: four_link
-trajectory: {kind: four_link_pseudo_passive, step_length: 0.2, step_time: 0.5, knee_bend: 0.2, stance_bend: -0.1, swing_bend: 0.3}
+trajectory: four_link_pseudo_passive
 controller: {kind: analytical, theta: 20}
 observer: none
 saturation: none

@@ -1,32 +1,80 @@
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
-from walkctl.robots.acrobot import Acrobot
-from walkctl.trajectories.pseudo_passive import PseudoPassiveReference
+import walkctl
+from walkctl.robots.biped_table import PlanarBipedConfig
+from walkctl.robots.planar_biped import PlanarBiped
 
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_EXPERIMENT = ROOT / "experiments" / "acrobot_pseudo_passive.yaml"
+ROBOT_BLOCKS = sorted(p.stem for p in (ROOT / "configs" / "robots").glob("*.yaml"))
+
+
+def robot_table(name: str, **changes) -> dict:
+    """The robot block ``configs/robots/<name>.yaml`` as a dict, with top-level fields changed."""
+    data = yaml.safe_load((ROOT / "configs" / "robots" / f"{name}.yaml").read_text())
+    data.update(changes)
+    return data
+
+
+def load_robot(name: str, **changes) -> PlanarBiped:
+    data = robot_table(name, **changes)
+    data.pop("kind")
+    return PlanarBiped(PlanarBipedConfig(**data))
 
 
 @pytest.fixture(scope="session")
-def robot() -> Acrobot:
-    return Acrobot.create()
+def robot() -> PlanarBiped:
+    """The default Acrobot table."""
+    return load_robot("acrobot")
 
 
 @pytest.fixture(scope="session")
-def compass() -> Acrobot:
-    return Acrobot.create(hip_mass=10.0)
+def compass() -> PlanarBiped:
+    return load_robot("compass_gait")
+
+
+@pytest.fixture(scope="session")
+def four_link() -> PlanarBiped:
+    return load_robot("four_link")
+
+
+@pytest.fixture(scope="session")
+def five_link() -> PlanarBiped:
+    return load_robot("five_link")
 
 
 @pytest.fixture(scope="session")
 def reference(robot):
-    return PseudoPassiveReference.tune(robot, step_length=0.25, step_time=0.7)
+    """The default pseudo-passive reference step of the Acrobot (D = 0.25 m, T = 0.7 s)."""
+    return walkctl.make("trajectory", "pseudo_passive", robot=robot, step_length=0.25, step_time=0.7)
+
+
+@pytest.fixture(scope="session")
+def model(reference):
+    """The generalized Acrobot of the default Acrobot (the robot itself, no constraints)."""
+    return reference.robot
 
 
 @pytest.fixture
 def rng() -> np.random.Generator:
     return np.random.default_rng(12345)
+
+
+@pytest.fixture(autouse=True)
+def _no_deprecation_noise():
+    with warnings.catch_warnings():
+        warnings.simplefilter("default")
+        yield
+
+
+def make_controller(reference, kind: str = "analytical", **params):
+    """A controller designed on the reference's generalized Acrobot, through the registry."""
+    return walkctl.make("controller", kind, robot=reference.robot, reference=reference, biped=reference.robot.robot,
+                        **params)

@@ -7,18 +7,22 @@ import math
 import numpy as np
 import pytest
 
-from walkctl.analysis.poincare import (Evaluator, PostImpactSection, ReturnMap, TimeSection, convergence_rate,
-                                       find_fixed_point)
-from walkctl.controllers.analytical import AnalyticalController
+from walkctl.analysis.poincare import (
+    Evaluator,
+    PostImpactSection,
+    ReturnMap,
+    TimeSection,
+    convergence_rate,
+    find_fixed_point,
+)
 from walkctl.controllers.passive import PassiveController
 from walkctl.controllers.saturation import NoSaturation
 from walkctl.experiment import run_poincare
 from walkctl.io.experiment import load_experiment
 from walkctl.linearization import AcrobotLinearization
-from walkctl.robots.acrobot import Acrobot
 from walkctl.simulation import SimulationOptions
 
-from .conftest import ROOT
+from .conftest import ROOT, load_robot, make_controller
 
 THESIS_GAINS = (-9.0, -6.0, -12.0, -8.0)
 TIGHT = SimulationOptions(steps=1, rtol=1e-12, atol=1e-12, max_step_duration=1.4)
@@ -89,9 +93,9 @@ def test_poincare_file_layout(multi_step_run):
 
 def test_pseudo_passive_fixed_point_is_not_the_reference_point(robot, reference):
     """The closed loop's limit cycle differs from the non-cyclic reference: found, not assumed."""
-    ctrl = AnalyticalController(robot, reference, gains=THESIS_GAINS, theta=10.0)
+    ctrl = make_controller(reference, gains=THESIS_GAINS, theta=10.0)
     sec = TimeSection(reference.period / 2)
-    rmap = ReturnMap(robot, ctrl, NoSaturation(), TIGHT, sec, AcrobotLinearization(robot))
+    rmap = ReturnMap(robot, ctrl, NoSaturation(), TIGHT, sec, AcrobotLinearization(reference.robot))
     guess = reference.state(sec.phase)
     with Evaluator(rmap, 2) as ev:
         res = find_fixed_point(ev, guess)
@@ -101,9 +105,9 @@ def test_pseudo_passive_fixed_point_is_not_the_reference_point(robot, reference)
 
 
 def test_passive_compass_gait_has_stable_period_one_gait():
-    robot = Acrobot.create(hip_mass=10.0, slope=0.03)
+    robot = load_robot("compass_gait", slope=0.03)
     opts = SimulationOptions(steps=1, rtol=1e-12, atol=1e-12, max_step_duration=3.0, min_step_forward=0.05)
-    rmap = ReturnMap(robot, PassiveController(robot), NoSaturation(), opts, PostImpactSection())
+    rmap = ReturnMap(robot, PassiveController(robot.n_inputs), NoSaturation(), opts, PostImpactSection())
     assert rmap.dim == 3
     with Evaluator(rmap, 1) as ev:
         res = find_fixed_point(ev, np.array([-0.2, 0.9, -0.3]))

@@ -73,7 +73,7 @@ def test_infeasible_lmi_names_the_condition(refs):
 
 
 def test_extended_transformation_gives_constant_closed_loop(robot, refs):
-    ctrl = walkctl.make("controller", "extended_analytical", robot=robot, reference=refs["multi_step"])
+    ctrl = walkctl.make("controller", "extended_analytical", robot=refs["multi_step"].robot, reference=refs["multi_step"])
     companion = np.diag(np.ones(3), 1)
     companion[3] = ctrl.K
     for t in (0.05, 0.3, 0.65):
@@ -88,7 +88,7 @@ def test_extended_transformation_gives_constant_closed_loop(robot, refs):
 def test_approximate_analytical_eta_chain(robot, refs):
     """(5.41): eta5' = eta6 + o(e) with a quadratic residual; eta6' = eta7, eta7' = eta8, eta8' = mu."""
     ref = refs["multi_step"]
-    ctrl = walkctl.make("controller", "approximate_analytical", robot=robot, reference=ref)
+    ctrl = walkctl.make("controller", "approximate_analytical", robot=ref.robot, reference=ref)
     q0, qd0 = ref.initial_state()
     residual_first = []
     for scale in (0.02, 0.01):
@@ -114,8 +114,8 @@ def test_approximate_analytical_eta_chain(robot, refs):
 def test_tilde_error_dynamics(robot, refs):
     """(5.57)-(5.58): e~1' = mu~1 e~1 + e2 + o(e) along closed-loop trajectories; the residual is quadratic."""
     ref = refs["multi_step"]
-    ctrl = walkctl.make("controller", "tilde_analytical", robot=robot, reference=ref)
-    lin = AcrobotLinearization(robot)
+    ctrl = walkctl.make("controller", "tilde_analytical", robot=ref.robot, reference=ref)
+    lin = AcrobotLinearization(ref.robot)
     from scipy.interpolate import CubicSpline
 
     from walkctl.controllers.tilde_analytical import tilde_tables
@@ -152,10 +152,10 @@ def test_tilde_error_dynamics(robot, refs):
 
 def test_analytic_hybrid_test_agrees_with_numeric_poincare(robot, refs):
     ref = refs["multi_step"]
-    ctrl = walkctl.make("controller", "extended_analytical", robot=robot, reference=ref)
+    ctrl = walkctl.make("controller", "extended_analytical", robot=ref.robot, reference=ref)
     analytic = analytic_stability(ctrl)
     opts = SimulationOptions(steps=1, rtol=1e-12, atol=1e-12, max_step_duration=1.4)
-    rmap = ReturnMap(robot, ctrl, NoSaturation(), opts, TimeSection(ref.period / 2), AcrobotLinearization(robot))
+    rmap = ReturnMap(robot, ctrl, NoSaturation(), opts, TimeSection(ref.period / 2), AcrobotLinearization(ref.robot))
     with Evaluator(rmap, 2) as ev:
         numeric = find_fixed_point(ev, ref.state(ref.period / 2))
     a = np.sort(np.abs(analytic.eigenvalues))
@@ -169,8 +169,8 @@ def test_analytic_hybrid_test_agrees_with_numeric_poincare(robot, refs):
 @pytest.mark.parametrize("reference", REFERENCES)
 def test_every_controller_tracks_both_references_and_is_stable(robot, refs, kind, reference):
     ref = refs[reference]
-    ctrl = walkctl.make("controller", kind, robot=robot, reference=ref)
-    lin = AcrobotLinearization(robot)
+    ctrl = walkctl.make("controller", kind, robot=ref.robot, reference=ref)
+    lin = AcrobotLinearization(ref.robot)
     q0, qd0 = ref.initial_state()
     walk = simulate_walk(robot, ctrl, NoSaturation(), q0, qd0 * 1.05,
                          SimulationOptions(steps=20, max_step_duration=1.4), lin)

@@ -92,7 +92,7 @@ def test_simulate_writes_result_file(tmp_path):
             assert key in f.attrs
         assert f.attrs["status"] == "completed"
         assert "kind: analytical" in f.attrs["config"]
-        assert {s["id"] for s in json.loads(f.attrs["specs"])} >= {"robot/acrobot", "controller/analytical"}
+        assert {s["id"] for s in json.loads(f.attrs["specs"])} >= {"robot/planar_biped", "controller/analytical"}
         for key in ("t", "q", "qd", "xi", "w"):
             assert key in f["reference"]
         for key in ("t", "q", "qd", "tau", "tau_requested", "step"):
@@ -198,15 +198,16 @@ def test_infeasible_design_has_its_own_exit_code(tmp_path):
 
 def test_trajectory_for_another_robot_is_a_config_error(tmp_path):
     path = _write(tmp_path, BASE.replace("trajectory: pseudo_passive", "trajectory: four_link_pseudo_passive"))
-    _assert_clean_error(_run("simulate", path), exit_codes.CONFIG_ERROR, str(path), "four_link_pseudo_passive",
-                        "'acrobot'", "four_link")
+    _assert_clean_error(_run("simulate", path), exit_codes.CONFIG_ERROR, str(path), "trajectory.constraints",
+                        "no joint stance_knee, swing_knee")
 
 
 def test_check_linearization_refuses_the_four_link(tmp_path):
     path = _write(tmp_path, "robot: four_link\ntrajectory: four_link_pseudo_passive\ncontroller: analytical\n")
-    _assert_clean_error(_run("check-linearization", path), exit_codes.CONFIG_ERROR, str(path), "not an Acrobot")
+    _assert_clean_error(_run("check-linearization", path), exit_codes.CONFIG_ERROR, str(path), "two-joint biped")
 
 
 def test_knee_offsets_on_the_acrobot_are_a_config_error(tmp_path):
     path = _write(tmp_path, BASE + "simulation: {steps: 1, initial_error: {dq3: 0.1}}\n")
-    _assert_clean_error(_run("simulate", path), exit_codes.CONFIG_ERROR, str(path), "dq3", "2 joints")
+    _assert_clean_error(_run("simulate", path), exit_codes.CONFIG_ERROR, str(path), "offsets.q3",
+                        "accepted: q_pivot, q_hip")

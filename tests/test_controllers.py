@@ -5,17 +5,18 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-
-from walkctl.controllers.analytical import AnalyticalController, hurwitz_chain, theorem_531_conditions
+from walkctl.controllers.analytical import hurwitz_chain, theorem_531_conditions
 from walkctl.controllers.saturation import ClipSaturation, NoSaturation
 from walkctl.linearization import AcrobotLinearization
 from walkctl.simulation import SimulationOptions, simulate_walk
+
+from .conftest import make_controller
 
 THESIS_GAINS = (-9.0, -6.0, -12.0, -8.0)  # the example of section 5.3
 
 
 def test_hurwitz_condition_uses_corrected_signs():
-    """NOTES item 5: lambda^3 - K4 lambda^2 - K3 lambda - K2 must be Hurwitz."""
+    """docs/thesis-corrections.md item 5: lambda^3 - K4 lambda^2 - K3 lambda - K2 must be Hurwitz."""
     assert hurwitz_chain((-9, -6, -12, -8))
     assert not hurwitz_chain((9, 6, 12, 8))
 
@@ -35,8 +36,8 @@ def test_conditions_are_computed_from_the_reference(reference):
 
 def test_closed_loop_error_dynamics_match_the_feedback(reference, robot):
     """With tau from the controller, xi4' = alpha tau + beta equals the designed w."""
-    ctrl = AnalyticalController(robot, reference, gains=THESIS_GAINS, theta=10.0)
-    lin = AcrobotLinearization(robot)
+    ctrl = make_controller(reference, gains=THESIS_GAINS, theta=10.0)
+    lin = AcrobotLinearization(reference.robot)
     q0, qd0 = reference.initial_state()
     tau = ctrl.torque(0.1, q0, qd0 * 1.05)
     w, alpha, beta = ctrl.feedback(0.1, q0, qd0 * 1.05)
@@ -50,12 +51,12 @@ def test_tracks_reference_from_5_percent_velocity_error_within_a_step(reference,
     (The slow mode e1 is not asymptotically guaranteed here because (5.20) fails
     for the printed K~ on our robot; it stays at ~1e-3.)
     """
-    ctrl = AnalyticalController(robot, reference, gains=THESIS_GAINS, theta=20.0)
+    ctrl = make_controller(reference, gains=THESIS_GAINS, theta=20.0)
     q0, qd0 = reference.initial_state()
     res = simulate_walk(robot, ctrl, NoSaturation(), q0, qd0 * 1.05, SimulationOptions(steps=1, max_step_duration=1.4),
-                        AcrobotLinearization(robot))
+                        AcrobotLinearization(reference.robot))
     assert res.status == "completed"
-    lin = AcrobotLinearization(robot)
+    lin = AcrobotLinearization(reference.robot)
     err = lambda i: np.linalg.norm(lin.xi(res.q[i], res.qd[i]) - reference.xi(res.t_step[i]))  # noqa: E731
     i_end = int(np.searchsorted(res.t, 0.65))
     assert err(i_end) < 1e-2 * err(0)

@@ -1,4 +1,4 @@
-"""The Acrobot embedded in the 4-link (section 3.2) and the 4-link gaits (sections 4.1.2, 4.2.2)."""
+"""The generalized Acrobot of a biped with constrained joints (section 3.2) and the 4-link gaits (4.1.2, 4.2.2)."""
 
 from __future__ import annotations
 
@@ -9,22 +9,28 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import walkctl
-from walkctl.controllers.embedded import KneeConstraintController
+from walkctl.controllers.embedded import ConstrainedJointController
 from walkctl.exceptions import TuningError
 from walkctl.linearization.acrobot_xi import AcrobotLinearization
-from walkctl.trajectories.four_link_gaits import FourLinkPseudoPassive, embed, knee_end_slopes, step_postures
-from walkctl.trajectories.knee_constraints import KneeConstraint
-from walkctl.trajectories.pseudo_passive import PseudoPassiveReference
+from walkctl.linearization.joint_constraints import JointConstraint
+from walkctl.robots.postures import symmetric_posture
+from walkctl.trajectories.gait import constraint_end_slopes, embed_step
+
+from .conftest import ROOT
+
+GAIT = {"step_length": 0.2, "step_time": 0.5, "constraint_poles": (-20.0, -20.0), "require_clearance": True,
+        "constraints": {"stance_knee": {"start": -0.2, "bend": -0.1}, "swing_knee": {"start": 0.2, "bend": 0.3}}}
+KneeConstraint = JointConstraint
 
 
-@pytest.fixture(scope="module")
-def four_link():
-    return walkctl.make("robot", "four_link")
+def _knees(bend=0.0, stance=0.0, swing=0.0, end_bend=None):
+    return {"stance_knee": {"start": -bend, "bend": stance},
+            "swing_knee": {"start": bend if end_bend is None else end_bend, "bend": swing}}
 
 
 @pytest.fixture(scope="module")
 def gait(four_link):
-    return walkctl.make("trajectory", "four_link_pseudo_passive", robot=four_link)
+    return walkctl.make("trajectory", "pseudo_passive", robot=four_link, **GAIT)
 
 
 def test_knee_constraint_matches_ends_slopes_and_bend_and_contains_4_3():
@@ -49,34 +55,33 @@ def test_knee_constraint_matches_ends_slopes_and_bend_and_contains_4_3():
 
 def test_postures_relabel_onto_each_other(four_link):
     for bend, end_bend in ((0.0, None), (0.2, None), (0.5, 0.05)):
-        q0, qT = step_postures(four_link, 0.2, bend, end_bend)
+        q0, qT = symmetric_posture(four_link, 0.2, start={"stance_knee": -bend,
+                                                          "swing_knee": bend if end_bend is None else end_bend})
         qp, _ = four_link.relabel(qT, np.zeros(4))
         assert np.max(np.abs(qp - q0)) < 1e-14
         assert four_link.swing_foot_height(q0) == pytest.approx(0.0, abs=1e-14)
         assert four_link.swing_foot_forward(qT) == pytest.approx(0.2, abs=1e-14)
 
 
-def test_straight_knees_give_back_the_acrobot(four_link):
-    acrobot = walkctl.make("robot", "acrobot")
-    model = embed(four_link, 0.25, knee_bend=0.0, stance_bend=0.0, swing_bend=0.0, cyclic=False,
-                  knee_poles=(-20.0, -20.0))
-    la, lm = AcrobotLinearization(acrobot), AcrobotLinearization(model)
+def test_straight_knees_give_back_the_acrobot(four_link, robot, reference):
+    model = embed_step(four_link, 0.25, _knees(), cyclic=False)
+    la, lm = AcrobotLinearization(reference.robot), AcrobotLinearization(model)
     for q1, q2, qd1, qd2 in [(-0.1, math.pi + 0.2, 1.0, -0.5), (0.12, math.pi - 0.3, 0.7, -1.2)]:
         a, m = la._xi_alpha_beta(q1, q2, qd1, qd2), lm._xi_alpha_beta(q1, q2, qd1, qd2)
         assert np.allclose(a[1:], m[1:], rtol=1e-12, atol=1e-12)
         assert np.allclose(la.mu_factors([q1, q2]), lm.mu_factors([q1, q2]), rtol=1e-12)
         # gamma agrees up to its constant
         assert (a[0] - m[0]) - (la.p([0.0, math.pi]) - lm.p([0.0, math.pi])) == pytest.approx(0.0, abs=1e-10)
-    ref_a = PseudoPassiveReference.tune(acrobot, 0.25, 0.7)
-    ref_m = PseudoPassiveReference.tune(model, 0.25, 0.7)
-    assert ref_m.meta["xi2_0"] == pytest.approx(ref_a.meta["xi2_0"], rel=1e-10)
+    ref_m = walkctl.make("trajectory", "pseudo_passive", robot=four_link, step_length=0.25, step_time=0.7,
+                         constraints=_knees())
+    assert ref_m.meta["xi2_0"] == pytest.approx(reference.meta["xi2_0"], rel=1e-10)
 
 
 def test_embedded_xi_obeys_3_48_along_a_constrained_4_link_motion(four_link, gait):
     """Integrate the full 4-link with the knee-constraint controller and check xi' = (xi2/d11, xi3, xi4, w)."""
     model = gait.robot
     ctrl = walkctl.make("controller", "analytical", robot=model, reference=gait)
-    full = KneeConstraintController(four_link, model, ctrl)
+    full = ConstrainedJointController(four_link, model, ctrl)
     lin = AcrobotLinearization(model)
     x0 = gait.full_state(0.0)
     x0[4:] *= 1.05
@@ -100,8 +105,8 @@ def test_embedded_xi_obeys_3_48_along_a_constrained_4_link_motion(four_link, gai
 
 def test_zero_error_closed_loop_reproduces_the_reference(four_link, gait):
     model = gait.robot
-    ctrl = KneeConstraintController(four_link, model, walkctl.make("controller", "analytical", robot=model,
-                                                                    reference=gait))
+    ctrl = ConstrainedJointController(four_link, model, walkctl.make("controller", "analytical", robot=model,
+                                                                      reference=gait))
     x0 = gait.full_state(0.0)
     sol = solve_ivp(lambda t, x: np.concatenate((x[4:], four_link.acceleration(x[:4], x[4:], ctrl.torque(t, x[:4], x[4:])))),
                     (0.0, gait.period), x0, method="DOP853", rtol=1e-11, atol=1e-11)
@@ -112,15 +117,15 @@ def test_pseudo_passive_gait_lands_clears_the_ground_and_scuffing_is_rejected(fo
     q0, qT = gait.robot.full_postures
     assert np.max(np.abs(gait.full_state(gait.period)[:4] - qT)) < 1e-8
     assert gait.meta["interior_min_foot"] > 0
-    assert gait.meta["foot_clearance"] > 0.005 and gait.meta["knee_clearance"] > 0.4
+    assert gait.meta["foot_clearance"] > 0.005 and gait.meta["leg_clearance"] > 0.4
     with pytest.raises(TuningError, match="scuffs"):
-        FourLinkPseudoPassive.tune(four_link, 0.2, 0.5, knee_bend=0.2, stance_bend=-0.1, swing_bend=0.0)
+        walkctl.make("trajectory", "pseudo_passive", robot=four_link, **{**GAIT, "constraints": _knees(0.2, -0.1, 0.0)})
 
 
 def test_knee_end_slopes_keep_the_constraints_through_the_impact(four_link):
     """(4.27)-(4.28): any (qd1, qd2)(T) with qd3,4 = f3,4 qd2 maps to qd3,4(0) = b3,4 qd2(0)."""
-    _, qT = step_postures(four_link, 0.2, 0.2)
-    b3, b4, f3, f4 = knee_end_slopes(four_link, qT)
+    _, qT = symmetric_posture(four_link, 0.2, start={"stance_knee": -0.2, "swing_knee": 0.2})
+    (b3, b4), (f3, f4) = constraint_end_slopes(four_link, qT)
     rng = np.random.default_rng(3)
     for qd1, qd2 in rng.normal(size=(4, 2)):
         _, qdp = four_link.impact_map(qT, np.array([qd1, qd2, f3 * qd2, f4 * qd2]))
@@ -134,8 +139,7 @@ def test_cyclic_knee_slopes_put_the_singular_set_across_every_step(four_link):
     posture for every q1 in [-0.8, 0.8] and the other sign at mid-step for every q1, so every step from
     mid-step to landing crosses alpha = 0.
     """
-    model = embed(four_link, 0.2, knee_bend=0.2, stance_bend=0.0, swing_bend=0.0, cyclic=True,
-                  knee_poles=(-20.0, -20.0))
+    model = embed_step(four_link, 0.2, _knees(0.2), cyclic=True)
     lin = AcrobotLinearization(model)
     q0, qT = model.full_postures
     q1s = np.linspace(-0.8, 0.8, 17)
@@ -149,11 +153,10 @@ def test_four_link_pseudo_passive_walk_settles_on_its_own_periodic_walk(tmp_path
     from walkctl.experiment import build, walk
     from walkctl.io.experiment import load_experiment
 
-    path = tmp_path / "fl.yaml"
-    path.write_text("robot: four_link\ntrajectory: four_link_pseudo_passive\n"
-                    "controller: {kind: analytical, theta: 20}\nsaturation: none\n"
-                    "simulation: {steps: 12, max_step_time: 1.5, initial_error: {velocity: 0.05}}\n")
-    loaded = load_experiment(path)
+    loaded = load_experiment({"robot": "four_link", "trajectory": "four_link_pseudo_passive",
+                              "controller": {"kind": "analytical", "theta": 20}, "saturation": "none",
+                              "simulation": {"steps": 12, "max_step_time": 1.5, "initial_error": {"velocity": 0.05}}},
+                             source=ROOT / "experiments" / "x.yaml")
     built = build(loaded)
     res = walk(loaded, built)
     assert res.success and res.steps_completed == 12

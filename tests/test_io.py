@@ -29,22 +29,40 @@ def test_block_with_field_override(tmp_path, monkeypatch):
     exp = tmp_path / "e.yaml"
     exp.write_text("robot: {use: compass_gait, slope: 0.05}\ntrajectory: pseudo_passive\ncontroller: passive\n")
     cfg = load_experiment(exp).config
-    assert cfg.robot.hip_mass == 10.0 and cfg.robot.slope == 0.05
+    assert cfg.robot.point_masses[0].mass == 10.0 and cfg.robot.slope == 0.05
     assert cfg.observer.kind == "none" and cfg.saturation.kind == "none"
 
 
 def test_overrides_reach_nested_fields():
     cfg = load_experiment(DEFAULT_EXPERIMENT, ["simulation.initial_error.velocity=0.1", "robot=compass_gait"]).config
     assert cfg.simulation.initial_error.velocity == 0.1
-    assert cfg.robot.hip_mass == 10.0
+    assert cfg.robot.point_masses[0].mass == 10.0
 
 
 def test_every_physical_parameter_documents_units_and_source():
     from walkctl import registry
 
-    for spec in registry.list():
+    for spec in registry.list_plugins():
         model = spec.config_model()
-        for name, info in model.model_fields.items():
-            extra = info.json_schema_extra or {}
-            if isinstance(info.default, float) or "units" in extra:
-                assert "units" in extra and "source" in extra, f"{spec.id}.{name} lacks units/source"
+        models = [model]
+        while models:
+            m = models.pop()
+            for name, info in m.model_fields.items():
+                extra = info.json_schema_extra or {}
+                if isinstance(info.default, float) or "units" in extra:
+                    assert "units" in extra and "source" in extra, f"{spec.id}.{name} lacks units/source"
+                # nested models: the segments and point masses of a robot table, joint constraints
+                for arg in getattr(info.annotation, "__args__", ()) + (info.annotation,):
+                    inner = getattr(arg, "__args__", (arg,))
+                    models += [a for a in inner if isinstance(a, type) and hasattr(a, "model_fields")]
+
+
+def test_set_reaches_a_segment_of_a_robot_table_by_name():
+    cfg = load_experiment(DEFAULT_EXPERIMENT, ["robot.segments.stance_leg.mass=6.0"]).config
+    assert cfg.robot.segments[0].mass == 6.0
+
+
+def test_an_experiment_can_be_a_mapping_with_block_names():
+    cfg = load_experiment({"robot": "acrobot", "trajectory": "pseudo_passive", "controller": "analytical"},
+                          source=DEFAULT_EXPERIMENT).config
+    assert cfg.robot.kind == "planar_biped" and cfg.name == "experiment"

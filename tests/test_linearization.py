@@ -14,12 +14,12 @@ from walkctl.linearization.involutivity import check_involutivity
 
 
 @pytest.fixture(scope="module")
-def lin(robot):
-    return AcrobotLinearization(robot)
+def lin(model):
+    return AcrobotLinearization(model)
 
 
 def test_p_is_continuous_across_q2_equal_pi(lin):
-    """NOTES item 4: the printed arctan of (3.24) jumps at q2 = pi."""
+    """docs/thesis-corrections.md item 4: the printed arctan of (3.24) jumps at q2 = pi."""
     q1 = 0.1
     for eps in (1e-3, 1e-6, 1e-9):
         below = lin.p(np.array([q1, math.pi - eps]))
@@ -30,7 +30,9 @@ def test_p_is_continuous_across_q2_equal_pi(lin):
 
 
 def test_gamma_is_primitive_of_d12_over_d11(lin, robot):
-    t1, t2, t3 = robot.theta[:3]
+    from walkctl.robots.acrobot import AcrobotParameters
+
+    t1, t2, t3 = AcrobotParameters.from_robot(robot).thetas[:3]
     for q2 in np.linspace(-7.0, 7.0, 57):
         h = 1e-5
         numeric = (lin.gamma(q2 + h) - lin.gamma(q2 - h)) / (2 * h)
@@ -40,12 +42,12 @@ def test_gamma_is_primitive_of_d12_over_d11(lin, robot):
 
 
 def test_xi3_is_g_M_times_horizontal_com(lin, robot, rng):
-    """NOTES item 3: sigma' = g (m1 + m2) x_c (the sign of (3.26) is wrong)."""
-    M = robot.params.total_mass
+    """docs/thesis-corrections.md item 3: sigma' = g (m1 + m2) x_c (the sign of (3.26) is wrong)."""
+    M = robot.total_mass
     for _ in range(10):
         q = np.array([rng.uniform(-0.4, 0.4), math.pi + rng.uniform(-0.6, 0.6)])
         xi3 = lin.xi(q, np.zeros(2))[2]
-        assert xi3 == pytest.approx(robot.params.g * M * robot.center_of_mass(q)[0], rel=1e-12)
+        assert xi3 == pytest.approx(robot.gravity * M * robot.center_of_mass(q)[0], rel=1e-12)
         assert xi3 == pytest.approx(-robot.gravity_vector(q)[0], rel=1e-12)
 
 

@@ -15,13 +15,8 @@ from walkctl.observers.sensors import LaserTriangulation
 
 
 @pytest.fixture(scope="module")
-def acrobot():
-    return walkctl.make("robot", "acrobot")
-
-
-@pytest.fixture(scope="module")
-def reference(acrobot):
-    return walkctl.make("trajectory", "pseudo_passive", robot=acrobot)
+def acrobot(robot):
+    return robot
 
 
 def _observe_along_reference(observer, reference, t_end):
@@ -44,7 +39,7 @@ def _rate(t, e):
 
 
 def test_triangulation_is_continuous_at_the_switch_and_within_the_sensitivity_bound():
-    s = LaserTriangulation(leg_length=1.0, mounting_angle=math.pi / 3)
+    s = LaserTriangulation.ideal(leg_length=1.0)
     l_switch = s.l / math.cos(s.alpha)
     assert s.ground_angle(l_switch * (1 + 1e-12)) == pytest.approx(math.pi / 2, abs=1e-5)
     assert s.ground_angle(l_switch * (1 - 1e-12)) == pytest.approx(math.pi / 2, abs=1e-5)
@@ -58,9 +53,10 @@ def test_triangulation_is_continuous_at_the_switch_and_within_the_sensitivity_bo
 
 
 def test_reduced_observer_error_decays_at_k2_over_d11(acrobot, reference):
-    obs = walkctl.make("observer", "reduced", robot=acrobot, k2=10.0, k4=10.0, initial_error=0.5)
+    obs = walkctl.make("observer", "reduced", robot=acrobot, model=reference.robot, k2=10.0, k4=10.0,
+                       initial_error=0.5)
     t, e = _observe_along_reference(obs, reference, reference.period)
-    lin = AcrobotLinearization(acrobot)
+    lin = AcrobotLinearization(reference.robot)
     inv_d11 = np.array([lin.mu_factors(reference.state(ti)[:2])[1] for ti in t])
     designed = obs.k2 * np.mean(inv_d11)
     assert _rate(t, e[:, 0]) == pytest.approx(designed, rel=0.02)
@@ -76,7 +72,7 @@ def test_high_gain_observer_error_decays_at_theta_times_the_placed_poles(acrobot
     0.93 at Theta = 40)."""
     ratios = {}
     for theta in (20.0, 40.0):
-        obs = walkctl.make("observer", "high_gain", robot=acrobot, model=acrobot, reference=reference, theta=theta,
+        obs = walkctl.make("observer", "high_gain", robot=acrobot, model=reference.robot, reference=reference, theta=theta,
                            initial_error=0.2)
         assert np.allclose(np.sort(np.linalg.eigvals(obs.error_matrix).real), theta * np.sort(obs.normalized_poles))
         t, e = _observe_along_reference(obs, reference, 0.5)
@@ -124,7 +120,7 @@ def test_estimation_error_through_an_impact_is_bounded_by_the_impact_jacobian(tm
     built, res = _walk(_experiment(tmp_path, "{kind: reduced, k2: 30, k4: 30, initial_error: 0.05}", steps=2,
                                    saturation="{kind: clip, tau_max: 20}"))
     assert res.steps_completed >= 1
-    lin, obs = AcrobotLinearization(acrobot), built.observer
+    lin, obs = AcrobotLinearization(built.model), built.observer
     i = int(np.flatnonzero(res.step == 0)[-1])
     q, qd, z = res.q[i], res.qd[i], res.z[i]
     e_minus = obs.estimation_error(q, qd, z)
@@ -146,7 +142,7 @@ def test_estimation_error_through_an_impact_is_bounded_by_the_impact_jacobian(tm
 
 
 def test_noise_seeds_make_runs_reproducible_bit_for_bit(tmp_path):
-    noisy = ("{kind: reduced, initial_error: 0.1, sensors: {q2: {kind: encoder, noise_std: 0.001, sample_rate: 500, "
+    noisy = ("{kind: reduced, initial_error: 0.1, sensors: {q_hip: {kind: encoder, noise_std: 0.001, sample_rate: 500, "
              "seed: SEED}}}")
     _, a = _walk(_experiment(tmp_path, noisy.replace("SEED", "7"), steps=1))
     _, b = _walk(_experiment(tmp_path, noisy.replace("SEED", "7"), steps=1))
@@ -172,4 +168,4 @@ def test_noise_without_a_sample_rate_is_a_config_error_naming_the_field(tmp_path
     from walkctl.exceptions import ConfigError
 
     with pytest.raises(ConfigError, match="sample_rate"):
-        _experiment(tmp_path, "{kind: reduced, sensors: {q2: {kind: encoder, noise_std: 0.001}}}")
+        _experiment(tmp_path, "{kind: reduced, sensors: {q_hip: {kind: encoder, noise_std: 0.001}}}")

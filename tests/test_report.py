@@ -6,11 +6,10 @@ several walks.
 
 from __future__ import annotations
 
-from pathlib import Path
-from typing import Any
-
 import math
 import shutil
+from pathlib import Path
+from typing import Any
 
 import h5py
 import numpy as np
@@ -19,15 +18,22 @@ from matplotlib.figure import Figure
 from matplotlib.image import imread
 
 import walkctl.experiment
-from walkctl.experiment import run_simulation
 from walkctl.exceptions import ResultFileError
+from walkctl.experiment import run_simulation
 from walkctl.io.experiment import load_experiment
-from walkctl.report import read_walk, report_comparison, report_walk
 from walkctl.report import figures as F
 from walkctl.report import mu_figures as MF
 from walkctl.report import poincare_figures as PF
-from walkctl.report.walk import (STICK_MAX_STEPS, mu_figure, mu_polytopes_figure, positions_velocities_figure,
-                                 stick_figures_figure, summary_lines, torque_figure)
+from walkctl.report import read_walk, report_comparison, report_walk
+from walkctl.report.walk import (
+    STICK_MAX_STEPS,
+    mu_figure,
+    mu_polytopes_figure,
+    positions_velocities_figure,
+    stick_figures_figure,
+    summary_lines,
+    torque_figure,
+)
 
 EXPERIMENT = Path(__file__).parents[1] / "experiments" / "acrobot_pseudo_passive.yaml"
 MULTI_STEP_EXPERIMENT = Path(__file__).parents[1] / "experiments" / "acrobot_multi_step.yaml"
@@ -93,7 +99,7 @@ def test_read_walk_partial_data(walks: dict[str, Path]) -> None:
     data = read_walk(walks["no_impact"])
     assert data.status == "no_impact"
     assert data.impacts["q_minus"].shape == (0, 2)
-    assert data.leg_length == pytest.approx(1.0)
+    assert data.joint_names == ["pivot", "hip"] and data.actuated_joints == ["hip"]
     assert data.step_time == pytest.approx(0.7)
     assert data.saturation == {"kind": "clip", "tau_max": 20.0}
 
@@ -115,19 +121,22 @@ def test_reference_interpolation_holds_past_T() -> None:
     np.testing.assert_array_equal(F.reference_defined(t_ref, np.array([0.5, 1.0, 1.2])), [True, True, False])
 
 
-def test_step_origins_accumulate_swing_foot() -> None:
+def test_step_origins_accumulate_swing_foot(robot) -> None:
     q_minus = np.array([[0.2, np.pi - 0.4], [0.1, np.pi - 0.2]])
-    origins = F.step_origins(q_minus, leg_length=1.0)
+    points = np.array([robot.joint_positions(q) for q in q_minus])
+    origins = F.step_origins(points, swing_foot=robot.point_names.index("swing_foot"))
     # swing foot x = sin q1 + sin(q1 + q2) = 2 sin q1 for a symmetric posture
     np.testing.assert_allclose(origins[:, 0], [0.0, 2 * np.sin(0.2), 2 * np.sin(0.2) + 2 * np.sin(0.1)])
     np.testing.assert_allclose(origins[:, 1], 0.0, atol=1e-12)
-    assert F.step_origins(np.zeros((0, 2))).shape == (1, 2)
+    assert F.step_origins(np.zeros((0, 3, 2)), 2).shape == (1, 2)
 
 
-def test_plot_helpers_accept_empty_impacts() -> None:
+def test_plot_helpers_accept_empty_impacts(robot) -> None:
     t = np.linspace(0, 1, 51)
     q = np.column_stack((0.1 * t, np.pi + 0.1 * t))
-    fig = F.plot_stick_figures(t, q, np.zeros(t.size, dtype=int), np.zeros((0, 2)))
+    points = np.array([robot.joint_positions(x) for x in q])
+    fig = F.plot_stick_figures(t, points, np.zeros(t.size, dtype=int), robot.segment_lines, [False, True],
+                               swing_foot=2, hip=1)
     assert isinstance(fig, Figure)
     fig = F.plot_summary(["x"], np.zeros(0), np.zeros((0, 4)), np.zeros((0, 4)), t, t, np.zeros(t.size, int))
     assert isinstance(fig, Figure)
@@ -356,8 +365,13 @@ def _strip(src: Path, dst: Path, names: tuple[str, ...] = _NEW_DATASETS) -> Path
 
 
 def test_read_walk_mu_and_unsaturated(mu_walk: Path) -> None:
+    """The file stores mu; the report derives the polytopes and the exact derivatives (complete_mu)."""
+    from walkctl.report.walk import complete_mu
+
     data = read_walk(mu_walk)
     assert data.mu is not None and data.unsaturated is not None
+    assert data.mu.derivative_order == -1 and not data.mu.has_polytopes  # not computed by simulate
+    complete_mu(data)
     assert data.mu.mu.shape == (len(data.reference["t"]), 3)
     assert data.mu.derivatives.shape == (len(data.mu.derivatives_t), 3, 5)
     assert data.mu.derivative_order == 4 and data.mu.has_polytopes
@@ -385,16 +399,16 @@ def test_report_mu_figures(mu_walk: Path, tmp_path: Path) -> None:
 def test_saturation_overlay(mu_walk: Path) -> None:
     data = read_walk(mu_walk)
     fig = positions_velocities_figure(data)
-    for ax in fig.axes[:2]:
+    for ax in fig.axes[:2]:  # the first joint's position and velocity panels carry the legends
         labels = [t.get_text() for t in ax.get_legend().get_texts()]
-        assert sum("with saturation ±20 N m" in t for t in labels) == 2
-        assert sum(t.endswith(", without saturation") for t in labels) == 2
+        assert sum("with saturation ±20 N m" in t for t in labels) == 1
+        assert sum(t.endswith(", without saturation") for t in labels) == 1
+    for ax in fig.axes:
         dashed = [line for line in ax.lines if line.get_linestyle() == "--"]
-        assert len(dashed) == 2 and all(len(line.get_xdata()) == len(data.unsaturated.arrays["t"])
-                                        for line in dashed)
+        assert len(dashed) == 1 and len(dashed[0].get_xdata()) == len(data.unsaturated.arrays["t"])
     labels = [t.get_text() for t in torque_figure(data).axes[0].get_legend().get_texts()]
     assert any(t.startswith("requested") for t in labels) and any(t.startswith("applied") for t in labels)
-    assert r"$\tau$, without saturation" in labels
+    assert "without saturation" in labels
 
 
 def test_mu_figure_bounds(mu_walk: Path) -> None:
@@ -432,13 +446,15 @@ def test_old_file_without_mu_or_unsaturated(mu_walk: Path, tmp_path: Path) -> No
     assert not any("saturation" in t for t in labels)
 
 
-def test_file_with_mu_only(mu_walk: Path, tmp_path: Path) -> None:
-    """mu without derivatives and polytopes: only the mu figure, without mu_bar2."""
+def test_file_whose_experiment_cannot_be_rebuilt_gets_only_the_mu_figure(mu_walk: Path, tmp_path: Path) -> None:
+    """Without a readable experiment the report cannot derive mu's derivatives: the mu figure, without mu_bar2."""
     path = _strip(mu_walk, tmp_path / "mu_only.h5", tuple(n for n in _NEW_DATASETS if n != "reference/mu"))
+    with h5py.File(path, "a") as f:
+        f.attrs["config"] = "not: [valid"
     data = read_walk(path)
-    assert data.mu is not None and data.mu.derivative_order == -1 and not data.mu.has_polytopes
+    assert data.mu is not None and data.mu.derivative_order == -1
     written = report_walk(path, out_dir=tmp_path)
-    assert set(written) == _expected(path, tmp_path, BASE_FIGURES + ("mu",))
+    assert set(written) == _expected(path, tmp_path, BASE_FIGURES + ("mu", "mu_polytopes"))
     assert not any("bar" in line.get_label() for line in mu_figure(data).axes[-1].lines)
 
 

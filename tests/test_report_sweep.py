@@ -20,9 +20,9 @@ from walkctl.experiment import run_simulation
 from walkctl.io.experiment import load_experiment
 from walkctl.report import read_sweep, report_any, report_sweep
 from walkctl.report import sweep as S
-from walkctl.sweep import load_sweep, run_sweep
-from walkctl.sweep.runner import RunRecord
-from walkctl.sweep.store import write_sweep
+from walkctl.studies.sweep import load_sweep, run_sweep
+from walkctl.studies.sweep_runner import RunRecord
+from walkctl.studies.sweep_store import write_sweep
 
 ROOT = Path(__file__).resolve().parents[1]
 MULTI_STEP = ROOT / "experiments" / "acrobot_multi_step.yaml"

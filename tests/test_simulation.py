@@ -5,26 +5,26 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-
-from walkctl.controllers.analytical import AnalyticalController
 from walkctl.controllers.passive import PassiveController
 from walkctl.controllers.saturation import ClipSaturation, NoSaturation
 from walkctl.linearization import AcrobotLinearization
 from walkctl.simulation import SimulationOptions, SwingFootImpact, simulate_walk
+
+from .conftest import make_controller
 
 THESIS_GAINS = (-9.0, -6.0, -12.0, -8.0)  # the example of section 5.3
 
 
 @pytest.fixture(scope="module")
 def walk(robot, reference):
-    ctrl = AnalyticalController(robot, reference, gains=THESIS_GAINS, theta=10.0)
+    ctrl = make_controller(reference, gains=THESIS_GAINS, theta=10.0)
     q0, qd0 = reference.initial_state()
     return simulate_walk(robot, ctrl, NoSaturation(), q0, qd0 * 1.05, SimulationOptions(steps=3, max_step_duration=1.4),
-                         AcrobotLinearization(robot))
+                         AcrobotLinearization(reference.robot))
 
 
 def test_mid_step_ground_crossing_is_not_an_impact(robot, walk):
-    """NOTES item 12: the straight swing leg passes the ground at mid-step."""
+    """docs/thesis-corrections.md item 12: the straight swing leg passes the ground at mid-step."""
     heights = np.array([robot.swing_foot_height(q) for q in walk.q[walk.step == 0]])
     assert heights.min() < 0  # it does pass through the ground
     assert len(walk.impacts) == 3
@@ -53,17 +53,17 @@ def test_samples_are_consistent(walk):
 
 
 def test_saturation_records_requested_and_applied(robot, reference):
-    ctrl = AnalyticalController(robot, reference, gains=THESIS_GAINS, theta=10.0)
+    ctrl = make_controller(reference, gains=THESIS_GAINS, theta=10.0)
     q0, qd0 = reference.initial_state()
     res = simulate_walk(robot, ctrl, ClipSaturation(5.0), q0, qd0 * 1.05, SimulationOptions(steps=2, max_step_duration=1.4),
-                        AcrobotLinearization(robot))
+                        AcrobotLinearization(reference.robot))
     assert np.abs(res.tau).max() <= 5.0 + 1e-12
     assert np.abs(res.tau_requested).max() > 5.0
 
 
 def test_fall_keeps_partial_results(robot, reference):
     q0, qd0 = reference.initial_state()
-    res = simulate_walk(robot, PassiveController(robot), NoSaturation(), q0, 0.2 * qd0,
+    res = simulate_walk(robot, PassiveController(robot.n_inputs), NoSaturation(), q0, 0.2 * qd0,
                         SimulationOptions(steps=5, max_step_duration=3.0))
     assert res.status == "fell" and not res.success
     assert "hip below" in res.message
@@ -73,7 +73,7 @@ def test_fall_keeps_partial_results(robot, reference):
 
 def test_no_impact_within_time_limit(robot, reference):
     q0, qd0 = reference.initial_state()
-    res = simulate_walk(robot, PassiveController(robot), NoSaturation(), q0, 0.2 * qd0,
+    res = simulate_walk(robot, PassiveController(robot.n_inputs), NoSaturation(), q0, 0.2 * qd0,
                         SimulationOptions(steps=5, max_step_duration=0.05))
     assert res.status == "no_impact" and len(res.impacts) == 0
     assert res.t[-1] == pytest.approx(0.05)
@@ -94,8 +94,8 @@ def test_push_changes_angular_momentum_by_the_impulse_moment(robot, rng):
         qd = rng.uniform(-1, 1, size=2)
         impulse = rng.uniform(-3, 3, size=2)
         x_new = PushEvent(0, 0.1, tuple(impulse)).apply(robot, np.concatenate((q, qd)))
-        before = robot.chain.angular_momentum(q, qd, about=np.zeros(2))
-        after = robot.chain.angular_momentum(q, x_new[2:], about=np.zeros(2))
+        before = robot.tree.angular_momentum(q, qd, about=np.zeros(2))
+        after = robot.tree.angular_momentum(q, x_new[2:], about=np.zeros(2))
         hip = robot.joint_positions(q)[1]
         assert after - before == pytest.approx(hip[0] * impulse[1] - hip[1] * impulse[0], rel=1e-10, abs=1e-12)
         np.testing.assert_array_equal(x_new[:2], q)  # positions do not jump
@@ -104,7 +104,7 @@ def test_push_changes_angular_momentum_by_the_impulse_moment(robot, rng):
 def test_push_is_applied_during_its_step(robot, reference):
     from walkctl.simulation import PushEvent
 
-    ctrl = AnalyticalController(robot, reference, gains=THESIS_GAINS, theta=10.0)
+    ctrl = make_controller(reference, gains=THESIS_GAINS, theta=10.0)
     q0, qd0 = reference.initial_state()
     opts = SimulationOptions(steps=2, max_step_duration=1.4)
     calm = simulate_walk(robot, ctrl, NoSaturation(), q0, qd0, opts)
@@ -120,7 +120,10 @@ def test_model_mismatch_builds_a_different_plant():
 
     from .conftest import ROOT
 
-    loaded = load_experiment(ROOT / "experiments" / "acrobot_multi_step.yaml", ["plant={leg_mass: 5.5}"])
+    loaded = load_experiment(ROOT / "experiments" / "acrobot_multi_step.yaml",
+                             ["plant.segments.stance_leg.mass=5.5"])
     built = build(loaded)
-    assert built.plant.params.m1 == 5.5 and built.robot.params.m1 == 5.0
-    assert built.controller.robot is built.robot
+    # the swing leg mirrors the stance leg, so both legs of the plant change
+    assert [s.mass for s in built.plant.topology.segments] == [5.5, 5.5]
+    assert [s.mass for s in built.robot.topology.segments] == [5.0, 5.0]
+    assert built.controller.robot is built.model and built.model.robot is built.robot

@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 from walkctl.exceptions import ConfigError
-from walkctl.sweep import load_sweep, run_sweep
-from walkctl.sweep.store import journal_path
+from walkctl.studies.sweep import load_sweep, run_sweep
+from walkctl.studies.sweep_store import journal_path
 
 from .conftest import ROOT
 

@@ -7,10 +7,16 @@ import math
 import numpy as np
 import pytest
 
-from walkctl.exceptions import TuningError
+import walkctl
+from walkctl.exceptions import ConfigError, TuningError
 from walkctl.linearization import AcrobotLinearization
-from walkctl.trajectories.pseudo_passive import PseudoPassiveReference
-from walkctl.trajectories.reference_step import symmetric_posture
+from walkctl.robots.postures import symmetric_posture
+
+from .conftest import load_robot
+
+
+def _tune(robot, kind="pseudo_passive", step_length=0.25, step_time=0.7, **kw):
+    return walkctl.make("trajectory", kind, robot=robot, step_length=step_length, step_time=step_time, **kw)
 
 
 def test_tuned_reference_lands_at_T(reference, robot):
@@ -31,19 +37,19 @@ def test_symmetric_posture_is_mapped_onto_itself_by_relabeling(robot):
 
 def test_xi_of_integrated_state_matches_polynomials(reference, robot):
     """w_ref = 0: the integrated (q, qd) must give xi2 quadratic, xi3 linear, xi4 constant."""
-    lin = AcrobotLinearization(robot)
+    lin = AcrobotLinearization(reference.robot)
     t = np.linspace(0, reference.period, 15)
     from_state = np.array([lin.xi(x[:2], x[2:]) for x in reference.state(t)])
     np.testing.assert_allclose(from_state, reference.xi(t), rtol=1e-9, atol=1e-9)
     xi4 = reference.xi(t)[:, 3]
     np.testing.assert_allclose(xi4, xi4[0], atol=0)
     # xi4 = g M (x_c(T) - x_c(0)) / T: the centre of mass moves D at constant speed
-    M, g = robot.params.total_mass, robot.params.g
+    M, g = robot.total_mass, robot.gravity
     assert xi4[0] == pytest.approx(g * M * 0.25 / reference.period, rel=1e-12)
 
 
 def test_reference_torque_makes_w_zero(reference, robot):
-    lin = AcrobotLinearization(robot)
+    lin = AcrobotLinearization(reference.robot)
     for t in np.linspace(0, reference.period, 9):
         x = reference.state(t)
         alpha, beta = lin.alpha_beta(x[:2], x[2:])
@@ -65,28 +71,26 @@ def test_controller_terms_agree_with_vector_interface(reference):
 
 
 def test_reload_with_stored_xi2_reproduces_reference(reference, robot):
-    again = PseudoPassiveReference.tune(robot, 0.25, 0.7, xi2_0=reference.meta["xi2_0"])
+    again = _tune(robot, xi2_0=reference.meta["xi2_0"])
     t = np.linspace(0, reference.period, 11)
     np.testing.assert_allclose(again.q(t), reference.q(t), atol=1e-12)
 
 
 def test_unbracketed_tuning_names_interval_and_fix(robot):
     with pytest.raises(TuningError) as info:
-        PseudoPassiveReference.tune(robot, 0.25, 0.7, xi2_bracket=(100.0, 200.0))
+        _tune(robot, xi2_bracket=(100.0, 200.0))
     msg = str(info.value)
     assert "[100, 200]" in msg and "step_time" in msg and "xi2_bracket" in msg
 
 
 def test_step_length_out_of_reach(robot):
-    with pytest.raises(ValueError, match="step length"):
-        PseudoPassiveReference.tune(robot, 2.5, 0.7)
+    with pytest.raises(ConfigError, match="trajectory.step_length: step length 2.5 m"):
+        _tune(robot, step_length=2.5)
 
 
 def test_reference_on_a_slope_lands(robot):
-    from walkctl.robots.acrobot import Acrobot
-
-    sloped = Acrobot.create(slope=0.03)
-    ref = PseudoPassiveReference.tune(sloped, 0.25, 0.7)
+    sloped = load_robot("acrobot", slope=0.03)
+    ref = _tune(sloped)
     assert abs(ref.landing_error()) < 1e-9
     assert math.isfinite(ref.meta["xi2_0"])
 
@@ -94,9 +98,7 @@ def test_reference_on_a_slope_lands(robot):
 # ------------------------------------------------------------------ multi-step (4.2.1)
 @pytest.fixture(scope="module")
 def multi_step(robot):
-    from walkctl.trajectories.multi_step import MultiStepReference
-
-    return MultiStepReference.tune(robot, 0.25, 0.7)
+    return _tune(robot, "multi_step")
 
 
 def test_multi_step_reference_is_cyclic_through_the_impact(multi_step, robot):
@@ -110,8 +112,7 @@ def test_multi_step_reference_is_cyclic_through_the_impact(multi_step, robot):
 def test_multi_step_lands_at_T(multi_step, robot):
     xT = multi_step.state(multi_step.period)
     height = robot.swing_foot_height(xT[:2])
-    _, Jj = robot.chain._point_jacobians(xT[:2])
-    descent_speed = -(Jj[-1] @ xT[2:])[1]
+    descent_speed = -(robot.swing_foot_jacobian(xT[:2]) @ xT[2:])[1]
     assert descent_speed > 0
     assert abs(height / descent_speed) < 1e-9  # landing-time error [s]
 
@@ -119,11 +120,11 @@ def test_multi_step_lands_at_T(multi_step, robot):
 def test_multi_step_design_equations(multi_step, robot):
     """xi3 moves by g M D over the step, (4.9); w_ref = a + b t is linear."""
     xi = multi_step.xi(np.array([0.0, multi_step.period]))
-    M, g = robot.params.total_mass, robot.params.g
+    M, g = robot.total_mass, robot.gravity
     assert xi[1, 2] - xi[0, 2] == pytest.approx(g * M * 0.25, rel=1e-12)
     a, b = multi_step.w_coeffs
     assert multi_step.w(0.3) == pytest.approx(a + 0.3 * b)
-    lin = AcrobotLinearization(robot)
+    lin = AcrobotLinearization(multi_step.robot)
     for t in np.linspace(0, multi_step.period, 7):
         x = multi_step.state(t)
         alpha, beta = lin.alpha_beta(x[:2], x[2:])

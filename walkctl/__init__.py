@@ -6,10 +6,18 @@ Implements M. Anderle, *Modelling and control of walking robots* (CTU Prague,
 The plugin registry is the entry to everything::
 
     import walkctl
-    robot = walkctl.make("robot", "acrobot", leg_mass=5.0)
+    robot = walkctl.make("robot/planar_biped", **table)
 """
 
-from .registry import list, make, register  # noqa: A004 - the registry's public names
+from .registry import list_plugins, make, register, spec
 
-__version__ = "0.1.0"
-__all__ = ["__version__", "list", "make", "register"]
+__version__ = "0.2.0.dev0"
+__all__ = ["__version__", "list_plugins", "make", "register", "spec"]
+
+
+def __getattr__(name: str) -> object:
+    if name == "list":  # the 0.1.0 name of list_plugins; not in __all__, so `import *` keeps the builtin
+        from .registry import list_plugins as fn
+
+        return fn
+    raise AttributeError(f"module 'walkctl' has no attribute {name!r}")

@@ -1,16 +1,30 @@
 """Plugin registry in the style of Gymnasium.
 
 A :class:`PluginSpec` holds a ``kind`` (``robot``, ``trajectory``,
-``controller``, ``observer``, ``saturation``), a ``name``, an entry point given
-as ``"module:attr"`` or as a callable, default keyword arguments and,
-optionally, the pydantic model that validates the plugin's config section.
-Entry points are imported lazily, on the first :func:`make`.
+``controller``, ``observer``, ``saturation``, ``sensor``), a ``name``, an
+entry point given as ``"module:attr"`` (imported lazily, on the first
+:func:`make`) or as a callable, default field values, the pydantic model of
+the plugin's config section, and what the plugin is compatible with:
+
+* ``requires``: robot capabilities it needs (:data:`CAPABILITIES`);
+* ``singular_guard``: a controller that needs the linearization, so the walk
+  stops before the state reaches its singular set;
+* ``wrapper``: for a robot with constrained joints (section 3.2), the
+  controller of the whole robot built around the design of the generalized
+  Acrobot (:class:`~walkctl.controllers.embedded.ConstrainedJointController`).
+
+An entry point is called as ``factory(config, **context)``: ``config`` is the
+validated config model (or, for a plugin without one, the keyword
+arguments), ``context`` what the plugin is built on (``robot=``,
+``reference=``, ...).  The defaults live once, in the config model.
 
 Third-party packages add plugins through the entry-point group
 ``walkctl.plugins``: each entry point names a callable that takes no argument
-and calls :func:`register`.
+and calls :func:`register`.  A plugin whose registration fails is skipped
+with a warning that names it; the others still load.
 
-The whole interface is :func:`register`, :func:`make` and :func:`list`.
+The interface is :func:`register`, :func:`make`, :func:`spec` and
+:func:`list_plugins`; ``make("controller/analytical")`` takes a Gymnasium-style id.
 """
 
 from __future__ import annotations
@@ -19,6 +33,7 @@ import builtins
 import difflib
 import importlib
 import threading
+import warnings
 from dataclasses import dataclass, field
 from importlib import metadata
 from typing import Any, Callable
@@ -28,21 +43,37 @@ from .exceptions import ConfigError, PluginNotFoundError
 KINDS: tuple[str, ...] = ("robot", "trajectory", "controller", "observer", "saturation", "sensor")
 ENTRY_POINT_GROUP = "walkctl.plugins"
 
+#: robot capabilities a plugin may require (see :func:`walkctl.robots.capabilities`)
+CAPABILITIES: dict[str, str] = {
+    "hip_actuated": "the hip q2 is driven by a motor (the input of the order-3 linearization)",
+    "constraints_actuated": "every joint beyond the pivot and the hip is driven, so it can be held on its "
+                            "constraint (section 3.2)",
+    "two_joints": "a two-joint biped (the Acrobot, the compass gait) without constrained joints",
+}
+
 
 @dataclass(frozen=True)
 class PluginSpec:
-    """What :func:`make` needs to build one plugin.
+    """What :func:`make` needs to build one plugin, and what it is compatible with.
 
     Attributes
     ----------
     kind, name : str
-        Registry key, e.g. ``("controller", "analytical")``.
+        Registry key, e.g. ``("controller", "analytical")``; ``id`` is ``"controller/analytical"``.
     entry_point : str or callable
-        ``"package.module:Factory"`` (imported lazily) or the factory itself.
+        ``"package.module:factory"`` (imported lazily) or the factory itself.
     defaults : dict
-        Keyword arguments merged under the caller's.
+        Field values merged under the caller's.
     config : str or type or None
         ``"module:Model"`` or the pydantic model of the plugin's config section.
+    requires : tuple of str
+        Robot capabilities (:data:`CAPABILITIES`).
+    singular_guard : bool
+        Controllers: stop the walk near the singular set of the linearization.
+    wrapper : str or callable or None
+        Controllers: ``wrapper(robot, model, inner)`` for robots with constrained joints.
+    deprecated : str or None
+        Why and what to use instead; a :class:`DeprecationWarning` says it on :func:`make`.
     """
 
     kind: str
@@ -50,6 +81,10 @@ class PluginSpec:
     entry_point: str | Callable[..., Any]
     defaults: dict[str, Any] = field(default_factory=dict)
     config: str | type | None = None
+    requires: tuple[str, ...] = ()
+    singular_guard: bool = False
+    wrapper: str | Callable[..., Any] | None = None
+    deprecated: str | None = None
 
     @property
     def id(self) -> str:
@@ -61,12 +96,20 @@ class PluginSpec:
     def config_model(self) -> type | None:
         return None if self.config is None else _resolve(self.config)
 
+    def load_wrapper(self) -> Callable[..., Any] | None:
+        return None if self.wrapper is None else _resolve(self.wrapper)
+
     def describe(self) -> dict[str, Any]:
         """JSON-able description, stored in every result file."""
-        ep = self.entry_point
-        if not isinstance(ep, str):
-            ep = f"{getattr(ep, '__module__', '?')}:{getattr(ep, '__qualname__', repr(ep))}"
-        return {"id": self.id, "entry_point": ep, "defaults": dict(self.defaults)}
+        return {"id": self.id, "entry_point": _name(self.entry_point), "defaults": dict(self.defaults),
+                "requires": list(self.requires), "singular_guard": self.singular_guard,
+                "wrapper": None if self.wrapper is None else _name(self.wrapper), "deprecated": self.deprecated}
+
+
+def _name(target: str | Callable[..., Any]) -> str:
+    if isinstance(target, str):
+        return target
+    return f"{getattr(target, '__module__', '?')}:{getattr(target, '__qualname__', repr(target))}"
 
 
 def _resolve(target: str | Any) -> Any:
@@ -82,27 +125,28 @@ def _resolve(target: str | Any) -> Any:
 _specs: dict[tuple[str, str], PluginSpec] = {}
 _lock = threading.Lock()
 _plugins_loaded = False
+#: external plugins that failed to register: entry-point name -> message
+plugin_errors: dict[str, str] = {}
 
 
-def register(
-    kind: str,
-    name: str,
-    entry_point: str | Callable[..., Any],
-    *,
-    config: str | type | None = None,
-    override: bool = False,
-    **defaults: Any,
-) -> PluginSpec:
+def register(kind: str, name: str, entry_point: str | Callable[..., Any], *, config: str | type | None = None,
+             requires: tuple[str, ...] = (), singular_guard: bool = False,
+             wrapper: str | Callable[..., Any] | None = None, deprecated: str | None = None,
+             override: bool = False, **defaults: Any) -> PluginSpec:
     """Register a plugin factory under ``(kind, name)``.
 
     Raises
     ------
     ValueError
-        If ``kind`` is unknown, or the name is taken and ``override`` is false.
+        If ``kind`` or a capability is unknown, or the name is taken and ``override`` is false.
     """
     if kind not in KINDS:
         raise ValueError(f"unknown plugin kind {kind!r}; expected one of {', '.join(KINDS)}")
-    spec = PluginSpec(kind, name, entry_point, dict(defaults), config)
+    unknown = [c for c in requires if c not in CAPABILITIES]
+    if unknown:
+        raise ValueError(f"unknown capabilities {unknown}; known: {', '.join(CAPABILITIES)}")
+    spec = PluginSpec(kind, name, entry_point, dict(defaults), config, tuple(requires), singular_guard, wrapper,
+                      deprecated)
     with _lock:
         if (kind, name) in _specs and not override and _specs[(kind, name)] != spec:
             raise ValueError(f"{kind} plugin {name!r} is already registered")
@@ -116,11 +160,26 @@ def _load_external_plugins() -> None:
         return
     _plugins_loaded = True
     for ep in metadata.entry_points(group=ENTRY_POINT_GROUP):
-        ep.load()()
+        try:
+            ep.load()()
+        except Exception as exc:  # one broken plugin must not break every command
+            message = f"{type(exc).__name__}: {exc}"[:300]
+            plugin_errors[ep.name] = message
+            warnings.warn(f"walkctl plugin {ep.name!r} ({ep.value}) failed to register and is skipped: {message}",
+                          RuntimeWarning, stacklevel=2)
 
 
-def spec(kind: str, name: str) -> PluginSpec:
-    """The spec of ``(kind, name)``, with a "did you mean" on a miss."""
+def _split(kind: str, name: str | None) -> tuple[str, str]:
+    if name is None:
+        kind, sep, name = kind.partition("/")
+        if not sep or not name:
+            raise PluginNotFoundError(f"plugin id {kind!r}: expected 'kind/name', e.g. 'robot/planar_biped'")
+    return kind, name
+
+
+def spec(kind: str, name: str | None = None) -> PluginSpec:
+    """The spec of ``(kind, name)`` (or of the id ``"kind/name"``), with a "did you mean" on a miss."""
+    kind, name = _split(kind, name)
     _load_external_plugins()
     try:
         return _specs[(kind, name)]
@@ -133,13 +192,31 @@ def spec(kind: str, name: str) -> PluginSpec:
         ) from None
 
 
-def make(kind: str, name: str, **params: Any) -> Any:
-    """Build the plugin ``(kind, name)``.
+def validate(kind: str, name: str | None = None, **params: Any) -> tuple[PluginSpec, Any, dict[str, Any]]:
+    """(spec, validated config, pass-through context) for :func:`make`; ConfigError on a bad field."""
+    s = spec(kind, name)
+    merged = {**s.defaults, **params}
+    model = s.config_model()
+    if model is None:
+        return s, merged, {}
+    from pydantic import ValidationError
 
-    Keyword arguments are the spec's defaults updated by ``params``.  Those that
-    are fields of the plugin's config model are validated by it, and its
-    defaults fill the ones not given; the others (``robot=``, ``reference=``, ...)
-    pass through unchanged.
+    fields = {k: v for k, v in merged.items() if k in model.model_fields}
+    try:
+        config = model(**fields)
+    except ValidationError as exc:
+        details = "; ".join(f"{'.'.join(map(str, e['loc']))}: {e['msg']}" for e in exc.errors())
+        raise ConfigError(f"{s.kind} plugin {s.name!r}: invalid parameters: {details}"[:2000]) from None
+    return s, config, {k: v for k, v in merged.items() if k not in fields}
+
+
+def make(kind: str, name: str | None = None, **params: Any) -> Any:
+    """Build the plugin ``(kind, name)`` or ``"kind/name"``.
+
+    Keyword arguments are the spec's defaults updated by ``params``; those that
+    are fields of the plugin's config model are validated by it into the
+    ``config`` the entry point receives, the others (``robot=``,
+    ``reference=``, ...) pass through as context.
 
     Raises
     ------
@@ -148,58 +225,65 @@ def make(kind: str, name: str, **params: Any) -> Any:
     ConfigError
         If a parameter fails the config model's validation.
     """
-    s = spec(kind, name)
-    merged = {**s.defaults, **params}
-    model = s.config_model()
-    if model is not None:
-        from pydantic import ValidationError
-
-        fields = {k: v for k, v in merged.items() if k in model.model_fields and k != "kind"}
-        try:
-            validated = model(**fields).model_dump(exclude={"kind"})
-        except ValidationError as exc:
-            details = "; ".join(f"{'.'.join(map(str, e['loc']))}: {e['msg']}" for e in exc.errors())
-            raise ConfigError(f"{kind} plugin {name!r}: invalid parameters: {details}") from None
-        merged = {**{k: v for k, v in merged.items() if k not in fields}, **validated}
-    return s.load()(**merged)
+    s, config, context = validate(kind, name, **params)
+    if s.deprecated:
+        warnings.warn(f"{s.id} is deprecated: {s.deprecated}", DeprecationWarning, stacklevel=2)
+    if s.config_model() is None:
+        return s.load()(**config)
+    return s.load()(config, **context)
 
 
-def list(kind: str | None = None) -> builtins.list[PluginSpec]:  # noqa: A001 - the registry's public name
+def list_plugins(kind: str | None = None) -> builtins.list[PluginSpec]:
     """Registered specs, sorted by kind then name (optionally of one kind)."""
     _load_external_plugins()
-    return sorted((s for s in _specs.values() if kind is None or s.kind == kind), key=lambda s: (KINDS.index(s.kind), s.name))
+    return sorted((s for s in _specs.values() if kind is None or s.kind == kind),
+                  key=lambda s: (KINDS.index(s.kind), s.name))
+
+
+#: the 0.1.0 name; not exported by ``from walkctl import *`` because it shadows the builtin
+list = list_plugins  # noqa: A001
 
 
 def _register_builtins() -> None:
     r = register
-    r("robot", "acrobot", "walkctl.robots.acrobot:Acrobot.create", config="walkctl.config:AcrobotConfig")
-    r("robot", "four_link", "walkctl.robots.four_link:FourLink.create", config="walkctl.config:FourLinkConfig")
-    r("trajectory", "four_link_pseudo_passive", "walkctl.trajectories.four_link_gaits:FourLinkPseudoPassive.tune",
-      config="walkctl.config:FourLinkPseudoPassiveConfig")
-    r("trajectory", "pseudo_passive", "walkctl.trajectories.pseudo_passive:PseudoPassiveReference.tune",
-      config="walkctl.config:PseudoPassiveConfig")
-    r("trajectory", "multi_step", "walkctl.trajectories.multi_step:MultiStepReference.tune",
-      config="walkctl.config:MultiStepConfig")
-    r("controller", "analytical", "walkctl.controllers.analytical:AnalyticalController",
-      config="walkctl.config:AnalyticalConfig")
-    r("controller", "lmi", "walkctl.controllers.lmi:LMIController", config="walkctl.config:LMIConfig")
-    r("controller", "tilde_analytical", "walkctl.controllers.tilde_analytical:TildeAnalyticalController",
-      config="walkctl.config:TildeAnalyticalConfig")
-    r("controller", "extended_analytical", "walkctl.controllers.extended_analytical:ExtendedAnalyticalController",
-      config="walkctl.config:ExtendedAnalyticalConfig")
-    r("controller", "approximate_analytical",
-      "walkctl.controllers.approximate_analytical:ApproximateAnalyticalController",
-      config="walkctl.config:ApproximateAnalyticalConfig")
-    r("controller", "passive", "walkctl.controllers.passive:PassiveController", config="walkctl.config:PassiveConfig")
-    r("observer", "none", "walkctl.observers.none:NoObserver", config="walkctl.config:NoObserverConfig")
-    r("observer", "reduced", "walkctl.observers.factory:reduced", config="walkctl.config:ReducedObserverConfig")
-    r("observer", "high_gain", "walkctl.observers.factory:high_gain", config="walkctl.config:HighGainObserverConfig")
-    r("sensor", "encoder", "walkctl.observers.sensors:Encoder", config="walkctl.config:EncoderConfig")
-    r("sensor", "gyroscope", "walkctl.observers.sensors:RateSensor", config="walkctl.config:GyroscopeConfig")
-    r("sensor", "laser_triangulation", "walkctl.observers.sensors:LaserTriangulation",
-      config="walkctl.config:LaserTriangulationConfig")
-    r("saturation", "none", "walkctl.controllers.saturation:NoSaturation", config="walkctl.config:NoSaturationConfig")
-    r("saturation", "clip", "walkctl.controllers.saturation:ClipSaturation", config="walkctl.config:ClipSaturationConfig")
+    ga = ("hip_actuated", "constraints_actuated")
+    r("robot", "planar_biped", "walkctl.robots.planar_biped:PlanarBiped.from_config",
+      config="walkctl.robots.biped_table:PlanarBipedConfig")
+    r("robot", "acrobot", "walkctl.robots.legacy:acrobot", config="walkctl.robots.legacy:AcrobotConfig",
+      deprecated="use the table configs/robots/acrobot.yaml (kind: planar_biped)")
+    r("robot", "four_link", "walkctl.robots.legacy:four_link", config="walkctl.robots.legacy:FourLinkConfig",
+      deprecated="use the table configs/robots/four_link.yaml (kind: planar_biped)")
+    r("trajectory", "pseudo_passive", "walkctl.trajectories.pseudo_passive:tune", requires=ga,
+      config="walkctl.trajectories.pseudo_passive:PseudoPassiveConfig")
+    r("trajectory", "multi_step", "walkctl.trajectories.multi_step:tune", requires=ga,
+      config="walkctl.trajectories.multi_step:MultiStepConfig")
+    r("trajectory", "four_link_pseudo_passive", "walkctl.trajectories.legacy:four_link_pseudo_passive",
+      requires=ga, config="walkctl.trajectories.legacy:FourLinkPseudoPassiveConfig",
+      deprecated="use pseudo_passive with constraints (configs/trajectories/four_link_pseudo_passive.yaml)")
+    wrap = "walkctl.controllers.embedded:ConstrainedJointController"
+    for name, entry in (("analytical", "analytical:AnalyticalController"), ("lmi", "lmi:LMIController"),
+                        ("tilde_analytical", "tilde_analytical:TildeAnalyticalController"),
+                        ("extended_analytical", "extended_analytical:ExtendedAnalyticalController"),
+                        ("approximate_analytical", "approximate_analytical:ApproximateAnalyticalController")):
+        module, cls = entry.split(":")
+        r("controller", name, f"walkctl.controllers.{module}:{cls}.from_config", requires=ga, singular_guard=True,
+          wrapper=wrap, config=f"walkctl.controllers.{module}:{cls.replace('Controller', 'Config')}")
+    r("controller", "passive", "walkctl.controllers.passive:PassiveController.from_config",
+      config="walkctl.controllers.passive:PassiveConfig")
+    r("observer", "none", "walkctl.observers.none:NoObserver.from_config", config="walkctl.observers.none:NoObserverConfig")
+    r("observer", "reduced", "walkctl.observers.reduced:ReducedObserver.from_config", requires=("two_joints",),
+      config="walkctl.observers.reduced:ReducedObserverConfig")
+    r("observer", "high_gain", "walkctl.observers.high_gain:HighGainObserver.from_config", requires=ga,
+      config="walkctl.observers.high_gain:HighGainObserverConfig")
+    r("sensor", "encoder", "walkctl.observers.sensors:Encoder.from_config", config="walkctl.observers.sensors:EncoderConfig")
+    r("sensor", "gyroscope", "walkctl.observers.sensors:RateSensor.from_config",
+      config="walkctl.observers.sensors:GyroscopeConfig")
+    r("sensor", "laser_triangulation", "walkctl.observers.sensors:LaserTriangulation.from_config",
+      config="walkctl.observers.sensors:LaserTriangulationConfig")
+    r("saturation", "none", "walkctl.controllers.saturation:NoSaturation.from_config",
+      config="walkctl.controllers.saturation:NoSaturationConfig")
+    r("saturation", "clip", "walkctl.controllers.saturation:ClipSaturation.from_config",
+      config="walkctl.controllers.saturation:ClipSaturationConfig")
 
 
 _register_builtins()

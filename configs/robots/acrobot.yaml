@@ -1,9 +1,14 @@
-# Default Acrobot: two identical uniform legs (project assumption; the thesis gives no numbers).
-kind: acrobot
-leg_mass: 5.0        # kg
-leg_length: 1.0      # m
-leg_com: 0.5         # m from the foot
-leg_inertia: null    # null = uniform rod, m l^2 / 12
-hip_mass: 0.0        # kg
-gravity: 9.81        # m/s^2
-slope: 0.0           # rad
+# The Acrobot walker of section 2.1.1: two identical straight legs joined at the hip (2.8), (2.19).
+# Project defaults (the thesis gives no numbers): uniform legs of 5 kg and 1 m, centre of mass
+# at 0.5 m, inertia m l^2/12. The hip point mass is 0 here; compass_gait sets it.
+kind: planar_biped
+description: Acrobot of section 2.1.1, two identical uniform legs
+source: project default (the thesis gives no numeric parameters)
+segments:
+  - {name: stance_leg, parent: null, joint: pivot, length: 1.0, mass: 5.0, com: 0.5, inertia: null}
+  - {name: swing_leg, parent: stance_leg, joint: hip, mirror: stance_leg}
+point_masses: [{at: hip, mass: 0.0}]
+hip: hip
+swing_foot: swing_leg
+gravity: 9.81
+slope: 0.0

@@ -7,5 +7,5 @@ base: ../acrobot_multi_step.yaml
 overrides: ["simulation.steps=20", "controller=tilde_analytical"]
 seed: 2026
 axes:
-  - {path: plant.leg_mass, distribution: uniform, low: 4.5, high: 5.5, samples: 200}
+  - {path: plant.segments.stance_leg.mass, distribution: uniform, low: 4.5, high: 5.5, samples: 200}
 metrics: [steps_walked, walked, peak_torque, rms_torque, rms_tracking_error, min_clearance, cost_of_transport]

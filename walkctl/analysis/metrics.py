@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
@@ -40,12 +40,13 @@ def walk_metrics(built: Any, result: WalkResult, clearance: np.ndarray) -> dict[
     ref = built.reference
     plant = built.plant
     tau = result.tau
-    q_ref = ref.q(np.minimum(result.t_step, ref.t_max)) if len(result.t) else np.zeros((0, 2))
+    n = plant.n_dof
+    q_ref = ref.full_state(np.minimum(result.t_step, ref.t_max))[:, :n] if len(result.t) else np.zeros((0, n))
     dt = np.diff(result.t, prepend=result.t[:1]) if len(result.t) else np.zeros(0)
-    actuated = result.qd[:, 1:] if result.qd.size else np.zeros((0, 1))
+    actuated = result.qd[:, list(plant.actuated)] if result.qd.size else np.zeros((0, plant.n_inputs))
     work = float(np.sum(np.clip(np.sum(tau * actuated, axis=1), 0, None) * dt)) if tau.size else 0.0
     distance = float(sum(plant.swing_foot_forward(q) for q in result.impacts.q_minus))
-    weight = plant.params.total_mass * plant.params.g
+    weight = plant.total_mass * plant.gravity
     return {
         "steps_walked": float(result.steps_completed),
         "walked": float(result.success),
@@ -57,5 +58,3 @@ def walk_metrics(built: Any, result: WalkResult, clearance: np.ndarray) -> dict[
         "cost_of_transport": work / (weight * distance) if distance > 0 else math.nan,
     }
 
-
-MetricFn = Callable[..., float]

@@ -8,7 +8,8 @@ Two sections are offered:
 * :class:`PostImpactSection` -- the state just after impact and relabeling,
   the usual choice for autonomous (passive) walkers.  The swing foot is then on
   the ground, one constraint on q, so the map is reduced by one dimension: the
-  section coordinates are (q1, qd) and q2 solves swing_foot_height(q) = 0.
+  section coordinates are q without the hip angle q2, then qd, and q2 solves
+  swing_foot_height(q) = 0.
 
 The Jacobian follows (7.3)-(7.4): central differences over the section
 coordinates, 2 d evaluations of P, computed in parallel processes.
@@ -25,6 +26,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..exceptions import WalkctlError
+from ..numerics.threads import single_threaded_blas
 from ..robots.base import Array
 from ..simulation import SimulationOptions, simulate_walk
 
@@ -79,8 +81,15 @@ class ReturnMap:
 
     @property
     def dim(self) -> int:
-        """2n (+ the observer's state) on the time section; 2n - 1 after the impact (q2 follows from q1)."""
+        """2n (+ the observer's state) on the time section; 2n - 1 after the impact (q2 follows from the rest)."""
         return 2 * self.n + self.nz if isinstance(self.section, TimeSection) else 2 * self.n - 1
+
+    def describe_coordinates(self) -> str:
+        names = list(self.robot.joint_names)
+        if isinstance(self.section, TimeSection):
+            return ", ".join([f"q_{j}" for j in names] + [f"qd_{j}" for j in names]
+                             + ([f"z{i + 1}" for i in range(self.nz)]))
+        return ", ".join([f"q_{j}" for i, j in enumerate(names) if i != 1] + [f"qd_{j}" for j in names])
 
     # ------------------------------------------------------------ coordinates
     def to_state(self, z: Array) -> Array:
@@ -88,28 +97,31 @@ class ReturnMap:
         z = np.asarray(z, dtype=float)
         if isinstance(self.section, TimeSection):
             return z.copy()
-        q1, qd = z[0], z[1:]
-        return np.concatenate(([q1, self.ground_q2(q1)], qd))
+        n = self.n
+        q = np.concatenate(([z[0], 0.0], z[1:n - 1]))
+        q[1] = self.ground_q2(q)
+        return np.concatenate((q, z[n - 1:]))
 
     def from_state(self, x: Array) -> Array:
         x = np.asarray(x, dtype=float)
         if isinstance(self.section, TimeSection):
             return x.copy()
-        return np.concatenate(([x[0]], x[self.n:]))
+        n = self.n
+        return np.concatenate(([x[0]], x[2:n], x[n:2 * n]))
 
-    def ground_q2(self, q1: float) -> float:
-        """q2 with the swing foot on the ground behind the stance foot (Newton from the symmetric guess)."""
-        slope = getattr(self.robot.params, "slope", 0.0)
-        q2 = math.pi + 2.0 * (slope - q1)
+    def ground_q2(self, q: Array) -> float:
+        """q2 with the swing foot on the ground behind the stance foot, the other joints as in ``q``
+        (Newton from the straight-legged guess)."""
+        q = np.array(q, dtype=float)
+        q[1] = math.pi + 2.0 * (self.robot.slope - q[0])
         for _ in range(30):
-            h = self.robot.swing_foot_height(np.array([q1, q2]))
-            dh = (self.robot.swing_foot_height(np.array([q1, q2 + 1e-7]))
-                  - self.robot.swing_foot_height(np.array([q1, q2 - 1e-7]))) / 2e-7
+            h = self.robot.swing_foot_height(q)
+            dh = float(self.robot.swing_foot_height_gradient(q)[1])
             step = h / dh
-            q2 -= step
+            q[1] -= step
             if abs(step) < 1e-15:
                 break
-        return q2
+        return float(q[1])
 
     # ----------------------------------------------------------------- map
     def walk(self, x: Array, steps: int) -> Any:
@@ -134,14 +146,6 @@ class ReturnMap:
 
 # --------------------------------------------------------- parallel evaluation
 _WORKER_MAP: ReturnMap | None = None
-
-
-def single_threaded_blas() -> None:
-    """Limit BLAS to one thread in a worker process: the matrices here are tiny, and idle BLAS
-    threads of two processes compete for the same two cores."""
-    from threadpoolctl import threadpool_limits
-
-    threadpool_limits(1)
 
 
 def _init_worker(rmap: ReturnMap) -> None:

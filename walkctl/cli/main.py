@@ -136,13 +136,16 @@ def poincare(
     reference: Optional[Path] = typer.Option(None, "--reference", help="Reuse the tuned reference in this file."),
     output: Optional[Path] = typer.Option(None, "--output", "-o", help="Result file."),
     figures: Optional[bool] = typer.Option(None, "--figures/--no-figures", help="Draw the report figures."),
+    analytic_test: Optional[bool] = typer.Option(None, "--analytic-test/--no-analytic-test",
+                                                 help="Also the analytic test (7.5)-(7.10) (poincare.analytic_test)."),
 ) -> None:
     """Fixed point, Jacobian and eigenvalues of the Poincaré return map (exit 3 if no fixed point)."""
     from ..experiment import run_poincare
 
     if section is not None and section not in ("time", "post_impact"):
         raise ConfigError(f"--section {section!r}: accepted values are 'time' and 'post_impact'.")
-    loaded = _load(experiment, overrides)
+    extra = [] if analytic_test is None else [f"poincare.analytic_test={str(analytic_test).lower()}"]
+    loaded = _load(experiment, (overrides or []) + extra)
     run = run_poincare(loaded, section=section, workers=workers, steps=steps, reference_file=reference,
                        output=output)
     r = run.result
@@ -153,10 +156,8 @@ def poincare(
         typer.echo("eigenvalues: " + ", ".join(f"{e:.6g} (|.| = {abs(e):.6g})" for e in r.eigenvalues))
         typer.echo(f"Jacobian steps {r.steps[0]:g} and {r.steps[1]:g} agree to {r.jacobian_agreement:.2e} (relative)")
         typer.echo(f"spectral radius {r.spectral_radius:.6g} -> {'STABLE' if r.stable else 'UNSTABLE'}")
-        if loaded.config.controller.kind == "extended_analytical" and loaded.config.trajectory.kind == "multi_step":
-            from ..analysis.hybrid_stability import analytic_stability
-
-            a = analytic_stability(run.built.controller)
+        if run.analytic is not None:
+            a = run.analytic
             fmt = lambda ev: ", ".join(f"{abs(e):.6g}" for e in sorted(ev, key=abs, reverse=True))  # noqa: E731
             typer.echo(f"analytic test (7.9), |eigenvalues|: {fmt(a.eigenvalues_79)}")
             typer.echo(f"analytic test with the moving impact time (saltation), |eigenvalues|: {fmt(a.eigenvalues)}")
@@ -184,7 +185,7 @@ def sweep(
     figures: bool = typer.Option(True, "--figures/--no-figures", help="Draw the sweep's report figures."),
 ) -> None:
     """Run a grid or Monte Carlo study; exit 0 if every run walked, 3 if some fell or failed."""
-    from ..sweep import load_sweep, run_sweep
+    from ..studies.sweep import load_sweep, run_sweep
 
     if dask is not None and dask != "local":
         raise ConfigError(f"--dask {dask!r}: the accepted value is 'local'; use --scheduler tcp://HOST:PORT for a "
@@ -223,51 +224,42 @@ def saturation_study_command(
                                           "are written beside it."),
 ) -> None:
     """Lowest torque limit with which each Chapter 5 design still walks, for each reference."""
-    import tempfile
-
-    from ..analysis.saturation_study import (DEFAULT_CONTROLLERS, DEFAULT_REFERENCES, plot_study, ranking,
-                                             saturation_study, study_table, write_study)
-    from ..io.hdf5 import provenance
+    from .. import registry
+    from ..io.experiment import load_experiment
+    from ..studies.saturation import (
+        DEFAULT_CONTROLLERS,
+        DEFAULT_REFERENCES,
+        plot_study,
+        ranking,
+        saturation_study,
+        study_table,
+        write_study,
+    )
 
     loaded = _load(experiment, overrides)
     known = dict(DEFAULT_CONTROLLERS)
-    chosen = controllers or list(known)
-    unknown = [c for c in chosen if c not in known]
-    if unknown:
-        raise ConfigError(f"--controller {', '.join(unknown)}: accepted designs are {', '.join(known)}.")
+    cases = []
+    for c in controllers or list(known):  # a default design's label, or any controller block or plugin
+        if c not in known:
+            load_experiment(loaded.config.model_dump(mode="json"), [f"controller={c}"], source=loaded.source)
+        cases.append((c, known.get(c, {"use": c})))
     refs = references or list(DEFAULT_REFERENCES)
-    bad = [r for r in refs if r not in DEFAULT_REFERENCES]
+    trajectories = [s.name for s in registry.list_plugins("trajectory") if not s.deprecated]
+    bad = [r for r in refs if r not in trajectories]
     if bad:
-        raise ConfigError(f"--reference-kind {', '.join(bad)}: accepted are {', '.join(DEFAULT_REFERENCES)}.")
-    # the study applies the overrides by writing the resolved experiment to a file of its own; the
-    # experiment's config blocks stay reachable through WALKCTL_CONFIG_PATH
-    import os
-
-    from ..io.experiment import CONFIG_PATH_ENV, config_dirs
-
-    blocks = os.pathsep.join(str(d) for d in config_dirs(experiment))
-    previous = os.environ.get(CONFIG_PATH_ENV)
-    os.environ[CONFIG_PATH_ENV] = blocks if not previous else previous + os.pathsep + blocks
-    with tempfile.TemporaryDirectory() as tmpdir:
-        resolved = Path(tmpdir) / experiment.name
-        resolved.write_text(loaded.resolved_yaml())
-        try:
-            rows = saturation_study(resolved, controllers=[(c, known[c]) for c in chosen], references=refs,
-                                    steps=steps, hi=upper, tol=tolerance, workers=workers)
-        finally:
-            if previous is None:
-                os.environ.pop(CONFIG_PATH_ENV, None)
-            else:
-                os.environ[CONFIG_PATH_ENV] = previous
+        raise ConfigError(f"--reference-kind {', '.join(bad)}: accepted are {', '.join(trajectories)}.")
+    rows = saturation_study(loaded, controllers=cases, references=refs, steps=steps, hi=upper, tol=tolerance,
+                            workers=workers)
     lines = study_table(rows)
     for ref in refs:
         order = ", ".join(f"{c} {v:.1f}" for c, v in ranking(rows, ref))
         lines.append(f"ranking on {ref} (lowest limit first): {order}")
-    lines.append("thesis: LMI box ~25 N m; LMI prism and analytical ~10 N m; extended analytical ~15 N m")
+    lines.append("thesis: LMI box ~25 N m; LMI prism, analytical and approximate analytical ~10 N m; extended and "
+                 "tilde analytical ~15 N m")
     for line in lines:
         typer.echo(line)
     path = output or Path(f"results/{loaded.config.name}_saturation_study.h5")
-    write_study(path, rows, provenance(loaded.resolved_yaml(), list(loaded.overrides), []))
+    write_study(path, rows, loaded)
     path.with_suffix(".txt").write_text("\n".join(lines) + "\n")
     typer.echo(f"wrote {path}")
     typer.echo(f"wrote {path.with_suffix('.txt')}")
@@ -299,6 +291,28 @@ def report(
             typer.echo(f"wrote {p}")
 
 
+@app.command("export-model")
+@handled
+def export_model(
+    robot: str = typer.Argument(..., help="A robot block name (configs/robots/), a robot YAML file, or an experiment "
+                                          "file (its robot section)."),
+    fmt: str = typer.Option("mjcf", "--format", help="Output format: mjcf (MuJoCo)."),
+    output: Optional[Path] = typer.Option(None, "--output", "-o", help="File to write (default: <robot>.xml)."),
+) -> None:
+    """Write a robot as MuJoCo MJCF: a free planar base at the stance foot, walkctl's joint names and angles."""
+    from ..io.experiment import load_robot_section
+    from ..numerics.cache import write_text_atomic
+    from ..robots.mjcf import to_mjcf
+
+    if fmt != "mjcf":
+        raise ConfigError(f"--format {fmt!r}: the accepted format is mjcf.")
+    built = load_robot_section(robot)
+    path = output or Path(f"{Path(robot).stem}.xml")
+    write_text_atomic(path, to_mjcf(built))
+    typer.echo(f"wrote {path} ({built.n_dof} joints: {', '.join(built.joint_names)}; MuJoCo orders them along the "
+               f"tree, match them by name)")
+
+
 @app.command("list")
 def list_plugins(kind: Optional[str] = typer.Argument(None, help="Only this kind of plugin.")) -> None:
     """Print the registered plugins."""
@@ -306,9 +320,10 @@ def list_plugins(kind: Optional[str] = typer.Argument(None, help="Only this kind
 
     if kind is not None and kind not in registry.KINDS:
         _fail(f"unknown plugin kind {kind!r}; accepted: {', '.join(registry.KINDS)}", exit_codes.CONFIG_ERROR)
-    for spec in registry.list(kind):
+    for spec in registry.list_plugins(kind):
         ep = spec.describe()["entry_point"]
-        typer.echo(f"{spec.kind:<11} {spec.name:<22} {ep}")
+        note = " (deprecated)" if spec.deprecated else ""
+        typer.echo(f"{spec.kind:<11} {spec.name:<26} {ep}{note}")
 
 
 @app.command("check-linearization")
@@ -320,17 +335,18 @@ def check_linearization(
     seed: int = typer.Option(0, help="Seed of the sample states."),
 ) -> None:
     """Check the involutivity argument (3.8) and the relative degree of sigma numerically."""
+    from ..exceptions import ConfigError
     from ..experiment import build_robot
     from ..linearization.involutivity import check_involutivity
-
-    from ..exceptions import ConfigError
+    from ..robots import capabilities
 
     loaded = _load(experiment, overrides)
     robot = build_robot(loaded)
-    if robot.n_dof != 2:
-        raise ConfigError(f"{experiment}: check-linearization evaluates the Acrobot's brackets (3.8) symbolically; "
-                          f"robot.kind {loaded.config.robot.kind!r} is not an Acrobot. (The 4-link's embedded "
-                          f"Acrobot is checked along simulated motions by tests/test_embedding.py.)")
+    if "two_joints" not in capabilities(robot):
+        raise ConfigError(f"{experiment}: field 'robot': check-linearization evaluates the Acrobot's brackets (3.8) "
+                          f"symbolically, for a two-joint biped; this robot has the joints "
+                          f"{', '.join(robot.joint_names)}. (The generalized Acrobot of a robot with constrained "
+                          f"joints is checked along simulated motions by tests/test_embedding.py.)")
     rep = check_involutivity(robot, samples, seed)
     for line in rep.lines():
         typer.echo(line)

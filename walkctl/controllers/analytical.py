@@ -21,13 +21,31 @@ Conditions of the theorem, checked against the reference rather than assumed
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
+from pydantic import Field
 
 from ..exceptions import SingularityError
+from ..fields import Strict, quantity
 from ..linearization.acrobot_xi import AcrobotLinearization
 from ..robots.base import Array
+
+
+class AnalyticalConfig(Strict):
+    """Analytical design of Theorem 5.3.1 (section 5.3)."""
+
+    kind: Literal["analytical"] = "analytical"
+    gains: tuple[float, float, float, float] | None = Field(
+        None, description="normalized gains K~ = (K~1..K~4) of (5.18); null designs them from the reference: "
+                          "K~2..K~4 from normalized_poles, K~1 so that (5.20) holds with k1_margin. "
+                          "lambda^3 - K~4 lambda^2 - K~3 lambda - K~2 must be Hurwitz (NOTES.md item 5)")
+    theta: float = quantity(10.0, "1/s", "project choice for our robot (section 5.3 uses 20 for its own)",
+                            "amplifying parameter Theta", gt=0, le=1e4)
+    normalized_poles: tuple[float, float, float] = Field(
+        (-1.0, -2.0, -3.0), description="roots of the normalized chain polynomial; Theta scales them [1]")
+    k1_margin: float = quantity(1.5, "1", "project choice", "K~1/K~2 = k1_margin * M^1/M_2, so that (5.20) holds",
+                                gt=1, le=100)
 
 
 @dataclass(frozen=True)
@@ -117,8 +135,13 @@ class AnalyticalController:
         Amplifying parameter Theta [1/s].
     """
 
+    @classmethod
+    def from_config(cls, config: AnalyticalConfig, *, robot: Any, reference: Any, **_: Any) -> "AnalyticalController":
+        """The registry's entry point: the design on the generalized Acrobot ``robot`` for ``reference``."""
+        return cls(robot, reference, config.gains, config.theta, config.normalized_poles, config.k1_margin)
+
     def __init__(self, robot: Any, reference: Any, gains: tuple[float, float, float, float] | None, theta: float,
-                 normalized_poles: tuple[float, float, float] = (-1.0, -2.0, -3.0), k1_margin: float = 1.5):
+                 normalized_poles: tuple[float, float, float], k1_margin: float):
         self.robot = robot
         self.reference = reference
         self.gains = tuple(float(k) for k in gains) if gains is not None else design_gains(

@@ -25,20 +25,32 @@ Then (5.41): :math:`\\dot\\eta_5 = \\eta_6 + o(e)`, :math:`\\dot\\eta_6 = \\eta_
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
+from pydantic import Field
 
 from ..exceptions import SingularityError
+from ..fields import Strict
 from ..linearization.acrobot_xi import AcrobotLinearization
+from ..numerics.interpolation import UniformCubic
+from ..numerics.jets import Jet, cos, sin
 from ..robots.base import Array
 from ..trajectories.derivatives import state_jets
-from ..trajectories.interpolation import UniformCubic
-from ..trajectories.jets import Jet, cos, sin
 from .error_dynamics import mu_summary
 from .tilde_analytical import chain_gains
 
 _FACT = [1.0, 1.0, 2.0, 6.0, 24.0]
+
+
+class ApproximateAnalyticalConfig(Strict):
+    """Theorem 5.5.1 (section 5.5): eta5..eta8 and mu, the chain (5.41) stabilized by (5.42)."""
+
+    kind: Literal["approximate_analytical"] = "approximate_analytical"
+    poles: tuple[float, float, float, float] = Field(
+        (-8.0, -9.0, -10.0, -11.0), description="poles of the chain (5.43) [1/s]. Source: project choice, like "
+        "extended_analytical", json_schema_extra={"units": "1/s", "source": "project choice"})
+    samples: int = Field(201, ge=21, le=100001, description="grid points of the tabulated reference functions")
 
 
 def reference_psi_table(reference: Any, samples: int) -> tuple[Array, Array]:
@@ -63,6 +75,11 @@ class ApproximateAnalyticalController:
     samples : int
         Grid points of the tabulated reference functions.
     """
+
+    @classmethod
+    def from_config(cls, config: ApproximateAnalyticalConfig, *, robot: Any, reference: Any, **_: Any) -> "ApproximateAnalyticalController":
+        """The registry's entry point: the design on the generalized Acrobot ``robot`` for ``reference``."""
+        return cls(robot, reference, config.poles, config.samples)
 
     def __init__(self, robot: Any, reference: Any, poles: tuple[float, float, float, float], samples: int):
         self.robot = robot

@@ -19,18 +19,30 @@ grid and interpolated by cubic splines during the simulation, as in the thesis.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
+from pydantic import Field
 
 from ..exceptions import DesignError, SingularityError
+from ..fields import Strict
 from ..linearization.acrobot_xi import AcrobotLinearization
+from ..numerics.interpolation import UniformCubic
+from ..numerics.jets import Jet
 from ..robots.base import Array
 from ..trajectories.derivatives import mu_jets
-from ..trajectories.interpolation import UniformCubic
-from ..trajectories.jets import Jet
 from .error_dynamics import error_coordinates, mu_summary
 from .tilde_analytical import chain_gains
+
+
+class ExtendedAnalyticalConfig(Strict):
+    """Theorem 5.4.1 (section 5.4): time-varying transformation to a chain of integrators."""
+
+    kind: Literal["extended_analytical"] = "extended_analytical"
+    poles: tuple[float, float, float, float] = Field(
+        (-8.0, -9.0, -10.0, -11.0), description="closed-loop poles of (5.34) [1/s]. Source: project choice, about "
+        "the speed of the analytical design with Theta = 10", json_schema_extra={"units": "1/s", "source": "project choice"})
+    samples: int = Field(201, ge=21, le=100001, description="grid points of the tabulated gain K^(t) (5.35)")
 
 
 def transformation_at(reference: Any, t: float) -> tuple[Array, Array, float, Array]:
@@ -64,6 +76,11 @@ class ExtendedAnalyticalController:
     samples : int
         Grid points of the gain table on [0, t_max].
     """
+
+    @classmethod
+    def from_config(cls, config: ExtendedAnalyticalConfig, *, robot: Any, reference: Any, **_: Any) -> "ExtendedAnalyticalController":
+        """The registry's entry point: the design on the generalized Acrobot ``robot`` for ``reference``."""
+        return cls(robot, reference, config.poles, config.samples)
 
     def __init__(self, robot: Any, reference: Any, poles: tuple[float, float, float, float], samples: int):
         self.robot = robot

@@ -21,19 +21,40 @@ from __future__ import annotations
 import itertools
 import warnings
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
+from pydantic import Field
 
 from ..exceptions import DesignError, SingularityError
+from ..fields import Strict, quantity
 from ..linearization.acrobot_xi import AcrobotLinearization
 from ..robots.base import Array
 from .error_dynamics import B, controllability_measure, error_coordinates, error_matrix, mu_summary
 
 
+class LMIConfig(Strict):
+    """LMI design of section 5.2: quadratic stability over a polytope containing mu(t)."""
+
+    kind: Literal["lmi"] = "lmi"
+    polytope: Literal["box", "prism"] = Field("prism", description="box: 8 vertices from the bounds of mu "
+                                              "(Fig. 5.1a); prism: convex hull of the samples of mu (Fig. 5.1b)")
+    decay_rate: float = quantity(1.0, "1/s", "project choice (section 5.2 has none)",
+                                 "guaranteed decay rate lambda of the Lyapunov function", ge=0, le=100)
+    gain_bound: float | None = Field(None, gt=0, description="bound on ||K||; null minimises ||K||")
+    margin: float = quantity(1e-3, "1", "project choice", "epsilon replacing the strict inequalities (5.11)-(5.12)",
+                             gt=0, le=1)
+    solver: Literal["CLARABEL", "SCS"] = Field("CLARABEL", description="cvxpy SDP solver (both install from pip)")
+    gain: tuple[float, float, float, float] | None = Field(None, description="use this K instead of solving")
+
+
 def polytope_vertices(reference: Any, kind: str, samples: int = 201) -> Array:
     """Vertices (m, 3) of a polytope containing mu(t), t in [0, T]."""
-    mu = reference.mu(np.linspace(0.0, reference.period, samples))
+    return polytope_from_samples(reference.mu(np.linspace(0.0, reference.period, samples)), kind)
+
+
+def polytope_from_samples(mu: Array, kind: str) -> Array:
+    """Vertices (m, 3) of the ``box`` or ``prism`` polytope containing the samples ``mu`` (N, 3)."""
     if kind == "box":
         lo, hi = mu.min(axis=0), mu.max(axis=0)
         return np.array(list(itertools.product(*zip(lo, hi))))
@@ -133,8 +154,14 @@ class LMIController:
         Skip the design and use this gain.
     """
 
+    @classmethod
+    def from_config(cls, config: LMIConfig, *, robot: Any, reference: Any, **_: Any) -> "LMIController":
+        """The registry's entry point: the design on the generalized Acrobot ``robot`` for ``reference``."""
+        return cls(robot, reference, config.polytope, config.decay_rate, config.gain_bound, config.margin,
+                   config.solver, config.gain)
+
     def __init__(self, robot: Any, reference: Any, polytope: str, decay_rate: float, gain_bound: float | None,
-                 margin: float, solver: str, gain: tuple[float, float, float, float] | None = None):
+                 margin: float, solver: str, gain: tuple[float, float, float, float] | None):
         self.robot = robot
         self.reference = reference
         self.lin = AcrobotLinearization(robot)

@@ -2,18 +2,30 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
-from ..robots.base import Array, Robot
+from ..fields import Strict
+from ..robots.base import Array
+
+
+class PassiveConfig(Strict):
+    """Zero hip torque: a passive walker."""
+
+    kind: Literal["passive"] = "passive"
 
 
 class PassiveController:
     """Requests zero torque at every actuator."""
 
-    def __init__(self, robot: Robot, reference: Any = None):
-        self._zero = np.zeros(robot.n_inputs)
+    def __init__(self, n_inputs: int):
+        self._zero = np.zeros(n_inputs)
+
+    @classmethod
+    def from_config(cls, config: PassiveConfig, *, biped: Any, **_: Any) -> "PassiveController":
+        """The registry's entry point: zero torque at every actuator of the full ``biped``."""
+        return cls(biped.n_inputs)
 
     def torque(self, t: float, q: Array, qd: Array) -> Array:
         return self._zero.copy()

@@ -1,16 +1,40 @@
-"""Torque saturation plugins: ``none`` and ``clip`` (+/- tau_max)."""
+"""Torque saturation plugins: ``none`` and ``clip`` (+/- tau_max per actuator)."""
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Annotated, Any, Literal
 
 import numpy as np
+from pydantic import Field
 
+from ..exceptions import ConfigError
+from ..fields import Strict, quantity
 from ..robots.base import Array
+
+_Limit = Annotated[float, Field(gt=0, le=1e5)]
+
+
+class NoSaturationConfig(Strict):
+    """Applied torque = requested torque."""
+
+    kind: Literal["none"] = "none"
+
+
+class ClipSaturationConfig(Strict):
+    """Clip every actuator to +/- its limit."""
+
+    kind: Literal["clip"] = "clip"
+    tau_max: _Limit | dict[str, _Limit] = quantity(
+        10.0, "N m", "sections 5.2-5.3 use +/-10 N m", "torque limit +/- tau_max: one for every actuator, or a "
+        "mapping by joint name (actuators left out are unlimited)")
 
 
 class NoSaturation:
     """Applied torque = requested torque."""
+
+    @classmethod
+    def from_config(cls, config: NoSaturationConfig, **_: Any) -> "NoSaturation":
+        return cls()
 
     def apply(self, tau: Array) -> Array:
         return tau
@@ -20,15 +44,30 @@ class NoSaturation:
 
 
 class ClipSaturation:
-    """Symmetric clipping of every actuator to [-tau_max, tau_max] [N m]."""
+    """Symmetric clipping of each actuator to [-tau_max_i, tau_max_i] [N m]."""
 
-    def __init__(self, tau_max: float):
-        if not tau_max > 0:
+    @classmethod
+    def from_config(cls, config: ClipSaturationConfig, *, biped: Any = None, **_: Any) -> "ClipSaturation":
+        """The registry's entry point; a mapping by joint name needs the ``biped`` to order the actuators."""
+        if not isinstance(config.tau_max, dict):
+            return cls(config.tau_max)
+        names = [biped.joint_names[j] for j in biped.actuated]
+        unknown = sorted(set(config.tau_max) - set(names))
+        if unknown:
+            raise ConfigError(f"saturation.tau_max names {', '.join(unknown)}, which no motor drives; the actuated "
+                              f"joints are {', '.join(names)}.")
+        return cls(np.array([config.tau_max.get(n, np.inf) for n in names]), names)
+
+    def __init__(self, tau_max: float | Array, joints: list[str] | None = None):
+        limits = np.asarray(tau_max, dtype=float)
+        if not np.all(limits > 0):
             raise ValueError(f"tau_max must be positive, got {tau_max}")
-        self.tau_max = float(tau_max)
+        self.tau_max: float | Array = float(limits) if limits.ndim == 0 else limits
+        self.joints = joints
 
     def apply(self, tau: Array) -> Array:
         return np.clip(tau, -self.tau_max, self.tau_max)
 
     def describe(self) -> dict[str, Any]:
-        return {"kind": "clip", "tau_max": self.tau_max}
+        limit = self.tau_max if isinstance(self.tau_max, float) else dict(zip(self.joints or [], self.tau_max.tolist()))
+        return {"kind": "clip", "tau_max": limit}

@@ -20,15 +20,28 @@ perturbation :math:`|\\tilde\\mu_1| \\le M_1`.  The theorem needs
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
+from pydantic import Field
 
 from ..exceptions import DesignError, SingularityError
+from ..fields import Strict, quantity
 from ..linearization.acrobot_xi import AcrobotLinearization
+from ..numerics.interpolation import UniformCubic
 from ..robots.base import Array
-from ..trajectories.interpolation import UniformCubic
 from .error_dynamics import error_coordinates, mu_summary
+
+
+class TildeAnalyticalConfig(Strict):
+    """Theorem 5.6.1 (section 5.6): e~1 = (e1 - mu3 e2)/mu_bar2 and a pole-placed chain."""
+
+    kind: Literal["tilde_analytical"] = "tilde_analytical"
+    rate_factor: float = quantity(3.0, "1", "project choice", "poles at -max(min_rate, rate_factor * M1), M1 the "
+                                  "bound of |mu~1| (5.58) over the reference", gt=0, le=1000)
+    min_rate: float = quantity(8.0, "1/s", "project choice", "slowest allowed closed-loop rate", gt=0, le=1e4)
+    poles: tuple[float, float, float, float] | None = Field(None, description="explicit closed-loop poles [1/s]")
+    gains: tuple[float, float, float, float] | None = Field(None, description="explicit K, overrides the poles")
 
 
 def chain_gains(poles: Array) -> Array:
@@ -82,9 +95,13 @@ class TildeAnalyticalController:
         Use this K instead of placing poles.
     """
 
+    @classmethod
+    def from_config(cls, config: TildeAnalyticalConfig, *, robot: Any, reference: Any, **_: Any) -> "TildeAnalyticalController":
+        """The registry's entry point: the design on the generalized Acrobot ``robot`` for ``reference``."""
+        return cls(robot, reference, config.rate_factor, config.min_rate, config.poles, config.gains)
+
     def __init__(self, robot: Any, reference: Any, rate_factor: float, min_rate: float,
-                 poles: tuple[float, float, float, float] | None = None,
-                 gains: tuple[float, float, float, float] | None = None):
+                 poles: tuple[float, float, float, float] | None, gains: tuple[float, float, float, float] | None):
         self.robot = robot
         self.reference = reference
         self.lin = AcrobotLinearization(robot)

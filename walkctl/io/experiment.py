@@ -23,8 +23,8 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 from .. import registry
-from ..config import SECTIONS, experiment_model
 from ..exceptions import ConfigError, PluginNotFoundError
+from .schema import SECTIONS, experiment_model
 
 BLOCK_DIRS = {"robot": "robots", "trajectory": "trajectories", "controller": "controllers",
               "observer": "observers", "saturation": "saturation"}
@@ -134,19 +134,33 @@ def _parse_override(text: str) -> tuple[list[str], Any]:
 
 
 def _set_path(data: dict[str, Any], keys: list[str], value: Any, text: str) -> None:
-    node = data
+    """Set ``data[k1][k2]... = value``; a list of named mappings (the segments of a robot table) is entered by name."""
+    node: Any = data
     for k in keys[:-1]:
+        if isinstance(node, list):
+            named = [e for e in node if isinstance(e, dict) and e.get("name") == k]
+            if not named:
+                names = [str(e.get("name")) for e in node if isinstance(e, dict)]
+                raise ConfigError(f"--set {text}: no entry named {k!r}; accepted: {', '.join(names) or 'none'}."[:600])
+            node = named[0]
+            continue
         nxt = node.get(k)
         if nxt is None:
             nxt = node[k] = {}
-        if not isinstance(nxt, dict):
-            raise ConfigError(f"--set {text}: '{k}' is not a section with fields (it is {nxt!r}).")
+        if not isinstance(nxt, (dict, list)):
+            raise ConfigError(f"--set {text}: '{k}' is not a section with fields (it is {nxt!r})."[:600])
         node = nxt
+    if isinstance(node, list):
+        raise ConfigError(f"--set {text}: '{keys[-1]}' must name a field of an entry, e.g. segments.<name>.mass.")
     node[keys[-1]] = value
 
 
-def load_experiment(path: str | os.PathLike[str], overrides: list[str] | tuple[str, ...] = ()) -> LoadedExperiment:
-    """Read, resolve and validate an experiment file.
+def load_experiment(path: str | os.PathLike[str] | dict[str, Any], overrides: list[str] | tuple[str, ...] = (),
+                    *, source: str | os.PathLike[str] | None = None) -> LoadedExperiment:
+    """Read, resolve and validate an experiment file, or an experiment given as a mapping.
+
+    A mapping may use block names (``robot: acrobot``) like a file; they are
+    looked up from ``source`` (default: the working directory).
 
     Raises
     ------
@@ -154,13 +168,17 @@ def load_experiment(path: str | os.PathLike[str], overrides: list[str] | tuple[s
         On a YAML error, an unknown block or plugin, an unknown or missing
         field, or a value out of bounds, from the file or from ``overrides``.
     """
-    source = Path(path)
-    raw = _read_yaml(source, "the experiment file")
+    if isinstance(path, dict):
+        raw: Any = path
+        source = Path(source) if source is not None else Path.cwd() / "<experiment>"
+    else:
+        source = Path(path)
+        raw = _read_yaml(source, "the experiment file")
     if not isinstance(raw, dict):
         raise ConfigError(f"{source}: an experiment must be a mapping with the sections "
                           f"{', '.join(SECTIONS)}, simulation and output; got {type(raw).__name__}.")
     data = copy.deepcopy(raw)
-    data.setdefault("name", source.stem)
+    data.setdefault("name", "experiment" if isinstance(path, dict) else source.stem)
     parsed = [(_parse_override(o), o) for o in overrides]
     for (keys, value), _ in parsed:
         if len(keys) == 1 and keys[0] in SECTIONS:
@@ -259,3 +277,29 @@ def _format_validation(exc: ValidationError, source: Path, overrides: tuple[str,
         origin = _origin(source, overrides, [str(x) for x in shown])
         parts.append(f"{origin}: field '{dotted}': {err['msg']}{got}; accepted: {_accepted(err, loc)}.")
     return " ".join(parts)
+
+
+def load_robot_section(name_or_path: str) -> Any:
+    """A robot built from a block name (``configs/robots/<name>.yaml``), a robot YAML file, or an experiment file.
+
+    Raises
+    ------
+    ConfigError
+        For an unknown block or an invalid table.
+    """
+    path = Path(name_or_path)
+    if path.suffix in (".yaml", ".yml") and path.is_file():
+        data = _read_yaml(path, "the robot or experiment file")
+        if isinstance(data, dict) and "robot" in data:
+            loaded = load_experiment(path)
+            section = loaded.config.robot
+            return registry.make("robot", section.kind, **section.model_dump(exclude={"kind"}))
+        if not isinstance(data, dict):
+            raise ConfigError(f"{path}: a robot file must be a mapping with kind: and its fields.")
+        value, _ = _resolve_section("robot", data, path, str(path))
+    else:
+        value, _ = _resolve_section("robot", str(name_or_path), Path.cwd() / "robot.yaml", f"robot {name_or_path!r}")
+    kind = value.pop("kind", None)
+    if kind is None:
+        raise ConfigError(f"robot {name_or_path!r}: the robot section has no kind:.")
+    return registry.make("robot", str(kind), **value)

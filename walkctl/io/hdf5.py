@@ -1,14 +1,6 @@
-"""HDF5 result files, written atomically (temporary file, then rename).
+"""HDF5 plumbing: atomic writes (temporary file, flushed, then renamed), groups, provenance.
 
-Layout (see ``docs/result-format.md``)::
-
-    /                      attrs: walkctl_version, config (resolved YAML), overrides (JSON),
-                                  git_revision, created, status, message, package_versions (JSON),
-                                  specs (JSON: the registry spec of every plugin used)
-    /reference/            t, q, qd, xi, w, tau, mu ; attrs: the tuned design (JSON in 'design')
-    /simulation/           t, q, qd, tau, tau_requested, step, t_step
-    /simulation/impacts/   t, q_minus, qd_minus, q_plus, qd_plus
-    /analysis/             attrs: controller description (JSON), derived numbers
+What the files hold is defined in :mod:`walkctl.io.results`.
 """
 
 from __future__ import annotations
@@ -26,9 +18,8 @@ from typing import Any, Iterator
 import h5py
 import numpy as np
 
-from ..exceptions import ResultFileError
-
-_PACKAGES = ("walkctl", "numpy", "scipy", "pydantic", "h5py", "control", "cvxpy", "matplotlib", "typer", "pyyaml")
+_PACKAGES = ("walkctl", "numpy", "scipy", "sympy", "numba", "pydantic", "h5py", "control", "cvxpy", "matplotlib",
+             "typer", "pyyaml")
 
 
 def package_versions() -> dict[str, str]:
@@ -106,37 +97,3 @@ def write_group(parent: h5py.Group, name: str, arrays: dict[str, Any], attrs: di
     for key, value in (attrs or {}).items():
         g.attrs[key] = value if isinstance(value, (str, int, float, bool, np.number)) else json.dumps(value)
     return g
-
-
-def reference_arrays(reference: Any, n: int = 701) -> dict[str, Any]:
-    """The sampled reference over [0, T] as stored in ``/reference``."""
-    t = np.linspace(0.0, reference.period, n)
-    full = reference.full_state(t)  # the 4-link's knees follow their constraints
-    dof = full.shape[-1] // 2
-    return {"t": t, "q": full[:, :dof], "qd": full[:, dof:], "xi": reference.xi(t), "w": reference.w(t),
-            "tau": reference.tau(t), "mu": reference.mu(t)}
-
-
-def read_attrs(path: str | os.PathLike[str]) -> dict[str, Any]:
-    try:
-        with h5py.File(path, "r") as f:
-            return {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f.attrs.items()}
-    except (OSError, KeyError) as exc:
-        raise ResultFileError(f"cannot read {path}: {exc}") from exc
-
-
-def read_group(path: str | os.PathLike[str], name: str) -> dict[str, Any]:
-    """All datasets of one group as arrays, plus its attributes under ``'attrs'``."""
-    try:
-        with h5py.File(path, "r") as f:
-            if name not in f:
-                raise ResultFileError(f"{path} has no group /{name}")
-            g = f[name]
-            out: dict[str, Any] = {k: g[k][()] for k in g if isinstance(g[k], h5py.Dataset)}
-            out["attrs"] = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in g.attrs.items()}
-            for k in g:
-                if isinstance(g[k], h5py.Group):
-                    out[k] = {kk: g[k][kk][()] for kk in g[k]}
-            return out
-    except OSError as exc:
-        raise ResultFileError(f"cannot read {path}: {exc}") from exc

@@ -25,16 +25,17 @@ q only.
 
 from __future__ import annotations
 
-from typing import Any
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..exceptions import SingularityError
-from ..robots.acrobot import g_scale, mu_factor_terms, xi_alpha_beta_terms  # noqa: F401  (re-exported)
-from ..robots.base import Array
+from ..robots.base import Array, GeneralizedAcrobot
 
 #: relative size of det(Phi_2) below which the transformation counts as singular
 SINGULAR_TOLERANCE = 1e-6
+#: the simulation and the reference integration stop this far (relative) from the singular set
+SINGULAR_MARGIN = 10 * SINGULAR_TOLERANCE
 
 
 class AcrobotLinearization:
@@ -42,14 +43,12 @@ class AcrobotLinearization:
 
     Parameters
     ----------
-    robot : generalized Acrobot
-        The :class:`~walkctl.robots.acrobot.Acrobot`, or the Acrobot embedded in
-        the 4-link (:class:`~walkctl.linearization.embedding.EmbeddedAcrobot`,
-        (3.40) and (3.48)); anything with ``gamma``, ``xi_alpha_beta_terms``,
-        ``phi_terms``, ``mu_factor_terms`` and ``singularity_scale``.
+    robot : GeneralizedAcrobot
+        The generalized Acrobot of a biped
+        (:class:`~walkctl.linearization.embedding.EmbeddedAcrobot`, (3.40) and (3.48)).
     """
 
-    def __init__(self, robot: Any):
+    def __init__(self, robot: GeneralizedAcrobot):
         self.robot = robot
         self._terms = robot.xi_alpha_beta_terms
         self.gamma = robot.gamma
@@ -148,3 +147,14 @@ class AcrobotLinearization:
         return self.robot.mu_factor_terms(q[0], q[1])
 
 
+@dataclass(frozen=True)
+class NearSingularEvent:
+    """solve_ivp event: the state within ``margin`` (relative det(Phi_2)) of the singular set; terminal."""
+
+    linearization: AcrobotLinearization
+    margin: float = SINGULAR_MARGIN
+    terminal: bool = True
+    direction: float = 0.0
+
+    def __call__(self, t: float, x: Array) -> float:
+        return abs(self.linearization.singularity_measure(x[:2])) - self.margin

@@ -24,8 +24,10 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
-from ..robots.acrobot import Acrobot
+from ..robots.acrobot import AcrobotParameters
+from ..robots.base import Robot
 from .acrobot_xi import AcrobotLinearization
+from .embedding import EmbeddedAcrobot
 
 
 @dataclass(frozen=True)
@@ -63,9 +65,10 @@ class InvolutivityReport:
         ]
 
 
-def _fields(robot: Acrobot):
-    t1, t2, t3, t4, t5 = robot.theta
-    g0 = robot.params.g
+def _fields(robot: Robot):
+    params = AcrobotParameters.from_robot(robot)
+    t1, t2, t3, t4, t5 = params.thetas
+    g0 = params.g
     x1, x2, x3, x4 = x = sp.symbols("x1:5")
     c2 = sp.cos(x3)
     D = sp.Matrix([[t1 + t2 + 2 * t3 * c2, t2 + t3 * c2], [t2 + t3 * c2, t2]])
@@ -91,11 +94,18 @@ def _fields(robot: Acrobot):
     return sp.lambdify(x, exprs, "numpy")
 
 
-def check_involutivity(robot: Acrobot, samples: int = 20, seed: int = 0) -> InvolutivityReport:
-    """Evaluate the brackets at ``samples`` random states near the walking posture."""
+def check_involutivity(robot: Robot, samples: int = 20, seed: int = 0) -> InvolutivityReport:
+    """Evaluate the brackets at ``samples`` random states near the walking posture of a two-joint biped.
+
+    f and g are built from the closed forms (2.20)-(2.22) with the table's numbers
+    (:class:`~walkctl.robots.acrobot.AcrobotParameters`); alpha from the generated model.
+    """
+    from ..robots.postures import symmetric_posture
+
     fn = _fields(robot)
-    lin = AcrobotLinearization(robot)
-    t1, t2, t3 = robot.theta[:3]
+    step = 0.5 * robot.leg_length
+    lin = AcrobotLinearization(EmbeddedAcrobot(robot, (), symmetric_posture(robot, step), step))
+    t1, t2, t3 = AcrobotParameters.from_robot(robot).thetas[:3]
     rng = np.random.default_rng(seed)
     worst = dict(sv=np.inf, r1=0.0, c38=0.0, r2=0.0, lg=0.0, lglf=0.0, alpha=0.0)
     for _ in range(samples):

@@ -22,21 +22,43 @@ The estimate returned to the controller is :math:`\\hat q_1` from :math:`\\hat\\
 :math:`\\hat{\\dot q}_2` from :math:`\\Phi_2(\\hat q)^{-1}(\\hat\\eta_2, \\hat\\eta_4)` (dividing by
 :math:`d_{12}` alone fails where :math:`d_{12} = 0`, which a swinging leg reaches).
 
-For the 4-link (6.1.3) the observer runs on the embedded Acrobot: the knee
-angles and all actuated rates are measured too, so only q1 is estimated, and
-the hip input is the embedded one, :math:`u = \\tau_2 + \\phi_3'\\tau_3 + \\phi_4'\\tau_4`.
+On a biped with constrained joints (the 4-link of 6.1.3, a 5-link) the
+observer runs on the generalized Acrobot: the constrained joints' angles and
+every rate are measured too, so only q1 is estimated, and the hip input is the
+embedded one, :math:`u = \\tau_2 + \\sum_k \\phi_k'\\tau_k`.
 """
 
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
+from pydantic import Field
 
+from ..fields import Strict, quantity
 from ..linearization.acrobot_xi import AcrobotLinearization
 from ..robots.base import Array
-from .sensors import Encoder, RateSensor, Sensor
+from .sensors import Encoder, RateSensor, Sensor, SensorConfig, build_sensors
+
+
+class HighGainObserverConfig(Strict):
+    """High-gain observer of sections 6.1.2-6.1.3: measures q2 and qd1 (and the 4-link's actuated joints)."""
+
+    kind: Literal["high_gain"] = "high_gain"
+    theta: float = quantity(20.0, "1/s", "section 6.1.2 (Theta = 20)", "amplifying parameter Theta of (6.25)",
+                            gt=0, le=1e4)
+    normalized_poles: tuple[float, float, float, float] = Field(
+        (-1.0, -1.5, -2.0, -2.5), description="roots of the error polynomial for Theta = 1, placed by L~ [1]")
+    gains: tuple[float, float, float, float] | None = Field(
+        None, description="L~ given explicitly instead of placed (the thesis prints -1e4 (0.0046, 0.0791, 0.6026, "
+                          "1.7160))")
+    initial_error: float = quantity(0.2, "1", "section 6.1.2 (about 20 %)", "relative error of the initial "
+                                    "estimates of eta2..eta4", ge=-2, le=2)
+    sensors: dict[str, SensorConfig] = Field(
+        default_factory=dict, description="sensor models by measured signal (ideal by default): q_<hip>, "
+        "qd_<pivot> and, on a robot with constrained joints, their angles and every other rate (the 0.1.0 names "
+        "q2, qd1, q3, ... still work)")
 
 
 def high_gain_design(normalized_poles: tuple[float, ...], m: float) -> Array:
@@ -46,55 +68,65 @@ def high_gain_design(normalized_poles: tuple[float, ...], m: float) -> Array:
 
 
 class HighGainObserver:
-    """Estimates eta = (gamma(q2), xi2, xi3, xi4), hence q1 (and qd2 on the Acrobot).
+    """Estimates eta = (gamma(q2), xi2, xi3, xi4), hence q1 (and qd2 on a two-joint biped).
 
     Parameters
     ----------
-    robot : Acrobot or FourLink
-        The plant model (impact map).
+    robot : Robot
+        The biped (its impact map).
+    model : GeneralizedAcrobot
+        Its generalized Acrobot.
     theta : float
         Amplifying parameter Theta of (6.25) [1/s].
-    normalized_poles : 4 floats
-        Roots placed by L~ (Theta = 1) [1]; ignored when ``gains`` is given.
-    gains : 4 floats, optional
-        L~ given explicitly (the thesis uses -1e4 (0.0046, 0.0791, 0.6026, 1.7160)).
+    gains_normalized : ndarray, shape (4,)
+        L~ (for Theta = 1).
     initial_error : float
         Relative error of the initial estimates of eta2..eta4.
     sensors : dict
-        ``q2`` and ``qd1``; for the 4-link also ``q3``, ``q4``, ``qd2``, ``qd3``, ``qd4``.
-    model, reference :
-        The generalized Acrobot the gait lives on (the embedded one for the 4-link) and the reference,
-        whose mean 1/d11 enters the design.
+        Built sensors by canonical signal name (:func:`measured_signals`).
+    mean_inv_d11 : float
+        The mean of 1/d11 over the reference, which enters the design.
     """
 
     n_states = 4
 
-    def __init__(self, robot: Any, theta: float, normalized_poles: tuple[float, float, float, float] = (-1.0, -1.5, -2.0, -2.5),
-                 gains: tuple[float, float, float, float] | None = None, initial_error: float = 0.2,
-                 sensors: dict[str, Sensor] | None = None, model: Any = None, reference: Any = None):
+    @classmethod
+    def from_config(cls, config: HighGainObserverConfig, *, robot: Any, model: Any, reference: Any = None,
+                    **_: Any) -> "HighGainObserver":
+        """The registry's entry point: L~ placed by pole placement unless given (6.24)-(6.25)."""
+        if reference is not None:
+            t = np.linspace(0.0, reference.period, 101)
+            mean_inv_d11 = float(np.mean(reference.mu(t)[:, 1]))
+        else:
+            mean_inv_d11 = 1.0 / model.phi_terms(0.0, math.pi)[0]
+        designed = config.gains is None
+        gains = (high_gain_design(config.normalized_poles, mean_inv_d11) if designed
+                 else np.asarray(config.gains, dtype=float))
+        defaults = {name: (RateSensor if name.startswith("qd_") else Encoder).ideal(robot.joint_names.index(
+            name.split("_", 1)[1])) for name in measured_signals(robot, model)}
+        sensors = build_sensors(robot, config.sensors, defaults, "observer")
+        obs = cls(robot, model, config.theta, gains, config.initial_error, sensors, mean_inv_d11)
+        obs.normalized_poles = tuple(float(p) for p in config.normalized_poles)
+        obs.designed = designed
+        return obs
+
+    def __init__(self, robot: Any, model: Any, theta: float, gains_normalized: Array, initial_error: float,
+                 sensors: dict[str, Sensor], mean_inv_d11: float):
         self.robot = robot
-        self.model = model if model is not None else robot
+        self.model = model
         self.lin = AcrobotLinearization(self.model)
         self.theta = float(theta)
         self.initial_error = float(initial_error)
-        self.four_link = robot.n_dof == 4
-        if reference is not None:
-            t = np.linspace(0.0, reference.period, 101)
-            self.mean_inv_d11 = float(np.mean(reference.mu(t)[:, 1]))
-        else:
-            self.mean_inv_d11 = 1.0 / self.model.phi_terms(0.0, math.pi)[0]
-        self.normalized_poles = tuple(float(p) for p in normalized_poles)
-        self.gains_normalized = (np.asarray(gains, dtype=float) if gains is not None
-                                 else high_gain_design(self.normalized_poles, self.mean_inv_d11))
-        self.designed = gains is None
+        self.constrained = bool(model.constrained_joints)
+        self.mean_inv_d11 = float(mean_inv_d11)
+        self.normalized_poles: tuple[float, ...] = ()
+        self.designed = False
+        self.gains_normalized = np.asarray(gains_normalized, dtype=float)
         self.L = self.gains_normalized * self.theta ** np.arange(1, 5)
-        names = ["q2", "qd1"] + (["q3", "q4", "qd2", "qd3", "qd4"] if self.four_link else [])
-        sensors = dict(sensors or {})
-        defaults = {"q2": Encoder(joint=1), "q3": Encoder(joint=2), "q4": Encoder(joint=3), "qd1": RateSensor(joint=0),
-                    "qd2": RateSensor(joint=1), "qd3": RateSensor(joint=2), "qd4": RateSensor(joint=3)}
-        self.sensors = {n: sensors.pop(n, None) or defaults[n] for n in names}
-        if sensors:
-            raise ValueError(f"high_gain observer: unknown sensors {sorted(sensors)}; it uses {', '.join(names)}")
+        self.sensors = dict(sensors)
+        names = measured_signals(robot, model)
+        self._angle = [self.sensors[n] for n in names if n.startswith("q_")]  # hip, then constrained joints
+        self._rate = [self.sensors[n] for n in names if n.startswith("qd_")]  # pivot, then hip, constrained
         rates = [s.sample_rate for s in self.sensors.values() if s.sample_rate]
         self.sample_period = 1.0 / max(rates) if rates else None
 
@@ -109,9 +141,6 @@ class HighGainObserver:
         for s in self.sensors.values():
             s.latch(t_global, q, qd)
 
-    def _read(self, name: str, q: Array, qd: Array) -> float:
-        return self.sensors[name].read(q, qd)
-
     def _q1_from_s(self, s: float, q2: float) -> float:
         """q1 with s(q1, q2) = s: s = a sin q1 + b cos q1 at fixed q2."""
         b = self.model.xi_alpha_beta_terms(0.0, q2, 0.0, 0.0)[1]
@@ -120,12 +149,12 @@ class HighGainObserver:
         return math.asin(max(-1.0, min(1.0, s / r))) - phase
 
     def _estimate(self, q: Array, qd: Array, z: Array) -> tuple[Array, Array]:
-        q2, qd1 = self._read("q2", q, qd), self._read("qd1", q, qd)
+        angles = [s.read(q, qd) for s in self._angle]
+        rates = [s.read(q, qd) for s in self._rate]
+        q2, qd1 = angles[0], rates[0]
         q1 = self._q1_from_s(float(z[2]), q2)
-        if self.four_link:
-            qh = np.array([q1, q2, self._read("q3", q, qd), self._read("q4", q, qd)])
-            qdh = np.array([qd1, self._read("qd2", q, qd), self._read("qd3", q, qd), self._read("qd4", q, qd)])
-            return qh, qdh
+        if self.constrained:
+            return np.array([q1, *angles]), np.array(rates)
         # qd2 from both estimated rates: Phi_2 is regular off the singular set, d12 alone is not
         qd = np.linalg.solve(self.lin.phi2((q1, q2)), np.array([float(z[1]), float(z[3])]))
         return np.array([q1, q2]), np.array([qd1, qd[1]])
@@ -149,11 +178,10 @@ class HighGainObserver:
         qh, qdh = self._estimate(q, qd, z)
         q2m, qd1m = float(qh[1]), float(qdh[0])
         _, _, _, _, alpha, beta, d11 = self.lin._xi_alpha_beta(qh[0], q2m, qdh[0], qdh[1])
-        if self.four_link:
-            _, df3, _, _, df4, _ = self.model.knees(q2m)
-            u = float(tau[0]) + df3 * float(tau[1]) + df4 * float(tau[2])
-        else:
-            u = float(tau[0])
+        u = float(tau[0])
+        if self.constrained:
+            slopes = self.model.constraint_values(q2m)[1::3]
+            u += sum(s * float(t) for s, t in zip(slopes, tau[1:]))
         r = self.model.gamma(q2m) - float(z[0])  # eta1 - eta1_hat
         L = self.L
         return np.array([-L[0] * r + z[1] / d11 - qd1m, -L[1] * r + z[2], -L[2] * r + z[3],
@@ -173,3 +201,13 @@ class HighGainObserver:
                 "gains_normalized": self.gains_normalized.tolist(), "designed": self.designed,
                 "L": self.L.tolist(), "mean_inv_d11": self.mean_inv_d11, "initial_error": self.initial_error,
                 "sensors": {k: s.describe() for k, s in self.sensors.items()}}
+
+
+def measured_signals(robot: Any, model: Any) -> list[str]:
+    """What the high-gain observer measures: q_<hip> and qd_<pivot>; with constrained joints also their angles,
+    qd_<hip> and their rates (6.1.3)."""
+    names = robot.joint_names
+    extra = list(model.constrained_joints)
+    if not extra:
+        return [f"q_{names[1]}", f"qd_{names[0]}"]
+    return [f"q_{names[1]}", *(f"q_{j}" for j in extra), f"qd_{names[0]}", f"qd_{names[1]}", *(f"qd_{j}" for j in extra)]

@@ -2,11 +2,18 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
+from ..fields import Strict
 from ..robots.base import Array
+
+
+class NoObserverConfig(Strict):
+    """The controller sees the true state."""
+
+    kind: Literal["none"] = "none"
 
 
 class NoObserver:
@@ -15,8 +22,9 @@ class NoObserver:
     n_states = 0
     sample_period = None
 
-    def __init__(self, robot: Any = None, model: Any = None, reference: Any = None):
-        pass
+    @classmethod
+    def from_config(cls, config: NoObserverConfig, **_: Any) -> "NoObserver":
+        return cls()
 
     def initial_state(self, t: float, q: Array, qd: Array) -> Array:
         return np.zeros(0)

@@ -16,13 +16,30 @@ impact the estimated state (measured q, estimated qd) goes through the impact ma
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
+from pydantic import Field
 
+from ..exceptions import ConfigError
+from ..fields import Strict, quantity
 from ..linearization.acrobot_xi import AcrobotLinearization
 from ..robots.base import Array
-from .sensors import Encoder, LaserTriangulation, Sensor
+from .sensors import Encoder, LaserTriangulation, Sensor, SensorConfig, build_sensors
+
+
+class ReducedObserverConfig(Strict):
+    """Reduced observer of section 6.1.1: measures q1 (laser) and q2 (encoder), estimates xi2, xi4."""
+
+    kind: Literal["reduced"] = "reduced"
+    k2: float = quantity(10.0, "kg m^2/s", "section 6.1.1 (k2 = 10)", "gain of the xi2 estimate; e2 decays at "
+                         "k2/d11", gt=0, le=1e5)
+    k4: float = quantity(10.0, "1/s", "section 6.1.1 (k4 = 10)", "gain of the xi4 estimate", gt=0, le=1e5)
+    initial_error: float = quantity(0.5, "1", "section 6.1.1 (about 50 %)", "relative error of the initial "
+                                    "estimates of xi2 and xi4", ge=-2, le=2)
+    sensors: dict[str, SensorConfig] = Field(
+        default_factory=dict, description="sensor models by measured signal, q_<joint> (q_pivot, q_hip; the 0.1.0 "
+        "names q1, q2 still work); q_pivot defaults to an ideal laser_triangulation, q_hip to an ideal encoder")
 
 
 class ReducedObserver:
@@ -30,38 +47,47 @@ class ReducedObserver:
 
     Parameters
     ----------
-    robot : Acrobot
-        The model (and plant kinematics for the impact).
+    robot : Robot
+        The biped (its impact map), a two-joint one.
+    model : GeneralizedAcrobot
+        Its generalized Acrobot (the robot itself, without constraints).
     k2, k4 : float
         Observer gains [kg m^2 / s and 1/s]; e2 decays at the rate k2 / d11(q2).
     initial_error : float
         Relative error of the initial estimates of xi2 and xi4.
     sensors : dict
-        ``q1`` and ``q2`` sensors (built :class:`~.sensors.Sensor` objects).
+        Built :class:`~.sensors.Sensor` objects for ``q_<pivot>`` and ``q_<hip>``.
     """
 
     n_states = 2
 
-    def __init__(self, robot: Any, k2: float, k4: float, initial_error: float = 0.5,
-                 sensors: dict[str, Sensor] | None = None, model: Any = None, reference: Any = None):
+    @classmethod
+    def from_config(cls, config: ReducedObserverConfig, *, robot: Any, model: Any, **_: Any) -> "ReducedObserver":
+        """The registry's entry point: observe ``robot`` through its generalized Acrobot ``model``."""
+        if model.constrained_joints:
+            raise ConfigError(f"observer 'reduced': section 6.1.1 estimates xi2 and xi4 of a two-joint biped; this "
+                              f"robot also has {', '.join(model.constrained_joints)}. Use observer: high_gain.")
+        pivot, hip = robot.joint_names[:2]
+        defaults: dict[str, Sensor] = {f"q_{pivot}": LaserTriangulation.ideal(robot.leg_length),
+                                       f"q_{hip}": Encoder.ideal(1)}
+        sensors = build_sensors(robot, config.sensors, defaults, "observer")
+        return cls(robot, model, config.k2, config.k4, config.initial_error, sensors)
+
+    def __init__(self, robot: Any, model: Any, k2: float, k4: float, initial_error: float,
+                 sensors: dict[str, Sensor]):
         self.robot = robot
-        self.model = model if model is not None else robot
-        if self.model is not robot or robot.n_dof != 2:
-            raise ValueError("the reduced observer of section 6.1.1 is for the Acrobot; use high_gain for the 4-link")
+        self.model = model
         self.lin = AcrobotLinearization(self.model)
         self.k2, self.k4 = float(k2), float(k4)
         self.initial_error = float(initial_error)
-        sensors = dict(sensors or {})
-        self.sensors = {"q1": sensors.pop("q1", None) or LaserTriangulation(leg_length=robot.leg_length),
-                        "q2": sensors.pop("q2", None) or Encoder(joint=1)}
-        if sensors:
-            raise ValueError(f"reduced observer: unknown sensors {sorted(sensors)}; it uses q1 and q2")
+        self.sensors = dict(sensors)
+        self._q1, self._q2 = (self.sensors[f"q_{name}"] for name in robot.joint_names[:2])
         rates = [s.sample_rate for s in self.sensors.values() if s.sample_rate]
         self.sample_period = 1.0 / max(rates) if rates else None
 
     # ------------------------------------------------------------ helpers
     def measured_q(self, q: Array, qd: Array) -> Array:
-        return np.array([self.sensors["q1"].read(q, qd), self.sensors["q2"].read(q, qd)])
+        return np.array([self._q1.read(q, qd), self._q2.read(q, qd)])
 
     def _xi_hat(self, qm: Array, z: Array) -> tuple[float, float, float, float]:
         x1, _, x3, _ = self.lin._xi(qm[0], qm[1], 0.0, 0.0)

@@ -1,6 +1,6 @@
 """Sensor models for the observers of Chapter 6 (registered under the kind ``sensor``).
 
-* ``encoder`` measures an actuated joint angle (q2, and the 4-link knees);
+* ``encoder`` measures a joint angle (the hip q2, knees, a torso);
 * ``gyroscope`` measures the stance-leg rate qd1;
 * ``laser_triangulation`` measures the distance l1 along a laser beam mounted on
   the stance leg at the angle alpha to it, (6.5)-(6.8), and returns q1 by the
@@ -17,14 +17,84 @@ every sample instant (:meth:`Sensor.latch`).
 from __future__ import annotations
 
 import math
-from typing import Any
+import warnings
+from typing import Annotated, Any, Literal, Union
 
 import numpy as np
+from pydantic import Field, model_validator
 
 from ..exceptions import ConfigError
+from ..fields import Strict, quantity
 from ..robots.base import Array
 
 _NOISE_BLOCK = 4096
+
+
+class SensorModelConfig(Strict):
+    """Bias, noise and sample-and-hold of one sensor; the defaults are an ideal, continuous sensor."""
+
+    bias: float = quantity(0.0, "sensor units (rad, rad/s, or m for the laser)", "project choice",
+                           "constant offset added to the output", ge=-10, le=10)
+    noise_std: float = quantity(0.0, "sensor units", "project choice", "standard deviation of the Gaussian noise "
+                                "drawn once per sample (needs sample_rate)", ge=0, le=10)
+    sample_rate: float | None = quantity(None, "Hz", "project choice", "sample-and-hold rate; null is continuous",
+                                         gt=0, le=1e6)
+    seed: int = Field(0, ge=0, description="seed of the noise; the noise of sample k depends only on (seed, k)")
+
+    @model_validator(mode="after")
+    def _noise_needs_rate(self) -> "SensorModelConfig":
+        if self.noise_std > 0 and self.sample_rate is None:
+            raise ValueError(f"noise_std = {self.noise_std} needs a sample_rate: the noise is drawn once per sample")
+        return self
+
+
+class EncoderConfig(SensorModelConfig):
+    """Rotary encoder on an actuated joint (q2, the 4-link knees)."""
+
+    kind: Literal["encoder"] = "encoder"
+
+
+class GyroscopeConfig(SensorModelConfig):
+    """Rate sensor: the gyroscope on the stance leg (qd1), or a tachometer on an actuated joint."""
+
+    kind: Literal["gyroscope"] = "gyroscope"
+
+
+class LaserTriangulationConfig(SensorModelConfig):
+    """Laser-beam distance l1 on the stance leg, converted to q1 by (6.5); level ground."""
+
+    kind: Literal["laser_triangulation"] = "laser_triangulation"
+    mounting_angle: float = quantity(1.0471975511965976, "rad", "section 6.1.1 (alpha = pi/3)",
+                                     "angle alpha between the beam and the stance leg", gt=0, lt=1.5707963267948966)
+
+
+SensorConfig = Annotated[Union[EncoderConfig, GyroscopeConfig, LaserTriangulationConfig], Field(discriminator="kind")]
+
+
+def signal_joint(name: str, joint_names: tuple[str, ...]) -> tuple[str, bool, int]:
+    """(canonical name, is a rate, joint index) of a measured signal.
+
+    Signals are named ``q_<joint>`` (an angle) and ``qd_<joint>`` (a rate), e.g.
+    ``q_hip``, ``qd_pivot``; the 0.1.0 names ``q1``.. ``qdN`` (by coordinate
+    number) still work, with a :class:`DeprecationWarning`.
+
+    Raises
+    ------
+    ConfigError
+        For a name that measures no joint of the robot.
+    """
+    for prefix, rate in (("qd_", True), ("q_", False)):
+        if name.startswith(prefix) and name[len(prefix):] in joint_names:
+            return name, rate, joint_names.index(name[len(prefix):])
+    for prefix, rate in (("qd", True), ("q", False)):
+        rest = name[len(prefix):]
+        if name.startswith(prefix) and rest.isdigit() and 1 <= int(rest) <= len(joint_names):
+            j = int(rest) - 1
+            canonical = f"{'qd' if rate else 'q'}_{joint_names[j]}"
+            warnings.warn(f"sensor signal {name!r} is deprecated; use {canonical!r}", DeprecationWarning, stacklevel=3)
+            return canonical, rate, j
+    accepted = ", ".join([f"q_{j}" for j in joint_names] + [f"qd_{j}" for j in joint_names])
+    raise ConfigError(f"{name!r} names no joint signal of this robot; accepted: {accepted}.")
 
 
 class Sensor:
@@ -36,8 +106,7 @@ class Sensor:
 
     kind = "sensor"
 
-    def __init__(self, *, bias: float = 0.0, noise_std: float = 0.0, sample_rate: float | None = None,
-                 seed: int = 0):
+    def __init__(self, *, bias: float, noise_std: float, sample_rate: float | None, seed: int):
         if noise_std > 0 and sample_rate is None:
             raise ConfigError(f"{self.kind} sensor: noise_std = {noise_std} needs a sample_rate (the noise is drawn "
                               f"once per sample); set sample_rate, e.g. 1000 Hz.")
@@ -91,9 +160,20 @@ class Encoder(Sensor):
 
     kind = "encoder"
 
-    def __init__(self, joint: int = 1, **kw: Any):
+    def __init__(self, joint: int, **kw: Any):
         super().__init__(**kw)
         self.joint = int(joint)
+
+    @classmethod
+    def from_config(cls, config: SensorModelConfig, *, joint: int, **_: Any) -> "Encoder":
+        """The registry's entry point: this sensor on the joint of index ``joint``."""
+        return cls(joint, bias=config.bias, noise_std=config.noise_std, sample_rate=config.sample_rate,
+                   seed=config.seed)
+
+    @classmethod
+    def ideal(cls, joint: int) -> "Encoder":
+        """A continuous sensor without bias or noise (the config's defaults)."""
+        return cls.from_config(GyroscopeConfig() if cls is RateSensor else EncoderConfig(), joint=joint)
 
     def signal(self, q: Array, qd: Array) -> float:
         return float(q[self.joint])
@@ -106,9 +186,6 @@ class RateSensor(Encoder):
     """Joint-rate sensor: the ``gyroscope`` on the stance leg (qd1, the default), or a tachometer."""
 
     kind = "gyroscope"
-
-    def __init__(self, joint: int = 0, **kw: Any):
-        super().__init__(joint=joint, **kw)
 
     def signal(self, q: Array, qd: Array) -> float:
         return float(qd[self.joint])
@@ -136,11 +213,21 @@ class LaserTriangulation(Sensor):
 
     kind = "laser_triangulation"
 
-    def __init__(self, leg_length: float = 1.0, mounting_angle: float = math.pi / 3, **kw: Any):
+    def __init__(self, leg_length: float, mounting_angle: float, **kw: Any):
         super().__init__(**kw)
         if not 0 < mounting_angle < math.pi / 2:
             raise ConfigError(f"laser_triangulation: mounting_angle {mounting_angle} rad must be in (0, pi/2)")
         self.l, self.alpha = float(leg_length), float(mounting_angle)
+
+    @classmethod
+    def from_config(cls, config: LaserTriangulationConfig, *, leg_length: float, **_: Any) -> "LaserTriangulation":
+        """The registry's entry point: the beam on a stance leg of ``leg_length`` [m]."""
+        return cls(leg_length, config.mounting_angle, bias=config.bias, noise_std=config.noise_std,
+                   sample_rate=config.sample_rate, seed=config.seed)
+
+    @classmethod
+    def ideal(cls, leg_length: float) -> "LaserTriangulation":
+        return cls.from_config(LaserTriangulationConfig(), leg_length=leg_length)
 
     def beam_length(self, q1: float) -> float:
         """l1 for the stance-leg angle q1 (on level ground)."""
@@ -167,3 +254,27 @@ class LaserTriangulation(Sensor):
 
     def describe(self) -> dict[str, Any]:
         return {**super().describe(), "leg_length": self.l, "mounting_angle": self.alpha}
+
+
+def build_sensors(robot: Any, configs: dict[str, Any], defaults: dict[str, Sensor], source: str) -> dict[str, Sensor]:
+    """Sensors by canonical signal name: the configured ones (``{signal: SensorConfig}``) over ``defaults``.
+
+    Raises
+    ------
+    ConfigError
+        For a signal the observer does not use, or a laser on anything but q1.
+    """
+    from .. import registry
+
+    out = dict(defaults)
+    for name, cfg in configs.items():
+        canonical, rate, joint = signal_joint(name, tuple(robot.joint_names))
+        if canonical not in defaults:
+            raise ConfigError(f"{source}.sensors.{name}: this observer does not use {canonical}; it measures "
+                              f"{', '.join(defaults)}.")
+        spec = registry.spec("sensor", cfg.kind)
+        if cfg.kind == "laser_triangulation" and (rate or joint != 0):
+            raise ConfigError(f"{source}.sensors.{name}: the laser triangulation of (6.5) measures the stance-leg "
+                              f"angle, q_{robot.joint_names[0]}, only.")
+        out[canonical] = spec.load()(cfg, joint=joint, leg_length=robot.leg_length)
+    return out

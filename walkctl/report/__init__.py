@@ -4,8 +4,8 @@
 ``walkctl poincare``) and writes PNG and PDF figures next to it;
 ``report_sweep(path)`` does the same for a sweep file written by ``walkctl
 sweep`` (heat maps, basin of attraction, Monte Carlo curves, failures);
-``report_any(path)`` picks one of the two from the file's root attribute
-``kind``; ``report_comparison(paths, out)`` compares several walks in one
+``report_any(path)`` picks the report from the file's root attribute ``kind``
+(walk, poincare, reference, sweep, saturation_study); ``report_comparison(paths, out)`` compares several walks in one
 figure and a text table.  The plotting helpers are in
 :mod:`walkctl.report.figures`, :mod:`walkctl.report.poincare_figures` and
 :mod:`walkctl.report.sweep`.
@@ -15,25 +15,19 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import h5py
-
+from ..exceptions import ResultFileError
+from ..io.results import file_kind
 from .comparison import report_comparison
 from .sweep import read_sweep, report_sweep
-from .walk import read_walk, report_walk
+from .walk import read_walk, report_reference, report_study, report_walk
 
 
 def is_sweep_file(path: str | Path) -> bool:
-    """Whether ``path`` is an HDF5 file with the root attribute ``kind = "sweep"``.
-
-    A missing or unreadable file is not a sweep file (its report then fails
-    with the walk report's error).
-    """
+    """Whether ``path`` is a sweep file (root attribute ``kind = "sweep"``); False for a missing file."""
     try:
-        with h5py.File(path, "r") as f:
-            kind = f.attrs.get("kind")
-    except OSError:
+        return file_kind(path) == "sweep"
+    except ResultFileError:
         return False
-    return (kind.decode() if isinstance(kind, bytes) else kind) == "sweep"
 
 
 def report_any(path: str | Path, out_dir: Path | None = None) -> list[Path]:
@@ -57,8 +51,13 @@ def report_any(path: str | Path, out_dir: Path | None = None) -> list[Path]:
     ResultFileError
         If the file is missing or unreadable.
     """
-    if is_sweep_file(path):
+    kind = file_kind(path)
+    if kind == "sweep":
         return report_sweep(path, out_dir)
+    if kind == "reference":
+        return report_reference(path, out_dir)
+    if kind == "saturation_study":
+        return report_study(path, out_dir)
     return report_walk(path, out_dir)
 
 

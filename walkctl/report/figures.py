@@ -13,10 +13,9 @@ to be closed.  The figures follow the thesis (Anderle 2015):
 * :func:`plot_stick_figures` -- Fig. 5.3b, stick-figure sequence of the walk,
 * :func:`plot_summary` -- one page of numbers and small per-step plots.
 
-Coordinates of the Acrobot: the stance foot is at the origin of each step, the
-stance leg points from the foot along ``(sin q1, cos q1)`` and the swing leg
-from the hip along ``(sin(q1 + q2), cos(q1 + q2))``; both legs have length
-``l``.
+The stick figures draw the points stored in the result file (``points``,
+relative to each step's stance foot), so they need no kinematics of their own
+and draw every segment of any robot.
 """
 
 from __future__ import annotations
@@ -66,10 +65,15 @@ def saturation_label(saturation: Mapping[str, Any] | None) -> str:
     return f"with saturation {saturation.get('kind')}"
 
 
-def saturation_limit(saturation: Mapping[str, Any] | None) -> float | None:
-    """The symmetric torque limit of a ``clip`` saturation, else ``None``."""
+def saturation_limit(saturation: Mapping[str, Any] | None,
+                     actuators: Sequence[str] | None = None) -> float | list[float] | None:
+    """The symmetric torque limit of a ``clip`` saturation (a list in actuator order for per-joint limits),
+    else ``None``."""
     if saturation and saturation.get("kind") == "clip" and "tau_max" in saturation:
-        return float(saturation["tau_max"])
+        limit = saturation["tau_max"]
+        if isinstance(limit, dict):
+            return [float(limit.get(a, float("inf"))) for a in (actuators or list(limit))]
+        return float(limit)
     return None
 
 
@@ -156,16 +160,17 @@ def plot_positions_velocities(t: np.ndarray, q: np.ndarray, qd: np.ndarray, q_re
                               ref_defined: np.ndarray | None = None, title: str = "",
                               t_free: np.ndarray | None = None, q_free: np.ndarray | None = None,
                               qd_free: np.ndarray | None = None, main_label: str = "",
-                              free_label: str = "without saturation") -> Figure:
-    """Joint positions and velocities of the plant against the reference (Fig. 5.7).
+                              free_label: str = "without saturation",
+                              joint_names: Sequence[str] | None = None) -> Figure:
+    """Joint positions and velocities of the plant against the reference (Fig. 5.7), one row per joint.
 
     Parameters
     ----------
     t : ndarray, shape (M,)
         Global time [s].
-    q, qd : ndarray, shape (M, 2)
+    q, qd : ndarray, shape (M, n)
         Plant joint positions [rad] and velocities [rad/s].
-    q_ref, qd_ref : ndarray, shape (M, 2)
+    q_ref, qd_ref : ndarray, shape (M, n)
         The reference at each sample's time since the last impact.
     impact_times : ndarray, shape (K,)
         Marked by thin vertical lines.
@@ -175,41 +180,49 @@ def plot_positions_velocities(t: np.ndarray, q: np.ndarray, qd: np.ndarray, q_re
     title : str
         Figure title.
     t_free, q_free, qd_free : ndarray, optional
-        Time (M',), positions and velocities (M', 2) of the same walk without
+        Time (M',), positions and velocities (M', n) of the same walk without
         saturation, overlaid thin and dashed (Figs. 5.2, 5.4, 5.10, 5.12, 5.14).
-    main_label : str
-        Appended to the legend entries of the plant, e.g. ``"with saturation
-        ±20 N m"``.
-    free_label : str
-        Appended to the legend entries of the walk without saturation.
+    main_label, free_label : str
+        Appended to the legend entries of the plant and of the walk without saturation.
+    joint_names : sequence of str, optional
+        Row labels (default q1, q2, ...).
 
     Returns
     -------
     Figure
     """
-    fig = Figure(figsize=(10, 7), layout="constrained")
-    ax_q, ax_qd = fig.subplots(2, 1, sharex=True)
+    q = np.asarray(q, dtype=float).reshape(len(t), -1)
+    qd = np.asarray(qd, dtype=float).reshape(len(t), -1)
+    n = q.shape[1]
+    names = list(joint_names or [f"q{j + 1}" for j in range(n)])
+    fig = Figure(figsize=(12, 1.9 * n + 1.2), layout="constrained")
+    axes = np.asarray(fig.subplots(n, 2, sharex=True, squeeze=False))
     defined = np.ones(len(t), dtype=bool) if ref_defined is None else np.asarray(ref_defined, dtype=bool)
-    q_ref = np.where(defined[:, None], q_ref, np.nan)
-    qd_ref = np.where(defined[:, None], qd_ref, np.nan)
+    q_ref = np.where(defined[:, None], np.asarray(q_ref, dtype=float).reshape(len(t), -1), np.nan)
+    qd_ref = np.where(defined[:, None], np.asarray(qd_ref, dtype=float).reshape(len(t), -1), np.nan)
     spans = _true_spans(np.asarray(t), ~defined)
-    for ax, y, y_ref, y_free, names, unit in (
-            (ax_q, q, q_ref, q_free, ("q_1", "q_2"), "position [rad]"),
-            (ax_qd, qd, qd_ref, qd_free, (r"\dot q_1", r"\dot q_2"), "velocity [rad/s]")):
-        _shade(ax, spans)
-        _mark_impacts(ax, impact_times)
-        _plot_tracked(ax, t, y, y_ref, names, unit, main_label)
-        if t_free is not None and y_free is not None and len(t_free):
-            _plot_free(ax, np.asarray(t_free), y_free, names, free_label)
-        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
-    ax_q.set_title("joint positions")
-    ax_qd.set_title("joint velocities")
-    ax_qd.set_xlabel("time [s]")
+    for j in range(n):
+        label = names[j].replace("_", " ")
+        for col, (y, y_ref, y_free, sym, unit) in enumerate((
+                (q, q_ref, q_free, f"q_{{{j + 1}}}", "[rad]"), (qd, qd_ref, qd_free, rf"\dot q_{{{j + 1}}}", "[rad/s]"))):
+            ax = axes[j, col]
+            _shade(ax, spans)
+            _mark_impacts(ax, impact_times)
+            _plot_tracked(ax, t, y[:, j:j + 1], y_ref[:, j:j + 1], [sym], f"{label} {unit}", main_label)
+            if t_free is not None and y_free is not None and len(t_free):
+                free = np.asarray(y_free, dtype=float).reshape(len(t_free), -1)
+                _plot_free(ax, np.asarray(t_free), free[:, j:j + 1], [sym], free_label)
+            if j == 0:
+                ax.legend(loc="upper right", fontsize="x-small", frameon=False)
+    axes[0, 0].set_title("joint positions")
+    axes[0, 1].set_title("joint velocities")
+    for col in range(2):
+        axes[-1, col].set_xlabel("time [s]")
+        if len(t):
+            axes[-1, col].set_xlim(t[0], t[-1])
     if spans:
-        ax_qd.text(1.01, 0.0, "grey: time since impact\n> T, reference\nundefined", transform=ax_qd.transAxes,
-                   fontsize="x-small", va="bottom", color="0.35")
-    if len(t):
-        ax_qd.set_xlim(t[0], t[-1])
+        axes[-1, 1].text(0.99, 0.02, "grey: time since impact > T, reference undefined",
+                         transform=axes[-1, 1].transAxes, fontsize="x-small", ha="right", va="bottom", color="0.35")
     fig.suptitle(title)
     return fig
 
@@ -231,122 +244,80 @@ def _clamp_torque_axis(ax: Axes, tau: np.ndarray, tau_requested: np.ndarray, tau
 
 
 def plot_torque(t: np.ndarray, tau: np.ndarray, tau_requested: np.ndarray, impact_times: np.ndarray,
-                tau_max: float | None = None, title: str = "", t_free: np.ndarray | None = None,
+                tau_max: float | Sequence[float] | None = None, title: str = "", t_free: np.ndarray | None = None,
                 tau_free: np.ndarray | None = None, main_label: str = "",
-                free_label: str = "without saturation") -> Figure:
-    """Requested and applied hip torque (Fig. 5.8a), optionally with the walk without saturation.
+                free_label: str = "without saturation", actuator_names: Sequence[str] | None = None) -> Figure:
+    """Requested and applied torque (Fig. 5.8a), one panel per actuator, optionally with the walk without saturation.
 
     Parameters
     ----------
     t : ndarray, shape (M,)
         Global time [s].
-    tau, tau_requested : ndarray, shape (M,) or (M, 1)
+    tau, tau_requested : ndarray, shape (M,) or (M, m)
         Applied (after saturation) and requested torque [N m].
     impact_times : ndarray, shape (K,)
         Marked by thin vertical lines.
-    tau_max : float, optional
-        Symmetric saturation limit, drawn as dashed lines.
+    tau_max : float or sequence of m floats, optional
+        Symmetric saturation limit(s), drawn as dashed lines.
     title : str
         Figure title.
     t_free, tau_free : ndarray, optional
-        Time (M',) and torque (M',) or (M', 1) of the same walk without
-        saturation, overlaid thin and dashed.
-    main_label : str
-        Appended to the legend entries of the requested and applied torque, e.g. ``"with
-        saturation ±20 N m"``.
-    free_label : str
-        Legend entry of the walk without saturation.
+        Time (M',) and torque (M', m) of the same walk without saturation, overlaid thin and dashed.
+    main_label, free_label : str
+        Appended to the legend entries.
+    actuator_names : sequence of str, optional
+        The joint each actuator drives (panel labels).
 
     Returns
     -------
     Figure
     """
-    fig = Figure(figsize=(10, 4.5), layout="constrained")
-    ax = fig.subplots()
     tau = np.asarray(tau, dtype=float).reshape(len(t), -1)
     tau_requested = np.asarray(tau_requested, dtype=float).reshape(len(t), -1)
-    _mark_impacts(ax, impact_times)
-    for j in range(tau.shape[1]):
-        sub = f"_{j + 1}" if tau.shape[1] > 1 else ""
-        ax.plot(t, tau_requested[:, j], color="tab:orange", linewidth=1.0,
-                label=rf"requested $\tau{sub}$" + (f", {main_label}" if main_label else ""))
-        ax.plot(t, tau[:, j], color="tab:blue", linewidth=1.4,
-                label=rf"applied $\tau{sub}$" + (f", {main_label}" if main_label else ""))
-    if t_free is not None and tau_free is not None and len(t_free):
-        free = np.asarray(tau_free, dtype=float).reshape(len(t_free), -1)
-        for j in range(free.shape[1]):
-            sub = f"_{j + 1}" if free.shape[1] > 1 else ""
-            ax.plot(t_free, free[:, j], color="tab:green", **_FREE_STYLE, label=rf"$\tau{sub}$, {free_label}")
-    if tau_max is not None:
-        for sign in (1, -1):
-            ax.axhline(sign * tau_max, color="k", linestyle="--", linewidth=0.9,
-                       label=rf"limit $\pm${tau_max:g} N m" if sign > 0 else None)
-    _clamp_torque_axis(ax, tau, tau_requested, tau_max)
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("torque [N m]")
-    ax.grid(True, alpha=0.3)
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
+    m = max(tau.shape[1], 1)
+    names = list(actuator_names or ([f"actuator {j + 1}" for j in range(m)] if m > 1 else ["hip"]))
+    limits = (list(np.broadcast_to(np.asarray(tau_max, dtype=float), (m,))) if tau_max is not None else [None] * m)
+    fig = Figure(figsize=(10, 2.6 * m + 1.4), layout="constrained")
+    axes = np.asarray(fig.subplots(m, 1, sharex=True, squeeze=False))[:, 0]
+    free = (np.asarray(tau_free, dtype=float).reshape(len(t_free), -1)
+            if t_free is not None and tau_free is not None and len(t_free) else None)
+    suffix = f", {main_label}" if main_label else ""
+    for j, ax in enumerate(axes):
+        _mark_impacts(ax, impact_times)
+        if j < tau.shape[1]:
+            ax.plot(t, tau_requested[:, j], color="tab:orange", linewidth=1.0, label="requested" + suffix)
+            ax.plot(t, tau[:, j], color="tab:blue", linewidth=1.4, label="applied" + suffix)
+        if free is not None and j < free.shape[1]:
+            ax.plot(t_free, free[:, j], color="tab:green", **_FREE_STYLE, label=free_label)
+        lim = limits[j]
+        if lim is not None and np.isfinite(lim):
+            for sign in (1, -1):
+                ax.axhline(sign * lim, color="k", linestyle="--", linewidth=0.9,
+                           label=rf"limit $\pm${lim:g} N m" if sign > 0 else None)
+        _clamp_torque_axis(ax, tau[:, j:j + 1], tau_requested[:, j:j + 1],
+                           float(lim) if lim is not None and np.isfinite(lim) else None)
+        ax.set_ylabel(f"{names[j].replace('_', ' ')} [N m]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
+    axes[-1].set_xlabel("time [s]")
     if len(t):
-        ax.set_xlim(t[0], t[-1])
-    ax.set_title(title)
+        axes[-1].set_xlim(t[0], t[-1])
+    axes[0].set_title(title)
     return fig
 
 
 # --------------------------------------------------------------------------- stick figures
 
 
-def chain_points(q: np.ndarray, leg_length: float | Sequence[float] = 1.0) -> np.ndarray:
-    """Joint positions of the Acrobot or the 4-link, relative to the stance foot.
-
-    Parameters
-    ----------
-    q : ndarray, shape (M, n)
-        Joint angles, n = 2 (q1, q2) or n = 4 (q1, q2, q3, q4 in the order of (2.26)).
-    leg_length : float or sequence of n floats
-        A leg length ``l`` (Acrobot) or the segment lengths along the chain
-        (stance shank, stance thigh, swing thigh, swing shank) [m].
-
-    Returns
-    -------
-    ndarray, shape (M, n + 1, 2)
-        Stance foot, (stance knee,) hip, (swing knee,) swing foot.
-    """
-    q = np.asarray(q, dtype=float)
-    n = q.shape[-1] if q.ndim > 1 else 2
-    q = q.reshape(-1, n)
-    lengths = np.broadcast_to(np.asarray(leg_length, dtype=float), (n,))
-    if n == 2:
-        angles = np.column_stack((q[:, 0], q[:, 0] + q[:, 1]))
-    elif n == 4:
-        a1, a2 = q[:, 0], q[:, 0] + q[:, 2]
-        angles = np.column_stack((a1, a2, a2 + q[:, 1], a2 + q[:, 1] + q[:, 3]))
-    else:
-        raise ValueError(f"stick figures need 2 or 4 joint angles, got {n}")
-    steps = lengths * np.stack((np.sin(angles), np.cos(angles)), axis=-1).transpose(2, 0, 1)
-    steps = steps.transpose(1, 2, 0)  # (M, n, 2)
-    return np.concatenate((np.zeros((len(q), 1, 2)), np.cumsum(steps, axis=1)), axis=1)
-
-
-def joint_positions(q: np.ndarray, leg_length: float | Sequence[float] = 1.0
-                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Stance foot, hip and swing foot relative to the stance foot, each shape (M, 2).
-
-    See :func:`chain_points` for the arguments.
-    """
-    pts = chain_points(q, leg_length)
-    n = pts.shape[1] - 1
-    return pts[:, 0], pts[:, n // 2], pts[:, n]
-
-
-def step_origins(q_minus: np.ndarray, leg_length: float = 1.0) -> np.ndarray:
+def step_origins(points_at_impacts: np.ndarray, swing_foot: int) -> np.ndarray:
     """World position of the stance foot of each step.
 
     Parameters
     ----------
-    q_minus : ndarray, shape (K, 2)
-        Joint angles just before each impact.
-    leg_length : float
-        Leg length ``l`` [m].
+    points_at_impacts : ndarray, shape (K, P, 2)
+        The robot's points just before each impact, relative to that step's stance foot.
+    swing_foot : int
+        Index of the swing foot among the points.
 
     Returns
     -------
@@ -354,8 +325,10 @@ def step_origins(q_minus: np.ndarray, leg_length: float = 1.0) -> np.ndarray:
         Row ``k`` is the stance-foot position during step ``k``: the sum of the
         swing-foot positions at the impacts before it (row 0 is the origin).
     """
-    _, _, swing = joint_positions(q_minus, leg_length)
-    return np.vstack((np.zeros((1, 2)), np.cumsum(swing, axis=0)))
+    swing = np.asarray(points_at_impacts, dtype=float).reshape(-1, np.shape(points_at_impacts)[-2] if
+                                                                 np.size(points_at_impacts) else 1, 2)
+    feet = swing[:, swing_foot] if swing.size else np.zeros((0, 2))
+    return np.vstack((np.zeros((1, 2)), np.cumsum(feet, axis=0)))
 
 
 def stick_sample_indices(t: np.ndarray, interval: float = STICK_INTERVAL) -> np.ndarray:
@@ -367,14 +340,6 @@ def stick_sample_indices(t: np.ndarray, interval: float = STICK_INTERVAL) -> np.
     return np.unique(np.clip(np.searchsorted(t, grid), 0, t.size - 1))
 
 
-def _segments(q: np.ndarray, origins: np.ndarray, leg_length: float | Sequence[float]
-              ) -> tuple[np.ndarray, np.ndarray]:
-    """Stance-leg and swing-leg polylines in world coordinates, shape (M, n/2 + 1, 2) each (knees included)."""
-    pts = chain_points(q, leg_length) + np.asarray(origins, dtype=float).reshape(-1, 1, 2)
-    half = (pts.shape[1] - 1) // 2
-    return pts[:, : half + 1], pts[:, half:]
-
-
 def _stick_figsize(width: float, height: float, axes_height: float = 4.0,
                    max_axes_width: float = 16.0) -> tuple[float, float]:
     """Figure size [in] for an equal-aspect axes of ``width`` x ``height`` metres."""
@@ -384,29 +349,32 @@ def _stick_figsize(width: float, height: float, axes_height: float = 4.0,
     return max(ax_w, 5.0) + 1.2, max(axes_height, 1.5) + 1.4
 
 
-def plot_stick_figures(t: np.ndarray, q: np.ndarray, step: np.ndarray, q_minus: np.ndarray,
-                       leg_length: float = 1.0, interval: float = STICK_INTERVAL,
-                       t_ref: np.ndarray | None = None, q_ref: np.ndarray | None = None,
-                       title: str = "") -> Figure:
-    """Stick-figure sequence of the walk (Fig. 5.3b).
+def plot_stick_figures(t: np.ndarray, points: np.ndarray, step: np.ndarray, segments: Sequence[Sequence[int]],
+                       swing_segments: Sequence[bool], swing_foot: int, hip: int, interval: float = STICK_INTERVAL,
+                       t_ref: np.ndarray | None = None, ref_points: np.ndarray | None = None,
+                       slope: float = 0.0, title: str = "") -> Figure:
+    """Stick-figure sequence of the walk (Fig. 5.3b), every segment of any robot.
 
     Parameters
     ----------
     t : ndarray, shape (M,)
         Global time [s].
-    q : ndarray, shape (M, 2)
-        Joint angles [rad].
+    points : ndarray, shape (M, P, 2)
+        The robot's named points per sample, relative to the step's stance foot (stored in the result file).
     step : ndarray of int, shape (M,)
         Step index of each sample (number of impacts before it).
-    q_minus : ndarray, shape (K, 2)
-        Joint angles just before each impact; they place each step's stance foot.
-    leg_length : float
-        Leg length ``l`` [m].
+    segments : sequence of (int, int)
+        Each segment as (proximal point, distal point).
+    swing_segments : sequence of bool
+        Which segments belong to the swing leg (drawn light).
+    swing_foot, hip : int
+        Point indices of the swing foot and the hip.
     interval : float
         Time between drawn postures [s].
-    t_ref, q_ref : ndarray, optional
-        The one-step reference; if given its postures over ``[0, T]`` are drawn
-        dashed in grey at the first stance foot.
+    t_ref, ref_points : ndarray, optional
+        The one-step reference; its postures are drawn dashed in grey at the first stance foot.
+    slope : float
+        Ground slope [rad], positive downhill.
     title : str
         Figure title.
 
@@ -414,39 +382,42 @@ def plot_stick_figures(t: np.ndarray, q: np.ndarray, step: np.ndarray, q_minus: 
     -------
     Figure
     """
-    origins = step_origins(q_minus, leg_length)
+    pts = np.asarray(points, dtype=float)
+    step = np.asarray(step, dtype=int)
+    n_steps = int(step.max()) + 1 if step.size else 1
+    last = [int(np.flatnonzero(step == k)[-1]) for k in range(n_steps - 1) if np.any(step == k)]
+    origins = step_origins(pts[last] if last else np.zeros((0,) + pts.shape[1:]), swing_foot)
     idx = stick_sample_indices(t, interval)
-    k = np.clip(np.asarray(step, dtype=int)[idx], 0, len(origins) - 1)
-    stance, swing = _segments(np.asarray(q)[idx], origins[k], leg_length)
+    k = np.clip(step[idx], 0, len(origins) - 1)
+    world = pts[idx] + origins[k][:, None, :] if idx.size else np.zeros((0,) + pts.shape[1:])
+    seg = np.asarray(segments, dtype=int).reshape(-1, 2)
+    swing_mask = np.asarray(swing_segments, dtype=bool)
+    lines_st = [world[i][seg[s]] for i in range(len(idx)) for s in range(len(seg)) if not swing_mask[s]]
+    lines_sw = [world[i][seg[s]] for i in range(len(idx)) for s in range(len(seg)) if swing_mask[s]]
+    per = int((~swing_mask).sum())
+    cols = np.where((k % 2 == 0)[:, None], np.array([[0.12, 0.47, 0.71]]), np.array([[0.84, 0.15, 0.16]]))
 
-    points = np.vstack([stance.reshape(-1, 2), swing.reshape(-1, 2)]) if idx.size else np.zeros((1, 2))
-    xmin, xmax = min(points[:, 0].min(), 0.0) - 0.15, points[:, 0].max() + 0.15
+    allp = world.reshape(-1, 2) if world.size else np.zeros((1, 2))
+    xmin, xmax = min(allp[:, 0].min(), 0.0) - 0.15, allp[:, 0].max() + 0.15
     width = max(xmax - xmin, 0.5)
-    ymin = min(points[:, 1].min(), origins[:, 1].min()) - 0.1
-    height = max(points[:, 1].max(), float(np.sum(leg_length)) / (1 if np.ndim(leg_length) == 0 else 2)) + 0.2
+    ymin = min(allp[:, 1].min(), origins[:, 1].min()) - 0.1
+    height = allp[:, 1].max() + 0.2
     fig = Figure(figsize=_stick_figsize(width, height - ymin), layout="constrained")
     ax = fig.subplots()
-
-    ground_x = np.concatenate(([xmin], origins[:, 0], [xmax]))
-    ground_y = np.concatenate((origins[:1, 1], origins[:, 1], origins[-1:, 1]))
-    ax.plot(ground_x, ground_y, color="0.3", linewidth=1.5, zorder=0)
-    ax.fill_between(ground_x, ground_y, ymin, color="0.9", zorder=-1, linewidth=0)
-
-    if t_ref is not None and q_ref is not None and len(t_ref):
+    gx = np.array([xmin, xmax])
+    ax.plot(gx, -np.tan(slope) * gx, color="0.3", linewidth=1.5, zorder=0)
+    ax.fill_between(gx, -np.tan(slope) * gx, ymin, color="0.9", zorder=-1, linewidth=0)
+    if t_ref is not None and ref_points is not None and len(t_ref):
         ridx = stick_sample_indices(t_ref, interval)
-        r_stance, r_swing = _segments(np.asarray(q_ref)[ridx], np.zeros(2), leg_length)
-        ax.add_collection(LineCollection(list(r_stance) + list(r_swing), colors="0.45",
-                                         linestyles="--", linewidths=0.8, zorder=1,
-                                         label="reference, first step"))
-
-    colors = np.where((k % 2 == 0)[:, None], np.array([[0.12, 0.47, 0.71]]), np.array([[0.84, 0.15, 0.16]]))
-    ax.add_collection(LineCollection(list(stance), colors=colors, linewidths=1.2, zorder=2))
-    ax.add_collection(LineCollection(list(swing), colors=colors, linewidths=1.2, alpha=0.45, zorder=2))
+        rp = np.asarray(ref_points, dtype=float)[ridx]
+        ax.add_collection(LineCollection([r[seg[s]] for r in rp for s in range(len(seg))], colors="0.45",
+                                         linestyles="--", linewidths=0.8, zorder=1, label="reference, first step"))
     if idx.size:
-        hips = stance[:, -1, :]
-        ax.scatter(hips[:, 0], hips[:, 1], s=6, c=colors, zorder=3)
+        ax.add_collection(LineCollection(lines_st, colors=np.repeat(cols, per, axis=0), linewidths=1.2, zorder=2))
+        ax.add_collection(LineCollection(lines_sw, colors=np.repeat(cols, len(seg) - per, axis=0), linewidths=1.2,
+                                         alpha=0.45, zorder=2))
+        ax.scatter(world[:, hip, 0], world[:, hip, 1], s=6, c=cols, zorder=3)
     ax.plot(origins[:, 0], origins[:, 1], "k^", markersize=5, zorder=4, label="stance foot at each step")
-
     ax.set_xlim(xmin, xmax)
     ax.set_ylim(ymin, height)
     ax.set_aspect("equal")

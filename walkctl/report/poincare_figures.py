@@ -41,27 +41,32 @@ _INITIAL_STYLE = {"marker": "o", "markersize": 8, "color": "none", "markeredgeco
                   "markeredgewidth": 1.6, "linestyle": "none", "zorder": 5}
 
 
-def fixed_point_state(fixed_point: np.ndarray) -> np.ndarray:
-    """The fixed point as a plant state ``(q1, q2, qd1, qd2)``.
+def fixed_point_state(fixed_point: np.ndarray, n: int = 2, section: str = "time") -> np.ndarray:
+    """The fixed point as a plant state ``(q, qd)`` of an ``n``-joint robot.
 
     Parameters
     ----------
-    fixed_point : ndarray, shape (4,) or (3,)
-        Section coordinates: the full state ``(q1, q2, qd1, qd2)`` (time
-        section) or ``(q1, qd1, qd2)`` (reduced post-impact section).
+    fixed_point : ndarray
+        Section coordinates: the full state ``(q, qd)``, possibly followed by the
+        observer's state (time section, at least 2n entries), or ``q`` without
+        the hip angle q2, then ``qd`` (reduced post-impact section, 2n - 1 entries).
+    n : int
+        Joints of the robot.
+    section : str
+        ``"time"`` or ``"post_impact"``.
 
     Returns
     -------
-    ndarray, shape (4,)
-        ``(q1, q2, qd1, qd2)``; ``q2`` is NaN for a reduced fixed point, and
-        everything is NaN for any other size.
+    ndarray, shape (2n,)
+        ``(q, qd)``; ``q2`` is NaN for a reduced fixed point, and everything
+        is NaN when the size does not fit.
     """
     z = np.asarray(fixed_point, dtype=float).ravel()
-    if z.size == 4:
-        return z.copy()
-    if z.size == 3:
-        return np.array([z[0], np.nan, z[1], z[2]])
-    return np.full(4, np.nan)
+    if section != "post_impact" and z.size >= 2 * n:
+        return z[:2 * n].copy()
+    if z.size == 2 * n - 1:
+        return np.concatenate(([z[0], np.nan], z[1:]))
+    return np.full(2 * n, np.nan)
 
 
 def _step_pieces(x: np.ndarray, y: np.ndarray, step: np.ndarray | None) -> tuple[list[np.ndarray], np.ndarray,
@@ -100,7 +105,7 @@ def _phase_plane(ax: Axes, x: np.ndarray, y: np.ndarray, step: np.ndarray | None
 
 def plot_phase_planes(q: np.ndarray, qd: np.ndarray, section_states: np.ndarray, fixed_point: np.ndarray,
                       step: np.ndarray | None = None, section_label: str = "section states",
-                      title: str = "") -> Figure:
+                      title: str = "", section: str = "time", joint_names: list[str] | None = None) -> Figure:
     """Phase planes ``q1``-``qd1`` and ``q2``-``qd2`` of a walk (Figs. 7.1-7.5).
 
     Parameters
@@ -127,45 +132,52 @@ def plot_phase_planes(q: np.ndarray, qd: np.ndarray, section_states: np.ndarray,
     -------
     Figure
     """
-    q = np.asarray(q, dtype=float).reshape(-1, 2)
-    qd = np.asarray(qd, dtype=float).reshape(-1, 2)
-    states = np.asarray(section_states, dtype=float).reshape(-1, 4)
-    fp = fixed_point_state(fixed_point)
+    n = np.asarray(q).shape[1] if np.ndim(q) == 2 else 2
+    q = np.asarray(q, dtype=float).reshape(-1, n)
+    qd = np.asarray(qd, dtype=float).reshape(-1, n)
+    raw = np.asarray(section_states, dtype=float)
+    states = raw.reshape(len(raw), -1)[:, :2 * n] if raw.size else np.zeros((0, 2 * n))
+    fp = fixed_point_state(fixed_point, n, section)
     steps = None if step is None else np.asarray(step)
     n_steps = int(steps.max()) if steps is not None and steps.size else 0
     norm = Normalize(0, max(n_steps, 1))
+    names = joint_names or [f"q{j + 1}" for j in range(n)]
 
-    fig = Figure(figsize=(11, 5.4), layout="constrained")
-    axes = fig.subplots(1, 2)
-    for j, ax in enumerate(axes):
+    cols = min(n, 3)
+    rows = -(-n // cols)
+    fig = Figure(figsize=(5.5 * cols, 4.6 * rows + 0.8), layout="constrained")
+    axes = np.asarray(fig.subplots(rows, cols, squeeze=False)).ravel()
+    for ax in axes[n:]:
+        ax.set_visible(False)
+    for j, ax in enumerate(axes[:n]):
         _phase_plane(ax, q[:, j], qd[:, j], steps, norm)
-        if len(states):
-            ax.scatter(states[:, j], states[:, 2 + j], **_SECTION_STYLE)
+        if len(states) and states.shape[1] == 2 * n:
+            ax.scatter(states[:, j], states[:, n + j], **_SECTION_STYLE)
         if len(q):
             ax.plot(q[0, j], qd[0, j], **_INITIAL_STYLE)
-        if np.isfinite(fp[j]) and np.isfinite(fp[2 + j]):
-            ax.plot(fp[j], fp[2 + j], **_FIXED_STYLE)
-        elif np.isfinite(fp[2 + j]):
-            ax.axhline(fp[2 + j], color="darkgoldenrod", linestyle="--", linewidth=1.0, zorder=3)
-        ax.set_xlabel(f"$q_{j + 1}$ [rad]")
-        ax.set_ylabel(rf"$\dot q_{j + 1}$ [rad/s]")
+        if np.isfinite(fp[j]) and np.isfinite(fp[n + j]):
+            ax.plot(fp[j], fp[n + j], **_FIXED_STYLE)
+        elif np.isfinite(fp[n + j]):
+            ax.axhline(fp[n + j], color="darkgoldenrod", linestyle="--", linewidth=1.0, zorder=3)
+        ax.set_xlabel(f"$q_{{{j + 1}}}$ ({names[j].replace('_', ' ')}) [rad]")
+        ax.set_ylabel(rf"$\dot q_{{{j + 1}}}$ [rad/s]")
         ax.grid(True, alpha=0.3)
-        ax.set_title(rf"$q_{j + 1}$ against $\dot q_{j + 1}$", fontsize="medium")
+        ax.set_title(rf"$q_{{{j + 1}}}$ against $\dot q_{{{j + 1}}}$", fontsize="medium")
 
     handles = [Line2D([], [], color=_CMAP(0.5), linewidth=0.8, label="walk (colour: step)"),
                Line2D([], [], **{k: v for k, v in _JUMP_STYLE.items() if k != "zorder"}, label="impact jump"),
                Line2D([], [], **_INITIAL_STYLE, label="initial state"),
                Line2D([], [], marker="o", markersize=3.5, color="tab:red", linestyle="none",
                       label=f"{section_label} ({len(states)})")]
-    if np.isfinite(fp[[0, 2]]).all():
+    if np.isfinite(fp[[0, n]]).all():
         handles.append(Line2D([], [], **_FIXED_STYLE, label="fixed point"))
-    if not np.isfinite(fp[1]) and np.isfinite(fp[3]):
+    if not np.isfinite(fp[1]) and np.isfinite(fp[n + 1]):
         handles.append(Line2D([], [], color="darkgoldenrod", linestyle="--", linewidth=1.0,
                               label=r"fixed point $\dot q_2$ ($q_2$ not a section coordinate)"))
     fig.legend(handles=handles, loc="outside lower center", ncols=min(len(handles), 3), fontsize="small",
                frameon=False)
     if steps is not None and n_steps > 0:
-        cbar = fig.colorbar(axes[1].collections[0], ax=axes, shrink=0.9, pad=0.01, label="step")
+        cbar = fig.colorbar(axes[0].collections[0], ax=list(axes[:n]), shrink=0.9, pad=0.01, label="step")
         cbar.locator = MaxNLocator(integer=True)
         cbar.update_ticks()
     fig.suptitle(title)

@@ -6,7 +6,7 @@
     paths = report_sweep("results/sweeps/torque_limit_vs_error.h5")
 
 reads a sweep file written by ``walkctl sweep`` (layout in
-:mod:`walkctl.sweep.store`) and writes, next to it, whichever of these apply
+:mod:`walkctl.studies.sweep_store`) and writes, next to it, whichever of these apply
 (each as PNG and PDF, named ``<stem>_<figure>``):
 
 * ``heatmaps`` and ``basin`` -- a product of exactly two numeric grid or list
@@ -43,10 +43,8 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from .walk import save_figure
 from .sweep_data import (  # noqa: F401 - re-exported: the data helpers belong to the sweep report
     ANNOTATE_MAX_CELLS,
-    BinnedMean,
     COMPLETED,
     FELL_COLOR,
     MC_BINS,
@@ -56,12 +54,13 @@ from .sweep_data import (  # noqa: F401 - re-exported: the data helpers belong t
     PENDING,
     PENDING_COLOR,
     STATUS_COLORS,
-    SweepAxis,
-    SweepData,
     TEXT_WIDTH,
     TOP_MESSAGES,
     WALKED_COLOR,
     Z_95,
+    BinnedMean,
+    SweepAxis,
+    SweepData,
     _count,
     _json,
     _num,
@@ -76,6 +75,7 @@ from .sweep_data import (  # noqa: F401 - re-exported: the data helpers belong t
     read_sweep,
     summary_lines,
 )
+from .walk import save_figure
 
 
 def _cell_edges(values: np.ndarray) -> tuple[np.ndarray, np.ndarray, list[str] | None]:

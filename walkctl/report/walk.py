@@ -19,20 +19,15 @@ from the data that exist, including walks without any impact.
 
 from __future__ import annotations
 
-import json
-import math
 import textwrap
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import h5py
 import numpy as np
-import yaml
 from matplotlib.figure import Figure
 
-from ..exceptions import ResultFileError
+from ..io.results import MuData, PoincareData, UnsaturatedWalk, WalkData, read_walk
 from . import figures as F
 from . import mu_figures as MF
 from . import poincare_figures as PF
@@ -41,281 +36,6 @@ from . import poincare_figures as PF
 FORMATS = ("png", "pdf")
 #: resolution of the PNG files [dots per inch]
 PNG_DPI = 120
-
-
-@dataclass
-class PoincareData:
-    """The ``/poincare`` group of a result file written by ``walkctl poincare``.
-
-    Missing datasets read as empty arrays, missing numbers as NaN.
-    """
-
-    section: str
-    phase: float
-    spectral_radius: float
-    stable: bool
-    converged: bool
-    message: str
-    jacobian_agreement: float
-    fitted_rate: float
-    fixed_point: np.ndarray
-    jacobian: np.ndarray
-    jacobian_small_step: np.ndarray
-    eigenvalues: np.ndarray
-    iterates: np.ndarray
-    residuals: np.ndarray
-    k: np.ndarray
-    distance: np.ndarray
-    states: np.ndarray
-
-    @property
-    def residual(self) -> float:
-        """Last residual of the fixed-point search (NaN if none)."""
-        return float(self.residuals[-1]) if self.residuals.size else math.nan
-
-    @property
-    def section_label(self) -> str:
-        """E.g. ``"post-impact section"`` or ``"time section t = 0.35 s"``."""
-        if self.section == "time":
-            return f"time section t = {self.phase:.4g} s" if math.isfinite(self.phase) else "time section"
-        return "post-impact section" if self.section == "post_impact" else f"{self.section} section"
-
-
-@dataclass
-class MuData:
-    """The functions mu of the error dynamics stored in ``/reference`` (Figs. 5.1, 5.6, 5.9).
-
-    Missing datasets read as empty arrays.
-    """
-
-    t: np.ndarray
-    mu: np.ndarray
-    derivatives_t: np.ndarray
-    derivatives: np.ndarray
-    box: np.ndarray
-    prism: np.ndarray
-    simplices: np.ndarray
-    summary: dict[str, Any] = field(default_factory=dict)
-
-    @property
-    def has_polytopes(self) -> bool:
-        return bool(self.box.size and self.prism.size and self.simplices.size)
-
-    @property
-    def derivative_order(self) -> int:
-        """Highest stored derivative order (-1 if none, or if the shapes do not fit ``derivatives_t``)."""
-        d = self.derivatives
-        if d.ndim != 3 or d.shape[0] != len(self.derivatives_t) or d.shape[0] < 2 or d.shape[1] != 3:
-            return -1
-        return d.shape[2] - 1
-
-
-@dataclass
-class UnsaturatedWalk:
-    """The ``/unsaturated`` group: the same walk simulated without the torque limit."""
-
-    status: str
-    message: str
-    arrays: dict[str, np.ndarray]
-
-
-@dataclass
-class WalkData:
-    """Everything the report needs from a result file (arrays as NumPy)."""
-
-    attrs: dict[str, Any]
-    config: dict[str, Any]
-    design: dict[str, Any]
-    controller: dict[str, Any]
-    saturation: dict[str, Any]
-    reference: dict[str, np.ndarray]
-    simulation: dict[str, np.ndarray]
-    impacts: dict[str, np.ndarray]
-    analysis: dict[str, np.ndarray] = field(default_factory=dict)
-    poincare: PoincareData | None = None
-    mu: MuData | None = None
-    unsaturated: UnsaturatedWalk | None = None
-
-    @property
-    def name(self) -> str:
-        """Experiment name from the config, else empty."""
-        return str(self.config.get("name", ""))
-
-    @property
-    def status(self) -> str:
-        return str(self.attrs.get("status", "unknown"))
-
-    @property
-    def leg_length(self) -> float | tuple[float, float, float, float]:
-        """Leg length ``l`` [m] of the Acrobot (default 1.0), or the 4-link's segment lengths along the
-        chain (stance shank, stance thigh, swing thigh, swing shank)."""
-        robot = self.config.get("robot")
-        if isinstance(robot, dict) and robot.get("kind") == "four_link":
-            shank, thigh = float(robot.get("shank_length", 0.5)), float(robot.get("thigh_length", 0.5))
-            return (shank, thigh, thigh, shank)
-        if isinstance(robot, dict) and robot.get("leg_length") is not None:
-            return float(robot["leg_length"])
-        return 1.0
-
-    @property
-    def step_time(self) -> float | None:
-        """Reference step time T [s]: the design's, else the end of the reference."""
-        if self.design.get("step_time") is not None:
-            return float(self.design["step_time"])
-        t = self.reference["t"]
-        return float(t[-1]) if t.size else None
-
-
-# --------------------------------------------------------------------------- reading
-
-#: dataset name -> trailing shape used when the dataset is missing
-_REFERENCE = {"t": (), "q": (2,), "qd": (2,), "tau": (1,)}
-_SIMULATION = {"t": (), "q": (2,), "qd": (2,), "tau": (1,), "tau_requested": (1,), "step": (), "t_step": (),
-               "q_hat": (2,), "qd_hat": (2,), "estimation_error": (2,)}
-_IMPACTS = {"t": (), "q_minus": (2,), "qd_minus": (2,), "q_plus": (2,), "qd_plus": (2,)}
-_ANALYSIS = {"xi_error_after_impact": (4,), "xi_error_before_impact": (4,), "step_durations": ()}
-_MU = {"mu": (3,), "mu_derivatives_t": (), "mu_derivatives": (3, 5), "polytope_box": (3,),
-       "polytope_prism": (3,), "polytope_prism_simplices": (3,)}
-_UNSATURATED = {"t": (), "q": (2,), "qd": (2,), "tau": (1,), "step": (), "t_step": (), "impact_t": ()}
-
-
-def _json_attr(attrs: h5py.AttributeManager | dict[str, Any], key: str) -> Any:
-    """A JSON-encoded attribute, decoded; ``{}`` if missing or not valid JSON."""
-    raw = attrs.get(key)
-    if raw is None:
-        return {}
-    if isinstance(raw, bytes):
-        raw = raw.decode()
-    try:
-        return json.loads(raw)
-    except (TypeError, ValueError):
-        return {}
-
-
-def _plain(value: Any) -> Any:
-    """HDF5 attribute value as a plain Python object."""
-    if isinstance(value, bytes):
-        return value.decode()
-    if isinstance(value, np.generic):
-        return value.item()
-    return value
-
-
-def _arrays(f: h5py.File, group: str, spec: dict[str, tuple[int, ...]]) -> dict[str, np.ndarray]:
-    """Datasets of ``group``; a missing group or dataset reads as an empty array."""
-    g = f.get(group)
-    out = {}
-    for name, tail in spec.items():
-        ds = g.get(name) if isinstance(g, h5py.Group) else None
-        out[name] = np.asarray(ds[()]) if isinstance(ds, h5py.Dataset) else np.zeros((0, *tail))
-    return out
-
-
-_POINCARE = {"fixed_point": (), "jacobian": (0,), "jacobian_small_step": (0,), "eigenvalues": (),
-             "iterates": (0,), "residuals": ()}
-_CONVERGENCE = {"k": (), "distance": (), "states": (4,)}
-
-
-def _float_attr(attrs: h5py.AttributeManager, key: str) -> float:
-    try:
-        return float(attrs[key])
-    except (KeyError, TypeError, ValueError):
-        return math.nan
-
-
-def _read_poincare(f: h5py.File) -> PoincareData | None:
-    """The ``/poincare`` group, or ``None`` if the file has none."""
-    g = f.get("poincare")
-    if not isinstance(g, h5py.Group):
-        return None
-    a = g.attrs
-    arrays = _arrays(f, "poincare", _POINCARE)
-    conv = _arrays(f, "poincare/convergence", _CONVERGENCE)
-    return PoincareData(
-        section=str(_plain(a.get("section", "?"))), phase=_float_attr(a, "phase"),
-        spectral_radius=_float_attr(a, "spectral_radius"), stable=bool(a.get("stable", False)),
-        converged=bool(a.get("converged", False)), message=str(_plain(a.get("message", ""))),
-        jacobian_agreement=_float_attr(a, "jacobian_agreement"), fitted_rate=_float_attr(a, "fitted_rate"),
-        **arrays, **conv)
-
-
-def _read_mu(f: h5py.File) -> MuData | None:
-    """The functions mu in ``/reference``, or ``None`` if the file has no ``/reference/mu`` on ``/reference/t``."""
-    a = _arrays(f, "reference", {"t": (), **_MU})
-    if a["mu"].size == 0 or a["mu"].shape != (len(a["t"]), 3):
-        return None
-    return MuData(t=a["t"], mu=a["mu"], derivatives_t=a["mu_derivatives_t"], derivatives=a["mu_derivatives"],
-                  box=a["polytope_box"], prism=a["polytope_prism"],
-                  simplices=a["polytope_prism_simplices"].astype(int),
-                  summary=_json_attr(f["reference"].attrs, "mu_summary"))
-
-
-def _read_unsaturated(f: h5py.File) -> UnsaturatedWalk | None:
-    """The ``/unsaturated`` group, or ``None`` if the file has none (or it has no samples)."""
-    g = f.get("unsaturated")
-    if not isinstance(g, h5py.Group):
-        return None
-    arrays = _arrays(f, "unsaturated", _UNSATURATED)
-    if arrays["t"].size == 0:
-        return None
-    return UnsaturatedWalk(status=str(_plain(g.attrs.get("status", "unknown"))),
-                           message=str(_plain(g.attrs.get("message", ""))), arrays=arrays)
-
-
-def _parse_config(text: Any) -> dict[str, Any]:
-    """The resolved experiment YAML, or ``{}`` if it cannot be parsed."""
-    try:
-        data = yaml.safe_load(_plain(text) or "")
-    except yaml.YAMLError:
-        return {}
-    return data if isinstance(data, dict) else {}
-
-
-def read_walk(path: str | Path) -> WalkData:
-    """Read a result file written by ``walkctl simulate``.
-
-    Parameters
-    ----------
-    path : str or Path
-        The HDF5 result file.
-
-    Returns
-    -------
-    WalkData
-
-    Raises
-    ------
-    ResultFileError
-        If the file does not exist, is not HDF5 or has no ``/simulation`` group.
-    """
-    path = Path(path)
-    if not path.is_file():
-        raise ResultFileError(f"{path}: no such result file")
-    try:
-        with h5py.File(path, "r") as f:
-            if "simulation" not in f:
-                raise ResultFileError(f"{path}: no /simulation group (is this a tuned reference only?)")
-            attrs = {k: _plain(v) for k, v in f.attrs.items()}
-            analysis_attrs = f["analysis"].attrs if "analysis" in f else {}
-            reference_attrs = f["reference"].attrs if "reference" in f else {}
-            return WalkData(
-                attrs=attrs,
-                config=_parse_config(attrs.get("config")),
-                design=_json_attr(reference_attrs, "design"),
-                controller=_json_attr(analysis_attrs, "controller"),
-                saturation=_json_attr(analysis_attrs, "saturation"),
-                reference=_arrays(f, "reference", _REFERENCE),
-                simulation=_arrays(f, "simulation", _SIMULATION),
-                impacts=_arrays(f, "simulation/impacts", _IMPACTS),
-                analysis=_arrays(f, "analysis", _ANALYSIS),
-                poincare=_read_poincare(f),
-                mu=_read_mu(f),
-                unsaturated=_read_unsaturated(f),
-            )
-    except OSError as exc:
-        if isinstance(exc, ResultFileError):
-            raise
-        raise ResultFileError(f"{path}: cannot read as HDF5 ({exc})") from exc
 
 
 # --------------------------------------------------------------------------- figures
@@ -355,15 +75,16 @@ def positions_velocities_figure(data: WalkData) -> Figure:
         sim["t"], sim["q"], sim["qd"],
         F.reference_at(ref["t"], ref["q"], t_step), F.reference_at(ref["t"], ref["qd"], t_step),
         data.impacts["t"], F.reference_defined(ref["t"], t_step),
-        title=_title(data, what), **_overlay(data, "q", "qd"))
+        title=_title(data, what), joint_names=data.joint_names, **_overlay(data, "q", "qd"))
 
 
 def torque_figure(data: WalkData) -> Figure:
     """Fig. 5.8a of a walk: requested and applied torque, and the torque of the walk without saturation."""
     sim = data.simulation
-    what = "hip torque" + (" (dashed: without saturation)" if data.unsaturated is not None else "")
+    what = "torques" + (" (dashed: without saturation)" if data.unsaturated is not None else "")
     return F.plot_torque(sim["t"], sim["tau"], sim["tau_requested"], data.impacts["t"],
-                         F.saturation_limit(data.saturation), title=_title(data, what), **_overlay(data, "tau"))
+                         F.saturation_limit(data.saturation, data.actuated_joints), title=_title(data, what),
+                         actuator_names=data.actuated_joints, **_overlay(data, "tau"))
 
 
 #: stick figures of longer walks (e.g. the long walk of ``walkctl poincare``) show only the first steps
@@ -376,15 +97,22 @@ def stick_figures_figure(data: WalkData) -> Figure:
     Only the first :data:`STICK_MAX_STEPS` steps of a longer walk are drawn.
     """
     sim, ref = data.simulation, data.reference
-    t, q, step, q_minus = sim["t"], sim["q"], sim["step"], data.impacts["q_minus"]
+    geo = data.geometry
+    t, pts, step = sim["t"], sim["points"], sim["step"]
+    if pts.ndim != 3 or not geo.get("segments"):
+        raise ValueError("the result file stores no joint positions (/simulation/points); re-run the walk with "
+                         "walkctl 0.2 to draw its stick figures")
     what = f"stick figures every {F.STICK_INTERVAL:g} s"
     n_steps = int(step.max()) + 1 if step.size else 0
     if n_steps > STICK_MAX_STEPS:
         keep = step < STICK_MAX_STEPS
-        t, q, step, q_minus = t[keep], q[keep], step[keep], q_minus[:STICK_MAX_STEPS]
+        t, pts, step = t[keep], pts[keep], step[keep]
         what += f", first {STICK_MAX_STEPS} of {n_steps} steps"
-    return F.plot_stick_figures(t, q, step, q_minus, data.leg_length, t_ref=ref["t"], q_ref=ref["q"],
-                                title=_title(data, what))
+    names = list(geo["points"])
+    return F.plot_stick_figures(t, pts, step, geo["segments"], geo.get("swing_segments") or [False] * len(
+        geo["segments"]), names.index("swing_foot"), names.index(geo["joints"][1]), t_ref=ref["t"],
+        ref_points=ref["points"] if ref["points"].ndim == 3 else None, slope=float(geo.get("slope", 0.0)),
+        title=_title(data, what))
 
 
 def _fmt(value: Any) -> str:
@@ -513,7 +241,8 @@ def phase_planes_figure(data: WalkData) -> Figure:
         raise ValueError("the walk has no /poincare group")
     sim = data.simulation
     return PF.plot_phase_planes(sim["q"], sim["qd"], p.states, p.fixed_point, step=sim["step"],
-                                section_label=f"states on the {p.section_label}",
+                                section_label=f"states on the {p.section_label}", section=p.section,
+                                joint_names=data.joint_names,
                                 title=_title(data, "phase planes and Poincaré fixed point"))
 
 
@@ -530,6 +259,7 @@ def convergence_figure(data: WalkData) -> Figure:
 def _mu_data(data: WalkData) -> MuData:
     if data.mu is None:
         raise ValueError("the walk has no /reference/mu")
+    complete_mu(data)
     return data.mu
 
 
@@ -564,10 +294,50 @@ def mu_derivatives_figure(data: WalkData) -> Figure:
                                   title=_title(data, r"time derivatives of $\mu_1, \mu_2, \mu_3$ (exact)"))
 
 
+def complete_mu(data: WalkData) -> None:
+    """Fill in what only the report needs (Figs. 5.1, 5.9): the box and prism polytopes from the stored samples
+    of mu, and the exact derivatives of mu to order 4 from the reference rebuilt from the stored experiment
+    (its tuned xi2(0), so no tuning).  Left empty when the experiment cannot be rebuilt."""
+    m = data.mu
+    if m is None:
+        return
+    if not m.summary and len(m.mu):
+        from ..controllers.error_dynamics import controllability_measure
+
+        m.summary = {"mu_lower": m.mu.min(axis=0).tolist(), "mu_upper": m.mu.max(axis=0).tolist(),
+                     "min_controllability_515": float(np.min(np.abs(controllability_measure(m.mu)))),
+                     "samples": len(m.mu)}
+    if not m.has_polytopes and len(m.mu) >= 4:
+        from scipy.spatial import ConvexHull
+
+        from ..controllers.lmi import polytope_from_samples
+
+        m.box = polytope_from_samples(m.mu, "box")
+        m.prism = polytope_from_samples(m.mu, "prism")
+        m.simplices = ConvexHull(m.prism).simplices
+    if m.derivative_order < 4 and data.config and data.design.get("xi2_0") is not None:
+        from .. import registry
+        from ..exceptions import WalkctlError
+        from ..experiment import build_robot
+        from ..io.experiment import load_experiment
+
+        try:
+            loaded = load_experiment(data.config, source=data.attrs.get("source", "result file"))
+            cfg = loaded.config.trajectory
+            reference = registry.make("trajectory", cfg.kind, robot=build_robot(loaded),
+                                      xi2_0=float(data.design["xi2_0"]), **cfg.model_dump(exclude={"kind"}))
+        except (WalkctlError, ValueError, ArithmeticError):
+            return
+        t_d = np.linspace(0.0, reference.period, 141)
+        m.derivatives_t, m.derivatives = t_d, reference.mu_derivatives(t_d, 4)
+
+
 def mu_figures(data: WalkData) -> dict[str, Callable[[WalkData], Figure]]:
-    """The figures of mu that the data of ``data`` allow (none for an old file without ``/reference/mu``)."""
-    if data.mu is None:
+    """The figures of mu that the data of ``data`` allow: none for a passive walker (its controller uses no
+    reference) or an old file without ``/reference/mu``."""
+    if data.mu is None or data.controller.get("kind") == "passive":
         return {}
+    complete_mu(data)
     out: dict[str, Callable[[WalkData], Figure]] = {}
     if data.mu.has_polytopes:
         out["mu_polytopes"] = mu_polytopes_figure
@@ -654,3 +424,38 @@ def report_walk(path: str | Path, out_dir: Path | None = None) -> list[Path]:
     for suffix, draw in figures.items():
         written += save_figure(draw(data), out_dir / f"{path.stem}_{suffix}")
     return written
+
+
+def report_reference(path: str | Path, out_dir: Path | None = None) -> list[Path]:
+    """Figures of a tuned reference (``walkctl tune-trajectory``): its joint positions, velocities and torque over
+    one step, its stick figures, and the functions mu."""
+    from ..io.results import read_reference
+
+    path = Path(path)
+    data = read_reference(path)
+    out_dir = Path(out_dir) if out_dir is not None else path.parent
+    out_dir.mkdir(parents=True, exist_ok=True)
+    ref = data.reference
+    n = ref["q"].shape[1] if ref["q"].ndim == 2 else 2
+    names = list(data.geometry.get("joints") or [f"q{j + 1}" for j in range(n)])
+    fig = F.plot_positions_velocities(ref["t"], ref["q"], ref["qd"], ref["q"], ref["qd"], np.zeros(0),
+                                      title=_title(data, "reference step"), joint_names=names)
+    written = save_figure(fig, out_dir / f"{path.stem}_reference")
+    written += save_figure(F.plot_torque(ref["t"], ref["tau"], ref["tau"], np.zeros(0),
+                                         title=_title(data, "reference input u of the generalized Acrobot")),
+                           out_dir / f"{path.stem}_reference_torque")
+    for suffix, draw in mu_figures(data).items():
+        written += save_figure(draw(data), out_dir / f"{path.stem}_{suffix}")
+    return written
+
+
+def report_study(path: str | Path, out_dir: Path | None = None) -> list[Path]:
+    """Figure of a saturation-study file: the bar charts of :func:`walkctl.studies.saturation.plot_study`."""
+    from ..io.results import read_study
+    from ..studies.saturation import StudyRow, plot_study
+
+    path = Path(path)
+    cols = read_study(path)["columns"]
+    rows = [StudyRow(**{k: cols[k][i] for k in StudyRow.__dataclass_fields__}) for i in range(len(cols["controller"]))]
+    out_dir = Path(out_dir) if out_dir is not None else path.parent
+    return plot_study(rows, out_dir / f"{path.stem}_plot")

@@ -1,5 +1,5 @@
-"""Robot models: the Acrobot (section 2.1.1) and its planar-chain machinery."""
+"""Robot models: any planar biped from its segment table (section 2), and the contracts of a robot."""
 
-from .base import Robot
+from .base import GeneralizedAcrobot, Robot, capabilities
 
-__all__ = ["Robot"]
+__all__ = ["GeneralizedAcrobot", "Robot", "capabilities"]

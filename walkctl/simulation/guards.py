@@ -8,10 +8,15 @@ what its firing means.  ``x`` is the plant state ``(q, qd)``.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Protocol
 
-from ..linearization.acrobot_xi import SINGULAR_TOLERANCE
-from ..robots.base import Array
+from ..robots.base import Array, Robot
+
+
+class SingularityMeasure(Protocol):
+    """Anything with the relative det(Phi_2) of the linearization (zero on its singular set)."""
+
+    def singularity_measure(self, q: Array) -> float: ...
 
 
 @dataclass(frozen=True)
@@ -23,7 +28,7 @@ class SwingFootImpact:
     ground at mid-step (`NOTES.md` item 12), which is not an impact.
     """
 
-    robot: Any
+    robot: Robot
     min_forward: float
     terminal: bool = True
     direction: float = -1.0
@@ -40,7 +45,7 @@ class SwingFootImpact:
 class HipTooLow:
     """The hip dropping below ``min_height`` [m]: the robot has fallen."""
 
-    robot: Any
+    robot: Robot
     min_height: float
     terminal: bool = True
     direction: float = -1.0
@@ -52,13 +57,53 @@ class HipTooLow:
 
 @dataclass(frozen=True)
 class NearSingular:
-    """The state approaching the singular set det(Phi_2) = 0 of the linearization."""
+    """The state approaching the singular set det(Phi_2) = 0 of the linearization, within ``margin``."""
 
-    linearization: Any
-    margin: float = 10 * SINGULAR_TOLERANCE
+    linearization: SingularityMeasure
+    margin: float
     terminal: bool = True
     direction: float = 0.0
     status: str = "singular"
 
     def __call__(self, t: float, x: Array) -> float:
         return abs(self.linearization.singularity_measure(x[:2])) - self.margin
+
+
+@dataclass(frozen=True)
+class StanceContact:
+    """The stance foot losing contact: normal ground force through zero, or the tangential force leaving
+    the friction cone, ``mu N - |T|`` through zero (``simulation.check_hypotheses``, section 2.2).
+
+    ``loop`` is the closed loop, whose torques fix the acceleration and so the ground force.
+    """
+
+    loop: Any
+    terminal: bool = True
+    direction: float = -1.0
+    status: str = "contact_lost"
+
+    def __call__(self, t: float, x: Array) -> float:
+        robot = self.loop.robot
+        n = robot.n_dof
+        q, qd = x[:n], x[n:2 * n]
+        _, tau = self.loop.torques(t, x)
+        T, N = robot.stance_reaction(q, qd, robot.acceleration(q, qd, tau))
+        return min(N, robot.friction * N - abs(T))
+
+
+@dataclass(frozen=True)
+class JointRange:
+    """A joint reaching an end of its range [rad] (``simulation.check_hypotheses``)."""
+
+    robot: Robot
+    terminal: bool = True
+    direction: float = -1.0
+    status: str = "joint_limit"
+
+    def __call__(self, t: float, x: Array) -> float:
+        ranges = self.robot.topology.ranges  # type: ignore[attr-defined]
+        margin = float("inf")
+        for j, r in enumerate(ranges):
+            if r is not None:
+                margin = min(margin, x[j] - r[0], r[1] - x[j])
+        return margin

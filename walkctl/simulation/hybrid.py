@@ -16,8 +16,9 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..exceptions import SingularityError
+from ..linearization.acrobot_xi import SINGULAR_MARGIN
 from ..robots.base import Array, Robot
-from .guards import HipTooLow, NearSingular, SwingFootImpact
+from .guards import HipTooLow, JointRange, NearSingular, StanceContact, SwingFootImpact
 from .result import Impacts, WalkResult
 
 #: integration time past a rejected ground crossing before guards are re-armed [s]
@@ -40,6 +41,7 @@ class SimulationOptions:
     min_hip_height: float = 0.5
     min_step_forward: float = 0.02
     sample_time: float = 0.002
+    check_hypotheses: bool = False
 
 
 @dataclass(frozen=True)
@@ -170,12 +172,34 @@ class _Recorder:
             t0, x = float(nudge.t[-1]), nudge.y[:, -1]
 
 
+def _impact_violation(robot: Robot, q: Array, qd: Array) -> str:
+    """Why the impact of (2.36) breaks H3-H5 at (q, qd), or "" if it does not."""
+    import math
+
+    qde, impulse = robot.impact(q, qd)
+    s, c = math.sin(robot.slope), math.cos(robot.slope)
+    T, N = impulse[0] * c - impulse[1] * s, impulse[0] * s + impulse[1] * c
+    if N <= 0:
+        return f"the ground would have to pull the landing foot down (normal impulse {N:.3g} N s)"
+    if abs(T) > robot.friction * N:
+        return f"the landing foot slips (|T|/N = {abs(T) / N:.3g} > mu = {robot.friction:g})"
+    v = qde[robot.n_dof:]
+    if v[0] * s + v[1] * c < 0:
+        return f"the trailing foot would move into the ground ({v[0] * s + v[1] * c:.3g} m/s) instead of lifting off"
+    return ""
+
+
 def _fall_message(kind: str, k: int, t: float, options: SimulationOptions, robot: Robot, x: Array, detail: str) -> str:
     if kind == "fell":
         return f"step {k}: hip below {options.min_hip_height:.3g} m at t = {t:.4g} s after the last impact"
     if kind == "singular":
         return (f"step {k}: the state reached the singular set of the linearization at t = {t:.4g} s after the last "
                 f"impact{': ' + detail if detail else ''}")
+    if kind == "contact_lost":
+        return (f"step {k}: the stance foot lifts off or slips at t = {t:.4g} s after the last impact (ground force "
+                f"leaves the friction cone, mu = {robot.friction:g}; section 2.2)")
+    if kind == "joint_limit":
+        return f"step {k}: a joint reaches the end of its range at t = {t:.4g} s after the last impact"
     if kind == "no_impact":
         return (f"step {k}: no impact within {options.max_step_duration:.3g} s "
                 f"(swing-foot height {robot.swing_foot_height(x[:robot.n_dof]):.3g} m)")
@@ -230,7 +254,11 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
     impact = SwingFootImpact(robot, options.min_step_forward)
     guards: list[Any] = [impact, HipTooLow(robot, options.min_hip_height)]
     if linearization is not None:
-        guards.append(NearSingular(linearization))
+        guards.append(NearSingular(linearization, SINGULAR_MARGIN))
+    if options.check_hypotheses:
+        guards.append(StanceContact(loop))
+        if any(r is not None for r in getattr(getattr(robot, "topology", None), "ranges", ())):
+            guards.append(JointRange(robot))
     rec = _Recorder(loop, options, guards, impact)
     imp_rows: list[tuple[float, Array, Array, Array, Array]] = []
     if z0 is None:
@@ -256,6 +284,11 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
             status = "no_impact" if ph.kind == "limit" else ph.kind
             message = _fall_message(status, k, ph.t_end, options, robot, x, ph.message)
             break
+        if options.check_hypotheses:
+            bad = _impact_violation(robot, x[:n], x[n:2 * n])
+            if bad:
+                status, message = "impact_infeasible", f"step {k}: at the impact, t = {ph.t_end:.4g} s: {bad}"
+                break
         q_plus, qd_plus = robot.impact_map(x[:n], x[n:2 * n])
         z_plus = obs.impact(x[:n], x[n:2 * n], x[2 * n:])  # the estimate goes through the impact map itself
         imp_rows.append((t_offset + ph.t_end, x[:n].copy(), x[n:2 * n].copy(), q_plus, qd_plus))

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from .jets import Jet, cos, ode_jet, sin
+from ..numerics.jets import Jet, cos, ode_jet, sin
 
 
 def state_jets(reference: Any, t0: float, order: int) -> list[Jet]:

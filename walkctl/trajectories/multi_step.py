@@ -3,7 +3,7 @@
 The step uses w_ref = a + b t and is designed through the impact so that the
 velocities after impact and relabeling equal those at the start (4.6).  With
 xi3(T) - xi3(0) = Delta (= g M D for the symmetric step, (4.9)) and the
-polynomials of section 4.2.1, derived again (`NOTES.md` item 6):
+polynomials of section 4.2.1, derived again (``docs/thesis-corrections.md`` item 6):
 
 .. math::
     \\xi_4(0) = (\\Delta - aT^2/2 - bT^3/6)/T,\\qquad
@@ -20,52 +20,61 @@ Cyclicity :math:`(\\xi_2, \\xi_4)(0) = M (\\xi_2, \\xi_4)(T^-)` with
 
 which is (4.13)-(4.14) with the T/6 of (4.14) corrected to T/2.  xi2(0) is then
 tuned by Brent's method so that the swing foot lands at t = T.
+
+On a biped with more joints the design runs on its generalized Acrobot
+(section 4.2.2).  ``cyclic_constraints: true`` gives the constraints the end
+slopes of (4.27)-(4.28), the thesis's design, so that the constrained joints
+stay on their constraints through the impact; ``false`` keeps the zero slopes
+of (4.3), so that only the Acrobot coordinates repeat and the constraint loop
+absorbs the jump of the constrained joints' rates.
 """
 
 from __future__ import annotations
 
+from typing import Any, Literal
+
 import numpy as np
+from pydantic import Field
 
-from ..robots.acrobot import Acrobot
+from .gait import StepDesignConfig
 from .reference_step import ReferenceStep
-from .tuning import StepGeometry, tune_step
+from .tuning import Design, StepGeometry, tune_gait
 
 
-class MultiStepReference:
-    """Namespace of the multi-step design; :meth:`tune` returns a :class:`ReferenceStep`."""
+class MultiStepConfig(StepDesignConfig):
+    """Cyclic multi-step reference of section 4.2.1 (4.2.2 with constraints): w_ref = a + b t."""
 
-    @staticmethod
-    def design(geometry: StepGeometry):
-        robot, T = geometry.robot, geometry.step_time
-        lin = geometry.lin
-        q0, qT = geometry.postures
-        x3_0, x3_T = geometry.xi3()
-        delta = x3_T - x3_0
-        lin.check_regular(qT)
-        M = lin.phi2(q0) @ robot.impact_velocity_matrix(qT) @ np.linalg.inv(lin.phi2(qT))
-        N = np.array([[-T**3 / 12, -T**4 / 24], [T / 2, T**2 / 3]])
-        P = np.array([[0.0, 0.0], [-T / 2, -T**2 / 6]])
-        A = M @ N - P
+    kind: Literal["multi_step"] = "multi_step"
+    cyclic_constraints: bool = Field(True, description="constraint end slopes from (4.27)-(4.28) (the thesis's "
+                                     "design), or the zero end slopes of (4.3); no effect on a two-joint biped")
 
-        def coefficients(xi2_0: float) -> tuple[float, float]:
-            v0 = np.array([xi2_0 + x3_0 * T + delta * T / 2, delta / T])
-            a, b = np.linalg.solve(A, np.array([xi2_0, delta / T]) - M @ v0)
-            return float(a), float(b)
 
-        def design(xi2_0: float):
-            a, b = coefficients(xi2_0)
-            xi4_0 = (delta - a * T**2 / 2 - b * T**3 / 6) / T
-            return geometry.velocities(xi2_0, xi4_0), (a, b)
+def design(geometry: StepGeometry) -> Design:
+    """xi2(0) -> (qd(0), (a, b)) solving the cyclicity system of the module docstring."""
+    robot, T = geometry.robot, geometry.step_time
+    lin = geometry.lin
+    q0, qT = geometry.postures
+    x3_0, x3_T = geometry.xi3()
+    delta = x3_T - x3_0
+    lin.check_regular(qT)
+    M = lin.phi2(q0) @ robot.impact_velocity_matrix(qT) @ np.linalg.inv(lin.phi2(qT))
+    N = np.array([[-T**3 / 12, -T**4 / 24], [T / 2, T**2 / 3]])
+    P = np.array([[0.0, 0.0], [-T / 2, -T**2 / 6]])
+    A = M @ N - P
 
-        return design
+    def coefficients(xi2_0: float) -> tuple[float, float]:
+        v0 = np.array([xi2_0 + x3_0 * T + delta * T / 2, delta / T])
+        a, b = np.linalg.solve(A, np.array([xi2_0, delta / T]) - M @ v0)
+        return float(a), float(b)
 
-    @classmethod
-    def tune(cls, robot: Acrobot, step_length: float, step_time: float, *,
-             xi2_bracket: tuple[float, float] | None = None, root_tolerance: float = 1e-13,
-             rtol: float = 1e-12, atol: float = 1e-12, horizon: float = 1.6, samples: int = 2001,
-             xi2_0: float | None = None) -> ReferenceStep:
-        """Tune xi2(0) (unless given) so that the cyclic step lands at T; see the module docstring."""
-        geometry = StepGeometry(robot, step_length, step_time)
-        return tune_step(geometry, cls.design(geometry), kind="multi_step", xi2_bracket=xi2_bracket,
-                         root_tolerance=root_tolerance, rtol=rtol, atol=atol, horizon=horizon, samples=samples,
-                         xi2_0=xi2_0)
+    def design_(xi2_0: float) -> tuple[Any, tuple[float, float]]:
+        a, b = coefficients(xi2_0)
+        xi4_0 = (delta - a * T**2 / 2 - b * T**3 / 6) / T
+        return geometry.velocities(xi2_0, xi4_0), (a, b)
+
+    return design_
+
+
+def tune(config: MultiStepConfig, *, robot: Any, xi2_0: float | None = None) -> ReferenceStep:
+    """Tune xi2(0) (unless given) so that the cyclic step lands at T; see the module docstring."""
+    return tune_gait(config, robot, design, cyclic=config.cyclic_constraints, xi2_0=xi2_0)

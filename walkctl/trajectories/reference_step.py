@@ -10,18 +10,16 @@ tolerance, and tabulated on a uniform grid for cheap evaluation.
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..exceptions import SingularityError
-from ..linearization.acrobot_xi import AcrobotLinearization
-from ..robots.acrobot import Acrobot
-from ..robots.base import Array
-from ..simulation.guards import NearSingular
-from .interpolation import UniformCubic
+from ..linearization.acrobot_xi import AcrobotLinearization, NearSingularEvent
+from ..numerics import Array
+from ..numerics.interpolation import UniformCubic
+from ..robots.base import GeneralizedAcrobot
 
 _COLUMNS = ("xi1", "mu1", "mu3", "q1", "q2", "qd1", "qd2", "tau", "mu2")
 
@@ -31,7 +29,7 @@ class ReferenceStep:
 
     Parameters
     ----------
-    robot : Acrobot
+    robot : GeneralizedAcrobot
     q0, qd0 : ndarray, shape (2,)
         Initial state of the step.
     period : float
@@ -47,7 +45,7 @@ class ReferenceStep:
         Design parameters, stored in result files.
     """
 
-    def __init__(self, robot: Acrobot, q0: Array, qd0: Array, period: float, *, w_coeffs: tuple[float, float] = (0.0, 0.0),
+    def __init__(self, robot: GeneralizedAcrobot, q0: Array, qd0: Array, period: float, *, w_coeffs: tuple[float, float] = (0.0, 0.0),
                  horizon: float = 1.6, samples: int = 2001, rtol: float = 1e-12, atol: float = 1e-12,
                  meta: dict[str, Any] | None = None):
         self.robot = robot
@@ -179,27 +177,9 @@ def integrate_reference(lin: AcrobotLinearization, q0: Array, qd0: Array, w_coef
 
     x0 = np.concatenate((q0, qd0))
     sol = solve_ivp(rhs, (0.0, t_end), x0, method="DOP853", rtol=rtol, atol=atol, dense_output=True,
-                    events=NearSingular(lin))
+                    events=NearSingularEvent(lin))
     if sol.status == -1 and (sol.sol is None or len(sol.t) < 2):
         raise SingularityError(f"reference integration failed: {sol.message}")
     # a failure past the step (the extrapolated knee constraints of the 4-link) only shortens the
     # table; ReferenceStep insists on reaching T
     return sol
-
-
-def symmetric_posture(robot: Acrobot, step_length: float) -> tuple[Array, Array]:
-    """Start and end postures of a symmetric step of length D on the robot's slope.
-
-    Both feet are on the ground, a distance D apart along it, and the legs make
-    equal angles theta0 = asin(D / 2l) with the ground normal:
-    q(0) = (slope - theta0, pi + 2 theta0), q(T) = (slope + theta0, pi - 2 theta0).
-    Relabeling maps q(T) onto q(0).
-    """
-    l = robot.leg_length
-    if not robot.symmetric_legs:
-        raise ValueError("a symmetric step needs identical legs")
-    if not 0 < step_length < 2 * l:
-        raise ValueError(f"step length {step_length} m must be in (0, {2 * l}) m for legs of {l} m")
-    th = math.asin(step_length / (2 * l))
-    s = robot.params.slope
-    return np.array([s - th, math.pi + 2 * th]), np.array([s + th, math.pi - 2 * th])

@@ -11,15 +11,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Callable
+from typing import Any, Callable
 
 import numpy as np
 from scipy.optimize import brentq
 
 from ..exceptions import SingularityError, TuningError
 from ..linearization.acrobot_xi import AcrobotLinearization
-from ..robots.acrobot import Acrobot
-from ..robots.base import Array
+from ..numerics import Array
+from .gait import StepDesignConfig, clearance, embed_step
 from .reference_step import ReferenceStep, integrate_reference
 
 #: a tuned step ending farther than this [rad] from the landing posture matched (xi1, xi3) on a wrong branch
@@ -31,9 +31,9 @@ Design = Callable[[float], tuple[Array, tuple[float, float]]]
 
 @dataclass(frozen=True)
 class StepGeometry:
-    """Postures and linearized positions of a symmetric step of length D and time T."""
+    """Postures and linearized positions of a symmetric step of length D and time T on a generalized Acrobot."""
 
-    robot: Acrobot
+    robot: Any
     step_length: float
     step_time: float
 
@@ -56,6 +56,28 @@ class StepGeometry:
         q0, _ = self.postures
         self.lin.check_regular(q0)
         return np.linalg.solve(self.lin.phi2(q0), np.array([xi2_0, xi4_0]))
+
+
+def tune_gait(config: StepDesignConfig, robot: Any, design: Callable[[StepGeometry], Design], *, cyclic: bool,
+              xi2_0: float | None = None) -> ReferenceStep:
+    """Embed the generalized Acrobot of ``robot`` for the configured step, tune xi2(0) for ``design``,
+    and, with ``require_clearance``, reject a step whose swing foot scuffs."""
+    kind = getattr(config, "kind", "gait")
+    model = embed_step(robot, config.step_length, config.constraints, cyclic=cyclic,
+                       constraint_poles=config.constraint_poles)
+    geometry = StepGeometry(model, config.step_length, config.step_time)
+    ref = tune_step(geometry, design(geometry), kind=kind, xi2_bracket=config.xi2_bracket,
+                    root_tolerance=config.root_tolerance, rtol=config.rtol, atol=config.atol, horizon=config.horizon,
+                    samples=config.samples, xi2_0=xi2_0)
+    c = clearance(ref)
+    if config.require_clearance and not c["interior_min_foot"] > 0:
+        raise TuningError(
+            f"{kind} (D = {config.step_length} m, T = {config.step_time} s): the swing foot scuffs, reaching "
+            f"{c['interior_min_foot'] * 100:.3g} cm at t = {c['interior_min_foot_time']:.3g} s before touch-down. "
+            f"Bend the swing leg more at mid-step (trajectory.constraints.<joint>.bend) or shorten the step.")
+    ref.meta.update({"constraints": {k: v.model_dump() for k, v in config.constraints.items()},
+                     "embedding": model.describe(), **c})
+    return ref
 
 
 def tune_step(geometry: StepGeometry, design: Design, *, kind: str, xi2_bracket: tuple[float, float] | None,

@@ -32,8 +32,8 @@ import yaml
 from pydantic import Discriminator, Field, Tag, ValidationError, model_validator
 
 from ..analysis.metrics import METRICS
-from ..config import Strict
 from ..exceptions import ConfigError
+from ..fields import Strict
 
 MetricName = Literal[tuple(METRICS)]  # type: ignore[valid-type]
 

@@ -10,10 +10,10 @@ from pathlib import Path
 from typing import Any, Iterator
 
 from ..io.experiment import load_experiment
-from .execute import dask_records, local_records
-from .runner import RunCase, RunRecord
-from .spec import Sweep
-from .store import Journal, journal_path, pending, write_sweep
+from .sweep_execute import dask_records, local_records
+from .sweep_runner import RunCase, RunRecord
+from .sweep_spec import Sweep
+from .sweep_store import Journal, journal_path, pending, write_sweep
 
 
 @dataclass
@@ -103,8 +103,14 @@ def _progress(enabled: bool, total: int, done: int) -> Iterator[Any]:
     if not enabled:
         yield lambda: None
         return
-    from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn,
-                               TimeRemainingColumn)
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
 
     class Rate(TextColumn):
         def render(self, task: Any) -> Any:  # runs per second

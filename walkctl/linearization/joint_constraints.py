@@ -1,4 +1,9 @@
-"""Constraining functions phi3(q2), phi4(q2) for the 4-link knees (sections 4.1.2 and 4.2.2).
+"""Constraining functions phi_k(q2) of the joints beyond q1, q2 (sections 3.2, 4.1.2 and 4.2.2).
+
+Every joint of a biped other than the pivot q1 and the hip q2 (the 4-link's
+knees, the 5-link's knees and torso) follows a constraint ``q_k = phi_k(q2)``,
+which turns the robot into a generalized Acrobot (section 3.2).  The thesis
+writes them for the 4-link knees only.
 
 The printed family (4.3),
 
@@ -6,7 +11,7 @@ The printed family (4.3),
 
 has zero slope at both ends of the step, so it cannot give the end slopes
 b3, b4, f3, f4 of (4.27)-(4.28) that the multi-step gait needs (`NOTES.md`
-item 7).  :class:`KneeConstraint` is the quartic in the step fraction
+item 7; ``docs/thesis-corrections.md``).  :class:`JointConstraint` is the quartic in the step fraction
 :math:`s = (q_2 - q_{2_0})/(q_{2_T} - q_{2_0})` that matches the two end values, the two end
 slopes and a mid-step bend:
 
@@ -27,7 +32,7 @@ import numpy as np
 
 
 @dataclass(frozen=True)
-class KneeConstraint:
+class JointConstraint:
     """phi(q2) = sum_k c_k s^k, s = (q2 - q2_start)/(q2_end - q2_start).
 
     Attributes
@@ -44,7 +49,7 @@ class KneeConstraint:
 
     @classmethod
     def matching(cls, q2_start: float, q2_end: float, *, start_value: float, end_value: float,
-                 start_slope: float = 0.0, end_slope: float = 0.0, bend: float = 0.0) -> "KneeConstraint":
+                 start_slope: float = 0.0, end_slope: float = 0.0, bend: float = 0.0) -> "JointConstraint":
         """The quartic through the end values with the end slopes dphi/dq2 and the bend ``b`` [rad]."""
         span = q2_end - q2_start
         if span == 0.0:
@@ -60,7 +65,7 @@ class KneeConstraint:
         return cls(float(q2_start), float(q2_end), tuple(float(x) for x in c))  # type: ignore[arg-type]
 
     @classmethod
-    def printed(cls, q2_start: float, q2_end: float, value: float, bend: float) -> "KneeConstraint":
+    def printed(cls, q2_start: float, q2_end: float, value: float, bend: float) -> "JointConstraint":
         """(4.3): equal end values ``value``, zero end slopes, bend ``b``."""
         return cls.matching(q2_start, q2_end, start_value=value, end_value=value, bend=bend)
 
@@ -102,3 +107,7 @@ class KneeConstraint:
 
     def describe(self) -> dict[str, Any]:
         return {"q2_start": self.q2_start, "q2_end": self.q2_end, "coefficients": list(self.coefficients)}
+
+
+#: the 0.1.0 name, kept for one release
+KneeConstraint = JointConstraint

@@ -55,15 +55,20 @@ def _case_overrides(controller: dict[str, Any], reference: str) -> list[str]:
     return [f"controller={json.dumps(controller)}", f"trajectory.kind={reference}"]
 
 
-def _verdict(base: str, overrides: list[str], tau_max: float | None, steps: int,
+#: a base experiment as the study's processes receive it: the resolved config and its file (for messages)
+Base = tuple[dict[str, Any], str]
+
+
+def _verdict(base: Base, overrides: list[str], tau_max: float | None, steps: int,
              poincare: bool = False) -> tuple[bool, dict[str, float]]:
     """Walk ``steps`` steps with the limit tau_max (None: unsaturated); optionally the Poincaré verdict too."""
-    from ..experiment import build, poincare_analysis, swing_foot_clearance, walk
+    from ..analysis.metrics import walk_metrics
+    from ..analysis.tracking import swing_foot_clearance
+    from ..experiment import build, poincare_analysis, walk
     from ..io.experiment import load_experiment
-    from .metrics import walk_metrics
 
     sat = "saturation={kind: none}" if tau_max is None else f"saturation={{kind: clip, tau_max: {tau_max!r}}}"
-    loaded = load_experiment(base, overrides + [sat, f"simulation.steps={steps}"])
+    loaded = load_experiment(base[0], overrides + [sat, f"simulation.steps={steps}"], source=base[1])
     built = build(loaded)
     res = walk(loaded, built)
     m = walk_metrics(built, res, swing_foot_clearance(built.plant, res, built.reference.period))
@@ -75,7 +80,7 @@ def _verdict(base: str, overrides: list[str], tau_max: float | None, steps: int,
     return bool(res.success and (rho < 1 or not poincare)), m
 
 
-def study_case(base: str, label: str, controller: dict[str, Any], reference: str, steps: int, lo: float, hi: float,
+def study_case(base: Base, label: str, controller: dict[str, Any], reference: str, steps: int, lo: float, hi: float,
                tol: float) -> StudyRow:
     """Bisection for one (controller, reference) pair; a failing design becomes a row with its message."""
     from ..exceptions import WalkctlError
@@ -131,11 +136,16 @@ def study_case(base: str, label: str, controller: dict[str, Any], reference: str
                         f"{type(exc).__name__}: {exc}")
 
 
-def saturation_study(base: str | Path, *, controllers: Sequence[tuple[str, dict[str, Any]]] = DEFAULT_CONTROLLERS,
+def saturation_study(loaded: Any, *, controllers: Sequence[tuple[str, dict[str, Any]]] = DEFAULT_CONTROLLERS,
                      references: Sequence[str] = DEFAULT_REFERENCES, steps: int = 20, lo: float = 0.5,
                      hi: float = 100.0, tol: float = 0.25, workers: int = 2) -> list[StudyRow]:
-    """All (controller, reference) pairs, in ``workers`` processes."""
-    cases = [(str(base), label, ctrl, ref, steps, lo, hi, tol) for label, ctrl in controllers for ref in references]
+    """All (controller, reference) pairs for the loaded base experiment, in ``workers`` processes.
+
+    ``controllers`` are (label, controller section) pairs; a section may name a config block
+    (``{"use": "analytical"}``) or a plugin (``{"kind": ...}``), as in an experiment.
+    """
+    base: Base = (loaded.config.model_dump(mode="json"), str(loaded.source))
+    cases = [(base, label, ctrl, ref, steps, lo, hi, tol) for label, ctrl in controllers for ref in references]
     if workers <= 1:
         return [study_case(*c) for c in cases]
     with ProcessPoolExecutor(workers) as pool:
@@ -197,22 +207,9 @@ def plot_study(rows: Sequence[StudyRow], path: Path) -> list[Path]:
     return out
 
 
-def write_study(path: Path, rows: Sequence[StudyRow], provenance_attrs: dict[str, str]) -> None:
-    """HDF5 ``/saturation_study`` with one dataset per column, written atomically."""
-    import h5py
+def write_study(path: Path, rows: Sequence[StudyRow], loaded: Any) -> None:
+    """HDF5 ``/saturation_study`` with one dataset per column (:func:`walkctl.io.results.write_study_file`)."""
+    from ..io.results import write_study_file
 
-    from ..io.hdf5 import atomic_h5
-
-    with atomic_h5(path) as f:
-        f.attrs.update(provenance_attrs)
-        f.attrs["kind"] = "saturation_study"
-        f.attrs["status"] = "complete"
-        f.attrs["message"] = f"{len(rows)} (controller, reference) pairs"
-        g = f.create_group("saturation_study")
-        for name in StudyRow.__dataclass_fields__:
-            values = [getattr(r, name) for r in rows]
-            if isinstance(values[0], str):
-                g.create_dataset(name, data=np.array(values, dtype=h5py.string_dtype()))
-            else:
-                g.create_dataset(name, data=np.array(values, dtype=float))
-        g.attrs["thesis_limits"] = __import__("json").dumps(THESIS_LIMITS)
+    columns = {name: [getattr(r, name) for r in rows] for name in StudyRow.__dataclass_fields__}
+    write_study_file(path, loaded, columns, THESIS_LIMITS)

@@ -22,19 +22,15 @@ HDF5 layout::
 from __future__ import annotations
 
 import json
-import math
 import os
 from pathlib import Path
 from typing import Any, Iterable
 
-import h5py
-import numpy as np
-
 from ..analysis.metrics import METRICS
 from ..exceptions import ConfigError
-from ..io.hdf5 import atomic_h5, provenance
-from .runner import RunRecord
-from .spec import Sweep
+from ..io.results import write_sweep_file
+from .sweep_runner import RunRecord
+from .sweep_spec import Sweep
 
 
 def journal_path(result: Path) -> Path:
@@ -84,55 +80,19 @@ class Journal:
             self.path.unlink(missing_ok=True)
 
 
-def _numeric(v: Any) -> float:
-    return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else math.nan
-
-
 def write_sweep(path: Path, sweep: Sweep, runs: list[tuple[Any, ...]], records: dict[int, RunRecord],
                 trajectories: dict[int, dict[str, Any]], base_config: str, total: int | None = None) -> dict[str, int]:
-    """Write the sweep's HDF5 file from its records; returns the count of runs per status."""
+    """Write the sweep's HDF5 file from its records (:func:`walkctl.io.results.write_sweep_file`); returns the
+    count of runs per status."""
     metrics = list(sweep.spec.metrics)
     n = len(runs)
-    status = [records[i].status if i in records else "pending" for i in range(n)]
-    counts: dict[str, int] = {}
-    for s in status:
-        counts[s] = counts.get(s, 0) + 1
-    with atomic_h5(path) as f:
-        f.attrs.update(provenance(base_config, list(sweep.spec.overrides), []))
-        f.attrs.update({"kind": "sweep", "sweep": sweep.text, "base_config": base_config,
-                        "combine": sweep.spec.combine, "seed": sweep.spec.seed, "metrics": json.dumps(metrics),
-                        "axes": json.dumps([ax.model_dump(mode="json", by_alias=True) for ax in sweep.spec.axes]),
-                        "complete": "pending" not in counts, "counts": json.dumps(counts),
-                        "combinations": total if total is not None else n, "shortened": total is not None and total > n,
-                        "status": "complete" if "pending" not in counts else "incomplete",
-                        "message": ", ".join(f"{v} {k}" for k, v in sorted(counts.items()))})
-        axes = f.create_group("axes")
-        for i, values in enumerate(sweep.axis_values):
-            nums = [_numeric(v) for v in values]
-            data = np.array(nums) if not any(math.isnan(x) for x in nums) else np.array([json.dumps(v) for v in values],
-                                                                                     dtype=h5py.string_dtype())
-            ds = axes.create_dataset(f"axis_{i}", data=data)
-            ds.attrs["path"] = sweep.spec.axes[i].path
-        g = f.create_group("runs")
-        g.create_dataset("params", data=np.array([[_numeric(v) for v in p] for p in runs]).reshape(n, -1))
-        g.create_dataset("params_json", data=np.array([json.dumps(list(p)) for p in runs], dtype=h5py.string_dtype()))
-        m = np.array([[records[i].metrics.get(k, math.nan) if i in records else math.nan for k in metrics]
-                      for i in range(n)]).reshape(n, len(metrics))
-        ds = g.create_dataset("metrics", data=m)
-        ds.attrs["names"] = json.dumps(metrics)
-        ds.attrs["descriptions"] = json.dumps([METRICS[k] for k in metrics])
-        g.create_dataset("status", data=np.array(status, dtype=h5py.string_dtype()))
-        g.create_dataset("message", data=np.array([records[i].message if i in records else "" for i in range(n)],
-                                                  dtype=h5py.string_dtype()))
-        g.create_dataset("wall_time", data=np.array([records[i].wall_time if i in records else math.nan
-                                                     for i in range(n)]))
-        if trajectories:
-            tg = g.create_group("trajectories")
-            for i, traj in sorted(trajectories.items()):
-                sub = tg.create_group(str(i))
-                for k, v in traj.items():
-                    sub.create_dataset(k, data=v)
-    return counts
+    attrs = {"sweep": sweep.text, "base_config": base_config, "combine": sweep.spec.combine, "seed": sweep.spec.seed,
+             "metrics": json.dumps(metrics),
+             "axes": json.dumps([ax.model_dump(mode="json", by_alias=True) for ax in sweep.spec.axes]),
+             "combinations": total if total is not None else n, "shortened": total is not None and total > n}
+    axes = [(sweep.spec.axes[i].path, list(values)) for i, values in enumerate(sweep.axis_values)]
+    return write_sweep_file(path, attrs, base_config, list(sweep.spec.overrides), axes, runs, metrics,
+                            [METRICS[k] for k in metrics], records, trajectories)
 
 
 def pending(runs: Iterable[Any], done: dict[int, RunRecord]) -> list[int]:

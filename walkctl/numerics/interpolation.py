@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from ..robots.base import Array
+from . import Array
 
 
 class UniformCubic:

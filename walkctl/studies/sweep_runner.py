@@ -50,7 +50,8 @@ class RunRecord:
 
 def run_case(case: RunCase) -> RunRecord:
     """Simulate one case and compute its metrics; never raises for a bad run."""
-    from ..experiment import build, poincare_analysis, swing_foot_clearance, walk
+    from ..analysis.tracking import swing_foot_clearance
+    from ..experiment import build, poincare_analysis, walk
 
     t0 = time.perf_counter()
     nan = {m: math.nan for m in case.metrics}

@@ -11,7 +11,7 @@ import os
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import Iterator, Sequence
 
-from .runner import RunCase, RunRecord, run_case
+from .sweep_runner import RunCase, RunRecord, run_case
 
 
 def local_records(cases: Sequence[RunCase], workers: int | None = None) -> Iterator[RunRecord]:
@@ -21,7 +21,7 @@ def local_records(cases: Sequence[RunCase], workers: int | None = None) -> Itera
         for case in cases:
             yield run_case(case)
         return
-    from ..analysis.poincare import single_threaded_blas
+    from ..numerics.threads import single_threaded_blas
 
     pool = ProcessPoolExecutor(max_workers=workers, initializer=single_threaded_blas)
     try:
@@ -53,7 +53,7 @@ def dask_records(cases: Sequence[RunCase], scheduler: str, workers: int | None =
     else:
         client = Client(scheduler)
     try:
-        from ..analysis.poincare import single_threaded_blas
+        from ..numerics.threads import single_threaded_blas
 
         client.run(single_threaded_blas)
         futures = client.map(run_case, list(cases), pure=False)

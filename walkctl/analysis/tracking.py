@@ -1,0 +1,45 @@
+"""Per-step tracking errors and swing-foot clearance of a walk."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..linearization.acrobot_xi import AcrobotLinearization
+from ..robots.base import Robot
+from ..simulation import WalkResult
+
+
+def tracking_errors(reference: Any, plant: Robot, result: WalkResult) -> dict[str, np.ndarray]:
+    """xi - xi_ref right after each impact and at the end of each step, step durations and clearance.
+
+    xi is evaluated on the reference's generalized Acrobot at the plant's (q1, q2, qd1, qd2).
+    """
+    lin = AcrobotLinearization(reference.robot)
+    post, pre = [], []
+    for qp, qdp in zip(result.impacts.q_plus, result.impacts.qd_plus):
+        post.append(lin.xi(qp, qdp) - reference.xi(0.0))
+    for k, (qm, qdm) in enumerate(zip(result.impacts.q_minus, result.impacts.qd_minus)):
+        tk = float(result.t_step[result.step == k].max())  # controller time at the impact
+        pre.append(lin.xi(qm, qdm) - reference.xi(min(tk, reference.t_max)))
+    return {"xi_error_after_impact": np.array(post).reshape(-1, 4),
+            "xi_error_before_impact": np.array(pre).reshape(-1, 4),
+            "step_durations": np.diff(np.concatenate(([0.0], result.impacts.t))),
+            "swing_foot_clearance": swing_foot_clearance(plant, result, reference.period)}
+
+
+def swing_foot_clearance(robot: Robot, result: WalkResult, period: float, margin: float = 0.1) -> np.ndarray:
+    """Lowest swing-foot height [m] of each step, away from lift-off and touch-down.
+
+    Samples with ``margin * T < t_step < (1 - margin) * T`` count.  A negative
+    value means the foot passed through the ground, which a straight-legged
+    Acrobot must do at mid-step (``docs/thesis-corrections.md`` item 12).
+    """
+    steps = np.unique(result.step)
+    out = np.full(len(steps), np.nan)
+    for i, k in enumerate(steps):
+        mask = (result.step == k) & (result.t_step > margin * period) & (result.t_step < (1 - margin) * period)
+        if mask.any():
+            out[i] = min(robot.swing_foot_height(q) for q in result.q[mask])
+    return out

@@ -1,0 +1,221 @@
+"""Building an experiment: the plugins from a loaded config, checked against each other.
+
+Every plugin comes from the registry.  Before anything is computed, each is
+checked against the robot's capabilities (:func:`walkctl.robots.capabilities`,
+``requires`` in its spec), so an invalid combination is a ConfigError naming
+the section.  The gait lives on the robot's generalized Acrobot (the
+reference's ``robot``); controllers are designed on it, and on a robot with
+constrained joints the controller spec's ``wrapper`` turns the design into a
+controller of the whole robot.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .. import registry
+from ..exceptions import ConfigError, ResultFileError
+from ..io.experiment import LoadedExperiment
+from ..io.schema import SECTIONS, overlay
+from ..linearization.acrobot_xi import AcrobotLinearization
+from ..robots.base import GeneralizedAcrobot, Robot, capabilities
+from ..simulation import PushEvent
+from ..trajectories.reference_step import ReferenceStep
+
+#: trajectory fields that change how a reference is found, not which reference it is
+_TUNING_ONLY = {"xi2_bracket", "root_tolerance", "samples", "horizon"}
+
+
+@dataclass
+class Built:
+    """The plugins of one experiment, built from its config.
+
+    ``robot`` is the model the reference and the controller use, ``model`` its
+    generalized Acrobot (the reference's), ``plant`` the simulated robot, which
+    differs from ``robot`` under model mismatch (``plant:``).  ``linearization``
+    is set when the controller needs the order-3 linearization, whose singular
+    set then ends a walk (``singular_guard`` of the controller's spec).
+    """
+
+    robot: Robot
+    reference: ReferenceStep
+    controller: Any
+    observer: Any
+    saturation: Any
+    plant: Robot
+    linearization: AcrobotLinearization | None
+
+    @property
+    def model(self) -> GeneralizedAcrobot:
+        return self.reference.robot
+
+
+def _section(loaded: LoadedExperiment, name: str) -> Any:
+    return getattr(loaded.config, name)
+
+
+def _params(section: Any) -> dict[str, Any]:
+    return section.model_dump(exclude={"kind"})
+
+
+def check_compatible(loaded: LoadedExperiment, robot: Robot) -> None:
+    """Every plugin's ``requires`` against the robot's capabilities; ConfigError naming the section."""
+    caps = capabilities(robot)
+    for section in ("trajectory", "controller", "observer"):
+        kind = _section(loaded, section).kind
+        spec = registry.spec(section, kind)
+        missing = [c for c in spec.requires if c not in caps]
+        if missing:
+            why = "; ".join(registry.CAPABILITIES[c] for c in missing)
+            raise ConfigError(f"{loaded.source}: field '{section}.kind': {kind!r} needs a robot where {why}, and "
+                              f"this robot ({', '.join(robot.joint_names)}; actuated: "
+                              f"{', '.join(robot.joint_names[j] for j in robot.actuated) or 'none'}) is not one.")
+
+
+def build_robot(loaded: LoadedExperiment) -> Robot:
+    cfg = loaded.config.robot
+    return registry.make("robot", cfg.kind, **_params(cfg))
+
+
+def build_plant(loaded: LoadedExperiment, robot: Robot) -> Robot:
+    """The simulated robot: the robot section with the ``plant:`` fields overlaid (model mismatch)."""
+    mismatch = dict(loaded.config.plant)
+    if not mismatch:
+        return robot
+    cfg = loaded.config.robot
+    if "kind" in mismatch:
+        raise ConfigError(f"{loaded.source}: field 'plant.kind': the plant is the robot with some values changed; "
+                          f"its kind cannot differ.")
+    try:
+        fields = overlay(cfg.model_dump(mode="json"), mismatch)
+    except KeyError as exc:
+        raise ConfigError(f"{loaded.source}: field 'plant': {exc.args[0]}.") from None
+    try:
+        return registry.make("robot", cfg.kind, **{k: v for k, v in fields.items() if k != "kind"})
+    except ConfigError as exc:
+        raise ConfigError(f"{loaded.source}: field 'plant' (overlaid on the robot section): {exc}") from None
+
+
+def build_reference(loaded: LoadedExperiment, robot: Robot, reference_file: str | Path | None = None
+                    ) -> ReferenceStep:
+    """Tune the reference, or rebuild the tuned one stored in ``reference_file``."""
+    cfg = loaded.config.trajectory
+    params = _params(cfg)
+    if reference_file is not None:
+        params["xi2_0"] = _stored_xi2(loaded, Path(reference_file))
+    try:
+        return registry.make("trajectory", cfg.kind, robot=robot, **params)
+    except ValueError as exc:
+        if isinstance(exc, ConfigError) and str(exc).startswith("trajectory."):
+            raise ConfigError(f"{loaded.source}: field '{str(exc).partition(':')[0]}':{str(exc).partition(':')[2]}"
+                              ) from None
+        raise
+
+
+def _stored_xi2(loaded: LoadedExperiment, path: Path) -> float:
+    from ..io.results import read_reference_design
+
+    design, stored_cfg = read_reference_design(path)
+    current = {s: _section(loaded, s).model_dump(mode="json") for s in ("robot", "trajectory")}
+    diffs = []
+    for s in ("robot", "trajectory"):
+        for key, value in current[s].items():
+            if s == "trajectory" and key in _TUNING_ONLY:
+                continue
+            if stored_cfg.get(s, {}).get(key) != value:
+                diffs.append(f"{s}.{key}: file {json.dumps(stored_cfg.get(s, {}).get(key))[:80]}, experiment "
+                             f"{json.dumps(value)[:80]}")
+    if diffs:
+        raise ConfigError(f"{path}: the stored reference was tuned for a different robot or gait ("
+                          + "; ".join(diffs[:6]) + "). Re-run 'walkctl tune-trajectory' for this experiment, or drop "
+                          "--reference to tune anew.")
+    try:
+        return float(design["xi2_0"])
+    except (KeyError, TypeError, ValueError):
+        raise ResultFileError(f"{path}: /reference has no numeric xi2_0 in its design attribute.") from None
+
+
+def build(loaded: LoadedExperiment, reference_file: str | Path | None = None) -> Built:
+    """Build every plugin of the experiment (checks first, then the tuning and the designs)."""
+    robot = build_robot(loaded)
+    check_compatible(loaded, robot)
+    plant = build_plant(loaded, robot)
+    reference = build_reference(loaded, robot, reference_file)
+    model = reference.robot
+    c = loaded.config
+    cspec = registry.spec("controller", c.controller.kind)
+    controller = registry.make("controller", c.controller.kind, robot=model, reference=reference, biped=robot,
+                               **_params(c.controller))
+    wrapper = cspec.load_wrapper()
+    if model.constrained_joints and wrapper is not None:
+        controller = wrapper(robot, model, controller)
+    observer = registry.make("observer", c.observer.kind, robot=robot, model=model, reference=reference,
+                             **_params(c.observer))
+    saturation = registry.make("saturation", c.saturation.kind, biped=robot, **_params(c.saturation))
+    lin = AcrobotLinearization(model) if cspec.singular_guard else None
+    return Built(robot, reference, controller, observer, saturation, plant, lin)
+
+
+def specs_used(loaded: LoadedExperiment) -> list[dict[str, Any]]:
+    return [registry.spec(s, _section(loaded, s).kind).describe() for s in SECTIONS]
+
+
+def start_time(loaded: LoadedExperiment, reference: ReferenceStep) -> float:
+    """Controller time of the initial state: ``start_phase * T`` (0 with an explicit initial state)."""
+    sim = loaded.config.simulation
+    return 0.0 if sim.initial_state is not None else sim.start_phase * reference.period
+
+
+def _vector(value: Any, robot: Robot, what: str, source: Path) -> np.ndarray:
+    names = list(robot.joint_names)
+    if isinstance(value, dict):
+        unknown = sorted(set(value) - set(names))
+        if unknown:
+            raise ConfigError(f"{source}: field 'simulation.initial_state.{what}' names {', '.join(unknown)}; the "
+                              f"robot's joints are {', '.join(names)}.")
+        return np.array([float(value.get(n, 0.0)) for n in names])
+    if len(value) != len(names):
+        raise ConfigError(f"{source}: field 'simulation.initial_state.{what}' has {len(value)} values; the robot has "
+                          f"{len(names)} joints ({', '.join(names)}); give a vector of {len(names)} or a mapping by "
+                          f"joint name.")
+    return np.array(value, dtype=float)
+
+
+def initial_state(loaded: LoadedExperiment, built: Built) -> tuple[np.ndarray, np.ndarray]:
+    """The initial state with the configured errors.
+
+    The base is ``simulation.initial_state`` if given, else the reference's state
+    at ``start_phase * T`` (the constrained joints on their constraints); then the
+    relative velocity error, the common angle offset and the per-joint offsets
+    (``initial_error.offsets``) are applied.
+    """
+    from ..observers.sensors import signal_joint
+
+    sim = loaded.config.simulation
+    err = sim.initial_error
+    robot = built.plant
+    if sim.initial_state is not None:
+        q0 = _vector(sim.initial_state.q, robot, "q", loaded.source)
+        qd0 = _vector(sim.initial_state.qd, robot, "qd", loaded.source)
+    else:
+        x = built.reference.full_state(start_time(loaded, built.reference))
+        n = len(x) // 2
+        q0, qd0 = x[:n].copy(), x[n:].copy()
+    q = q0 + err.position
+    qd = qd0 * (1.0 + err.velocity)
+    for key, value in err.offsets.items():
+        try:
+            _, rate, j = signal_joint(key, tuple(robot.joint_names))
+        except ConfigError as exc:
+            raise ConfigError(f"{loaded.source}: field 'simulation.initial_error.offsets.{key}': {exc}") from None
+        (qd if rate else q)[j] += value
+    return q, qd
+
+
+def push_events(loaded: LoadedExperiment, reference: ReferenceStep) -> tuple[PushEvent, ...]:
+    return tuple(PushEvent(p.step, p.phase * reference.period, p.impulse) for p in loaded.config.simulation.pushes)

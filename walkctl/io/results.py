@@ -1,0 +1,809 @@
+"""The result-schema module: what every walkctl result file holds, written and read here only.
+
+Result kinds, named by the root attribute ``kind`` (``docs/result-format.md``):
+
+* ``walk`` -- ``walkctl simulate``: ``/reference``, ``/simulation`` (with
+  ``/simulation/impacts``), ``/analysis`` and, with a torque limit,
+  ``/unsaturated``;
+* ``poincare`` -- ``walkctl poincare``: a walk plus ``/poincare`` (and
+  ``/poincare/convergence``);
+* ``reference`` -- ``walkctl tune-trajectory``: ``/reference`` only;
+* ``sweep`` and ``saturation_study`` -- written by :mod:`walkctl.studies`
+  through the writers here.
+
+Every file carries the root attributes of :func:`walkctl.io.hdf5.provenance`,
+``kind``, ``schema_version`` (:data:`SCHEMA_VERSION`; files of walkctl 0.1.0
+have none and read as version 1) and ``robot``: the joint names, actuated
+joints, point names and segment lines, so that figures need no second copy of
+the kinematics.  Joint positions are stored per sample (``points``).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections import Counter
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import h5py
+import numpy as np
+import yaml
+
+from ..exceptions import ResultFileError
+from .hdf5 import atomic_h5, provenance, write_group
+
+#: version of the layout written now; 1 is walkctl 0.1.0's
+SCHEMA_VERSION = 2
+KINDS = ("walk", "poincare", "reference", "sweep", "saturation_study")
+
+
+def file_kind(path: str | Path) -> str:
+    """The root ``kind`` of a result file (``walk`` for a 0.1.0 file with ``/simulation``).
+
+    Raises
+    ------
+    ResultFileError
+        If the file is missing or not a walkctl HDF5 file.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ResultFileError(f"{path}: no such result file")
+    try:
+        with h5py.File(path, "r") as f:
+            kind = _plain(f.attrs.get("kind", ""))
+            if kind:
+                return str(kind)
+            if "poincare" in f:
+                return "poincare"
+            if "simulation" in f:
+                return "walk"
+            if "reference" in f:
+                return "reference"
+    except OSError as exc:
+        raise ResultFileError(f"{path}: cannot read as HDF5 ({exc})") from None
+    raise ResultFileError(f"{path}: not a walkctl result file (no kind attribute and no /simulation or /reference)")
+
+
+def robot_geometry(robot: Any) -> dict[str, Any]:
+    """What the report needs of a robot: joint, actuator and point names, segment lines, leg length."""
+    return {"joints": list(robot.joint_names), "actuated": [robot.joint_names[j] for j in robot.actuated],
+            "points": list(robot.point_names), "segments": [list(p) for p in robot.segment_lines],
+            "swing_segments": [k in robot.topology.swing_path for k in range(robot.n_dof)],
+            "leg_length": float(robot.leg_length), "slope": float(robot.slope)}
+
+
+def points_of(robot: Any, q: np.ndarray) -> np.ndarray:
+    """Joint positions of every sample, shape (N, n_points, 2)."""
+    q = np.asarray(q, dtype=float).reshape(-1, robot.n_dof)
+    return np.array([robot.joint_positions(x) for x in q]).reshape(len(q), len(robot.point_names), 2)
+
+
+def _root(f: h5py.File, kind: str, config_yaml: str, overrides: list[str], specs: list[dict[str, Any]],
+          robot: Any | None) -> None:
+    f.attrs.update(provenance(config_yaml, overrides, specs))
+    f.attrs["kind"] = kind
+    f.attrs["schema_version"] = SCHEMA_VERSION
+    if robot is not None:
+        f.attrs["robot"] = json.dumps(robot_geometry(robot))
+
+
+# --------------------------------------------------------------------------- writing
+def reference_arrays(reference: Any, n: int = 701) -> dict[str, Any]:
+    """The sampled reference over [0, T] as stored in ``/reference`` (constrained joints on their constraints)."""
+    t = np.linspace(0.0, reference.period, n)
+    full = reference.full_state(t)
+    dof = full.shape[-1] // 2
+    return {"t": t, "q": full[:, :dof], "qd": full[:, dof:], "xi": reference.xi(t), "w": reference.w(t),
+            "tau": reference.tau(t), "mu": reference.mu(t), "points": points_of(reference.robot.robot, full[:, :dof])}
+
+
+def write_reference(f: h5py.File, loaded: Any, reference: Any) -> h5py.Group:
+    """``/reference``: the sampled step, its design and the experiment sections it was tuned for."""
+    sections = {s: getattr(loaded.config, s).model_dump(mode="json") for s in ("robot", "trajectory")}
+    return write_group(f, "reference", reference_arrays(reference),
+                       {"design": reference.describe(), "experiment_sections": sections})
+
+
+def write_reference_file(path: Path, loaded: Any, reference: Any, specs: list[dict[str, Any]]) -> None:
+    """A ``reference`` file (``walkctl tune-trajectory``)."""
+    with atomic_h5(path) as f:
+        _root(f, "reference", loaded.resolved_yaml(), list(loaded.overrides), specs, reference.robot.robot)
+        f.attrs["status"] = "tuned"
+        f.attrs["message"] = f"xi2(0) = {reference.meta.get('xi2_0')}"
+        write_reference(f, loaded, reference)
+
+
+def read_reference_design(path: Path) -> tuple[dict[str, Any], dict[str, Any]]:
+    """(design, experiment sections) of the tuned reference stored in ``path``."""
+    try:
+        with h5py.File(path, "r") as f:
+            design = json.loads(_plain(f["reference"].attrs["design"]))
+            stored = json.loads(_plain(f["reference"].attrs["experiment_sections"]))
+    except (OSError, KeyError, TypeError, ValueError) as exc:
+        raise ResultFileError(f"{path}: no tuned reference found (/reference with 'design' and "
+                              f"'experiment_sections' attributes): {type(exc).__name__}. Write one with "
+                              f"'walkctl tune-trajectory'.") from None
+    if not isinstance(design, dict) or not isinstance(stored, dict):
+        raise ResultFileError(f"{path}: /reference attributes 'design' and 'experiment_sections' must be JSON "
+                              f"objects.")
+    return design, stored
+
+
+def _observer_arrays(built: Any, result: Any) -> dict[str, np.ndarray]:
+    """Estimates and estimation errors (estimated minus true, in the observer's coordinates) per sample."""
+    if result.z is None:
+        return {}
+    obs = built.observer
+    n = result.q.shape[1]
+    err = np.array([obs.estimation_error(q, qd, z) for q, qd, z in zip(result.q, result.qd, result.z)])
+    return {"observer_state": result.z, "q_hat": result.q_hat, "qd_hat": result.qd_hat,
+            "estimation_error": err.reshape(len(result.t), -1), "qd_error": (result.qd_hat - result.qd).reshape(-1, n)}
+
+
+def _write_walk_groups(f: h5py.File, loaded: Any, built: Any, result: Any, analysis: dict[str, Any]) -> None:
+    write_reference(f, loaded, built.reference)
+    sim = write_group(f, "simulation", {
+        "t": result.t, "q": result.q, "qd": result.qd, "tau": result.tau, "tau_requested": result.tau_requested,
+        "step": result.step, "t_step": result.t_step, "points": points_of(built.plant, result.q),
+        **_observer_arrays(built, result)},
+        {"nfev": result.nfev, "status": result.status, "message": result.message,
+         "observer": built.observer.describe(), "engine": result.info.get("engine", "scipy")})
+    imp = result.impacts
+    write_group(sim, "impacts", {"t": imp.t, "q_minus": imp.q_minus, "qd_minus": imp.qd_minus,
+                                 "q_plus": imp.q_plus, "qd_plus": imp.qd_plus})
+    write_group(f, "analysis", dict(analysis), {"controller": built.controller.describe(),
+                                                 "saturation": built.saturation.describe()})
+
+
+def write_walk_file(path: Path, loaded: Any, built: Any, result: Any, analysis: dict[str, Any],
+                    specs: list[dict[str, Any]], unsaturated: Any = None) -> None:
+    """A ``walk`` file (``walkctl simulate``)."""
+    with atomic_h5(path) as f:
+        _root(f, "walk", loaded.resolved_yaml(), list(loaded.overrides), specs, built.plant)
+        f.attrs["status"] = result.status
+        f.attrs["message"] = result.message
+        f.attrs["steps_completed"] = result.steps_completed
+        _write_walk_groups(f, loaded, built, result, analysis)
+        if unsaturated is not None:
+            write_group(f, "unsaturated", {"t": unsaturated.t, "q": unsaturated.q, "qd": unsaturated.qd,
+                                           "tau": unsaturated.tau, "step": unsaturated.step,
+                                           "t_step": unsaturated.t_step, "impact_t": unsaturated.impacts.t},
+                        {"status": unsaturated.status, "message": unsaturated.message})
+
+
+def write_poincare_file(path: Path, loaded: Any, built: Any, walk: Any, analysis: dict[str, Any],
+                        specs: list[dict[str, Any]], result: Any, sec: Any, states: np.ndarray,
+                        distances: np.ndarray, rate: float, analytic: Any = None) -> None:
+    """A ``poincare`` file (``walkctl poincare``): the long walk plus ``/poincare``."""
+    with atomic_h5(path) as f:
+        _root(f, "poincare", loaded.resolved_yaml(), list(loaded.overrides), specs, built.plant)
+        f.attrs["status"] = ("stable" if result.stable else "unstable") if result.converged else "not_converged"
+        f.attrs["message"] = result.message
+        f.attrs["steps_completed"] = walk.steps_completed
+        _write_walk_groups(f, loaded, built, walk, analysis)
+        attrs = {"section": sec.name, "phase": float(getattr(sec, "phase", float("nan"))),
+                 "spectral_radius": result.spectral_radius, "stable": result.stable, "converged": result.converged,
+                 "message": result.message, "jacobian_agreement": result.jacobian_agreement, "fitted_rate": rate,
+                 "evaluations": result.evaluations, "steps": list(result.steps)}
+        if analytic is not None:
+            attrs["analytic_test"] = {"eigenvalues_79": [abs(e) for e in analytic.eigenvalues_79],
+                                      "eigenvalues_saltation": [abs(e) for e in analytic.eigenvalues]}
+        g = write_group(f, "poincare", {
+            "fixed_point": result.fixed_point, "jacobian": result.jacobian,
+            "jacobian_small_step": result.jacobian_small_step, "eigenvalues": result.eigenvalues.astype(complex),
+            "residual": result.residual, "iterates": result.iterates, "residuals": result.residuals}, attrs)
+        write_group(g, "convergence", {"k": np.arange(len(distances)), "distance": distances, "states": states})
+
+
+# --------------------------------------------------------------------------- reading
+@dataclass
+class PoincareData:
+    """The ``/poincare`` group of a result file written by ``walkctl poincare``.
+
+    Missing datasets read as empty arrays, missing numbers as NaN.
+    """
+
+    section: str
+    phase: float
+    spectral_radius: float
+    stable: bool
+    converged: bool
+    message: str
+    jacobian_agreement: float
+    fitted_rate: float
+    fixed_point: np.ndarray
+    jacobian: np.ndarray
+    jacobian_small_step: np.ndarray
+    eigenvalues: np.ndarray
+    iterates: np.ndarray
+    residuals: np.ndarray
+    k: np.ndarray
+    distance: np.ndarray
+    states: np.ndarray
+
+    @property
+    def residual(self) -> float:
+        """Last residual of the fixed-point search (NaN if none)."""
+        return float(self.residuals[-1]) if self.residuals.size else math.nan
+
+    @property
+    def section_label(self) -> str:
+        """E.g. ``"post-impact section"`` or ``"time section t = 0.35 s"``."""
+        if self.section == "time":
+            return f"time section t = {self.phase:.4g} s" if math.isfinite(self.phase) else "time section"
+        return "post-impact section" if self.section == "post_impact" else f"{self.section} section"
+
+
+@dataclass
+class MuData:
+    """The functions mu of the error dynamics stored in ``/reference`` (Figs. 5.1, 5.6, 5.9).
+
+    Missing datasets read as empty arrays.
+    """
+
+    t: np.ndarray
+    mu: np.ndarray
+    derivatives_t: np.ndarray
+    derivatives: np.ndarray
+    box: np.ndarray
+    prism: np.ndarray
+    simplices: np.ndarray
+    summary: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def has_polytopes(self) -> bool:
+        return bool(self.box.size and self.prism.size and self.simplices.size)
+
+    @property
+    def derivative_order(self) -> int:
+        """Highest stored derivative order (-1 if none, or if the shapes do not fit ``derivatives_t``)."""
+        d = self.derivatives
+        if d.ndim != 3 or d.shape[0] != len(self.derivatives_t) or d.shape[0] < 2 or d.shape[1] != 3:
+            return -1
+        return d.shape[2] - 1
+
+
+@dataclass
+class UnsaturatedWalk:
+    """The ``/unsaturated`` group: the same walk simulated without the torque limit."""
+
+    status: str
+    message: str
+    arrays: dict[str, np.ndarray]
+
+
+@dataclass
+class WalkData:
+    """Everything the report needs from a result file (arrays as NumPy)."""
+
+    attrs: dict[str, Any]
+    config: dict[str, Any]
+    design: dict[str, Any]
+    controller: dict[str, Any]
+    saturation: dict[str, Any]
+    reference: dict[str, np.ndarray]
+    simulation: dict[str, np.ndarray]
+    impacts: dict[str, np.ndarray]
+    analysis: dict[str, np.ndarray] = field(default_factory=dict)
+    poincare: PoincareData | None = None
+    mu: MuData | None = None
+    unsaturated: UnsaturatedWalk | None = None
+
+    @property
+    def name(self) -> str:
+        """Experiment name from the config, else empty."""
+        return str(self.config.get("name", ""))
+
+    @property
+    def status(self) -> str:
+        return str(self.attrs.get("status", "unknown"))
+
+    @property
+    def geometry(self) -> dict[str, Any]:
+        """The robot's joint and point names and segment lines (root attribute ``robot``)."""
+        return _json_attr(self.attrs, "robot")
+
+    @property
+    def joint_names(self) -> list[str]:
+        n = self.simulation["q"].shape[1] if self.simulation["q"].ndim == 2 else 0
+        return list(self.geometry.get("joints") or [f"q{i + 1}" for i in range(n)])
+
+    @property
+    def actuated_joints(self) -> list[str]:
+        m = self.simulation["tau"].shape[1] if self.simulation["tau"].ndim == 2 else 0
+        return list(self.geometry.get("actuated") or [f"tau{i + 1}" for i in range(m)])
+
+    @property
+    def step_time(self) -> float | None:
+        """Reference step time T [s]: the design's, else the end of the reference."""
+        if self.design.get("step_time") is not None:
+            return float(self.design["step_time"])
+        t = self.reference["t"]
+        return float(t[-1]) if t.size else None
+
+
+# --------------------------------------------------------------------------- reading
+
+#: dataset name -> trailing shape used when the dataset is missing
+_REFERENCE = {"t": (), "q": (2,), "qd": (2,), "tau": (1,), "points": (0, 2)}
+_SIMULATION = {"t": (), "q": (2,), "qd": (2,), "tau": (1,), "tau_requested": (1,), "step": (), "t_step": (),
+               "q_hat": (2,), "qd_hat": (2,), "estimation_error": (2,), "points": (0, 2)}
+_IMPACTS = {"t": (), "q_minus": (2,), "qd_minus": (2,), "q_plus": (2,), "qd_plus": (2,)}
+_ANALYSIS = {"xi_error_after_impact": (4,), "xi_error_before_impact": (4,), "step_durations": (),
+             "swing_foot_clearance": (), **{k: () for k in ("min_normal_force", "max_friction_ratio",
+                                                            "impact_normal_impulse", "impact_friction_ratio",
+                                                            "liftoff_velocity", "max_range_violation")}}
+_MU = {"mu": (3,), "mu_derivatives_t": (), "mu_derivatives": (3, 5), "polytope_box": (3,),
+       "polytope_prism": (3,), "polytope_prism_simplices": (3,)}
+_UNSATURATED = {"t": (), "q": (2,), "qd": (2,), "tau": (1,), "step": (), "t_step": (), "impact_t": ()}
+
+
+def _json_attr(attrs: h5py.AttributeManager | dict[str, Any], key: str) -> Any:
+    """A JSON-encoded attribute, decoded; ``{}`` if missing or not valid JSON."""
+    raw = attrs.get(key)
+    if raw is None:
+        return {}
+    if isinstance(raw, bytes):
+        raw = raw.decode()
+    try:
+        return json.loads(raw)
+    except (TypeError, ValueError):
+        return {}
+
+
+def _plain(value: Any) -> Any:
+    """HDF5 attribute value as a plain Python object."""
+    if isinstance(value, bytes):
+        return value.decode()
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def _arrays(f: h5py.File, group: str, spec: dict[str, tuple[int, ...]]) -> dict[str, np.ndarray]:
+    """Datasets of ``group``; a missing group or dataset reads as an empty array."""
+    g = f.get(group)
+    out = {}
+    for name, tail in spec.items():
+        ds = g.get(name) if isinstance(g, h5py.Group) else None
+        out[name] = np.asarray(ds[()]) if isinstance(ds, h5py.Dataset) else np.zeros((0, *tail))
+    return out
+
+
+_POINCARE = {"fixed_point": (), "jacobian": (0,), "jacobian_small_step": (0,), "eigenvalues": (),
+             "iterates": (0,), "residuals": ()}
+_CONVERGENCE = {"k": (), "distance": (), "states": (4,)}
+
+
+def _float_attr(attrs: h5py.AttributeManager, key: str) -> float:
+    try:
+        return float(attrs[key])
+    except (KeyError, TypeError, ValueError):
+        return math.nan
+
+
+def _read_poincare(f: h5py.File) -> PoincareData | None:
+    """The ``/poincare`` group, or ``None`` if the file has none."""
+    g = f.get("poincare")
+    if not isinstance(g, h5py.Group):
+        return None
+    a = g.attrs
+    arrays = _arrays(f, "poincare", _POINCARE)
+    conv = _arrays(f, "poincare/convergence", _CONVERGENCE)
+    return PoincareData(
+        section=str(_plain(a.get("section", "?"))), phase=_float_attr(a, "phase"),
+        spectral_radius=_float_attr(a, "spectral_radius"), stable=bool(a.get("stable", False)),
+        converged=bool(a.get("converged", False)), message=str(_plain(a.get("message", ""))),
+        jacobian_agreement=_float_attr(a, "jacobian_agreement"), fitted_rate=_float_attr(a, "fitted_rate"),
+        **arrays, **conv)
+
+
+def _read_mu(f: h5py.File) -> MuData | None:
+    """The functions mu in ``/reference``, or ``None`` if the file has no ``/reference/mu`` on ``/reference/t``."""
+    a = _arrays(f, "reference", {"t": (), **_MU})
+    if a["mu"].size == 0 or a["mu"].shape != (len(a["t"]), 3):
+        return None
+    return MuData(t=a["t"], mu=a["mu"], derivatives_t=a["mu_derivatives_t"], derivatives=a["mu_derivatives"],
+                  box=a["polytope_box"], prism=a["polytope_prism"],
+                  simplices=a["polytope_prism_simplices"].astype(int),
+                  summary=_json_attr(f["reference"].attrs, "mu_summary"))
+
+
+def _read_unsaturated(f: h5py.File) -> UnsaturatedWalk | None:
+    """The ``/unsaturated`` group, or ``None`` if the file has none (or it has no samples)."""
+    g = f.get("unsaturated")
+    if not isinstance(g, h5py.Group):
+        return None
+    arrays = _arrays(f, "unsaturated", _UNSATURATED)
+    if arrays["t"].size == 0:
+        return None
+    return UnsaturatedWalk(status=str(_plain(g.attrs.get("status", "unknown"))),
+                           message=str(_plain(g.attrs.get("message", ""))), arrays=arrays)
+
+
+def _parse_config(text: Any) -> dict[str, Any]:
+    """The resolved experiment YAML, or ``{}`` if it cannot be parsed."""
+    try:
+        data = yaml.safe_load(_plain(text) or "")
+    except yaml.YAMLError:
+        return {}
+    return data if isinstance(data, dict) else {}
+
+
+def read_walk(path: str | Path) -> WalkData:
+    """Read a result file written by ``walkctl simulate``.
+
+    Parameters
+    ----------
+    path : str or Path
+        The HDF5 result file.
+
+    Returns
+    -------
+    WalkData
+
+    Raises
+    ------
+    ResultFileError
+        If the file does not exist, is not HDF5 or has no ``/simulation`` group.
+    """
+    return _read_walk(path, require_simulation=True)
+
+
+def read_reference(path: str | Path) -> WalkData:
+    """Read a ``reference`` file written by ``walkctl tune-trajectory`` (its walk parts are empty)."""
+    return _read_walk(path, require_simulation=False)
+
+
+def _read_walk(path: str | Path, require_simulation: bool) -> WalkData:
+    path = Path(path)
+    if not path.is_file():
+        raise ResultFileError(f"{path}: no such result file")
+    try:
+        with h5py.File(path, "r") as f:
+            if require_simulation and "simulation" not in f:
+                raise ResultFileError(f"{path}: no /simulation group (is this a tuned reference only?)")
+            if "reference" not in f and not require_simulation:
+                raise ResultFileError(f"{path}: no /reference group")
+            attrs = {k: _plain(v) for k, v in f.attrs.items()}
+            analysis_attrs = f["analysis"].attrs if "analysis" in f else {}
+            reference_attrs = f["reference"].attrs if "reference" in f else {}
+            return WalkData(
+                attrs=attrs,
+                config=_parse_config(attrs.get("config")),
+                design=_json_attr(reference_attrs, "design"),
+                controller=_json_attr(analysis_attrs, "controller"),
+                saturation=_json_attr(analysis_attrs, "saturation"),
+                reference=_arrays(f, "reference", _REFERENCE),
+                simulation=_arrays(f, "simulation", _SIMULATION),
+                impacts=_arrays(f, "simulation/impacts", _IMPACTS),
+                analysis=_arrays(f, "analysis", _ANALYSIS),
+                poincare=_read_poincare(f),
+                mu=_read_mu(f),
+                unsaturated=_read_unsaturated(f),
+            )
+    except OSError as exc:
+        if isinstance(exc, ResultFileError):
+            raise
+        raise ResultFileError(f"{path}: cannot read as HDF5 ({exc})") from exc
+
+
+
+
+# --------------------------------------------------------------------------- studies
+def write_study_file(path: Path, loaded: Any, columns: dict[str, list[Any]], thesis_limits: dict[str, float]) -> None:
+    """A ``saturation_study`` file: ``/saturation_study`` with one dataset per column of the table."""
+    with atomic_h5(path) as f:
+        _root(f, "saturation_study", loaded.resolved_yaml(), list(loaded.overrides), [], None)
+        f.attrs["status"] = "complete"
+        n = len(next(iter(columns.values()), []))
+        f.attrs["message"] = f"{n} (controller, reference) pairs"
+        g = f.create_group("saturation_study")
+        for name, values in columns.items():
+            if values and isinstance(values[0], str):
+                g.create_dataset(name, data=np.array(values, dtype=h5py.string_dtype()))
+            else:
+                g.create_dataset(name, data=np.array(values, dtype=float))
+        g.attrs["thesis_limits"] = json.dumps(thesis_limits)
+
+
+def read_study(path: str | Path) -> dict[str, Any]:
+    """The columns of a ``saturation_study`` file and its thesis limits."""
+    path = Path(path)
+    try:
+        with h5py.File(path, "r") as f:
+            g = f["saturation_study"]
+            cols: dict[str, Any] = {}
+            for k in g:
+                data = g[k][()]
+                cols[k] = [v.decode() if isinstance(v, bytes) else v for v in data.tolist()]
+            return {"columns": cols, "thesis_limits": _json_attr(g.attrs, "thesis_limits")}
+    except (OSError, KeyError) as exc:
+        raise ResultFileError(f"{path}: not a saturation-study file (/saturation_study): {exc}") from None
+
+
+# --------------------------------------------------------------------------- sweeps
+PENDING = "pending"
+COMPLETED = "completed"
+
+
+def _num(value: Any) -> str:
+    return f"{value:.6g}" if isinstance(value, float) else str(value)
+
+
+def write_sweep_file(path: Path, attrs: dict[str, Any], config_yaml: str, overrides: list[str],
+                     axes: list[tuple[str, list[Any]]], params: list[tuple[Any, ...]], metric_names: list[str],
+                     metric_descriptions: list[str], records: dict[int, Any],
+                     trajectories: dict[int, dict[str, Any]]) -> dict[str, int]:
+    """A ``sweep`` file from its run records (``index -> record`` with status, message, metrics, wall_time).
+
+    Returns the count of runs per status (``pending`` for runs without a record).
+    """
+    n = len(params)
+    status = [records[i].status if i in records else PENDING for i in range(n)]
+    counts: dict[str, int] = {}
+    for s in status:
+        counts[s] = counts.get(s, 0) + 1
+    with atomic_h5(path) as f:
+        _root(f, "sweep", config_yaml, overrides, [], None)
+        f.attrs.update(attrs)
+        f.attrs.update({"complete": PENDING not in counts, "counts": json.dumps(counts),
+                        "status": "complete" if PENDING not in counts else "incomplete",
+                        "message": ", ".join(f"{v} {k}" for k, v in sorted(counts.items()))})
+        ax = f.create_group("axes")
+        for i, (axis_path, values) in enumerate(axes):
+            nums = [_numeric(v) for v in values]
+            data = (np.array(nums) if not any(math.isnan(x) for x in nums)
+                    else np.array([json.dumps(v) for v in values], dtype=h5py.string_dtype()))
+            ds = ax.create_dataset(f"axis_{i}", data=data)
+            ds.attrs["path"] = axis_path
+        g = f.create_group("runs")
+        g.create_dataset("params", data=np.array([[_numeric(v) for v in p] for p in params]).reshape(n, -1))
+        g.create_dataset("params_json", data=np.array([json.dumps(list(p)) for p in params],
+                                                      dtype=h5py.string_dtype()))
+        m = np.array([[records[i].metrics.get(k, math.nan) if i in records else math.nan for k in metric_names]
+                      for i in range(n)]).reshape(n, len(metric_names))
+        ds = g.create_dataset("metrics", data=m)
+        ds.attrs["names"] = json.dumps(metric_names)
+        ds.attrs["descriptions"] = json.dumps(metric_descriptions)
+        g.create_dataset("status", data=np.array(status, dtype=h5py.string_dtype()))
+        g.create_dataset("message", data=np.array([records[i].message if i in records else "" for i in range(n)],
+                                                  dtype=h5py.string_dtype()))
+        g.create_dataset("wall_time", data=np.array([records[i].wall_time if i in records else math.nan
+                                                     for i in range(n)]))
+        if trajectories:
+            tg = g.create_group("trajectories")
+            for i, traj in sorted(trajectories.items()):
+                sub = tg.create_group(str(i))
+                for k, v in traj.items():
+                    sub.create_dataset(k, data=v)
+    return counts
+
+
+def _numeric(v: Any) -> float:
+    return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else math.nan
+
+
+@dataclass
+class SweepAxis:
+    """One axis of a sweep.
+
+    Attributes
+    ----------
+    path : str
+        Config field swept, e.g. ``"saturation.tau_max"``.
+    spec : dict
+        The axis as written in the sweep file (``grid``, ``values`` or
+        ``distribution`` with its parameters).
+    values : ndarray
+        The axis values: float if numeric, else the JSON text of each value.
+    """
+
+    path: str
+    spec: dict[str, Any]
+    values: np.ndarray
+
+    @property
+    def kind(self) -> str:
+        """``"grid"``, ``"values"`` or ``"random"``."""
+        return "grid" if "grid" in self.spec else "values" if "values" in self.spec else "random"
+
+    @property
+    def numeric(self) -> bool:
+        return self.values.dtype.kind in "fiu"
+
+    @property
+    def random(self) -> bool:
+        return self.kind == "random"
+
+    def describe(self) -> str:
+        """E.g. ``"grid 2 .. 24, 12 values"`` or ``"uniform in [4.5, 5.5], 200 samples"``."""
+        s = self.spec
+        if self.kind == "grid":
+            g = s["grid"]
+            return f"grid {_num(g.get('start'))} .. {_num(g.get('stop'))}, {g.get('num')} values"
+        if self.kind == "values":
+            vals = s.get("values", [])
+            text = ", ".join(json.dumps(v) for v in vals)
+            return f"values [{text}]" if len(text) < 60 else f"{len(vals)} values [{text[:50]}...]"
+        dist = s.get("distribution", "?")
+        if dist == "normal":
+            law = f"normal, mean {_num(s.get('mean'))}, std {_num(s.get('std'))}"
+        else:
+            law = f"{dist} in [{_num(s.get('low'))}, {_num(s.get('high'))}]"
+        return f"{law}, {s.get('samples', len(self.values))} samples"
+
+
+@dataclass
+class SweepData:
+    """Everything the report needs from a sweep file (arrays as NumPy).
+
+    ``params``, ``metrics``, ``status``, ``message`` and ``wall_time`` have one
+    row per run written to the file, ordered as the sweep's runs
+    (``itertools.product`` over the axes, last axis fastest, for
+    ``combine: product``).
+    """
+
+    path: Path
+    attrs: dict[str, Any]
+    spec: dict[str, Any]
+    axes: list[SweepAxis]
+    metric_names: list[str]
+    metric_descriptions: list[str]
+    params: np.ndarray
+    params_json: list[str]
+    metrics: np.ndarray
+    status: np.ndarray
+    message: list[str]
+    wall_time: np.ndarray
+    counts: dict[str, int] = field(default_factory=dict)
+
+    @property
+    def name(self) -> str:
+        """The sweep's name (from its sweep file), else the file stem."""
+        return str(self.spec.get("name") or self.path.stem)
+
+    @property
+    def description(self) -> str:
+        return str(self.spec.get("description") or "")
+
+    @property
+    def combine(self) -> str:
+        return str(self.attrs.get("combine", self.spec.get("combine", "product")))
+
+    @property
+    def n_runs(self) -> int:
+        """Runs written to the file (made or pending)."""
+        return len(self.status)
+
+    @property
+    def n_combinations(self) -> int:
+        """Runs of the whole sweep: the product (or, for zip, the common length) of the axis lengths."""
+        lengths = [len(a.values) for a in self.axes]
+        if not lengths:
+            return self.n_runs
+        return int(np.prod(lengths)) if self.combine == "product" else min(lengths)
+
+    @property
+    def complete(self) -> bool:
+        return bool(self.attrs.get("complete", PENDING not in self.counts))
+
+    @property
+    def ran(self) -> np.ndarray:
+        """Whether each run was made (its status is not ``pending``), shape (N,)."""
+        return self.status != PENDING
+
+    @property
+    def walked(self) -> np.ndarray:
+        """Whether each run walked every step: the ``walked`` metric if recorded, else the status."""
+        if "walked" in self.metric_names:
+            w = self.metrics[:, self.metric_names.index("walked")]
+            return np.isfinite(w) & (w > 0.5) & self.ran
+        return self.status == COMPLETED
+
+    def metric(self, name: str) -> np.ndarray:
+        """The values of one metric, shape (N,)."""
+        return self.metrics[:, self.metric_names.index(name)]
+
+    @property
+    def random_axes(self) -> list[int]:
+        """Indices of the Monte Carlo axes."""
+        return [i for i, a in enumerate(self.axes) if a.random]
+
+    @property
+    def is_2d_grid(self) -> bool:
+        """A product of exactly two numeric grid or list axes."""
+        return (self.combine == "product" and len(self.axes) == 2
+                and all(a.numeric and not a.random for a in self.axes))
+
+    @property
+    def is_1d_grid(self) -> bool:
+        """A single grid or list axis."""
+        return len(self.axes) == 1 and not self.axes[0].random
+
+
+def _strings(ds: h5py.Dataset) -> list[str]:
+    return [str(s) for s in ds.asstr()[()]] if ds.shape else []
+
+
+def _json(value: Any, default: Any) -> Any:
+    try:
+        out = json.loads(_plain(value))
+    except (TypeError, ValueError):
+        return default
+    return out if isinstance(out, type(default)) else default
+
+
+def _count(status: Sequence[str]) -> dict[str, int]:
+    return dict(Counter(str(s) for s in status))
+
+
+def read_sweep(path: str | Path) -> SweepData:
+    """Read a sweep file written by ``walkctl sweep``.
+
+    Parameters
+    ----------
+    path : str or Path
+        The HDF5 sweep file.
+
+    Returns
+    -------
+    SweepData
+
+    Raises
+    ------
+    ResultFileError
+        If the file does not exist, is not HDF5, is not a sweep file or has no
+        ``/runs`` group.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ResultFileError(f"{path}: no such sweep file")
+    try:
+        with h5py.File(path, "r") as f:
+            attrs = {k: _plain(v) for k, v in f.attrs.items()}
+            if attrs.get("kind") != "sweep":
+                raise ResultFileError(f"{path}: not a sweep file (root attribute kind = {attrs.get('kind')!r})")
+            if "runs" not in f:
+                raise ResultFileError(f"{path}: no /runs group")
+            try:
+                spec = yaml.safe_load(str(attrs.get("sweep", "")) or "") or {}
+            except yaml.YAMLError:
+                spec = {}
+            axis_specs = _json(attrs.get("axes"), [])
+            axes = []
+            for i in range(len(f["axes"]) if "axes" in f else 0):
+                ds = f[f"axes/axis_{i}"]
+                values = np.asarray(ds[()], dtype=float) if ds.dtype.kind in "fiu" else np.array(_strings(ds))
+                a_spec = axis_specs[i] if i < len(axis_specs) and isinstance(axis_specs[i], dict) else {}
+                axes.append(SweepAxis(str(_plain(ds.attrs.get("path", a_spec.get("path", f"axis {i}")))),
+                                      a_spec, values))
+            runs = f["runs"]
+            status = np.array(_strings(runs["status"]), dtype=object)
+            n = len(status)
+            m = runs["metrics"]
+            names = _json(m.attrs.get("names"), _json(attrs.get("metrics"), []))
+            descriptions = _json(m.attrs.get("descriptions"), [])
+            descriptions += [""] * (len(names) - len(descriptions))
+            return SweepData(
+                path=path, attrs=attrs, spec=spec if isinstance(spec, dict) else {}, axes=axes,
+                metric_names=[str(x) for x in names], metric_descriptions=[str(x) for x in descriptions],
+                params=np.asarray(runs["params"][()], dtype=float).reshape(n, -1),
+                params_json=_strings(runs["params_json"]) if "params_json" in runs else [""] * n,
+                metrics=np.asarray(m[()], dtype=float).reshape(n, len(names)),
+                status=status,
+                message=_strings(runs["message"]) if "message" in runs else [""] * n,
+                wall_time=np.asarray(runs["wall_time"][()], dtype=float) if "wall_time" in runs
+                else np.full(n, math.nan),
+                counts=_count(status))
+    except OSError as exc:
+        if isinstance(exc, ResultFileError):
+            raise
+        raise ResultFileError(f"{path}: cannot read as HDF5 ({exc})") from exc
+    except KeyError as exc:
+        raise ResultFileError(f"{path}: incomplete sweep file ({exc})") from exc
+
+

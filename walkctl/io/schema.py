@@ -1,0 +1,216 @@
+"""The pydantic model of a walkctl experiment.
+
+An experiment has the plugin sections ``robot``, ``trajectory``,
+``controller``, ``observer`` and ``saturation``, each a discriminated union on
+``kind`` assembled from the registry (so a third-party plugin that registers a
+config model is validated exactly like a built-in one; the models live beside
+their plugins), and the sections ``simulation``, ``plant``, ``poincare`` and
+``output`` defined here.  Everything sized by the robot is named by joint:
+initial offsets and sensors by ``q_<joint>`` / ``qd_<joint>``, initial states
+as vectors or mappings by joint name.  Loading YAML, config blocks and
+``--set`` overrides lives in :mod:`walkctl.io.experiment`.
+"""
+
+from __future__ import annotations
+
+import functools
+import warnings
+from typing import Annotated, Any, Literal, Union
+
+from pydantic import BaseModel, ConfigDict, Field, create_model, model_validator
+
+from ..fields import Strict, quantity
+
+SECTIONS: tuple[str, ...] = ("robot", "trajectory", "controller", "observer", "saturation")
+
+_LEGACY_OFFSETS = {f"d{v}{i}": f"{v}{i}" for v in ("q", "qd") for i in range(1, 5)}
+
+
+class InitialError(Strict):
+    """Initial error of the plant against the reference's initial state."""
+
+    velocity: float = quantity(0.05, "1", "section 5.2: about 5% of the reference initial velocities",
+                               "relative error on the initial joint velocities", ge=-1, le=1)
+    position: float = quantity(0.0, "rad", "section 5.2 uses zero position error",
+                               "offset added to every initial joint angle", ge=-0.5, le=0.5)
+    offsets: dict[str, float] = Field(
+        default_factory=dict, description="offsets by signal, q_<joint> [rad] (within +/-1) or qd_<joint> [rad/s] "
+                                          "(within +/-20), e.g. {q_pivot: 0.01, qd_hip: -0.1}; the 0.1.0 fields dq1 .. "
+                                          "dqd4 still work and land here. Source: project choice (perturbation studies)",
+        json_schema_extra={"units": "rad or rad/s", "source": "project choice"})
+
+    @model_validator(mode="before")
+    @classmethod
+    def _legacy_fields(cls, data: Any) -> Any:
+        if not isinstance(data, dict):
+            return data
+        legacy = {k: data[k] for k in _LEGACY_OFFSETS if k in data}
+        if not legacy:
+            return data
+        warnings.warn(f"simulation.initial_error.{', '.join(legacy)} are deprecated; use "
+                      f"simulation.initial_error.offsets with q_<joint> / qd_<joint> keys", DeprecationWarning,
+                      stacklevel=2)
+        out = {k: v for k, v in data.items() if k not in legacy}
+        offsets = dict(out.get("offsets") or {})
+        offsets.update({_LEGACY_OFFSETS[k]: v for k, v in legacy.items() if v != 0})
+        out["offsets"] = offsets
+        return out
+
+    @model_validator(mode="after")
+    def _bounded(self) -> "InitialError":
+        for key, value in self.offsets.items():
+            limit = 20.0 if key.startswith("qd") else 1.0
+            if not -limit <= value <= limit:
+                raise ValueError(f"offset {key} = {value} must lie within +/-{limit:g} "
+                                 f"{'rad/s' if limit > 1 else 'rad'}")
+        return self
+
+
+class Push(Strict):
+    """An impulsive push at the hip during one step."""
+
+    step: int = Field(..., ge=0, description="index of the step (0-based) in which the push acts")
+    phase: float = quantity(0.5, "1", "project choice", "time of the push as a fraction of the step time T",
+                            ge=0, le=2)
+    impulse: tuple[Annotated[float, Field(ge=-1e4, le=1e4)], Annotated[float, Field(ge=-1e4, le=1e4)]] = quantity(
+        (0.0, 0.0), "N s", "project choice", "impulse (horizontal, vertical) applied at the hip; positive pushes "
+        "forward/up")
+
+
+_Angle = Annotated[float, Field(ge=-20, le=20)]
+_Rate = Annotated[float, Field(ge=-1e3, le=1e3)]
+
+
+class InitialState(Strict):
+    """An explicit initial state, used instead of the reference's (e.g. for a passive walker).
+
+    ``q`` and ``qd`` are vectors in coordinate order, or mappings by joint name
+    (joints left out are 0).
+    """
+
+    q: tuple[_Angle, ...] | dict[str, _Angle] = quantity(..., "rad", "project choice", "joint angles")
+    qd: tuple[_Rate, ...] | dict[str, _Rate] = quantity(..., "rad/s", "project choice", "joint rates")
+
+
+class SimulationConfig(Strict):
+    steps: int = Field(10, ge=1, le=100000, description="number of steps (impacts) to simulate")
+    method: Literal["RK45", "DOP853", "Radau", "BDF", "LSODA", "RK23"] = Field(
+        "DOP853", description="scipy.integrate.solve_ivp method of the swing phase")
+    rtol: float = Field(1e-9, gt=0, le=1e-2, description="relative tolerance of solve_ivp")
+    atol: float = Field(1e-10, gt=0, le=1e-2, description="absolute tolerance of solve_ivp")
+    initial_error: InitialError = Field(default_factory=InitialError)
+    initial_state: InitialState | None = Field(
+        None, description="start here instead of at the reference's initial state (initial_error still applies)")
+    start_phase: float = quantity(0.0, "1", "section 7.1 (the Poincare section t = T/2 is 0.5)",
+                                  "start at the reference state at t = start_phase * T, with the controller clock "
+                                  "there (ignored with initial_state)", ge=0, le=1)
+    pushes: tuple[Push, ...] = Field((), description="impulsive pushes at the hip (disturbance studies)")
+    max_step_time: float = quantity(2.0, "1", "project choice",
+                                    "a step without impact for longer than this many step times T is a fall",
+                                    gt=1, le=20)
+    min_hip_height: float = quantity(0.5, "1", "project choice",
+                                     "the robot has fallen when the hip is lower than this fraction of the leg length",
+                                     gt=0, lt=1)
+    min_step_forward: float = quantity(0.02, "1", "docs/thesis-corrections.md item 12",
+                                       "the swing foot must be this fraction of the leg length in front of the "
+                                       "stance foot for a ground crossing to count as an impact", ge=0, lt=1)
+    sample_time: float = quantity(0.002, "s", "project choice", "spacing of the recorded samples", gt=1e-5, le=1)
+    check_hypotheses: bool = Field(False, description="end the walk when a hypothesis of section 2.2 fails (stance "
+                                   "foot lifting off or slipping, an infeasible impact impulse, the trailing foot not "
+                                   "lifting off, a joint out of its range); the checks are always reported")
+
+
+class PoincareConfig(Strict):
+    """Settings of ``walkctl poincare`` (sections 7.1-7.2)."""
+
+    section: Literal["time", "post_impact"] = Field(
+        "time", description="time section t = phase * T within each step (thesis), or just after each impact")
+    phase: float = quantity(0.5, "1", "section 7.1 (T/2)", "section time as a fraction of the step time T",
+                            ge=0, le=1)
+    guess: tuple[Annotated[float, Field(ge=-1e3, le=1e3)], ...] | None = Field(
+        None, description="initial guess of the fixed point in section coordinates: (q, qd) (and the observer state) "
+                          "for the time section, (q without the hip, qd) for the post-impact section; null: from the "
+                          "reference")
+    tolerance: float = Field(1e-9, gt=0, le=1e-3, description="Newton stops when max|P(x) - x| is below this")
+    max_iterations: int = Field(12, ge=1, le=200, description="Newton iterations")
+    step: float = Field(1e-5, gt=0, le=1e-1, description="relative central-difference step of the Jacobian")
+    check_step: float = Field(1e-6, gt=0, le=1e-1, description="second step, to check the Jacobian")
+    rtol: float = Field(1e-12, gt=0, le=1e-3, description="solve_ivp relative tolerance for P")
+    atol: float = Field(1e-12, gt=0, le=1e-3, description="solve_ivp absolute tolerance for P")
+    steps: int = Field(150, ge=0, le=100000, description="steps of the long walk that shows the convergence")
+    workers: int = Field(2, ge=1, le=256, description="processes evaluating P in parallel")
+    analytic_test: bool = Field(False, description="also evaluate the analytic test (7.5)-(7.10), with and without "
+                                "the saltation term of the moving impact time (needs a design with a time-varying "
+                                "error transformation: extended_analytical)")
+
+
+class OutputConfig(Strict):
+    path: str = Field("results/{name}.h5", description="result file; {name} is the experiment file's stem")
+    figures: bool = Field(True, description="draw the report figures after the run")
+
+
+# ------------------------------------------------------------- whole experiment
+def plugin_union(kind: str) -> Any:
+    """Discriminated union over the config models registered for ``kind``."""
+    from .. import registry
+
+    models = tuple(m for m in (s.config_model() for s in registry.list_plugins(kind)) if m is not None)
+    if len(models) == 1:
+        return Annotated[models[0], Field(discriminator="kind")]
+    return Annotated[Union[models], Field(discriminator="kind")]  # type: ignore[valid-type]
+
+
+@functools.lru_cache(maxsize=8)
+def _experiment_model(registry_signature: tuple[str, ...]) -> type[BaseModel]:
+    fields: dict[str, Any] = {
+        "name": (str, Field("experiment", description="experiment name, used in output paths")),
+        "description": (str, Field("", description="free text")),
+    }
+    for section in SECTIONS:
+        fields[section] = (plugin_union(section), ...)
+    fields["simulation"] = (SimulationConfig, Field(default_factory=SimulationConfig))
+    fields["plant"] = (dict[str, Any], Field(
+        default_factory=dict, description="model mismatch: robot fields whose values differ in the simulated plant, "
+                                          "overlaid on the robot section (a segment by name, e.g. segments: "
+                                          "{stance_leg: {mass: 5.5}}; a mirrored leg follows its counterpart); the "
+                                          "controller and reference keep the robot's"))
+    fields["poincare"] = (PoincareConfig, Field(default_factory=PoincareConfig))
+    fields["output"] = (OutputConfig, Field(default_factory=OutputConfig))
+    return create_model("Experiment", __config__=ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False),
+                        **fields)
+
+
+def experiment_model() -> type[BaseModel]:
+    """The pydantic model of a whole experiment, for the plugins registered now."""
+    from .. import registry
+
+    return _experiment_model(tuple(s.id for s in registry.list_plugins()))
+
+
+def overlay(base: dict[str, Any], changes: dict[str, Any]) -> dict[str, Any]:
+    """``base`` with ``changes`` merged in: mappings recursively, lists of named mappings by ``name``.
+
+    ``overlay({"segments": [{"name": "leg", "mass": 5}]}, {"segments": {"leg": {"mass": 6}}})`` changes the
+    mass of the segment named ``leg``.
+
+    Raises
+    ------
+    KeyError
+        Naming a list entry that does not exist.
+    """
+    out = dict(base)
+    for key, value in changes.items():
+        old = out.get(key)
+        if isinstance(old, dict) and isinstance(value, dict):
+            out[key] = overlay(old, value)
+        elif isinstance(old, (list, tuple)) and isinstance(value, dict) and all(
+                isinstance(e, dict) and "name" in e for e in old):
+            by_name = {e["name"]: e for e in old}
+            missing = sorted(set(value) - set(by_name))
+            if missing:
+                raise KeyError(f"{key}: no entry named {', '.join(map(str, missing))}; entries: "
+                               f"{', '.join(map(str, by_name))}")
+            out[key] = [overlay(e, value[e["name"]]) if e["name"] in value else e for e in old]
+        else:
+            out[key] = value
+    return out

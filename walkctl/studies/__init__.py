@@ -1,0 +1,1 @@
+"""Studies over many walks: sweeps (grids, Monte Carlo) and the saturation study."""
