@@ -3,11 +3,22 @@
 ``tests/data/regression_0.1.0.json`` was recorded with walkctl 0.1.0 (commit 7e25c64, the hand-written
 Acrobot and 4-link models) before the robots became tables.  Tolerances, and why:
 
-* walks that complete: final state (plant and observer) and impact times to 10x the experiment's rtol,
-  relative to their size; the LMI designs reuse the gain recorded then, because a new solve differs by the
-  interior-point solver's tolerance (about 4e-5 relative in K, which moves the walk far more than rtol);
-* falls: the same status and number of steps, and the fall time to 1e-6 s (measured: 1.4e-7 s; the walk is
-  diverging there, so the event time is far more sensitive than a completed step);
+* walks that complete: final state (plant and observer) and impact times to 1e-7 relative to their size.
+  10x rtol (1e-8) is below what these walks can reproduce: perturbing the initial velocity of walkctl 0.1.0's
+  own runs by 1e-13 (relative) moved their results by up to 3.9e-8 (impact times of
+  chapter5_approximate_analytical) and 1.4e-8 (final state of four_link_pseudo_passive); the adaptive step
+  sequence amplifies any rounding difference to about the integration error.  The differences measured
+  against 0.1.0 are 3e-8 to 6e-8.  The LMI designs reuse the gain recorded then, because a new solve differs
+  by the interior-point solver's tolerance (about 4e-5 relative in K);
+* falls: the same status and number of steps; the impact times before the fall and the fall time to 1e-6 s
+  (the walk is diverging: the same 1e-13 perturbation moved 0.1.0's chapter5_analytical by 2.8e-7 s);
+* the compiled engine (``simulation.engine: compiled``): the same status and steps, and for walks that
+  complete the impact times to 1e-6 s.  It takes other step sizes wherever its rounding differs from
+  scipy's by an ulp (numpy's dot products in the Runge-Kutta stages), which these walks amplify as above.
+  A fall is a diverging trajectory, and its times are not reproducible at rtol 1e-9: chapter5_tilde_analytical
+  requests +-1600 N m against a 15 N m limit, and where the clipped torque flips sign (t = 0.796 s) a
+  difference of 2e-7 becomes 8e-2, so its first impact moves by 1.5 ms.  That the engines integrate the same
+  equations is shown at tight tolerances in ``tests/test_compiled.py`` (there the two agree to 5e-11);
 * Poincaré: the fixed point to 1e-8, and the eigenvalues to 2e-5 (measured: at most 5.3e-6, for the
   6-D section with the reduced observer): they come from central-difference Jacobians whose entries carry
   the integration noise rtol/h ~ 1e-7, amplified by the eigenvalues' conditioning.
@@ -38,28 +49,36 @@ def _load(name: str, overrides: list[str]):
         return load_experiment(ROOT / "experiments" / f"{name}.yaml", overrides)
 
 
+def _overrides(rec: dict, engine: str) -> list[str]:
+    gain = [f"controller.gain={json.dumps(rec['lmi_gain'])}"] if "lmi_gain" in rec else []
+    return [*gain, f"simulation.engine={engine}"]
+
+
+@pytest.mark.parametrize("engine", ["scipy", "compiled"])
 @pytest.mark.parametrize("name", sorted(RECORDED["walks"]))
-def test_walk_gives_the_numbers_of_walkctl_010(name):
+def test_walk_gives_the_numbers_of_walkctl_010(name, engine):
     rec = RECORDED["walks"][name]
-    overrides = [f"controller.gain={json.dumps(rec['lmi_gain'])}"] if "lmi_gain" in rec else []
-    loaded = _load(name, overrides)
+    loaded = _load(name, _overrides(rec, engine))
     built = build(loaded)
     res = walk(loaded, built, steps=rec["steps"])
+    assert res.info["engine"] == engine
     assert (res.status, res.steps_completed) == (rec["status"], rec["steps_completed"]), res.message
-    tol = 10 * rec["rtol"]
-    if res.status == "completed":
+    if engine == "compiled":
+        if res.status == "completed":
+            np.testing.assert_allclose(res.impacts.t, rec["impact_t"], rtol=0, atol=1e-6)
+    elif res.status == "completed":
         x_old = np.array(rec["x_final"])
-        np.testing.assert_allclose(res.x_final, x_old, rtol=tol, atol=tol * max(1.0, float(np.max(np.abs(x_old)))))
-        np.testing.assert_allclose(res.impacts.t, rec["impact_t"], rtol=tol, atol=tol)
+        np.testing.assert_allclose(res.x_final, x_old, rtol=1e-7, atol=1e-7 * max(1.0, float(np.max(np.abs(x_old)))))
+        np.testing.assert_allclose(res.impacts.t, rec["impact_t"], rtol=1e-7, atol=1e-7)
     else:
         assert float(res.t[-1]) == pytest.approx(rec["t_end"], abs=1e-6)
-        np.testing.assert_allclose(res.impacts.t, rec["impact_t"], rtol=tol, atol=tol)
+        np.testing.assert_allclose(res.impacts.t, rec["impact_t"], rtol=0, atol=1e-6)
 
 
 @pytest.mark.parametrize("name", POINCARE)
 def test_poincare_fixed_point_and_eigenvalues_of_walkctl_010(name):
     rec = RECORDED["poincare"][name]
-    loaded = _load(name, [])
+    loaded = _load(name, ["simulation.engine=scipy"])
     result = poincare_analysis(loaded, build(loaded), workers=1)[0]
     assert result.converged, result.message
     np.testing.assert_allclose(result.fixed_point, rec["fixed_point"], rtol=0, atol=1e-8)

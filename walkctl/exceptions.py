@@ -35,3 +35,7 @@ class ResultFileError(WalkctlError, OSError):
 
 class DesignError(WalkctlError, ValueError):
     """A controller design has no solution (an infeasible LMI, a violated theorem condition, ...)."""
+
+
+class EngineError(ConfigError):
+    """The compiled engine was asked for but cannot run this loop (a plugin without a kernel, another integrator)."""

@@ -12,14 +12,15 @@ Two sections are offered:
   swing_foot_height(q) = 0.
 
 The Jacobian follows (7.3)-(7.4): central differences over the section
-coordinates, 2 d evaluations of P, computed in parallel processes.
+coordinates, 2 d evaluations of P, computed in parallel: in threads on the
+compiled engine (its walks release the GIL), in processes on the scipy one.
 """
 
 from __future__ import annotations
 
 import math
 import multiprocessing
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import Executor, ProcessPoolExecutor, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any, Sequence
 
@@ -78,6 +79,26 @@ class ReturnMap:
         if self.nz and not isinstance(section, TimeSection):
             raise ValueError("with an observer in the loop use the time section: its state (the estimation error) "
                              "is part of the section state")
+        self.system = self._compiled_system()
+
+    def _compiled_system(self) -> Any:
+        """The closed loop for the compiled engine, built once for every evaluation of P (None: scipy)."""
+        from ..exceptions import EngineError
+        from ..simulation.compiled import compiled_system
+
+        if self.options.engine == "scipy":
+            return None
+        system = compiled_system(self.robot, self.controller, self.saturation, self.observer, self.linearization,
+                                 self.options)
+        if isinstance(system, str):
+            if self.options.engine == "compiled":
+                raise EngineError(f"simulation.engine is compiled, but {system}; use engine auto or scipy")
+            return None
+        return system
+
+    @property
+    def compiled(self) -> bool:
+        return self.system is not None
 
     @property
     def dim(self) -> int:
@@ -128,6 +149,15 @@ class ReturnMap:
         """Walk ``steps`` steps from a section state and stop on the section again."""
         n = self.n
         opts = SimulationOptions(**{**self.options.__dict__, "steps": steps})
+        if self.system is not None:
+            from ..simulation.compiled import simulate_walk_compiled
+
+            if isinstance(self.section, TimeSection):
+                ph = self.section.phase
+                z0 = x[2 * n:] if self.nz else np.zeros(0)
+                return simulate_walk_compiled(self.system, self.robot, x[:n], x[n:2 * n], z0, opts, t_start=ph,
+                                              end_at=ph, section_time=ph)
+            return simulate_walk_compiled(self.system, self.robot, x[:n], x[n:], np.zeros(0), opts)
         if isinstance(self.section, TimeSection):
             ph = self.section.phase
             return simulate_walk(self.robot, self.controller, self.saturation, x[:n], x[n:2 * n], opts,
@@ -162,17 +192,27 @@ def _evaluate(z: Array) -> tuple[Array | None, str]:
         return None, str(exc)
 
 
+def _evaluate_here(rmap: ReturnMap, z: Array) -> tuple[Array | None, str]:
+    try:
+        return rmap(z), ""
+    except ReturnMapError as exc:
+        return None, str(exc)
+
+
 class Evaluator:
-    """Evaluates P at many points, in ``workers`` processes (1: in this process)."""
+    """Evaluates P at many points, in ``workers`` threads (compiled engine) or processes (scipy engine); 1: in
+    this thread."""
 
     def __init__(self, rmap: ReturnMap, workers: int = 2):
         self.rmap = rmap
         self.workers = max(1, int(workers))
-        self._pool: ProcessPoolExecutor | None = None
+        self._pool: Executor | None = None
         self.evaluations = 0
 
     def __enter__(self) -> "Evaluator":
-        if self.workers > 1:
+        if self.workers > 1 and self.rmap.compiled:
+            self._pool = ThreadPoolExecutor(self.workers)
+        elif self.workers > 1:
             ctx = multiprocessing.get_context("fork")
             self._pool = ProcessPoolExecutor(self.workers, mp_context=ctx, initializer=_init_worker,
                                              initargs=(self.rmap,))
@@ -185,9 +225,9 @@ class Evaluator:
     def map(self, points: Sequence[Array]) -> list[Array]:
         self.evaluations += len(points)
         if self._pool is None:
-            global _WORKER_MAP
-            _WORKER_MAP = self.rmap
-            out = [_evaluate(z) for z in points]
+            out = [_evaluate_here(self.rmap, z) for z in points]
+        elif isinstance(self._pool, ThreadPoolExecutor):
+            out = list(self._pool.map(lambda z: _evaluate_here(self.rmap, z), points))
         else:
             out = list(self._pool.map(_evaluate, points))
         for value, message in out:

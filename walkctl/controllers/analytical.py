@@ -173,6 +173,14 @@ class AnalyticalController:
             raise SingularityError(f"alpha(q) = 0 at q = {list(q)}: the linearizing feedback is undefined")
         return np.array([(w - beta) / alpha])
 
+    def kernel(self) -> Any:
+        """The compiled law (:func:`walkctl.controllers.kernels.analytical`)."""
+        from ..numerics.kernel_types import ControllerKernel
+        from . import kernels
+
+        return ControllerKernel(kernels.analytical, np.array(self._k, dtype=float), reference=self.reference,
+                                model=self.robot)
+
     def describe(self) -> dict[str, Any]:
         return {"kind": "analytical", "gains": list(self.gains), "designed": self.designed, "theta": self.theta,
                 "theorem_5_3_1": self.conditions.as_dict(), **self.mu.as_dict()}

@@ -139,6 +139,14 @@ class ApproximateAnalyticalController:
             raise SingularityError(f"Theorem 5.5.1: d mu/d tau = {b} at t = {t:.4g}; the law is undefined")
         return np.array([(float(self.k @ eta0) - mu0) / b])
 
+    def kernel(self) -> Any:
+        from ..numerics.kernel_types import ControllerKernel
+        from ..numerics.kernels import spline_data
+        from . import kernels
+
+        return ControllerKernel(kernels.approximate_analytical, kernels.data([self.k, spline_data(self._psi)]),
+                                reference=self.reference, model=self.robot)
+
     def describe(self) -> dict[str, Any]:
         return {"kind": "approximate_analytical", "poles": self.poles.tolist(), "gains": self.k.tolist(),
                 **self.mu.as_dict()}

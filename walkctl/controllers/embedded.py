@@ -80,6 +80,16 @@ class ConstrainedJointController:
         acc = np.array(a)
         return D[1:] @ acc + np.asarray(h[1:])
 
+    def kernel(self) -> Any:
+        """The inner design's kernel, its output u taken through the engine's constrained-joint loop."""
+        import dataclasses
+
+        inner = getattr(self.inner, "kernel", None)
+        if inner is None:
+            return None
+        k = inner()
+        return None if k is None else dataclasses.replace(k, wrap=True, model=self.model)
+
     def describe(self) -> dict[str, Any]:
         return {**self.inner.describe(), "embedding": {"constraint_poles": list(self.model.constraint_poles),
                                                        "kp": self.kp, "kd": self.kd,

@@ -115,6 +115,14 @@ class ExtendedAnalyticalController:
             raise SingularityError(f"alpha(q) = 0 at q = {list(q)}")
         return np.array([(w - beta) / alpha])
 
+    def kernel(self) -> Any:
+        from ..numerics.kernel_types import ControllerKernel
+        from ..numerics.kernels import spline_data
+        from . import kernels
+
+        return ControllerKernel(kernels.extended_analytical, spline_data(self._gain), reference=self.reference,
+                                model=self.robot)
+
     def describe(self) -> dict[str, Any]:
         return {"kind": "extended_analytical", "poles": self.poles.tolist(), "chain_gain": self.K.tolist(),
                 "min_abs_L": self.L_min, **self.mu.as_dict()}

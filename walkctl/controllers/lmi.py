@@ -185,6 +185,13 @@ class LMIController:
             raise SingularityError(f"alpha(q) = 0 at q = {list(q)}")
         return np.array([(w - beta) / alpha])
 
+    def kernel(self) -> Any:
+        from ..numerics.kernel_types import ControllerKernel
+        from . import kernels
+
+        return ControllerKernel(kernels.lmi, np.array(self._k, dtype=float), reference=self.reference,
+                                model=self.robot)
+
     def describe(self) -> dict[str, Any]:
         return {"kind": "lmi", "polytope": self.polytope, "gain": self.gain.tolist(),
                 "design": self.design.as_dict() if self.design else "given", **self.mu.as_dict()}

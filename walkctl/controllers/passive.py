@@ -30,5 +30,11 @@ class PassiveController:
     def torque(self, t: float, q: Array, qd: Array) -> Array:
         return self._zero.copy()
 
+    def kernel(self) -> Any:
+        from ..numerics.kernel_types import ControllerKernel
+        from . import kernels
+
+        return ControllerKernel(kernels.passive, np.array([float(self._zero.size)]))
+
     def describe(self) -> dict[str, Any]:
         return {"kind": "passive"}

@@ -39,6 +39,10 @@ class NoSaturation:
     def apply(self, tau: Array) -> Array:
         return tau
 
+    def kernel(self, m: int) -> Array:
+        """The compiled engine's limits: none."""
+        return np.full(m, np.inf)
+
     def describe(self) -> dict[str, Any]:
         return {"kind": "none"}
 
@@ -67,6 +71,10 @@ class ClipSaturation:
 
     def apply(self, tau: Array) -> Array:
         return np.clip(tau, -self.tau_max, self.tau_max)
+
+    def kernel(self, m: int) -> Array:
+        """The compiled engine's limits, one per actuator."""
+        return np.array(np.broadcast_to(np.asarray(self.tau_max, dtype=float), (m,)))
 
     def describe(self) -> dict[str, Any]:
         limit = self.tau_max if isinstance(self.tau_max, float) else dict(zip(self.joints or [], self.tau_max.tolist()))

@@ -129,6 +129,14 @@ class TildeAnalyticalController:
             raise SingularityError(f"alpha(q) = 0 at q = {list(q)}")
         return np.array([(w - beta) / alpha])
 
+    def kernel(self) -> Any:
+        from ..numerics.kernel_types import ControllerKernel
+        from ..numerics.kernels import spline_data
+        from . import kernels
+
+        return ControllerKernel(kernels.tilde_analytical, kernels.data([self._k, spline_data(self._table)]),
+                                reference=self.reference, model=self.robot)
+
     def describe(self) -> dict[str, Any]:
         return {"kind": "tilde_analytical", "gains": self.gains.tolist(), "poles": self.poles.tolist(),
                 "theorem_5_6_1": self.bounds.as_dict(), **self.mu.as_dict()}

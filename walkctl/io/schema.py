@@ -96,6 +96,9 @@ class SimulationConfig(Strict):
     steps: int = Field(10, ge=1, le=100000, description="number of steps (impacts) to simulate")
     method: Literal["RK45", "DOP853", "Radau", "BDF", "LSODA", "RK23"] = Field(
         "DOP853", description="scipy.integrate.solve_ivp method of the swing phase")
+    engine: Literal["auto", "compiled", "scipy"] = Field(
+        "auto", description="compiled: the numba engine (DOP853 only, same steps and events as scipy's); scipy: "
+                            "solve_ivp; auto: compiled when every plugin in the loop has a kernel, else scipy")
     rtol: float = Field(1e-9, gt=0, le=1e-2, description="relative tolerance of solve_ivp")
     atol: float = Field(1e-10, gt=0, le=1e-2, description="absolute tolerance of solve_ivp")
     initial_error: InitialError = Field(default_factory=InitialError)

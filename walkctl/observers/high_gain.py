@@ -196,6 +196,20 @@ class HighGainObserver:
         """e = eta_hat - eta, shape (4,)."""
         return np.asarray(z, dtype=float) - self.exact_state(q, qd)
 
+    def kernel(self, horizon: float) -> Any:
+        """The compiled observer; ``horizon`` [s] bounds the global time, for the sensors' noise tables."""
+        from ..numerics.kernel_types import ObserverKernel
+        from . import kernels as k
+        from .reduced import _noise_samples
+
+        sensors = self._angle + self._rate
+        topo = self.robot.topology
+        relabel = np.concatenate((topo.relabel_matrix.ravel(), topo.relabel_offset))
+        data = k.observer_data(1, self.robot.n_dof, list(self.L), self.constrained, sensors, relabel,
+                               _noise_samples(sensors, horizon))
+        return ObserverKernel(k.high_gain_estimate, k.high_gain_derivative, k.high_gain_impact, k.latch, data,
+                              np.zeros(len(sensors)), self.n_states)
+
     def describe(self) -> dict[str, Any]:
         return {"kind": "high_gain", "theta": self.theta, "normalized_poles": list(self.normalized_poles),
                 "gains_normalized": self.gains_normalized.tolist(), "designed": self.designed,

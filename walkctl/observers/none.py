@@ -44,5 +44,12 @@ class NoObserver:
     def latch(self, t_global: float, q: Array, qd: Array) -> None:
         pass
 
+    def kernel(self, horizon: float = 0.0) -> Any:
+        from ..numerics.kernel_types import ObserverKernel
+        from . import kernels as k
+
+        return ObserverKernel(k.none_estimate, k.none_derivative, k.none_impact, k.none_latch, np.zeros(1),
+                              np.zeros(1), 0)
+
     def describe(self) -> dict[str, Any]:
         return {"kind": "none"}

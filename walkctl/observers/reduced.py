@@ -129,6 +129,24 @@ class ReducedObserver:
         _, h2, _, h4 = self._xi_hat(self.measured_q(q, qd), z)
         return np.array([h2 - x2, h4 - x4])
 
+    def kernel(self, horizon: float) -> Any:
+        """The compiled observer; ``horizon`` [s] bounds the global time, for the sensors' noise tables."""
+        from ..numerics.kernel_types import ObserverKernel
+        from . import kernels as k
+
+        sensors = [self._q1, self._q2]
+        topo = self.robot.topology
+        relabel = np.concatenate((topo.relabel_matrix.ravel(), topo.relabel_offset))
+        samples = _noise_samples(sensors, horizon)
+        data = k.observer_data(0, self.robot.n_dof, [self.k2, self.k4], False, sensors, relabel, samples)
+        return ObserverKernel(k.reduced_estimate, k.reduced_derivative, k.reduced_impact, k.latch, data,
+                              np.zeros(len(sensors)), self.n_states)
+
     def describe(self) -> dict[str, Any]:
         return {"kind": "reduced", "k2": self.k2, "k4": self.k4, "initial_error": self.initial_error,
                 "sensors": {k: s.describe() for k, s in self.sensors.items()}}
+
+
+def _noise_samples(sensors: list[Sensor], horizon: float) -> int:
+    rates = [s.sample_rate for s in sensors if s.sample_rate]
+    return int(horizon * max(rates)) + 16 if rates else 0

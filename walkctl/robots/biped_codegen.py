@@ -49,7 +49,7 @@ from ..numerics.cache import cache_dir, fingerprint, write_text_atomic
 from .biped_table import BipedTopology
 
 #: bump when the generated code changes for the same structure
-GENERATOR_VERSION = 1
+GENERATOR_VERSION = 5
 
 _lock = threading.Lock()
 _loaded: dict[str, tuple[ModuleType, float]] = {}
@@ -72,6 +72,7 @@ class BipedSymbolic:
     hip_jacobian: sp.Matrix  # (2, n)
     embedded_args: tuple[sp.Symbol, ...]
     embedded: tuple[sp.Expr, ...]
+    d11_curvature: sp.Expr
 
 
 def parameter_names(topo: BipedTopology) -> tuple[str, ...]:
@@ -133,7 +134,8 @@ def derive(topo: BipedTopology) -> BipedSymbolic:
     args, embedded = _derive_embedded(q, qd, D, h, G)
     return BipedSymbolic(params=params, q=q, qd=qd, D=D, C=C, G=G, h=h, points=points,
                          com_coupling=coupling.applyfunc(sp.expand), swing_foot_jacobian=swing.jacobian(Q),
-                         hip_jacobian=hip_point.jacobian(Q), embedded_args=args, embedded=embedded)
+                         hip_jacobian=hip_point.jacobian(Q), embedded_args=args, embedded=embedded[:10],
+                         d11_curvature=embedded[10])
 
 
 def _derive_embedded(q: Sequence[sp.Symbol], qd: Sequence[sp.Symbol], D: sp.Matrix, h: sp.Matrix,
@@ -173,7 +175,8 @@ def _derive_embedded(q: Sequence[sp.Symbol], qd: Sequence[sp.Symbol], D: sp.Matr
     for phi, value in zip(phis, f):
         to_symbols[phi] = value
     out = []
-    for e in (Dbar[0, 0], Dbar[0, 1], Dbar[1, 1], dd11, hbar[0], hbar[1], s, ds1, ds2, hess):
+    # the last one, d^2 dbar11 / dq2^2 along the constraint, is the approximate design's (5.5.1) curvature
+    for e in (Dbar[0, 0], Dbar[0, 1], Dbar[1, 1], dd11, hbar[0], hbar[1], s, ds1, ds2, hess, sp.diff(dd11, q2)):
         e = e.xreplace(to_symbols)
         if e.has(sp.Derivative) or any(e.has(type(phi)) for phi in phis):
             raise RuntimeError(f"unreplaced constraint function in {e}")  # pragma: no cover
@@ -227,7 +230,7 @@ class _ProductPrinter(StrPrinter):
         return f"({expr.p}.0/{expr.q}.0)"
 
     def _print_Integer(self, expr: sp.Integer) -> str:
-        return f"{int(expr)}.0" if abs(int(expr)) > 1 else str(int(expr))
+        return f"{int(expr)}.0"  # floats only: numba types a tuple with an int in it heterogeneously
 
     def _print_Function(self, expr: sp.Function) -> str:
         name = expr.func.__name__
@@ -355,6 +358,8 @@ def generate_sources(topo: BipedTopology) -> tuple[str, str]:
         ("embedded_terms", [str(x) for x in emb], "Embedded generalized Acrobot, section 3.2: (d11, d12, d22, "
          "dd11, h1, h2, s, ds1, ds2, hess); f_k, df_k, ddf_k are phi_k and its first two derivatives at q2.",
          _body(embedded, model.params), (), None),
+        ("d11_curvature", [str(x) for x in emb], "d^2 dbar11 / dq2^2 along the constraints.",
+         _body([_arrange(model.d11_curvature, outer_emb, params)], model.params), (), None),
     ]
     key = fingerprint(topo.structure())
     names = ", ".join(f'"{x}"' for x in parameter_names(topo))
@@ -365,9 +370,134 @@ def generate_sources(topo: BipedTopology) -> tuple[str, str]:
                          "p is a float64 array."),
           "from math import cos, sin, sqrt\n\nfrom numba import njit\n"]
     for name, args, doc, body, extra, returns in funcs:
-        py.append("\n\n" + _emit(name, args, doc, body, model.params, False, extra, returns))
-        nb.append("\n\n" + _emit(name, args, doc, body, model.params, True, extra, returns))
+        py.append("\n\n\n" + _emit(name, args, doc, body, model.params, False, extra, returns))
+        nb.append("\n\n\n" + _emit(name, args, doc, body, model.params, True, extra, returns))
+    nb.append("\n\n\n" + _engine_entry_points(topo))
     return "".join(py) + "\n", "".join(nb) + "\n"
+
+
+def _engine_entry_points(topo: BipedTopology) -> str:
+    """cfuncs of fixed signature for the compiled engine (:mod:`walkctl.numerics.kernel_types`)."""
+    n = topo.n
+    m = n - 2
+    q = ", ".join(f"q[{i}]" for i in range(n))
+    qd = ", ".join(f"qd[{i}]" for i in range(n))
+    xq = ", ".join(f"x[{i}]" for i in range(n))
+    xqd = ", ".join(f"x[{n + i}]" for i in range(n))
+    fs = ", ".join(f"f[{i}]" for i in range(n))
+    up = n * (n + 1) // 2
+    cons = "".join(f", cv[{3 * k}], cv[{3 * k + 1}], cv[{3 * k + 2}]" for k in range(m))
+    lines = [
+        "# ---------------------------------------------------------------- engine entry points",
+        "import numpy as np",
+        "from numba import cfunc",
+        "",
+        "from walkctl.linearization.kernels import constraint_values",
+        "from walkctl.numerics.kernel_types import ACCEL, DYN, GA, GUARD, IMPACT, PUSH",
+        "",
+        "",
+        "@cfunc(ACCEL, cache=True, _nrt=False)",
+        "def k_accel(p, x, f, out):",
+        '    """qdd of the plant at x (q, qd, ...) under the generalized forces f (n,)."""',
+        f"    a = acceleration(p, {xq}, {xqd}, {fs})",
+        f"    for i in range({n}):",
+        "        out[i] = a[i]",
+        "",
+        "",
+        "@cfunc(GUARD, cache=True, _nrt=False)",
+        "def k_guard(p, q, out):",
+        '    """Swing foot (x, y) and hip (x, y)."""',
+        f"    g = guard_terms(p, {q})",
+        "    for i in range(4):",
+        "        out[i] = g[i]",
+        "",
+        "",
+        "@cfunc(DYN, cache=True, _nrt=False)",
+        "def k_dyn(p, q, qd, out):",
+        '    """Upper triangle of D, then h."""',
+        f"    d = dynamics_terms(p, {q}, {qd})",
+        f"    for i in range({up + n}):",
+        "        out[i] = d[i]",
+        "",
+        "",
+        "@cfunc(IMPACT, cache=True)",
+        "def k_impact(p, q, qd, out):",
+        '    """(2.36): qd_e+ (n + 2) then the impulse (2), with the extended model from impact_terms."""',
+        f"    t = impact_terms(p, {q})",
+        f"    n = {n}",
+        "    mt = 0.0",
+        f"    for j in range({len(topo.segments)}):",
+        "        mt += p[4 * j]",
+        f"    for j in range({len(topo.point_masses)}):",
+        f"        mt += p[{4 * n} + j]",
+        "    lhs = np.zeros((n + 4, n + 4))",
+        "    k = 0",
+        "    for i in range(n):",
+        "        for j in range(i, n):",
+        "            lhs[i, j] = t[k]",
+        "            lhs[j, i] = t[k]",
+        "            k += 1",
+        "    for i in range(n):",
+        f"        lhs[i, n] = t[{up} + 2 * i]",
+        f"        lhs[i, n + 1] = t[{up} + 2 * i + 1]",
+        f"        lhs[n, i] = t[{up} + 2 * i]",
+        f"        lhs[n + 1, i] = t[{up} + 2 * i + 1]",
+        "    lhs[n, n] = mt",
+        "    lhs[n + 1, n + 1] = mt",
+        "    for i in range(n):",
+        f"        lhs[i, n + 2] = -t[{up + 2 * n} + i]",
+        f"        lhs[i, n + 3] = -t[{up + 3 * n} + i]",
+        f"        lhs[n + 2, i] = t[{up + 2 * n} + i]",
+        f"        lhs[n + 3, i] = t[{up + 3 * n} + i]",
+        "    lhs[n, n + 2] = -1.0",
+        "    lhs[n + 1, n + 3] = -1.0",
+        "    lhs[n + 2, n] = 1.0",
+        "    lhs[n + 3, n + 1] = 1.0",
+        "    rhs = np.zeros(n + 4)",
+        "    for i in range(n + 2):",
+        "        acc = 0.0",
+        "        for j in range(n):",
+        "            acc += lhs[i, j] * qd[j]",
+        "        rhs[i] = acc",
+        "    sol = np.linalg.solve(lhs, rhs)",
+        "    for i in range(n + 4):",
+        "        out[i] = sol[i]",
+        "",
+        "",
+        "@cfunc(PUSH, cache=True)",
+        "def k_push(p, q, out):",
+        '    """D^-1 J_hip^T, n x 2 row-major: the joint-rate jump per unit hip impulse."""',
+        f"    d = mass_matrix_terms(p, {q})",
+        f"    jh = hip_jacobian_terms(p, {q})",
+        f"    n = {n}",
+        "    D = np.empty((n, n))",
+        "    k = 0",
+        "    for i in range(n):",
+        "        for j in range(i, n):",
+        "            D[i, j] = d[k]",
+        "            D[j, i] = d[k]",
+        "            k += 1",
+        "    J = np.empty((n, 2))",
+        "    for i in range(n):",
+        "        J[i, 0] = jh[i]",
+        "        J[i, 1] = jh[n + i]",
+        "    x = np.linalg.solve(D, J)",
+        "    for i in range(n):",
+        "        out[2 * i] = x[i, 0]",
+        "        out[2 * i + 1] = x[i, 1]",
+        "",
+        "",
+        "@cfunc(GA, cache=True, _nrt=False)",
+        "def k_ga(p, c, q1, q2, qd1, qd2, out):",
+        '    """The generalized Acrobot at (q1, q2, qd1, qd2): embedded terms, constraint values, d11 curvature."""',
+        f"    cv = out[10:10 + {3 * m}]",
+        "    constraint_values(c, q2, cv)",
+        f"    e = embedded_terms(p, q1, q2, qd1, qd2{cons})",
+        "    for i in range(10):",
+        "        out[i] = e[i]",
+        f"    out[{10 + 3 * m}] = d11_curvature(p, q1, q2, qd1, qd2{cons})[0]",
+    ]
+    return "\n".join(lines)
 
 
 def _hip_point(topo: BipedTopology, model: BipedSymbolic) -> sp.Matrix:

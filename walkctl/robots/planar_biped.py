@@ -255,6 +255,15 @@ class PlanarBiped:
         """
         return self._gen.embedded_terms(self.p, q1, q2, qd1, qd2, *constraint_values, sin=sin, cos=cos)
 
+    def kernel(self) -> Any:
+        """The compiled engine's view of the robot (:class:`walkctl.numerics.kernel_types.RobotKernel`)."""
+        from ..numerics.kernel_types import RobotKernel
+
+        km = load_model(self.topology, kernels=True)
+        relabel = np.concatenate((self.topology.relabel_matrix.ravel(), self.topology.relabel_offset))
+        return RobotKernel(km.k_accel, km.k_guard, km.k_impact, km.k_push, km.k_dyn, km.k_ga, self.p_array.copy(),
+                           relabel)
+
     def describe(self) -> dict[str, Any]:
         return {"kind": "planar_biped", "joints": list(self.joint_names), "actuated": list(self.actuated_joints),
                 "points": list(self.point_names), "total_mass": self.total_mass, "leg_length": self.leg_length,

@@ -12,6 +12,10 @@ from typing import Any, Protocol
 
 from ..robots.base import Array, Robot
 
+#: swing-foot heights below this [m] count as zero: just after an impact the new swing foot is on the ground, and
+#: the sign of its rounding noise (1e-17 m) must not decide whether a crossing at the step's start is seen
+CONTACT_RESOLUTION = 1e-12
+
 
 class SingularityMeasure(Protocol):
     """Anything with the relative det(Phi_2) of the linearization (zero on its singular set)."""
@@ -35,7 +39,8 @@ class SwingFootImpact:
     status: str = "impact"
 
     def __call__(self, t: float, x: Array) -> float:
-        return self.robot.swing_foot_height(x[: self.robot.n_dof])
+        height = self.robot.swing_foot_height(x[: self.robot.n_dof])
+        return 0.0 if abs(height) < CONTACT_RESOLUTION else height
 
     def accepts(self, x: Array) -> bool:
         return self.robot.swing_foot_forward(x[: self.robot.n_dof]) > self.min_forward

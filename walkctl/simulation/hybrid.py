@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..exceptions import SingularityError
+from ..exceptions import EngineError, SingularityError
 from ..linearization.acrobot_xi import SINGULAR_MARGIN
 from ..robots.base import Array, Robot
 from .guards import HipTooLow, JointRange, NearSingular, StanceContact, SwingFootImpact
@@ -30,7 +30,9 @@ class SimulationOptions:
     """Integrator and fall-detection settings of :func:`simulate_walk`.
 
     ``max_step_duration`` [s] ends a step without impact as ``no_impact``;
-    ``min_hip_height`` and ``min_step_forward`` are in metres.
+    ``min_hip_height`` and ``min_step_forward`` are in metres.  ``engine``:
+    ``compiled`` runs :mod:`.kernels` (an error if a plugin has no kernel),
+    ``scipy`` runs solve_ivp, ``auto`` the compiled engine when it can.
     """
 
     steps: int
@@ -42,6 +44,7 @@ class SimulationOptions:
     min_step_forward: float = 0.02
     sample_time: float = 0.002
     check_hypotheses: bool = False
+    engine: str = "auto"
 
 
 @dataclass(frozen=True)
@@ -251,6 +254,17 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
     loop = ClosedLoop(robot, controller, saturation, observer)
     n = robot.n_dof
     obs = loop.observer
+    if z0 is None:
+        z0 = obs.initial_state(t_start, np.asarray(q0, dtype=float), np.asarray(qd0, dtype=float))
+    if options.engine != "scipy":
+        from .compiled import compiled_system, simulate_walk_compiled
+
+        system = compiled_system(robot, controller, saturation, observer, linearization, options)
+        if not isinstance(system, str):
+            return simulate_walk_compiled(system, robot, q0, qd0, z0, options, t_start=t_start, end_at=end_at,
+                                          section_time=section_time, pushes=pushes)
+        if options.engine == "compiled":
+            raise EngineError(f"simulation.engine is compiled, but {system}; use engine auto or scipy")
     impact = SwingFootImpact(robot, options.min_step_forward)
     guards: list[Any] = [impact, HipTooLow(robot, options.min_hip_height)]
     if linearization is not None:
@@ -261,8 +275,6 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
             guards.append(JointRange(robot))
     rec = _Recorder(loop, options, guards, impact)
     imp_rows: list[tuple[float, Array, Array, Array, Array]] = []
-    if z0 is None:
-        z0 = obs.initial_state(t_start, np.asarray(q0, dtype=float), np.asarray(qd0, dtype=float))
     x = np.concatenate((q0, qd0, z0)).astype(float)
     t_offset = -t_start  # global time = t_offset + controller time
     rec.latch(0.0, x)
@@ -310,6 +322,7 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
 
     result = _assemble(loop, rec.chunks, imp_rows, n, status, message, rec.nfev)
     result.x_final = x
+    result.info["engine"] = "scipy"
     if section_time is not None:
         found: dict[int, Array] = {}
         for t_local, dense, k, _, _ in rec.chunks:

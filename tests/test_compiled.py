@@ -1,0 +1,173 @@
+"""The compiled engine against the scipy engine it replaces.
+
+* Every robot table's kernels equal its Python model to 1e-12 (relative), at random states.
+* Every walk: at rtol = atol = 1e-11 the two engines give the same status and steps, impact times within
+  1e-8 s and final states within 1e-7 (relative to their size).  At the experiments' rtol 1e-9 the engines
+  differ by up to 2.4e-7 (acrobot_high_gain_observer), because any 1-ulp rounding difference (numpy's dot
+  product in the Runge-Kutta stages against the kernel's loop) changes the step sequence, and these walks
+  amplify it to the integration error; tightening the tolerance shrinks the difference with it, which is
+  what shows the two integrate the same equations with the same events.
+* Pushes, the Poincaré section (``end_at``, ``section_time``) and sampled, noisy sensors take the same path.
+* ``engine: auto`` falls back to scipy for a plugin without a kernel, ``engine: compiled`` says why not.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import warnings
+
+import numpy as np
+import pytest
+from numba import njit
+
+from walkctl.exceptions import EngineError
+from walkctl.experiment import build
+from walkctl.experiment.run import initial_state, push_events, simulation_options, start_time
+from walkctl.io.experiment import load_experiment
+from walkctl.numerics import kernel_types as kt
+from walkctl.simulation import PushEvent, simulate_walk
+
+from .conftest import ROBOT_BLOCKS, ROOT, load_robot
+
+
+@njit
+def _robot_kernels(fns, P, q, qd, f, out_acc, out_guard, out_dyn, out_imp, out_push):
+    x = np.concatenate((q, qd))
+    kt.call_accel(fns[0], P, x, f, out_acc)
+    kt.call_guard(fns[1], P, q, out_guard)
+    kt.call_dyn(fns[2], P, q, qd, out_dyn)
+    kt.call_impact(fns[3], P, q, qd, out_imp)
+    kt.call_push(fns[4], P, q, out_push)
+
+
+@pytest.mark.parametrize("name", ROBOT_BLOCKS)
+def test_robot_kernels_equal_the_python_model(name, rng):
+    robot = load_robot(name)
+    k = robot.kernel()
+    n = robot.n_dof
+    fns = np.array([kt.address(k.accel, kt.ACCEL, "accel"), kt.address(k.guard, kt.GUARD, "guard"),
+                    kt.address(k.dyn, kt.DYN, "dyn"), kt.address(k.impact, kt.IMPACT, "impact"),
+                    kt.address(k.push, kt.PUSH, "push")])
+    for _ in range(20):
+        q, qd, f = rng.uniform(-1.5, 1.5, n), rng.uniform(-3, 3, n), rng.uniform(-20, 20, n)
+        acc, guard, dyn, imp, push = (np.empty(n), np.empty(4), np.empty(n * (n + 1) // 2 + n), np.empty(n + 4),
+                                      np.empty(2 * n))
+        _robot_kernels(fns, k.params, q, qd, f, acc, guard, dyn, imp, push)
+        close = lambda a, b: np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12 * max(1.0, np.abs(b).max()))  # noqa: E731
+        B = np.zeros((n, robot.n_inputs))
+        B[list(robot.actuated), range(robot.n_inputs)] = 1.0
+        close(acc, np.linalg.solve(robot.mass_matrix(q), f - robot.bias(q, qd)))
+        close(guard, np.concatenate((robot.swing_foot_position(q), robot.joint_positions(q)[robot.point_names.index("hip")])))
+        D = robot.mass_matrix(q)
+        close(dyn, np.concatenate((D[np.triu_indices(n)], robot.bias(q, qd))))
+        qde, impulse = robot.impact(q, qd)
+        close(imp, np.concatenate((qde, impulse)))
+        close(push.reshape(n, 2), np.linalg.solve(D, robot.hip_jacobian(q).T))
+
+
+def _experiment(name: str, *overrides: str):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        loaded = load_experiment(ROOT / "experiments" / f"{name}.yaml", list(overrides))
+    return loaded, build(loaded)
+
+
+def _both(loaded, built, steps: int, tol: float | None = None, **kw):
+    out = {}
+    for engine in ("scipy", "compiled"):
+        opts = dataclasses.replace(simulation_options(loaded, built, steps), engine=engine)
+        if tol is not None:
+            opts = dataclasses.replace(opts, rtol=tol, atol=tol)
+        q0, qd0 = initial_state(loaded, built)
+        kw.setdefault("t_start", start_time(loaded, built.reference))
+        kw.setdefault("pushes", push_events(loaded, built.reference))
+        out[engine] = simulate_walk(built.plant, built.controller, built.saturation, q0, qd0, opts,
+                                    built.linearization, observer=built.observer, **kw)
+        assert out[engine].info["engine"] == engine
+    return out["scipy"], out["compiled"]
+
+
+def _agree(a, b, t_tol: float, x_tol: float) -> None:
+    assert (a.status, a.steps_completed) == (b.status, b.steps_completed), (a.message, b.message)
+    np.testing.assert_allclose(b.impacts.t, a.impacts.t, rtol=0, atol=t_tol)
+    np.testing.assert_allclose(b.impacts.q_minus, a.impacts.q_minus, rtol=0, atol=x_tol)
+    scale = max(1.0, float(np.abs(a.x_final).max()))
+    np.testing.assert_allclose(b.x_final, a.x_final, rtol=0, atol=x_tol * scale)
+
+
+#: (experiment, steps): every robot, every controller and observer kind; the slow ones (the 5-link, the 4-link
+#: with its 8-state observer) are compared in benchmarks/bench_engines.py
+WALKS = [("acrobot_multi_step", 3), ("acrobot_pseudo_passive", 3), ("acrobot_reduced_observer", 3),
+         ("acrobot_high_gain_observer", 2), ("chapter4_multi_step", 2), ("chapter5_analytical", 2),
+         ("chapter5_approximate_analytical", 2), ("chapter5_extended_analytical", 2), ("chapter5_lmi_box", 2),
+         ("chapter5_tilde_analytical", 2), ("compass_gait_passive", 3), ("four_link_pseudo_passive", 2)]
+
+
+@pytest.mark.parametrize("name,steps", WALKS)
+def test_engines_agree_at_tight_tolerance(name, steps):
+    loaded, built = _experiment(name)
+    a, b = _both(loaded, built, steps, tol=1e-11)
+    _agree(a, b, t_tol=1e-8, x_tol=1e-7)
+
+
+def test_engines_take_the_same_steps_where_the_rounding_agrees():
+    """The multi-step Acrobot: the same evaluations, samples and torques to rounding, at the default rtol."""
+    loaded, built = _experiment("acrobot_multi_step")
+    a, b = _both(loaded, built, 3)
+    assert a.nfev == b.nfev and a.t.shape == b.t.shape
+    np.testing.assert_allclose(b.t, a.t, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(b.q, a.q, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(b.tau, a.tau, rtol=1e-9, atol=1e-9)
+    assert (b.step == a.step).all()
+
+
+def test_pushes_and_the_poincare_section_take_the_same_path():
+    loaded, built = _experiment("acrobot_multi_step")
+    T = built.reference.period
+    pushes = (PushEvent(0, 0.3 * T, (2.0, 0.0)), PushEvent(1, 0.5 * T, (-1.5, 0.5)))
+    a, b = _both(loaded, built, 2, tol=1e-11, pushes=pushes, end_at=0.5 * T, section_time=0.5 * T, t_start=0.5 * T)
+    _agree(a, b, t_tol=1e-8, x_tol=1e-7)
+    assert list(a.section_steps) == list(b.section_steps) == [0, 1, 2]
+    np.testing.assert_allclose(b.section_states, a.section_states, rtol=0, atol=1e-7)
+    plain, _ = _both(loaded, built, 2, tol=1e-11, end_at=0.5 * T, t_start=0.5 * T)
+    assert np.abs(plain.x_final - a.x_final).max() > 1e-2  # the pushes did act
+
+
+def test_sampled_noisy_sensors_take_the_same_path():
+    loaded, built = _experiment(
+        "acrobot_reduced_observer",
+        "observer.sensors={q_pivot: {kind: laser_triangulation, noise_std: 0.001, sample_rate: 500, seed: 3}, "
+        "q_hip: {kind: encoder, noise_std: 0.0005, sample_rate: 1000, seed: 4}}")
+    a, b = _both(loaded, built, 2, tol=1e-11)
+    _agree(a, b, t_tol=1e-8, x_tol=1e-7)
+    np.testing.assert_allclose(b.q_hat, a.q_hat, rtol=0, atol=1e-6)
+
+
+def test_auto_falls_back_to_scipy_for_a_plugin_without_kernel_and_compiled_says_why():
+    loaded, built = _experiment("acrobot_multi_step")
+
+    class PythonOnly:  # a third-party controller: the law of the built one, no kernel
+        def __init__(self, inner):
+            self.inner = inner
+
+        def torque(self, t, q, qd):
+            return self.inner.torque(t, q, qd)
+
+    opts = simulation_options(loaded, built, 1)
+    q0, qd0 = initial_state(loaded, built)
+    res = simulate_walk(built.plant, PythonOnly(built.controller), built.saturation, q0, qd0, opts,
+                        built.linearization)
+    assert res.info["engine"] == "scipy" and res.status == "completed"
+    with pytest.raises(EngineError, match="PythonOnly has no kernel"):
+        simulate_walk(built.plant, PythonOnly(built.controller), built.saturation, q0, qd0,
+                      dataclasses.replace(opts, engine="compiled"), built.linearization)
+    with pytest.raises(EngineError, match="RK45"):
+        simulate_walk(built.plant, built.controller, built.saturation, q0, qd0,
+                      dataclasses.replace(opts, engine="compiled", method="RK45"), built.linearization)
+
+
+def test_a_kernel_of_the_wrong_signature_is_refused_before_it_is_called():
+    loaded, built = _experiment("acrobot_multi_step")
+    robot_kernel = built.plant.kernel()
+    with pytest.raises(TypeError, match="signature"):
+        kt.address(robot_kernel.accel, kt.GA, "the model's ga")

@@ -1,0 +1,159 @@
+"""Signatures of the kernels a plugin provides to the compiled engine.
+
+A plugin that can run in compiled code has a method ``kernel()`` that returns
+its ``numba.cfunc`` entry points (compiled with ``cache=True``) and its data as
+float64 arrays.  The engine calls them by address (:func:`caller`), so a
+kernel never sees another plugin's code, only its data, and the engine and
+every kernel are compiled once and cached, whatever they are combined with.
+(numba's first-class function values would do the same, but a function value
+passed on into a cfunc costs about 70 ns per call; a raw address costs 5.)  The shapes: ``q``, ``qd`` (n,), ``tau`` (m,), the state
+``x = (q, qd, z)`` (2n + nz,), scratch ``work`` (at least :data:`WORK` floats).
+
+Robot (the generated module of a biped's structure, :mod:`walkctl.robots.biped_codegen`)
+    ``accel(P, x, tau, qdd)``, ``guard(P, q, out4)`` (swing foot and hip
+    positions), ``impact(P, q, qd, out)`` ((2.36): qd_e+ then the impulse),
+    ``push(P, q, out)`` (D^-1 J_hip^T, n x 2), ``dyn(P, q, qd, out)`` (D's upper
+    triangle, then h), ``ga(P, C, q1, q2, qd1, qd2, out)`` (the generalized
+    Acrobot: the 10 embedded terms, then phi, phi', phi'' of every constrained
+    joint, then d^2 d11 / dq2^2).
+Controller
+    ``ctrl(t, q, qd, g, C, R, K, out, work)``: the input ``u`` of the
+    generalized Acrobot in ``out[0]`` (wrapped into the joint torques by the
+    constrained-joint loop), or every joint torque for a controller that needs
+    no linearization; ``g`` is the ``ga`` output of the model at (q, qd)
+    (computed once by the engine), ``C`` the model's constraints, ``R`` the
+    reference table, ``K`` the controller's data.
+Observer
+    ``estimate(ga, t, x, S, O, P, C, out, work)`` -> (q_hat, qd_hat);
+    ``derivative(ga, t, x, tau, S, O, P, C, out, work)`` -> z';
+    ``impact(ga, imp, x, S, O, P, C, out, work)`` -> z+;
+    ``latch(t_global, x, S, O)``: sample the sensors into ``S``.  ``ga`` and
+    ``imp`` are the addresses of the model's kernels, called with
+    :data:`call_ga` and :data:`call_impact`.
+Saturation
+    data only: the limits per actuator (infinite for none).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from llvmlite import ir
+from numba import types
+from numba.core import cgutils
+from numba.extending import intrinsic
+
+A = types.float64[::1]
+F8 = types.float64
+I8 = types.int64
+
+ACCEL = types.void(A, A, A, A)
+GUARD = types.void(A, A, A)
+IMPACT = types.void(A, A, A, A)
+PUSH = types.void(A, A, A)
+DYN = types.void(A, A, A, A)
+GA = types.void(A, A, F8, F8, F8, F8, A)
+CTRL = types.void(F8, A, A, A, A, A, A, A, A)
+OBS_ESTIMATE = types.void(I8, F8, A, A, A, A, A, A, A)
+OBS_DERIVATIVE = types.void(I8, F8, A, A, A, A, A, A, A, A)
+OBS_IMPACT = types.void(I8, I8, A, A, A, A, A, A, A)
+OBS_LATCH = types.void(F8, A, A, A)
+
+
+def caller(signature: Any) -> Any:
+    """An intrinsic ``call(address, *args)`` that calls the cfunc at ``address`` with this signature.
+
+    The address is an int64 (``cfunc.address``); the arguments are cast to the
+    signature's types, so a call with the wrong number of arguments does not
+    compile.  Calling an address of another signature is undefined: the engine
+    checks every kernel's signature before it takes its address
+    (:func:`address`).
+    """
+
+    @intrinsic
+    def call(typingctx: Any, addr: Any, *args: Any) -> Any:
+        if len(args) != len(signature.args):
+            return None
+        star = types.StarArgTuple.from_types(args)
+
+        def codegen(context: Any, builder: Any, sig: Any, llargs: Any) -> Any:
+            fnty = ir.FunctionType(context.get_value_type(signature.return_type),
+                                   [context.get_value_type(t) for t in signature.args])
+            ptr = builder.inttoptr(llargs[0], fnty.as_pointer())
+            values = [context.cast(builder, v, have, want)
+                      for v, have, want in zip(cgutils.unpack_tuple(builder, llargs[1]), args, signature.args)]
+            builder.call(ptr, values)
+            return context.get_dummy_value()
+
+        return types.void(addr, star), codegen
+
+    return call
+
+
+def address(function: Any, signature: Any, what: str) -> int:
+    """The address of the cfunc ``function``, after checking that it has ``signature``."""
+    sig = getattr(function, "_sig", None)
+    if sig != signature:
+        raise TypeError(f"{what}: {function!r} is not a numba cfunc of signature {signature} (it has {sig})")
+    return int(function.address)
+
+
+call_accel = caller(ACCEL)
+call_guard = caller(GUARD)
+call_impact = caller(IMPACT)
+call_push = caller(PUSH)
+call_dyn = caller(DYN)
+call_ga = caller(GA)
+call_ctrl = caller(CTRL)
+call_estimate = caller(OBS_ESTIMATE)
+call_derivative = caller(OBS_DERIVATIVE)
+call_obs_impact = caller(OBS_IMPACT)
+call_latch = caller(OBS_LATCH)
+
+#: floats of scratch every kernel may use
+WORK = 256
+#: entries of the ga output: 10 embedded terms, 3 per constrained joint, d11''
+GA_BASE = 10
+
+
+# ------------------------------------------------------------------------------- what plugins return
+@dataclass(frozen=True)
+class ControllerKernel:
+    """A controller's kernel: its cfunc, its data K, and whether its output u goes through the constrained-joint
+    loop of the robot (``wrap``); ``reference`` and ``model`` are what it was designed on (None for a law that
+    needs neither)."""
+
+    function: Any
+    data: np.ndarray
+    wrap: bool = False
+    reference: Any = None
+    model: Any = None
+
+
+@dataclass(frozen=True)
+class ObserverKernel:
+    """An observer's kernels and data; ``state`` is the initial content of its sensors' state S."""
+
+    estimate: Any
+    derivative: Any
+    impact: Any
+    latch: Any
+    data: np.ndarray
+    state: np.ndarray
+    n_states: int
+
+
+@dataclass(frozen=True)
+class RobotKernel:
+    """A robot's kernels (its generated module's cfuncs) and parameter vector."""
+
+    accel: Any
+    guard: Any
+    impact: Any
+    push: Any
+    dyn: Any
+    ga: Any
+    params: np.ndarray
+    relabel: np.ndarray

@@ -1,0 +1,68 @@
+"""numba twins of the tables of :mod:`walkctl.numerics`: the uniform cubic spline and the Hermite table of gamma.
+
+Each table is a float array with a small header, so that a kernel reads any of
+them from the data the engine passes it (``T[off:]``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+#: header of a spline table: t0, t1, inv_h, h, last interval, columns
+SPLINE_HEADER = 6
+
+
+def spline_data(spline) -> np.ndarray:
+    """The table of a :class:`~walkctl.numerics.interpolation.UniformCubic`: header, then c[i][j][m]."""
+    c = np.asarray(spline._c, dtype=float)  # (intervals, columns, 4)
+    head = [spline.t0, spline.t1, spline._inv_h, spline._h, float(spline._last), float(c.shape[1])]
+    return np.concatenate((np.array(head), c.ravel()))
+
+
+@njit(cache=True, _nrt=False)
+def spline_scalar(T, off, t, j):
+    """Column j at t, clamped to the grid: UniformCubic.scalar."""
+    t0, t1, inv_h, h, last, ncols = T[off], T[off + 1], T[off + 2], T[off + 3], int(T[off + 4]), int(T[off + 5])
+    if t <= t0:
+        i = 0
+        dt = 0.0
+    elif t >= t1:
+        i = last
+        dt = h
+    else:
+        i = min(int((t - t0) * inv_h), last)
+        dt = t - t0 - i * h
+    b = off + SPLINE_HEADER + (i * ncols + j) * 4
+    return ((T[b] * dt + T[b + 1]) * dt + T[b + 2]) * dt + T[b + 3]
+
+
+def spline_size(T: np.ndarray, off: int = 0) -> int:
+    """Number of floats of the spline table at T[off:]."""
+    return SPLINE_HEADER + (int(T[off + 4]) + 1) * int(T[off + 5]) * 4
+
+
+#: header of a gamma table: x0, h, last, period, increment, samples
+GAMMA_HEADER = 6
+
+
+@njit(cache=True, _nrt=False)
+def gamma_eval(G, off, q2):
+    """The cubic Hermite table of gamma (EmbeddedAcrobot.gamma), periodic when ``period`` > 0."""
+    x0, h, last, period, increment, ns = G[off], G[off + 1], int(G[off + 2]), G[off + 3], G[off + 4], int(G[off + 5])
+    shift = 0.0
+    if period != 0.0:
+        turns = math.floor((q2 - x0) / period)
+        q2 -= turns * period
+        shift = turns * increment
+    u = (q2 - x0) / h
+    i = min(max(int(math.floor(u)), 0), last)
+    t = u - i
+    v = off + GAMMA_HEADER
+    s = v + ns
+    v0, v1, s0, s1 = G[v + i], G[v + i + 1], G[s + i] * h, G[s + i + 1] * h
+    t2 = t * t
+    return (v0 * (2 * t2 * t - 3 * t2 + 1) + s0 * (t2 * t - 2 * t2 + t) + v1 * (3 * t2 - 2 * t2 * t)
+            + s1 * (t2 * t - t2)) + shift

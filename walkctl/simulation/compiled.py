@@ -1,0 +1,173 @@
+"""The compiled engine's driver: gather the plugins' kernels, run :func:`.kernels.walk.walk_kernel`, build the result.
+
+:func:`compiled_system` asks each plugin in the loop for its kernel (a
+``kernel()`` method, :mod:`walkctl.numerics.kernel_types`); it returns the
+reason instead when one has none (a plugin from another package, an
+integrator method other than DOP853, the optional hypothesis guards), and
+``engine: auto`` then runs the scipy engine.  :func:`simulate_walk_compiled`
+takes the arguments of :func:`.hybrid.simulate_walk` and returns the same
+:class:`~.result.WalkResult`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..linearization.acrobot_xi import SINGULAR_MARGIN
+from ..robots.base import Array, Robot
+from .result import Impacts, WalkResult
+
+#: integrator methods with a compiled kernel
+COMPILED_METHODS = ("DOP853",)
+
+
+@dataclass
+class CompiledSystem:
+    """The kernel addresses, data arrays and flags of one closed loop (:mod:`.kernels.loop`).
+
+    ``keep`` holds the kernels' cfunc objects, whose code the addresses point into.
+    """
+
+    fns: np.ndarray
+    dat: tuple[np.ndarray, ...]
+    iv: np.ndarray
+    n: int
+    m: int
+    nz: int
+    keep: tuple[Any, ...]
+
+    def fresh_data(self) -> tuple[np.ndarray, ...]:
+        """``dat`` with its own copy of everything a walk writes (the sensors' state, the scratch arrays), so
+        that walks of one system can run in parallel threads."""
+        from .kernels.loop import D_G, D_S
+
+        return tuple(a.copy() if i == D_S or i >= D_G else a for i, a in enumerate(self.dat))
+
+
+def compiled_system(robot: Robot, controller: Any, saturation: Any, observer: Any, linearization: Any,
+                    options: Any) -> CompiledSystem | str:
+    """The compiled loop, or why there is none (then ``engine: auto`` uses the scipy engine)."""
+    from ..numerics import kernel_types as kt
+    from ..observers.none import NoObserver
+    from .kernels import loop
+
+    if options.method not in COMPILED_METHODS:
+        return f"the integrator {options.method} has no compiled kernel (only {', '.join(COMPILED_METHODS)})"
+    if options.check_hypotheses:
+        return "simulation.check_hypotheses runs on the scipy engine"
+    observer = observer if observer is not None else NoObserver()
+    for name, plugin in (("robot", robot), ("controller", controller), ("saturation", saturation),
+                         ("observer", observer)):
+        if not callable(getattr(plugin, "kernel", None)):
+            return f"the {name} {type(plugin).__name__} has no kernel"
+    rk = robot.kernel()
+    ck = controller.kernel()
+    if ck is None:
+        return f"the controller {type(controller).__name__} has no kernel"
+    horizon = (options.steps + 2) * options.max_step_duration
+    ok = observer.kernel(horizon)
+    if ok is None:
+        return f"the observer {type(observer).__name__} has no kernel"
+    n, m, nz = robot.n_dof, robot.n_inputs, ok.n_states
+    model = ck.model if ck.model is not None else getattr(observer, "model", None)
+    if model is None and linearization is not None:
+        model = linearization.robot
+    if model is not None:
+        from ..linearization.kernels import constraint_data
+
+        C = constraint_data(model)
+        mk = model.robot.kernel()
+        P_model, ga, n_constraints = mk.params, mk.ga, len(model.constraints)
+    else:  # a law without linearization and no observer: the model's data are never read
+        C = np.zeros(16)
+        P_model, ga, n_constraints = rk.params, rk.ga, 0
+    R = np.zeros(16)
+    if ck.reference is not None:
+        from ..trajectories.kernels import reference_data
+
+        R = reference_data(ck.reference)
+    limits = np.asarray(saturation.kernel(m), dtype=float)
+    period = observer.sample_period or 0.0
+    sing = linearization is not None
+    scale = float(linearization.robot.singularity_scale) if sing else 1.0
+    opts = np.array([options.rtol, options.atol, options.max_step_duration, options.min_hip_height,
+                     options.min_step_forward, options.sample_time, period, SINGULAR_MARGIN, scale,
+                     math.sin(robot.slope), math.cos(robot.slope), 1.0 if sing else 0.0])
+    assert opts.size == loop.OPT
+    kernels = ((rk.accel, kt.ACCEL, "the robot's accel"), (rk.guard, kt.GUARD, "the robot's guard"),
+               (rk.impact, kt.IMPACT, "the robot's impact"), (rk.push, kt.PUSH, "the robot's push"),
+               (mk.dyn if model is not None else rk.dyn, kt.DYN, "the model's dyn"), (ga, kt.GA, "the model's ga"),
+               (ck.function, kt.CTRL, f"the controller {type(controller).__name__}"),
+               (ok.estimate, kt.OBS_ESTIMATE, "the observer's estimate"),
+               (ok.derivative, kt.OBS_DERIVATIVE, "the observer's derivative"),
+               (ok.impact, kt.OBS_IMPACT, "the observer's impact"), (ok.latch, kt.OBS_LATCH, "the observer's latch"))
+    fns = np.array([kt.address(f, sig, what) for f, sig, what in kernels], dtype=np.int64)
+    data = (rk.params, P_model, C, R, ck.data, ok.data, ok.state.copy(), limits, rk.relabel, opts)
+    ga_size = kt.GA_BASE + 3 * n_constraints + 1
+    scratch = tuple(np.zeros(size) for size in loop.scratch_sizes(n, m, nz, ga_size, kt.WORK))
+    dat = tuple(np.ascontiguousarray(a, dtype=float) for a in data) + scratch
+    assert len(dat) == loop.D_SOL + 1
+    iv = np.array([n, m, nz, 1 if ck.wrap else 0, n_constraints, 1 if model is not None else 0, *robot.actuated],
+                  dtype=np.int64)
+    return CompiledSystem(fns, dat, iv, n, m, nz, tuple(k for k, _, _ in kernels))
+
+
+def simulate_walk_compiled(system: CompiledSystem, robot: Robot, q0: Array, qd0: Array, z0: Array, options: Any, *,
+                           t_start: float = 0.0, end_at: float | None = None, section_time: float | None = None,
+                           pushes: tuple[Any, ...] = ()) -> WalkResult:
+    """The walk of :func:`.hybrid.simulate_walk` in compiled code."""
+    from .hybrid import _fall_message
+    from .kernels.loop import D_OPTIONS, O_SAMPLE_PERIOD
+    from .kernels.walk import C_NFEV, C_NIMP, C_NS, C_NSEC, STATUS, walk_buffers, walk_kernel
+
+    n, m, nz = system.n, system.m, system.nz
+    x0 = np.concatenate((np.asarray(q0, dtype=float), np.asarray(qd0, dtype=float), np.asarray(z0, dtype=float)))
+    rows = sorted(([p.step, p.time, p.impulse[0], p.impulse[1]] for p in pushes), key=lambda r: r[1])
+    push_arr = np.array(rows, dtype=float).reshape(-1, 4)
+    # samples: the grid of about one step time per step, two per sensor sample (a piece's start and end), spare
+    span = (options.steps + 1) * options.max_step_duration / 2
+    capacity = int(span / options.sample_time) + 8 * (options.steps + 1) + 256
+    sample_period = float(system.dat[D_OPTIONS][O_SAMPLE_PERIOD])
+    if sample_period > 0:
+        capacity += int(2 * span / sample_period)
+    while True:
+        rec, evs, work, (cnt,) = walk_buffers(capacity, options.steps, n, m, nz)
+        dat = system.fresh_data()
+        y = x0.copy()
+        code, k_end, t_end = walk_kernel(system.fns, dat, system.iv, y, float(t_start), int(options.steps), push_arr,
+                                         float("nan") if end_at is None else float(end_at),
+                                         float("nan") if section_time is None else float(section_time), rec, evs,
+                                         work, cnt)
+        if STATUS[code] != "overflow":
+            break
+        capacity *= 4
+    ns, nimp, nsec = int(cnt[C_NS]), int(cnt[C_NIMP]), int(cnt[C_NSEC])
+    status = STATUS[code]
+    if status == "completed":
+        message = f"walked {options.steps} steps"
+        if end_at is not None:
+            message += f", then on to t = {end_at:.4g} s"
+    elif status == "section_missed":
+        message = f"step {k_end}: impact at t = {t_end:.4g} s before the section t = {end_at:.4g} s"
+    else:
+        detail = "Required step size is less than spacing between numbers." if status == "integration_failed" else ""
+        message = _fall_message(status, int(k_end), float(t_end), options, robot, y, detail)
+    ts, xs, reqs, taus, qhs, qdhs, stp, tst = (a[:ns].copy() for a in rec)
+    imps = evs[0][:nimp]
+    impacts = Impacts.empty(n) if nimp == 0 else Impacts(
+        t=imps[:, 0].copy(), q_minus=imps[:, 1:1 + n].copy(), qd_minus=imps[:, 1 + n:1 + 2 * n].copy(),
+        q_plus=imps[:, 1 + 2 * n:1 + 3 * n].copy(), qd_plus=imps[:, 1 + 3 * n:1 + 4 * n].copy())
+    result = WalkResult(t=ts, q=xs[:, :n].copy(), qd=xs[:, n:2 * n].copy(), tau=taus, tau_requested=reqs, step=stp,
+                        t_step=tst, impacts=impacts, status=status, message=message, nfev=int(cnt[C_NFEV]))
+    result.x_final = y
+    result.info["engine"] = "compiled"
+    if nz:
+        result.z, result.q_hat, result.qd_hat = xs[:, 2 * n:].copy(), qhs, qdhs
+    if section_time is not None:
+        result.section_steps = evs[2][:nsec].astype(int).copy()
+        result.section_states = evs[1][:nsec].copy()
+    return result
