@@ -1,17 +1,22 @@
 # The 5-link RABBIT biped (a torso, two femurs, two tibias; configs/robots/five_link.yaml, added without
 # any code of its own) on a pseudo-passive gait: the knees and the torso follow constraints phi_k(q2),
 # so RABBIT is a generalized Acrobot (section 3.2), tracked by the analytical law (Theorem 5.3.1) at
-# Theta = 20 through the constrained-joint loop, as the 4-link. The thesis has no 5-link; every number
-# of the gait is a project choice (configs/trajectories/five_link_pseudo_passive.yaml).
+# Theta = 25 through the constrained-joint loop. It walks 20 steps and has a stable Poincare fixed point
+# (10-D time section, spectral radius 0.194), but every step starts with a hip torque of about 13 kN m:
+# the zero-slope constraints (4.3) are broken by the impact, the knees and torso carry angular momentum
+# the embedded Acrobot does not see, and the Theta^3 gain turns that xi2 error into the torque peak.
+# The constraints that would keep them on (the cyclic slopes (4.27)-(4.28)) put the singular set of the
+# linearization inside every step. Numbers and what would unblock it: docs/four-link.md, "The 5-link".
+# Every number of the gait is a project choice (configs/trajectories/five_link_pseudo_passive.yaml).
 name: five_link_pseudo_passive
-description: 5-link RABBIT, pseudo-passive reference with knee and torso constraints, analytical tracking (Theta 20).
+description: 5-link RABBIT, pseudo-passive reference with knee and torso constraints, analytical tracking (Theta 25).
 robot: five_link
 trajectory: five_link_pseudo_passive
-controller: {kind: analytical, theta: 20}
+controller: {kind: analytical, theta: 25, k1_margin: 3.0}
 observer: none
 saturation: none
 simulation:
   steps: 20
   max_step_time: 1.5
   initial_error: {velocity: 0.05, position: 0.0}
-poincare: {section: time, phase: 0.5, steps: 40}
+poincare: {section: time, phase: 0.5, steps: 40, max_iterations: 40}

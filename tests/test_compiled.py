@@ -1,12 +1,19 @@
 """The compiled engine against the scipy engine it replaces.
 
 * Every robot table's kernels equal its Python model to 1e-12 (relative), at random states.
-* Every walk: at rtol = atol = 1e-11 the two engines give the same status and steps, impact times within
-  1e-8 s and final states within 1e-7 (relative to their size).  At the experiments' rtol 1e-9 the engines
-  differ by up to 2.4e-7 (acrobot_high_gain_observer), because any 1-ulp rounding difference (numpy's dot
-  product in the Runge-Kutta stages against the kernel's loop) changes the step sequence, and these walks
-  amplify it to the integration error; tightening the tolerance shrinks the difference with it, which is
-  what shows the two integrate the same equations with the same events.
+* Every experiment, 20 steps, against the scipy engine's walks recorded by
+  ``tests/data/record_scipy_engine.py`` (minutes of scipy time, too long to repeat here): the same status
+  and steps at the experiment's tolerances, with impact times within 1e-6 s for walks that complete;
+  at rtol 1e-12 (atol 1e-13) impact and end times within 1e-9 s and final states within 1e-9 of their
+  size.  At the experiments' rtol 1e-9 the engines differ by up to 2.4e-7 s
+  (acrobot_high_gain_observer): a 1-ulp rounding difference (numpy's BLAS dot product in the Runge-Kutta
+  stages against the kernel's loop) changes the step sequence, and the walk amplifies it to the size of
+  the integration error, as it amplifies a 1e-13 change of the initial state on the scipy engine alone.
+  Tightening the tolerance shrinks the difference with it (to 1.9e-10 s at rtol 1e-12), which is what
+  shows that the two integrate the same equations with the same events.  A fall is a diverging walk:
+  chapter5_tilde_analytical's clipped torque flips sign at t = 0.796 s, where 2e-7 becomes 8e-2, so at
+  rtol 1e-9 its fall time differs by 1.3e-2 s (at rtol 1e-12 by 1e-11 s).
+* Live, for the fast experiments: the same comparison at rtol 1e-11.
 * Pushes, the Poincaré section (``end_at``, ``section_time``) and sampled, noisy sensors take the same path.
 * ``engine: auto`` falls back to scipy for a plugin without a kernel, ``engine: compiled`` says why not.
 """
@@ -14,6 +21,7 @@
 from __future__ import annotations
 
 import dataclasses
+import json
 import warnings
 
 import numpy as np
@@ -95,8 +103,33 @@ def _agree(a, b, t_tol: float, x_tol: float) -> None:
     np.testing.assert_allclose(b.x_final, a.x_final, rtol=0, atol=x_tol * scale)
 
 
-#: (experiment, steps): every robot, every controller and observer kind; the slow ones (the 5-link, the 4-link
-#: with its 8-state observer) are compared in benchmarks/bench_engines.py
+SCIPY = json.loads((ROOT / "tests" / "data" / "scipy_engine_20_steps.json").read_text())
+EXPERIMENTS = sorted(p.stem for p in (ROOT / "experiments").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("name", EXPERIMENTS)
+def test_compiled_engine_reproduces_the_scipy_engine_over_20_steps(name):
+    assert name in SCIPY["walks"], f"no scipy walk recorded for {name}: run tests/data/record_scipy_engine.py {name}"
+    loaded, built = _experiment(name)
+    q0, qd0 = initial_state(loaded, built)
+    for which, rec in SCIPY["walks"][name].items():
+        opts = dataclasses.replace(simulation_options(loaded, built, SCIPY["about"]["steps"]), engine="compiled",
+                                   rtol=rec["rtol"], atol=rec["atol"])
+        res = simulate_walk(built.plant, built.controller, built.saturation, q0, qd0, opts, built.linearization,
+                            t_start=start_time(loaded, built.reference), pushes=push_events(loaded, built.reference),
+                            observer=built.observer)
+        assert (res.status, res.steps_completed) == (rec["status"], rec["steps_completed"]), (which, res.message)
+        if which == "tight":
+            np.testing.assert_allclose(res.impacts.t, rec["impact_t"], rtol=0, atol=1e-9)
+            assert float(res.t[-1]) == pytest.approx(rec["t_end"], abs=1e-9)
+            if res.status == "completed":
+                x = np.array(rec["x_final"])
+                np.testing.assert_allclose(res.x_final, x, rtol=0, atol=1e-9 * max(1.0, float(np.abs(x).max())))
+        elif res.status == "completed":
+            np.testing.assert_allclose(res.impacts.t, rec["impact_t"], rtol=0, atol=1e-6)
+
+
+#: (experiment, steps): every robot but the 5-link, every controller and observer kind
 WALKS = [("acrobot_multi_step", 3), ("acrobot_pseudo_passive", 3), ("acrobot_reduced_observer", 3),
          ("acrobot_high_gain_observer", 2), ("chapter4_multi_step", 2), ("chapter5_analytical", 2),
          ("chapter5_approximate_analytical", 2), ("chapter5_extended_analytical", 2), ("chapter5_lmi_box", 2),
@@ -104,7 +137,7 @@ WALKS = [("acrobot_multi_step", 3), ("acrobot_pseudo_passive", 3), ("acrobot_red
 
 
 @pytest.mark.parametrize("name,steps", WALKS)
-def test_engines_agree_at_tight_tolerance(name, steps):
+def test_engines_agree_live_at_tight_tolerance(name, steps):
     loaded, built = _experiment(name)
     a, b = _both(loaded, built, steps, tol=1e-11)
     _agree(a, b, t_tol=1e-8, x_tol=1e-7)

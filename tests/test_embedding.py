@@ -166,3 +166,20 @@ def test_four_link_pseudo_passive_walk_settles_on_its_own_periodic_walk(tmp_path
     assert abs(err[-1] - err[-2]) < 1e-3 * err[-1] and abs(err[-1] - err[-2]) < abs(err[1] - err[0])
     durations = np.diff(res.impacts.t)
     assert abs(durations[-1] - durations[-2]) < 1e-4
+
+
+def test_five_link_walks_20_steps_to_a_stable_fixed_point_with_a_torque_peak_after_each_impact():
+    """RABBIT through the embedding (knees and torso constrained): docs/four-link.md, "The 5-link"."""
+    from walkctl.experiment import build, poincare_analysis, walk
+    from walkctl.io.experiment import load_experiment
+
+    loaded = load_experiment(ROOT / "experiments" / "five_link_pseudo_passive.yaml")
+    built = build(loaded)
+    res = walk(loaded, built)
+    assert res.status == "completed" and res.steps_completed == 20, res.message
+    fixed = poincare_analysis(loaded, built, workers=2)[0]
+    assert fixed.converged and fixed.residual < 1e-9, fixed.message
+    assert fixed.stable and fixed.spectral_radius == pytest.approx(0.194, abs=5e-3)
+    # the impact breaks the zero-slope constraints: kN m at the hip just after it, little once settled
+    early, late = res.t_step < 0.02, res.t_step > 0.15
+    assert np.abs(res.tau[early, 0]).max() > 5e3 and np.abs(res.tau[late]).max() < 200

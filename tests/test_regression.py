@@ -19,9 +19,11 @@ Acrobot and 4-link models) before the robots became tables.  Tolerances, and why
   requests +-1600 N m against a 15 N m limit, and where the clipped torque flips sign (t = 0.796 s) a
   difference of 2e-7 becomes 8e-2, so its first impact moves by 1.5 ms.  That the engines integrate the same
   equations is shown at tight tolerances in ``tests/test_compiled.py`` (there the two agree to 5e-11);
-* Poincaré: the fixed point to 1e-8, and the eigenvalues to 2e-5 (measured: at most 5.3e-6, for the
-  6-D section with the reduced observer): they come from central-difference Jacobians whose entries carry
-  the integration noise rtol/h ~ 1e-7, amplified by the eigenvalues' conditioning.
+* Poincaré, on both engines: the fixed point to 1e-8, and the eigenvalues to 2e-5 (measured: at most
+  5.3e-6, for the 6-D section with the reduced observer): they come from central-difference Jacobians
+  whose entries carry the integration noise rtol/h ~ 1e-7, amplified by the eigenvalues' conditioning.
+  The two engines' eigenvalues differ by less than one engine's change between the Jacobian's two step
+  sizes (reduced observer: 3.8e-6 between engines, 8.8e-6 between step sizes).
 """
 
 from __future__ import annotations
@@ -75,10 +77,11 @@ def test_walk_gives_the_numbers_of_walkctl_010(name, engine):
         np.testing.assert_allclose(res.impacts.t, rec["impact_t"], rtol=0, atol=1e-6)
 
 
+@pytest.mark.parametrize("engine", ["scipy", "compiled"])
 @pytest.mark.parametrize("name", POINCARE)
-def test_poincare_fixed_point_and_eigenvalues_of_walkctl_010(name):
+def test_poincare_fixed_point_and_eigenvalues_of_walkctl_010(name, engine):
     rec = RECORDED["poincare"][name]
-    loaded = _load(name, ["simulation.engine=scipy"])
+    loaded = _load(name, [f"simulation.engine={engine}"])
     result = poincare_analysis(loaded, build(loaded), workers=1)[0]
     assert result.converged, result.message
     np.testing.assert_allclose(result.fixed_point, rec["fixed_point"], rtol=0, atol=1e-8)

@@ -210,7 +210,7 @@ class Evaluator:
         self.evaluations = 0
 
     def __enter__(self) -> "Evaluator":
-        if self.workers > 1 and self.rmap.compiled:
+        if self.workers > 1 and getattr(self.rmap, "compiled", False):
             self._pool = ThreadPoolExecutor(self.workers)
         elif self.workers > 1:
             ctx = multiprocessing.get_context("fork")
@@ -313,7 +313,8 @@ def find_fixed_point(ev: Evaluator, z0: Array, *, tol: float = 1e-10, max_iter: 
     return PoincareResult(section=ev.rmap.section.name, fixed_point=z, residual=residuals[-1] if residuals else math.nan,
                           jacobian=J, jacobian_small_step=J2, jacobian_agreement=agreement, eigenvalues=eig,
                           converged=converged, message=message, iterates=np.array(iterates),
-                          residuals=np.array(residuals), evaluations=ev.evaluations, steps=(h, h_check))
+                          residuals=np.array(residuals), evaluations=ev.evaluations, steps=(h, h_check),
+                          extra={"engine": "compiled" if getattr(ev.rmap, "compiled", False) else "scipy"})
 
 
 def convergence_rate(distances: Array, floor: float = 1e-9, ceiling: float = 1e-2) -> float:

@@ -1,6 +1,7 @@
 """Building and running experiments: the library behind ``walkctl simulate``, ``tune-trajectory``, ``poincare``."""
 
 from .build import (
+                  BuildCache,
                   Built,
                   build,
                   build_plant,
@@ -25,7 +26,7 @@ from .run import (
                   walk,
 )
 
-__all__ = ["Built", "PoincareRun", "SimulationRun", "TuneRun", "analyse_walk", "build", "build_plant",
+__all__ = ["BuildCache", "Built", "PoincareRun", "SimulationRun", "TuneRun", "analyse_walk", "build", "build_plant",
            "build_reference", "build_robot", "initial_state", "output_path", "poincare_analysis", "push_events",
            "run_poincare", "run_simulation", "simulation_options", "specs_used", "start_time", "tune_trajectory",
            "walk"]

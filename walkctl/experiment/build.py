@@ -11,10 +11,11 @@ controller of the whole robot.
 
 from __future__ import annotations
 
+import hashlib
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable, TypeVar
 
 import numpy as np
 
@@ -29,6 +30,54 @@ from ..trajectories.reference_step import ReferenceStep
 
 #: trajectory fields that change how a reference is found, not which reference it is
 _TUNING_ONLY = {"xi2_bracket", "root_tolerance", "samples", "horizon"}
+#: the config sections each built part depends on (a part is rebuilt only when one of them changes)
+STAGES: dict[str, tuple[str, ...]] = {
+    "robot": ("robot",),
+    "plant": ("robot", "plant"),
+    "reference": ("robot", "trajectory"),
+    "controller": ("robot", "trajectory", "controller"),
+    "observer": ("robot", "trajectory", "observer"),
+    "saturation": ("robot", "saturation"),
+}
+_T = TypeVar("_T")
+
+
+@dataclass
+class BuildCache:
+    """Built parts of experiments, keyed by a hash of the config sections they depend on (:data:`STAGES`).
+
+    A study that runs many variants of one experiment (a basin of attraction, a Monte Carlo over plant
+    masses) passes one cache to :func:`build`: the reference is tuned and the controller designed once per
+    distinct robot, gait and controller, not once per run.  The parts are shared between the runs, so they
+    must not be changed by a walk (walkctl's are not: a walk keeps its state in the engine).
+    """
+
+    max_entries: int = 64
+    parts: dict[str, Any] = field(default_factory=dict)
+    hits: int = 0
+    misses: int = 0
+
+    def get(self, loaded: LoadedExperiment, stage: str, make: Callable[[], _T], extra: str = "") -> _T:
+        """The part ``stage`` of ``loaded`` (``extra`` distinguishes parts the sections do not determine)."""
+        if self.max_entries <= 0:
+            return make()
+        key = stage + ":" + stage_key(loaded, stage) + extra
+        if key in self.parts:
+            self.hits += 1
+            return self.parts[key]  # type: ignore[no-any-return]
+        self.misses += 1
+        value = make()
+        if len(self.parts) >= self.max_entries:
+            self.parts.pop(next(iter(self.parts)))
+        self.parts[key] = value
+        return value
+
+
+def stage_key(loaded: LoadedExperiment, stage: str) -> str:
+    """Hash of the sections a built part depends on (:data:`STAGES`)."""
+    data = {s: _section(loaded, s) for s in STAGES[stage]}
+    dumped = {s: (v.model_dump(mode="json") if hasattr(v, "model_dump") else v) for s, v in data.items()}
+    return hashlib.sha256(json.dumps(dumped, sort_keys=True, default=str).encode()).hexdigest()[:20]
 
 
 @dataclass
@@ -140,23 +189,35 @@ def _stored_xi2(loaded: LoadedExperiment, path: Path) -> float:
         raise ResultFileError(f"{path}: /reference has no numeric xi2_0 in its design attribute.") from None
 
 
-def build(loaded: LoadedExperiment, reference_file: str | Path | None = None) -> Built:
-    """Build every plugin of the experiment (checks first, then the tuning and the designs)."""
-    robot = build_robot(loaded)
+def build(loaded: LoadedExperiment, reference_file: str | Path | None = None, cache: BuildCache | None = None
+          ) -> Built:
+    """Build every plugin of the experiment (checks first, then the tuning and the designs).
+
+    With a ``cache``, parts built before for the same config sections are reused (:class:`BuildCache`).
+    """
+    cache = cache if cache is not None else BuildCache(max_entries=0)
+    robot = cache.get(loaded, "robot", lambda: build_robot(loaded))
     check_compatible(loaded, robot)
-    plant = build_plant(loaded, robot)
-    reference = build_reference(loaded, robot, reference_file)
+    plant = cache.get(loaded, "plant", lambda: build_plant(loaded, robot))
+    stored = "" if reference_file is None else f":{Path(reference_file).resolve()}"
+    reference = cache.get(loaded, "reference", lambda: build_reference(loaded, robot, reference_file), stored)
     model = reference.robot
     c = loaded.config
     cspec = registry.spec("controller", c.controller.kind)
-    controller = registry.make("controller", c.controller.kind, robot=model, reference=reference, biped=robot,
-                               **_params(c.controller))
-    wrapper = cspec.load_wrapper()
-    if model.constrained_joints and wrapper is not None:
-        controller = wrapper(robot, model, controller)
-    observer = registry.make("observer", c.observer.kind, robot=robot, model=model, reference=reference,
-                             **_params(c.observer))
-    saturation = registry.make("saturation", c.saturation.kind, biped=robot, **_params(c.saturation))
+
+    def make_controller() -> Any:
+        controller = registry.make("controller", c.controller.kind, robot=model, reference=reference, biped=robot,
+                                   **_params(c.controller))
+        wrapper = cspec.load_wrapper()
+        if model.constrained_joints and wrapper is not None:
+            controller = wrapper(robot, model, controller)
+        return controller
+
+    controller = cache.get(loaded, "controller", make_controller, stored)
+    observer = cache.get(loaded, "observer", lambda: registry.make(
+        "observer", c.observer.kind, robot=robot, model=model, reference=reference, **_params(c.observer)), stored)
+    saturation = cache.get(loaded, "saturation", lambda: registry.make(
+        "saturation", c.saturation.kind, biped=robot, **_params(c.saturation)))
     lin = AcrobotLinearization(model) if cspec.singular_guard else None
     return Built(robot, reference, controller, observer, saturation, plant, lin)
 

@@ -58,7 +58,7 @@ def simulation_options(loaded: LoadedExperiment, built: Built, steps: int | None
         steps=steps or s.steps, method=s.method, rtol=s.rtol, atol=s.atol,
         max_step_duration=s.max_step_time * period, min_hip_height=s.min_hip_height * leg,
         min_step_forward=s.min_step_forward * leg, sample_time=s.sample_time,
-        check_hypotheses=s.check_hypotheses, engine=s.engine)
+        check_hypotheses=s.check_hypotheses, engine=s.engine, max_evaluations=s.max_evaluations)
 
 
 def walk(loaded: LoadedExperiment, built: Built, *, steps: int | None = None, saturation: Any = None) -> WalkResult:

@@ -187,7 +187,8 @@ def write_poincare_file(path: Path, loaded: Any, built: Any, walk: Any, analysis
         attrs = {"section": sec.name, "phase": float(getattr(sec, "phase", float("nan"))),
                  "spectral_radius": result.spectral_radius, "stable": result.stable, "converged": result.converged,
                  "message": result.message, "jacobian_agreement": result.jacobian_agreement, "fitted_rate": rate,
-                 "evaluations": result.evaluations, "steps": list(result.steps)}
+                 "evaluations": result.evaluations, "steps": list(result.steps),
+                 "engine": result.extra.get("engine", "scipy")}
         if analytic is not None:
             attrs["analytic_test"] = {"eigenvalues_79": [abs(e) for e in analytic.eigenvalues_79],
                                       "eigenvalues_saltation": [abs(e) for e in analytic.eigenvalues]}

@@ -111,6 +111,11 @@ class SimulationConfig(Strict):
     max_step_time: float = quantity(2.0, "1", "project choice",
                                     "a step without impact for longer than this many step times T is a fall",
                                     gt=1, le=20)
+    max_evaluations: int = Field(
+        1_000_000, ge=1000, le=10**9,
+        description="a step that needs more right-hand-side evaluations than this ends the walk as "
+                    "integration_failed: the closed loop has become too stiff to integrate (a robot spinning out "
+                    "of control, an observer diverging); a normal step takes 1e3-1e4")
     min_hip_height: float = quantity(0.5, "1", "project choice",
                                      "the robot has fallen when the hip is lower than this fraction of the leg length",
                                      gt=0, lt=1)

@@ -96,7 +96,8 @@ def compiled_system(robot: Robot, controller: Any, saturation: Any, observer: An
     scale = float(linearization.robot.singularity_scale) if sing else 1.0
     opts = np.array([options.rtol, options.atol, options.max_step_duration, options.min_hip_height,
                      options.min_step_forward, options.sample_time, period, SINGULAR_MARGIN, scale,
-                     math.sin(robot.slope), math.cos(robot.slope), 1.0 if sing else 0.0])
+                     math.sin(robot.slope), math.cos(robot.slope), 1.0 if sing else 0.0,
+                     float(options.max_evaluations)])
     assert opts.size == loop.OPT
     kernels = ((rk.accel, kt.ACCEL, "the robot's accel"), (rk.guard, kt.GUARD, "the robot's guard"),
                (rk.impact, kt.IMPACT, "the robot's impact"), (rk.push, kt.PUSH, "the robot's push"),
@@ -120,9 +121,9 @@ def simulate_walk_compiled(system: CompiledSystem, robot: Robot, q0: Array, qd0:
                            t_start: float = 0.0, end_at: float | None = None, section_time: float | None = None,
                            pushes: tuple[Any, ...] = ()) -> WalkResult:
     """The walk of :func:`.hybrid.simulate_walk` in compiled code."""
-    from .hybrid import _fall_message
+    from .hybrid import TOO_STIFF, _fall_message
     from .kernels.loop import D_OPTIONS, O_SAMPLE_PERIOD
-    from .kernels.walk import C_NFEV, C_NIMP, C_NS, C_NSEC, STATUS, walk_buffers, walk_kernel
+    from .kernels.walk import C_NFEV, C_NIMP, C_NS, C_NSEC, C_STIFF, STATUS, walk_buffers, walk_kernel
 
     n, m, nz = system.n, system.m, system.nz
     x0 = np.concatenate((np.asarray(q0, dtype=float), np.asarray(qd0, dtype=float), np.asarray(z0, dtype=float)))
@@ -154,7 +155,10 @@ def simulate_walk_compiled(system: CompiledSystem, robot: Robot, q0: Array, qd0:
     elif status == "section_missed":
         message = f"step {k_end}: impact at t = {t_end:.4g} s before the section t = {end_at:.4g} s"
     else:
-        detail = "Required step size is less than spacing between numbers." if status == "integration_failed" else ""
+        detail = ""
+        if status == "integration_failed":
+            detail = (TOO_STIFF.format(limit=options.max_evaluations) if cnt[C_STIFF]
+                      else "Required step size is less than spacing between numbers.")
         message = _fall_message(status, int(k_end), float(t_end), options, robot, y, detail)
     ts, xs, reqs, taus, qhs, qdhs, stp, tst = (a[:ns].copy() for a in rec)
     imps = evs[0][:nimp]

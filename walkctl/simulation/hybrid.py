@@ -23,6 +23,13 @@ from .result import Impacts, WalkResult
 
 #: integration time past a rejected ground crossing before guards are re-armed [s]
 _REARM_TIME = 1e-7
+#: the message of a step that exceeded ``SimulationOptions.max_evaluations``
+TOO_STIFF = ("more than {limit:,} right-hand-side evaluations in this step: the closed loop has become too stiff to "
+             "integrate (simulation.max_evaluations)")
+
+
+class _TooStiff(Exception):
+    """Raised by the right-hand side of a step over its evaluation budget."""
 
 
 @dataclass(frozen=True)
@@ -33,6 +40,8 @@ class SimulationOptions:
     ``min_hip_height`` and ``min_step_forward`` are in metres.  ``engine``:
     ``compiled`` runs :mod:`.kernels` (an error if a plugin has no kernel),
     ``scipy`` runs solve_ivp, ``auto`` the compiled engine when it can.
+    A step that takes more than ``max_evaluations`` right-hand sides ends the
+    walk as ``integration_failed`` (:data:`TOO_STIFF`).
     """
 
     steps: int
@@ -45,6 +54,8 @@ class SimulationOptions:
     sample_time: float = 0.002
     check_hypotheses: bool = False
     engine: str = "auto"
+    #: right-hand-side evaluations allowed in one step before the walk ends as too stiff
+    max_evaluations: int = 1_000_000
 
 
 @dataclass(frozen=True)
@@ -81,6 +92,12 @@ class ClosedLoop:
         self.observer = observer if observer is not None else NoObserver()
         self.n = robot.n_dof
         self._plain = self.observer.n_states == 0
+        self.evaluations = 0
+        self.budget = 0  # no limit
+
+    def start_step(self, budget: int) -> None:
+        """Count the right-hand sides of a new step against ``budget``."""
+        self.evaluations, self.budget = 0, budget
 
     def torques(self, t: float, x: Array) -> tuple[Array, Array]:
         n = self.n
@@ -92,6 +109,9 @@ class ClosedLoop:
         return requested, self.saturation.apply(requested)
 
     def __call__(self, t: float, x: Array) -> Array:
+        self.evaluations += 1
+        if self.budget and self.evaluations > self.budget:
+            raise _TooStiff()
         _, tau = self.torques(t, x)
         n = self.n
         qdd = self.robot.acceleration(x[:n], x[n:2 * n], tau)
@@ -158,6 +178,8 @@ class _Recorder:
                 sol = self._solve(t0, t_limit, x, k, t_offset, events=True)
             except SingularityError as exc:
                 return _Phase("singular", x, t0, str(exc))
+            except _TooStiff:
+                return _Phase("integration_failed", x, t0, TOO_STIFF.format(limit=self.options.max_evaluations))
             t_end = float(sol.t[-1])
             x = sol.y[:, -1]
             if sol.status == -1:
@@ -171,7 +193,10 @@ class _Recorder:
             if self.impact.accepts(x):
                 return _Phase("impact", x, t_end)
             # the foot crossed the ground behind or at the stance foot: not an impact
-            nudge = self._solve(t_end, t_end + _REARM_TIME, x, k, t_offset, events=False)
+            try:
+                nudge = self._solve(t_end, t_end + _REARM_TIME, x, k, t_offset, events=False)
+            except _TooStiff:
+                return _Phase("integration_failed", x, t_end, TOO_STIFF.format(limit=self.options.max_evaluations))
             t0, x = float(nudge.t[-1]), nudge.y[:, -1]
 
 
@@ -282,6 +307,7 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
 
     for k in range(options.steps):
         t0 = t_start if k == 0 else 0.0
+        loop.start_step(options.max_evaluations)
         ph = None
         for push in sorted((p for p in pushes if p.step == k and p.time >= t0), key=lambda p: p.time):
             ph = rec.phase(x, t0, min(push.time, options.max_step_duration), k, t_offset)
@@ -310,6 +336,7 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
     else:
         if end_at is not None:
             k = options.steps
+            loop.start_step(options.max_evaluations)
             ph = rec.phase(x, 0.0, end_at, k, t_offset)
             x = ph.x
             if ph.kind == "impact":

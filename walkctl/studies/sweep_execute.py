@@ -2,32 +2,48 @@
 
 Both executors yield :class:`RunRecord` objects as runs finish; the order does
 not matter because every record carries its index and every run is a pure
-function of its case.
+function of its case.  Cases go to the workers in batches (:func:`batches`):
+a batch builds each distinct reference and controller once, so that a study
+of 1681 variants of one experiment tunes its gait a handful of times, not 1681.
 """
 
 from __future__ import annotations
 
 import os
+import math
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import Iterator, Sequence
 
-from .sweep_runner import RunCase, RunRecord, run_case
+from ..experiment import BuildCache
+from .sweep_runner import RunCase, RunRecord, run_batch, run_case
+
+#: batches per worker: enough to balance the load and to report progress, few enough to build rarely
+BATCHES_PER_WORKER = 4
+#: the largest batch (runs lost at most per worker when a sweep is killed)
+MAX_BATCH = 256
+
+
+def batches(cases: Sequence[RunCase], workers: int) -> list[list[RunCase]]:
+    """``cases`` in consecutive batches of about len / (workers * BATCHES_PER_WORKER), at most MAX_BATCH."""
+    size = max(1, min(MAX_BATCH, math.ceil(len(cases) / (workers * BATCHES_PER_WORKER))))
+    return [list(cases[i:i + size]) for i in range(0, len(cases), size)]
 
 
 def local_records(cases: Sequence[RunCase], workers: int | None = None) -> Iterator[RunRecord]:
     """Run ``cases`` in a pool of ``workers`` processes (default: all cores); 1 runs in this process."""
     workers = workers or os.cpu_count() or 1
     if workers == 1:
+        cache = BuildCache()
         for case in cases:
-            yield run_case(case)
+            yield run_case(case, cache)
         return
     from ..numerics.threads import single_threaded_blas
 
     pool = ProcessPoolExecutor(max_workers=workers, initializer=single_threaded_blas)
     try:
-        futures = [pool.submit(run_case, c) for c in cases]
+        futures = [pool.submit(run_batch, batch) for batch in batches(cases, workers)]
         for fut in as_completed(futures):
-            yield fut.result()
+            yield from fut.result()
     finally:
         pool.shutdown(wait=False, cancel_futures=True)
 
@@ -56,9 +72,10 @@ def dask_records(cases: Sequence[RunCase], scheduler: str, workers: int | None =
         from ..numerics.threads import single_threaded_blas
 
         client.run(single_threaded_blas)
-        futures = client.map(run_case, list(cases), pure=False)
+        n_workers = max(1, len(client.scheduler_info().get("workers", {})) or (workers or 1))
+        futures = client.map(run_batch, batches(cases, n_workers), pure=False)
         for fut in dask_as_completed(futures):
-            yield fut.result()
+            yield from fut.result()
     finally:
         client.close()
         if cluster is not None:

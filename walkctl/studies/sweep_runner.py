@@ -48,8 +48,19 @@ class RunRecord:
                    {k: (math.nan if v is None else float(v)) for k, v in d["metrics"].items()}, d["wall_time"])
 
 
-def run_case(case: RunCase) -> RunRecord:
-    """Simulate one case and compute its metrics; never raises for a bad run."""
+def run_batch(cases: list[RunCase]) -> list[RunRecord]:
+    """Run cases in this process, building each distinct reference and controller once (:class:`BuildCache`)."""
+    from ..experiment import BuildCache
+
+    cache = BuildCache()
+    return [run_case(case, cache) for case in cases]
+
+
+def run_case(case: RunCase, cache: Any = None) -> RunRecord:
+    """Simulate one case and compute its metrics; never raises for a bad run.
+
+    ``cache`` (a :class:`~walkctl.experiment.BuildCache`) shares the built parts between the runs of a batch.
+    """
     from ..analysis.tracking import swing_foot_clearance
     from ..experiment import build, poincare_analysis, walk
 
@@ -57,7 +68,7 @@ def run_case(case: RunCase) -> RunRecord:
     nan = {m: math.nan for m in case.metrics}
     try:
         loaded = load_experiment(case.base_path, list(case.overrides))
-        built = build(loaded)
+        built = build(loaded, cache=cache)
         res = walk(loaded, built)
         values = walk_metrics(built, res, swing_foot_clearance(built.plant, res, built.reference.period))
         if "spectral_radius" in case.metrics:

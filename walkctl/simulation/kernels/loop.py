@@ -40,8 +40,8 @@ F_ACCEL, F_GUARD, F_IMPACT, F_PUSH, F_DYN, F_GA, F_CTRL, F_EST, F_DER, F_OIMP, F
 N_DATA = D_G
 # indices into options
 (O_RTOL, O_ATOL, O_MAX_DURATION, O_MIN_HIP, O_MIN_FORWARD, O_SAMPLE_TIME, O_SAMPLE_PERIOD, O_SING_MARGIN,
- O_SING_SCALE, O_SIN_SLOPE, O_COS_SLOPE, O_GUARD_SINGULAR) = range(12)
-OPT = 12
+ O_SING_SCALE, O_SIN_SLOPE, O_COS_SLOPE, O_GUARD_SINGULAR, O_MAX_EVALUATIONS) = range(13)
+OPT = 13
 # indices into iv
 I_N, I_M, I_NZ, I_WRAP, I_CONSTRAINTS, I_NEEDS_GA, I_ACTUATED = range(7)
 
@@ -51,7 +51,7 @@ def scratch_sizes(n: int, m: int, nz: int, ga_size: int, work: int) -> tuple[int
     return (ga_size, ga_size, work, work, max(m, 1) + 8, 2 * n, m, m, n, n, n, n * (n + 1) // 2 + n, 4, 2 * n + 4)
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def estimate(t, x, fns, dat, iv, qh, qdh):
     """(q_hat, qd_hat) into qh, qdh: the observer's estimate, or the true state without an observer."""
     n, nz = iv[I_N], iv[I_NZ]
@@ -67,7 +67,7 @@ def estimate(t, x, fns, dat, iv, qh, qdh):
         qdh[i] = est[n + i]
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def requested_torque(t, qh, qdh, fns, dat, iv, tau):
     """The controller's torques into tau (m,): its u through the constrained-joint loop when ``wrap``.
 
@@ -114,7 +114,7 @@ def requested_torque(t, qh, qdh, fns, dat, iv, tau):
         tau[r - 1] = val
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def saturate(tau_req, dat, tau):
     """Clip each actuator's torque to +-its limit (infinite for none)."""
     lim = dat[D_LIMITS]
@@ -127,7 +127,7 @@ def saturate(tau_req, dat, tau):
         tau[j] = v
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def rhs(t, x, out, fns, dat, iv):
     """x' of the closed loop: plant (q, qd) then the observer's state."""
     n, m, nz = iv[I_N], iv[I_M], iv[I_NZ]
@@ -162,7 +162,7 @@ def rhs(t, x, out, fns, dat, iv):
             out[2 * n + i] = zd[i]
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def sample_outputs(t, x, fns, dat, iv, req, tau, qh, qdh):
     """What the recorder stores at a sample: requested and applied torques and the estimates."""
     estimate(t, x, fns, dat, iv, qh, qdh)
@@ -170,7 +170,7 @@ def sample_outputs(t, x, fns, dat, iv, req, tau, qh, qdh):
     saturate(req, dat, tau)
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def guards(t, x, fns, dat, iv, g):
     """Guard values: g[0] swing-foot height (impact), g[1] hip height above its minimum, g[2] the relative
     det(Phi_2) above its margin (the singular set of the linearization); returns the swing foot's forward

@@ -30,6 +30,7 @@ from .loop import (
     D_OPTIONS,
     O_ATOL,
     O_MAX_DURATION,
+    O_MAX_EVALUATIONS,
     O_MIN_FORWARD,
     O_RTOL,
     O_SAMPLE_PERIOD,
@@ -53,8 +54,9 @@ N_GUARDS = 3
 DIRECTION = np.array([-1.0, -1.0, 0.0])
 REARM_TIME = 1e-7
 BRENT_ITER = 100
-# counters
-C_NS, C_NIMP, C_NSEC, C_FOUND, C_NFEV = range(5)
+# counters: samples, impacts, sections, the last step with a section state, evaluations, evaluations when the
+# step began, and whether a step exceeded its evaluation budget
+C_NS, C_NIMP, C_NSEC, C_FOUND, C_NFEV, C_STEP0, C_STIFF = range(7)
 
 
 def walk_buffers(capacity: int, steps: int, n: int, m: int, nz: int) -> tuple[tuple[np.ndarray, ...], ...]:
@@ -66,7 +68,7 @@ def walk_buffers(capacity: int, steps: int, n: int, m: int, nz: int) -> tuple[tu
     work = (np.empty((rk.N_EXTENDED, dim)), np.empty((rk.POWER, dim)), np.empty(dim), np.empty(dim), np.empty(dim),
             np.empty(dim), np.empty(dim), np.empty(dim), np.empty(N_GUARDS), np.empty(N_GUARDS), np.empty(m),
             np.empty(m), np.empty(n), np.empty(n))
-    counters = np.zeros(5, np.int64)
+    counters = np.zeros(7, np.int64)
     counters[C_FOUND] = -1  # the last step whose section state is recorded
     return rec, events, work, (counters,)
 
@@ -96,7 +98,7 @@ def _dense(t, h, y_old, y_new, f_new, K, F, tmp, fns, dat, iv):
     rk.dense_coefficients(K, y_old, y_new, f_new, h, F)
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def _event_value(i, t, x, fns, dat, iv, g):
     guards(t, x, fns, dat, iv, g)
     return g[i]
@@ -163,7 +165,7 @@ def _brentq(i, F, t_old, h, y_old, a, b, fns, dat, iv, tmp, g):
     return xcur
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def _record(rec, work, cnt, t_local, t_offset, x, k, fns, dat, iv):
     """One sample: time, state, torques and estimates at controller time t_local of step k."""
     ts, xs, reqs, taus, qhs, qdhs, stp, tst = rec
@@ -238,6 +240,10 @@ def _piece(t0, t_seg, y, events, k, t_offset, section_time, rec, evs, work, cnt,
                 break
             rejected = True
         if not accepted:
+            outcome = P_FAILED
+            break
+        if cnt[C_NFEV] - cnt[C_STEP0] > o[O_MAX_EVALUATIONS]:  # too stiff to integrate: end the walk
+            cnt[C_STIFF] = 1
             outcome = P_FAILED
             break
         for i in range(dim):
@@ -371,6 +377,7 @@ def walk_kernel(fns, dat, iv, y, t_start, steps, pushes, end_at, section_time, r
         t0 = t_start if k == 0 else 0.0
         t_limit_step = end_at if final else max_dur
         push_i = 0
+        cnt[C_STEP0] = cnt[C_NFEV]
         while True:
             p_time = np.inf  # the next push of this step at or after t0
             while push_i < n_push and not final:
