@@ -38,6 +38,27 @@ def test_mu_derivatives_match_finite_differences_one_order_lower(refs, kind):
     np.testing.assert_allclose(d[..., 0], ref.mu(t), atol=1e-11)
 
 
+@pytest.mark.parametrize("robot_name", ["acrobot", "four_link", "five_link"])
+def test_jets_of_a_whole_time_grid_equal_the_jets_of_each_time(robot_name):
+    """mu_derivatives takes the jets of every grid time in one pass (arrays of coefficients); each equals the
+    jet of its own time, constrained joints (the 4-link's knees, RABBIT's torso) included."""
+    from walkctl.experiment import build
+    from walkctl.io.experiment import load_experiment
+    from walkctl.trajectories.derivatives import mu_derivatives, mu_jets
+
+    from .conftest import ROOT
+
+    gait = {"acrobot": "multi_step", "four_link": "four_link_pseudo_passive",
+            "five_link": "five_link_pseudo_passive"}[robot_name]
+    loaded = load_experiment({"robot": robot_name, "trajectory": gait, "controller": "passive"},
+                             source=ROOT / "experiments" / "x.yaml")
+    ref = build(loaded).reference
+    t = np.linspace(0.0, 1.2 * ref.period, 13)  # past T too: the constraints' tangent continuation
+    grid = mu_derivatives(ref, t, 4)
+    each = np.array([[j.derivatives() for j in mu_jets(ref, float(ti), 4)] for ti in t])
+    np.testing.assert_allclose(grid, each, rtol=1e-11, atol=1e-11 * np.abs(each).max())
+
+
 @pytest.mark.parametrize("kind", REFERENCES)
 def test_controllability_along_the_reference(refs, kind):
     s = mu_summary(refs[kind])

@@ -49,7 +49,8 @@ def test_every_registered_plugin_is_in_the_cross_product():
 def _load(robot: str, gait: str, controller: str, observer: str):
     data = {"name": f"{robot}-{gait}-{controller}-{observer}", "robot": robot, "trajectory": gait,
             "controller": controller, "observer": observer, "saturation": "none",
-            "simulation": {"steps": 1, "initial_error": {"velocity": 0.01, "position": 0.0}}}
+            "simulation": {"steps": 1, "initial_error": {"velocity": 0.01, "position": 0.0},
+                           "max_evaluations": 100_000}}  # one step needs 1e3-2e4; a blow-up stops at 1e5
     return load_experiment(data, source=ROOT / "experiments" / "contract.yaml")
 
 

@@ -11,7 +11,9 @@ Acrobot and 4-link models) before the robots became tables.  Tolerances, and why
   against 0.1.0 are 3e-8 to 6e-8.  The LMI designs reuse the gain recorded then, because a new solve differs
   by the interior-point solver's tolerance (about 4e-5 relative in K);
 * falls: the same status and number of steps; the impact times before the fall and the fall time to 1e-6 s
-  (the walk is diverging: the same 1e-13 perturbation moved 0.1.0's chapter5_analytical by 2.8e-7 s);
+  (the walk is diverging: the same 1e-13 perturbation moved 0.1.0's chapter5_analytical by 2.8e-7 s).
+  chapter5_tilde_analytical's fall is not reproducible at rtol 1e-9 at all (below): it is compared with
+  0.1.0 at rtol 1e-12, atol 1e-13 (``walks_tight`` in the data file), impact and fall times to 1e-8 s;
 * the compiled engine (``simulation.engine: compiled``): the same status and steps, and for walks that
   complete the impact times to 1e-6 s.  It takes other step sizes wherever its rounding differs from
   scipy's by an ulp (numpy's dot products in the Runge-Kutta stages), which these walks amplify as above.
@@ -56,16 +58,27 @@ def _overrides(rec: dict, engine: str) -> list[str]:
     return [*gain, f"simulation.engine={engine}"]
 
 
+#: walks whose numbers at the experiment's rtol 1e-9 depend on the rounding of the design and the integrator
+ILL_CONDITIONED = set(RECORDED.get("walks_tight", {}))
+
+
 @pytest.mark.parametrize("engine", ["scipy", "compiled"])
 @pytest.mark.parametrize("name", sorted(RECORDED["walks"]))
 def test_walk_gives_the_numbers_of_walkctl_010(name, engine):
     rec = RECORDED["walks"][name]
-    loaded = _load(name, _overrides(rec, engine))
+    tight = name in ILL_CONDITIONED
+    if tight:
+        rec = RECORDED["walks_tight"][name]
+    tolerances = [f"simulation.rtol={rec['rtol']}", f"simulation.atol={rec['atol']}"] if tight else []
+    loaded = _load(name, _overrides(rec, engine) + tolerances)
     built = build(loaded)
     res = walk(loaded, built, steps=rec["steps"])
     assert res.info["engine"] == engine
     assert (res.status, res.steps_completed) == (rec["status"], rec["steps_completed"]), res.message
-    if engine == "compiled":
+    if tight:
+        np.testing.assert_allclose(res.impacts.t, rec["impact_t"], rtol=0, atol=1e-8)
+        assert float(res.t[-1]) == pytest.approx(rec["t_end"], abs=1e-8)
+    elif engine == "compiled":
         if res.status == "completed":
             np.testing.assert_allclose(res.impacts.t, rec["impact_t"], rtol=0, atol=1e-6)
     elif res.status == "completed":

@@ -62,9 +62,14 @@ def walks(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
     return {"completed": completed.path, "fell": fell.path, "no_impact": no_impact.path}
 
 
-def _expected(path: Path, out_dir: Path | None = None, names: tuple[str, ...] = FIGURES) -> set[Path]:
+#: the tests draw PNG only (PDF takes as long again) but for one walk, which checks both formats
+PNG = ("png",)
+
+
+def _expected(path: Path, out_dir: Path | None = None, names: tuple[str, ...] = FIGURES,
+              formats: tuple[str, ...] = PNG) -> set[Path]:
     out_dir = out_dir or path.parent
-    return {out_dir / f"{path.stem}_{name}.{ext}" for name in names for ext in ("png", "pdf")}
+    return {out_dir / f"{path.stem}_{name}.{ext}" for name in names for ext in formats}
 
 
 def _check_png(path: Path) -> None:
@@ -78,21 +83,19 @@ def _check_png(path: Path) -> None:
 
 @pytest.mark.parametrize("kind", ["completed", "fell", "no_impact"])
 def test_report_writes_every_figure(walks: dict[str, Path], kind: str, tmp_path: Path) -> None:
+    """Every figure, and no Poincaré figure without /poincare; beside the result file by default."""
     path = walks[kind]
-    written = report_walk(path, out_dir=tmp_path)
-    assert set(written) == _expected(path, tmp_path)
-    assert len(written) == len(set(written)) == 2 * len(FIGURES)
+    out_dir = None if kind == "completed" else tmp_path
+    formats = ("png", "pdf") if kind == "completed" else PNG
+    written = report_walk(str(path) if out_dir is None else path, out_dir=out_dir, formats=formats)
+    assert set(written) == _expected(path, out_dir, formats=formats)
+    assert len(written) == len(set(written)) == len(formats) * len(FIGURES)
     for p in written:
         assert p.is_file()
         if p.suffix == ".png":
             _check_png(p)
         else:
             assert p.read_bytes()[:5] == b"%PDF-"
-
-
-def test_report_defaults_next_to_result_file(walks: dict[str, Path]) -> None:
-    written = report_walk(str(walks["completed"]))
-    assert set(written) == _expected(walks["completed"])
 
 
 def test_read_walk_partial_data(walks: dict[str, Path]) -> None:
@@ -145,6 +148,8 @@ def test_plot_helpers_accept_empty_impacts(robot) -> None:
 def test_saturation_label() -> None:
     assert F.saturation_label({"kind": "clip", "tau_max": 20.0}) == "with saturation ±20 N m"
     assert F.saturation_label({"kind": "none"}) == "without saturation"
+    assert (F.saturation_label({"kind": "clip", "tau_max": {"hip": 20.0, "stance_knee": 40.0}})
+            == "with saturation ±20 N m hip, ±40 N m stance_knee")
     assert F.saturation_label(None) == "without saturation"
     assert F.saturation_limit({"kind": "none"}) is None
 
@@ -282,16 +287,16 @@ def test_report_poincare_synthetic(short_walk: Path, tmp_path: Path, section: st
     moduli = ", ".join(f"{m:.4g}" for m in np.linspace(0.6, 0.1, x_star.size))
     assert f"|eigenvalues|  {moduli}" in text
     assert "time section t = 0 s" in text if section == "time" else "post-impact section" in text
-    written = report_walk(path, out_dir=tmp_path / "fig")
+    written = report_walk(path, out_dir=tmp_path / "fig", formats=PNG)
     assert set(written) == _expected(path, tmp_path / "fig", FIGURES + POINCARE_FIGURES)
     for p in written:
         if p.suffix == ".png":
             _check_png(p)
 
 
-def test_report_without_poincare_has_no_poincare_figures(short_walk: Path, tmp_path: Path) -> None:
+def test_a_walk_without_poincare_reads_without_it(short_walk: Path) -> None:
+    """(Its report has no Poincaré figures: test_report_writes_every_figure.)"""
     assert read_walk(short_walk).poincare is None
-    assert set(report_walk(short_walk, out_dir=tmp_path)) == _expected(short_walk, tmp_path)
 
 
 def test_report_poincare_real(tmp_path: Path) -> None:
@@ -307,7 +312,7 @@ def test_report_poincare_real(tmp_path: Path) -> None:
     assert data.poincare.states.shape[1] == 4
     assert data.poincare.fixed_point.size in (3, 4)
     assert f"first {STICK_MAX_STEPS} of" in stick_figures_figure(data).axes[0].get_title()
-    written = report_walk(path, out_dir=tmp_path / "fig")
+    written = report_walk(path, out_dir=tmp_path / "fig", formats=PNG)
     assert set(written) == _expected(path, tmp_path / "fig", FIGURES + POINCARE_FIGURES)
     for p in written:
         if p.suffix == ".png":
@@ -388,12 +393,10 @@ def test_read_walk_mu_and_unsaturated(mu_walk: Path) -> None:
 
 
 def test_report_mu_figures(mu_walk: Path, tmp_path: Path) -> None:
-    written = report_walk(mu_walk, out_dir=tmp_path)
+    written = report_walk(mu_walk, out_dir=tmp_path, formats=PNG)
     assert set(written) == _expected(mu_walk, tmp_path)
-    for name in MU_FIGURES:
-        png, pdf = (tmp_path / f"{mu_walk.stem}_{name}.{ext}" for ext in ("png", "pdf"))
-        _check_png(png)
-        assert pdf.read_bytes()[:5] == b"%PDF-" and pdf.stat().st_size > 5_000
+    for name in MU_FIGURES:  # (their PDFs: test_report_writes_every_figure[completed])
+        _check_png(tmp_path / f"{mu_walk.stem}_{name}.png")
 
 
 def test_saturation_overlay(mu_walk: Path) -> None:
@@ -437,7 +440,7 @@ def test_old_file_without_mu_or_unsaturated(mu_walk: Path, tmp_path: Path) -> No
     old = _strip(mu_walk, tmp_path / "old.h5")
     data = read_walk(old)
     assert data.mu is None and data.unsaturated is None
-    written = report_walk(old, out_dir=tmp_path / "fig")
+    written = report_walk(old, out_dir=tmp_path / "fig", formats=PNG)
     assert set(written) == _expected(old, tmp_path / "fig", BASE_FIGURES)
     for p in written:
         if p.suffix == ".png":
@@ -453,7 +456,7 @@ def test_file_whose_experiment_cannot_be_rebuilt_gets_only_the_mu_figure(mu_walk
         f.attrs["config"] = "not: [valid"
     data = read_walk(path)
     assert data.mu is not None and data.mu.derivative_order == -1
-    written = report_walk(path, out_dir=tmp_path)
+    written = report_walk(path, out_dir=tmp_path, formats=PNG)
     assert set(written) == _expected(path, tmp_path, BASE_FIGURES + ("mu", "mu_polytopes"))
     assert not any("bar" in line.get_label() for line in mu_figure(data).axes[-1].lines)
 

@@ -89,12 +89,16 @@ def reports(files: dict[str, Path], tmp_path_factory: pytest.TempPathFactory) ->
     """``report_sweep`` of every sweep file, each into its own directory."""
     out = {}
     for name in ("grid", "limited", "pending", "mc", "error"):
-        out[name] = report_sweep(files[name], out_dir=tmp_path_factory.mktemp(f"report_{name}"))
+        out[name] = report_sweep(files[name], out_dir=tmp_path_factory.mktemp(f"report_{name}"), formats=PNG)
     return out
 
 
-def _expected(path: Path, out_dir: Path, names: tuple[str, ...]) -> set[Path]:
-    return ({out_dir / f"{path.stem}_{n}.{ext}" for n in names for ext in ("png", "pdf")}
+#: PNG only but for one report (``test_report_any_dispatches``): PDF takes as long again
+PNG = ("png",)
+
+
+def _expected(path: Path, out_dir: Path, names: tuple[str, ...], formats: tuple[str, ...] = PNG) -> set[Path]:
+    return ({out_dir / f"{path.stem}_{n}.{ext}" for n in names for ext in formats}
             | {out_dir / f"{path.stem}_failures.txt"})
 
 
@@ -135,7 +139,7 @@ def test_report_writes_the_figures_that_apply(files: dict[str, Path], reports: d
 
 
 def test_report_defaults_next_to_the_sweep_file(files: dict[str, Path]) -> None:
-    written = report_sweep(str(files["error"]))
+    written = report_sweep(str(files["error"]), formats=PNG)
     assert {p.parent for p in written} == {files["error"].parent}
     assert files["error"].parent / "error_curves.png" in written
 
@@ -243,9 +247,9 @@ def test_binned_mean() -> None:
 
 def test_report_any_dispatches(files: dict[str, Path], tmp_path: Path) -> None:
     sweep_out = report_any(files["grid"], out_dir=tmp_path / "sweep")
-    assert set(sweep_out) == _expected(files["grid"], tmp_path / "sweep", GRID_FIGURES)
-    walk_out = report_any(files["walk"], out_dir=tmp_path / "walk")
-    assert {p.name for p in walk_out} == {f"walk_{n}.{ext}" for n in WALK_FIGURES for ext in ("png", "pdf")}
+    assert set(sweep_out) == _expected(files["grid"], tmp_path / "sweep", GRID_FIGURES, ("png", "pdf"))
+    walk_out = report_any(files["walk"], out_dir=tmp_path / "walk", formats=PNG)
+    assert {p.name for p in walk_out} == {f"walk_{n}.png" for n in WALK_FIGURES}
     with h5py.File(files["walk"], "r") as f:
         assert f.attrs.get("kind") != "sweep"
     with pytest.raises(ResultFileError):

@@ -36,9 +36,12 @@ import threading
 import warnings
 from dataclasses import dataclass, field
 from importlib import metadata
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable
 
 from .exceptions import ConfigError, PluginNotFoundError
+
+if TYPE_CHECKING:
+    from pydantic import BaseModel
 
 KINDS: tuple[str, ...] = ("robot", "trajectory", "controller", "observer", "saturation", "sensor")
 ENTRY_POINT_GROUP = "walkctl.plugins"
@@ -80,7 +83,7 @@ class PluginSpec:
     name: str
     entry_point: str | Callable[..., Any]
     defaults: dict[str, Any] = field(default_factory=dict)
-    config: str | type | None = None
+    config: str | type[BaseModel] | None = None
     requires: tuple[str, ...] = ()
     singular_guard: bool = False
     wrapper: str | Callable[..., Any] | None = None
@@ -93,7 +96,7 @@ class PluginSpec:
     def load(self) -> Callable[..., Any]:
         return _resolve(self.entry_point)
 
-    def config_model(self) -> type | None:
+    def config_model(self) -> type[BaseModel] | None:
         return None if self.config is None else _resolve(self.config)
 
     def load_wrapper(self) -> Callable[..., Any] | None:
@@ -102,7 +105,7 @@ class PluginSpec:
     def describe(self) -> dict[str, Any]:
         """JSON-able description, stored in every result file."""
         return {"id": self.id, "entry_point": _name(self.entry_point), "defaults": dict(self.defaults),
-                "requires": list(self.requires), "singular_guard": self.singular_guard,
+                "requires": builtins.list(self.requires), "singular_guard": self.singular_guard,
                 "wrapper": None if self.wrapper is None else _name(self.wrapper), "deprecated": self.deprecated}
 
 
@@ -129,7 +132,7 @@ _plugins_loaded = False
 plugin_errors: dict[str, str] = {}
 
 
-def register(kind: str, name: str, entry_point: str | Callable[..., Any], *, config: str | type | None = None,
+def register(kind: str, name: str, entry_point: str | Callable[..., Any], *, config: str | type[BaseModel] | None = None,
              requires: tuple[str, ...] = (), singular_guard: bool = False,
              wrapper: str | Callable[..., Any] | None = None, deprecated: str | None = None,
              override: bool = False, **defaults: Any) -> PluginSpec:

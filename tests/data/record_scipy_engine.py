@@ -42,7 +42,7 @@ def walk(name: str, tight: bool) -> dict:
     res = simulate_walk(built.plant, built.controller, built.saturation, q0, qd0, opts, built.linearization,
                         t_start=start_time(loaded, built.reference), pushes=push_events(loaded, built.reference),
                         observer=built.observer)
-    return {"status": res.status, "steps_completed": res.steps_completed, "impact_t": res.impacts.t.tolist(),
+    return {"status": res.status, "message": res.message, "steps_completed": res.steps_completed, "impact_t": res.impacts.t.tolist(),
             "t_end": float(res.t[-1]), "x_final": np.asarray(res.x_final).tolist(), "nfev": res.nfev,
             "rtol": opts.rtol, "atol": opts.atol}
 

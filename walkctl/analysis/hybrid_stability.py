@@ -20,11 +20,15 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 from scipy.linalg import expm
 
 from ..controllers.extended_analytical import transformation_at
 from ..linearization.acrobot_xi import AcrobotLinearization
 from ..robots.base import Array
+
+#: what np.linalg.eigvals returns: a real array when every eigenvalue is real, else a complex one
+Eigenvalues = NDArray[np.floating[Any]] | NDArray[np.complexfloating[Any, Any]]
 
 
 def impact_jacobian_xi(robot: Any, reference: Any, h: float = 1e-6) -> Array:
@@ -62,9 +66,9 @@ def saltation_projection(robot: Any, reference: Any) -> Array:
 @dataclass(frozen=True)
 class AnalyticStability:
     matrix_79: Array
-    eigenvalues_79: Array
+    eigenvalues_79: Eigenvalues
     matrix: Array
-    eigenvalues: Array
+    eigenvalues: Eigenvalues
 
     @property
     def spectral_radius(self) -> float:

@@ -10,7 +10,7 @@ from __future__ import annotations
 import functools
 import sys
 from pathlib import Path
-from typing import Any, Callable, Optional
+from typing import Any, Callable, Optional, Sequence
 
 import numpy as np
 import typer
@@ -50,11 +50,11 @@ def handled(fn: Callable[..., Any]) -> Callable[..., Any]:
     return wrapper
 
 
-def _draw(path: Path) -> None:
+def _draw(path: Path, formats: Sequence[str] = ("png", "pdf")) -> None:
     """Write the report figures of a result file and list them."""
     from ..report import report_any
 
-    for p in report_any(path):
+    for p in report_any(path, formats=formats):
         typer.echo(f"wrote {p}")
 
 
@@ -273,18 +273,24 @@ def report(
     results: list[Path] = typer.Argument(..., help="Result HDF5 files (walks, Poincaré results or sweeps)."),
     compare: Optional[Path] = typer.Option(None, "--compare", help="With several walks: path (no suffix) of the "
                                            "comparison figure and table; default: <first>_comparison."),
+    formats: Optional[list[str]] = typer.Option(None, "--format", help="png or pdf, repeatable (default: both; "
+                                                "each takes about as long)."),
 ) -> None:
     """Draw the figures of results (PNG and PDF next to each file); several walks are also compared."""
     from ..report import report_comparison
 
+    chosen = tuple(formats or ("png", "pdf"))
+    bad = [f for f in chosen if f not in ("png", "pdf")]
+    if bad:
+        raise ConfigError(f"--format {bad[0]!r}: accepted are png and pdf.")
     for result in results:
         if not result.is_file():
             raise ResultFileError(f"{result}: no such result file. Run 'walkctl simulate' first.")
     for result in results:
-        _draw(result)
+        _draw(result, chosen)
     if len(results) > 1:
         out = compare or results[0].with_name(results[0].stem + "_comparison")
-        files = report_comparison(results, out)
+        files = report_comparison(results, out, chosen)
         for line in getattr(files, "table", []):
             typer.echo(line)
         for p in files:

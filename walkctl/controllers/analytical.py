@@ -152,7 +152,7 @@ class AnalyticalController:
         k1, k2, k3, k4 = self.gains
         th = self.theta
         self._k = (th**3 * k1, th**3 * k2, th**2 * k3, th * k4)
-        self.conditions = theorem_531_conditions(reference, self.gains)
+        self.conditions = theorem_531_conditions(reference, (k1, k2, k3, k4))
         from .error_dynamics import mu_summary
 
         self.mu = mu_summary(reference)

@@ -127,6 +127,7 @@ def solve_lmi(vertices: Array, *, decay: float = 0.0, margin: float = 1e-6, gain
         raise DesignError(f"LMI (5.14) is {prob.status} at the {len(vertices)} vertices{bound} and decay rate "
                           f"{decay:g}.{hint} Try the prism polytope, a smaller decay rate or a larger gain bound.")
     Qv, Yv = Q.value, Y.value
+    assert Qv is not None and Yv is not None  # a solve that ended optimal(_inaccurate) sets the values
     K = Yv @ np.linalg.inv(Qv)
     worst = float(lyapunov_margins(Qv, Yv, vertices, decay).max())
     q_min = float(np.linalg.eigvalsh(Qv).min())

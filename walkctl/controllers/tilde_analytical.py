@@ -134,7 +134,7 @@ class TildeAnalyticalController:
         from ..numerics.kernels import spline_data
         from . import kernels
 
-        return ControllerKernel(kernels.tilde_analytical, kernels.data([self._k, spline_data(self._table)]),
+        return ControllerKernel(kernels.tilde_analytical, kernels.data([list(self._k), spline_data(self._table)]),
                                 reference=self.reference, model=self.robot)
 
     def describe(self) -> dict[str, Any]:

@@ -64,7 +64,7 @@ class BuildCache:
         key = stage + ":" + stage_key(loaded, stage) + extra
         if key in self.parts:
             self.hits += 1
-            return self.parts[key]  # type: ignore[no-any-return]
+            return self.parts[key]
         self.misses += 1
         value = make()
         if len(self.parts) >= self.max_entries:

@@ -145,6 +145,7 @@ def run_poincare(loaded: LoadedExperiment, *, section: str | None = None, worker
         long_walk = simulate_walk(built.plant, built.controller, built.saturation, q0, qd0, walk_opts,
                                   built.linearization, t_start=start_time(loaded, built.reference),
                                   section_time=sec.phase, observer=built.observer)
+        assert long_walk.section_states is not None  # set whenever section_time is given
         states = long_walk.section_states
     else:
         long_walk = simulate_walk(built.plant, built.controller, built.saturation, q0, qd0, walk_opts,

@@ -17,14 +17,17 @@ import difflib
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import yaml
 from pydantic import BaseModel, ValidationError
 
 from .. import registry
 from ..exceptions import ConfigError, PluginNotFoundError
-from .schema import SECTIONS, experiment_model
+from .schema import SECTIONS, ExperimentConfig, experiment_model
+
+if TYPE_CHECKING:
+    from pydantic_core import ErrorDetails
 
 BLOCK_DIRS = {"robot": "robots", "trajectory": "trajectories", "controller": "controllers",
               "observer": "observers", "saturation": "saturation"}
@@ -35,7 +38,7 @@ CONFIG_PATH_ENV = "WALKCTL_CONFIG_PATH"
 class LoadedExperiment:
     """A validated experiment and where it came from."""
 
-    config: BaseModel
+    config: ExperimentConfig
     source: Path
     overrides: tuple[str, ...] = ()
     blocks: dict[str, str] = field(default_factory=dict)
@@ -84,7 +87,7 @@ def _block(section: str, name: str, source: Path) -> dict[str, Any] | None:
 
 
 def _known_blocks(section: str, source: Path) -> list[str]:
-    names = set()
+    names: set[str] = set()
     for d in config_dirs(source):
         names.update(p.stem for p in (d / BLOCK_DIRS[section]).glob("*.yaml"))
     return sorted(names)
@@ -193,7 +196,8 @@ def load_experiment(path: str | os.PathLike[str] | dict[str, Any], overrides: li
             _set_path(data, keys, value, text)
     _check_kinds(data, source, overrides)
     try:
-        config = experiment_model()(**data)
+        # the model experiment_model() makes has the fields ExperimentConfig describes
+        config = cast(ExperimentConfig, experiment_model()(**data))
     except ValidationError as exc:
         raise ConfigError(_format_validation(exc, source, overrides)) from None
     return LoadedExperiment(config, source, tuple(overrides), blocks)
@@ -241,7 +245,7 @@ def _model_at(loc: list[Any]) -> type[BaseModel] | None:
     return model
 
 
-def _accepted(err: dict[str, Any], loc: list[Any]) -> str:
+def _accepted(err: ErrorDetails, loc: list[Any]) -> str:
     ctx = err.get("ctx") or {}
     typ = err["type"]
     if typ == "extra_forbidden":

@@ -23,7 +23,7 @@ from __future__ import annotations
 import json
 import math
 from collections import Counter
-from collections.abc import Sequence
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -738,7 +738,7 @@ def _json(value: Any, default: Any) -> Any:
     return out if isinstance(out, type(default)) else default
 
 
-def _count(status: Sequence[str]) -> dict[str, int]:
+def _count(status: Iterable[object]) -> dict[str, int]:
     return dict(Counter(str(s) for s in status))
 
 

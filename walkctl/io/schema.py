@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import functools
 import warnings
-from typing import Annotated, Any, Literal, Union
+from typing import Annotated, Any, Literal, Protocol, Union
 
 from pydantic import BaseModel, ConfigDict, Field, create_model, model_validator
 
@@ -158,6 +158,45 @@ class OutputConfig(Strict):
 
 
 # ------------------------------------------------------------- whole experiment
+class SectionConfig(Protocol):
+    """A plugin section of an experiment: one of the config models registered for its kind."""
+
+    @property
+    def kind(self) -> str: ...
+
+    def model_dump(self, *, mode: str = ..., exclude: set[str] | None = ...) -> dict[str, Any]: ...
+
+
+class ExperimentConfig(Protocol):
+    """The static view of a model made by :func:`experiment_model` (its plugin sections are unions assembled
+    from the registry at run time, so the class itself exists only then)."""
+
+    @property
+    def name(self) -> str: ...
+    @property
+    def description(self) -> str: ...
+    @property
+    def robot(self) -> SectionConfig: ...
+    @property
+    def trajectory(self) -> SectionConfig: ...
+    @property
+    def controller(self) -> SectionConfig: ...
+    @property
+    def observer(self) -> SectionConfig: ...
+    @property
+    def saturation(self) -> SectionConfig: ...
+    @property
+    def simulation(self) -> SimulationConfig: ...
+    @property
+    def plant(self) -> dict[str, Any]: ...
+    @property
+    def poincare(self) -> PoincareConfig: ...
+    @property
+    def output(self) -> OutputConfig: ...
+
+    def model_dump(self, *, mode: str = ..., exclude: set[str] | None = ...) -> dict[str, Any]: ...
+
+
 def plugin_union(kind: str) -> Any:
     """Discriminated union over the config models registered for ``kind``."""
     from .. import registry
@@ -165,7 +204,7 @@ def plugin_union(kind: str) -> Any:
     models = tuple(m for m in (s.config_model() for s in registry.list_plugins(kind)) if m is not None)
     if len(models) == 1:
         return Annotated[models[0], Field(discriminator="kind")]
-    return Annotated[Union[models], Field(discriminator="kind")]  # type: ignore[valid-type]
+    return Annotated[Union[models], Field(discriminator="kind")]
 
 
 @functools.lru_cache(maxsize=8)

@@ -25,6 +25,7 @@ q only.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -72,7 +73,7 @@ class AcrobotLinearization:
         d11, d12, ds1, ds2 = self.robot.phi_terms(float(q[0]), float(q[1]))
         return np.array([[1.0, d12 / d11], [ds1, ds2]])
 
-    def phi2(self, q: Array) -> Array:
+    def phi2(self, q: Array | Sequence[float]) -> Array:
         """Phi_2 with (xi2, xi4) = Phi_2(q) qd, (3.35), shape (2, 2)."""
         d11, d12, ds1, ds2 = self.robot.phi_terms(float(q[0]), float(q[1]))
         return np.array([[d11, d12], [ds1, ds2]])

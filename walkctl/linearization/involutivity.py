@@ -116,14 +116,14 @@ def check_involutivity(robot: Robot, samples: int = 20, seed: int = 0) -> Involu
         D2 = np.column_stack((g, adfg, adf2g))
         worst["sv"] = min(worst["sv"], np.linalg.svd(D1, compute_uv=False)[-1] / np.linalg.norm(D1))
         coef, *_ = np.linalg.lstsq(D1, gb1, rcond=None)
-        worst["r1"] = max(worst["r1"], np.linalg.norm(D1 @ coef - gb1) / max(np.linalg.norm(gb1), 1e-300))
+        worst["r1"] = max(worst["r1"], float(np.linalg.norm(D1 @ coef - gb1)) / max(float(np.linalg.norm(gb1)), 1e-300))
         c = np.cos(q2)
         c38 = -2 * t3 * np.sin(q2) * (t1 + t3 * c) * (t2 + t3 * c) / (t1 * t2 - t3**2 * c**2) ** 2  # (3.8), sign fixed
-        err38 = np.linalg.norm(gb1 - c38 * g) / max(np.linalg.norm(gb1), 1e-300)
+        err38 = float(np.linalg.norm(gb1 - c38 * g)) / max(float(np.linalg.norm(gb1)), 1e-300)
         worst["c38"] = max(worst["c38"], err38)
         for gb in (gb2, gb3):
             coef2, *_ = np.linalg.lstsq(D2, gb, rcond=None)
-            worst["r2"] = max(worst["r2"], np.linalg.norm(D2 @ coef2 - gb) / max(np.linalg.norm(gb), 1e-300))
+            worst["r2"] = max(worst["r2"], float(np.linalg.norm(D2 @ coef2 - gb)) / max(float(np.linalg.norm(gb)), 1e-300))
         alpha, _ = lin.alpha_beta(np.array([q1, q2]), np.array([qd1, qd2]))
         worst["lg"] = max(worst["lg"], abs(lies[0]))
         worst["lglf"] = max(worst["lglf"], abs(lies[1]))

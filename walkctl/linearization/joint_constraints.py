@@ -82,8 +82,10 @@ class JointConstraint:
             return self._quartic(s, inv)
         s0 = s.c[0] if hasattr(s, "c") else s
         if isinstance(s0, np.ndarray):
+            from ..numerics.jets import select
+
             inside = self._quartic(s, inv)
-            out = [np.where((s0 >= 0) & (s0 <= 1), a, b) for a, b in zip(inside, self._tangent(s, inv))]
+            out = [select((s0 >= 0) & (s0 <= 1), a, b) for a, b in zip(inside, self._tangent(s, inv))]
             return out[0], out[1], out[2]
         if 0.0 <= s0 <= 1.0:
             return self._quartic(s, inv)

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections.abc import Mapping
 from typing import Annotated, Any, Literal, Union
 
 import numpy as np
@@ -256,7 +257,7 @@ class LaserTriangulation(Sensor):
         return {**super().describe(), "leg_length": self.l, "mounting_angle": self.alpha}
 
 
-def build_sensors(robot: Any, configs: dict[str, Any], defaults: dict[str, Sensor], source: str) -> dict[str, Sensor]:
+def build_sensors(robot: Any, configs: dict[str, Any], defaults: Mapping[str, Sensor], source: str) -> dict[str, Sensor]:
     """Sensors by canonical signal name: the configured ones (``{signal: SensorConfig}``) over ``defaults``.
 
     Raises

@@ -13,13 +13,14 @@ figure and a text table.  The plotting helpers are in
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 from ..exceptions import ResultFileError
 from ..io.results import file_kind
 from .comparison import report_comparison
 from .sweep import read_sweep, report_sweep
-from .walk import read_walk, report_reference, report_study, report_walk
+from .walk import FORMATS, read_walk, report_reference, report_study, report_walk
 
 
 def is_sweep_file(path: str | Path) -> bool:
@@ -30,7 +31,7 @@ def is_sweep_file(path: str | Path) -> bool:
         return False
 
 
-def report_any(path: str | Path, out_dir: Path | None = None) -> list[Path]:
+def report_any(path: str | Path, out_dir: Path | None = None, formats: Sequence[str] = FORMATS) -> list[Path]:
     """Draw the figures of a result file: :func:`report_sweep` for a sweep, else :func:`report_walk`.
 
     Parameters
@@ -40,6 +41,8 @@ def report_any(path: str | Path, out_dir: Path | None = None) -> list[Path]:
         ``walkctl simulate`` / ``walkctl poincare``.
     out_dir : Path, optional
         Directory for the figures; default: the result file's directory.
+    formats : sequence of str
+        ``png`` and/or ``pdf`` (default both).
 
     Returns
     -------
@@ -53,12 +56,12 @@ def report_any(path: str | Path, out_dir: Path | None = None) -> list[Path]:
     """
     kind = file_kind(path)
     if kind == "sweep":
-        return report_sweep(path, out_dir)
+        return report_sweep(path, out_dir, formats)
     if kind == "reference":
-        return report_reference(path, out_dir)
+        return report_reference(path, out_dir, formats)
     if kind == "saturation_study":
-        return report_study(path, out_dir)
-    return report_walk(path, out_dir)
+        return report_study(path, out_dir, formats)
+    return report_walk(path, out_dir, formats)
 
 
 __all__ = ["is_sweep_file", "read_sweep", "read_walk", "report_any", "report_comparison", "report_sweep",

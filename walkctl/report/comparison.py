@@ -24,7 +24,7 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
 from .poincare_figures import positive
-from .walk import WalkData, read_walk, save_figure
+from .walk import FORMATS, WalkData, read_walk, save_figure
 
 #: colour of the status text of a walk that did not complete
 _FAILED_COLOR = "tab:red"
@@ -195,7 +195,8 @@ def plot_comparison(labels: Sequence[str], error_norms: Sequence[np.ndarray], st
     return fig
 
 
-def report_comparison(paths: Sequence[str | Path], out: str | Path) -> ComparisonFiles:
+def report_comparison(paths: Sequence[str | Path], out: str | Path, formats: Sequence[str] = FORMATS
+                      ) -> ComparisonFiles:
     """Compare several walks in one figure and a text table.
 
     Parameters
@@ -226,7 +227,7 @@ def report_comparison(paths: Sequence[str | Path], out: str | Path) -> Compariso
     walks = summarize(paths)
     fig = plot_comparison([w.label for w in walks], [w.error_norms for w in walks],
                           [w.steps_completed for w in walks], [w.status for w in walks])
-    written = save_figure(fig, out)
+    written = save_figure(fig, out, formats)
     table = comparison_table(walks)
     txt = out.with_name(f"{out.name}.txt")
     txt.write_text("\n".join(table) + "\n")

@@ -36,8 +36,8 @@ STICK_INTERVAL = 0.08
 _PLANT_COLORS = ("tab:blue", "tab:red")
 #: colours of the walk without saturation, overlaid thin and dashed
 _FREE_COLORS = ("tab:cyan", "tab:purple")
-_FREE_STYLE = {"linewidth": 0.9, "linestyle": "--", "zorder": 1}
-_IMPACT_STYLE = {"color": "0.6", "linewidth": 0.6, "zorder": 0}
+_FREE_STYLE: dict[str, Any] = {"linewidth": 0.9, "linestyle": "--", "zorder": 1}
+_IMPACT_STYLE: dict[str, Any] = {"color": "0.6", "linewidth": 0.6, "zorder": 0}
 
 
 # --------------------------------------------------------------------------- labels
@@ -61,7 +61,10 @@ def saturation_label(saturation: Mapping[str, Any] | None) -> str:
     if not saturation or saturation.get("kind", "none") == "none":
         return "without saturation"
     if saturation.get("kind") == "clip" and "tau_max" in saturation:
-        return f"with saturation ±{float(saturation['tau_max']):g} N m"
+        limit = saturation["tau_max"]
+        if isinstance(limit, Mapping):  # per actuator: "±20 N m hip, ±40 N m stance_knee"
+            return "with saturation " + ", ".join(f"±{float(v):g} N m {k}" for k, v in limit.items())
+        return f"with saturation ±{float(limit):g} N m"
     return f"with saturation {saturation.get('kind')}"
 
 
@@ -119,7 +122,7 @@ def _true_spans(t: np.ndarray, mask: np.ndarray) -> list[tuple[float, float]]:
         return []
     edges = np.diff(np.concatenate(([0], mask.astype(np.int8), [0])))
     starts, stops = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1
-    return [(float(t[max(a - 1, 0)]), float(t[b])) for a, b in zip(starts, stops)]
+    return [(float(t[max(int(a) - 1, 0)]), float(t[b])) for a, b in zip(starts, stops)]
 
 
 # --------------------------------------------------------------------------- time plots
@@ -496,7 +499,7 @@ def peak_per_step(values: np.ndarray, step: np.ndarray) -> np.ndarray:
 
 
 def _plot_peak_torque(ax: Axes, tau: np.ndarray, tau_requested: np.ndarray, step: np.ndarray,
-                      tau_max: float | None) -> None:
+                      tau_max: float | Sequence[float] | None) -> None:
     ax.set_title(r"peak $|\tau|$ per step", fontsize="medium")
     if _bar_or_note(ax, np.asarray(step), "no samples"):
         req, app = peak_per_step(tau_requested, step), peak_per_step(tau, step)
@@ -506,8 +509,10 @@ def _plot_peak_torque(ax: Axes, tau: np.ndarray, tau_requested: np.ndarray, step
         x = np.arange(len(req))
         ax.bar(x - 0.2, req, width=0.4, color="tab:orange", label="requested")
         ax.bar(x + 0.2, app, width=0.4, color="tab:blue", label="applied")
-        if tau_max is not None:
-            ax.axhline(tau_max, color="k", linestyle="--", linewidth=0.9)
+        # one line per distinct limit (per-joint limits; an actuator left out of them is unlimited)
+        for limit in np.unique(np.asarray(tau_max if tau_max is not None else [], dtype=float)):
+            if np.isfinite(limit):
+                ax.axhline(float(limit), color="k", linestyle="--", linewidth=0.9)
         if req.max() > 0 and req.max() > 20 * max(app.min(), 1e-12):
             ax.set_yscale("log")
         ax.set_ylabel("[N m]")
@@ -517,7 +522,8 @@ def _plot_peak_torque(ax: Axes, tau: np.ndarray, tau_requested: np.ndarray, step
 
 def plot_summary(lines: Sequence[str], step_durations: np.ndarray, xi_error_after: np.ndarray,
                  xi_error_before: np.ndarray, tau: np.ndarray, tau_requested: np.ndarray, step: np.ndarray,
-                 step_time: float | None = None, tau_max: float | None = None, title: str = "") -> Figure:
+                 step_time: float | None = None, tau_max: float | Sequence[float] | None = None, title: str = ""
+                 ) -> Figure:
     """One-page summary: a text block and three small per-step plots.
 
     Parameters
@@ -535,8 +541,8 @@ def plot_summary(lines: Sequence[str], step_durations: np.ndarray, xi_error_afte
         Step index of each sample.
     step_time : float, optional
         Reference step time T, drawn over the step durations.
-    tau_max : float, optional
-        Saturation limit, drawn over the peak torques.
+    tau_max : float or sequence of floats, optional
+        Saturation limit (or per-actuator limits), drawn over the peak torques.
     title : str
         Figure title.
 
@@ -545,7 +551,7 @@ def plot_summary(lines: Sequence[str], step_durations: np.ndarray, xi_error_afte
     Figure
     """
     fig = Figure(figsize=(11.7, 8.3), layout="constrained")
-    left, right = fig.subfigures(1, 2, width_ratios=(1.1, 1.0))
+    left, right = fig.subfigures(1, 2, squeeze=False, width_ratios=(1.1, 1.0))[0]
     ax_text = left.subplots()
     ax_text.axis("off")
     # long lines (an installed package's provenance) would squeeze the plots to nothing

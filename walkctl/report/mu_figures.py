@@ -20,19 +20,21 @@ Derivatives come as an array of shape ``(M, 3, K + 1)`` with
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.ticker import MaxNLocator
+from mpl_toolkits.mplot3d import Axes3D
 from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
 from scipy.interpolate import CubicHermiteSpline
 
 #: one colour per function mu1, mu2, mu3
 MU_COLORS = ("tab:blue", "tab:orange", "tab:green")
 _MU_NAMES = (r"\mu_1", r"\mu_2", r"\mu_3")
-_BOUND_STYLE = {"color": "k", "linestyle": "--", "linewidth": 0.9}
+_BOUND_STYLE: dict[str, Any] = {"color": "k", "linestyle": "--", "linewidth": 0.9}
 
 
 # --------------------------------------------------------------------------- helpers
@@ -124,14 +126,14 @@ def _padded_limits(points: np.ndarray, pad: float = 0.06) -> list[tuple[float, f
 # --------------------------------------------------------------------------- Fig. 5.1
 
 
-def _mu_curve_3d(ax: Axes, mu: np.ndarray) -> None:
+def _mu_curve_3d(ax: Axes3D, mu: np.ndarray) -> None:
     ax.plot(mu[:, 0], mu[:, 1], mu[:, 2], color="tab:red", linewidth=1.8, label=r"$\mu(t)$, $0 \leq t \leq T$",
             zorder=5)
     ax.scatter(*mu[0], color="k", marker="o", s=22, depthshade=False, label="$t = 0$", zorder=6)
     ax.scatter(*mu[-1], color="k", marker="s", s=22, depthshade=False, label="$t = T$", zorder=6)
 
 
-def _axes_3d(ax: Axes, points: np.ndarray, title: str) -> None:
+def _axes_3d(ax: Axes3D, points: np.ndarray, title: str) -> None:
     xlim, ylim, zlim = _padded_limits(points)
     ax.set_xlim(*xlim)
     ax.set_ylim(*ylim)
@@ -234,7 +236,7 @@ def plot_mu(t: np.ndarray, mu: np.ndarray, t_d: np.ndarray | None = None,
     t = np.asarray(t, dtype=float)
     mu = np.asarray(mu, dtype=float).reshape(-1, 3)
     fig = Figure(figsize=(12, 7.5), layout="constrained")
-    top, bottom = fig.subfigures(2, 1, height_ratios=(1.0, 1.15))
+    top, bottom = fig.subfigures(2, 1, squeeze=False, height_ratios=(1.0, 1.15))[:, 0]
     axes = top.subplots(1, 3, sharex=True)
     for i, ax in enumerate(axes):
         ax.plot(t, mu[:, i], color=MU_COLORS[i], linewidth=1.5)

@@ -21,6 +21,7 @@ stored); see :func:`fixed_point_state`.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from matplotlib import colormaps
@@ -33,12 +34,12 @@ from matplotlib.ticker import MaxNLocator
 
 #: colours of the steps: viridis without its pale yellow end, so late steps stay visible on white
 _CMAP = ListedColormap(colormaps["viridis"](np.linspace(0.0, 0.82, 256)), name="viridis_dark")
-_JUMP_STYLE = {"color": "0.55", "linewidth": 0.5, "linestyle": ":", "zorder": 1}
-_SECTION_STYLE = {"s": 7, "color": "tab:red", "edgecolors": "none", "zorder": 7}  # above the star
-_FIXED_STYLE = {"marker": "*", "markersize": 17, "color": "gold", "markeredgecolor": "k",
-                "markeredgewidth": 0.9, "linestyle": "none", "zorder": 6}
-_INITIAL_STYLE = {"marker": "o", "markersize": 8, "color": "none", "markeredgecolor": "k",
-                  "markeredgewidth": 1.6, "linestyle": "none", "zorder": 5}
+_JUMP_STYLE: dict[str, Any] = {"color": "0.55", "linewidth": 0.5, "linestyle": ":", "zorder": 1}
+_SECTION_STYLE: dict[str, Any] = {"s": 7, "color": "tab:red", "edgecolors": "none", "zorder": 7}  # above the star
+_FIXED_STYLE: dict[str, Any] = {"marker": "*", "markersize": 17, "color": "gold", "markeredgecolor": "k",
+                                 "markeredgewidth": 0.9, "linestyle": "none", "zorder": 6}
+_INITIAL_STYLE: dict[str, Any] = {"marker": "o", "markersize": 8, "color": "none", "markeredgecolor": "k",
+                                   "markeredgewidth": 1.6, "linestyle": "none", "zorder": 5}
 
 
 def fixed_point_state(fixed_point: np.ndarray, n: int = 2, section: str = "time") -> np.ndarray:
@@ -98,7 +99,7 @@ def _phase_plane(ax: Axes, x: np.ndarray, y: np.ndarray, step: np.ndarray | None
     pieces, piece_steps, jumps = _step_pieces(x, y, step)
     ax.add_collection(LineCollection(pieces, array=piece_steps, cmap=_CMAP, norm=norm, linewidths=0.6, zorder=2))
     if len(jumps):
-        ax.add_collection(LineCollection(jumps, **_JUMP_STYLE))
+        ax.add_collection(LineCollection(list(jumps), **_JUMP_STYLE))
     ax.update_datalim(np.column_stack((x, y)))
     ax.autoscale_view()
 

@@ -37,6 +37,7 @@ from pathlib import Path
 
 import numpy as np
 from matplotlib import colormaps
+from matplotlib.artist import Artist
 from matplotlib.axes import Axes
 from matplotlib.colors import BoundaryNorm, ListedColormap, LogNorm, Normalize
 from matplotlib.figure import Figure
@@ -75,7 +76,7 @@ from .sweep_data import (  # noqa: F401 - re-exported: the data helpers belong t
     read_sweep,
     summary_lines,
 )
-from .walk import save_figure
+from .walk import FORMATS, save_figure
 
 
 def _cell_edges(values: np.ndarray) -> tuple[np.ndarray, np.ndarray, list[str] | None]:
@@ -122,6 +123,8 @@ def _color_scale(finite: np.ndarray, name: str = "") -> tuple[Normalize, np.ndar
     integer; ``walked`` always spans 0 (fell) to 1 (walked); a constant metric
     gets a range around its value.
     """
+    lo: float
+    hi: float
     if name == "walked":
         lo, hi = 0, 1
     elif finite.size:
@@ -395,7 +398,7 @@ def plot_monte_carlo(x: Sequence[np.ndarray], values: np.ndarray, walked: np.nda
     if not panels:
         _no_data(axes.ravel()[0], "no metrics recorded")
     _hide_unused(axes, len(panels) or 1)
-    handles = [h for k, h in _OUTCOME_HANDLES.items() if k in drawn]
+    handles: list[Artist] = [h for k, h in _OUTCOME_HANDLES.items() if k in drawn]
     if binned:
         handles += [Line2D([], [], color="k", marker="o", markersize=3, label=f"mean in ~{MC_BINS} quantile bins"),
                     Patch(facecolor="0.2", alpha=0.18,
@@ -614,7 +617,7 @@ FIGURES: dict[str, tuple[Callable[[SweepData], bool], Callable[[SweepData], Figu
 }
 
 
-def report_sweep(path: str | Path, out_dir: Path | None = None) -> list[Path]:
+def report_sweep(path: str | Path, out_dir: Path | None = None, formats: Sequence[str] = FORMATS) -> list[Path]:
     """Draw the figures of a sweep and write each as PNG and PDF, and the failure table as text.
 
     Parameters
@@ -648,7 +651,7 @@ def report_sweep(path: str | Path, out_dir: Path | None = None) -> list[Path]:
         if not applies(data):
             continue
         stem = out_dir / f"{path.stem}_{suffix}"
-        written += save_figure(draw(data), stem)
+        written += save_figure(draw(data), stem, formats)
         if suffix == "failures":
             txt = stem.with_name(f"{stem.name}.txt")
             txt.write_text("\n".join(failure_table(data)) + "\n")

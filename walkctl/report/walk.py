@@ -20,7 +20,7 @@ from the data that exist, including walks without any impact.
 from __future__ import annotations
 
 import textwrap
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -364,14 +364,16 @@ POINCARE_FIGURES: dict[str, Callable[[WalkData], Figure]] = {
 # --------------------------------------------------------------------------- writing
 
 
-def save_figure(fig: Figure, stem: Path) -> list[Path]:
-    """Write ``fig`` as ``stem.png`` and ``stem.pdf``, then clear it.
+def save_figure(fig: Figure, stem: Path, formats: Sequence[str] = FORMATS) -> list[Path]:
+    """Write ``fig`` as ``stem.png`` and ``stem.pdf`` (or the given ``formats``), then clear it.
 
     Parameters
     ----------
     fig : Figure
     stem : Path
         Output path without suffix.
+    formats : sequence of str
+        File formats, a subset of :data:`FORMATS` (each takes about as long: PNG alone halves the time).
 
     Returns
     -------
@@ -379,7 +381,7 @@ def save_figure(fig: Figure, stem: Path) -> list[Path]:
         The written files.
     """
     paths = []
-    for fmt in FORMATS:
+    for fmt in formats:
         out = stem.with_name(f"{stem.name}.{fmt}")
         fig.savefig(out, dpi=PNG_DPI if fmt == "png" else None)
         paths.append(out)
@@ -387,8 +389,8 @@ def save_figure(fig: Figure, stem: Path) -> list[Path]:
     return paths
 
 
-def report_walk(path: str | Path, out_dir: Path | None = None) -> list[Path]:
-    """Draw the figures of a walk and write each as PNG and PDF.
+def report_walk(path: str | Path, out_dir: Path | None = None, formats: Sequence[str] = FORMATS) -> list[Path]:
+    """Draw the figures of a walk and write each as PNG and PDF (``formats``).
 
     Parameters
     ----------
@@ -422,11 +424,11 @@ def report_walk(path: str | Path, out_dir: Path | None = None) -> list[Path]:
     figures = {**FIGURES, **(POINCARE_FIGURES if data.poincare is not None else {}), **mu_figures(data),
                **observer_figures(data)}
     for suffix, draw in figures.items():
-        written += save_figure(draw(data), out_dir / f"{path.stem}_{suffix}")
+        written += save_figure(draw(data), out_dir / f"{path.stem}_{suffix}", formats)
     return written
 
 
-def report_reference(path: str | Path, out_dir: Path | None = None) -> list[Path]:
+def report_reference(path: str | Path, out_dir: Path | None = None, formats: Sequence[str] = FORMATS) -> list[Path]:
     """Figures of a tuned reference (``walkctl tune-trajectory``): its joint positions, velocities and torque over
     one step, its stick figures, and the functions mu."""
     from ..io.results import read_reference
@@ -440,16 +442,16 @@ def report_reference(path: str | Path, out_dir: Path | None = None) -> list[Path
     names = list(data.geometry.get("joints") or [f"q{j + 1}" for j in range(n)])
     fig = F.plot_positions_velocities(ref["t"], ref["q"], ref["qd"], ref["q"], ref["qd"], np.zeros(0),
                                       title=_title(data, "reference step"), joint_names=names)
-    written = save_figure(fig, out_dir / f"{path.stem}_reference")
+    written = save_figure(fig, out_dir / f"{path.stem}_reference", formats)
     written += save_figure(F.plot_torque(ref["t"], ref["tau"], ref["tau"], np.zeros(0),
                                          title=_title(data, "reference input u of the generalized Acrobot")),
-                           out_dir / f"{path.stem}_reference_torque")
+                           out_dir / f"{path.stem}_reference_torque", formats)
     for suffix, draw in mu_figures(data).items():
-        written += save_figure(draw(data), out_dir / f"{path.stem}_{suffix}")
+        written += save_figure(draw(data), out_dir / f"{path.stem}_{suffix}", formats)
     return written
 
 
-def report_study(path: str | Path, out_dir: Path | None = None) -> list[Path]:
+def report_study(path: str | Path, out_dir: Path | None = None, formats: Sequence[str] = FORMATS) -> list[Path]:
     """Figure of a saturation-study file: the bar charts of :func:`walkctl.studies.saturation.plot_study`."""
     from ..io.results import read_study
     from ..studies.saturation import StudyRow, plot_study
@@ -458,4 +460,4 @@ def report_study(path: str | Path, out_dir: Path | None = None) -> list[Path]:
     cols = read_study(path)["columns"]
     rows = [StudyRow(**{k: cols[k][i] for k in StudyRow.__dataclass_fields__}) for i in range(len(cols["controller"]))]
     out_dir = Path(out_dir) if out_dir is not None else path.parent
-    return plot_study(rows, out_dir / f"{path.stem}_plot")
+    return plot_study(rows, out_dir / f"{path.stem}_plot", formats)

@@ -11,11 +11,14 @@ Methods that take ``sin``/``cos`` run on floats and on Taylor jets
 
 from __future__ import annotations
 
-from typing import Any, Callable, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, Callable, Protocol, runtime_checkable
 
 from ..numerics import Array
 
-__all__ = ["Array", "Robot", "GeneralizedAcrobot", "capabilities"]
+if TYPE_CHECKING:
+    from ..numerics.kernel_types import RobotKernel
+
+__all__ = ["Array", "Robot", "KernelRobot", "GeneralizedAcrobot", "capabilities"]
 
 Trig = Callable[[Any], Any]
 
@@ -75,9 +78,17 @@ class Robot(Protocol):
     def impact(self, q: Array, qd: Array) -> tuple[Array, Array]: ...
     def impact_map(self, q: Array, qd: Array) -> tuple[Array, Array]: ...
     def impact_velocity_matrix(self, q: Array) -> Array: ...
+    def stance_reaction(self, q: Array, qd: Array, qdd: Array) -> Array: ...
     def embedded_terms(self, q1: Any, q2: Any, qd1: Any, qd2: Any, *constraint_values: Any,
                        sin: Trig = ..., cos: Trig = ...) -> tuple[Any, ...]: ...
     def describe(self) -> dict[str, Any]: ...
+
+
+class KernelRobot(Robot, Protocol):
+    """A :class:`Robot` with the compiled engine's kernel (optional for a robot: without one a walk runs on the
+    scipy engine)."""
+
+    def kernel(self) -> RobotKernel: ...
 
 
 @runtime_checkable

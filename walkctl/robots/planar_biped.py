@@ -81,7 +81,7 @@ class PlanarBiped:
         topo = self.topology
         prox = {k: j for j, (_, k, at_tip) in enumerate(topo.points) if not at_tip}
         tips = {k: j for j, (_, k, at_tip) in enumerate(topo.points) if at_tip}
-        first_child = {}
+        first_child: dict[int, int] = {}
         for k, s in enumerate(topo.segments):
             if s.parent >= 0:
                 first_child.setdefault(s.parent, k)

@@ -13,12 +13,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
 from ..linearization.acrobot_xi import SINGULAR_MARGIN
-from ..robots.base import Array, Robot
+from ..robots.base import Array, KernelRobot, Robot
 from .result import Impacts, WalkResult
 
 #: integrator methods with a compiled kernel
@@ -64,7 +64,7 @@ def compiled_system(robot: Robot, controller: Any, saturation: Any, observer: An
                          ("observer", observer)):
         if not callable(getattr(plugin, "kernel", None)):
             return f"the {name} {type(plugin).__name__} has no kernel"
-    rk = robot.kernel()
+    rk = cast(KernelRobot, robot).kernel()  # checked just above
     ck = controller.kernel()
     if ck is None:
         return f"the controller {type(controller).__name__} has no kernel"

@@ -171,7 +171,7 @@ def ranking(rows: Sequence[StudyRow], reference: str) -> list[tuple[str, float]]
     return sorted(sel, key=lambda x: (math.isnan(x[1]), x[1]))
 
 
-def plot_study(rows: Sequence[StudyRow], path: Path) -> list[Path]:
+def plot_study(rows: Sequence[StudyRow], path: Path, formats: Sequence[str] = ("png", "pdf")) -> list[Path]:
     """Bar charts of lowest limit, peak torque, spectral radius and RMS error per design (PNG and PDF)."""
     from matplotlib.figure import Figure
 
@@ -200,7 +200,7 @@ def plot_study(rows: Sequence[StudyRow], path: Path) -> list[Path]:
         ax.legend(fontsize=8)
     fig.suptitle("Saturation study: lowest torque limit that still walks (20 steps and a stable Poincaré fixed point)")
     out = []
-    for ext in ("png", "pdf"):
+    for ext in formats:
         p = path.with_suffix(f".{ext}")
         fig.savefig(p, dpi=120)
         out.append(p)

@@ -9,8 +9,8 @@ of 1681 variants of one experiment tunes its gait a handful of times, not 1681.
 
 from __future__ import annotations
 
-import os
 import math
+import os
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import Iterator, Sequence
 

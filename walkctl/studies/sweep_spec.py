@@ -25,7 +25,7 @@ import itertools
 import json
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated, Any, Literal, Union
+from typing import TYPE_CHECKING, Annotated, Any, Literal, Union
 
 import numpy as np
 import yaml
@@ -35,7 +35,10 @@ from ..analysis.metrics import METRICS
 from ..exceptions import ConfigError
 from ..fields import Strict
 
-MetricName = Literal[tuple(METRICS)]  # type: ignore[valid-type]
+if TYPE_CHECKING:
+    MetricName = str  # one of METRICS: a Literal built at run time, which a type checker cannot see
+else:
+    MetricName = Literal[tuple(METRICS)]
 
 
 class GridSpec(Strict):
@@ -88,11 +91,15 @@ class RandomAxis(Strict):
 
     def values(self, seed: int, index: int) -> list[Any]:
         rng = np.random.default_rng(np.random.SeedSequence([seed, index]))
+        # _parameters makes sure that the distribution's parameters are given
         if self.distribution == "uniform":
+            assert self.low is not None and self.high is not None
             v = rng.uniform(self.low, self.high, self.samples)
         elif self.distribution == "normal":
+            assert self.mean is not None and self.std is not None
             v = rng.normal(self.mean, self.std, self.samples)
         else:
+            assert self.low is not None and self.high is not None
             v = np.exp(rng.uniform(np.log(self.low), np.log(self.high), self.samples))
         return v.tolist()
 

@@ -18,8 +18,8 @@ import numpy as np
 from ..numerics.jets import Jet, cos, ode_jet, sin
 
 
-def state_jets(reference: Any, t0: float, order: int) -> list[Jet]:
-    """Jets of (q1, q2, qd1, qd2) of the reference at t0, up to ``order``."""
+def state_jets(reference: Any, t0: float | np.ndarray, order: int) -> list[Jet]:
+    """Jets of (q1, q2, qd1, qd2) of the reference at t0 (a time or an array of times), up to ``order``."""
     robot = reference.robot
     a, b = reference.w_coeffs
 
@@ -30,11 +30,11 @@ def state_jets(reference: Any, t0: float, order: int) -> list[Jet]:
         qdd1, qdd2 = robot.reduced_acceleration(q1, q2, qd1, qd2, tau, sin, cos)
         return [qd1, qd2, qdd1, qdd2]
 
-    return ode_jet(rhs, t0, reference.state(t0), order)
+    return ode_jet(rhs, t0, list(np.moveaxis(np.asarray(reference.state(t0)), -1, 0)), order)
 
 
-def mu_jets(reference: Any, t0: float, order: int = 4) -> tuple[Jet, Jet, Jet]:
-    """Jets of mu1, mu2, mu3 at t0 (``order`` derivatives)."""
+def mu_jets(reference: Any, t0: float | np.ndarray, order: int = 4) -> tuple[Jet, Jet, Jet]:
+    """Jets of mu1, mu2, mu3 at t0 (``order`` derivatives); at every time of an array t0 at once."""
     robot = reference.robot
     q1, q2, qd1, qd2 = state_jets(reference, t0, order)
     xi2, *_ = robot.xi_alpha_beta_terms(q1, q2, qd1, qd2, sin, cos)
@@ -43,7 +43,8 @@ def mu_jets(reference: Any, t0: float, order: int = 4) -> tuple[Jet, Jet, Jet]:
 
 
 def mu_derivatives(reference: Any, t: float | np.ndarray, order: int = 4) -> np.ndarray:
-    """d^k mu_i / dt^k, shape ``t.shape + (3, order + 1)``."""
-    ts = np.atleast_1d(np.asarray(t, dtype=float))
-    out = np.array([[j.derivatives() for j in mu_jets(reference, float(ti), order)] for ti in ts])
-    return out.reshape(np.shape(t) + (3, order + 1))
+    """d^k mu_i / dt^k, shape ``t.shape + (3, order + 1)``: the jets of the whole grid in one pass."""
+    ts = np.atleast_1d(np.asarray(t, dtype=float)).ravel()
+    jets = mu_jets(reference, ts, order)
+    out = np.stack([np.broadcast_to(j.derivatives(), (order + 1, ts.size)) for j in jets])  # (3, K, N)
+    return np.moveaxis(out, -1, 0).reshape(np.shape(t) + (3, order + 1))
