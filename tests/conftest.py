@@ -78,3 +78,16 @@ def make_controller(reference, kind: str = "analytical", **params):
     """A controller designed on the reference's generalized Acrobot, through the registry."""
     return walkctl.make("controller", kind, robot=reference.robot, reference=reference, biped=reference.robot.robot,
                         **params)
+
+
+def pytest_configure(config):
+    """Before the xdist workers start: compile the engine and the experiments' kernels once, in parallel
+    (:func:`walkctl.experiment.precompile.precompile`), instead of in every worker (about 25 s each when the
+    caches are empty, 2 s when they are warm)."""
+    if hasattr(config, "workerinput") or not getattr(config.option, "numprocesses", None):
+        return
+    from walkctl.experiment.precompile import precompile
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        precompile(sorted((ROOT / "experiments").glob("*.yaml")), jobs=2)

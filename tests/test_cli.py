@@ -211,3 +211,18 @@ def test_knee_offsets_on_the_acrobot_are_a_config_error(tmp_path):
     path = _write(tmp_path, BASE + "simulation: {steps: 1, initial_error: {dq3: 0.1}}\n")
     _assert_clean_error(_run("simulate", path), exit_codes.CONFIG_ERROR, str(path), "offsets.q3",
                         "accepted: q_pivot, q_hip")
+
+
+def test_precompile_checks_the_files_first_then_compiles_the_engine(tmp_path):
+    bad = _write(tmp_path, "robot: acrobt\n")
+    _assert_clean_error(_run("precompile", bad), exit_codes.CONFIG_ERROR, str(bad), "acrobot")
+    result = _run("precompile", DEFAULT_EXPERIMENT, "--jobs", "1")
+    assert result.exit_code == 0, result.output
+    assert "the engine (walk kernel)" in result.output and "the robot model of" in result.output
+    from walkctl.experiment import build, walk
+    from walkctl.io.experiment import load_experiment
+    from walkctl.simulation.kernels.walk import walk_kernel
+
+    loaded = load_experiment(DEFAULT_EXPERIMENT, ["simulation.engine=compiled"])
+    assert walk(loaded, build(loaded), steps=1).status == "completed"
+    assert len(walk_kernel.signatures) == 1  # a walk calls the kernel with the signature precompiled

@@ -38,7 +38,7 @@ from walkctl.simulation import PushEvent, simulate_walk
 from .conftest import ROBOT_BLOCKS, ROOT, load_robot
 
 
-@njit
+@njit(cache=True)
 def _robot_kernels(fns, P, q, qd, f, out_acc, out_guard, out_dyn, out_imp, out_push):
     x = np.concatenate((q, qd))
     kt.call_accel(fns[0], P, x, f, out_acc)

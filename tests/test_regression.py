@@ -3,7 +3,9 @@
 ``tests/data/regression_0.1.0.json`` was recorded with walkctl 0.1.0 (commit 7e25c64, the hand-written
 Acrobot and 4-link models) before the robots became tables.  Tolerances, and why:
 
-* walks that complete: final state (plant and observer) and impact times to 1e-7 relative to their size.
+* walks that complete: final state (plant and observer) and impact times to 1e-7 relative to their size;
+  on the scipy engine over 3 steps (``walks_short``, recorded with 0.1.0 too: 10 of its steps take 30 s of
+  the suite's two minutes), on the compiled engine over 10.
   10x rtol (1e-8) is below what these walks can reproduce: perturbing the initial velocity of walkctl 0.1.0's
   own runs by 1e-13 (relative) moved their results by up to 3.9e-8 (impact times of
   chapter5_approximate_analytical) and 1.4e-8 (final state of four_link_pseudo_passive); the adaptive step
@@ -69,6 +71,8 @@ def test_walk_gives_the_numbers_of_walkctl_010(name, engine):
     tight = name in ILL_CONDITIONED
     if tight:
         rec = RECORDED["walks_tight"][name]
+    elif engine == "scipy" and name in RECORDED["walks_short"]:
+        rec = {**rec, **RECORDED["walks_short"][name]}
     tolerances = [f"simulation.rtol={rec['rtol']}", f"simulation.atol={rec['atol']}"] if tight else []
     loaded = _load(name, _overrides(rec, engine) + tolerances)
     built = build(loaded)

@@ -332,6 +332,22 @@ def list_plugins(kind: Optional[str] = typer.Argument(None, help="Only this kind
         typer.echo(f"{spec.kind:<11} {spec.name:<26} {ep}{note}")
 
 
+@app.command()
+@handled
+def precompile(
+    experiments: Optional[list[Path]] = typer.Argument(
+        None, help="Experiment files whose robot models are compiled too (default: only the engine and the "
+                   "built-in plugins)."),
+    jobs: int = typer.Option(2, min=1, help="Processes (the engine and the plugins compile in parallel)."),
+) -> None:
+    """Compile the compiled engine and the plugins' kernels into the disk caches now, once per environment
+    (e.g. before a sweep, whose workers would otherwise each compile them)."""
+    from ..experiment.precompile import precompile as run
+
+    for what, seconds in run(experiments or (), jobs):
+        typer.echo(f"{what}: {seconds:.1f} s")
+
+
 @app.command("check-linearization")
 @handled
 def check_linearization(

@@ -103,7 +103,7 @@ class Jet:
 
     def __mul__(self, other: "Jet | float | np.ndarray") -> "Jet":
         if not isinstance(other, Jet) and np.ndim(other) == 0:
-            return Jet(self.c * float(other))  # type: ignore[arg-type]
+            return Jet(self.c * float(other))
         a, b = self._match(other)
         if a.ndim == 1:
             return Jet(np.convolve(a, b)[: len(a)])
@@ -119,7 +119,7 @@ class Jet:
 
     def __truediv__(self, other: "Jet | float | np.ndarray") -> "Jet":
         if not isinstance(other, Jet) and np.ndim(other) == 0:
-            return Jet(self.c / float(other))  # type: ignore[arg-type]
+            return Jet(self.c / float(other))
         a, b = self._match(other)
         if a.ndim == 1:
             al, bl = a.tolist(), b.tolist()
@@ -193,7 +193,9 @@ def cos(x: Jet | float) -> Jet | float:
     return sincos(x)[1]
 
 
-def ode_jet(rhs: Callable[[Jet, list[Jet]], list[Jet]], t0: float, x0: Sequence[float], order: int) -> list[Jet]:
+def ode_jet(
+    rhs: Callable[[Jet, list[Jet]], list[Jet]], t0: float | np.ndarray, x0: Sequence[float | np.ndarray], order: int
+) -> list[Jet]:
     """Taylor coefficients of the solution of x' = rhs(t, x) through x(t0) = x0, up to ``order``.
 
     ``t0`` and the entries of ``x0`` may be arrays: the jets of many initial points at once.

@@ -175,3 +175,22 @@ def simulate_walk_compiled(system: CompiledSystem, robot: Robot, q0: Array, qd0:
         result.section_steps = evs[2][:nsec].astype(int).copy()
         result.section_states = evs[1][:nsec].copy()
     return result
+
+
+def compile_engine() -> None:
+    """Compile (or load from the cache) :func:`.kernels.walk.walk_kernel` for the one signature every walk uses.
+
+    The walk kernel does not depend on the plugins (it calls their kernels by address), so its argument types
+    are those of :func:`simulate_walk_compiled`'s call whatever the robot: 1-D float arrays for the data and
+    scratch, the buffers of :func:`.kernels.walk.walk_buffers`.  Used by ``walkctl precompile``.
+    """
+    from numba import typeof
+
+    from .kernels import loop
+    from .kernels.walk import walk_buffers, walk_kernel
+
+    rec, evs, work, cnt = walk_buffers(1, 1, 2, 1, 0)
+    dat = tuple(np.zeros(1) for _ in range(loop.D_SOL + 1))
+    args = (np.zeros(11, np.int64), dat, np.zeros(8, np.int64), np.zeros(4), 0.0, 1, np.zeros((0, 4)), math.nan,
+            math.nan, rec, evs, work, cnt[0])
+    walk_kernel.compile(tuple(typeof(a) for a in args))

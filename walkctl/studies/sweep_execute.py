@@ -2,9 +2,11 @@
 
 Both executors yield :class:`RunRecord` objects as runs finish; the order does
 not matter because every record carries its index and every run is a pure
-function of its case.  Cases go to the workers in batches (:func:`batches`):
-a batch builds each distinct reference and controller once, so that a study
-of 1681 variants of one experiment tunes its gait a handful of times, not 1681.
+function of its case.  Each local worker process keeps a
+:class:`~walkctl.experiment.BuildCache`, so that a study of 1681 variants of
+one experiment tunes its gait and designs its controller once per worker, not
+1681 times, while every run still reaches the journal as soon as it is done.
+Dask workers get the cases in batches (:func:`batches`), each with its own cache.
 """
 
 from __future__ import annotations
@@ -15,12 +17,12 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import Iterator, Sequence
 
 from ..experiment import BuildCache
-from .sweep_runner import RunCase, RunRecord, run_batch, run_case
+from .sweep_runner import RunCase, RunRecord, init_worker, run_batch, run_case
 
 #: batches per worker: enough to balance the load and to report progress, few enough to build rarely
 BATCHES_PER_WORKER = 4
 #: the largest batch (runs lost at most per worker when a sweep is killed)
-MAX_BATCH = 256
+MAX_BATCH = 64
 
 
 def batches(cases: Sequence[RunCase], workers: int) -> list[list[RunCase]]:
@@ -37,13 +39,11 @@ def local_records(cases: Sequence[RunCase], workers: int | None = None) -> Itera
         for case in cases:
             yield run_case(case, cache)
         return
-    from ..numerics.threads import single_threaded_blas
-
-    pool = ProcessPoolExecutor(max_workers=workers, initializer=single_threaded_blas)
+    pool = ProcessPoolExecutor(max_workers=workers, initializer=init_worker)
     try:
-        futures = [pool.submit(run_batch, batch) for batch in batches(cases, workers)]
+        futures = [pool.submit(run_case, c) for c in cases]
         for fut in as_completed(futures):
-            yield from fut.result()
+            yield fut.result()
     finally:
         pool.shutdown(wait=False, cancel_futures=True)
 

@@ -48,6 +48,20 @@ class RunRecord:
                    {k: (math.nan if v is None else float(v)) for k, v in d["metrics"].items()}, d["wall_time"])
 
 
+#: the build cache of a sweep's worker process (set by :func:`init_worker`; None in the main process)
+_WORKER_CACHE: Any = None
+
+
+def init_worker() -> None:
+    """Initializer of a sweep's worker process: single-threaded BLAS and a build cache for its runs."""
+    global _WORKER_CACHE
+    from ..experiment import BuildCache
+    from ..numerics.threads import single_threaded_blas
+
+    single_threaded_blas()
+    _WORKER_CACHE = BuildCache()
+
+
 def run_batch(cases: list[RunCase]) -> list[RunRecord]:
     """Run cases in this process, building each distinct reference and controller once (:class:`BuildCache`)."""
     from ..experiment import BuildCache
@@ -59,7 +73,8 @@ def run_batch(cases: list[RunCase]) -> list[RunRecord]:
 def run_case(case: RunCase, cache: Any = None) -> RunRecord:
     """Simulate one case and compute its metrics; never raises for a bad run.
 
-    ``cache`` (a :class:`~walkctl.experiment.BuildCache`) shares the built parts between the runs of a batch.
+    ``cache`` (a :class:`~walkctl.experiment.BuildCache`) shares the built parts between runs; default: the
+    worker process's own (:func:`init_worker`), none in the main process.
     """
     from ..analysis.tracking import swing_foot_clearance
     from ..experiment import build, poincare_analysis, walk
@@ -68,7 +83,7 @@ def run_case(case: RunCase, cache: Any = None) -> RunRecord:
     nan = {m: math.nan for m in case.metrics}
     try:
         loaded = load_experiment(case.base_path, list(case.overrides))
-        built = build(loaded, cache=cache)
+        built = build(loaded, cache=cache if cache is not None else _WORKER_CACHE)
         res = walk(loaded, built)
         values = walk_metrics(built, res, swing_foot_clearance(built.plant, res, built.reference.period))
         if "spectral_radius" in case.metrics:

@@ -74,16 +74,32 @@ def walk_buffers(capacity: int, steps: int, n: int, m: int, nz: int) -> tuple[tu
 
 
 @njit(cache=True, _nrt=False)
+def _rhs_once(t, x, out, fns, dat, iv):
+    """:func:`.loop.rhs` out of line, for the calls outside the steps (inlining every call site of the
+    closed loop multiplies the compile time; only the steps' stages need it inline)."""
+    rhs(t, x, out, fns, dat, iv)
+
+
+@njit(cache=True, _nrt=False)
+def _guards_once(t, x, fns, dat, iv, g):
+    """:func:`.loop.guards` out of line (once per accepted step)."""
+    return guards(t, x, fns, dat, iv, g)
+
+
+@njit(cache=True, _nrt=False)
 def _rk_step(t, y, f, h, K, y_new, f_new, tmp, fns, dat, iv, rtol, atol):
     """One DOP853 step of size h from (t, y) with f = rhs(t, y): y_new, f_new, the stages in K; its error norm."""
     dim = y.size
     for i in range(dim):
         K[0, i] = f[i]
-    for s in range(1, rk.N_STAGES):
-        rk.stage_input(K, s, y, h, tmp)
-        rhs(t + rk.C[s] * h, tmp, K[s], fns, dat, iv)
-    rk.solution(K, y, h, y_new)
-    rhs(t + h, y_new, f_new, fns, dat, iv)
+    for s in range(1, rk.N_STAGES + 1):  # the stages, then f at the solution: one call site of the inlined rhs
+        if s < rk.N_STAGES:
+            rk.stage_input(K, s, y, h, tmp)
+            ts, src, dst = t + rk.C[s] * h, tmp, K[s]
+        else:
+            rk.solution(K, y, h, y_new)
+            ts, src, dst = t + h, y_new, f_new
+        rhs(ts, src, dst, fns, dat, iv)
     for i in range(dim):
         K[rk.N_STAGES, i] = f_new[i]
     return rk.error_norm(K, h, y, y_new, rtol, atol)
@@ -100,7 +116,7 @@ def _dense(t, h, y_old, y_new, f_new, K, F, tmp, fns, dat, iv):
 
 @njit(cache=True, _nrt=False, inline="always")
 def _event_value(i, t, x, fns, dat, iv, g):
-    guards(t, x, fns, dat, iv, g)
+    _guards_once(t, x, fns, dat, iv, g)
     return g[i]
 
 
@@ -165,7 +181,7 @@ def _brentq(i, F, t_old, h, y_old, a, b, fns, dat, iv, tmp, g):
     return xcur
 
 
-@njit(cache=True, _nrt=False, inline="always")
+@njit(cache=True, _nrt=False)
 def _record(rec, work, cnt, t_local, t_offset, x, k, fns, dat, iv):
     """One sample: time, state, torques and estimates at controller time t_local of step k."""
     ts, xs, reqs, taus, qhs, qdhs, stp, tst = rec
@@ -201,18 +217,18 @@ def _piece(t0, t_seg, y, events, k, t_offset, section_time, rec, evs, work, cnt,
     room = rec[0].shape[0]
     if cnt[C_NS] + int((t_seg - t0) / dt) + 4 > room:
         return P_FULL, t0, -1
-    rhs(t0, y, f, fns, dat, iv)
+    _rhs_once(t0, y, f, fns, dat, iv)
     cnt[C_NFEV] += 1
     t = t0
     h_abs = rk.first_trial_step(t, y, f, t_seg, rtol, atol)
     if h_abs > 0.0:
         for i in range(dim):
             tmp[i] = y[i] + h_abs * f[i]
-        rhs(t + h_abs, tmp, f_new, fns, dat, iv)
+        _rhs_once(t + h_abs, tmp, f_new, fns, dat, iv)
         cnt[C_NFEV] += 1
         h_abs = rk.initial_step(t, y, f, f_new, h_abs, t_seg, rtol, atol)
     if events:
-        guards(t, y, fns, dat, iv, g)
+        _guards_once(t, y, fns, dat, iv, g)
     first = cnt[C_NS]
     _record(rec, work, cnt, t0, t_offset, y, k, fns, dat, iv)  # the grid's first point, t0 itself
     delta = (t0 + dt) - t0  # numpy.arange's step
@@ -258,7 +274,7 @@ def _piece(t0, t_seg, y, events, k, t_offset, section_time, rec, evs, work, cnt,
         # ---- events on the accepted step (scipy's find_active_events, then the earliest root)
         root = np.inf
         if events:
-            guards(t, y, fns, dat, iv, g_new)
+            _guards_once(t, y, fns, dat, iv, g_new)
             for e in range(N_GUARDS):
                 up = g[e] <= 0 and g_new[e] >= 0
                 down = g[e] >= 0 and g_new[e] <= 0
@@ -304,7 +320,7 @@ def _piece(t0, t_seg, y, events, k, t_offset, section_time, rec, evs, work, cnt,
     return outcome, t, fired
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")  # small: inlined, so that numba does not re-optimize
 def _solve(t0, t1, y, events, k, t_offset, section_time, rec, evs, work, cnt, fns, dat, iv):
     """Pieces from t0 to t1 cut at the sensors' sample instants, latching the sensors between them
     (the reference engine's ``_Recorder._solve``).  Returns (outcome, t, guard that fired)."""
@@ -322,7 +338,7 @@ def _solve(t0, t1, y, events, k, t_offset, section_time, rec, evs, work, cnt, fn
         latch(t_offset + t, y, fns, dat, iv)
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")  # the whole linked module once more per call level
 def _phase(t0, t_limit, y, k, t_offset, section_time, rec, evs, work, cnt, fns, dat, iv):
     """Integrate to the first accepted guard or t_limit (the reference engine's ``_Recorder.phase``).
 
@@ -343,7 +359,7 @@ def _phase(t0, t_limit, y, k, t_offset, section_time, rec, evs, work, cnt, fns, 
             return PH_FELL, t
         if fired == 2:
             return PH_SINGULAR, t
-        if guards(t, y, fns, dat, iv, g) > min_fwd:
+        if _guards_once(t, y, fns, dat, iv, g) > min_fwd:
             return PH_IMPACT, t
         # a crossing behind the stance foot: integrate past it without events, then again with them
         outcome, t, _ = _solve(t, t + REARM_TIME, y, False, k, t_offset, section_time, rec, evs, work, cnt, fns,
