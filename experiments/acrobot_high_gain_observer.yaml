@@ -17,3 +17,8 @@ simulation:
   steps: 20
   initial_error: {velocity: 0.05, position: 0.0}
 poincare: {section: time, phase: 0.5, steps: 60}
+expect:
+  outcome: walks
+  why: >-
+    the high-gain estimate peaks after the start (|e4| about 70 from 7) and converges within the first
+    step; the walk settles under the 20 N m limit.

@@ -12,3 +12,8 @@ simulation:
   steps: 20
   initial_error: {velocity: 0.05, position: 0.0}
 poincare: {section: time, phase: 0.5, steps: 150}
+expect:
+  outcome: walks
+  why: >-
+    the multi-step reference is designed through the impact map, so the post-impact error vanishes and
+    the walk converges to the stable fixed point of walkctl poincare (spectral radius 0.2816).

@@ -18,3 +18,8 @@ simulation:
 output:
   path: results/{name}.h5
   figures: true
+expect:
+  outcome: walks
+  why: >-
+    the analytical law of Theorem 5.3.1 rides out the 5 % initial error and the post-impact errors of
+    the pseudo-passive reference under the 20 N m limit.

@@ -15,3 +15,8 @@ simulation:
   steps: 20
   initial_error: {velocity: 0.05, position: 0.0}
 poincare: {section: time, phase: 0.5, steps: 60}
+expect:
+  outcome: walks
+  why: >-
+    with the designed observer gains the estimate converges within the first step and the analytical law
+    walks under the 20 N m limit.

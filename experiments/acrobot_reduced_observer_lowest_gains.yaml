@@ -11,3 +11,8 @@ saturation: {kind: clip, tau_max: 20}
 simulation:
   steps: 20
   initial_error: {velocity: 0.05, position: 0.0}
+expect:
+  outcome: walks
+  why: >-
+    k2 = k4 = 18 are the lowest equal gains that walk 20 steps with 50 % initial estimate error (15
+    falls).

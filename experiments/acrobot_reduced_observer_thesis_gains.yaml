@@ -1,8 +1,12 @@
-# The thesis's reduced-observer setting (section 6.1.1): k2 = k4 = 10 and 50 % initial estimate error.
-# With our robot (d11 about 3.5 kg m^2) e2 decays at only k2/d11 = 2.9 /s, so the controller acts on wrong
-# rates for most of the first step. The LMI design (5.2) rides this out and walks 20 steps; the analytical
-# designs (any Theta tried, 2 to 10), tilde_analytical and extended_analytical fall in the first two steps,
-# and so does LMI with a 20 N m clip (a scan, see the closing note of the observers issue).
+# The thesis's reduced-observer setting (section 6.1.1): k2 = k4 = 10 and 50 % initial estimate error, here on
+# the multi-step reference. With our robot (d11 about 3.5 kg m^2) e2 decays at only k2/d11 = 2.9 /s, so the
+# controller acts on wrong rates for most of the first step, and steps last up to 1.25 T. The LMI design
+# (5.2) walks 20 steps (peak 180 N m, unsaturated). With the controller's clock held
+# from 1.05 T (simulation.reference_end: hold, the default) the analytical design at Theta = 5, 10 and 20 and
+# tilde_analytical walk 20 steps too (peaks 198, 1110, 7940 and 2770 N m); extended_analytical and
+# approximate_analytical reach the singular set in the first step. On the reference's continuation past T
+# (reference_end: continue, walkctl 0.1.0) every analytical design falls within two steps: there
+# mu_bar2 = mu2 + mu1 mu3 - mu3' crosses zero near 1.13 T (docs/observers.md, "The controller past T").
 name: acrobot_reduced_observer_thesis_gains
 description: Acrobot, multi-step reference, LMI tracking (5.2) on reduced-observer estimates with the thesis gains k2 = k4 = 10.
 robot: acrobot
@@ -14,3 +18,8 @@ simulation:
   steps: 20
   initial_error: {velocity: 0.05, position: 0.0}
 poincare: {section: time, phase: 0.5, steps: 60}
+expect:
+  outcome: walks
+  why: >-
+    the LMI design (5.2) rides out the slow decay of e2 (k2/d11 = 2.9 /s) and walks 20 steps, with 180 N
+    m at its peak (unsaturated).

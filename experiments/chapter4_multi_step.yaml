@@ -12,3 +12,8 @@ saturation: none
 simulation:
   steps: 5
   initial_error: {velocity: 0.05, position: 0.0}
+expect:
+  outcome: walks
+  why: >-
+    the multi-step reference repeats itself through the impact, so the thesis's K~ at Theta = 20 keeps
+    the walk on it (peak 956 N m, unsaturated).

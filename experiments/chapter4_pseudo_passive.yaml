@@ -12,3 +12,13 @@ saturation: none
 simulation:
   steps: 5
   initial_error: {velocity: 0.05, position: 0.0}
+expect:
+  outcome: falls
+  steps_walked: 3
+  status: no_impact
+  why: >-
+    the pseudo-passive reference is not designed through the impact; with the thesis's K~ at Theta = 20
+    (unsaturated) the peak hip torque grows step by step (1.2e3, 7.2e3, 1.9e4 N m) and in the fourth
+    step the swing leg swings over (foot 1.96 m high after 2 T): no impact. With
+    simulation.reference_end: continue it reached the singular set in the same step. The multi-step
+    reference walks (chapter4_multi_step).

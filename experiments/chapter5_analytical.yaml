@@ -11,3 +11,11 @@ saturation: {kind: clip, tau_max: 10.0}
 simulation:
   steps: 10
   initial_error: {velocity: 0.05, position: 0.0}
+expect:
+  outcome: falls
+  steps_walked: 2
+  status: singular
+  why: >-
+    the lowest limit with which the analytical design walks 20 steps on this reference is 10.22 N m
+    (walkctl saturation-study), just above the thesis's 10 N m: clipped at 10 N m the state reaches
+    the singular set in the third step. The unsaturated walk that simulate also runs walks.

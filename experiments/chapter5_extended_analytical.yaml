@@ -11,3 +11,8 @@ saturation: {kind: clip, tau_max: 15.0}
 simulation:
   steps: 10
   initial_error: {velocity: 0.05, position: 0.0}
+expect:
+  outcome: walks
+  why: >-
+    the lowest limit with which this design walks 20 steps on this reference is 9.83 N m (walkctl
+    saturation-study), below the 15 N m used here.

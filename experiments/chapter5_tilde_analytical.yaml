@@ -11,3 +11,11 @@ saturation: {kind: clip, tau_max: 15.0}
 simulation:
   steps: 10
   initial_error: {velocity: 0.05, position: 0.0}
+expect:
+  outcome: falls
+  steps_walked: 1
+  status: singular
+  why: >-
+    the tilde design needs 38.0 N m to walk 20 steps on this reference (walkctl saturation-study),
+    against the thesis's 15 N m: clipped at 15 N m the state reaches the singular set in the second
+    step. Unsaturated it walks, with 314 N m at its peak.

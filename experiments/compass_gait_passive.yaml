@@ -17,3 +17,8 @@ simulation:
     qd: [0.90, -0.25]         # rad/s
   initial_error: {velocity: 0.0, position: 0.0}
 poincare: {section: post_impact, guess: [-0.2, 0.9, -0.3], steps: 60}
+expect:
+  outcome: walks
+  why: >-
+    the passive gait is a stable period-one cycle on this slope (walkctl poincare on the post-impact
+    section).

@@ -20,3 +20,8 @@ simulation:
   max_step_time: 1.5
   initial_error: {velocity: 0.05, position: 0.0}
 poincare: {section: time, phase: 0.5, steps: 40, max_iterations: 40}
+expect:
+  outcome: walks
+  why: >-
+    the analytical law at Theta = 25 walks and has a stable fixed point (spectral radius 0.194), with a
+    13 kN m hip torque at each step start (docs/four-link.md).

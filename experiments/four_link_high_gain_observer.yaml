@@ -14,3 +14,11 @@ simulation:
   steps: 20
   max_step_time: 1.5
   initial_error: {velocity: 0.05, position: 0.0}
+expect:
+  outcome: falls
+  steps_walked: 2
+  status: integration_failed
+  why: >-
+    after each impact the knees are off their constraints, so the embedded model the observer integrates
+    is wrong; its estimate of q1 drifts and the loop blows up in the third step (the 4-link walks
+    without the observer: four_link_pseudo_passive).

@@ -20,3 +20,8 @@ simulation:
   max_step_time: 1.5
   initial_error: {velocity: 0.05, position: 0.0}
 poincare: {section: time, phase: 0.5, steps: 150}
+expect:
+  outcome: walks
+  why: >-
+    the analytical law at Theta = 20 converges to its own periodic walk (the impacts break the knee
+    constraints), with about 1.4 kN m at the hip after each impact.

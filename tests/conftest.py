@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import functools
 import warnings
 from pathlib import Path
 
@@ -78,6 +79,19 @@ def make_controller(reference, kind: str = "analytical", **params):
     """A controller designed on the reference's generalized Acrobot, through the registry."""
     return walkctl.make("controller", kind, robot=reference.robot, reference=reference, biped=reference.robot.robot,
                         **params)
+
+
+@functools.lru_cache(maxsize=None)
+def built_experiment(name: str, *overrides: str):
+    """(loaded, built) of ``experiments/<name>.yaml``, built once per test process (tuning and gain designs take
+    0.3-1 s; several test files walk every experiment)."""
+    from walkctl.experiment import build
+    from walkctl.io.experiment import load_experiment
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        loaded = load_experiment(ROOT / "experiments" / f"{name}.yaml", list(overrides))
+    return loaded, build(loaded)
 
 
 def pytest_configure(config):

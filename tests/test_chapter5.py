@@ -202,3 +202,47 @@ def test_every_controller_tracks_both_references_and_is_stable(robot, refs, kind
         res = find_fixed_point(ev, ref.state(ref.period / 2), tol=1e-9)
     assert res.converged, res.message
     assert res.spectral_radius < 1
+
+
+def test_tilde_theta_multiplies_the_chain_poles():
+    """docs/thesis-corrections.md, section 5.6: Theta applies (Theta^4 K1, ..., Theta K4), so the thesis's
+    K = (-16, -32, -24, -8) = (s + 2)^4 at Theta = 10 has all four poles at -20; with it the thesis's gains walk
+    the pseudo-passive reference (unsaturated), without it they do not."""
+    import warnings
+
+    from walkctl.experiment import build, walk
+    from walkctl.io.experiment import load_experiment
+
+    from .conftest import ROOT
+
+    results = {}
+    for theta in (1.0, 10.0):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", DeprecationWarning)
+            loaded = load_experiment(ROOT / "experiments" / "chapter5_tilde_analytical.yaml",
+                                     [f"controller={{kind: tilde_analytical, gains: [-16, -32, -24, -8], theta: {theta}}}",
+                                      "saturation=none", "simulation.engine=compiled"])
+        built = build(loaded)
+        k1, k2, k3, k4 = built.controller._k
+        poles = np.roots([1.0, -k4, -k3, -k2, -k1])
+        np.testing.assert_allclose(poles, -2.0 * theta, atol=1e-2 * theta)  # a quadruple root: ~1e-4 relative
+        results[theta] = walk(loaded, built).status
+    assert results == {1.0: "no_impact", 10.0: "completed"}
+
+
+def test_prism6_is_six_vertices_containing_mu_with_two_box_corners(reference):
+    """Fig. 5.1b: a 6-vertex prism around mu(t) on [0, T], between the box and the convex hull in volume, and
+    the LMI (5.14) solved on it holds at each of its vertices."""
+    from scipy.spatial import Delaunay
+
+    from walkctl.controllers.lmi import polytope_volume
+
+    mu = reference.mu(np.linspace(0.0, reference.period, 201))
+    box, prism, hull = (polytope_vertices(reference, k) for k in ("box", "prism6", "hull"))
+    assert len(prism) == 6 and len(box) == 8 and len(hull) > 50
+    assert (Delaunay(prism).find_simplex(mu, tol=1e-9) >= 0).all()
+    corners = {tuple(np.round(v, 12)) for v in box}
+    assert sum(tuple(np.round(v, 12)) in corners for v in prism) == 2
+    assert polytope_volume(hull) < polytope_volume(prism) < polytope_volume(box)
+    design = solve_lmi(prism, decay=1.0, margin=1e-3)
+    assert (lyapunov_margins(design.Q, design.gain[None, :] @ design.Q, prism, 1.0) < 0).all()

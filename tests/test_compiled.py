@@ -22,20 +22,17 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import warnings
 
 import numpy as np
 import pytest
 from numba import njit
 
 from walkctl.exceptions import EngineError
-from walkctl.experiment import build
 from walkctl.experiment.run import initial_state, push_events, simulation_options, start_time
-from walkctl.io.experiment import load_experiment
 from walkctl.numerics import kernel_types as kt
 from walkctl.simulation import PushEvent, simulate_walk
 
-from .conftest import ROBOT_BLOCKS, ROOT, load_robot
+from .conftest import ROBOT_BLOCKS, ROOT, built_experiment, load_robot
 
 
 @njit(cache=True)
@@ -74,10 +71,7 @@ def test_robot_kernels_equal_the_python_model(name, rng):
 
 
 def _experiment(name: str, *overrides: str):
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", DeprecationWarning)
-        loaded = load_experiment(ROOT / "experiments" / f"{name}.yaml", list(overrides))
-    return loaded, build(loaded)
+    return built_experiment(name, *overrides)
 
 
 def _both(loaded, built, steps: int, tol: float | None = None, **kw):

@@ -53,6 +53,8 @@ def test_the_example_plugin_walks_on_both_engines_with_the_same_torques(hip_pd):
     a, b = runs["scipy"], runs["compiled"]
     assert (a.status, a.steps_completed) == (b.status, b.steps_completed)
     np.testing.assert_allclose(b.impacts.t, a.impacts.t, atol=1e-8)
-    # the kernel's torque at the compiled walk's samples is the Python law's
-    python = np.array([built.controller.torque(t, q, qd)[0] for t, q, qd in zip(b.t_step, b.q, b.qd)])
+    # the kernel's torque at the compiled walk's samples is the Python law's (at the controller's clock, which
+    # stops at simulation.hold_after * T)
+    clock_end = simulation_options(loaded, built, 2).controller_clock_end
+    python = np.array([built.controller.torque(min(t, clock_end), q, qd)[0] for t, q, qd in zip(b.t_step, b.q, b.qd)])
     np.testing.assert_allclose(b.tau_requested[:, 0], python, rtol=1e-12, atol=1e-9)

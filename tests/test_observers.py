@@ -169,3 +169,77 @@ def test_noise_without_a_sample_rate_is_a_config_error_naming_the_field(tmp_path
 
     with pytest.raises(ConfigError, match="sample_rate"):
         _experiment(tmp_path, "{kind: reduced, sensors: {q_hip: {kind: encoder, noise_std: 0.001}}}")
+
+
+@pytest.mark.parametrize("mode,walks", [("hold", True), ("continue", False)])
+def test_thesis_observer_gains_walk_when_the_controller_clock_holds_at_T(mode, walks):
+    """docs/observers.md, "The controller past T": with k2 = k4 = 10 and 50 % initial estimate error the steps
+    outlast T; on the reference's continuation mu_bar2 crosses zero at 1.13 T and the analytical law falls in
+    its second step; with the clock held at T it walks 20 steps."""
+    import warnings
+
+    from walkctl.experiment import build, walk
+    from walkctl.io.experiment import load_experiment
+
+    from .conftest import ROOT
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        loaded = load_experiment(ROOT / "experiments" / "acrobot_reduced_observer_thesis_gains.yaml",
+                                 ["controller={kind: analytical, theta: 10}", f"simulation.reference_end={mode}",
+                                  "simulation.engine=compiled"])
+    res = walk(loaded, build(loaded))
+    assert (res.status == "completed") is walks, res.message
+    if not walks:
+        assert res.steps_completed == 1 and res.status == "singular"
+
+
+def test_estimation_error_of_sampled_sensors_uses_each_samples_measurement(tmp_path):
+    """The stored (e2, e4) of a reduced observer on 100 Hz sample-and-hold sensors equal
+    xi(q_hat, qd_hat) - xi(q, qd) at every sample (the estimate's own measurement, not the sensors' last one)."""
+    import warnings
+
+    import h5py
+
+    from walkctl.experiment import run_simulation
+    from walkctl.io.experiment import load_experiment
+
+    from .conftest import ROOT
+
+    sensors = ("{q_pivot: {kind: laser_triangulation, sample_rate: 100, noise_std: 0.001, seed: 3}, "
+               "q_hip: {kind: encoder, sample_rate: 100, noise_std: 0.001, seed: 4}}")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        loaded = load_experiment(ROOT / "experiments" / "acrobot_reduced_observer.yaml",
+                                 [f"observer.sensors={sensors}", "simulation.steps=1"])
+    run = run_simulation(loaded, output=tmp_path / "r.h5")
+    res = run.result
+    lin = AcrobotLinearization(run.built.model)
+    with h5py.File(run.path) as f:
+        stored = f["simulation/estimation_error"][()]
+    expected = np.array([lin.xi(qh, qdh)[[1, 3]] - lin.xi(q, qd)[[1, 3]]
+                         for q, qd, qh, qdh in zip(res.q, res.qd, res.q_hat, res.qd_hat)])
+    np.testing.assert_allclose(stored, expected, rtol=1e-9, atol=1e-9)
+    assert np.ptp(res.q_hat[:, 0] - res.q[:, 0]) > 1e-4  # the held measurement differs from the true q1
+
+
+@pytest.mark.parametrize("theta", [40.0, 80.0])
+def test_clipped_high_gain_estimates_make_a_large_theta_walk(theta):
+    """Khalil's saturation of the estimates outside a compact set (``estimate_margin``): unclipped, the peaking
+    estimate (|e| about 5e14 at Theta = 40) drives beta(eta_hat) off and the loop diverges in the first step;
+    clipped, Theta = 20 to 320 all walk 20 steps (docs/observers.md), here 40 and 80."""
+    import warnings
+
+    from walkctl.experiment import build, walk
+
+    from .conftest import ROOT
+
+    out = {}
+    for margin in ("null", "5"):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", DeprecationWarning)
+            loaded = load_experiment(ROOT / "experiments" / "acrobot_high_gain_observer.yaml",
+                                     [f"observer.theta={theta}", f"observer.estimate_margin={margin}",
+                                      "simulation.engine=compiled"])
+        out[margin] = walk(loaded, build(loaded)).status
+    assert out == {"null": "integration_failed", "5": "completed"}

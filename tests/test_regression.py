@@ -57,7 +57,8 @@ def _load(name: str, overrides: list[str]):
 
 def _overrides(rec: dict, engine: str) -> list[str]:
     gain = [f"controller.gain={json.dumps(rec['lmi_gain'])}"] if "lmi_gain" in rec else []
-    return [*gain, f"simulation.engine={engine}"]
+    # 0.1.0 ran the controllers on the reference's continuation past T
+    return [*gain, f"simulation.engine={engine}", "simulation.reference_end=continue"]
 
 
 #: walks whose numbers at the experiment's rtol 1e-9 depend on the rounding of the design and the integrator
@@ -98,7 +99,7 @@ def test_walk_gives_the_numbers_of_walkctl_010(name, engine):
 @pytest.mark.parametrize("name", POINCARE)
 def test_poincare_fixed_point_and_eigenvalues_of_walkctl_010(name, engine):
     rec = RECORDED["poincare"][name]
-    loaded = _load(name, [f"simulation.engine={engine}"])
+    loaded = _load(name, [f"simulation.engine={engine}", "simulation.reference_end=continue"])
     result = poincare_analysis(loaded, build(loaded), workers=1)[0]
     assert result.converged, result.message
     np.testing.assert_allclose(result.fixed_point, rec["fixed_point"], rtol=0, atol=1e-8)

@@ -127,3 +127,19 @@ def test_model_mismatch_builds_a_different_plant():
     assert [s.mass for s in built.plant.topology.segments] == [5.5, 5.5]
     assert [s.mass for s in built.robot.topology.segments] == [5.0, 5.0]
     assert built.controller.robot is built.model and built.model.robot is built.robot
+
+
+def test_the_controller_clock_stops_at_clock_end(robot, reference):
+    """``simulation.reference_end: hold``: past T the controller sees t = T (the state still moves)."""
+    from walkctl.simulation.hybrid import ClosedLoop
+
+    ctrl = make_controller(reference, gains=THESIS_GAINS, theta=10.0)
+    T = reference.period
+    held = ClosedLoop(robot, ctrl, NoSaturation(), clock_end=T)
+    free = ClosedLoop(robot, ctrl, NoSaturation())
+    q, qd = reference.initial_state()
+    x = np.concatenate((q, qd * 1.02))
+    for t in (1.05 * T, 1.3 * T):
+        np.testing.assert_array_equal(held.torques(t, x)[0], free.torques(T, x)[0])
+        assert not np.allclose(free.torques(t, x)[0], free.torques(T, x)[0])
+    np.testing.assert_array_equal(held.torques(0.5 * T, x)[0], free.torques(0.5 * T, x)[0])

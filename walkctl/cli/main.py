@@ -14,6 +14,7 @@ from typing import Any, Callable, Optional, Sequence
 
 import numpy as np
 import typer
+import yaml
 
 from ..exceptions import ConfigError, DesignError, ResultFileError, SingularityError, TuningError
 from . import exit_codes
@@ -91,6 +92,10 @@ def simulate(
         typer.echo(f"LMI re-check: worst vertex eigenvalue {desc['design']['worst_margin']:.3g} "
                    f"({desc['design']['vertices']} vertices), K = {desc['gain']}")
     typer.echo(f"{res.status}: {res.message} ({res.steps_completed} impacts, {res.nfev} RHS evaluations)")
+    expect = loaded.config.expect
+    if expect is not None:
+        full = loaded.config.simulation.steps
+        typer.echo(expect.verdict(res.status, res.steps_completed, steps or full, full)[1])
     clearance = run.analysis["swing_foot_clearance"]
     if clearance.size:
         typer.echo(f"lowest swing-foot height away from lift-off and touch-down: {np.nanmin(clearance):.4g} m"
@@ -213,8 +218,9 @@ def saturation_study_command(
     experiment: Path = typer.Argument(..., help="Base experiment (robot, gait, initial error)."),
     overrides: Optional[list[str]] = SetOption,
     controllers: Optional[list[str]] = typer.Option(None, "--controller", help="Only these designs (repeatable): "
-                                                    "lmi_box, lmi_prism, analytical, extended_analytical, "
-                                                    "approximate_analytical, tilde_analytical."),
+                                                    "lmi_box, lmi_prism6, lmi_hull, analytical, "
+                                                    "extended_analytical, approximate_analytical, tilde_analytical "
+                                                    "(or any controller block or plugin)."),
     references: Optional[list[str]] = typer.Option(None, "--reference-kind", help="pseudo_passive and/or multi_step."),
     steps: int = typer.Option(20, "--steps", min=1, help="Steps that must be walked."),
     tolerance: float = typer.Option(0.25, "--tolerance", min=1e-3, help="Bisection tolerance on tau_max [N m]."),
@@ -239,10 +245,11 @@ def saturation_study_command(
     loaded = _load(experiment, overrides)
     known = dict(DEFAULT_CONTROLLERS)
     cases = []
-    for c in controllers or list(known):  # a default design's label, or any controller block or plugin
+    for c in controllers or list(known):  # a default design's label, a controller block, or a mapping
         if c not in known:
             load_experiment(loaded.config.model_dump(mode="json"), [f"controller={c}"], source=loaded.source)
-        cases.append((c, known.get(c, {"use": c})))
+        parsed = yaml.safe_load(c) if c not in known else None
+        cases.append((c, known[c] if c in known else parsed if isinstance(parsed, dict) else {"use": c}))
     refs = references or list(DEFAULT_REFERENCES)
     trajectories = [s.name for s in registry.list_plugins("trajectory") if not s.deprecated]
     bad = [r for r in refs if r not in trajectories]
@@ -254,8 +261,9 @@ def saturation_study_command(
     for ref in refs:
         order = ", ".join(f"{c} {v:.1f}" for c, v in ranking(rows, ref))
         lines.append(f"ranking on {ref} (lowest limit first): {order}")
-    lines.append("thesis: LMI box ~25 N m; LMI prism, analytical and approximate analytical ~10 N m; extended and "
-                 "tilde analytical ~15 N m")
+    lines.append("thesis (section 5.2-5.6, its own robot and gains): LMI box ~25 N m; LMI prism (6 vertices), "
+                 "analytical and approximate analytical ~10 N m; extended and tilde analytical ~15 N m; the convex "
+                 "hull (lmi_hull) is not in the thesis")
     for line in lines:
         typer.echo(line)
     path = output or Path(f"results/{loaded.config.name}_saturation_study.h5")

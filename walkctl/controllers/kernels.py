@@ -18,6 +18,7 @@ import numpy as np
 from numba import cfunc, njit
 
 from ..linearization.kernels import xi_alpha_beta
+from ..numerics import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source)
 from ..numerics.kernel_types import CTRL
 from ..numerics.kernels import SPLINE_HEADER, spline_data, spline_scalar
 from ..trajectories.kernels import reference_terms

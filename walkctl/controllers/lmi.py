@@ -37,8 +37,11 @@ class LMIConfig(Strict):
     """LMI design of section 5.2: quadratic stability over a polytope containing mu(t)."""
 
     kind: Literal["lmi"] = "lmi"
-    polytope: Literal["box", "prism"] = Field("prism", description="box: 8 vertices from the bounds of mu "
-                                              "(Fig. 5.1a); prism: convex hull of the samples of mu (Fig. 5.1b)")
+    polytope: Literal["box", "prism6", "hull", "prism"] = Field(
+        "prism", description="box: 8 vertices from the bounds of mu (Fig. 5.1a); prism6: the 6-vertex triangular "
+                             "prism of Fig. 5.1b (the smallest with a right-angled triangle at a box corner in two "
+                             "coordinates of mu, extruded along the third); hull: the convex hull of the samples "
+                             "of mu (100-130 vertices); prism: hull (walkctl 0.1.0's name)")
     decay_rate: float = quantity(1.0, "1/s", "project choice (section 5.2 has none)",
                                  "guaranteed decay rate lambda of the Lyapunov function", ge=0, le=100)
     gain_bound: float | None = Field(None, gt=0, description="bound on ||K||; null minimises ||K||")
@@ -54,16 +57,65 @@ def polytope_vertices(reference: Any, kind: str, samples: int = 201) -> Array:
 
 
 def polytope_from_samples(mu: Array, kind: str) -> Array:
-    """Vertices (m, 3) of the ``box`` or ``prism`` polytope containing the samples ``mu`` (N, 3)."""
+    """Vertices (m, 3) of the ``box``, ``prism6`` or ``hull`` (alias ``prism``) polytope containing the samples
+    ``mu`` (N, 3)."""
     if kind == "box":
         lo, hi = mu.min(axis=0), mu.max(axis=0)
         return np.array(list(itertools.product(*zip(lo, hi))))
-    if kind == "prism":
+    if kind == "prism6":
+        return triangular_prism(mu)
+    if kind in ("hull", "prism"):
         from scipy.spatial import ConvexHull
 
         hull = ConvexHull(mu)
         return mu[hull.vertices]
-    raise ValueError(f"unknown polytope {kind!r}; accepted: box, prism")
+    raise ValueError(f"unknown polytope {kind!r}; accepted: box, prism6, hull (prism)")
+
+
+def triangular_prism(mu: Array, angles: int = 2001) -> Array:
+    r"""The 6 vertices of the smallest triangular prism of a family that contains the samples ``mu`` (N, 3).
+
+    For each extrusion axis j (the prism spans mu_j's range) and each corner c of the bounding box of the other
+    two coordinates, the triangle has its right angle at c, its legs along the box's edges from c and its
+    third side a supporting line of the samples with normal :math:`n = (\pm\cos\phi, \pm\sin\phi)` pointing
+    away from c; its area is :math:`(h(\phi) - n\cdot c)^2 / (2 \cos\phi \sin\phi)`, h the support function,
+    minimised over a grid of phi. The smallest prism over the 3 axes and 4 corners is returned: two of its
+    vertices are box vertices (c at both ends), four lie on the box's edges or their extensions, as in
+    Fig. 5.1b.
+    """
+    best: tuple[float, Array] | None = None
+    phi = np.linspace(1e-3, np.pi / 2 - 1e-3, angles)
+    for j in range(3):
+        a, b = [i for i in range(3) if i != j]
+        p = mu[:, [a, b]]
+        lo, hi = p.min(axis=0), p.max(axis=0)
+        length = float(mu[:, j].max() - mu[:, j].min())
+        for sx in (1.0, -1.0):
+            for sy in (1.0, -1.0):
+                c = np.array([lo[0] if sx > 0 else hi[0], lo[1] if sy > 0 else hi[1]])
+                n = np.stack((sx * np.cos(phi), sy * np.sin(phi)), axis=1)  # (angles, 2), away from c
+                reach = (p @ n.T).max(axis=0) - n @ c  # h(phi) - n.c >= 0
+                area = reach ** 2 / (2 * np.cos(phi) * np.sin(phi))
+                k = int(np.argmin(area))
+                volume = float(area[k]) * length
+                if best is None or volume < best[0]:
+                    tri = np.array([c, c + np.array([sx * reach[k] / np.cos(phi[k]), 0.0]),
+                                    c + np.array([0.0, sy * reach[k] / np.sin(phi[k])])])
+                    verts = np.empty((6, 3))
+                    for e, val in enumerate((mu[:, j].min(), mu[:, j].max())):
+                        verts[3 * e:3 * e + 3, a] = tri[:, 0]
+                        verts[3 * e:3 * e + 3, b] = tri[:, 1]
+                        verts[3 * e:3 * e + 3, j] = val
+                    best = (volume, verts)
+    assert best is not None
+    return best[1]
+
+
+def polytope_volume(vertices: Array) -> float:
+    """Volume of the convex hull of ``vertices`` (m, 3)."""
+    from scipy.spatial import ConvexHull
+
+    return float(ConvexHull(vertices).volume)
 
 
 @dataclass(frozen=True)
@@ -176,6 +228,7 @@ class LMIController:
             self.design = None
             self.gain = np.asarray(gain, dtype=float)
         self.polytope = polytope
+        self.vertices = vertices
         self._k = tuple(float(k) for k in self.gain)
 
     def torque(self, t: float, q: Array, qd: Array) -> Array:
@@ -195,4 +248,5 @@ class LMIController:
 
     def describe(self) -> dict[str, Any]:
         return {"kind": "lmi", "polytope": self.polytope, "gain": self.gain.tolist(),
+                "polytope_vertices": len(self.vertices), "polytope_volume": polytope_volume(self.vertices),
                 "design": self.design.as_dict() if self.design else "given", **self.mu.as_dict()}

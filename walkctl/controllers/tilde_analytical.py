@@ -42,6 +42,9 @@ class TildeAnalyticalConfig(Strict):
     min_rate: float = quantity(8.0, "1/s", "project choice", "slowest allowed closed-loop rate", gt=0, le=1e4)
     poles: tuple[float, float, float, float] | None = Field(None, description="explicit closed-loop poles [1/s]")
     gains: tuple[float, float, float, float] | None = Field(None, description="explicit K, overrides the poles")
+    theta: float = quantity(1.0, "1", "section 5.6 (the thesis uses Theta = 10 with K = (-16, -32, -24, -8))",
+                            "amplifying parameter: the law applies (Theta^4 K1, Theta^3 K2, Theta^2 K3, Theta K4), "
+                            "which multiplies every pole of the chain (5.57) by Theta", gt=0, le=1000)
 
 
 def chain_gains(poles: Array) -> Array:
@@ -93,15 +96,23 @@ class TildeAnalyticalController:
         p = max(min_rate, rate_factor * M1).
     gains : sequence of 4 floats, optional
         Use this K instead of placing poles.
+    theta : float
+        Amplifying parameter Theta (section 5.6): the law applies
+        :math:`(\Theta^4 K_1, \Theta^3 K_2, \Theta^2 K_3, \Theta K_4)`.  The thesis names Theta without
+        its formula; this one maps the characteristic polynomial of (5.57) with :math:`\tilde\mu_1 = 0`,
+        :math:`s^4 - K_4 s^3 - K_3 s^2 - K_2 s - K_1`, to that of :math:`s/\Theta`, i.e. every pole times
+        Theta (``docs/thesis-corrections.md``): the thesis's K = (-16, -32, -24, -8) is :math:`(s + 2)^4`,
+        at Theta = 10 poles at -20.
     """
 
     @classmethod
     def from_config(cls, config: TildeAnalyticalConfig, *, robot: Any, reference: Any, **_: Any) -> "TildeAnalyticalController":
         """The registry's entry point: the design on the generalized Acrobot ``robot`` for ``reference``."""
-        return cls(robot, reference, config.rate_factor, config.min_rate, config.poles, config.gains)
+        return cls(robot, reference, config.rate_factor, config.min_rate, config.poles, config.gains, config.theta)
 
     def __init__(self, robot: Any, reference: Any, rate_factor: float, min_rate: float,
-                 poles: tuple[float, float, float, float] | None, gains: tuple[float, float, float, float] | None):
+                 poles: tuple[float, float, float, float] | None, gains: tuple[float, float, float, float] | None,
+                 theta: float = 1.0):
         self.robot = robot
         self.reference = reference
         self.lin = AcrobotLinearization(robot)
@@ -115,8 +126,10 @@ class TildeAnalyticalController:
         rate = max(min_rate, rate_factor * self.bounds.M1)
         self.poles = np.asarray(poles if poles is not None else [-rate] * 4, dtype=float)
         self.gains = np.asarray(gains, dtype=float) if gains is not None else chain_gains(self.poles)
+        self.theta = float(theta)
         self._table = UniformCubic(t, table[:, :2])
-        self._k = tuple(float(k) for k in self.gains)
+        # s = Theta sigma in s^4 - K4 s^3 - K3 s^2 - K2 s - K1: the chain's poles times Theta
+        self._k = tuple(float(k) * self.theta ** (4 - i) for i, k in enumerate(self.gains))
         self.mu = mu_summary(reference)
 
     def torque(self, t: float, q: Array, qd: Array) -> Array:
@@ -138,5 +151,6 @@ class TildeAnalyticalController:
                                 reference=self.reference, model=self.robot)
 
     def describe(self) -> dict[str, Any]:
-        return {"kind": "tilde_analytical", "gains": self.gains.tolist(), "poles": self.poles.tolist(),
+        return {"kind": "tilde_analytical", "gains": self.gains.tolist(), "theta": self.theta,
+                "applied_gains": list(self._k), "poles": self.poles.tolist(),
                 "theorem_5_6_1": self.bounds.as_dict(), **self.mu.as_dict()}

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, TypeVar
@@ -20,7 +21,7 @@ from typing import Any, Callable, TypeVar
 import numpy as np
 
 from .. import registry
-from ..exceptions import ConfigError, ResultFileError
+from ..exceptions import ConfigError, DesignError, ResultFileError
 from ..io.experiment import LoadedExperiment
 from ..io.schema import SECTIONS, overlay
 from ..linearization.acrobot_xi import AcrobotLinearization
@@ -219,7 +220,25 @@ def build(loaded: LoadedExperiment, reference_file: str | Path | None = None, ca
     saturation = cache.get(loaded, "saturation", lambda: registry.make(
         "saturation", c.saturation.kind, biped=robot, **_params(c.saturation)))
     lin = AcrobotLinearization(model) if cspec.singular_guard else None
+    sim = c.simulation
+    if lin is not None and sim.reference_end == "hold" and sim.hold_after > 1.0:
+        _check_controller_times(loaded, reference, sim.hold_after)
     return Built(robot, reference, controller, observer, saturation, plant, lin)
+
+
+def _check_controller_times(loaded: LoadedExperiment, reference: ReferenceStep, hold_after: float) -> None:
+    """The controller runs on the reference's continuation up to ``hold_after`` T: mu_bar2 must not vanish there
+    (:func:`~walkctl.trajectories.derivatives.continuation_singularity`)."""
+    from ..trajectories.derivatives import continuation_singularity
+
+    t_bad = continuation_singularity(reference, hold_after * reference.period)
+    if t_bad is not None:
+        at = t_bad / reference.period
+        raise DesignError(
+            f"{loaded.source}: field 'simulation.hold_after': the controller would run on the reference's "
+            f"continuation up to {hold_after:g} T, but mu_bar2 = mu2 + mu1 mu3 - mu3' crosses zero there at "
+            f"t = {at:.4g} T, where the Chapter 5 designs are undefined. Accepted: a value between 1 and "
+            f"{math.floor(at * 1000) / 1000:g}, or simulation.reference_end: continue.")
 
 
 def specs_used(loaded: LoadedExperiment) -> list[dict[str, Any]]:

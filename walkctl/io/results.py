@@ -138,7 +138,9 @@ def _observer_arrays(built: Any, result: Any) -> dict[str, np.ndarray]:
         return {}
     obs = built.observer
     n = result.q.shape[1]
-    err = np.array([obs.estimation_error(q, qd, z) for q, qd, z in zip(result.q, result.qd, result.z)])
+    # the recorded q_hat is the measurement each sample used (sampled sensors hold theirs between samples)
+    err = np.array([obs.estimation_error(q, qd, z, qh) for q, qd, z, qh in zip(result.q, result.qd, result.z,
+                                                                                result.q_hat)])
     return {"observer_state": result.z, "q_hat": result.q_hat, "qd_hat": result.qd_hat,
             "estimation_error": err.reshape(len(result.t), -1), "qd_error": (result.qd_hat - result.qd).reshape(-1, n)}
 

@@ -108,6 +108,19 @@ class SimulationConfig(Strict):
                                   "start at the reference state at t = start_phase * T, with the controller clock "
                                   "there (ignored with initial_state)", ge=0, le=1)
     pushes: tuple[Push, ...] = Field((), description="impulsive pushes at the hip (disturbance studies)")
+    reference_end: Literal["hold", "continue"] = Field(
+        "hold", description="what the controller tracks when a step lasts longer than the reference's T: hold "
+                            "(the reference's continuation up to hold_after * T, then its clock stops there, so it "
+                            "tracks that state with the mu and feed-forward of that time, as a saturated phase "
+                            "variable does), or continue (walkctl 0.1.0: the continuation however long the step, "
+                            "on which mu_bar2 crosses zero near 1.13-1.15 T and the designs' conditions no longer "
+                            "hold); see docs/observers.md")
+    hold_after: float = quantity(1.05, "1", "project choice (docs/observers.md)",
+                                 "with reference_end: hold, the controller's clock stops at this multiple of T: past "
+                                 "T, so that a walk whose impacts come just after T (the multi-step walk's come at "
+                                 "1.004 T) keeps a smooth Poincare map, and before the continuation's first "
+                                 "singularity (1.13 T on the shipped references; checked when the experiment is "
+                                 "built)", ge=1, le=20)
     max_step_time: float = quantity(2.0, "1", "project choice",
                                     "a step without impact for longer than this many step times T is a fall",
                                     gt=1, le=20)
@@ -152,6 +165,36 @@ class PoincareConfig(Strict):
                                 "error transformation: extended_analytical)")
 
 
+class Expect(Strict):
+    """What an experiment is expected to do at its full length (``simulation.steps``): the one statement of it,
+    read by the test suite (``tests/test_experiments.py``) and printed beside the outcome by ``walkctl simulate``."""
+
+    outcome: Literal["walks", "falls"] = Field(description="walks: every step of simulation.steps; falls: it ends "
+                                                           "early")
+    steps_walked: int | None = Field(None, ge=0, description="falls: the impacts before it ends (0: in the first "
+                                                             "step)")
+    status: Literal["no_impact", "fell", "singular", "integration_failed", "contact_lost", "joint_limit",
+                    "impact_infeasible"] | None = Field(None, description="falls: how it ends")
+    why: str = Field(description="one or two sentences: why, with the numbers that show it")
+
+    def verdict(self, status: str, steps_completed: int, steps: int, full: int) -> tuple[bool, str]:
+        """(the walk of ``steps`` steps did what is expected of the first ``steps`` of ``full``, a sentence
+        saying what was expected and what happened)."""
+        walks = self.outcome == "walks" or (self.steps_walked is not None and steps <= self.steps_walked)
+        if walks:
+            ok = status == "completed" and steps_completed >= steps
+            want = f"walks {steps} steps"
+        else:
+            ok = status != "completed" and (self.steps_walked is None or steps_completed == self.steps_walked) and (
+                self.status is None or status == self.status)
+            want = "falls" + (f" after {self.steps_walked} steps" if self.steps_walked is not None else "") + (
+                f" ({self.status})" if self.status else "")
+        got = f"walked {steps_completed} steps" if status == "completed" else (
+            f"fell after {steps_completed} steps ({status})")
+        part = "" if steps == full else f" (of the {full} steps the expectation is for)"
+        return ok, f"expected: {want}{part}; {got}: {'as expected' if ok else 'NOT as expected'}"
+
+
 class OutputConfig(Strict):
     path: str = Field("results/{name}.h5", description="result file; {name} is the experiment file's stem")
     figures: bool = Field(True, description="draw the report figures after the run")
@@ -193,6 +236,8 @@ class ExperimentConfig(Protocol):
     def poincare(self) -> PoincareConfig: ...
     @property
     def output(self) -> OutputConfig: ...
+    @property
+    def expect(self) -> Expect | None: ...
 
     def model_dump(self, *, mode: str = ..., exclude: set[str] | None = ...) -> dict[str, Any]: ...
 
@@ -223,6 +268,8 @@ def _experiment_model(registry_signature: tuple[str, ...]) -> type[BaseModel]:
                                           "controller and reference keep the robot's"))
     fields["poincare"] = (PoincareConfig, Field(default_factory=PoincareConfig))
     fields["output"] = (OutputConfig, Field(default_factory=OutputConfig))
+    fields["expect"] = (Expect | None, Field(None, description="what the experiment is expected to do at its full "
+                                                               "length, and why"))
     return create_model("Experiment", __config__=ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False),
                         **fields)
 

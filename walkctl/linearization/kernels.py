@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from ..numerics import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source)
 from ..numerics.kernels import gamma_eval
 
 HEADER = 5

@@ -45,6 +45,8 @@ from numba import types
 from numba.core import cgutils
 from numba.extending import intrinsic
 
+from . import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source: before any cache=True)
+
 A = types.float64[::1]
 F8 = types.float64
 I8 = types.int64

@@ -11,6 +11,8 @@ import math
 import numpy as np
 from numba import njit
 
+from . import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source: before any cache=True)
+
 #: header of a spline table: t0, t1, inv_h, h, last interval, columns
 SPLINE_HEADER = 6
 

@@ -55,6 +55,12 @@ class HighGainObserverConfig(Strict):
                           "1.7160))")
     initial_error: float = quantity(0.2, "1", "section 6.1.2 (about 20 %)", "relative error of the initial "
                                     "estimates of eta2..eta4", ge=-2, le=2)
+    estimate_margin: float | None = quantity(
+        5.0, "1", "Khalil, Nonlinear Systems (2002), section 14.5: saturate the estimates outside a compact set",
+        "the estimates of eta2..eta4 that enter beta, alpha, the impact map and the controller are clipped to their "
+        "range along the reference on [0, T], widened on each side by this multiple of the larger of its span and "
+        "its largest magnitude (the observer's own state is not clipped); null: no clipping (walkctl 0.1.0)",
+        ge=0, le=100)
     sensors: dict[str, SensorConfig] = Field(
         default_factory=dict, description="sensor models by measured signal (ideal by default): q_<hip>, "
         "qd_<pivot> and, on a robot with constrained joints, their angles and every other rate (the 0.1.0 names "
@@ -106,6 +112,8 @@ class HighGainObserver:
             name.split("_", 1)[1])) for name in measured_signals(robot, model)}
         sensors = build_sensors(robot, config.sensors, defaults, "observer")
         obs = cls(robot, model, config.theta, gains, config.initial_error, sensors, mean_inv_d11)
+        if config.estimate_margin is not None and reference is not None:
+            obs.bounds = estimate_bounds(obs, reference, config.estimate_margin)
         obs.normalized_poles = tuple(float(p) for p in config.normalized_poles)
         obs.designed = designed
         return obs
@@ -129,6 +137,15 @@ class HighGainObserver:
         self._rate = [self.sensors[n] for n in names if n.startswith("qd_")]  # pivot, then hip, constrained
         rates = [s.sample_rate for s in self.sensors.values() if s.sample_rate]
         self.sample_period = 1.0 / max(rates) if rates else None
+        #: (3, 2) lower and upper bounds of the estimates of eta2..eta4 that the model terms see; None: unclipped
+        self.bounds: Array | None = None
+
+    def clipped(self, z: Array) -> tuple[float, float, float]:
+        """(eta2_hat, eta3_hat, eta4_hat) within :attr:`bounds` (as they are when there are none)."""
+        e = [float(z[1]), float(z[2]), float(z[3])]
+        if self.bounds is not None:
+            e = [min(max(v, float(lo)), float(hi)) for v, (lo, hi) in zip(e, self.bounds)]
+        return e[0], e[1], e[2]
 
     @property
     def error_matrix(self) -> Array:
@@ -152,11 +169,12 @@ class HighGainObserver:
         angles = [s.read(q, qd) for s in self._angle]
         rates = [s.read(q, qd) for s in self._rate]
         q2, qd1 = angles[0], rates[0]
-        q1 = self._q1_from_s(float(z[2]), q2)
+        eta2, eta3, eta4 = self.clipped(z)
+        q1 = self._q1_from_s(eta3, q2)
         if self.constrained:
             return np.array([q1, *angles]), np.array(rates)
         # qd2 from both estimated rates: Phi_2 is regular off the singular set, d12 alone is not
-        qd = np.linalg.solve(self.lin.phi2((q1, q2)), np.array([float(z[1]), float(z[3])]))
+        qd = np.linalg.solve(self.lin.phi2((q1, q2)), np.array([eta2, eta4]))
         return np.array([q1, q2]), np.array([qd1, qd[1]])
 
     # ---------------------------------------------------------- interface
@@ -192,8 +210,8 @@ class HighGainObserver:
         qp, qdp = self.robot.impact_map(qh, qdh)
         return self.exact_state(qp, qdp)
 
-    def estimation_error(self, q: Array, qd: Array, z: Array) -> Array:
-        """e = eta_hat - eta, shape (4,)."""
+    def estimation_error(self, q: Array, qd: Array, z: Array, q_hat: Array | None = None) -> Array:
+        """e = eta_hat - eta, shape (4,) (the state z is eta_hat itself: ``q_hat`` is not needed)."""
         return np.asarray(z, dtype=float) - self.exact_state(q, qd)
 
     def kernel(self, horizon: float) -> Any:
@@ -206,7 +224,7 @@ class HighGainObserver:
         topo = self.robot.topology
         relabel = np.concatenate((topo.relabel_matrix.ravel(), topo.relabel_offset))
         data = k.observer_data(1, self.robot.n_dof, list(self.L), self.constrained, sensors, relabel,
-                               _noise_samples(sensors, horizon))
+                               _noise_samples(sensors, horizon), self.bounds)
         return ObserverKernel(k.high_gain_estimate, k.high_gain_derivative, k.high_gain_impact, k.latch, data,
                               np.zeros(len(sensors)), self.n_states)
 
@@ -214,7 +232,19 @@ class HighGainObserver:
         return {"kind": "high_gain", "theta": self.theta, "normalized_poles": list(self.normalized_poles),
                 "gains_normalized": self.gains_normalized.tolist(), "designed": self.designed,
                 "L": self.L.tolist(), "mean_inv_d11": self.mean_inv_d11, "initial_error": self.initial_error,
+                "estimate_bounds": None if self.bounds is None else self.bounds.tolist(),
                 "sensors": {k: s.describe() for k, s in self.sensors.items()}}
+
+
+def estimate_bounds(observer: HighGainObserver, reference: Any, margin: float, samples: int = 201) -> Array:
+    """(3, 2): the range of eta2..eta4 along the reference on [0, T], widened on each side by ``margin`` times
+    the larger of its span and its largest magnitude."""
+    eta = np.array([observer.exact_state(x[:2], x[2:]) for x in
+                    np.atleast_2d(reference.state(np.linspace(0.0, reference.period, samples)))])[:, 1:]
+    lo, hi = eta.min(axis=0), eta.max(axis=0)
+    # the span alone is no scale: the pseudo-passive reference's xi4 is constant (w_ref = 0)
+    scale = np.maximum(hi - lo, np.abs(eta).max(axis=0))
+    return np.column_stack((lo - margin * scale, hi + margin * scale))
 
 
 def measured_signals(robot: Any, model: Any) -> list[str]:

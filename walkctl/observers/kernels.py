@@ -17,12 +17,13 @@ import numpy as np
 from numba import cfunc, njit
 
 from ..linearization.kernels import xi_alpha_beta
+from ..numerics import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source)
 from ..numerics.kernel_types import OBS_DERIVATIVE, OBS_ESTIMATE, OBS_IMPACT, OBS_LATCH, call_ga, call_impact
 from ..numerics.kernels import gamma_eval
 
 SENSOR_ROW = 9
 # header of O: [kind, n, n_sensors, sensors offset, relabel offset, gains (4), mean 1/d11, constrained]
-H_KIND, H_N, H_NS, H_SENS, H_RELABEL, H_GAIN, H_CONSTRAINED = 0, 1, 2, 3, 4, 5, 10
+H_KIND, H_N, H_NS, H_SENS, H_RELABEL, H_GAIN, H_BOUNDS, H_CONSTRAINED = 0, 1, 2, 3, 4, 5, 9, 10
 HEADER = 11
 #: layout of an observer kernel's scratch: the ga output in work[:W_EST], then the estimate (2n), the mapped
 #: state (2n), a copy of the estimate (2n) and the impact solution (n + 4)
@@ -189,7 +190,13 @@ def _high_gain_estimate(ga, x, S, O, P, C, out, work):
         qd1 = read(O, S, rates0, x, n)
     else:
         qd1 = read(O, S, 1, x, n)
-    q1 = _q1_from_s(ga, P, C, x[nz + 2], q2, work)
+    eta2, eta3, eta4 = x[nz + 1], x[nz + 2], x[nz + 3]
+    off = int(O[H_BOUNDS])
+    if off > 0:  # the estimates the model terms see, clipped (HighGainObserver.clipped)
+        eta2 = min(max(eta2, O[off]), O[off + 1])
+        eta3 = min(max(eta3, O[off + 2]), O[off + 3])
+        eta4 = min(max(eta4, O[off + 4]), O[off + 5])
+    q1 = _q1_from_s(ga, P, C, eta3, q2, work)
     if constrained:
         out[0] = q1
         for i in range(n - 1):
@@ -199,7 +206,7 @@ def _high_gain_estimate(ga, x, S, O, P, C, out, work):
         return
     g = work[0:W_EST]
     call_ga(ga, P, C, q1, q2, 0.0, 0.0, g)
-    _, b = _solve2(g[0], g[1], g[7], g[8], x[nz + 1], x[nz + 3])
+    _, b = _solve2(g[0], g[1], g[7], g[8], eta2, eta4)
     out[0], out[1], out[n], out[n + 1] = q1, q2, qd1, b
 
 
@@ -285,8 +292,9 @@ def sensor_rows(sensors: list, noise_samples: int) -> tuple[list[float], list[np
 
 
 def observer_data(kind: int, n: int, gains: list[float], constrained: bool, sensors: list, relabel: np.ndarray,
-                  noise_samples: int) -> np.ndarray:
-    """The array O of an observer; the noise-table offsets are filled in here."""
+                  noise_samples: int, bounds: np.ndarray | None = None) -> np.ndarray:
+    """The array O of an observer; the noise-table offsets are filled in here.  ``bounds`` (3, 2), the
+    high-gain observer's clipping of eta2..eta4, go last, at the offset O[H_BOUNDS] (0: none)."""
     rows, tables = sensor_rows(sensors, noise_samples)
     head = [float(kind), float(n), float(len(sensors)), float(HEADER), 0.0] + list(gains) + [0.0] * (4 - len(gains))
     head += [0.0, 1.0 if constrained else 0.0]
@@ -299,5 +307,7 @@ def observer_data(kind: int, n: int, gains: list[float], constrained: bool, sens
         r = SENSOR_ROW * i
         rows[r + 7] = float(noise_off)
         noise_off += len(t)
-    return np.concatenate((np.array(head), np.array(rows), relabel, *tables)) if tables else np.concatenate(
-        (np.array(head), np.array(rows), relabel))
+    if bounds is not None:
+        head[H_BOUNDS] = float(noise_off)
+    tail = [np.asarray(bounds, dtype=float).ravel()] if bounds is not None else []
+    return np.concatenate((np.array(head), np.array(rows), relabel, *tables, *tail))

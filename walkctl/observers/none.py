@@ -44,6 +44,9 @@ class NoObserver:
     def latch(self, t_global: float, q: Array, qd: Array) -> None:
         pass
 
+    def estimation_error(self, q: Array, qd: Array, z: Array, q_hat: Array | None = None) -> Array:
+        return np.zeros(0)
+
     def kernel(self, horizon: float = 0.0) -> Any:
         from ..numerics.kernel_types import ObserverKernel
         from . import kernels as k

@@ -123,10 +123,14 @@ class ReducedObserver:
         qm, qdh = self.estimate(0.0, q, qd, z)
         return self.exact_state(*self.robot.impact_map(qm, qdh))
 
-    def estimation_error(self, q: Array, qd: Array, z: Array) -> Array:
-        """(e2, e4) of (6.11), (6.16): estimated minus true (xi2, xi4)."""
+    def estimation_error(self, q: Array, qd: Array, z: Array, q_hat: Array | None = None) -> Array:
+        """(e2, e4) of (6.11), (6.16): estimated minus true (xi2, xi4).
+
+        ``q_hat`` is the measured q the estimate used (recorded with the sample); without it the sensors'
+        present output, which for sampled sensors is the last held value, not the one of that sample.
+        """
         _, x2, _, x4 = self.lin.xi(q, qd)
-        _, h2, _, h4 = self._xi_hat(self.measured_q(q, qd), z)
+        _, h2, _, h4 = self._xi_hat(self.measured_q(q, qd) if q_hat is None else np.asarray(q_hat, dtype=float), z)
         return np.array([h2 - x2, h4 - x4])
 
     def kernel(self, horizon: float) -> Any:

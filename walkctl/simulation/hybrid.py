@@ -9,6 +9,7 @@ crossing.  A fall ends the walk and keeps every sample up to that point.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -56,6 +57,8 @@ class SimulationOptions:
     engine: str = "auto"
     #: right-hand-side evaluations allowed in one step before the walk ends as too stiff
     max_evaluations: int = 1_000_000
+    #: the controller's clock stops here [s] (the reference's T with ``simulation.reference_end: hold``)
+    controller_clock_end: float = math.inf
 
 
 @dataclass(frozen=True)
@@ -83,7 +86,8 @@ class ClosedLoop:
     (empty without an observer).  The controller sees the observer's estimate.
     """
 
-    def __init__(self, robot: Robot, controller: Any, saturation: Any, observer: Any = None):
+    def __init__(self, robot: Robot, controller: Any, saturation: Any, observer: Any = None,
+                 clock_end: float = math.inf):
         from ..observers.none import NoObserver
 
         self.robot = robot
@@ -92,6 +96,7 @@ class ClosedLoop:
         self.observer = observer if observer is not None else NoObserver()
         self.n = robot.n_dof
         self._plain = self.observer.n_states == 0
+        self.clock_end = clock_end  # the controller's clock stops there (SimulationOptions.controller_clock_end)
         self.evaluations = 0
         self.budget = 0  # no limit
 
@@ -101,11 +106,12 @@ class ClosedLoop:
 
     def torques(self, t: float, x: Array) -> tuple[Array, Array]:
         n = self.n
+        tc = min(t, self.clock_end)
         if self._plain:
-            requested = self.controller.torque(t, x[:n], x[n:])
+            requested = self.controller.torque(tc, x[:n], x[n:])
         else:
             qh, qdh = self.observer.estimate(t, x[:n], x[n:2 * n], x[2 * n:])
-            requested = self.controller.torque(t, qh, qdh)
+            requested = self.controller.torque(tc, qh, qdh)
         return requested, self.saturation.apply(requested)
 
     def __call__(self, t: float, x: Array) -> Array:
@@ -276,7 +282,7 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
         ``status`` is ``completed`` or tells why the walk ended early; the
         state at the end is ``result.x_final``.
     """
-    loop = ClosedLoop(robot, controller, saturation, observer)
+    loop = ClosedLoop(robot, controller, saturation, observer, options.controller_clock_end)
     n = robot.n_dof
     obs = loop.observer
     if z0 is None:

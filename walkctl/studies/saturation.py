@@ -20,7 +20,8 @@ import numpy as np
 #: the Chapter 5 designs compared by default: (label, controller section)
 DEFAULT_CONTROLLERS: tuple[tuple[str, dict[str, Any]], ...] = (
     ("lmi_box", {"kind": "lmi", "polytope": "box"}),
-    ("lmi_prism", {"kind": "lmi", "polytope": "prism"}),
+    ("lmi_prism6", {"kind": "lmi", "polytope": "prism6"}),
+    ("lmi_hull", {"kind": "lmi", "polytope": "hull"}),
     ("analytical", {"use": "analytical"}),
     ("extended_analytical", {"kind": "extended_analytical"}),
     ("approximate_analytical", {"kind": "approximate_analytical"}),
@@ -28,7 +29,8 @@ DEFAULT_CONTROLLERS: tuple[tuple[str, dict[str, Any]], ...] = (
 )
 DEFAULT_REFERENCES: tuple[str, ...] = ("pseudo_passive", "multi_step")
 #: torque limits ranked by the thesis (section 5.2-5.6) [N m]
-THESIS_LIMITS = {"lmi_box": 25.0, "lmi_prism": 10.0, "analytical": 10.0, "extended_analytical": 15.0,
+#: (the thesis's prism is the 6-vertex one; the convex hull, 0.1.0's "prism", is not in the thesis)
+THESIS_LIMITS = {"lmi_box": 25.0, "lmi_prism6": 10.0, "analytical": 10.0, "extended_analytical": 15.0,
                  "approximate_analytical": 10.0, "tilde_analytical": 15.0}
 
 

@@ -48,3 +48,20 @@ def mu_derivatives(reference: Any, t: float | np.ndarray, order: int = 4) -> np.
     jets = mu_jets(reference, ts, order)
     out = np.stack([np.broadcast_to(j.derivatives(), (order + 1, ts.size)) for j in jets])  # (3, K, N)
     return np.moveaxis(out, -1, 0).reshape(np.shape(t) + (3, order + 1))
+
+
+def continuation_singularity(reference: Any, t_end: float, samples: int = 201) -> float | None:
+    r"""The first time in (T, ``t_end``] where :math:`\bar\mu_2 = \mu_2 + \mu_1\mu_3 - \dot\mu_3` changes
+    sign along the reference's continuation, or None.
+
+    :math:`\bar\mu_2` is the divisor of the extended (5.24) and tilde (5.57) designs, and where it vanishes
+    :math:`\mu_1` grows without bound (65-91 on the Acrobot's references by 1.15 T against 1.24 on [0, T]), so
+    no design tracks the continuation past it.  Each design checks its own conditions on [0, T].
+    ``t_end`` beyond the reference's table is limited to it.
+    """
+    T = reference.period
+    t = np.linspace(T, min(t_end, reference.t_max), samples)
+    d = mu_derivatives(reference, t, 1)
+    mubar2 = d[:, 1, 0] + d[:, 0, 0] * d[:, 2, 0] - d[:, 2, 1]
+    flips = np.flatnonzero(np.sign(mubar2[1:]) != np.sign(mubar2[:-1]))
+    return float(t[flips[0] + 1]) if flips.size else None

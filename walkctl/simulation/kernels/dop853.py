@@ -23,6 +23,8 @@ import numpy as np
 from numba import njit
 from scipy.integrate._ivp import dop853_coefficients as _c
 
+from ...numerics import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source)
+
 N_STAGES = _c.N_STAGES  # 12
 N_EXTENDED = _c.N_STAGES_EXTENDED  # 16
 POWER = _c.INTERPOLATOR_POWER  # 7

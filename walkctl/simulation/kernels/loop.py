@@ -17,6 +17,7 @@ import math
 
 from numba import njit
 
+from ...numerics import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source)
 from ...numerics.kernel_types import (
     call_accel,
     call_ctrl,
@@ -40,8 +41,8 @@ F_ACCEL, F_GUARD, F_IMPACT, F_PUSH, F_DYN, F_GA, F_CTRL, F_EST, F_DER, F_OIMP, F
 N_DATA = D_G
 # indices into options
 (O_RTOL, O_ATOL, O_MAX_DURATION, O_MIN_HIP, O_MIN_FORWARD, O_SAMPLE_TIME, O_SAMPLE_PERIOD, O_SING_MARGIN,
- O_SING_SCALE, O_SIN_SLOPE, O_COS_SLOPE, O_GUARD_SINGULAR, O_MAX_EVALUATIONS) = range(13)
-OPT = 13
+ O_SING_SCALE, O_SIN_SLOPE, O_COS_SLOPE, O_GUARD_SINGULAR, O_MAX_EVALUATIONS, O_CLOCK_END) = range(14)
+OPT = 14
 # indices into iv
 I_N, I_M, I_NZ, I_WRAP, I_CONSTRAINTS, I_NEEDS_GA, I_ACTUATED = range(7)
 
@@ -80,7 +81,8 @@ def requested_torque(t, qh, qdh, fns, dat, iv, tau):
     if iv[I_NEEDS_GA] != 0:
         call_ga(fns[F_GA], dat[D_MODEL], dat[D_CONS], qh[0], qh[1], qdh[0], qdh[1], g)
     u = dat[D_U]
-    call_ctrl(fns[F_CTRL], t, qh, qdh, g, dat[D_CONS], dat[D_REF], dat[D_K], u, dat[D_CW])
+    tc = min(t, dat[D_OPTIONS][O_CLOCK_END])  # the controller's clock stops at the reference's end (hold)
+    call_ctrl(fns[F_CTRL], tc, qh, qdh, g, dat[D_CONS], dat[D_REF], dat[D_K], u, dat[D_CW])
     if wrap == 0:
         for j in range(m):
             tau[j] = u[j]

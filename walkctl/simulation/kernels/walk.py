@@ -25,6 +25,7 @@ import math
 import numpy as np
 from numba import njit
 
+from ...numerics import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source)
 from . import dop853 as rk
 from .loop import (
     D_OPTIONS,

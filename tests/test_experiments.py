@@ -1,0 +1,44 @@
+"""Every shipped experiment does what its ``expect:`` field says, at its full length (``simulation.steps``).
+
+``expect`` is the one statement of what an experiment shows (walks N steps, or falls after k steps and
+how, and why); ``walkctl simulate`` prints it beside the outcome.  The compiled engine makes the full
+length affordable here (tests/test_compiled.py shows it walks as the scipy engine does).
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from walkctl.experiment import walk
+
+from .conftest import ROOT, built_experiment
+
+EXPERIMENTS = sorted((ROOT / "experiments").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", EXPERIMENTS, ids=lambda p: p.stem)
+def test_experiment_does_what_it_expects(path):
+    loaded, built = built_experiment(path.stem)  # engine auto: every shipped plugin has a kernel
+    expect = loaded.config.expect
+    assert expect is not None, f"{path.name} has no expect: field"
+    res = walk(loaded, built)
+    assert res.info["engine"] == "compiled"
+    steps = loaded.config.simulation.steps
+    ok, sentence = expect.verdict(res.status, res.steps_completed, steps, steps)
+    assert ok, f"{path.name}: {sentence}: {res.message}"
+
+
+@pytest.mark.parametrize("outcome,steps_walked,status,result,ok", [
+    ("walks", None, None, ("completed", 10), True),
+    ("walks", None, None, ("singular", 3), False),
+    ("falls", 3, "singular", ("singular", 3), True),
+    ("falls", 3, "singular", ("no_impact", 3), False),
+    ("falls", 3, None, ("completed", 10), False),
+])
+def test_the_verdict(outcome, steps_walked, status, result, ok):
+    from walkctl.io.schema import Expect
+
+    e = Expect(outcome=outcome, steps_walked=steps_walked, status=status, why="a test")
+    assert e.verdict(*result, 10, 10)[0] is ok
+    # the first 2 steps of a walk expected to fall after 3 must walk
+    assert e.verdict("completed", 2, 2, 10)[0] is (outcome == "walks" or steps_walked == 3)
