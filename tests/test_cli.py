@@ -226,3 +226,22 @@ def test_precompile_checks_the_files_first_then_compiles_the_engine(tmp_path):
     loaded = load_experiment(DEFAULT_EXPERIMENT, ["simulation.engine=compiled"])
     assert walk(loaded, build(loaded), steps=1).status == "completed"
     assert len(walk_kernel.signatures) == 1  # a walk calls the kernel with the signature precompiled
+
+
+def test_first_compiled_run_says_it_compiles(monkeypatch):
+    import typer
+
+    import walkctl.simulation.compiled as compiled
+    from walkctl.cli.main import _note_compilation
+    from walkctl.io.experiment import load_experiment
+
+    lines = []
+    monkeypatch.setattr(typer, "echo", lambda msg, err=False: lines.append((msg, err)))
+    monkeypatch.setattr(compiled, "engine_is_cached", lambda: False)
+    _note_compilation(load_experiment(DEFAULT_EXPERIMENT, ["simulation.engine=scipy"]))
+    assert not lines  # the scipy engine compiles nothing
+    _note_compilation(load_experiment(DEFAULT_EXPERIMENT))
+    assert len(lines) == 1 and lines[0][1] and "walkctl precompile" in lines[0][0]  # on stderr
+    monkeypatch.setattr(compiled, "engine_is_cached", lambda: True)
+    _note_compilation(load_experiment(DEFAULT_EXPERIMENT))
+    assert len(lines) == 1

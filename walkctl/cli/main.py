@@ -59,6 +59,17 @@ def _draw(path: Path, formats: Sequence[str] = ("png", "pdf")) -> None:
         typer.echo(f"wrote {p}")
 
 
+def _note_compilation(loaded: Any) -> None:
+    """Tell the user why the first compiled run of an environment is slow (on stderr)."""
+    if loaded.config.simulation.engine == "scipy":
+        return
+    from ..simulation.compiled import engine_is_cached
+
+    if not engine_is_cached():
+        typer.echo("walkctl: compiling the simulation engine for this environment (once, about 20-30 s; "
+                   "`walkctl precompile` does it ahead of time)", err=True)
+
+
 def _load(experiment: Path, overrides: Optional[list[str]]):
     from ..io.experiment import load_experiment
 
@@ -79,6 +90,7 @@ def simulate(
     from ..experiment import run_simulation
 
     loaded = _load(experiment, overrides)
+    _note_compilation(loaded)
     run = run_simulation(loaded, reference_file=reference, output=output, steps=steps)
     res = run.result
     ctrl = run.built.controller
@@ -151,6 +163,7 @@ def poincare(
         raise ConfigError(f"--section {section!r}: accepted values are 'time' and 'post_impact'.")
     extra = [] if analytic_test is None else [f"poincare.analytic_test={str(analytic_test).lower()}"]
     loaded = _load(experiment, (overrides or []) + extra)
+    _note_compilation(loaded)
     run = run_poincare(loaded, section=section, workers=workers, steps=steps, reference_file=reference,
                        output=output)
     r = run.result

@@ -25,7 +25,7 @@ from pathlib import Path
 
 from numba.core import caching, config
 
-from .cache import cache_dir
+from .cache import cache_dir, write_text_atomic
 
 PACKAGE = Path(__file__).resolve().parents[1]
 
@@ -80,12 +80,31 @@ def kernel_sources() -> tuple[Path, ...]:
 
 @functools.lru_cache(maxsize=1)
 def sources_fingerprint() -> str:
-    """sha256 over the contents of :func:`kernel_sources`."""
+    """sha256 over the contents of :func:`kernel_sources`.
+
+    Finding those sources parses the package (80 ms, a twentieth of a ``walkctl simulate``), so the result is
+    kept on disk under a key of every package file's path, size and modification time: any change of any
+    file finds it again.
+    """
+    stats = hashlib.sha256()
+    for path in sorted(PACKAGE.rglob("*.py")):
+        st = path.stat()
+        stats.update(f"{path.relative_to(PACKAGE)}:{st.st_size}:{st.st_mtime_ns};".encode())
+    memo = cache_dir("numba") / f"sources-{stats.hexdigest()[:24]}.txt"
+    try:
+        return memo.read_text(encoding="ascii").strip()
+    except OSError:
+        pass
     h = hashlib.sha256()
     for path in kernel_sources():
         h.update(str(path.relative_to(PACKAGE)).encode())
         h.update(path.read_bytes())
-    return h.hexdigest()
+    digest = h.hexdigest()
+    try:
+        write_text_atomic(memo, digest)
+    except OSError:  # a read-only cache: recompute next time
+        pass
+    return digest
 
 
 def _ours(py_file: str) -> bool:

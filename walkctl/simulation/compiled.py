@@ -194,3 +194,18 @@ def compile_engine() -> None:
     args = (np.zeros(11, np.int64), dat, np.zeros(8, np.int64), np.zeros(4), 0.0, 1, np.zeros((0, 4)), math.nan,
             math.nan, rec, evs, work, cnt[0])
     walk_kernel.compile(tuple(typeof(a) for a in args))
+
+
+def engine_is_cached() -> bool:
+    """Whether the walk kernel is in the disk cache (False: the first compiled walk compiles it, 20-30 s).
+
+    Reads numba's cache index path (numba internals; True when it cannot tell).
+    """
+    import os
+
+    try:
+        from .kernels.walk import walk_kernel
+
+        return bool(walk_kernel.signatures) or os.path.exists(walk_kernel._cache._cache_file._index_path)
+    except Exception:  # noqa: BLE001  (a numba without these internals: say nothing)
+        return True
