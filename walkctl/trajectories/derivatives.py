@@ -61,7 +61,7 @@ def continuation_singularity(reference: Any, t_end: float, samples: int = 201) -
     """
     T = reference.period
     t = np.linspace(T, min(t_end, reference.t_max), samples)
-    d = mu_derivatives(reference, t, 1)
+    d = reference.mu_derivatives(t, 1)  # memoised per grid: a sweep's builds share the reference
     mubar2 = d[:, 1, 0] + d[:, 0, 0] * d[:, 2, 0] - d[:, 2, 1]
     flips = np.flatnonzero(np.sign(mubar2[1:]) != np.sign(mubar2[:-1]))
     return float(t[flips[0] + 1]) if flips.size else None
