@@ -37,13 +37,14 @@ def _modules() -> tuple[str, float]:
 def _robots(paths: Sequence[str]) -> list[str]:
     """One experiment file per distinct robot model (robot and plant) of the experiments."""
     from ..io.experiment import load_experiment
+    from ..numerics.cache import fingerprint
 
     seen: dict[str, str] = {}
     for path in paths:
         loaded = load_experiment(path)
         cfg = loaded.config
         for block in (cfg.robot.model_dump(mode="json"), {**cfg.robot.model_dump(mode="json"), **dict(cfg.plant)}):
-            seen.setdefault(repr(sorted(block.items(), key=lambda kv: kv[0])), path)
+            seen.setdefault(fingerprint(block), path)
     return list(dict.fromkeys(seen.values()))
 
 

@@ -30,7 +30,7 @@ from .cache import cache_dir, write_text_atomic
 PACKAGE = Path(__file__).resolve().parents[1]
 
 
-def _walkctl_imports(path: Path) -> set[Path]:
+def walkctl_imports(path: Path) -> set[Path]:
     """The walkctl modules (files) that ``path`` imports, at any depth of its code."""
     rel = path.relative_to(PACKAGE.parent).with_suffix("").parts
     package = list(rel[:-1])
@@ -74,7 +74,7 @@ def kernel_sources() -> tuple[Path, ...]:
         path = todo.pop()
         if path not in seen:
             seen.add(path)
-            todo.extend(_walkctl_imports(path) - seen)
+            todo.extend(walkctl_imports(path) - seen)
     return tuple(sorted(seen))
 
 
