@@ -22,7 +22,7 @@ from ..numerics.kernel_types import OBS_DERIVATIVE, OBS_ESTIMATE, OBS_IMPACT, OB
 from ..numerics.kernels import gamma_eval
 
 SENSOR_ROW = 9
-# header of O: [kind, n, n_sensors, sensors offset, relabel offset, gains (4), mean 1/d11, constrained]
+# header of O: [kind, n, n_sensors, sensors offset, relabel offset, gains (4), bounds offset (0: none), constrained]
 H_KIND, H_N, H_NS, H_SENS, H_RELABEL, H_GAIN, H_BOUNDS, H_CONSTRAINED = 0, 1, 2, 3, 4, 5, 9, 10
 HEADER = 11
 #: layout of an observer kernel's scratch: the ga output in work[:W_EST], then the estimate (2n), the mapped

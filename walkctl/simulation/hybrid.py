@@ -57,7 +57,7 @@ class SimulationOptions:
     engine: str = "auto"
     #: right-hand-side evaluations allowed in one step before the walk ends as too stiff
     max_evaluations: int = 1_000_000
-    #: the controller's clock stops here [s] (the reference's T with ``simulation.reference_end: hold``)
+    #: the controller's clock stops here [s] (``hold_after`` T with ``simulation.reference_end: hold``)
     controller_clock_end: float = math.inf
 
 

@@ -81,7 +81,7 @@ def requested_torque(t, qh, qdh, fns, dat, iv, tau):
     if iv[I_NEEDS_GA] != 0:
         call_ga(fns[F_GA], dat[D_MODEL], dat[D_CONS], qh[0], qh[1], qdh[0], qdh[1], g)
     u = dat[D_U]
-    tc = min(t, dat[D_OPTIONS][O_CLOCK_END])  # the controller's clock stops at the reference's end (hold)
+    tc = min(t, dat[D_OPTIONS][O_CLOCK_END])  # the controller's clock stops at hold_after T (reference_end: hold)
     call_ctrl(fns[F_CTRL], tc, qh, qdh, g, dat[D_CONS], dat[D_REF], dat[D_K], u, dat[D_CW])
     if wrap == 0:
         for j in range(m):
