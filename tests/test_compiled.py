@@ -132,7 +132,8 @@ def test_compiled_engine_reproduces_the_scipy_engine_over_20_steps(name):
 WALKS = [("acrobot_multi_step", 3), ("acrobot_pseudo_passive", 3), ("acrobot_reduced_observer", 3),
          ("acrobot_high_gain_observer", 2), ("chapter4_multi_step", 2), ("chapter5_analytical", 2),
          ("chapter5_approximate_analytical", 2), ("chapter5_extended_analytical", 2), ("chapter5_lmi_box", 2),
-         ("chapter5_tilde_analytical", 2), ("compass_gait_passive", 3), ("four_link_pseudo_passive", 2)]
+         ("chapter5_tilde_analytical", 2), ("compass_gait_passive", 3), ("four_link_pseudo_passive", 2),
+         ("four_link_high_gain_observer", 2)]
 
 
 @pytest.mark.parametrize("name,steps", WALKS)

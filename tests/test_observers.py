@@ -194,6 +194,51 @@ def test_thesis_observer_gains_walk_when_the_controller_clock_holds_at_T(mode, w
         assert res.steps_completed == 1 and res.status == "singular"
 
 
+@pytest.mark.parametrize("engine", ["compiled", "scipy"])
+def test_a_design_dividing_by_mu_bar2_ends_at_its_own_singularity_on_the_continuation(engine):
+    """Under reference_end: continue the extended law (5.24) divides by mu_bar2, which vanishes on the
+    multi-step reference's continuation at 1.13 T: with the observer's slow steps the walk ends there, at the
+    zero of mu_bar2 itself, as controller_singular (not as the linearization's singular set), in both engines."""
+    import warnings
+
+    from walkctl.experiment import build, walk
+    from walkctl.io.experiment import load_experiment
+    from walkctl.trajectories.derivatives import mu_bar2_zero
+
+    from .conftest import ROOT
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        loaded = load_experiment(ROOT / "experiments" / "acrobot_reduced_observer.yaml",
+                                 ["controller=extended_analytical", "simulation.reference_end=continue",
+                                  f"simulation.engine={engine}", "simulation.steps=2"])
+    built = build(loaded)
+    T = built.reference.period
+    zero = mu_bar2_zero(built.reference, 2 * T)
+    assert zero is not None and 1.1 * T < zero < 1.2 * T
+    d = built.reference.mu_derivatives(np.array([zero]), 1)[0]
+    assert abs(d[1, 0] + d[0, 0] * d[2, 0] - d[2, 1]) < 1e-9
+    assert built.controller_horizon == zero and not built.conditions_used.holds
+    res = walk(loaded, built)
+    assert res.status == "controller_singular" and "mu_bar2" in res.message, res.message
+    assert res.t_step[-1] == pytest.approx(zero, abs=1e-9)
+
+
+def test_design_conditions_are_checked_over_the_held_window():
+    """Under hold the Theorem 5.6.1 bounds are re-checked on [0, hold_after T]: mu_bar2 shrinks towards its
+    zero past T, so M_2 there is below the [0, T] value, and still positive (the build refuses otherwise)."""
+    from walkctl.experiment import build
+    from walkctl.io.experiment import load_experiment
+
+    from .conftest import ROOT
+
+    built = build(load_experiment(ROOT / "experiments" / "chapter5_tilde_analytical.yaml"))
+    T = built.reference.period
+    assert built.window_end == pytest.approx(1.05 * T) and built.controller_horizon == np.inf
+    inside, used = built.controller.bounds, built.conditions_used
+    assert used.holds and 0 < used.M2_lower < inside.M2_lower and used.M1 >= inside.M1
+
+
 def test_estimation_error_of_sampled_sensors_uses_each_samples_measurement(tmp_path):
     """The stored (e2, e4) of a reduced observer on 100 Hz sample-and-hold sensors equal
     xi(q_hat, qd_hat) - xi(q, qd) at every sample (the estimate's own measurement, not the sensors' last one)."""
@@ -243,3 +288,73 @@ def test_clipped_high_gain_estimates_make_a_large_theta_walk(theta):
                                       "simulation.engine=compiled"])
         out[margin] = walk(loaded, build(loaded)).status
     assert out == {"null": "integration_failed", "5": "completed"}
+
+
+def _four_link_observer(*overrides):
+    import warnings
+
+    from walkctl.experiment import build
+    from walkctl.io.experiment import load_experiment
+
+    from .conftest import ROOT
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        loaded = load_experiment(ROOT / "experiments" / "four_link_high_gain_observer.yaml", list(overrides))
+    return loaded, build(loaded)
+
+
+def test_four_link_observer_term_off_the_constraints_is_the_robots_own_eta_dynamics():
+    """delta = Phi_2 (qdd_robot - qdd_embedded) vanishes when the knees move on their constraints (knee torques
+    that keep phi_k'' qd2^2 + phi_k' qdd2), and off them (knees bent 0.05 rad, rates 0.6 rad/s off: an impact's
+    jump) chain + delta is exactly d/dt (xi2, xi4) along the 4-link, checked by central differences."""
+    loaded, built = _four_link_observer()
+    obs, model, robot = built.observer, built.model, built.robot
+    x = built.reference.full_state(0.3 * built.reference.period)
+    q, qd = x[:4].copy(), x[4:].copy()
+
+    def u_of(tau):
+        return tau[0] + sum(s * t for s, t in zip(model.constraint_values(q[1])[1::3], tau[1:]))
+
+    # knee torques keeping the constraints at the acceleration level: qdd is affine in tau
+    c = model.constraint_values(q[1])
+    def knee_residual(tau):
+        qdd = robot.acceleration(q, qd, tau)
+        return np.array([qdd[2 + k] - c[3 * k + 2] * qd[1] ** 2 - c[3 * k + 1] * qdd[1] for k in range(2)])
+    base = np.array([3.0, 0.0, 0.0])
+    J = np.column_stack([knee_residual(base + e) - knee_residual(base) for e in np.eye(3)[1:]])
+    tau = base.copy()
+    tau[1:] = np.linalg.solve(J, -knee_residual(base))
+    np.testing.assert_allclose(knee_residual(tau), 0.0, atol=1e-8)
+    np.testing.assert_allclose(obs.off_constraint_terms(q, qd, tau, u_of(tau)), 0.0, atol=1e-7)
+    q[2:] += (0.05, -0.03)
+    qd[2:] += (0.6, 0.2)
+    tau = np.array([3.0, -2.0, 1.5])
+    qdd = robot.acceleration(q, qd, tau)
+    h = 1e-6
+    eta = lambda s: obs.exact_state(q + s * qd, qd + s * qdd)  # noqa: E731
+    along = (eta(h) - eta(-h)) / (2 * h)
+    _, _, x3, _, alpha, beta, _ = obs.lin._xi_alpha_beta(q[0], q[1], qd[0], qd[1])
+    chain = np.array([x3, beta + alpha * u_of(tau)])
+    delta = obs.off_constraint_terms(q, qd, tau, u_of(tau))
+    assert np.abs(delta).max() > 1.0
+    np.testing.assert_allclose(chain + delta, along[[1, 3]], rtol=1e-6, atol=1e-6)
+
+
+@pytest.mark.parametrize("engine", ["compiled", "scipy"])
+def test_four_link_observer_converges_through_impacts_with_the_robots_dynamics(engine):
+    """docs/observers.md: with dynamics: robot the q1 error falls from 0.047 rad in step 1 to below 1e-5 after
+    two impacts; with the thesis's embedded model it grows after every impact and the walk fails in step 3."""
+    from walkctl.experiment import walk
+
+    loaded, built = _four_link_observer(f"simulation.engine={engine}", "simulation.steps=4")
+    res = walk(loaded, built)
+    assert res.status == "completed", res.message
+    err = np.abs(res.q_hat[:, 0] - res.q[:, 0])
+    assert err[res.step == 0].max() > 0.01 and err[res.step >= 2].max() < 1e-5
+    loaded, built = _four_link_observer(f"simulation.engine={engine}", "simulation.steps=4",
+                                        "observer.dynamics=embedded")
+    res = walk(loaded, built)
+    assert not res.success and res.steps_completed == 2, res.message
+    err = np.abs(res.q_hat[:, 0] - res.q[:, 0])
+    assert err[res.step == 1].max() > 0.05

@@ -28,6 +28,15 @@ Acrobot and 4-link models) before the robots became tables.  Tolerances, and why
   whose entries carry the integration noise rtol/h ~ 1e-7, amplified by the eigenvalues' conditioning.
   The two engines' eigenvalues differ by less than one engine's change between the Jacobian's two step
   sizes (reduced observer: 3.8e-6 between engines, 8.8e-6 between step sizes).
+
+Two walks differ from 0.1.0 on purpose (docs/observers.md):
+
+* four_link_high_gain_observer runs 0.1.0's observer, ``observer.dynamics: embedded`` (the default now adds
+  the robot's own dynamics off the knee constraints, and walks);
+* chapter5_tilde_analytical: 0.1.0 integrated the tilde law (5.57) through the zero of its divisor mu_bar2 on
+  the reference's continuation (t = 0.8019 s, the clipped torque flipping sign) and landed at 0.8747 s. The
+  law is undefined there, and the step now ends at that zero as ``controller_singular``: the test checks the
+  time against the zero and that it comes before 0.1.0's impact.
 """
 
 from __future__ import annotations
@@ -55,10 +64,16 @@ def _load(name: str, overrides: list[str]):
         return load_experiment(ROOT / "experiments" / f"{name}.yaml", overrides)
 
 
-def _overrides(rec: dict, engine: str) -> list[str]:
+#: 0.1.0's behaviour where the default changed since
+OLD_BEHAVIOUR = {"four_link_high_gain_observer": ["observer.dynamics=embedded"]}
+#: walks that now end at the zero of their law's divisor mu_bar2, before 0.1.0's next impact
+CONTROLLER_SINGULAR = ("chapter5_tilde_analytical",)
+
+
+def _overrides(rec: dict, engine: str, name: str = "") -> list[str]:
     gain = [f"controller.gain={json.dumps(rec['lmi_gain'])}"] if "lmi_gain" in rec else []
     # 0.1.0 ran the controllers on the reference's continuation past T
-    return [*gain, f"simulation.engine={engine}", "simulation.reference_end=continue"]
+    return [*gain, f"simulation.engine={engine}", "simulation.reference_end=continue", *OLD_BEHAVIOUR.get(name, [])]
 
 
 #: walks whose numbers at the experiment's rtol 1e-9 depend on the rounding of the design and the integrator
@@ -75,10 +90,15 @@ def test_walk_gives_the_numbers_of_walkctl_010(name, engine):
     elif engine == "scipy" and name in RECORDED["walks_short"]:
         rec = {**rec, **RECORDED["walks_short"][name]}
     tolerances = [f"simulation.rtol={rec['rtol']}", f"simulation.atol={rec['atol']}"] if tight else []
-    loaded = _load(name, _overrides(rec, engine) + tolerances)
+    loaded = _load(name, _overrides(rec, engine, name) + tolerances)
     built = build(loaded)
     res = walk(loaded, built, steps=rec["steps"])
     assert res.info["engine"] == engine
+    if name in CONTROLLER_SINGULAR:
+        assert (res.status, res.steps_completed) == ("controller_singular", 0), res.message
+        assert float(res.t[-1]) == pytest.approx(built.controller_horizon, abs=1e-12)
+        assert built.controller_horizon < rec["impact_t"][0]
+        return
     assert (res.status, res.steps_completed) == (rec["status"], rec["steps_completed"]), res.message
     if tight:
         np.testing.assert_allclose(res.impacts.t, rec["impact_t"], rtol=0, atol=1e-8)

@@ -488,3 +488,23 @@ def test_plot_mu_derivatives_needs_fourth_order() -> None:
     with pytest.raises(ValueError, match="order 4"):
         MF.plot_mu_derivatives(t, np.zeros((11, 3, 3)))
     assert len(MF.plot_mu_derivatives(t, np.ones((11, 3, 5))).axes) == 8  # 4 panels and their twins
+
+
+def test_laser_triangulation_figure_geometry_is_the_sensors():
+    """Figs. 6.1-6.2: the drawn beam from the sensor (at l along the stance leg) to its ground spot has the
+    sensor's length l1 (LaserTriangulation.beam_length) and makes the angle alpha with the leg."""
+    from walkctl.observers.sensors import LaserTriangulation
+    from walkctl.report.observer_figures import laser_spot
+
+    l, alpha = 0.8, np.pi / 3
+    sensor = LaserTriangulation(l, alpha, bias=0.0, noise_std=0.0, sample_rate=None, seed=0)
+    for q1 in (-0.3, -0.15, 0.0, 0.143, 0.3):
+        qt = q1 + np.pi / 2
+        x_spot, l1 = laser_spot(q1, l, alpha)
+        s = l * np.array([np.cos(qt), np.sin(qt)])
+        beam, leg = np.array([x_spot, 0.0]) - s, -s
+        assert np.linalg.norm(beam) == pytest.approx(l1, rel=1e-12)
+        assert l1 == pytest.approx(sensor.beam_length(q1), rel=1e-12)
+        angle = np.arccos(beam @ leg / (np.linalg.norm(beam) * np.linalg.norm(leg)))
+        assert angle == pytest.approx(alpha, abs=1e-12)
+        assert sensor.to_state(l1) == pytest.approx(q1, abs=1e-12)

@@ -97,6 +97,10 @@ def simulate(
     for name in ("conditions", "bounds"):  # Theorem 5.3.1 constants, Theorem 5.6.1 bounds
         if hasattr(ctrl, name):
             typer.echo(getattr(ctrl, name).summary())
+    if run.built.conditions_used is not None:
+        typer.echo(f"  over every controller time the walk can use, [0, {run.built.window_end / run.built.reference.period:.4g} T]"
+                   f" (simulation.reference_end: {loaded.config.simulation.reference_end}): "
+                   f"{run.built.conditions_used.summary()}")
     desc = ctrl.describe()
     if "min_controllability_515" in desc:
         typer.echo(f"(5.15) min |mu1 mu3 + mu2| over the reference: {desc['min_controllability_515']:.4g}")

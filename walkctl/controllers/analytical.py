@@ -84,10 +84,11 @@ def hurwitz_chain(gains: tuple[float, float, float, float]) -> bool:
     return bool(np.all(roots.real < 0))
 
 
-def theorem_531_conditions(reference: Any, gains: tuple[float, float, float, float], samples: int = 801
-                           ) -> Theorem531Conditions:
-    """Evaluate (5.19)-(5.20) for ``reference`` on ``samples`` points of [0, T]."""
-    t = np.linspace(0.0, reference.period, samples)
+def theorem_531_conditions(reference: Any, gains: tuple[float, float, float, float], samples: int = 801,
+                           t_end: float | None = None) -> Theorem531Conditions:
+    """Evaluate (5.19)-(5.20) for ``reference`` on ``samples`` points of [0, T] (or [0, ``t_end``]: every
+    controller time the walk can use, see ``simulation.reference_end``)."""
+    t = np.linspace(0.0, reference.period if t_end is None else min(t_end, reference.t_max), samples)
     mu = reference.mu(t)
     mu_bar2 = mu[:, 1] + mu[:, 0] * mu[:, 2] - reference.mu3_dot(t)
     M1 = float(np.max(np.abs(mu[:, 0])))
@@ -156,6 +157,11 @@ class AnalyticalController:
         from .error_dynamics import mu_summary
 
         self.mu = mu_summary(reference)
+
+    def conditions_until(self, t_end: float) -> Theorem531Conditions:
+        """(5.19)-(5.20) with these gains on [0, ``t_end``], every controller time a walk can use."""
+        k1, k2, k3, k4 = self.gains
+        return theorem_531_conditions(self.reference, (k1, k2, k3, k4), t_end=t_end)
 
     def feedback(self, t: float, q: Array, qd: Array) -> tuple[float, float, float]:
         """(w, alpha, beta) at one instant."""

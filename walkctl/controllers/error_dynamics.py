@@ -48,8 +48,9 @@ class MuSummary:
                 "min_controllability_515": self.min_controllability, "samples": self.samples}
 
 
-def mu_summary(reference: Any, samples: int = 801) -> MuSummary:
-    t = np.linspace(0.0, reference.period, samples)
+def mu_summary(reference: Any, samples: int = 801, t_end: float | None = None) -> MuSummary:
+    """Bounds of mu and the margin of (5.15) on [0, ``t_end``] (default [0, T])."""
+    t = np.linspace(0.0, reference.period if t_end is None else min(t_end, reference.t_max), samples)
     mu = reference.mu(t)
     return MuSummary(mu.min(axis=0), mu.max(axis=0), float(np.min(np.abs(controllability_measure(mu)))), samples)
 

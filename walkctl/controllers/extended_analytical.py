@@ -19,6 +19,7 @@ grid and interpolated by cubic splines during the simulation, as in the thesis.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
@@ -32,7 +33,7 @@ from ..numerics.jets import Jet
 from ..robots.base import Array
 from ..trajectories.derivatives import mu_jets
 from .error_dynamics import error_coordinates, mu_summary
-from .tilde_analytical import chain_gains
+from .tilde_analytical import chain_gains, memo_mu_bar2_zero
 
 
 class ExtendedAnalyticalConfig(Strict):
@@ -64,6 +65,20 @@ def transformation_at(reference: Any, t: float) -> tuple[Array, Array, float, Ar
     X = np.array([[ci.c[0] for ci in row] for row in rows])
     Xdot = np.array([[ci.c[1] for ci in row] for row in rows])
     return X, np.array([k.c[0] for k in ktilde]), float(c4[3].c[0]), Xdot
+
+
+@dataclass(frozen=True)
+class Theorem541Bound:
+    """min |L(t)| = min |mu_bar2| of Theorem 5.4.1 over a window: (5.27) needs it away from zero."""
+
+    L_min: float
+
+    @property
+    def holds(self) -> bool:
+        return self.L_min > 1e-6
+
+    def summary(self) -> str:
+        return f"Theorem 5.4.1: min |L| = min |mu_bar2| = {self.L_min:.4g} -> {'holds' if self.holds else 'FAILS'}"
 
 
 class ExtendedAnalyticalController:
@@ -102,6 +117,16 @@ class ExtendedAnalyticalController:
         self.L_min = float(L_min)
         self._gain = UniformCubic(t, np.array(table))
         self.mu = mu_summary(reference)
+
+    def conditions_until(self, t_end: float) -> "Theorem541Bound":
+        """min |L(t)| of Theorem 5.4.1 on [0, ``t_end``], every controller time a walk can use."""
+        t = np.linspace(0.0, min(t_end, self.reference.t_max), 801)
+        d = self.reference.mu_derivatives(t, 1)
+        return Theorem541Bound(float(np.min(np.abs(d[:, 1, 0] + d[:, 0, 0] * d[:, 2, 0] - d[:, 2, 1]))))
+
+    def undefined_after(self, t_end: float) -> float | None:
+        """The first zero of L = mu_bar2 in (T, ``t_end``], from which (5.27) is singular."""
+        return memo_mu_bar2_zero(self, t_end)
 
     def gain(self, t: float | Array) -> Array:
         """K^(t) of (5.35), shape t.shape + (4,)."""

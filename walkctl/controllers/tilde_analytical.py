@@ -74,9 +74,10 @@ class Theorem561Bounds:
                 f" -> {'holds' if self.holds else 'FAILS (mu_bar2 must stay positive)'}")
 
 
-def tilde_tables(reference: Any, samples: int = 601) -> tuple[Array, Array]:
-    """Grid t and columns (mu3, mu_bar2, mu~1) on [0, t_max], exact through the reference model."""
-    t = np.linspace(0.0, reference.t_max, samples)
+def tilde_tables(reference: Any, samples: int = 601, t_max: float | None = None) -> tuple[Array, Array]:
+    """Grid t and columns (mu3, mu_bar2, mu~1) on [0, t_max] (default the reference's), exact through the
+    reference model."""
+    t = np.linspace(0.0, reference.t_max if t_max is None else t_max, samples)
     d = reference.mu_derivatives(t, 2)  # (N, 3, 3)
     mu1, mu2, mu3 = d[:, 0, 0], d[:, 1, 0], d[:, 2, 0]
     mu1d, mu2d, mu3d, mu3dd = d[:, 0, 1], d[:, 1, 1], d[:, 2, 1], d[:, 2, 2]
@@ -85,8 +86,19 @@ def tilde_tables(reference: Any, samples: int = 601) -> tuple[Array, Array]:
     return t, np.column_stack((mu3, mubar2, mu1 - mubar2d / mubar2))
 
 
+def memo_mu_bar2_zero(controller: Any, t_end: float) -> float | None:
+    """:func:`~walkctl.trajectories.derivatives.mu_bar2_zero` of the controller's reference, memoised on it
+    (a sweep's builds share one controller)."""
+    from ..trajectories.derivatives import mu_bar2_zero
+
+    memo = controller.__dict__.setdefault("_zeros", {})
+    if t_end not in memo:
+        memo[t_end] = mu_bar2_zero(controller.reference, t_end)
+    return memo[t_end]
+
+
 class TildeAnalyticalController:
-    """Theorem 5.6.1 tracking law (registered as ``tilde_analytical``).
+    r"""Theorem 5.6.1 tracking law (registered as ``tilde_analytical``).
 
     Parameters
     ----------
@@ -131,6 +143,15 @@ class TildeAnalyticalController:
         # s = Theta sigma in s^4 - K4 s^3 - K3 s^2 - K2 s - K1: the chain's poles times Theta
         self._k = tuple(float(k) * self.theta ** (4 - i) for i, k in enumerate(self.gains))
         self.mu = mu_summary(reference)
+
+    def conditions_until(self, t_end: float) -> Theorem561Bounds:
+        """The bounds of Theorem 5.6.1 on [0, ``t_end``], every controller time a walk can use."""
+        t, table = tilde_tables(self.reference, t_max=min(t_end, self.reference.t_max))
+        return Theorem561Bounds(float(np.abs(table[:, 2]).max()), float(table[:, 1].min()), float(table[:, 1].max()))
+
+    def undefined_after(self, t_end: float) -> float | None:
+        """The first zero of the divisor mu_bar2 in (T, ``t_end``], from which the law (5.57) is undefined."""
+        return memo_mu_bar2_zero(self, t_end)
 
     def torque(self, t: float, q: Array, qd: Array) -> Array:
         e, w_ref, alpha, beta = error_coordinates(self.lin, self.reference, t, q, qd)

@@ -99,6 +99,12 @@ class Built:
     saturation: Any
     plant: Robot
     linearization: AcrobotLinearization | None
+    #: controller time [s] from which the law is undefined (:attr:`SimulationOptions.controller_horizon`)
+    controller_horizon: float = math.inf
+    #: the controller's design conditions over every controller time the walk can use (None: it has none)
+    conditions_used: Any = None
+    #: that window's end [s]: ``hold_after`` T (hold), else the horizon, the table's end or the step limit
+    window_end: float = math.nan
 
     @property
     def model(self) -> GeneralizedAcrobot:
@@ -221,9 +227,21 @@ def build(loaded: LoadedExperiment, reference_file: str | Path | None = None, ca
         "saturation", c.saturation.kind, biped=robot, **_params(c.saturation)))
     lin = AcrobotLinearization(model) if cspec.singular_guard else None
     sim = c.simulation
-    if lin is not None and sim.reference_end == "hold" and sim.hold_after > 1.0:
-        _check_controller_times(loaded, reference, sim.hold_after)
-    return Built(robot, reference, controller, observer, saturation, plant, lin)
+    horizon, window_end = math.inf, math.nan
+    if lin is not None:
+        if sim.reference_end == "hold":
+            if sim.hold_after > 1.0:
+                _check_controller_times(loaded, reference, sim.hold_after)
+            window_end = sim.hold_after * reference.period
+        else:
+            step_limit = sim.max_step_time * reference.period
+            until = getattr(controller, "undefined_after", None)
+            zero = until(step_limit) if until is not None else None
+            horizon = math.inf if zero is None else zero
+            window_end = min(step_limit, horizon, reference.t_max)
+    conditions = getattr(controller, "conditions_until", None)
+    used = conditions(window_end) if conditions is not None and window_end > reference.period else None
+    return Built(robot, reference, controller, observer, saturation, plant, lin, horizon, used, window_end)
 
 
 def _check_controller_times(loaded: LoadedExperiment, reference: ReferenceStep, hold_after: float) -> None:

@@ -294,6 +294,8 @@ class WalkData:
     poincare: PoincareData | None = None
     mu: MuData | None = None
     unsaturated: UnsaturatedWalk | None = None
+    #: the observer's description (gains, sensors): the attribute ``observer`` of ``/simulation``
+    observer: dict[str, Any] = field(default_factory=dict)
 
     @property
     def name(self) -> str:
@@ -487,6 +489,7 @@ def _read_walk(path: str | Path, require_simulation: bool) -> WalkData:
                 poincare=_read_poincare(f),
                 mu=_read_mu(f),
                 unsaturated=_read_unsaturated(f),
+                observer=_json_attr(dict(f["simulation"].attrs), "observer") if "simulation" in f else {},
             )
     except OSError as exc:
         if isinstance(exc, ResultFileError):

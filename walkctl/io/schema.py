@@ -174,7 +174,7 @@ class Expect(Strict):
     steps_walked: int | None = Field(None, ge=0, description="falls: the impacts before it ends (0: in the first "
                                                              "step)")
     status: Literal["no_impact", "fell", "singular", "integration_failed", "contact_lost", "joint_limit",
-                    "impact_infeasible"] | None = Field(None, description="falls: how it ends")
+                    "impact_infeasible", "controller_singular"] | None = Field(None, description="falls: how it ends")
     why: str = Field(description="one or two sentences: why, with the numbers that show it")
 
     def verdict(self, status: str, steps_completed: int, steps: int, full: int) -> tuple[bool, str]:

@@ -59,7 +59,7 @@ DYN = types.void(A, A, A, A)
 GA = types.void(A, A, F8, F8, F8, F8, A)
 CTRL = types.void(F8, A, A, A, A, A, A, A, A)
 OBS_ESTIMATE = types.void(I8, F8, A, A, A, A, A, A, A)
-OBS_DERIVATIVE = types.void(I8, F8, A, A, A, A, A, A, A, A)
+OBS_DERIVATIVE = types.void(I8, I8, F8, A, A, A, A, A, A, A, A)
 OBS_IMPACT = types.void(I8, I8, A, A, A, A, A, A, A)
 OBS_LATCH = types.void(F8, A, A, A)
 
@@ -145,6 +145,9 @@ class ObserverKernel:
     data: np.ndarray
     state: np.ndarray
     n_states: int
+    #: the accel cfunc of the robot whose dynamics the derivative evaluates at the estimate (its parameters
+    #: are in ``data``), or None: the derivative does not call it
+    robot_accel: Any = None
 
 
 @dataclass(frozen=True)

@@ -61,6 +61,12 @@ class HighGainObserverConfig(Strict):
         "range along the reference on [0, T], widened on each side by this multiple of the larger of its span and "
         "its largest magnitude (the observer's own state is not clipped); null: no clipping (walkctl 0.1.0)",
         ge=0, le=100)
+    dynamics: Literal["robot", "embedded"] = Field(
+        "robot", description="the model the observer integrates on a robot with constrained joints: embedded "
+        "(section 6.1.3: the generalized Acrobot's beta, alpha, exact only on the constraints, so after each "
+        "impact's knee-velocity jump the estimate of q1 drifts and the 4-link falls in its third step), or robot "
+        "(adds Phi_2(q_hat) (qdd_robot - qdd_embedded) to eta2', eta4': exact off the constraints too; "
+        "docs/observers.md). Identical on a robot without constrained joints")
     sensors: dict[str, SensorConfig] = Field(
         default_factory=dict, description="sensor models by measured signal (ideal by default): q_<hip>, "
         "qd_<pivot> and, on a robot with constrained joints, their angles and every other rate (the 0.1.0 names "
@@ -112,6 +118,7 @@ class HighGainObserver:
             name.split("_", 1)[1])) for name in measured_signals(robot, model)}
         sensors = build_sensors(robot, config.sensors, defaults, "observer")
         obs = cls(robot, model, config.theta, gains, config.initial_error, sensors, mean_inv_d11)
+        obs.robot_dynamics = config.dynamics == "robot" and obs.constrained
         if config.estimate_margin is not None and reference is not None:
             obs.bounds = estimate_bounds(obs, reference, config.estimate_margin)
         obs.normalized_poles = tuple(float(p) for p in config.normalized_poles)
@@ -139,6 +146,8 @@ class HighGainObserver:
         self.sample_period = 1.0 / max(rates) if rates else None
         #: (3, 2) lower and upper bounds of the estimates of eta2..eta4 that the model terms see; None: unclipped
         self.bounds: Array | None = None
+        #: whether eta2', eta4' carry the robot's own dynamics off the constraints (``dynamics: robot``)
+        self.robot_dynamics = False
 
     def clipped(self, z: Array) -> tuple[float, float, float]:
         """(eta2_hat, eta3_hat, eta4_hat) within :attr:`bounds` (as they are when there are none)."""
@@ -202,8 +211,31 @@ class HighGainObserver:
             u += sum(s * float(t) for s, t in zip(slopes, tau[1:]))
         r = self.model.gamma(q2m) - float(z[0])  # eta1 - eta1_hat
         L = self.L
-        return np.array([-L[0] * r + z[1] / d11 - qd1m, -L[1] * r + z[2], -L[2] * r + z[3],
-                         -L[3] * r + beta + alpha * u])
+        out = np.array([-L[0] * r + z[1] / d11 - qd1m, -L[1] * r + z[2], -L[2] * r + z[3],
+                        -L[3] * r + beta + alpha * u])
+        if self.robot_dynamics:
+            out[[1, 3]] += self.off_constraint_terms(qh, qdh, tau, u)
+        return out
+
+    def off_constraint_terms(self, q: Array, qd: Array, tau: Array, u: float) -> Array:
+        r"""What the robot's own dynamics add to :math:`(\dot\eta_2, \dot\eta_4)` at (q, qd), shape (2,).
+
+        :math:`\eta = (\gamma(q_2), \xi_2, \xi_3, \xi_4)` are functions of :math:`(q_1, q_2, \dot q_1,
+        \dot q_2)` alone, with :math:`(\xi_2, \xi_4) = \Phi_2(q)\,(\dot q_1, \dot q_2)` and
+        :math:`\xi_3 = s(q)` (3.35), so along any motion
+        :math:`\tfrac{d}{dt}(\xi_2, \xi_4) = \Phi_2\ddot q_{1,2} + \dot\Phi_2\dot q_{1,2}` and
+        :math:`\dot\eta_1, \dot\eta_3` do not involve accelerations.  (6.22) evaluates it with the generalized
+        Acrobot's accelerations under :math:`u = \tau_2 + \sum_k\phi_k'\tau_k`, which are the robot's only
+        while the constrained joints are on their constraints; the difference is
+
+        .. math:: \delta = \Phi_2(\hat q)\,\big(\ddot q_{1,2}^{robot}(\hat q, \dot q, \tau)
+                  - \ddot q_{1,2}^{embedded}(\hat q, \dot q, u)\big),
+
+        zero on the constraints, and large after an impact's knee-velocity jump (0.6 rad/s on the 4-link).
+        """
+        qdd = self.robot.acceleration(q, qd, tau)
+        m1, m2 = self.model.reduced_acceleration(float(q[0]), float(q[1]), float(qd[0]), float(qd[1]), u)
+        return self.lin.phi2((q[0], q[1])) @ np.array([qdd[0] - m1, qdd[1] - m2])
 
     def impact(self, q: Array, qd: Array, z: Array) -> Array:
         qh, qdh = self._estimate(q, qd, z)
@@ -223,13 +255,16 @@ class HighGainObserver:
         sensors = self._angle + self._rate
         topo = self.robot.topology
         relabel = np.concatenate((topo.relabel_matrix.ravel(), topo.relabel_offset))
+        rk = self.robot.kernel() if self.robot_dynamics else None
+        robot = None if rk is None else (rk.params, self.robot.actuated)
         data = k.observer_data(1, self.robot.n_dof, list(self.L), self.constrained, sensors, relabel,
-                               _noise_samples(sensors, horizon), self.bounds)
+                               _noise_samples(sensors, horizon), self.bounds, robot)
         return ObserverKernel(k.high_gain_estimate, k.high_gain_derivative, k.high_gain_impact, k.latch, data,
-                              np.zeros(len(sensors)), self.n_states)
+                              np.zeros(len(sensors)), self.n_states, None if rk is None else rk.accel)
 
     def describe(self) -> dict[str, Any]:
         return {"kind": "high_gain", "theta": self.theta, "normalized_poles": list(self.normalized_poles),
+                "dynamics": "robot" if self.robot_dynamics else "embedded",
                 "gains_normalized": self.gains_normalized.tolist(), "designed": self.designed,
                 "L": self.L.tolist(), "mean_inv_d11": self.mean_inv_d11, "initial_error": self.initial_error,
                 "estimate_bounds": None if self.bounds is None else self.bounds.tolist(),

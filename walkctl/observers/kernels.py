@@ -18,13 +18,23 @@ from numba import cfunc, njit
 
 from ..linearization.kernels import xi_alpha_beta
 from ..numerics import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source)
-from ..numerics.kernel_types import OBS_DERIVATIVE, OBS_ESTIMATE, OBS_IMPACT, OBS_LATCH, call_ga, call_impact
+from ..numerics.kernel_types import (
+    OBS_DERIVATIVE,
+    OBS_ESTIMATE,
+    OBS_IMPACT,
+    OBS_LATCH,
+    call_accel,
+    call_ga,
+    call_impact,
+)
 from ..numerics.kernels import gamma_eval
 
 SENSOR_ROW = 9
-# header of O: [kind, n, n_sensors, sensors offset, relabel offset, gains (4), bounds offset (0: none), constrained]
-H_KIND, H_N, H_NS, H_SENS, H_RELABEL, H_GAIN, H_BOUNDS, H_CONSTRAINED = 0, 1, 2, 3, 4, 5, 9, 10
-HEADER = 11
+# header of O: [kind, n, n_sensors, sensors offset, relabel offset, gains (4), bounds offset (0: none), constrained,
+# robot offset (0: none)]; at the robot offset: the number of its parameters, the parameters, the number of its
+# actuated joints, their indices
+H_KIND, H_N, H_NS, H_SENS, H_RELABEL, H_GAIN, H_BOUNDS, H_CONSTRAINED, H_ROBOT = 0, 1, 2, 3, 4, 5, 9, 10, 11
+HEADER = 12
 #: layout of an observer kernel's scratch: the ga output in work[:W_EST], then the estimate (2n), the mapped
 #: state (2n), a copy of the estimate (2n) and the impact solution (n + 4)
 W_EST = 64
@@ -108,7 +118,7 @@ def reduced_estimate(ga, t, x, S, O, P, C, out, work):
 
 
 @cfunc(OBS_DERIVATIVE, cache=True, _nrt=False)
-def reduced_derivative(ga, t, x, tau, S, O, P, C, out, work):
+def reduced_derivative(ga, accel, t, x, tau, S, O, P, C, out, work):
     n = int(O[H_N])
     est = work[W_EST:W_EST + 2 * n]
     _reduced_estimate(ga, x, S, O, P, C, est, work)
@@ -216,7 +226,7 @@ def high_gain_estimate(ga, t, x, S, O, P, C, out, work):
 
 
 @cfunc(OBS_DERIVATIVE, cache=True, _nrt=False)
-def high_gain_derivative(ga, t, x, tau, S, O, P, C, out, work):
+def high_gain_derivative(ga, accel, t, x, tau, S, O, P, C, out, work):
     n = int(O[H_N])
     est = work[W_EST:W_EST + 2 * n]
     _high_gain_estimate(ga, x, S, O, P, C, est, work)
@@ -236,6 +246,27 @@ def high_gain_derivative(ga, t, x, tau, S, O, P, C, out, work):
     out[1] = -L1 * r + z[2]
     out[2] = -L2 * r + z[3]
     out[3] = -L3 * r + beta + alpha * u
+    off = int(O[H_ROBOT])
+    if off > 0:  # dynamics: robot (HighGainObserver.off_constraint_terms): + Phi_2 (qdd_robot - qdd_embedded)
+        d12, d22, h1, h2, ds1, ds2 = g[1], g[2], g[4], g[5], g[7], g[8]
+        det = d11 * d22 - d12 * d12
+        m1 = (-d22 * h1 - d12 * (u - h2)) / det
+        m2 = (d11 * (u - h2) + d12 * h1) / det
+        n_par = int(O[off])
+        act = off + 1 + n_par
+        xs = work[W_EST + 2 * n:W_EST + 4 * n]
+        f = work[W_EST + 4 * n:W_EST + 5 * n]
+        qdd = work[W_EST + 5 * n:W_EST + 6 * n]
+        for i in range(2 * n):
+            xs[i] = est[i]
+        for i in range(n):
+            f[i] = 0.0
+        for j in range(int(O[act])):
+            f[int(O[act + 1 + j])] = tau[j]
+        call_accel(accel, O[off + 1:act], xs, f, qdd)
+        a1, a2 = qdd[0] - m1, qdd[1] - m2
+        out[1] += d11 * a1 + d12 * a2
+        out[3] += ds1 * a1 + ds2 * a2
 
 
 @cfunc(OBS_IMPACT, cache=True, _nrt=False)
@@ -259,7 +290,7 @@ def none_estimate(ga, t, x, S, O, P, C, out, work):
 
 
 @cfunc(OBS_DERIVATIVE, cache=True, _nrt=False)
-def none_derivative(ga, t, x, tau, S, O, P, C, out, work):
+def none_derivative(ga, accel, t, x, tau, S, O, P, C, out, work):
     pass
 
 
@@ -292,12 +323,14 @@ def sensor_rows(sensors: list, noise_samples: int) -> tuple[list[float], list[np
 
 
 def observer_data(kind: int, n: int, gains: list[float], constrained: bool, sensors: list, relabel: np.ndarray,
-                  noise_samples: int, bounds: np.ndarray | None = None) -> np.ndarray:
+                  noise_samples: int, bounds: np.ndarray | None = None,
+                  robot: tuple[np.ndarray, tuple[int, ...]] | None = None) -> np.ndarray:
     """The array O of an observer; the noise-table offsets are filled in here.  ``bounds`` (3, 2), the
-    high-gain observer's clipping of eta2..eta4, go last, at the offset O[H_BOUNDS] (0: none)."""
+    high-gain observer's clipping of eta2..eta4, go after the noise tables, at the offset O[H_BOUNDS] (0: none);
+    ``robot`` (its parameter vector and actuated joints), whose accel the derivative calls, last, at O[H_ROBOT]."""
     rows, tables = sensor_rows(sensors, noise_samples)
     head = [float(kind), float(n), float(len(sensors)), float(HEADER), 0.0] + list(gains) + [0.0] * (4 - len(gains))
-    head += [0.0, 1.0 if constrained else 0.0]
+    head += [0.0, 1.0 if constrained else 0.0, 0.0]
     head = head[:HEADER]
     sens_off = HEADER
     relabel_off = sens_off + len(rows)
@@ -310,4 +343,9 @@ def observer_data(kind: int, n: int, gains: list[float], constrained: bool, sens
     if bounds is not None:
         head[H_BOUNDS] = float(noise_off)
     tail = [np.asarray(bounds, dtype=float).ravel()] if bounds is not None else []
+    if robot is not None:
+        params, actuated = robot
+        head[H_ROBOT] = float(noise_off + sum(t.size for t in tail))
+        tail.append(np.concatenate(([float(params.size)], np.asarray(params, dtype=float), [float(len(actuated))],
+                                    np.asarray(actuated, dtype=float))))
     return np.concatenate((np.array(head), np.array(rows), relabel, *tables, *tail))

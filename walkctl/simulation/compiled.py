@@ -94,7 +94,7 @@ def compiled_system(robot: Robot, controller: Any, saturation: Any, observer: An
     period = observer.sample_period or 0.0
     sing = linearization is not None
     scale = float(linearization.robot.singularity_scale) if sing else 1.0
-    opts = np.array([options.rtol, options.atol, options.max_step_duration, options.min_hip_height,
+    opts = np.array([options.rtol, options.atol, options.step_limit, options.min_hip_height,
                      options.min_step_forward, options.sample_time, period, SINGULAR_MARGIN, scale,
                      math.sin(robot.slope), math.cos(robot.slope), 1.0 if sing else 0.0,
                      float(options.max_evaluations), float(options.controller_clock_end)])
@@ -105,7 +105,8 @@ def compiled_system(robot: Robot, controller: Any, saturation: Any, observer: An
                (ck.function, kt.CTRL, f"the controller {type(controller).__name__}"),
                (ok.estimate, kt.OBS_ESTIMATE, "the observer's estimate"),
                (ok.derivative, kt.OBS_DERIVATIVE, "the observer's derivative"),
-               (ok.impact, kt.OBS_IMPACT, "the observer's impact"), (ok.latch, kt.OBS_LATCH, "the observer's latch"))
+               (ok.impact, kt.OBS_IMPACT, "the observer's impact"), (ok.latch, kt.OBS_LATCH, "the observer's latch"),
+               (ok.robot_accel or rk.accel, kt.ACCEL, "the observer's robot accel"))
     fns = np.array([kt.address(f, sig, what) for f, sig, what in kernels], dtype=np.int64)
     data = (rk.params, P_model, C, R, ck.data, ok.data, ok.state.copy(), limits, rk.relabel, opts)
     ga_size = kt.GA_BASE + 3 * n_constraints + 1
@@ -148,6 +149,8 @@ def simulate_walk_compiled(system: CompiledSystem, robot: Robot, q0: Array, qd0:
         capacity *= 4
     ns, nimp, nsec = int(cnt[C_NS]), int(cnt[C_NIMP]), int(cnt[C_NSEC])
     status = STATUS[code]
+    if status == "no_impact":  # the kernel ends a step at opts' limit, options.step_limit
+        status = options.limit_status()
     if status == "completed":
         message = f"walked {options.steps} steps"
         if end_at is not None:

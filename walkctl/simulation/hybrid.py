@@ -59,6 +59,18 @@ class SimulationOptions:
     max_evaluations: int = 1_000_000
     #: the controller's clock stops here [s] (``hold_after`` T with ``simulation.reference_end: hold``)
     controller_clock_end: float = math.inf
+    #: controller time [s] from which the control law itself is undefined (a design dividing by the reference's
+    #: mu_bar2 on a continuation where it vanishes): a step reaching it ends as ``controller_singular``
+    controller_horizon: float = math.inf
+
+    @property
+    def step_limit(self) -> float:
+        """The controller time [s] at which a step without impact ends."""
+        return min(self.max_step_duration, self.controller_horizon)
+
+    def limit_status(self) -> str:
+        """The status of a step that reaches :attr:`step_limit`."""
+        return "controller_singular" if self.controller_horizon < self.max_step_duration else "no_impact"
 
 
 @dataclass(frozen=True)
@@ -234,6 +246,11 @@ def _fall_message(kind: str, k: int, t: float, options: SimulationOptions, robot
                 f"leaves the friction cone, mu = {robot.friction:g}; section 2.2)")
     if kind == "joint_limit":
         return f"step {k}: a joint reaches the end of its range at t = {t:.4g} s after the last impact"
+    if kind == "controller_singular":
+        return (f"step {k}: no impact by t = {t:.4g} s after the last impact, where the control law becomes undefined: "
+                f"the reference's continuation has mu_bar2 = mu2 + mu1 mu3 - mu3' = 0 there, the divisor of the "
+                f"extended (5.24) and tilde (5.57) designs (simulation.reference_end: continue; hold stops the "
+                f"controller's clock before it)")
     if kind == "no_impact":
         return (f"step {k}: no impact within {options.max_step_duration:.3g} s "
                 f"(swing-foot height {robot.swing_foot_height(x[:robot.n_dof]):.3g} m)")
@@ -316,16 +333,16 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
         loop.start_step(options.max_evaluations)
         ph = None
         for push in sorted((p for p in pushes if p.step == k and p.time >= t0), key=lambda p: p.time):
-            ph = rec.phase(x, t0, min(push.time, options.max_step_duration), k, t_offset)
-            if ph.kind != "limit" or push.time >= options.max_step_duration:
+            ph = rec.phase(x, t0, min(push.time, options.step_limit), k, t_offset)
+            if ph.kind != "limit" or push.time >= options.step_limit:
                 break
             x, t0 = push.apply(robot, ph.x), push.time
             ph = None
         if ph is None:
-            ph = rec.phase(x, t0, options.max_step_duration, k, t_offset)
+            ph = rec.phase(x, t0, options.step_limit, k, t_offset)
         x = ph.x
         if ph.kind != "impact":
-            status = "no_impact" if ph.kind == "limit" else ph.kind
+            status = options.limit_status() if ph.kind == "limit" else ph.kind
             message = _fall_message(status, k, ph.t_end, options, robot, x, ph.message)
             break
         if options.check_hypotheses:

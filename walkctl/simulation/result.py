@@ -11,7 +11,7 @@ from ..robots.base import Array
 
 #: statuses that end a walk early; every one keeps what was simulated
 FALL_STATUSES = ("fell", "no_impact", "singular", "integration_failed", "section_missed", "contact_lost",
-                 "joint_limit", "impact_infeasible")
+                 "joint_limit", "impact_infeasible", "controller_singular")
 
 
 @dataclass

@@ -65,3 +65,25 @@ def continuation_singularity(reference: Any, t_end: float, samples: int = 201) -
     mubar2 = d[:, 1, 0] + d[:, 0, 0] * d[:, 2, 0] - d[:, 2, 1]
     flips = np.flatnonzero(np.sign(mubar2[1:]) != np.sign(mubar2[:-1]))
     return float(t[flips[0] + 1]) if flips.size else None
+
+
+def mu_bar2_zero(reference: Any, t_end: float) -> float | None:
+    r"""The first zero of :math:`\bar\mu_2` in (T, ``t_end``], to 1e-12 s (Brent's method), or None.
+
+    Where a design divides by :math:`\bar\mu_2` (the extended (5.24) and tilde (5.57) laws), the law is
+    undefined from there on: a walk on the continuation (``simulation.reference_end: continue``) ends its
+    step there as ``controller_singular`` instead of integrating a torque that grows without bound.
+    """
+    from scipy.optimize import brentq
+
+    t_hi = continuation_singularity(reference, t_end)
+    if t_hi is None:
+        return None
+    T = reference.period
+    t_lo = t_hi - (min(t_end, reference.t_max) - T) / 200
+
+    def mubar2(t: float) -> float:
+        d = reference.mu_derivatives(np.array([t]), 1)[0]
+        return float(d[1, 0] + d[0, 0] * d[2, 0] - d[2, 1])
+
+    return float(brentq(mubar2, max(T, t_lo), t_hi, xtol=1e-12))

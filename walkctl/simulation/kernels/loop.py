@@ -34,7 +34,7 @@ from ...numerics.kernel_types import (
 from ..guards import CONTACT_RESOLUTION
 
 # indices into fns
-F_ACCEL, F_GUARD, F_IMPACT, F_PUSH, F_DYN, F_GA, F_CTRL, F_EST, F_DER, F_OIMP, F_LATCH = range(11)
+F_ACCEL, F_GUARD, F_IMPACT, F_PUSH, F_DYN, F_GA, F_CTRL, F_EST, F_DER, F_OIMP, F_LATCH, F_OACCEL = range(12)
 # indices into dat: data, then scratch
 (D_PLANT, D_MODEL, D_CONS, D_REF, D_K, D_O, D_S, D_LIMITS, D_RELABEL, D_OPTIONS,
  D_G, D_GG, D_CW, D_OW, D_U, D_EST, D_REQ, D_TAU, D_F, D_QDD, D_ACC, D_DYN, D_PTS, D_SOL) = range(24)
@@ -158,7 +158,7 @@ def rhs(t, x, out, fns, dat, iv):
         out[n + i] = qdd[i]
     if nz > 0:
         zd = dat[D_SOL]
-        call_derivative(fns[F_DER], fns[F_GA], t, x, tau, dat[D_S], dat[D_O], dat[D_MODEL], dat[D_CONS], zd,
+        call_derivative(fns[F_DER], fns[F_GA], fns[F_OACCEL], t, x, tau, dat[D_S], dat[D_O], dat[D_MODEL], dat[D_CONS], zd,
                         dat[D_OW])
         for i in range(nz):
             out[2 * n + i] = zd[i]
