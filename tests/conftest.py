@@ -19,7 +19,7 @@ ROBOT_BLOCKS = sorted(p.stem for p in (ROOT / "configs" / "robots").glob("*.yaml
 
 def robot_table(name: str, **changes) -> dict:
     """The robot block ``configs/robots/<name>.yaml`` as a dict, with top-level fields changed."""
-    data = yaml.safe_load((ROOT / "configs" / "robots" / f"{name}.yaml").read_text())
+    data = yaml.safe_load((ROOT / "configs" / "robots" / f"{name}.yaml").read_text(encoding="utf-8"))
     data.update(changes)
     return data
 

@@ -36,7 +36,7 @@ CACHE = BuildCache(max_entries=512)
 
 
 def _kind(section: str, block: str) -> str:
-    return yaml.safe_load((ROOT / "configs" / section / f"{block}.yaml").read_text())["kind"]
+    return yaml.safe_load((ROOT / "configs" / section / f"{block}.yaml").read_text(encoding="utf-8"))["kind"]
 
 
 def test_every_registered_plugin_is_in_the_cross_product():

@@ -64,12 +64,12 @@ def files(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
         "axes": [{"path": "saturation.tau_max", "grid": {"start": 2.0, "stop": 24.0, "num": 3}},
                  {"path": "simulation.initial_error.velocity", "grid": {"start": -0.2, "stop": 0.2, "num": 2}}],
         "metrics": ["steps_walked", "walked", "peak_torque", "rms_tracking_error"]})
-    mc = yaml.safe_load((ROOT / "experiments/sweeps/mass_mismatch_analytical.yaml").read_text())
+    mc = yaml.safe_load((ROOT / "experiments/sweeps/mass_mismatch_analytical.yaml").read_text(encoding="utf-8"))
     mc.update(base=str(MULTI_STEP), overrides=["simulation.steps=2"])
     mc_yaml = d / "mass_mismatch.yaml"
     mc_yaml.write_text(yaml.safe_dump(mc, sort_keys=False))
     error_yaml = _sweep_file(d, "all_error", {
-        "overrides": ["simulation.steps=2"], "axes": [{"path": "controller.theta", "values": [-1, -2]}],
+        "overrides": ["simulation.steps=2"], "axes": [{"path": "trajectory.step_length", "values": [2.5, 3.0]}],
         "metrics": ["steps_walked", "walked", "peak_torque"]})
     grid = _run(grid_yaml, d / "grid.h5")
     walk = run_simulation(load_experiment(ROOT / "experiments/acrobot_pseudo_passive.yaml"), output=d / "walk.h5",
@@ -198,7 +198,7 @@ def test_failure_table_lists_every_status(files: dict[str, Path], reports: dict[
                        for line in txt.splitlines()), (status, txt)
     error_txt = next(p for p in reports["error"] if p.suffix == ".txt").read_text()
     assert "error (2 runs)" in error_txt
-    assert "      2  ConfigError: acrobot_multi_step.yaml (--set controller.theta=#)" in error_txt
+    assert "      2  ConfigError: acrobot_multi_step.yaml: field 'trajectory.step_length': step length # m" in error_txt
     limited_txt = next(p for p in reports["limited"] if p.suffix == ".txt").read_text()
     assert "6 runs written of 108 combinations" in limited_txt
 

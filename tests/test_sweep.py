@@ -29,7 +29,7 @@ def _sweep_file(tmp_path, axes: str, steps: int = 2, name: str = "s", extra: str
     return path
 
 
-MC_AXIS = "  - {path: plant.leg_mass, distribution: uniform, low: 4.5, high: 5.5, samples: 4}\n"
+MC_AXIS = "  - {path: plant.segments.stance_leg.mass, distribution: uniform, low: 4.5, high: 5.5, samples: 4}\n"
 
 
 def _results(path):
@@ -74,14 +74,18 @@ def test_dask_local_cluster_matches_local_pool(tmp_path):
 
 
 def test_failures_stay_per_run(tmp_path):
-    sweep = load_sweep(_sweep_file(tmp_path, "  - {path: controller.theta, values: [10, -1, 10]}\n"))
+    """A value the schema accepts but the run cannot use (a step too long for the legs' reach) fails that run
+    alone; a value the schema refuses is refused before any run."""
+    sweep = load_sweep(_sweep_file(tmp_path, "  - {path: trajectory.step_length, values: [0.25, 1.9, 0.25]}\n"))
     out = run_sweep(sweep, output=tmp_path / "f.h5", workers=1, progress=False)
     metrics, status = _results(out.path)
     assert status == ["completed", "error", "completed"]
     assert np.isnan(metrics[1]).all() and np.isfinite(metrics[0]).all()
     assert not out.all_walked and out.complete
-    with h5py.File(out.path) as f:
-        assert "controller.theta" in f["runs/message"][1].decode()
+    bad = load_sweep(_sweep_file(tmp_path, "  - {path: controller.theta, values: [10, -1, 10]}\n", name="b"))
+    with pytest.raises(ConfigError, match="controller.theta"):
+        run_sweep(bad, output=tmp_path / "b.h5", workers=1, progress=False)
+    assert not (tmp_path / "b.h5").exists()
 
 
 def _journal_records(path) -> int:
@@ -93,7 +97,7 @@ def _journal_records(path) -> int:
 
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGKILL])
 def test_killed_sweep_resumes_to_the_same_result(tmp_path, sig):
-    axes = "  - {path: plant.leg_mass, distribution: uniform, low: 4.5, high: 5.5, samples: 10}\n"
+    axes = "  - {path: plant.segments.stance_leg.mass, distribution: uniform, low: 4.5, high: 5.5, samples: 10}\n"
     sweep_file = _sweep_file(tmp_path, axes, steps=4)
     out = tmp_path / "k.h5"
     journal = journal_path(out)
@@ -127,7 +131,7 @@ def test_resume_refuses_a_changed_sweep(tmp_path):
     sweep_file = _sweep_file(tmp_path, MC_AXIS)
     out = tmp_path / "c.h5"
     journal = journal_path(out)
-    journal.write_text(json.dumps({"fingerprint": "something else"}) + "\n")
+    journal.write_text(json.dumps({"fingerprint": {"sweep": "something else"}}) + "\n")
     with pytest.raises(ConfigError, match="changed"):
         run_sweep(load_sweep(sweep_file), output=out, resume=True, progress=False)
     with pytest.raises(ConfigError, match="--resume"):

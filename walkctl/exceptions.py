@@ -12,8 +12,23 @@ class WalkctlError(Exception):
     """Base class of every walkctl error."""
 
 
+#: the longest message of a ConfigError: the CLI prints it as one paragraph, however large the input it quotes
+MAX_MESSAGE = 1500
+
+
 class ConfigError(WalkctlError, ValueError):
-    """An experiment file, a config block or a ``--set`` override is invalid."""
+    """An experiment file, a config block or a ``--set`` override is invalid.
+
+    The message is cut at :data:`MAX_MESSAGE` characters: the places that quote input cut what they quote,
+    this is the last bound.
+    """
+
+    def __str__(self) -> str:
+        text = super().__str__()
+        if len(text) <= MAX_MESSAGE:
+            return text
+        note = f" ... (message cut at {MAX_MESSAGE} characters)"
+        return text[:MAX_MESSAGE - len(note)] + note
 
 
 class PluginNotFoundError(ConfigError, LookupError):

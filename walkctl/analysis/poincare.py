@@ -180,6 +180,9 @@ _WORKER_MAP: ReturnMap | None = None
 
 def _init_worker(rmap: ReturnMap) -> None:
     global _WORKER_MAP
+    from ..numerics.processes import die_with_parent
+
+    die_with_parent()
     _WORKER_MAP = rmap
     single_threaded_blas()
 
@@ -219,7 +222,11 @@ class Evaluator:
         return self
 
     def __exit__(self, *exc: Any) -> None:
-        if self._pool is not None:
+        if isinstance(self._pool, ProcessPoolExecutor) and exc[0] is not None:
+            from ..numerics.processes import stop_pool
+
+            stop_pool(self._pool)  # interrupted or failed: the remaining evaluations are not wanted
+        elif self._pool is not None:
             self._pool.shutdown()
 
     def map(self, points: Sequence[Array]) -> list[Array]:

@@ -14,9 +14,10 @@ from typing import Any, Callable, Optional, Sequence
 
 import numpy as np
 import typer
-import yaml
 
 from ..exceptions import ConfigError, DesignError, ResultFileError, SingularityError, TuningError
+from ..io import yaml_input
+from ..numerics.atomic import write_text_atomic
 from . import exit_codes
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
@@ -47,6 +48,9 @@ def handled(fn: Callable[..., Any]) -> Callable[..., Any]:
             _fail(str(exc), exit_codes.FELL)
         except DesignError as exc:
             _fail(str(exc), exit_codes.DESIGN_FAILED)
+        except KeyboardInterrupt:  # click would print "Aborted!" and exit 1
+            _fail("interrupted (Ctrl-C) before the result was written; nothing was changed.",
+                  exit_codes.INTERRUPTED)
 
     return wrapper
 
@@ -76,6 +80,20 @@ def _load(experiment: Path, overrides: Optional[list[str]]):
     return load_experiment(experiment, overrides or [])
 
 
+OverwriteOption = typer.Option(False, "--overwrite", help="Replace an existing output that holds another result.")
+
+
+def _check_steps(loaded: Any, steps: Optional[int], section: str) -> None:
+    """``--steps`` obeys the bounds of ``<section>.steps`` in the schema (checked before any compute)."""
+    if steps is None:
+        return
+    field = type(getattr(loaded.config, section)).model_fields["steps"]
+    lo = next((m.ge for m in field.metadata if hasattr(m, "ge")), None)
+    hi = next((m.le for m in field.metadata if hasattr(m, "le")), None)
+    if (lo is not None and steps < lo) or (hi is not None and steps > hi):
+        raise ConfigError(f"--steps {steps}: out of the bounds of {section}.steps; accepted: {lo} to {hi}.")
+
+
 @app.command()
 @handled
 def simulate(
@@ -85,13 +103,15 @@ def simulate(
     output: Optional[Path] = typer.Option(None, "--output", "-o", help="Result file (default: output.path)."),
     steps: Optional[int] = typer.Option(None, "--steps", min=1, help="Override simulation.steps."),
     figures: Optional[bool] = typer.Option(None, "--figures/--no-figures", help="Draw the report figures."),
+    overwrite: bool = OverwriteOption,
 ) -> None:
     """Walk the robot for N steps and write the result to HDF5 (exit 3 if it falls)."""
     from ..experiment import run_simulation
 
     loaded = _load(experiment, overrides)
+    _check_steps(loaded, steps, "simulation")
     _note_compilation(loaded)
-    run = run_simulation(loaded, reference_file=reference, output=output, steps=steps)
+    run = run_simulation(loaded, reference_file=reference, output=output, steps=steps, overwrite=overwrite)
     res = run.result
     ctrl = run.built.controller
     for name in ("conditions", "bounds"):  # Theorem 5.3.1 constants, Theorem 5.6.1 bounds
@@ -129,11 +149,12 @@ def tune_trajectory(
     experiment: Path = typer.Argument(..., help="Experiment YAML file."),
     overrides: Optional[list[str]] = SetOption,
     output: Optional[Path] = typer.Option(None, "--output", "-o", help="HDF5 file for the tuned reference."),
+    overwrite: bool = OverwriteOption,
 ) -> None:
     """Tune the reference trajectory, print its parameters and write it to HDF5."""
     from ..experiment import tune_trajectory as tune
 
-    run = tune(_load(experiment, overrides), output)
+    run = tune(_load(experiment, overrides), output, overwrite)
     d = run.reference.describe()
     a, b = d["w_coeffs"]
     d = {**d, "a": a, "b": b}
@@ -159,6 +180,7 @@ def poincare(
     figures: Optional[bool] = typer.Option(None, "--figures/--no-figures", help="Draw the report figures."),
     analytic_test: Optional[bool] = typer.Option(None, "--analytic-test/--no-analytic-test",
                                                  help="Also the analytic test (7.5)-(7.10) (poincare.analytic_test)."),
+    overwrite: bool = OverwriteOption,
 ) -> None:
     """Fixed point, Jacobian and eigenvalues of the Poincaré return map (exit 3 if no fixed point)."""
     from ..experiment import run_poincare
@@ -167,9 +189,10 @@ def poincare(
         raise ConfigError(f"--section {section!r}: accepted values are 'time' and 'post_impact'.")
     extra = [] if analytic_test is None else [f"poincare.analytic_test={str(analytic_test).lower()}"]
     loaded = _load(experiment, (overrides or []) + extra)
+    _check_steps(loaded, steps, "poincare")
     _note_compilation(loaded)
     run = run_poincare(loaded, section=section, workers=workers, steps=steps, reference_file=reference,
-                       output=output)
+                       output=output, overwrite=overwrite)
     r = run.result
     typer.echo(f"section: {r.section}; {r.message}")
     if r.converged:
@@ -205,6 +228,8 @@ def sweep(
     limit: Optional[int] = typer.Option(None, "--limit", min=1, help="Only the first N runs (a shortened sweep)."),
     output: Optional[Path] = typer.Option(None, "--output", "-o", help="Result file (default: the sweep's output)."),
     figures: bool = typer.Option(True, "--figures/--no-figures", help="Draw the sweep's report figures."),
+    overwrite: bool = typer.Option(False, "--overwrite", help="Replace an existing result of another sweep (or of "
+                                   "another version of this one)."),
 ) -> None:
     """Run a grid or Monte Carlo study; exit 0 if every run walked, 3 if some fell or failed."""
     from ..studies.sweep import load_sweep, run_sweep
@@ -216,7 +241,7 @@ def sweep(
         raise ConfigError("--resume and --fresh exclude each other.")
     target = scheduler or dask
     outcome = run_sweep(load_sweep(sweep_file), output=output, resume=resume, fresh=fresh, scheduler=target,
-                        workers=workers, limit=limit)
+                        workers=workers, limit=limit, overwrite=overwrite)
     typer.echo(f"{outcome.total} runs ({outcome.ran} run now): "
                + ", ".join(f"{v} {k}" for k, v in sorted(outcome.counts.items())))
     typer.echo(f"wrote {outcome.path}")
@@ -265,7 +290,7 @@ def saturation_study_command(
     for c in controllers or list(known):  # a default design's label, a controller block, or a mapping
         if c not in known:
             load_experiment(loaded.config.model_dump(mode="json"), [f"controller={c}"], source=loaded.source)
-        parsed = yaml.safe_load(c) if c not in known else None
+        parsed = yaml_input.loads(c) if c not in known else None
         cases.append((c, known[c] if c in known else parsed if isinstance(parsed, dict) else {"use": c}))
     refs = references or list(DEFAULT_REFERENCES)
     trajectories = [s.name for s in registry.list_plugins("trajectory") if not s.deprecated]
@@ -285,7 +310,7 @@ def saturation_study_command(
         typer.echo(line)
     path = output or Path(f"results/{loaded.config.name}_saturation_study.h5")
     write_study(path, rows, loaded)
-    path.with_suffix(".txt").write_text("\n".join(lines) + "\n")
+    write_text_atomic(path.with_suffix(".txt"), "\n".join(lines) + "\n")
     typer.echo(f"wrote {path}")
     typer.echo(f"wrote {path.with_suffix('.txt')}")
     for p in plot_study(rows, path.with_name(path.stem + "_plot")):
@@ -332,7 +357,6 @@ def export_model(
 ) -> None:
     """Write a robot as MuJoCo MJCF: a free planar base at the stance foot, walkctl's joint names and angles."""
     from ..io.experiment import load_robot_section
-    from ..numerics.cache import write_text_atomic
     from ..robots.mjcf import to_mjcf
 
     if fmt != "mjcf":

@@ -21,7 +21,7 @@ from typing import Any, Callable, TypeVar
 import numpy as np
 
 from .. import registry
-from ..exceptions import ConfigError, DesignError, ResultFileError
+from ..exceptions import ConfigError, DesignError, ResultFileError, SingularityError, TuningError
 from ..io.experiment import LoadedExperiment
 from ..io.schema import SECTIONS, overlay
 from ..linearization.acrobot_xi import AcrobotLinearization
@@ -147,14 +147,24 @@ def build_plant(loaded: LoadedExperiment, robot: Robot) -> Robot:
     if "kind" in mismatch:
         raise ConfigError(f"{loaded.source}: field 'plant.kind': the plant is the robot with some values changed; "
                           f"its kind cannot differ.")
+    known = cfg.model_dump(mode="json")
+    unknown = sorted(set(mismatch) - set(known))
+    if unknown:  # the registry passes unknown keys on as context, where a plugin would ignore them
+        raise ConfigError(f"{loaded.source}: field 'plant.{unknown[0]}': the robot ({cfg.kind}) has no field "
+                          f"{unknown[0]!r}; accepted: {', '.join(k for k in known if k != 'kind')} (a table "
+                          f"robot's segment by name, e.g. plant.segments.stance_leg.mass).")
     try:
-        fields = overlay(cfg.model_dump(mode="json"), mismatch)
+        fields = overlay(known, mismatch)
     except KeyError as exc:
         raise ConfigError(f"{loaded.source}: field 'plant': {exc.args[0]}.") from None
     try:
         return registry.make("robot", cfg.kind, **{k: v for k, v in fields.items() if k != "kind"})
     except ConfigError as exc:
         raise ConfigError(f"{loaded.source}: field 'plant' (overlaid on the robot section): {exc}") from None
+
+
+#: [m] a stored reference must land to this (a tuned one lands to about 1e-11 m)
+STORED_LANDING_TOLERANCE = 1e-7
 
 
 def build_reference(loaded: LoadedExperiment, robot: Robot, reference_file: str | Path | None = None
@@ -165,8 +175,17 @@ def build_reference(loaded: LoadedExperiment, robot: Robot, reference_file: str 
     if reference_file is not None:
         params["xi2_0"] = _stored_xi2(loaded, Path(reference_file))
     try:
-        return registry.make("trajectory", cfg.kind, robot=robot, **params)
-    except ValueError as exc:
+        reference = registry.make("trajectory", cfg.kind, robot=robot, **params)
+        if reference_file is not None and abs(reference.landing_error()) > STORED_LANDING_TOLERANCE:
+            raise TuningError(f"its swing foot is {reference.landing_error():.3g} m above the ground at T")
+        return reference
+    except (TuningError, SingularityError, ValueError) as exc:
+        if reference_file is not None and not isinstance(exc, ConfigError):
+            raise ResultFileError(f"{reference_file}: the stored xi2_0 = {params['xi2_0']:.10g} does not give a "
+                                  f"reference step of this gait ({type(exc).__name__}: {str(exc)[:200]}); the file "
+                                  f"was changed or comes from another version. Drop --reference to tune anew.") from None
+        if isinstance(exc, (TuningError, SingularityError)):
+            raise
         if isinstance(exc, ConfigError) and str(exc).startswith("trajectory."):
             raise ConfigError(f"{loaded.source}: field '{str(exc).partition(':')[0]}':{str(exc).partition(':')[2]}"
                               ) from None
@@ -191,9 +210,12 @@ def _stored_xi2(loaded: LoadedExperiment, path: Path) -> float:
                           + "; ".join(diffs[:6]) + "). Re-run 'walkctl tune-trajectory' for this experiment, or drop "
                           "--reference to tune anew.")
     try:
-        return float(design["xi2_0"])
+        xi2 = float(design["xi2_0"])
     except (KeyError, TypeError, ValueError):
         raise ResultFileError(f"{path}: /reference has no numeric xi2_0 in its design attribute.") from None
+    if not math.isfinite(xi2):
+        raise ResultFileError(f"{path}: /reference's xi2_0 is {xi2}; the file was changed after walkctl wrote it.")
+    return xi2
 
 
 def build(loaded: LoadedExperiment, reference_file: str | Path | None = None, cache: BuildCache | None = None

@@ -11,7 +11,10 @@ available here::
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
+import os
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -28,12 +31,69 @@ from ..trajectories.reference_step import ReferenceStep
 from .build import Built, build, build_reference, build_robot, initial_state, push_events, specs_used, start_time
 
 
-def output_path(loaded: LoadedExperiment, output: str | Path | None, suffix: str = "") -> Path:
-    """``-o`` if given, else ``output.path`` with ``{name}`` filled in and ``suffix`` before the extension."""
+def overrides_tag(overrides: tuple[str, ...] | list[str]) -> str:
+    """Six hex digits of the ``--set`` overrides, in the default output name of a run that has any."""
+    return hashlib.sha256(json.dumps(list(overrides)).encode()).hexdigest()[:6]
+
+
+def output_path(loaded: LoadedExperiment, output: str | Path | None, suffix: str = "", *,
+                overwrite: bool = False) -> Path:
+    """``-o`` if given, else ``output.path`` with ``{name}`` filled in, ``-<overrides_tag>`` when there are
+    ``--set`` overrides, and ``suffix`` before the extension; checked by :func:`check_output`."""
     if output is not None:
-        return Path(output)
-    path = Path(loaded.config.output.path.replace("{name}", loaded.config.name))
-    return path.with_name(path.stem + suffix + path.suffix) if suffix else path
+        path = Path(output)
+    else:
+        template = loaded.config.output.path
+        filled = template.replace("{name}", loaded.config.name)
+        if "{" in filled or "}" in filled:
+            raise ConfigError(f"{loaded.source}: field 'output.path' ({template[:80]!r}) has a placeholder other "
+                              f"than {{name}}; accepted: a path with {{name}} (the experiment's name).")
+        path = Path(filled)
+        tag = f"-{overrides_tag(loaded.overrides)}" if loaded.overrides else ""
+        path = path.with_name(path.stem + tag + suffix + path.suffix)
+    check_output(loaded, path, overwrite)
+    return path
+
+
+def check_output(loaded: LoadedExperiment, path: Path, overwrite: bool = False) -> None:
+    """Refuse, before any compute, an output that cannot be written or would destroy something.
+
+    Refused: an empty name, a directory, a place that cannot be created or written, the experiment file
+    itself, and an existing file that is not a result of the same configuration (the root attribute
+    ``config`` equal to this run's resolved configuration) unless ``overwrite``.
+
+    Raises
+    ------
+    ConfigError
+    """
+    where = f"{loaded.source}: the output {str(path)!r}"
+    if not str(path) or str(path) == ".":
+        raise ConfigError(f"{loaded.source}: the output path is empty; give a file name (.h5) with -o or "
+                          f"output.path.")
+    if path.is_dir():
+        raise ConfigError(f"{where} is a directory; give a file name (.h5).")
+    if isinstance(loaded.source, Path) and path.exists() and path.resolve() == loaded.source.resolve():
+        raise ConfigError(f"{where} is the experiment file itself; writing the result there would destroy it. "
+                          f"Give another -o.")
+    parent = path.parent if str(path.parent) else Path(".")
+    existing = next((p for p in (parent, *parent.parents) if p.exists()), Path("."))
+    if not existing.is_dir() or not os.access(existing, os.W_OK | os.X_OK):
+        raise ConfigError(f"{where} cannot be written: {existing} is not a writable directory.")
+    if path.exists() and not overwrite and not _same_configuration(path, loaded.resolved_yaml()):
+        raise ConfigError(f"{where} exists and holds another result (not a walkctl result of this "
+                          f"configuration); it is replaced only with --overwrite. Give another -o, or --overwrite.")
+
+
+def _same_configuration(path: Path, config_yaml: str) -> bool:
+    """Whether ``path`` is a walkctl result file of this resolved configuration."""
+    import h5py
+
+    try:
+        with h5py.File(path, "r") as f:
+            stored = f.attrs.get("config")
+    except (OSError, ValueError):
+        return False
+    return isinstance(stored, str) and stored == config_yaml
 
 
 @dataclass
@@ -42,11 +102,11 @@ class TuneRun:
     path: Path
 
 
-def tune_trajectory(loaded: LoadedExperiment, output: str | Path | None = None) -> TuneRun:
+def tune_trajectory(loaded: LoadedExperiment, output: str | Path | None = None, overwrite: bool = False) -> TuneRun:
     """Tune the experiment's reference and write it to HDF5 (``/reference``)."""
+    path = output_path(loaded, output, "_reference", overwrite=overwrite)
     robot = build_robot(loaded)
     reference = build_reference(loaded, robot)
-    path = output_path(loaded, output, "_reference")
     results.write_reference_file(path, loaded, reference, specs_used(loaded)[:2])
     return TuneRun(reference, path)
 
@@ -64,11 +124,43 @@ def simulation_options(loaded: LoadedExperiment, built: Built, steps: int | None
         controller_horizon=built.controller_horizon)
 
 
+#: the share of the machine's memory one walk's samples may take
+MEMORY_SHARE = 0.25
+
+
+def sample_memory(loaded: LoadedExperiment, built: Built, steps: int | None = None) -> tuple[int, float]:
+    """(samples, bytes) a walk records at most: half of ``max_step_time`` per step (the compiled engine's
+    first allocation) at ``sample_time``, each with t, q, qd, the torques, the estimates and the observer
+    state, held about three times over (the engine's buffers, the result, the file's datasets)."""
+    s = loaded.config.simulation
+    n, m, nz = built.plant.n_dof, built.plant.n_inputs, getattr(built.observer, "n_states", 0)
+    span = ((steps or s.steps) + 1) * s.max_step_time * built.reference.period / 2
+    samples = int(span / s.sample_time)
+    return samples, 3.0 * 8 * samples * (4 * n + 2 * m + nz + 3)
+
+
+def check_memory(loaded: LoadedExperiment, built: Built, steps: int | None = None) -> None:
+    """Refuse a walk whose samples would take more than :data:`MEMORY_SHARE` of the machine's memory."""
+    samples, need = sample_memory(loaded, built, steps)
+    try:
+        total = float(os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
+    except (ValueError, OSError, AttributeError):  # not on this system: assume 8 GiB
+        total = 8.0 * 2**30
+    if need > MEMORY_SHARE * total:
+        raise ConfigError(
+            f"{loaded.source}: fields 'simulation.sample_time' and 'simulation.steps': {steps or loaded.config.simulation.steps} "
+            f"steps sampled every {loaded.config.simulation.sample_time:g} s record up to {samples:,} samples, about "
+            f"{need / 2**30:.1f} GiB, more than {MEMORY_SHARE:.0%} of this machine's {total / 2**30:.1f} GiB. "
+            f"Accepted: a larger sample_time or fewer steps.")
+
+
 def walk(loaded: LoadedExperiment, built: Built, *, steps: int | None = None, saturation: Any = None) -> WalkResult:
     """The experiment's walk: its plant, initial state and start phase, pushes and fall detection.
 
-    ``saturation`` replaces the configured one (e.g. to compare with no limit).
+    ``saturation`` replaces the configured one (e.g. to compare with no limit). A walk whose samples would
+    not fit in memory is refused first (:func:`check_memory`).
     """
+    check_memory(loaded, built, steps)
     q0, qd0 = initial_state(loaded, built)
     return simulate_walk(built.plant, built.controller, built.saturation if saturation is None else saturation,
                          q0, qd0, simulation_options(loaded, built, steps), built.linearization,
@@ -86,7 +178,7 @@ class SimulationRun:
 
 def run_simulation(loaded: LoadedExperiment, *, reference_file: str | Path | None = None,
                    output: str | Path | None = None, steps: int | None = None,
-                   unsaturated: bool = True) -> SimulationRun:
+                   unsaturated: bool = True, overwrite: bool = False) -> SimulationRun:
     """Build, walk and write the result file; the walk's status is in ``result.status``.
 
     With a saturation in the loop and ``unsaturated`` set, the same walk without
@@ -95,13 +187,13 @@ def run_simulation(loaded: LoadedExperiment, *, reference_file: str | Path | Non
     """
     from ..controllers.saturation import NoSaturation
 
+    path = output_path(loaded, output, overwrite=overwrite)  # checked before any compute
     built = build(loaded, reference_file)
     result = walk(loaded, built, steps=steps)
     free = None
     if unsaturated and loaded.config.saturation.kind != "none":
         free = walk(loaded, built, steps=steps, saturation=NoSaturation())
     analysis = analyse_walk(built, result)
-    path = output_path(loaded, output)
     results.write_walk_file(path, loaded, built, result, analysis, specs_used(loaded), free)
     return SimulationRun(built, result, path, analysis)
 
@@ -124,7 +216,7 @@ class PoincareRun:
 
 def run_poincare(loaded: LoadedExperiment, *, section: str | None = None, workers: int | None = None,
                  steps: int | None = None, reference_file: str | Path | None = None,
-                 output: str | Path | None = None) -> PoincareRun:
+                 output: str | Path | None = None, overwrite: bool = False) -> PoincareRun:
     """Fixed point, Jacobian and eigenvalues of the return map, plus a long walk (sections 7.1-7.2).
 
     The long walk starts at the experiment's initial state; its distance to the
@@ -134,14 +226,16 @@ def run_poincare(loaded: LoadedExperiment, *, section: str | None = None, worker
     from ..analysis.poincare import TimeSection, convergence_rate
 
     cfg = loaded.config.poincare
+    path = output_path(loaded, output, "_poincare", overwrite=overwrite)
     built = build(loaded, reference_file)
     analytic = None
     if cfg.analytic_test:
         from ..analysis.hybrid_stability import analytic_stability
 
         analytic = analytic_stability(built.controller)
-    result, rmap, sec, opts = poincare_analysis(loaded, built, section=section, workers=workers)
     n_steps = cfg.steps if steps is None else steps
+    check_memory(loaded, built, max(n_steps, 1))  # the long walk's, before the fixed point's search
+    result, rmap, sec, opts = poincare_analysis(loaded, built, section=section, workers=workers)
     q0, qd0 = initial_state(loaded, built)
     walk_opts = replace(simulation_options(loaded, built), steps=max(n_steps, 1))  # simulation tolerances
     if isinstance(sec, TimeSection):
@@ -160,7 +254,6 @@ def run_poincare(loaded: LoadedExperiment, *, section: str | None = None, worker
                  else np.full(len(reduced), np.nan))
     floor = max(1e-10, 100 * walk_opts.rtol)  # below this the distance is integration noise
     rate = convergence_rate(distances, floor=floor) if result.converged else float("nan")
-    path = output_path(loaded, output, "_poincare")
     results.write_poincare_file(path, loaded, built, long_walk, analyse_walk(built, long_walk), specs_used(loaded),
                                 result, sec, states, distances, rate, analytic)
     return PoincareRun(built, result, long_walk, distances, rate, path, analytic)

@@ -15,6 +15,7 @@ from __future__ import annotations
 import copy
 import difflib
 import os
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, cast
@@ -24,7 +25,9 @@ from pydantic import BaseModel, ValidationError
 
 from .. import registry
 from ..exceptions import ConfigError, PluginNotFoundError
+from ..fields import MAX_MAGNITUDE
 from .schema import SECTIONS, ExperimentConfig, experiment_model
+from .yaml_input import YAMLRefused, clip, loads, quote, read_yaml
 
 if TYPE_CHECKING:
     from pydantic_core import ErrorDetails
@@ -32,6 +35,10 @@ if TYPE_CHECKING:
 BLOCK_DIRS = {"robot": "robots", "trajectory": "trajectories", "controller": "controllers",
               "observer": "observers", "saturation": "saturation"}
 CONFIG_PATH_ENV = "WALKCTL_CONFIG_PATH"
+#: a block is named, not given as a path: ``robot: ../../x`` must not read files from anywhere
+BLOCK_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]{0,99}")
+#: the characters the validation errors of one message may take (a huge input can have thousands of errors)
+ERRORS_BUDGET = 1200
 
 
 @dataclass(frozen=True)
@@ -60,30 +67,27 @@ def config_dirs(source: Path) -> list[Path]:
     return list(dict.fromkeys(dirs))
 
 
-def _read_yaml(path: Path, what: str) -> Any:
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read {what}: {exc.strerror}. Check the path.") from None
-    try:
-        return yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        problem = getattr(exc, "problem", None) or str(exc)
-        raise ConfigError(f"{path}: YAML syntax error{where}: {problem}. Fix the YAML syntax there "
-                          f"(indentation, a missing ':' or an unclosed bracket are the usual causes).") from None
-
-
 def _block(section: str, name: str, source: Path) -> dict[str, Any] | None:
     for d in config_dirs(source):
         path = d / BLOCK_DIRS[section] / f"{name}.yaml"
         if path.is_file():
-            data = _read_yaml(path, f"the {section} block {name!r}")
+            data = read_yaml(path, f"the {section} block {name!r}")
             if not isinstance(data, dict):
                 raise ConfigError(f"{path}: a config block must be a mapping of fields, got {type(data).__name__}.")
+            _check_keys(section, data, str(path))
             return data
     return None
+
+
+def _check_block_name(section: str, name: Any, origin: str) -> None:
+    """Refuse a block name that is a path (or no name at all), before any file is looked up."""
+    if isinstance(name, str) and BLOCK_NAME.fullmatch(name):
+        return
+    raise ConfigError(
+        f"{origin}: field '{section}': {quote(name)} is not a block name. Accepted: the name of a file in "
+        f"{BLOCK_DIRS[section]}/ of a configs directory, without '.yaml' (letters, digits, '_', '-' and '.', not "
+        f"starting with '.', no '/' or '\\', at most 100 characters), or a mapping with kind:. To use blocks of "
+        f"another directory, add that configs directory to ${CONFIG_PATH_ENV}.")
 
 
 def _known_blocks(section: str, source: Path) -> list[str]:
@@ -101,11 +105,13 @@ def _resolve_section(section: str, value: Any, source: Path, origin: str) -> tup
         value = {"use": value}
     if not isinstance(value, dict):
         raise ConfigError(f"{origin}: field '{section}' must be a block name or a mapping with 'kind:', "
-                          f"got {type(value).__name__} {value!r}.")
+                          f"got {type(value).__name__} {quote(value)}.")
+    _check_keys(section, value, origin)
     value = dict(value)
     name = value.pop("use", None)
     if name is None:
         return value, ""
+    _check_block_name(section, name, origin)
     block = _block(section, str(name), source)
     if block is None:
         kinds = [s.name for s in registry.list(section)]
@@ -122,16 +128,26 @@ def _resolve_section(section: str, value: Any, source: Path, origin: str) -> tup
     return {**block, **value}, str(name)
 
 
+def _check_keys(section: str, value: dict[Any, Any], origin: str) -> None:
+    """Refuse a key that is no field name (``5: 1``): the section's fields are passed on as keywords."""
+    bad = next((k for k in value if not isinstance(k, str)), None)
+    if bad is not None:
+        raise ConfigError(f"{origin}: field '{section}': the key {quote(bad)} is not a field name; accepted: field "
+                          f"names (text), e.g. kind.")
+
+
 def _parse_override(text: str) -> tuple[list[str], Any]:
     if "=" not in text:
-        raise ConfigError(f"--set {text!r}: expected section.field=value, e.g. --set controller.theta=15.")
+        raise ConfigError(f"--set {quote(text)}: expected section.field=value, e.g. --set controller.theta=15.")
     path, _, raw = text.partition("=")
     keys = [k for k in path.strip().split(".") if k]
     if not keys:
-        raise ConfigError(f"--set {text!r}: the field path before '=' is empty.")
+        raise ConfigError(f"--set {quote(text)}: the field path before '=' is empty.")
     try:
-        value = yaml.safe_load(raw) if raw.strip() else ""
-    except yaml.YAMLError:
+        value = loads(raw) if raw.strip() else ""
+    except YAMLRefused as exc:
+        raise ConfigError(f"--set {quote(text)}: {exc}.") from None
+    except yaml.YAMLError:  # not YAML: the text itself, e.g. a name with a colon
         value = raw
     return keys, value
 
@@ -144,17 +160,19 @@ def _set_path(data: dict[str, Any], keys: list[str], value: Any, text: str) -> N
             named = [e for e in node if isinstance(e, dict) and e.get("name") == k]
             if not named:
                 names = [str(e.get("name")) for e in node if isinstance(e, dict)]
-                raise ConfigError(f"--set {text}: no entry named {k!r}; accepted: {', '.join(names) or 'none'}."[:600])
+                raise ConfigError(f"--set {clip(text)}: no entry named {quote(k)}; accepted: "
+                                  f"{clip(', '.join(names) or 'none', 300)}.")
             node = named[0]
             continue
         nxt = node.get(k)
         if nxt is None:
             nxt = node[k] = {}
         if not isinstance(nxt, (dict, list)):
-            raise ConfigError(f"--set {text}: '{k}' is not a section with fields (it is {nxt!r})."[:600])
+            raise ConfigError(f"--set {clip(text)}: {quote(k)} is not a section with fields (it is {quote(nxt)}).")
         node = nxt
     if isinstance(node, list):
-        raise ConfigError(f"--set {text}: '{keys[-1]}' must name a field of an entry, e.g. segments.<name>.mass.")
+        raise ConfigError(f"--set {clip(text)}: {quote(keys[-1])} must name a field of an entry, e.g. "
+                          f"segments.<name>.mass.")
     node[keys[-1]] = value
 
 
@@ -176,7 +194,7 @@ def load_experiment(path: str | os.PathLike[str] | dict[str, Any], overrides: li
         source = Path(source) if source is not None else Path.cwd() / "<experiment>"
     else:
         source = Path(path)
-        raw = _read_yaml(source, "the experiment file")
+        raw = read_yaml(source, "the experiment file")
     if not isinstance(raw, dict):
         raise ConfigError(f"{source}: an experiment must be a mapping with the sections "
                           f"{', '.join(SECTIONS)}, simulation and output; got {type(raw).__name__}.")
@@ -197,7 +215,7 @@ def load_experiment(path: str | os.PathLike[str] | dict[str, Any], overrides: li
     _check_kinds(data, source, overrides)
     try:
         # the model experiment_model() makes has the fields ExperimentConfig describes
-        config = cast(ExperimentConfig, experiment_model()(**data))
+        config = cast(ExperimentConfig, experiment_model().model_validate(data))
     except ValidationError as exc:
         raise ConfigError(_format_validation(exc, source, overrides)) from None
     return LoadedExperiment(config, source, tuple(overrides), blocks)
@@ -213,10 +231,14 @@ def _check_kinds(data: dict[str, Any], source: Path, overrides: tuple[str, ...] 
             kinds = ", ".join(s.name for s in registry.list(section))
             raise ConfigError(f"{source}: field '{section}.kind' is missing. Name the plugin with kind: one of "
                               f"{kinds}, or use a config block such as {section}: <name>.")
+        origin = _origin(source, overrides, [section, "kind"])
+        if not isinstance(kind, str) or len(kind) > 100:  # no plugin has such a name, and a huge one is slow to match
+            kinds = ", ".join(s.name for s in registry.list(section))
+            raise ConfigError(f"{origin}: field '{section}.kind' must be a plugin name, got {quote(kind)}; accepted: "
+                              f"one of {kinds}.")
         try:
-            registry.spec(section, str(kind))
+            registry.spec(section, kind)
         except PluginNotFoundError as exc:
-            origin = _origin(source, overrides, [section, "kind"])
             raise ConfigError(f"{origin}: field '{section}.kind': {exc}") from None
 
 
@@ -225,7 +247,7 @@ def _origin(source: Path, overrides: tuple[str, ...] | list[str], loc: list[str]
     for o in overrides:
         key = o.partition("=")[0].strip()
         if dotted == key or dotted.startswith(key + "."):
-            return f"{source} (--set {o})"
+            return f"{source} (--set {clip(o)})"
     return str(source)
 
 
@@ -252,7 +274,7 @@ def _accepted(err: ErrorDetails, loc: list[Any]) -> str:
         model = _model_at(loc)
         if model is not None:
             names = list(model.model_fields)
-            close = difflib.get_close_matches(str(loc[-1]), names, n=1)
+            close = difflib.get_close_matches(str(loc[-1])[:100], names, n=1)
             hint = f"did you mean {close[0]!r}? " if close else ""
             return f"{hint}accepted fields: {', '.join(names)}"
         return "remove the field"
@@ -263,6 +285,8 @@ def _accepted(err: ErrorDetails, loc: list[Any]) -> str:
         info = model.model_fields.get(loc[-1]) if model is not None else None
         desc = f" ({info.description})" if info is not None and info.description else ""
         return f"a value {bounds[typ].format(**ctx)}{desc}"
+    if typ in ("finite_number", "finite_magnitude"):
+        return f"a finite number of magnitude below {MAX_MAGNITUDE:g}"
     if typ == "literal_error":
         return f"one of {ctx.get('expected')}"
     if typ == "missing":
@@ -271,15 +295,20 @@ def _accepted(err: ErrorDetails, loc: list[Any]) -> str:
 
 
 def _format_validation(exc: ValidationError, source: Path, overrides: tuple[str, ...] | list[str]) -> str:
-    parts = []
-    for err in exc.errors():
+    errors = exc.errors()
+    parts: list[str] = []
+    for err in errors:
         loc = list(err["loc"])
         # drop the discriminator tag that pydantic puts after a plugin section
         shown = [x for i, x in enumerate(loc) if not (i == 1 and loc[0] in SECTIONS)]
-        dotted = ".".join(str(x) for x in shown)
-        got = "" if err["type"] == "missing" else f" (got {err.get('input')!r})"
+        dotted = clip(".".join(str(x) for x in shown))
+        got = "" if err["type"] == "missing" else f" (got {quote(err.get('input'))})"
         origin = _origin(source, overrides, [str(x) for x in shown])
-        parts.append(f"{origin}: field '{dotted}': {err['msg']}{got}; accepted: {_accepted(err, loc)}.")
+        part = f"{origin}: field '{dotted}': {clip(err['msg'], 300)}{got}; accepted: {clip(_accepted(err, loc), 600)}."
+        if parts and sum(map(len, parts)) + len(part) > ERRORS_BUDGET:
+            parts.append(f"({len(errors) - len(parts)} more errors.)")
+            break
+        parts.append(part)
     return " ".join(parts)
 
 
@@ -293,7 +322,7 @@ def load_robot_section(name_or_path: str) -> Any:
     """
     path = Path(name_or_path)
     if path.suffix in (".yaml", ".yml") and path.is_file():
-        data = _read_yaml(path, "the robot or experiment file")
+        data = read_yaml(path, "the robot or experiment file")
         if isinstance(data, dict) and "robot" in data:
             loaded = load_experiment(path)
             section = loaded.config.robot

@@ -9,7 +9,6 @@ import datetime as _dt
 import json
 import os
 import subprocess
-import tempfile
 from contextlib import contextmanager
 from importlib import metadata
 from pathlib import Path
@@ -75,25 +74,27 @@ def provenance(config_yaml: str, overrides: list[str], specs: list[dict[str, Any
 
 @contextmanager
 def atomic_h5(path: str | os.PathLike[str]) -> Iterator[h5py.File]:
-    """Open a temporary HDF5 file beside ``path``; rename it onto ``path`` on success."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
+    """Open a temporary HDF5 file beside ``path``; on success it is flushed to disk and renamed onto ``path``
+    (:func:`walkctl.io.atomic.atomic_path`)."""
+    from ..numerics.atomic import atomic_path
+
+    with atomic_path(path) as tmp:
         with h5py.File(tmp, "w") as f:
             yield f
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+
+
+def checked_dataset(group: h5py.Group, name: str, value: Any) -> h5py.Dataset:
+    """A dataset with HDF5's Fletcher-32 checksum where the data allow one (numeric, not scalar, not empty), so
+    that bytes changed on disk are found when the file is read instead of drawn as numbers."""
+    data = np.asarray(value)
+    filtered = data.ndim >= 1 and data.size > 0 and data.dtype.kind in "biufc"
+    return group.create_dataset(name, data=data, fletcher32=filtered)
 
 
 def write_group(parent: h5py.Group, name: str, arrays: dict[str, Any], attrs: dict[str, Any] | None = None) -> h5py.Group:
     g = parent.require_group(name)
     for key, value in arrays.items():
-        g.create_dataset(key, data=np.asarray(value))
+        checked_dataset(g, key, value)
     for key, value in (attrs or {}).items():
         g.attrs[key] = value if isinstance(value, (str, int, float, bool, np.number)) else json.dumps(value)
     return g

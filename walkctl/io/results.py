@@ -33,7 +33,8 @@ import numpy as np
 import yaml
 
 from ..exceptions import ResultFileError
-from .hdf5 import atomic_h5, provenance, write_group
+from . import yaml_input
+from .hdf5 import atomic_h5, checked_dataset, provenance, write_group
 
 #: version of the layout written now; 1 is walkctl 0.1.0's
 SCHEMA_VERSION = 2
@@ -369,12 +370,32 @@ def _plain(value: Any) -> Any:
 
 
 def _arrays(f: h5py.File, group: str, spec: dict[str, tuple[int, ...]]) -> dict[str, np.ndarray]:
-    """Datasets of ``group``; a missing group or dataset reads as an empty array."""
+    """Datasets of ``group``; a missing group or dataset reads as an empty array.
+
+    Raises
+    ------
+    ResultFileError
+        A dataset that fails its checksum or cannot be read, or whose number of dimensions differs from the
+        schema's (``spec``: the trailing shape, 0 for any length).
+    """
     g = f.get(group)
     out = {}
     for name, tail in spec.items():
         ds = g.get(name) if isinstance(g, h5py.Group) else None
-        out[name] = np.asarray(ds[()]) if isinstance(ds, h5py.Dataset) else np.zeros((0, *tail))
+        if not isinstance(ds, h5py.Dataset):
+            out[name] = np.zeros((0, *tail))
+            continue
+        try:
+            value = np.asarray(ds[()])
+        except (OSError, ValueError, TypeError) as exc:  # a Fletcher-32 mismatch reads as OSError
+            raise ResultFileError(f"{f.filename}: /{group}/{name} cannot be read: its data fail their checksum or "
+                                  f"are damaged ({type(exc).__name__}: {str(exc)[:120]}). The file was changed "
+                                  f"after walkctl wrote it; write it again.") from None
+        if value.ndim != 1 + len(tail) or value.dtype.kind not in "biufc":
+            raise ResultFileError(f"{f.filename}: /{group}/{name} has shape {value.shape} and type {value.dtype}; "
+                                  f"walkctl writes {1 + len(tail)}-dimensional numbers there. The file is not "
+                                  f"walkctl's or was changed.")
+        out[name] = value
     return out
 
 
@@ -432,7 +453,7 @@ def _read_unsaturated(f: h5py.File) -> UnsaturatedWalk | None:
 def _parse_config(text: Any) -> dict[str, Any]:
     """The resolved experiment YAML, or ``{}`` if it cannot be parsed."""
     try:
-        data = yaml.safe_load(_plain(text) or "")
+        data = yaml_input.loads(_plain(text) or "")
     except yaml.YAMLError:
         return {}
     return data if isinstance(data, dict) else {}
@@ -463,6 +484,15 @@ def read_reference(path: str | Path) -> WalkData:
     return _read_walk(path, require_simulation=False)
 
 
+def _check_lengths(path: Path, group: str, arrays: dict[str, np.ndarray]) -> None:
+    """Every per-sample dataset of ``group`` has as many rows as its ``t``."""
+    n = len(arrays.get("t", ()))
+    bad = [f"{k} {len(v)}" for k, v in arrays.items() if k != "t" and len(v) and len(v) != n]
+    if bad:
+        raise ResultFileError(f"{path}: /{group} has {n} times but {', '.join(bad[:4])} rows; the file is not "
+                              f"walkctl's or was changed.")
+
+
 def _read_walk(path: str | Path, require_simulation: bool) -> WalkData:
     path = Path(path)
     if not path.is_file():
@@ -476,7 +506,7 @@ def _read_walk(path: str | Path, require_simulation: bool) -> WalkData:
             attrs = {k: _plain(v) for k, v in f.attrs.items()}
             analysis_attrs = f["analysis"].attrs if "analysis" in f else {}
             reference_attrs = f["reference"].attrs if "reference" in f else {}
-            return WalkData(
+            data = WalkData(
                 attrs=attrs,
                 config=_parse_config(attrs.get("config")),
                 design=_json_attr(reference_attrs, "design"),
@@ -491,6 +521,9 @@ def _read_walk(path: str | Path, require_simulation: bool) -> WalkData:
                 unsaturated=_read_unsaturated(f),
                 observer=_json_attr(dict(f["simulation"].attrs), "observer") if "simulation" in f else {},
             )
+            _check_lengths(path, "simulation", data.simulation)
+            _check_lengths(path, "reference", data.reference)
+            return data
     except OSError as exc:
         if isinstance(exc, ResultFileError):
             raise
@@ -512,7 +545,7 @@ def write_study_file(path: Path, loaded: Any, columns: dict[str, list[Any]], the
             if values and isinstance(values[0], str):
                 g.create_dataset(name, data=np.array(values, dtype=h5py.string_dtype()))
             else:
-                g.create_dataset(name, data=np.array(values, dtype=float))
+                checked_dataset(g, name, np.array(values, dtype=float))
         g.attrs["thesis_limits"] = json.dumps(thesis_limits)
 
 
@@ -567,25 +600,25 @@ def write_sweep_file(path: Path, attrs: dict[str, Any], config_yaml: str, overri
             ds = ax.create_dataset(f"axis_{i}", data=data)
             ds.attrs["path"] = axis_path
         g = f.create_group("runs")
-        g.create_dataset("params", data=np.array([[_numeric(v) for v in p] for p in params]).reshape(n, -1))
+        checked_dataset(g, "params", np.array([[_numeric(v) for v in p] for p in params]).reshape(n, -1))
         g.create_dataset("params_json", data=np.array([json.dumps(list(p)) for p in params],
                                                       dtype=h5py.string_dtype()))
         m = np.array([[records[i].metrics.get(k, math.nan) if i in records else math.nan for k in metric_names]
                       for i in range(n)]).reshape(n, len(metric_names))
-        ds = g.create_dataset("metrics", data=m)
+        ds = checked_dataset(g, "metrics", m)
         ds.attrs["names"] = json.dumps(metric_names)
         ds.attrs["descriptions"] = json.dumps(metric_descriptions)
         g.create_dataset("status", data=np.array(status, dtype=h5py.string_dtype()))
         g.create_dataset("message", data=np.array([records[i].message if i in records else "" for i in range(n)],
                                                   dtype=h5py.string_dtype()))
-        g.create_dataset("wall_time", data=np.array([records[i].wall_time if i in records else math.nan
-                                                     for i in range(n)]))
+        checked_dataset(g, "wall_time", np.array([records[i].wall_time if i in records else math.nan
+                                                  for i in range(n)]))
         if trajectories:
             tg = g.create_group("trajectories")
             for i, traj in sorted(trajectories.items()):
                 sub = tg.create_group(str(i))
                 for k, v in traj.items():
-                    sub.create_dataset(k, data=v)
+                    checked_dataset(sub, k, v)
     return counts
 
 
@@ -776,7 +809,7 @@ def read_sweep(path: str | Path) -> SweepData:
             if "runs" not in f:
                 raise ResultFileError(f"{path}: no /runs group")
             try:
-                spec = yaml.safe_load(str(attrs.get("sweep", "")) or "") or {}
+                spec = yaml_input.loads(str(attrs.get("sweep", "")) or "") or {}
             except yaml.YAMLError:
                 spec = {}
             axis_specs = _json(attrs.get("axes"), [])

@@ -17,7 +17,7 @@ import functools
 import warnings
 from typing import Annotated, Any, Literal, Protocol, Union
 
-from pydantic import BaseModel, ConfigDict, Field, create_model, model_validator
+from pydantic import BaseModel, Field, create_model, model_validator
 
 from ..fields import Strict, quantity
 
@@ -270,8 +270,8 @@ def _experiment_model(registry_signature: tuple[str, ...]) -> type[BaseModel]:
     fields["output"] = (OutputConfig, Field(default_factory=OutputConfig))
     fields["expect"] = (Expect | None, Field(None, description="what the experiment is expected to do at its full "
                                                                "length, and why"))
-    return create_model("Experiment", __config__=ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False),
-                        **fields)
+    # Strict's config and its check of every float, also in plant: (plain data) and the top-level fields
+    return create_model("Experiment", __base__=Strict, **fields)
 
 
 def experiment_model() -> type[BaseModel]:

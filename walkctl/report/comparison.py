@@ -23,6 +23,7 @@ from matplotlib import colormaps
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
+from ..numerics.atomic import write_text_atomic
 from .poincare_figures import positive
 from .walk import FORMATS, WalkData, read_walk, save_figure
 
@@ -230,5 +231,5 @@ def report_comparison(paths: Sequence[str | Path], out: str | Path, formats: Seq
     written = save_figure(fig, out, formats)
     table = comparison_table(walks)
     txt = out.with_name(f"{out.name}.txt")
-    txt.write_text("\n".join(table) + "\n")
+    write_text_atomic(txt, "\n".join(table) + "\n")
     return ComparisonFiles([*written, txt], table)

@@ -44,6 +44,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
+from ..numerics.atomic import write_text_atomic
 from .sweep_data import (  # noqa: F401 - re-exported: the data helpers belong to the sweep report
     ANNOTATE_MAX_CELLS,
     COMPLETED,
@@ -654,6 +655,6 @@ def report_sweep(path: str | Path, out_dir: Path | None = None, formats: Sequenc
         written += save_figure(draw(data), stem, formats)
         if suffix == "failures":
             txt = stem.with_name(f"{stem.name}.txt")
-            txt.write_text("\n".join(failure_table(data)) + "\n")
+            write_text_atomic(txt, "\n".join(failure_table(data)) + "\n")
             written.append(txt)
     return written

@@ -28,6 +28,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..io.results import MuData, PoincareData, UnsaturatedWalk, WalkData, read_walk
+from ..numerics.atomic import atomic_path
 from . import figures as F
 from . import mu_figures as MF
 from . import poincare_figures as PF
@@ -383,7 +384,8 @@ def save_figure(fig: Figure, stem: Path, formats: Sequence[str] = FORMATS) -> li
     paths = []
     for fmt in formats:
         out = stem.with_name(f"{stem.name}.{fmt}")
-        fig.savefig(out, dpi=PNG_DPI if fmt == "png" else None)
+        with atomic_path(out) as tmp:  # never half-written, never through a link planted at ``out``
+            fig.savefig(tmp, format=fmt, dpi=PNG_DPI if fmt == "png" else None)
         paths.append(out)
     fig.clear()
     return paths

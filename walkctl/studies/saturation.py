@@ -17,6 +17,8 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from ..numerics.atomic import atomic_path
+
 #: the Chapter 5 designs compared by default: (label, controller section)
 DEFAULT_CONTROLLERS: tuple[tuple[str, dict[str, Any]], ...] = (
     ("lmi_box", {"kind": "lmi", "polytope": "box"}),
@@ -204,7 +206,8 @@ def plot_study(rows: Sequence[StudyRow], path: Path, formats: Sequence[str] = ("
     out = []
     for ext in formats:
         p = path.with_suffix(f".{ext}")
-        fig.savefig(p, dpi=120)
+        with atomic_path(p) as tmp:
+            fig.savefig(tmp, format=ext, dpi=120)
         out.append(p)
     return out
 

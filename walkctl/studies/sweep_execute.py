@@ -11,10 +11,11 @@ Dask workers get the cases in batches (:func:`batches`), each with its own cache
 
 from __future__ import annotations
 
+import itertools
 import math
 import os
-from concurrent.futures import ProcessPoolExecutor, as_completed
-from typing import Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from typing import Iterable, Iterator, Sequence
 
 from ..experiment import BuildCache
 from .sweep_runner import RunCase, RunRecord, init_worker, run_batch, run_case
@@ -23,6 +24,8 @@ from .sweep_runner import RunCase, RunRecord, init_worker, run_batch, run_case
 BATCHES_PER_WORKER = 4
 #: the largest batch (runs lost at most per worker when a sweep is killed)
 MAX_BATCH = 64
+#: seconds to reach a Dask scheduler before the sweep is refused
+CONNECT_TIMEOUT = 10.0
 
 
 def batches(cases: Sequence[RunCase], workers: int) -> list[list[RunCase]]:
@@ -31,8 +34,19 @@ def batches(cases: Sequence[RunCase], workers: int) -> list[list[RunCase]]:
     return [list(cases[i:i + size]) for i in range(0, len(cases), size)]
 
 
-def local_records(cases: Sequence[RunCase], workers: int | None = None) -> Iterator[RunRecord]:
-    """Run ``cases`` in a pool of ``workers`` processes (default: all cores); 1 runs in this process."""
+#: runs queued per worker beyond the one it runs: keeps the workers busy, and little to cancel on Ctrl-C
+QUEUED_PER_WORKER = 2
+
+
+def local_records(cases: Iterable[RunCase], workers: int | None = None) -> Iterator[RunRecord]:
+    """Run ``cases`` in a pool of ``workers`` processes (default: all cores); 1 runs in this process.
+
+    Cases are taken lazily, a few per worker at a time. Closing the generator early (an interrupt) stops the
+    pool at once (:func:`~walkctl.numerics.processes.stop_pool`): what finished has been yielded, the runs in
+    flight are lost, and no worker outlives the command.
+    """
+    from ..numerics.processes import stop_pool
+
     workers = workers or os.cpu_count() or 1
     if workers == 1:
         cache = BuildCache()
@@ -40,12 +54,24 @@ def local_records(cases: Sequence[RunCase], workers: int | None = None) -> Itera
             yield run_case(case, cache)
         return
     pool = ProcessPoolExecutor(max_workers=workers, initializer=init_worker)
+    queue = iter(cases)
+    inflight: set[Future[RunRecord]] = {pool.submit(run_case, c)
+                                        for c in itertools.islice(queue, workers * (1 + QUEUED_PER_WORKER))}
+    finished = False
     try:
-        futures = [pool.submit(run_case, c) for c in cases]
-        for fut in as_completed(futures):
-            yield fut.result()
+        while inflight:
+            done, inflight = wait(inflight, return_when=FIRST_COMPLETED)
+            for fut in done:
+                nxt = next(queue, None)
+                if nxt is not None:
+                    inflight.add(pool.submit(run_case, nxt))
+                yield fut.result()
+        finished = True
     finally:
-        pool.shutdown(wait=False, cancel_futures=True)
+        if finished:
+            pool.shutdown(wait=True)
+        else:
+            stop_pool(pool)
 
 
 def dask_records(cases: Sequence[RunCase], scheduler: str, workers: int | None = None) -> Iterator[RunRecord]:
@@ -67,7 +93,14 @@ def dask_records(cases: Sequence[RunCase], scheduler: str, workers: int | None =
                                dashboard_address=None)
         client = Client(cluster)
     else:
-        client = Client(scheduler)
+        try:
+            client = Client(scheduler, timeout=CONNECT_TIMEOUT)
+        except (OSError, ValueError) as exc:  # refused, unreachable (TimeoutError), or not an address
+            from ..exceptions import ConfigError
+
+            raise ConfigError(f"--scheduler {scheduler!r}: cannot connect to a Dask scheduler there within "
+                              f"{CONNECT_TIMEOUT:g} s ({type(exc).__name__}: {str(exc)[:200]}); accepted: "
+                              f"tcp://HOST:PORT of a running scheduler, or --dask local.") from None
     try:
         from ..numerics.threads import single_threaded_blas
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+import math
 import signal
 from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
@@ -11,9 +13,17 @@ from typing import Any, Iterator
 
 from ..io.experiment import load_experiment
 from .sweep_execute import dask_records, local_records
-from .sweep_runner import RunCase, RunRecord
+from .sweep_runner import RunCase
 from .sweep_spec import Sweep
-from .sweep_store import Journal, journal_path, pending, write_sweep
+from .sweep_store import (
+    Journal,
+    fingerprint_mismatch,
+    journal_path,
+    pending,
+    stored_fingerprint,
+    sweep_fingerprint,
+    write_sweep,
+)
 
 
 @dataclass
@@ -49,13 +59,73 @@ def _sigterm_as_interrupt() -> Iterator[None]:
         signal.signal(signal.SIGTERM, previous)
 
 
+#: the most runs one sweep may have (each is a journal line and a row of the result)
+MAX_RUNS = 5_000_000
+
+
+def expand_runs(sweep: Sweep, limit: int | None = None) -> tuple[list[tuple[Any, ...]], int]:
+    """(the first ``limit`` runs, the number of runs of the whole sweep), without expanding more than kept.
+
+    Raises
+    ------
+    ConfigError
+        More than :data:`MAX_RUNS` runs would be kept.
+    """
+    from ..exceptions import ConfigError
+
+    values = sweep.axis_values
+    zipped = sweep.spec.combine == "zip"
+    total = min(map(len, values)) if zipped else math.prod(map(len, values))
+    kept = min(total, limit) if limit else total
+    if kept > MAX_RUNS:
+        raise ConfigError(f"{sweep.source}: the sweep has {total:,} runs ({' x '.join(str(len(v)) for v in values)}"
+                          f"); at most {MAX_RUNS:,} are accepted in one sweep. Use fewer values or samples, or "
+                          f"--limit.")
+    combos = zip(*values) if zipped else itertools.product(*values)
+    return list(itertools.islice(combos, kept)), total
+
+
 def sweep_output(sweep: Sweep, output: str | Path | None) -> Path:
-    return Path(output) if output is not None else Path(sweep.spec.output.format(name=sweep.spec.name))
+    """``--output``, else the sweep's ``output`` with ``{name}`` filled in (no other placeholder: a format string
+    would let a sweep file reach attributes, ``{name.__class__}``)."""
+    from ..exceptions import ConfigError
+
+    if output is not None:
+        return Path(output)
+    template = sweep.spec.output
+    filled = template.replace("{name}", sweep.spec.name)
+    if "{" in filled or "}" in filled or not filled.strip():
+        raise ConfigError(f"{sweep.source}: field 'output' ({template[:80]!r}) must be a file path with at most the "
+                          f"placeholder {{name}} (the sweep's name).")
+    return Path(filled)
+
+
+def _check_output(path: Path, sweep: Sweep, fingerprint: dict[str, Any], has_journal: bool, overwrite: bool) -> None:
+    """Refuse an output that is one of the sweep's inputs, or an existing result of another sweep."""
+    from ..exceptions import ConfigError
+
+    for what, source in (("the sweep file", sweep.source), ("its base experiment", sweep.base_path)):
+        if path.resolve() == Path(source).resolve():
+            raise ConfigError(f"{sweep.source}: the output {path} is {what}; writing the result there would "
+                              f"destroy it. Give another --output.")
+    if path.is_dir():
+        raise ConfigError(f"{sweep.source}: the output {path} is a directory; give a file name (.h5).")
+    if not path.exists() or has_journal or overwrite:
+        return
+    stored = stored_fingerprint(path)
+    if stored is None:
+        raise ConfigError(f"{sweep.source}: the output {path} exists and is not a result of this sweep; it is "
+                          f"replaced only with --overwrite. Give another --output, or --overwrite.")
+    changed = fingerprint_mismatch(stored, fingerprint)
+    if changed:
+        raise ConfigError(f"{sweep.source}: the output {path} holds the result of another version of this sweep "
+                          f"({changed} differs); it is replaced only with --overwrite. Give another --output, or "
+                          f"--overwrite.")
 
 
 def run_sweep(sweep: Sweep, *, output: str | Path | None = None, resume: bool = False, fresh: bool = False,
               scheduler: str | None = None, workers: int | None = None, limit: int | None = None,
-              progress: bool = True) -> SweepOutcome:
+              progress: bool = True, overwrite: bool = False) -> SweepOutcome:
     """Run the sweep's missing runs and write its HDF5 file.
 
     Parameters
@@ -65,36 +135,51 @@ def run_sweep(sweep: Sweep, *, output: str | Path | None = None, resume: bool = 
         or ``"tcp://host:port"`` for an existing Dask scheduler.
     limit : int, optional
         Only the first ``limit`` runs (a shortened sweep, e.g. in CI).
+    overwrite : bool
+        Replace an existing result of another sweep (or of another version of this one).
+
+    Raises
+    ------
+    ConfigError
+        Before any run: a bad base, axis path or value, an existing journal without ``resume``/``fresh``, a
+        journal or result of another version of the sweep (naming what changed), an output that is an input.
+    ResultFileError
+        A damaged journal.
     """
     path = sweep_output(sweep, output)
     base = load_experiment(sweep.base_path, list(sweep.spec.overrides))  # fails early on a bad base
-    runs = sweep.runs()[:limit] if limit else sweep.runs()
-    journal = Journal(journal_path(path), sweep.fingerprint() + f":{len(runs)}", resume, fresh)
+    runs, total = expand_runs(sweep, limit)
+    fingerprint = sweep_fingerprint(sweep, base.resolved_yaml(), len(runs))  # resolves every axis value
+    has_journal = journal_path(path).exists() and not fresh
+    _check_output(path, sweep, fingerprint, has_journal, overwrite)
+    keep = sweep.spec.keep_trajectories
+    journal = Journal(journal_path(path), fingerprint, resume, fresh, keep)
     todo = pending(runs, journal.records)
     metrics = tuple(sweep.spec.metrics)
-    cases = [RunCase(i, str(sweep.base_path), sweep.overrides_for(runs[i]), metrics, sweep.spec.keep_trajectories)
-             for i in todo]
-    trajectories: dict[int, dict[str, Any]] = {}
+    cases = (RunCase(i, str(sweep.base_path), sweep.overrides_for(runs[i]), metrics, keep) for i in todo)
     interrupted = ""
     ran = 0
-    records = (local_records(cases, workers) if scheduler is None else dask_records(cases, scheduler, workers))
-    with _sigterm_as_interrupt(), _progress(progress, len(runs), len(runs) - len(todo)) as advance:
-        try:
-            for rec in records:
-                if rec.trajectory is not None:
-                    trajectories[rec.index] = rec.trajectory
-                journal.append(RunRecord(rec.index, rec.status, rec.message, rec.metrics, rec.wall_time))
-                ran += 1
-                advance()
-        except KeyboardInterrupt as exc:
-            interrupted = f"interrupted ({exc or 'Ctrl-C'})"
-        except BrokenProcessPool as exc:
-            interrupted = f"a worker process died ({exc})"
-        finally:
-            if hasattr(records, "close"):
-                records.close()
-    counts = write_sweep(path, sweep, runs, journal.records, trajectories, base.resolved_yaml(), len(sweep.runs()))
-    journal.close(remove="pending" not in counts and not sweep.spec.keep_trajectories)
+    records = (local_records(cases, workers) if scheduler is None else dask_records(list(cases), scheduler, workers))
+    try:
+        with _sigterm_as_interrupt(), _progress(progress, len(runs), len(runs) - len(todo)) as advance:
+            try:
+                for rec in records:
+                    journal.append(rec)
+                    ran += 1
+                    advance()
+            except KeyboardInterrupt as exc:
+                interrupted = f"interrupted ({str(exc) or 'Ctrl-C'})"
+            except BrokenProcessPool as exc:
+                interrupted = f"a worker process died ({exc})"
+            finally:
+                if hasattr(records, "close"):
+                    records.close()
+    except BaseException:
+        journal.close(remove=not journal.records)  # e.g. an unreachable scheduler: no journal left to block
+        raise
+    trajectories = journal.trajectories_of(sorted(journal.records)) if keep else {}
+    counts = write_sweep(path, sweep, runs, journal.records, trajectories, base.resolved_yaml(), total, fingerprint)
+    journal.close(remove="pending" not in counts)  # a journal on disk means an unfinished sweep
     return SweepOutcome(path, counts, len(runs), ran, interrupted)
 
 

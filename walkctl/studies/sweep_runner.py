@@ -56,8 +56,10 @@ def init_worker() -> None:
     """Initializer of a sweep's worker process: single-threaded BLAS and a build cache for its runs."""
     global _WORKER_CACHE
     from ..experiment import BuildCache
+    from ..numerics.processes import die_with_parent
     from ..numerics.threads import single_threaded_blas
 
+    die_with_parent()
     single_threaded_blas()
     _WORKER_CACHE = BuildCache()
 

@@ -28,12 +28,12 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, Literal, Union
 
 import numpy as np
-import yaml
 from pydantic import Discriminator, Field, Tag, ValidationError, model_validator
 
 from ..analysis.metrics import METRICS
 from ..exceptions import ConfigError
 from ..fields import Strict
+from ..io.yaml_input import clip, parse, read_text
 
 if TYPE_CHECKING:
     MetricName = str  # one of METRICS: a Literal built at run time, which a type checker cannot see
@@ -161,18 +161,17 @@ class Sweep:
 def load_sweep(path: str | Path) -> Sweep:
     """Read and validate a sweep file; errors name the file and the field."""
     source = Path(path)
-    try:
-        text = source.read_text()
-        data = yaml.safe_load(text)
-    except OSError as exc:
-        raise ConfigError(f"{source}: cannot read the sweep file: {exc.strerror}.") from None
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{source}: YAML syntax error: {exc}.") from None
+    # bounded, UTF-8 and plain data only (walkctl.io.yaml_input); the text is kept for the fingerprint
+    text = read_text(source, "the sweep file")
+    data = parse(text, source)
     try:
         spec = SweepSpec.model_validate(data)
     except ValidationError as exc:
-        parts = [f"field '{'.'.join(map(str, e['loc']))}': {e['msg']}" for e in exc.errors()]
-        raise ConfigError(f"{source}: " + "; ".join(parts) + ". See walkctl/sweep/spec.py for the format.") from None
+        errors = exc.errors()
+        parts = [f"field '{clip('.'.join(map(str, e['loc'])))}': {clip(e['msg'], 300)}" for e in errors[:5]]
+        more = f" ({len(errors) - 5} more errors)" if len(errors) > 5 else ""
+        raise ConfigError(f"{source}: " + "; ".join(parts) + f"{more}. See walkctl/studies/sweep_spec.py for the "
+                          f"format.") from None
     base = (source.parent / spec.base).resolve()
     if not base.is_file():
         raise ConfigError(f"{source}: field 'base': no experiment file {base}.")
