@@ -175,3 +175,28 @@ def test_ctrl_c_of_simulate_says_so_and_writes_nothing(tmp_path):
     assert proc.returncode == 130, stderr
     assert "interrupted" in stderr and "Traceback" not in stderr + stdout
     assert not out.exists() and not list(tmp_path.glob(".*.tmp"))
+
+
+def test_ctrl_c_of_poincare_stops_its_workers_without_a_traceback(tmp_path):
+    """The workers leave Ctrl-C to the command (numerics.processes.die_with_parent), which stops the pool."""
+    proc = subprocess.Popen([sys.executable, "-m", "walkctl.cli", "poincare", str(EXP), "--set",
+                             "simulation.engine=scipy", "--workers", "2", "--no-figures", "-o",
+                             str(tmp_path / "p.h5")], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)
+    deadline = time.time() + 120
+    while time.time() < deadline and proc.poll() is None:
+        kids = subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True, text=True).stdout.split()
+        if len(kids) >= 2:
+            break
+        time.sleep(0.05)
+    time.sleep(0.5)
+    os.killpg(proc.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the whole process group
+    stdout, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130, stderr
+    assert "Traceback" not in stderr + stdout and "interrupted" in stderr
+    assert not subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True, text=True).stdout.split()
+
+
+def test_an_error_is_blamed_on_the_override_that_set_the_field(tmp_path):
+    code, out = _simulate(tmp_path, "--set", "controller=lmi_box", "--set", "controller.theta=5")
+    assert code == 2 and "(--set controller.theta=5)" in out

@@ -243,12 +243,17 @@ def _check_kinds(data: dict[str, Any], source: Path, overrides: tuple[str, ...] 
 
 
 def _origin(source: Path, overrides: tuple[str, ...] | list[str], loc: list[str]) -> str:
+    """The file, and the ``--set`` that set the field at ``loc``: of the overrides covering it, the most specific
+    (``controller.theta=5`` rather than ``controller=lmi_box`` for an error at ``controller.theta``), the
+    last of equals (it wins)."""
     dotted = ".".join(loc)
-    for o in overrides:
+    best: tuple[int, int, str] | None = None
+    for i, o in enumerate(overrides):
         key = o.partition("=")[0].strip()
         if dotted == key or dotted.startswith(key + "."):
-            return f"{source} (--set {clip(o)})"
-    return str(source)
+            rank = (key.count(".") + 1, i, o)
+            best = rank if best is None or rank > best else best
+    return f"{source} (--set {clip(best[2])})" if best is not None else str(source)
 
 
 def _model_at(loc: list[Any]) -> type[BaseModel] | None:
