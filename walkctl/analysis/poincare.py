@@ -3,7 +3,7 @@
 Two sections are offered:
 
 * :class:`TimeSection` -- the thesis's S = {t = phase within a step}, with the
-  controllers indexed by the time since the last impact (`NOTES.md` item 10).
+  controllers indexed by the time since the last impact (they restart at every impact).
   The section state is the full (q, qd), dimension 2n.
 * :class:`PostImpactSection` -- the state just after impact and relabeling,
   the usual choice for autonomous (passive) walkers.  The swing foot is then on

@@ -13,5 +13,7 @@ TUNING_FAILED = 4
 RESULT_FILE_ERROR = 5
 #: a controller design has no solution (infeasible LMI, a theorem's condition fails)
 DESIGN_FAILED = 6
+#: walkctl reproduce: a claim no longer gives the verdict its manifest documents (or differs from --against)
+REPRODUCTION_CHANGED = 7
 #: a sweep was interrupted (Ctrl-C, SIGTERM, a crashed worker); resume it with --resume
 INTERRUPTED = 130

@@ -425,6 +425,20 @@ def check_linearization(
         raise typer.Exit(exit_codes.FELL)
 
 
+def _register_command_modules() -> None:
+    """Commands kept in their own modules, ``walkctl/cli/commands_*.py``, each with ``register(app)``."""
+    import importlib
+    import pkgutil
+
+    from . import __path__ as here
+
+    for module in sorted(m.name for m in pkgutil.iter_modules(here) if m.name.startswith("commands_")):
+        importlib.import_module(f"{__package__}.{module}").register(app)
+
+
+_register_command_modules()
+
+
 def main() -> None:
     """Console-script entry point."""
     try:

@@ -8,7 +8,7 @@ With e = xi - xi_ref and the error dynamics (5.4), the feedback is
     \\qquad \\tau_2 = (w - \\beta)/\\alpha .
 
 Conditions of the theorem, checked against the reference rather than assumed
-(`NOTES.md` item 5):
+(``docs/thesis-corrections.md``, Theorem 5.3.1):
 
 * Hurwitz: the chain is e4' = K2 e2 + K3 e3 + K4 e4, so
   :math:`\\lambda^3 - \\tilde K_4\\lambda^2 - \\tilde K_3\\lambda - \\tilde K_2` must be Hurwitz
@@ -39,7 +39,7 @@ class AnalyticalConfig(Strict):
     gains: tuple[float, float, float, float] | None = Field(
         None, description="normalized gains K~ = (K~1..K~4) of (5.18); null designs them from the reference: "
                           "K~2..K~4 from normalized_poles, K~1 so that (5.20) holds with k1_margin. "
-                          "lambda^3 - K~4 lambda^2 - K~3 lambda - K~2 must be Hurwitz (NOTES.md item 5)")
+                          "lambda^3 - K~4 lambda^2 - K~3 lambda - K~2 must be Hurwitz (docs/thesis-corrections.md)")
     theta: float = quantity(10.0, "1/s", "project choice for our robot (section 5.3 uses 20 for its own)",
                             "amplifying parameter Theta", gt=0, le=1e4)
     normalized_poles: tuple[float, float, float] = Field(

@@ -11,7 +11,7 @@ factor xi2), the coordinates are
 and :math:`\\eta_7 = \\dot\\eta_6`, :math:`\\eta_8 = \\dot\\eta_7`, :math:`\\mu = \\dot\\eta_8`, the derivatives
 taken along the full nonlinear error dynamics (5.3), in which
 :math:`\\dot e_1 = \\xi_2/d_{11}(q_2) - \\xi_2^r/d_{11}(q_2^r)` exactly.  The thesis leaves eta7, eta8
-and mu out "for shortness" (`NOTES.md` item 9); here they are computed exactly, not
+and mu out "for shortness" (``docs/thesis-corrections.md``, (5.55)-(5.56)); here they are computed exactly, not
 truncated, by Taylor-mode differentiation: eta6 is evaluated on the jets of the
 plant and the reference at the current time, and its Taylor coefficients are eta7,
 eta8/2 and mu/6.  mu is affine in the torque, :math:`\\mu = a + b\\tau`, so the law

@@ -8,7 +8,7 @@ The coordinates (3.29) are
 
 with the dynamics (3.30) :math:`\\dot\\xi = (\\xi_2/d_{11}, \\xi_3, \\xi_4, \\alpha\\tau_2 + \\beta)`.
 
-Corrections to the printed text (`NOTES.md`):
+Corrections to the printed text (``docs/thesis-corrections.md``):
 
 * item 3 -- the sign of (3.26): :math:`\\dot\\sigma = \\partial\\mathcal L/\\partial q_1 = -G_1(q)
   = \\theta_4 g\\sin q_1 + \\theta_5 g\\sin(q_1+q_2) = g(m_1+m_2)x_c`, so (3.27) reads

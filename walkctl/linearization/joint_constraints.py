@@ -10,8 +10,8 @@ The printed family (4.3),
 .. math:: \\phi = 16 b\\,\\frac{(q_2-q_{2_0})^2(q_2-q_{2_T})^2}{(q_{2_T}-q_{2_0})^4} + q_{0},
 
 has zero slope at both ends of the step, so it cannot give the end slopes
-b3, b4, f3, f4 of (4.27)-(4.28) that the multi-step gait needs (`NOTES.md`
-item 7; ``docs/thesis-corrections.md``).  :class:`JointConstraint` is the quartic in the step fraction
+b3, b4, f3, f4 of (4.27)-(4.28) that the multi-step gait needs (``docs/thesis-corrections.md``,
+(4.3)).  :class:`JointConstraint` is the quartic in the step fraction
 :math:`s = (q_2 - q_{2_0})/(q_{2_T} - q_{2_0})` that matches the two end values, the two end
 slopes and a mid-step bend:
 

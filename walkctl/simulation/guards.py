@@ -29,7 +29,7 @@ class SwingFootImpact:
 
     A crossing counts only with the foot at least ``min_forward`` [m] ahead of
     the stance foot: a straight-legged Acrobot passes its foot through the
-    ground at mid-step (`NOTES.md` item 12), which is not an impact.
+    ground at mid-step (its legs cannot shorten), which is not an impact.
     """
 
     robot: Robot

@@ -1,0 +1,12 @@
+claim: 'The relabeling after the impact swaps the legs: the new stance foot is the old swing foot.'
+where: (2.37)-(2.38)
+chapter: 2
+experiment: ../acrobot_multi_step.yaml
+check: identity
+identity: relabeling
+quantity: feet_swap_error
+judge:
+  below: 1.0e-12
+thesis: '(2.37)-(2.38): q1~ = pi - q1 - q2, q1~'' = -q1'' - q2'''
+verdict: reproduced with a correction
+correction: '(2.37)-(2.38): q1~ = q1 + q2 - pi, q2~ = 2 pi - q2'

@@ -1,0 +1,12 @@
+claim: Delta_1 = span{g, [f, g]} is involutive, so the Acrobot has a linearizing output of relative degree 3.
+where: (3.8)
+chapter: 3
+experiment: ../acrobot_multi_step.yaml
+check: identity
+identity: involutivity
+quantity: delta1_involutive
+judge:
+  equals: 1.0
+thesis: '(3.8): [g, [f, g]] in span{g, [f, g]}'
+verdict: reproduced with a correction
+correction: '(3.8): the coefficient of [g, [f, g]] has the opposite sign'

@@ -1,0 +1,11 @@
+claim: The extended analytical design walks the pseudo-passive reference within its torque limit.
+where: Figs. 5.9-5.10
+chapter: 5
+experiment: ../chapter5_extended_analytical.yaml
+check: walk
+quick_steps: 3
+quantity: outcome
+judge:
+  expect: true
+thesis: 'Figs. 5.9-5.10: walks with +-15 N m'
+verdict: reproduced

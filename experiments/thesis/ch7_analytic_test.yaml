@@ -1,0 +1,12 @@
+claim: The analytic test of the extended design's hybrid error dynamics says the walk is stable.
+where: (7.5)-(7.10)
+chapter: 7
+experiment: ../chapter7_analytic_test.yaml
+check: identity
+identity: analytic_test
+quantity: with_saltation
+judge:
+  below: 1.0
+thesis: '(7.9)-(7.10): spectral radius of the monodromy through the impact'
+verdict: reproduced with a correction
+correction: '(7.5)-(7.9): the saltation projection of the moving impact time'

@@ -1,0 +1,14 @@
+claim: The lmi box design on the multi-step reference has a stable fixed point of the Poincare map (section 7.2's
+  table).
+where: section 7.2
+chapter: 7
+experiment: ../acrobot_multi_step.yaml
+check: poincare
+overrides:
+- controller=lmi_box
+quick_steps: 10
+quantity: spectral_radius
+judge:
+  below: 1.0
+thesis: 'LMI: eig(A^z) = [0.2174, 0.0689, 0.0037, -0.0011] (its robot, K = -1e5 [5.2958, 2.9152, 0.4415, 0.0145])'
+verdict: reproduced

@@ -1,0 +1,14 @@
+claim: The lmi prism design on the multi-step reference has a stable fixed point of the Poincare map (section 7.2's
+  table).
+where: section 7.2
+chapter: 7
+experiment: ../acrobot_multi_step.yaml
+check: poincare
+overrides:
+- controller=lmi_prism
+quick_steps: 10
+quantity: spectral_radius
+judge:
+  below: 1.0
+thesis: 'LMI: stable'
+verdict: reproduced

@@ -1,0 +1,314 @@
+"""``walkctl reproduce``: every claim of the thesis that walkctl checks, run and judged from one manifest.
+
+The manifest is a directory of YAML files, one per claim or figure (``experiments/thesis/``). Each names the
+experiment it runs, what it runs (a walk, a Poincaré analysis, a tuning, an identity of
+:mod:`.reproduce_checks`, the saturation study), the quantity it reads off, how the quantity is judged, and
+the verdict expected when the judgement holds: ``reproduced``, ``reproduced with a correction`` (the claim
+holds once a misprint of ``docs/thesis-corrections.md`` is corrected), ``differs`` (our number is not the
+thesis's, and the entry says why), or ``not comparable`` (the thesis gives no parameters to compare with).
+
+A claim whose judgement fails gets the verdict ``CHANGED`` and the run exits with a code of its own
+(:data:`walkctl.cli.exit_codes.REPRODUCTION_CHANGED`): walkctl no longer gives the number the manifest
+documents. ``--quick`` runs every claim marked ``quick`` at its ``quick_steps``; the report says which.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Literal, Sequence
+
+from pydantic import Field
+
+from ..exceptions import ConfigError, WalkctlError
+from ..fields import Strict
+
+VERDICTS = ("reproduced", "reproduced with a correction", "differs", "not comparable")
+CHANGED = "CHANGED"
+
+
+class Judge(Strict):
+    """How a quantity is judged: every bound given must hold."""
+
+    below: float | None = Field(None, description="the quantity is below this")
+    above: float | None = Field(None, description="the quantity is above this")
+    equals: float | str | None = Field(None, description="the quantity equals this (a number to 1e-12, or text)")
+    expect: bool = Field(False, description="walk claims: the experiment's own expect: field (walks N steps, or "
+                                            "falls in step k with a status) at the length run")
+
+
+class Claim(Strict):
+    """One entry of the manifest (one YAML file)."""
+
+    claim: str = Field(description="the thesis's claim, in one or two sentences")
+    where: str = Field(description="equation, figure or section, e.g. 'Fig. 4.7' or '(3.8)'")
+    chapter: int = Field(ge=2, le=7)
+    experiment: str = Field(description="experiment file, relative to the manifest directory")
+    check: Literal["walk", "poincare", "tune", "identity", "saturation_study"]
+    identity: str | None = Field(None, description="check: identity: a name of walkctl.studies.reproduce_checks")
+    overrides: list[str] = Field(default_factory=list, description="--set overrides for this claim")
+    steps: int | None = Field(None, ge=1, le=100000, description="walk or long-walk steps (default: the "
+                                                                   "experiment's)")
+    quick: bool = Field(True, description="run in --quick")
+    quick_steps: int | None = Field(None, ge=1, le=100000, description="steps in --quick (default: steps)")
+    quantity: str = Field(description="what is read off: outcome, steps_completed, peak_torque, "
+                                      "spectral_radius, ... or a key of the identity's result")
+    judge: Judge
+    thesis: str = Field(description="what the thesis says or shows, in words and numbers")
+    verdict: Literal["reproduced", "reproduced with a correction", "differs", "not comparable"]
+    why: str = Field("", description="why the verdict (required for differs and not comparable)")
+    correction: str | None = Field(None, description="the correction of docs/thesis-corrections.md it needs")
+    figure: str | None = Field(None, description="a report figure of the run to show beside the claim")
+
+
+@dataclass
+class ClaimResult:
+    """A claim, run: its number, the verdict, and where its result file is."""
+
+    id: str
+    claim: Claim
+    value: Any
+    text: str
+    passed: bool
+    verdict: str
+    command: str
+    seconds: float
+    steps: int | None = None
+    result_file: str | None = None
+    error: str = ""
+
+    def as_dict(self) -> dict[str, Any]:
+        d = asdict(self)
+        d["claim"] = self.claim.model_dump(mode="json")
+        return d
+
+
+@dataclass
+class Manifest:
+    directory: Path
+    claims: dict[str, Claim] = field(default_factory=dict)
+
+
+def load_manifest(directory: str | Path) -> Manifest:
+    """Every ``*.yaml`` of ``directory`` as a :class:`Claim` (its id is the file's stem).
+
+    Raises
+    ------
+    ConfigError
+        A file that is not a valid claim, or a claim whose experiment does not exist.
+    """
+    from pydantic import ValidationError
+
+    from ..io.yaml_input import read_yaml
+
+    directory = Path(directory)
+    if not directory.is_dir():
+        raise ConfigError(f"{directory}: no manifest directory (one YAML file per claim).")
+    manifest = Manifest(directory)
+    for path in sorted(directory.glob("*.yaml")):
+        data = read_yaml(path, "claim")
+        try:
+            claim = Claim.model_validate(data)
+        except ValidationError as exc:
+            first = exc.errors()[0]
+            raise ConfigError(f"{path}: field '{'.'.join(map(str, first['loc']))}': {first['msg']}.") from None
+        if not (directory / claim.experiment).is_file():
+            raise ConfigError(f"{path}: field 'experiment': {claim.experiment} does not exist beside the manifest.")
+        if claim.verdict in ("differs", "not comparable") and not claim.why:
+            raise ConfigError(f"{path}: field 'why': a claim whose verdict is {claim.verdict!r} says why.")
+        manifest.claims[path.stem] = claim
+    if not manifest.claims:
+        raise ConfigError(f"{directory}: the manifest has no claims (*.yaml).")
+    return manifest
+
+
+def _judge(judge: Judge, value: Any) -> bool:
+    if isinstance(value, float) and math.isnan(value):
+        return False
+    ok = True
+    if judge.below is not None:
+        ok &= float(value) < judge.below
+    if judge.above is not None:
+        ok &= float(value) > judge.above
+    if judge.equals is not None:
+        ok &= (abs(float(value) - judge.equals) <= 1e-12 if isinstance(judge.equals, float)
+               else str(value) == str(judge.equals))
+    return bool(ok)
+
+
+def _bounds(judge: Judge) -> str:
+    parts = [f"< {judge.below:g}" if judge.below is not None else "", f"> {judge.above:g}" if judge.above is not None
+             else "", f"= {judge.equals}" if judge.equals is not None else ""]
+    return f" (judged {' and '.join(p for p in parts if p)})" if any(parts) else ""
+
+
+def _describe(value: Any) -> str:
+    return f"{value:.4g}" if isinstance(value, float) else str(value)
+
+
+def run_claim(directory: str, claim_id: str, claim_data: dict[str, Any], quick: bool, out_dir: str) -> ClaimResult:
+    """Run one claim (in a worker process): never raises for a failing claim, whose error is its result."""
+    from ..io.experiment import load_experiment
+
+    claim = Claim.model_validate(claim_data)
+    steps = (claim.quick_steps or claim.steps) if quick else claim.steps
+    exp = Path(os.path.normpath(Path(directory) / claim.experiment))
+    shown = os.path.relpath(exp) if not os.path.relpath(exp).startswith("..") else str(exp)
+    verb = {"walk": "simulate", "tune": "tune-trajectory", "saturation_study": "saturation-study"}.get(claim.check,
+                                                                                                       claim.check)
+    command = " ".join(["walkctl", verb, shown, *(f"--set {o}" for o in claim.overrides),
+                        *([f"--steps {steps}"] if steps and claim.check in ("walk", "poincare") else [])])
+    if claim.check == "identity":
+        args = "".join(", " + o for o in claim.overrides)
+        command = f"walkctl.studies.reproduce_checks.{claim.identity}({exp.name}{args})"
+    t0 = time.perf_counter()
+    result_file = None
+    try:
+        loaded = load_experiment(exp, list(claim.overrides))
+        values, text, result_file = _RUNNERS[claim.check](loaded, claim, steps, Path(out_dir) / claim_id)
+        value = values[claim.quantity]
+        passed = _judge(claim.judge, value) if not claim.judge.expect else bool(values["as_expected"])
+        if claim.check == "identity":  # the judged number first, with its bound
+            text = f"{claim.quantity} = {_describe(value)}{_bounds(claim.judge)}; " + ", ".join(
+                f"{k} = {_describe(v)}" for k, v in values.items() if k != claim.quantity)
+        return ClaimResult(claim_id, claim, value, text or _describe(value), passed,
+                           claim.verdict if passed else CHANGED, command, time.perf_counter() - t0, steps,
+                           result_file)
+    except (WalkctlError, ValueError, ArithmeticError, KeyError) as exc:
+        message = f"{type(exc).__name__}: {exc}"[:400]
+        return ClaimResult(claim_id, claim, None, message, False, CHANGED, command, time.perf_counter() - t0,
+                           steps, result_file, message)
+
+
+def _walk(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple[dict[str, Any], str, str]:
+    import numpy as np
+
+    from ..experiment import run_simulation
+
+    run = run_simulation(loaded, output=stem.with_suffix(".h5"), steps=steps, unsaturated=False, overwrite=True)
+    res = run.result
+    full = loaded.config.simulation.steps
+    n_steps = steps or full
+    values: dict[str, Any] = {"status": res.status, "steps_completed": res.steps_completed,
+                              "peak_torque": float(np.max(np.abs(res.tau))) if res.tau.size else 0.0,
+                              "walked": float(res.success)}
+    outcome = "walks" if res.success else f"falls in step {res.steps_completed + 1} ({res.status})"
+    values["outcome"] = outcome
+    text = f"{outcome}, {n_steps} steps run, peak |tau| {values['peak_torque']:.3g} N m"
+    errors = run.analysis.get("xi_error_after_impact")
+    if errors is not None and len(errors):
+        values["last_impact_error"] = float(np.linalg.norm(errors[-1]))
+    expect = loaded.config.expect
+    if expect is not None:
+        ok, sentence = expect.verdict(res.status, res.steps_completed, n_steps, full)
+        values["as_expected"] = ok
+        text += f"; {sentence}"
+    return values, text, str(run.path)
+
+
+def _poincare(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple[dict[str, Any], str, str]:
+    import numpy as np
+
+    from ..experiment import run_poincare
+
+    run = run_poincare(loaded, steps=steps if steps is not None else None, workers=1,
+                       output=stem.with_suffix(".h5"), overwrite=True)
+    r = run.result
+    rho = float(r.spectral_radius) if r.converged else math.nan
+    values = {"spectral_radius": rho, "converged": float(r.converged), "residual": float(r.residual),
+              "stable": "stable" if r.converged and rho < 1 else "unstable" if r.converged else "no fixed point",
+              "fitted_rate": float(run.fitted_rate)}
+    eig = ", ".join(f"{abs(e):.3g}" for e in sorted(np.asarray(r.eigenvalues), key=abs, reverse=True)[:4])
+    text = (f"{values['stable']}: spectral radius {rho:.4g} (|eigenvalues| {eig}), fixed-point residual "
+            f"{r.residual:.2g}") if r.converged else f"no fixed point: {r.message}"
+    return values, text, str(run.path)
+
+
+def _tune(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple[dict[str, Any], str, str]:
+    from ..experiment import tune_trajectory
+
+    run = tune_trajectory(loaded, stem.with_name(stem.name + "_reference.h5"), overwrite=True)
+    d = run.reference.describe()
+    values = {"landing_error": abs(float(d["landing_error"])), "xi2_0": float(d.get("xi2_0", math.nan)),
+              "t_max": float(d["t_max"])}
+    a, b = d["w_coeffs"]
+    text = f"xi2(0) = {values['xi2_0']:.6g}, w_ref = {a:.4g} + {b:.4g} t, landing error {values['landing_error']:.2g} m"
+    return values, text, str(run.path)
+
+
+def _identity(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple[dict[str, Any], str, None]:
+    from .reproduce_checks import CHECKS
+
+    if claim.identity not in CHECKS:
+        raise ConfigError(f"identity {claim.identity!r}: accepted: {', '.join(CHECKS)}.")
+    values = CHECKS[claim.identity](loaded)
+    return values, ", ".join(f"{k} = {_describe(v)}" for k, v in values.items()), None
+
+
+def _saturation(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple[dict[str, Any], str, None]:
+    from .saturation import ranking, saturation_study
+
+    rows = saturation_study(loaded, steps=steps or 20, workers=1)
+    order = {ref: ranking(rows, ref) for ref in sorted({r.reference for r in rows})}
+    values: dict[str, Any] = {f"{c}@{ref}": lim for ref, rk in order.items() for c, lim in rk}
+    values["ordering_pseudo_passive"] = " < ".join(c for c, _ in order.get("pseudo_passive", []))
+    text = "; ".join(f"{ref}: " + ", ".join(f"{c} {lim:.2f}" for c, lim in rk) for ref, rk in order.items())
+    return values, text + " (N m)", None
+
+
+_RUNNERS: dict[str, Callable[..., tuple[dict[str, Any], str, Any]]] = {
+    "walk": _walk, "poincare": _poincare, "tune": _tune, "identity": _identity, "saturation_study": _saturation}
+
+
+def _init_worker() -> None:
+    from ..numerics.processes import die_with_parent
+    from ..numerics.threads import single_threaded_blas
+
+    die_with_parent()
+    single_threaded_blas()
+
+
+def run_manifest(manifest: Manifest, out_dir: str | Path, *, quick: bool = False, workers: int = 2,
+                 only: Sequence[str] = (), progress: Callable[[ClaimResult], None] | None = None
+                 ) -> list[ClaimResult]:
+    """Run the manifest's claims (those of ``only`` if given; in ``--quick`` those marked ``quick``) in
+    ``workers`` processes, longest-expected first; results in the manifest's order."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    unknown = sorted(set(only) - set(manifest.claims))
+    if unknown:
+        raise ConfigError(f"--only {', '.join(unknown)}: no such claim; the manifest has "
+                          f"{', '.join(manifest.claims)}.")
+    ids = [i for i, c in manifest.claims.items() if (not only or i in only) and (c.quick or not quick)]
+    cost = {"saturation_study": 4, "poincare": 3, "walk": 2, "tune": 1, "identity": 1}
+    order = sorted(ids, key=lambda i: -cost[manifest.claims[i].check])
+    args = [(str(manifest.directory), i, manifest.claims[i].model_dump(mode="json"), quick, str(out_dir))
+            for i in order]
+    results: dict[str, ClaimResult] = {}
+    if workers <= 1:
+        for a in args:
+            results[a[1]] = run_claim(*a)
+            if progress:
+                progress(results[a[1]])
+    else:
+        from ..numerics.processes import stop_pool
+
+        pool = ProcessPoolExecutor(workers, initializer=_init_worker)
+        pending: set[Future[ClaimResult]] = {pool.submit(run_claim, *a) for a in args}
+        try:
+            while pending:
+                done, pending = wait(pending, return_when=FIRST_COMPLETED)
+                for fut in done:
+                    r = fut.result()
+                    results[r.id] = r
+                    if progress:
+                        progress(r)
+            pool.shutdown()
+        except BaseException:
+            stop_pool(pool)
+            raise
+    return [results[i] for i in ids]
