@@ -183,3 +183,31 @@ def test_five_link_walks_20_steps_to_a_stable_fixed_point_with_a_torque_peak_aft
     # the impact breaks the zero-slope constraints: kN m at the hip just after it, little once settled
     early, late = res.t_step < 0.02, res.t_step > 0.15
     assert np.abs(res.tau[early, 0]).max() > 5e3 and np.abs(res.tau[late]).max() < 200
+
+
+@pytest.mark.parametrize("stance_bend,crosses", [(-0.1, False), (0.0, False), (0.1, True), (0.2, True)])
+def test_a_stretching_stance_knee_puts_the_singular_set_across_the_4_link_step(stance_bend, crosses):
+    """docs/four-link.md: along the path between the end postures det(Phi_2) of the embedded Acrobot keeps its
+    sign when the stance knee bends further at mid-step, and changes it early in the step when it stretches
+    (the thesis's +0.1, +0.2), where the pseudo-passive tuning then finds no landing root."""
+    import warnings
+
+    from walkctl.experiment.build import build_robot
+    from walkctl.io.experiment import load_experiment
+    from walkctl.trajectories.tuning import StepGeometry, embed_step
+
+    from .conftest import ROOT
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        loaded = load_experiment(ROOT / "experiments" / "four_link_pseudo_passive.yaml")
+    cfg = loaded.config.trajectory
+    cons = {k: v.model_copy(update={"bend": stance_bend}) if k == "stance_knee" else v
+            for k, v in cfg.constraints.items()}
+    model = embed_step(build_robot(loaded), cfg.step_length, cons, cyclic=False,
+                       constraint_poles=cfg.constraint_poles)
+    geo = StepGeometry(model, cfg.step_length, cfg.step_time)
+    q0, qT = geo.postures
+    dets = np.array([geo.lin.singularity_measure(q0 + s * (qT - q0)) for s in np.linspace(0, 1, 21)])
+    assert dets[0] < 0 and dets[-1] < 0
+    assert bool(np.any(dets > 0)) is crosses

@@ -1,0 +1,13 @@
+claim: The 4-link's multi-step walk has a stable fixed point of its Poincare map.
+where: sections 4.2.2, 7.1
+chapter: 4
+experiment: ../four_link_multi_step.yaml
+check: poincare
+quick_steps: 10
+quantity: spectral_radius
+judge:
+  below: 1.0
+thesis: section 4.2.2 (the thesis gives no Poincare analysis of the 4-link)
+verdict: not comparable
+why: 'the thesis has no 4-link Poincare analysis; ours: spectral radius 0.754 on the 8-D section t = T/2 of the
+  nearest faithful variant'
