@@ -60,3 +60,41 @@ def test_the_block_inverse_of_7_10_has_its_factors_the_other_way_round():
     printed = np.block([[inv1, np.zeros((2, 2))], [-P3 @ inv1 @ inv2, inv2]])
     np.testing.assert_allclose(M @ right, np.eye(4), atol=1e-12)
     assert np.abs(M @ printed - np.eye(4)).max() > 0.1
+
+
+def test_4_30_gives_the_cyclic_design_only_with_the_opposite_sign():
+    """(4.30)-(4.32), the multi-step design in xi coordinates, on the Acrobot's multi-step reference (whose
+    (a, b) are derived independently in walkctl/trajectories/multi_step.py and make the step cyclic through
+    the impact, tests/test_trajectories.py): with Phi_Imp^xi the map from (xi2, xi4) after the impact back to
+    before it, [a; b] = -(A - B)^-1 C, the opposite sign of the printed one; with the impact map itself neither
+    sign gives the cyclic design."""
+    import warnings
+
+    from walkctl.experiment.build import build
+    from walkctl.io.experiment import load_experiment
+
+    from .conftest import ROOT
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        built = build(load_experiment(ROOT / "experiments" / "acrobot_multi_step.yaml"))
+    ref, robot = built.reference, built.reference.robot
+    lin = built.controller.lin
+    T = ref.period
+    xi0, xiT = ref.xi0, ref.xi(np.array([T]))[0]
+    delta = xiT[2] - xi0[2]
+    q0, qT = ref.state(np.array([0.0]))[0][:2], ref.state(np.array([T]))[0][:2]
+    impact = lin.phi2(q0) @ robot.impact_velocity_matrix(qT) @ np.linalg.inv(lin.phi2(qT))  # T- -> 0+
+    A = np.array([[-T**3 / 12, -T**4 / 24], [T / 2, T**2 / 3]])
+    P = np.array([[0.0, 0.0], [-T / 2, -T**2 / 6]])
+    ours = np.array(ref.w_coeffs)
+
+    def printed(phi: np.ndarray) -> np.ndarray:
+        C = np.array([xi0[1] + delta / T * T**2 / 2 + xi0[2] * T, delta / T]) - phi @ np.array([xi0[1], delta / T])
+        return np.linalg.solve(A - phi @ P, C)
+
+    back = np.linalg.inv(impact)
+    np.testing.assert_allclose(-printed(back), ours, rtol=1e-9)
+    assert np.abs(printed(back) - ours).max() > 1.0
+    for sign in (1.0, -1.0):
+        assert np.abs(sign * printed(impact) - ours).max() > 1.0
