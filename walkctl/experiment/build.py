@@ -184,7 +184,9 @@ def build_reference(loaded: LoadedExperiment, robot: Robot, reference_file: str 
             raise ResultFileError(f"{reference_file}: the stored xi2_0 = {params['xi2_0']:.10g} does not give a "
                                   f"reference step of this gait ({type(exc).__name__}: {str(exc)[:200]}); the file "
                                   f"was changed or comes from another version. Drop --reference to tune anew.") from None
-        if isinstance(exc, (TuningError, SingularityError)):
+        if isinstance(exc, SingularityError):  # the reference itself meets the singular set: it cannot be tuned
+            raise TuningError(f"{loaded.source}: field 'trajectory' ({cfg.kind}): {str(exc)[:300]}") from None
+        if isinstance(exc, TuningError):
             raise
         if isinstance(exc, ConfigError) and str(exc).startswith("trajectory."):
             raise ConfigError(f"{loaded.source}: field '{str(exc).partition(':')[0]}':{str(exc).partition(':')[2]}"
@@ -235,8 +237,12 @@ def build(loaded: LoadedExperiment, reference_file: str | Path | None = None, ca
     cspec = registry.spec("controller", c.controller.kind)
 
     def make_controller() -> Any:
-        controller = registry.make("controller", c.controller.kind, robot=model, reference=reference, biped=robot,
-                                   **_params(c.controller))
+        try:
+            controller = registry.make("controller", c.controller.kind, robot=model, reference=reference,
+                                       biped=robot, **_params(c.controller))
+        except SingularityError as exc:  # a design that meets a singularity has no solution: not a fall (3)
+            raise DesignError(f"{loaded.source}: field 'controller' ({c.controller.kind}): the design is undefined "
+                              f"on this reference: {str(exc)[:300]}") from None
         wrapper = cspec.load_wrapper()
         if model.constrained_joints and wrapper is not None:
             controller = wrapper(robot, model, controller)
