@@ -311,7 +311,8 @@ def test_report_poincare_real(tmp_path: Path) -> None:
     assert data.poincare is not None
     assert data.poincare.states.shape[1] == 4
     assert data.poincare.fixed_point.size in (3, 4)
-    assert f"first {STICK_MAX_STEPS} of" in stick_figures_figure(data).axes[0].get_title()
+    title = stick_figures_figure(data).axes[0].get_title()
+    assert f"{STICK_MAX_STEPS} of 20 steps: 0, " in title and ", 19\n" in title  # the first and the last step
     written = report_walk(path, out_dir=tmp_path / "fig", formats=PNG)
     assert set(written) == _expected(path, tmp_path / "fig", FIGURES + POINCARE_FIGURES)
     for p in written:
@@ -326,11 +327,15 @@ def test_report_comparison(walks: dict[str, Path], short_walk: Path, tmp_path: P
     paths = [short_walk, walks["fell"], walks["no_impact"]]
     out = tmp_path / "cmp" / "comparison"
     written = report_comparison(paths, out)
-    assert list(written) == [out.with_name(f"comparison.{ext}") for ext in ("png", "pdf", "txt")]
-    _check_png(written[0])
-    assert written[1].read_bytes()[:5] == b"%PDF-"
+    assert list(written) == [out.with_name(f"comparison{fig}.{ext}") for fig in ("", "_positions", "_torques")
+                             for ext in ("png", "pdf")] + [out.with_name("comparison.txt")]
+    for png, pdf in zip(written[0:6:2], written[1:6:2]):
+        _check_png(png)
+        assert pdf.read_bytes()[:5] == b"%PDF-"
+    written = files = report_comparison(paths, out, formats=("png",))
+    assert [p.suffix for p in files] == [".png"] * 3 + [".txt"]
     table = written.table
-    assert written[2].read_text().splitlines() == table
+    assert written[-1].read_text().splitlines() == table
     assert "[1] acrobot_pseudo_passive (pseudo_passive) [short]: completed, 3 steps" in table[2]
     assert ": fell, " in table[3] and ": no_impact, 0 steps" in table[4]
     rows = [line.split() for line in table[7:]]
@@ -508,3 +513,231 @@ def test_laser_triangulation_figure_geometry_is_the_sensors():
         angle = np.arccos(beam @ leg / (np.linalg.norm(beam) * np.linalg.norm(leg)))
         assert angle == pytest.approx(alpha, abs=1e-12)
         assert sensor.to_state(l1) == pytest.approx(q1, abs=1e-12)
+
+
+# --------------------------------------------------------------------------- issue: walkctl as its users expect it
+
+
+def _panels(fig: Figure) -> list[Any]:
+    return [ax for ax in fig.axes if ax.get_visible()]
+
+
+def test_every_joint_angle_on_its_own_axes(mu_walk: Path) -> None:
+    """Positions/velocities: one row per joint, q_j left and its rate right, each joint named once."""
+    data = read_walk(mu_walk)
+    fig = positions_velocities_figure(data)
+    axes = _panels(fig)
+    assert len(axes) == 2 * len(data.joint_names) == 4
+    assert [ax.get_ylabel() for ax in axes] == ["pivot [rad]", "pivot [rad/s]", "hip [rad]", "hip [rad/s]"]
+    for ax, j in zip(axes, (0, 0, 1, 1)):  # the plant line of each panel is its joint's column
+        plant = next(line for line in ax.lines if line.get_label().startswith("$") and line.get_linestyle() == "-")
+        column = data.simulation["q" if ax.get_ylabel().endswith("[rad]") else "qd"][:, j]
+        np.testing.assert_allclose(plant.get_ydata(), column)
+
+
+def test_observer_estimates_one_axes_per_joint(mu_walk: Path) -> None:
+    from walkctl.report.observer_figures import plot_estimates
+
+    data = read_walk(mu_walk)
+    sim = data.simulation
+    sim["q_hat"], sim["qd_hat"] = sim["q"] + 0.01, sim["qd"] - 0.02
+    data.config["observer"] = {"kind": "reduced"}
+    axes = _panels(plot_estimates(data))
+    assert len(axes) == 4
+    for ax, (key, j) in zip(axes, (("q", 0), ("qd", 0), ("q", 1), ("qd", 1))):
+        solid, dashed = ax.lines[0], ax.lines[1]
+        np.testing.assert_allclose(solid.get_ydata(), sim[key][:, j])
+        np.testing.assert_allclose(dashed.get_ydata(), sim[f"{key}_hat"][:, j])
+
+
+def _falling(data: Any) -> Any:
+    """``data`` with the last samples of a fall diverging to -2.8e7 rad/s (and the torque with them)."""
+    sim = data.simulation
+    sim["qd"][-6:, 1] = -np.geomspace(10.0, 2.8e7, 6)
+    sim["qd"][-6:, 0] = np.geomspace(10.0, 4e5, 6)
+    sim["tau_requested"][-6:, 0] = sim["tau"][-6:, 0] = -np.geomspace(100.0, 3e6, 6)
+    data.saturation = {"kind": "none"}
+    data.unsaturated = None
+    return data
+
+
+def test_a_falling_walk_keeps_readable_y_limits(mu_walk: Path) -> None:
+    data = _falling(read_walk(mu_walk))
+    sim = data.simulation
+    fig = positions_velocities_figure(data)
+    bulk = np.abs(np.concatenate([sim["q"][:-6].ravel(), sim["qd"][:-6].ravel()])).max()
+    for ax in _panels(fig):
+        lo, hi = ax.get_ylim()
+        assert -3 * bulk < lo < hi < 3 * bulk, (ax.get_ylabel(), lo, hi)
+    assert F.CLIPPED_NOTE in fig.get_suptitle()
+    hip_rate = _panels(fig)[3]
+    marks = [line for line in hip_rate.lines if line.get_label().startswith("beyond the axis")]
+    assert marks and "6 samples" in marks[0].get_label() and "2.8e+07 rad/s" in marks[0].get_label()
+    assert marks[0].get_marker() == "v" and np.allclose(marks[0].get_ydata(), hip_rate.get_ylim()[0])
+    assert "beyond the axis" in [t.get_text() for t in hip_rate.get_legend().get_texts()][0]
+    # the stored data are unchanged by the figure
+    assert sim["qd"][-1, 1] == pytest.approx(-2.8e7)
+
+    fig = torque_figure(data)
+    ax = _panels(fig)[0]
+    lo, hi = ax.get_ylim()
+    bulk = max(np.abs(sim["tau"][:-6]).max(), np.abs(sim["tau_requested"][:-6]).max())
+    assert -3 * bulk < lo < hi < 3 * bulk
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert any(t.startswith("beyond the axis") and "N m" in t for t in labels)
+    assert F.CLIPPED_NOTE in ax.get_title()
+
+
+def test_a_walk_that_does_not_diverge_keeps_its_limits(mu_walk: Path) -> None:
+    data = read_walk(mu_walk)
+    fig = positions_velocities_figure(data)
+    assert F.CLIPPED_NOTE not in fig.get_suptitle()
+    for ax in _panels(fig):
+        assert not any(line.get_label().startswith("beyond the axis") for line in ax.lines)
+    assert F.robust_limits([np.sin(np.linspace(0, 20, 500))]) is None
+    spike = np.concatenate((np.sin(np.linspace(0, 20, 500)), [-2.8e7]))
+    lo, hi = F.robust_limits([spike])
+    assert -2 < lo < -1 and 1 <= hi < 1.2
+    assert F.robust_limits([spike], extras=(-5.0, 5.0))[0] <= -5.0  # a limit line stays visible
+
+
+def test_stick_figures_thin_out_long_walks(short_walk: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """At most STICK_MAX_STEPS steps' worth, evenly chosen with the first and the last, named in the title."""
+    import walkctl.report.walk as W
+
+    data = read_walk(short_walk)  # 3 impacts: 4 steps of samples
+    n_steps = int(data.simulation["step"].max()) + 1
+    all_feet = stick_figures_figure(data).axes[0].lines[-1]
+    assert len(all_feet.get_xdata()) == n_steps
+    monkeypatch.setattr(W, "STICK_MAX_STEPS", 2)
+    fig = stick_figures_figure(data)
+    ax = fig.axes[0]
+    assert f"2 of {n_steps} steps: 0, {n_steps - 1}" in ax.get_title()
+    feet = next(line for line in ax.lines if line.get_label() == "stance foot at each step")
+    assert len(feet.get_xdata()) == 2
+    texts = [t.get_text() for t in ax.texts]
+    assert f"{n_steps - 2}\nsteps" in texts and "step 0" in texts and f"step {n_steps - 1}" in texts
+    np.testing.assert_array_equal(F.chosen_steps(150, 8), [0, 21, 43, 64, 85, 106, 128, 149])
+    np.testing.assert_array_equal(F.chosen_steps(5, 8), np.arange(5))
+
+
+def _passive_copy(src: Path, dst: Path) -> Path:
+    """A copy of a walk file whose controller is the passive one (no reference law)."""
+    shutil.copy(src, dst)
+    with h5py.File(dst, "a") as f:
+        f["analysis"].attrs["controller"] = '{"kind": "passive"}'
+    return dst
+
+
+def test_passive_walker_has_no_reference_figures(mu_walk: Path, tmp_path: Path) -> None:
+    from walkctl.report.walk import mu_figures
+
+    path = _passive_copy(mu_walk, tmp_path / "passive.h5")
+    data = read_walk(path)
+    assert mu_figures(data) == {}
+    written = report_walk(path, out_dir=tmp_path / "fig", formats=PNG)
+    assert set(written) == _expected(path, tmp_path / "fig", BASE_FIGURES)
+    fig = positions_velocities_figure(data)
+    assert "reference" not in " ".join(t.get_text() for ax in fig.axes if ax.get_legend()
+                                       for t in ax.get_legend().get_texts())
+    assert not any(line.get_linestyle() == ":" for ax in fig.axes for line in ax.lines)
+    assert "passive walker follows no reference" in fig.get_suptitle()
+    assert not any(c.get_label() == "reference, first step" for c in stick_figures_figure(data).axes[0].collections)
+
+
+def test_reference_only_figures_carry_no_saturation_subtitle(mu_walk: Path) -> None:
+    data = read_walk(mu_walk)
+    assert "saturation" in F.saturation_label(data.saturation)
+    for fig in (mu_figure(data), mu_polytopes_figure(data)):
+        assert "saturation" not in fig.get_suptitle() and "\n" not in fig.get_suptitle()
+    assert "with saturation" in positions_velocities_figure(data).get_suptitle()  # the walk's figures keep it
+
+
+@pytest.mark.parametrize("preset, width", [("journal-column", 3.5), ("journal-page", 7.0)])
+def test_style_presets_set_the_figure_width(walks: dict[str, Path], tmp_path: Path, preset: str,
+                                            width: float) -> None:
+    from walkctl.report import report_any
+
+    written = report_any(walks["completed"], out_dir=tmp_path, formats=("png",), style=preset)
+    assert {p.suffix for p in written} == {".png"}
+    for p in written:
+        if p.name.endswith("_summary.png"):
+            continue  # a page of text keeps its size
+        assert imread(p).shape[1] == round(width * 300), p.name  # the preset's width at its 300 dpi
+
+
+def test_style_context_fonts_file_and_errors(walks: dict[str, Path], tmp_path: Path) -> None:
+    from walkctl.exceptions import ConfigError
+    from walkctl.report.style import PRESETS, fit_figure, style_context
+    from walkctl.report.walk import save_figure
+
+    data = read_walk(walks["completed"])
+    with style_context("journal-column"):
+        fig = torque_figure(data)
+        assert fig.axes[0].yaxis.label.get_fontsize() == PRESETS["journal-column"]["axes.labelsize"]
+        fit_figure(fig)
+        assert fig.get_size_inches()[0] == pytest.approx(3.5)
+        assert all(len(line) < 70 for line in fig.axes[0].get_title().splitlines())  # wrapped to the width
+    style_file = tmp_path / "mine.mplstyle"
+    style_file.write_text("figure.figsize: 5, 3\nsavefig.dpi: 100\nfont.size: 9\n")
+    with style_context(style_file):
+        out = save_figure(torque_figure(data), tmp_path / "styled", ("png",))
+    assert imread(out[0]).shape[1] == 500
+    with style_context("ggplot"):
+        assert isinstance(torque_figure(data), Figure)
+    with pytest.raises(ConfigError, match="journal-column, journal-page"):
+        report_walk(walks["completed"], out_dir=tmp_path, formats=PNG, style="no-such-style")
+    bad = tmp_path / "bad.mplstyle"
+    bad.write_text("no.such.key: 1\n")
+    with pytest.raises(ConfigError, match="style file"):
+        report_walk(walks["completed"], out_dir=tmp_path, formats=PNG, style=bad)
+
+
+def test_formats_png_only_everywhere(walks: dict[str, Path], tmp_path: Path) -> None:
+    from walkctl.exceptions import ConfigError
+    from walkctl.report import report_any
+    from walkctl.report.walk import normalize_formats
+
+    assert normalize_formats("both") == ("png", "pdf") and normalize_formats(("PNG", ".png")) == ("png",)
+    with pytest.raises(ConfigError):
+        normalize_formats(("svg",))
+    with pytest.raises(ConfigError):
+        normalize_formats(())
+    written = report_any(walks["fell"], out_dir=tmp_path, formats=("png",))
+    assert written and {p.suffix for p in written} == {".png"}
+    assert not list(tmp_path.glob("*.pdf"))
+    written = report_any(walks["fell"], out_dir=tmp_path / "s", formats="png")  # a string is one format
+    assert {p.suffix for p in written} == {".png"}
+
+
+def test_reference_file_report_png_only(tmp_path: Path) -> None:
+    from walkctl.experiment import tune_trajectory
+    from walkctl.report import report_any
+
+    run = tune_trajectory(load_experiment(EXPERIMENT), tmp_path / "ref.h5", False)
+    written = report_any(run.path, out_dir=tmp_path / "fig", formats=("png",))
+    assert {p.name for p in written} >= {"ref_reference.png", "ref_reference_torque.png", "ref_mu.png"}
+    assert {p.suffix for p in written} == {".png"}
+
+
+def test_comparison_overlays_q_and_tau(walks: dict[str, Path], short_walk: Path) -> None:
+    from walkctl.report.comparison import plot_positions_overlay, plot_torques_overlay, summarize
+
+    walks_ = summarize([short_walk, walks["fell"], walks["no_impact"]])
+    fig = plot_positions_overlay(walks_)
+    axes = _panels(fig)
+    assert len(axes) == 2  # q1 and q2, each on its own axes
+    assert axes[0].get_ylabel() == "q1 (pivot) [rad]" and axes[1].get_ylabel() == "q2 (hip) [rad]"
+    for j, ax in enumerate(axes):
+        curves = [line for line in ax.lines if line.get_linestyle() == "-"]
+        assert len(curves) == 3
+        for line, w in zip(curves, walks_):
+            np.testing.assert_allclose(line.get_ydata(), w.data.simulation["q"][:, j])
+    labels = [t.get_text() for legend in fig.legends for t in legend.get_texts()]
+    assert len(labels) == 3 and "[fell]" in labels[1] and "[no_impact]" in labels[2]
+    fig = plot_torques_overlay(walks_)
+    ax = _panels(fig)[0]
+    assert ax.get_ylabel() == "hip [N m]"
+    curves = [line for line in ax.lines if line.get_linestyle() == "-"]
+    for line, w in zip(curves, walks_):
+        np.testing.assert_allclose(line.get_ydata(), w.data.simulation["tau"][:, 0])

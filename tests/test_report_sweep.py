@@ -7,6 +7,7 @@ handful of runs), so the whole module runs in well under a minute.
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import h5py
@@ -14,12 +15,14 @@ import numpy as np
 import pytest
 import yaml
 from matplotlib.image import imread
+from scipy.stats import t as student_t
 
-from walkctl.exceptions import ResultFileError
+from walkctl.exceptions import ConfigError, ResultFileError
 from walkctl.experiment import run_simulation
 from walkctl.io.experiment import load_experiment
 from walkctl.report import read_sweep, report_any, report_sweep
 from walkctl.report import sweep as S
+from walkctl.report import units as U
 from walkctl.studies.sweep import load_sweep, run_sweep
 from walkctl.studies.sweep_runner import RunRecord
 from walkctl.studies.sweep_store import write_sweep
@@ -237,7 +240,8 @@ def test_binned_mean() -> None:
     b = S.binned_mean(x, y, n_bins=2)
     np.testing.assert_allclose(b.x, [4.5, 14.5])
     np.testing.assert_allclose(b.mean, [1.0, 3.0])
-    np.testing.assert_allclose(b.half_width, 1.96 * np.std(y[:10], ddof=1) / np.sqrt(10))
+    # Student t with n - 1 = 9 degrees of freedom (2.262), not the normal 1.96
+    np.testing.assert_allclose(b.half_width, student_t.ppf(0.975, 9) * np.std(y[:10], ddof=1) / np.sqrt(10))
     assert b.count.tolist() == [10, 10]
     # NaNs are dropped; with 3 finite values there is one bin of 3 (bins of < 2 are skipped)
     b = S.binned_mean(np.array([0.0, 1.0, 2.0, 3.0]), np.array([1.0, np.nan, 2.0, 3.0]))
@@ -277,3 +281,78 @@ def test_report_of_a_sweep_without_runs_or_metrics(tmp_path: Path) -> None:
     assert {p.name for p in written} == {"empty_failures.png", "empty_failures.pdf", "empty_failures.txt",
                                          "empty_summary.png", "empty_summary.pdf"}
     assert "pending" in (tmp_path / "empty_failures.txt").read_text()
+
+
+# --------------------------------------------------------------------------- Student t, units, formats, style
+
+
+def test_binned_mean_small_bins_use_the_t_quantile() -> None:
+    """Two runs per bin: the 95 % band is t_{0.975, 1} = 12.71 standard errors wide, not 1.96."""
+    x = np.arange(6, dtype=float)
+    y = np.array([1.0, 2.0, 5.0, 5.5, 0.0, 4.0])
+    b = S.binned_mean(x, y, n_bins=3)
+    assert b.count.tolist() == [2, 2, 2]
+    se = np.array([np.std(y[i:i + 2], ddof=1) / np.sqrt(2) for i in (0, 2, 4)])
+    np.testing.assert_allclose(b.half_width, 12.7062047 * se, rtol=1e-6)
+    assert S.t_quantile(2) == pytest.approx(12.7062047, rel=1e-6)
+    assert S.t_quantile(10_000) == pytest.approx(1.96, abs=1e-3)  # the normal limit
+    assert math.isnan(S.t_quantile(1))
+
+
+def test_monte_carlo_legend_names_student_t(files: dict[str, Path]) -> None:
+    fig = S.monte_carlo_figure(read_sweep(files["mc"]))
+    labels = [t.get_text() for legend in fig.legends for t in legend.get_texts()]
+    assert any("Student t" in t and "t_{0.975" in t for t in labels), labels
+    assert not any("1.96" in t for t in labels)
+
+
+def test_path_units_from_the_schema() -> None:
+    base = load_experiment(MULTI_STEP).config.model_dump(mode="json")
+    expected = {"saturation.tau_max": "N m", "simulation.initial_error.velocity": "1",
+                "simulation.initial_error.offsets.q_pivot": "rad", "simulation.initial_error.offsets.qd_pivot": "rad/s",
+                "plant.segments.stance_leg.mass": "kg", "trajectory.step_length": "m", "controller.theta": "1/s",
+                "observer.theta": "1/s", "observer.sensors.q_hip.noise_std": "rad", "robot.slope": "rad"}
+    for path, unit in expected.items():
+        assert U.path_unit(path, base) == unit, path
+        assert U.path_unit(path) == unit, path  # without the base: any plugin that has the field
+    for unknown in ("simulation.steps", "a.b", "c", "controller.gains", "nosuchsection.field"):
+        assert U.path_unit(unknown, base) is None, unknown
+    assert U.with_unit("x", None) == "x" and U.with_unit("x", "kg") == "x [kg]"
+    assert U.description_unit("RMS applied torque over the walk [N m]") == "N m"
+    assert U.description_unit("1 if every step was walked, else 0") is None
+
+
+def test_sweep_axes_carry_units(files: dict[str, Path]) -> None:
+    grid = read_sweep(files["grid"])
+    for fig in (S.heatmaps_figure(grid), S.basin_figure(grid)):
+        ax = fig.axes[0]
+        assert ax.get_xlabel() == "saturation.tau_max [N m]"
+        assert ax.get_ylabel() == "simulation.initial_error.velocity [1]"
+    mc = read_sweep(files["mc"])
+    fig = S.monte_carlo_figure(mc)
+    panels = [ax for ax in fig.axes if ax.get_visible() and ax.get_xlabel()]
+    assert {ax.get_xlabel() for ax in panels} == {"plant.segments.stance_leg.mass [kg]"}
+    ylabels = {ax.get_ylabel() for ax in panels}
+    assert "rms_torque [N m]" in ylabels
+    assert any(label.startswith("steps_walked") and "[" not in label for label in ylabels)  # no unit: none shown
+    curves = S.curves_figure(read_sweep(files["error"]))
+    assert curves.axes[0].get_xlabel() == "trajectory.step_length [m]"
+
+
+def test_report_any_png_only_writes_png_everywhere(files: dict[str, Path], tmp_path: Path) -> None:
+    for name in ("mc", "walk"):
+        written = report_any(files[name], out_dir=tmp_path / name, formats=("png",))
+        assert written and {p.suffix for p in written} <= {".png", ".txt"}
+        assert not list((tmp_path / name).glob("*.pdf"))
+    assert {p.suffix for p in report_any(files["error"], out_dir=tmp_path / "s", formats="png")} == {".png", ".txt"}
+    with pytest.raises(ConfigError, match="accepted are png, pdf"):
+        report_any(files["grid"], out_dir=tmp_path / "bad", formats=("svg",))
+    assert not (tmp_path / "bad").exists()
+
+
+def test_sweep_report_in_a_journal_style(files: dict[str, Path], tmp_path: Path) -> None:
+    written = report_sweep(files["error"], out_dir=tmp_path, formats=PNG, style="journal-page")
+    curves = next(p for p in written if p.name.endswith("_curves.png"))
+    assert imread(curves).shape[1] == 7 * 300  # 7 in at the preset's 300 dpi
+    pages = [p for p in written if p.name.endswith(("_failures.png", "_summary.png"))]
+    assert len(pages) == 2 and all(imread(p).shape[1] == 11 * 300 for p in pages)  # pages of text keep their size

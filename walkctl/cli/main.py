@@ -55,11 +55,24 @@ def handled(fn: Callable[..., Any]) -> Callable[..., Any]:
     return wrapper
 
 
-def _draw(path: Path, formats: Sequence[str] = ("png", "pdf")) -> None:
+StyleOption = typer.Option(None, "--style", help="Figure style: journal-column (3.5 in wide), journal-page (7 in), "
+                           "a matplotlib style name or a style file (.mplstyle).")
+FormatOption = typer.Option(None, "--format", help="Figure format: png, pdf or both (repeatable; default both, "
+                            "each takes about as long).")
+
+
+def _formats(values: Optional[list[str]]) -> tuple[str, ...]:
+    """The figure formats of ``--format`` (png, pdf, both; default both); ConfigError for anything else."""
+    from ..report.walk import normalize_formats
+
+    return tuple(normalize_formats(values or ("both",)))
+
+
+def _draw(path: Path, formats: Sequence[str] = ("png", "pdf"), style: Optional[str] = None) -> None:
     """Write the report figures of a result file and list them."""
     from ..report import report_any
 
-    for p in report_any(path, formats=formats):
+    for p in report_any(path, formats=formats, style=style):
         typer.echo(f"wrote {p}")
 
 
@@ -104,10 +117,21 @@ def simulate(
     steps: Optional[int] = typer.Option(None, "--steps", min=1, help="Override simulation.steps."),
     figures: Optional[bool] = typer.Option(None, "--figures/--no-figures", help="Draw the report figures."),
     overwrite: bool = OverwriteOption,
+    animate: Optional[Path] = typer.Option(None, "--animate", help="Also write the walk as an animation: walk.gif "
+                                           "(or walk.mp4 with ffmpeg on PATH)."),
+    style: Optional[str] = StyleOption,
+    formats: Optional[list[str]] = FormatOption,
 ) -> None:
     """Walk the robot for N steps and write the result to HDF5 (exit 3 if it falls)."""
     from ..experiment import run_simulation
+    from ..report.style import check_style
 
+    chosen = _formats(formats)  # every option is checked before any compute
+    check_style(style)
+    if animate is not None:
+        from ..report.animation import animation_format
+
+        animation_format(animate)
     loaded = _load(experiment, overrides)
     _check_steps(loaded, steps, "simulation")
     _note_compilation(loaded)
@@ -138,7 +162,12 @@ def simulate(
                    " (negative: the straight swing leg passes through the ground)")
     typer.echo(f"wrote {run.path}")
     if figures if figures is not None else loaded.config.output.figures:
-        _draw(run.path)
+        _draw(run.path, chosen, style)
+    if animate is not None:
+        from .commands_animate import animate_file
+
+        movie, frames = animate_file(run.path, animate, style=style)
+        typer.echo(f"wrote {movie} ({frames})")
     if not res.success:
         raise typer.Exit(exit_codes.FELL)
 
@@ -323,24 +352,23 @@ def report(
     results: list[Path] = typer.Argument(..., help="Result HDF5 files (walks, Poincaré results or sweeps)."),
     compare: Optional[Path] = typer.Option(None, "--compare", help="With several walks: path (no suffix) of the "
                                            "comparison figure and table; default: <first>_comparison."),
-    formats: Optional[list[str]] = typer.Option(None, "--format", help="png or pdf, repeatable (default: both; "
-                                                "each takes about as long)."),
+    formats: Optional[list[str]] = FormatOption,
+    style: Optional[str] = StyleOption,
 ) -> None:
     """Draw the figures of results (PNG and PDF next to each file); several walks are also compared."""
     from ..report import report_comparison
+    from ..report.style import check_style
 
-    chosen = tuple(formats or ("png", "pdf"))
-    bad = [f for f in chosen if f not in ("png", "pdf")]
-    if bad:
-        raise ConfigError(f"--format {bad[0]!r}: accepted are png and pdf.")
+    chosen = _formats(formats)
+    check_style(style)
     for result in results:
         if not result.is_file():
             raise ResultFileError(f"{result}: no such result file. Run 'walkctl simulate' first.")
     for result in results:
-        _draw(result, chosen)
+        _draw(result, chosen, style)
     if len(results) > 1:
         out = compare or results[0].with_name(results[0].stem + "_comparison")
-        files = report_comparison(results, out, chosen)
+        files = report_comparison(results, out, chosen, style)
         for line in getattr(files, "table", []):
             typer.echo(line)
         for p in files:

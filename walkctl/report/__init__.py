@@ -5,8 +5,10 @@
 ``report_sweep(path)`` does the same for a sweep file written by ``walkctl
 sweep`` (heat maps, basin of attraction, Monte Carlo curves, failures);
 ``report_any(path)`` picks the report from the file's root attribute ``kind``
-(walk, poincare, reference, sweep, saturation_study); ``report_comparison(paths, out)`` compares several walks in one
-figure and a text table.  The plotting helpers are in
+(walk, poincare, reference, sweep, saturation_study); ``report_comparison(paths, out)`` compares several walks in
+figures (error norms, q(t) and tau(t) overlaid) and a text table; ``animate_walk(data, path)`` writes
+the walk as a GIF or MP4.  Every report takes ``formats`` (png, pdf) and ``style`` (a journal preset, a
+matplotlib style or a style file).  The plotting helpers are in
 :mod:`walkctl.report.figures`, :mod:`walkctl.report.poincare_figures` and
 :mod:`walkctl.report.sweep`.
 """
@@ -18,9 +20,11 @@ from pathlib import Path
 
 from ..exceptions import ResultFileError
 from ..io.results import file_kind
+from .animation import animate_walk
 from .comparison import report_comparison
+from .style import PRESETS, check_style, style_context
 from .sweep import read_sweep, report_sweep
-from .walk import FORMATS, read_walk, report_reference, report_study, report_walk
+from .walk import FORMATS, normalize_formats, read_walk, report_reference, report_study, report_walk
 
 
 def is_sweep_file(path: str | Path) -> bool:
@@ -31,7 +35,8 @@ def is_sweep_file(path: str | Path) -> bool:
         return False
 
 
-def report_any(path: str | Path, out_dir: Path | None = None, formats: Sequence[str] = FORMATS) -> list[Path]:
+def report_any(path: str | Path, out_dir: Path | None = None, formats: str | Sequence[str] = FORMATS,
+               style: str | Path | None = None) -> list[Path]:
     """Draw the figures of a result file: :func:`report_sweep` for a sweep, else :func:`report_walk`.
 
     Parameters
@@ -41,8 +46,11 @@ def report_any(path: str | Path, out_dir: Path | None = None, formats: Sequence[
         ``walkctl simulate`` / ``walkctl poincare``.
     out_dir : Path, optional
         Directory for the figures; default: the result file's directory.
-    formats : sequence of str
-        ``png`` and/or ``pdf`` (default both).
+    formats : str or sequence of str
+        ``png`` and/or ``pdf`` (default both), or ``both``; every report writes only these.
+    style : str or Path, optional
+        A preset (``journal-column``: 3.5 in wide, ``journal-page``: 7 in), a matplotlib style or a style
+        file, applied to every figure (:mod:`walkctl.report.style`).
 
     Returns
     -------
@@ -53,16 +61,20 @@ def report_any(path: str | Path, out_dir: Path | None = None, formats: Sequence[
     ------
     ResultFileError
         If the file is missing or unreadable.
+    ConfigError
+        For an unknown format or style (checked before anything is drawn).
     """
+    chosen = normalize_formats(formats)
+    check_style(style)
     kind = file_kind(path)
     if kind == "sweep":
-        return report_sweep(path, out_dir, formats)
+        return report_sweep(path, out_dir, chosen, style)
     if kind == "reference":
-        return report_reference(path, out_dir, formats)
+        return report_reference(path, out_dir, chosen, style)
     if kind == "saturation_study":
-        return report_study(path, out_dir, formats)
-    return report_walk(path, out_dir, formats)
+        return report_study(path, out_dir, chosen, style)
+    return report_walk(path, out_dir, chosen, style)
 
 
-__all__ = ["is_sweep_file", "read_sweep", "read_walk", "report_any", "report_comparison", "report_sweep",
-           "report_walk"]
+__all__ = ["PRESETS", "animate_walk", "is_sweep_file", "normalize_formats", "read_sweep", "read_walk", "report_any",
+           "report_comparison", "report_sweep", "report_walk", "style_context"]

@@ -9,7 +9,10 @@
 writes ``results/comparison.png``, ``.pdf`` and ``.txt``: the norm of the
 tracking error ``xi - xi_ref`` right after each impact, one line per file, and
 the steps completed and status of each file; the ``.txt`` file (also
-``files.table``) lists the error norms per step and file.
+``files.table``) lists the error norms per step and file.  The overlays of the
+thesis's Figs. 4.7-4.8 follow: ``comparison_positions`` (every joint angle
+q_j(t) of every walk, one panel per joint) and ``comparison_torques`` (the
+applied torque of every walk, one panel per actuator).
 """
 
 from __future__ import annotations
@@ -24,8 +27,10 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
 from ..numerics.atomic import write_text_atomic
+from . import figures as F
 from .poincare_figures import positive
-from .walk import FORMATS, WalkData, read_walk, save_figure
+from .style import style_context
+from .walk import FORMATS, WalkData, normalize_formats, read_walk, save_figure
 
 #: colour of the status text of a walk that did not complete
 _FAILED_COLOR = "tab:red"
@@ -40,6 +45,8 @@ class WalkSummary:
     status: str
     steps_completed: int
     error_norms: np.ndarray
+    #: the walk's data (for the overlays of q(t) and tau(t)); ``None`` in a summary made by hand
+    data: WalkData | None = None
 
 
 class ComparisonFiles(list):
@@ -95,7 +102,7 @@ def summarize(paths: Sequence[str | Path]) -> list[WalkSummary]:
         if labels.count(label) > 1:
             label = f"{label} [{path.stem}]"
         steps = int(data.attrs.get("steps_completed", len(data.impacts["t"])))
-        out.append(WalkSummary(label, path, data.status, steps, error_norms(data)))
+        out.append(WalkSummary(label, path, data.status, steps, error_norms(data), data))
     return out
 
 
@@ -196,8 +203,91 @@ def plot_comparison(labels: Sequence[str], error_norms: Sequence[np.ndarray], st
     return fig
 
 
-def report_comparison(paths: Sequence[str | Path], out: str | Path, formats: Sequence[str] = FORMATS
-                      ) -> ComparisonFiles:
+#: one walk of an overlay: label, time, values (M, n), coordinate names, impact times, status
+_Row = tuple[str, np.ndarray, np.ndarray, Sequence[str], np.ndarray, str]
+
+
+def _overlay_rows(walks: Sequence[_Row], ylabel: str, unit: str, title: str, what: str) -> Figure:
+    """One panel per coordinate (row), every walk overlaid in its colour; the impacts as ticks on the top.
+
+    ``walks`` holds ``(label, t, values (M, n), coordinate names, impact times, status)`` per walk.
+    """
+    n = max((np.asarray(v).reshape(len(t), -1).shape[1] for _, t, v, _, _, _ in walks if len(t)), default=1)
+    colors = [colormaps["tab10"](i % 10) for i in range(len(walks))]
+    fig = Figure(figsize=(12, 2.3 * n + 1.6), layout="constrained")
+    axes = np.asarray(fig.subplots(n, 1, sharex=True, squeeze=False))[:, 0]
+    clipped = 0
+    t_end = 0.0
+    for j, ax in enumerate(axes):
+        series = []
+        names: list[str] = []
+        for i, ((label, t, values, coords, impacts, status), color) in enumerate(zip(walks, colors)):
+            v = np.asarray(values, dtype=float).reshape(len(t), -1)
+            if j >= v.shape[1] or not len(t):
+                continue
+            tag = "" if status == "completed" else f" [{status}]"
+            ax.plot(t, v[:, j], color=color, linewidth=1.2, label=f"[{i + 1}] {label}{tag}")
+            imp = np.asarray(impacts, dtype=float).ravel()
+            if imp.size:  # (an empty unclipped line would collapse the layout)
+                ax.plot(imp, np.ones_like(imp), "|", color=color, markersize=6, transform=ax.get_xaxis_transform(),
+                        clip_on=False)
+            series.append((t, v[:, j], color))
+            t_end = max(t_end, float(t[-1]))
+            if j < len(coords) and coords[j] not in names:
+                names.append(str(coords[j]))
+        clipped += F.limit_axis(ax, series, unit=unit)
+        joint = " / ".join(x.replace("_", " ") for x in names) or f"{j + 1}"
+        ax.set_ylabel(f"{ylabel}{j + 1} ({joint}) [{unit}]" if ylabel else f"{joint} [{unit}]")
+        ax.grid(True, alpha=0.3)
+        clip = [h for h in ax.lines if h.get_label().startswith("beyond the axis")]
+        if clip:
+            ax.legend(handles=clip, loc="lower left", fontsize="x-small", frameon=False)
+    axes[-1].set_xlabel("time [s]")
+    if t_end > 0:
+        axes[-1].set_xlim(0.0, t_end)
+    handles, labels = [], []
+    for ax in axes:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in labels and not lab.startswith("beyond the axis"):
+                handles.append(h)
+                labels.append(lab)
+    fig.legend(handles, labels, loc="outside lower center", fontsize="small", frameon=False,
+               ncols=1 if len(walks) < 4 else 2)
+    note = f"\n({F.CLIPPED_NOTE})" if clipped else ""
+    fig.suptitle(f"{title or 'comparison of walks'}: {what} (ticks on top: impacts){note}")
+    return fig
+
+
+def _walk_arrays(w: WalkSummary) -> WalkData:
+    if w.data is None:
+        raise ValueError(f"{w.path}: the comparison overlays need the walk's data (use summarize())")
+    return w.data
+
+
+def plot_positions_overlay(walks: Sequence[WalkSummary], title: str = "") -> Figure:
+    """Fig. 4.7 of the thesis for any walks: every joint angle q_j(t) of every walk, one panel per joint."""
+    rows: list[_Row] = []
+    for w in walks:
+        d = _walk_arrays(w)
+        rows.append((w.label, d.simulation["t"], d.simulation["q"], d.joint_names, d.impacts["t"], w.status))
+    return _overlay_rows(rows, "q", "rad", title, "joint angles")
+
+
+def plot_torques_overlay(walks: Sequence[WalkSummary], title: str = "") -> Figure:
+    """Fig. 4.8 of the thesis for any walks: the applied torque of every walk, one panel per actuator."""
+    rows: list[_Row] = []
+    for w in walks:
+        d = _walk_arrays(w)
+        rows.append((w.label, d.simulation["t"], d.simulation["tau"], d.actuated_joints, d.impacts["t"], w.status))
+    return _overlay_rows(rows, "", "N m", title, "applied torques (after saturation)")
+
+
+#: figure suffix (after ``<out>_``) -> function drawing it from the walks, written after ``<out>.png``
+OVERLAYS = {"positions": plot_positions_overlay, "torques": plot_torques_overlay}
+
+
+def report_comparison(paths: Sequence[str | Path], out: str | Path, formats: str | Sequence[str] = FORMATS,
+                      style: str | Path | None = None) -> ComparisonFiles:
     """Compare several walks in one figure and a text table.
 
     Parameters
@@ -206,13 +296,20 @@ def report_comparison(paths: Sequence[str | Path], out: str | Path, formats: Seq
         Result files written by ``walkctl simulate`` (or ``walkctl poincare``).
     out : str or Path
         Output path without suffix, e.g. ``results/comparison``; writes
-        ``<out>.png``, ``<out>.pdf`` and ``<out>.txt`` (its directory is created).
+        ``<out>.png``, ``<out>.pdf`` (error norms and steps), ``<out>_positions``
+        and ``<out>_torques`` (:data:`OVERLAYS`, as PNG and PDF) and
+        ``<out>.txt`` (its directory is created).
+    formats : str or sequence of str
+        ``png`` and/or ``pdf`` (default both), or ``both``.
+    style : str or Path, optional
+        A preset, matplotlib style or style file (:mod:`walkctl.report.style`).
 
     Returns
     -------
     ComparisonFiles
-        The written files (a list of Path: PNG, PDF, TXT) with the text table
-        as its ``table`` attribute.
+        The written files (a list of Path: the figures in the order above,
+        PNG before PDF, then the TXT) with the text table as its ``table``
+        attribute.
 
     Raises
     ------
@@ -223,12 +320,16 @@ def report_comparison(paths: Sequence[str | Path], out: str | Path, formats: Seq
     """
     if not paths:
         raise ValueError("report_comparison needs at least one result file")
+    chosen = normalize_formats(formats)
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    walks = summarize(paths)
-    fig = plot_comparison([w.label for w in walks], [w.error_norms for w in walks],
-                          [w.steps_completed for w in walks], [w.status for w in walks])
-    written = save_figure(fig, out, formats)
+    with style_context(style):
+        walks = summarize(paths)
+        fig = plot_comparison([w.label for w in walks], [w.error_norms for w in walks],
+                              [w.steps_completed for w in walks], [w.status for w in walks])
+        written = save_figure(fig, out, chosen)
+        for suffix, draw in OVERLAYS.items():
+            written += save_figure(draw(walks), out.with_name(f"{out.name}_{suffix}"), chosen)
     table = comparison_table(walks)
     txt = out.with_name(f"{out.name}.txt")
     write_text_atomic(txt, "\n".join(table) + "\n")

@@ -15,7 +15,14 @@ to be closed.  The figures follow the thesis (Anderle 2015):
 
 The stick figures draw the points stored in the result file (``points``,
 relative to each step's stance foot), so they need no kinematics of their own
-and draw every segment of any robot.
+and draw every segment of any robot; a long walk shows a few evenly chosen
+steps, moved together along the ground with the gaps marked.
+
+Every joint has its own axes.  A panel whose last samples diverge (the end of a
+fall, up to 1e7 rad/s) is limited to the bulk of its samples
+(:func:`robust_limits`, :func:`limit_axis`): the samples beyond are drawn as
+triangles at the edge, counted in the legend, and the title says so.  The
+stored data are never changed.
 """
 
 from __future__ import annotations
@@ -29,6 +36,8 @@ from matplotlib.axes import Axes
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
+
+from .style import mark_page
 
 #: sampling interval of the stick-figure sequence [s] (the thesis uses 0.08 s)
 STICK_INTERVAL = 0.08
@@ -139,6 +148,104 @@ def _shade(ax: Axes, spans: Sequence[tuple[float, float]]) -> None:
         ax.axvspan(a, b, color="0.92", zorder=-1, linewidth=0)
 
 
+# --------------------------------------------------------------------------- robust y-range
+
+#: percentiles of the drawn samples that span the robust y-range of a panel
+ROBUST_PERCENTILES = (1.0, 99.0)
+#: a panel is limited only when a sample lies farther than this many robust spans beyond the percentiles
+ROBUST_CLIP_SPANS = 3.0
+#: margin added beyond the percentiles on a limited side [fraction of the robust span]
+ROBUST_MARGIN = 0.2
+#: marker of the samples beyond a limited axis (drawn at the edge they cross)
+_CLIP_STYLE: dict[str, Any] = {"linestyle": "none", "markersize": 3.5, "clip_on": False, "zorder": 6}
+
+
+def robust_limits(values: Sequence[np.ndarray], extras: Sequence[float] = ()) -> tuple[float, float] | None:
+    """A y-range that keeps a panel readable when a few samples diverge (the end of a fall).
+
+    Parameters
+    ----------
+    values : sequence of ndarray
+        Every series drawn on the panel (non-finite values are ignored).
+    extras : sequence of float
+        Values that must stay visible (e.g. the saturation limits).
+
+    Returns
+    -------
+    (float, float) or None
+        ``None`` when every sample lies within :data:`ROBUST_CLIP_SPANS` robust spans of the
+        :data:`ROBUST_PERCENTILES` (matplotlib's own limits are kept); else limits that reach the data on a
+        side that does not diverge and stop :data:`ROBUST_MARGIN` spans beyond the percentile on a side that
+        does.  The stored data are never changed.
+    """
+    parts = [np.asarray(v, dtype=float).ravel() for v in values]
+    v = np.concatenate(parts) if parts else np.zeros(0)
+    v = v[np.isfinite(v)]
+    if v.size < 10:
+        return None
+    lo, hi = (float(x) for x in np.percentile(v, ROBUST_PERCENTILES))
+    span = max(hi - lo, 1e-3 * max(abs(lo), abs(hi)), 1e-9)
+    vmin, vmax = float(v.min()), float(v.max())
+    clip_lo, clip_hi = vmin < lo - ROBUST_CLIP_SPANS * span, vmax > hi + ROBUST_CLIP_SPANS * span
+    if not (clip_lo or clip_hi):
+        return None
+    bottom = lo - ROBUST_MARGIN * span if clip_lo else vmin
+    top = hi + ROBUST_MARGIN * span if clip_hi else vmax
+    for e in extras:
+        if np.isfinite(e) and abs(e) <= ROBUST_CLIP_SPANS * max(abs(bottom), abs(top), span):
+            bottom, top = min(bottom, float(e)), max(top, float(e))
+    pad = 0.05 * (top - bottom)
+    return bottom - (0.0 if clip_lo else pad), top + (0.0 if clip_hi else pad)
+
+
+def mark_clipped(ax: Axes, series: Sequence[tuple[np.ndarray, np.ndarray, Any]], limits: tuple[float, float],
+                 unit: str = "", x_range: tuple[float, float] | None = None) -> int:
+    """Draw the samples beyond ``limits`` as triangles at the edge they cross; returns how many there are.
+
+    ``series`` holds ``(t, y, colour)`` of every line on the panel; only samples within ``x_range`` (the
+    panel's time axis, default: every sample) count.  The triangles of the first clipped series carry the
+    legend label ``"beyond the axis: N samples, |y| up to <peak> <unit>"``.
+    """
+    bottom, top = limits
+    total, peak = 0, 0.0
+    drawn = []
+    for t, y, color in series:
+        t, y = np.asarray(t, dtype=float).ravel(), np.asarray(y, dtype=float).ravel()
+        inside = np.ones(t.shape, dtype=bool) if x_range is None else (t >= x_range[0]) & (t <= x_range[1])
+        for mask, edge, marker in ((inside & (y > top), top, "^"), (inside & (y < bottom), bottom, "v")):
+            k = int(mask.sum())
+            if k:
+                total += k
+                peak = max(peak, float(np.max(np.abs(y[mask]))))
+                drawn.append(ax.plot(t[mask], np.full(k, edge), marker=marker, color=color, **_CLIP_STYLE)[0])
+    if drawn:
+        drawn[0].set_label(f"beyond the axis: {total} sample{'s' if total != 1 else ''}, |y| up to "
+                           f"{peak:.3g}{' ' + unit if unit else ''}")
+    ax.set_ylim(bottom, top)
+    return total
+
+
+def limit_axis(ax: Axes, series: Sequence[tuple[np.ndarray, np.ndarray, Any]], extras: Sequence[float] = (),
+               unit: str = "", x_range: tuple[float, float] | None = None) -> int:
+    """Limit a panel to :func:`robust_limits` of its ``(t, y, colour)`` series and mark the samples beyond it.
+
+    Only the samples within ``x_range`` (the panel's time axis; default: all) are considered.  Returns the
+    number of samples beyond the axis (0 when the panel keeps matplotlib's limits).
+    """
+    ys = []
+    for t, y, _ in series:
+        t, y = np.asarray(t, dtype=float).ravel(), np.asarray(y, dtype=float).ravel()
+        ys.append(y if x_range is None else y[(t >= x_range[0]) & (t <= x_range[1])])
+    limits = robust_limits(ys, extras)
+    if limits is None:
+        return 0
+    return mark_clipped(ax, series, limits, unit, x_range)
+
+
+#: appended to the title of a figure with a limited panel
+CLIPPED_NOTE = "y-range limited to the bulk of the samples; triangles mark samples beyond it"
+
+
 def _plot_tracked(ax: Axes, t: np.ndarray, y: np.ndarray, y_ref: np.ndarray, names: Sequence[str],
                   unit: str, main_label: str = "") -> None:
     """Plant (solid) against reference (dotted), one colour per coordinate."""
@@ -164,8 +271,12 @@ def plot_positions_velocities(t: np.ndarray, q: np.ndarray, qd: np.ndarray, q_re
                               t_free: np.ndarray | None = None, q_free: np.ndarray | None = None,
                               qd_free: np.ndarray | None = None, main_label: str = "",
                               free_label: str = "without saturation",
-                              joint_names: Sequence[str] | None = None) -> Figure:
+                              joint_names: Sequence[str] | None = None, reference: bool = True) -> Figure:
     """Joint positions and velocities of the plant against the reference (Fig. 5.7), one row per joint.
+
+    Every joint has its own row (positions left, velocities right).  A panel whose samples diverge at the end
+    of a fall is limited to the bulk of its samples (:func:`limit_axis`); the samples beyond are marked and the
+    title says so.
 
     Parameters
     ----------
@@ -189,6 +300,8 @@ def plot_positions_velocities(t: np.ndarray, q: np.ndarray, qd: np.ndarray, q_re
         Appended to the legend entries of the plant and of the walk without saturation.
     joint_names : sequence of str, optional
         Row labels (default q1, q2, ...).
+    reference : bool
+        Draw the reference (``False`` for a walker without a reference law, e.g. the passive one).
 
     Returns
     -------
@@ -203,20 +316,37 @@ def plot_positions_velocities(t: np.ndarray, q: np.ndarray, qd: np.ndarray, q_re
     defined = np.ones(len(t), dtype=bool) if ref_defined is None else np.asarray(ref_defined, dtype=bool)
     q_ref = np.where(defined[:, None], np.asarray(q_ref, dtype=float).reshape(len(t), -1), np.nan)
     qd_ref = np.where(defined[:, None], np.asarray(qd_ref, dtype=float).reshape(len(t), -1), np.nan)
-    spans = _true_spans(np.asarray(t), ~defined)
+    spans = _true_spans(np.asarray(t), ~defined) if reference else []
+    x_range = (float(t[0]), float(t[-1])) if len(t) else None
+    clipped = 0
     for j in range(n):
         label = names[j].replace("_", " ")
         for col, (y, y_ref, y_free, sym, unit) in enumerate((
-                (q, q_ref, q_free, f"q_{{{j + 1}}}", "[rad]"), (qd, qd_ref, qd_free, rf"\dot q_{{{j + 1}}}", "[rad/s]"))):
+                (q, q_ref, q_free, f"q_{{{j + 1}}}", "rad"), (qd, qd_ref, qd_free, rf"\dot q_{{{j + 1}}}", "rad/s"))):
             ax = axes[j, col]
             _shade(ax, spans)
             _mark_impacts(ax, impact_times)
-            _plot_tracked(ax, t, y[:, j:j + 1], y_ref[:, j:j + 1], [sym], f"{label} {unit}", main_label)
+            color = _PLANT_COLORS[0]
+            series = [(t, y[:, j], color)]
+            if reference:
+                _plot_tracked(ax, t, y[:, j:j + 1], y_ref[:, j:j + 1], [sym], f"{label} [{unit}]", main_label)
+                series.append((t, y_ref[:, j], color))
+            else:
+                suffix = f", {main_label}" if main_label else ""
+                ax.plot(t, y[:, j], color=color, linewidth=1.2, label=f"${sym}${suffix}")
+                ax.set_ylabel(f"{label} [{unit}]")
+                ax.grid(True, alpha=0.3)
             if t_free is not None and y_free is not None and len(t_free):
                 free = np.asarray(y_free, dtype=float).reshape(len(t_free), -1)
                 _plot_free(ax, np.asarray(t_free), free[:, j:j + 1], [sym], free_label)
+                series.append((np.asarray(t_free), free[:, j], _FREE_COLORS[0]))
+            k = limit_axis(ax, series, unit=unit, x_range=x_range)
+            clipped += k
             if j == 0:
                 ax.legend(loc="upper right", fontsize="x-small", frameon=False)
+            elif k:
+                ax.legend(handles=[h for h in ax.lines if h.get_label().startswith("beyond the axis")],
+                          loc="upper right", fontsize="x-small", frameon=False)
     axes[0, 0].set_title("joint positions")
     axes[0, 1].set_title("joint velocities")
     for col in range(2):
@@ -226,7 +356,7 @@ def plot_positions_velocities(t: np.ndarray, q: np.ndarray, qd: np.ndarray, q_re
     if spans:
         axes[-1, 1].text(0.99, 0.02, "grey: time since impact > T, reference undefined",
                          transform=axes[-1, 1].transAxes, fontsize="x-small", ha="right", va="bottom", color="0.35")
-    fig.suptitle(title)
+    fig.suptitle(f"{title}\n({CLIPPED_NOTE})" if clipped and title else title)
     return fig
 
 
@@ -234,16 +364,24 @@ def plot_positions_velocities(t: np.ndarray, q: np.ndarray, qd: np.ndarray, q_re
 TORQUE_OFF_SCALE = 12.0
 
 
-def _clamp_torque_axis(ax: Axes, tau: np.ndarray, tau_requested: np.ndarray, tau_max: float | None) -> None:
-    """Keep the applied torque readable when the requested torque is orders of magnitude larger."""
-    if tau.size == 0:
-        return
-    scale = max(float(np.nanmax(np.abs(tau))), tau_max or 0.0)
-    peak = float(np.nanmax(np.abs(tau_requested))) if tau_requested.size else 0.0
+def _clamp_torque_axis(ax: Axes, tau: np.ndarray, tau_requested: np.ndarray, tau_max: float | None
+                       ) -> tuple[float, float] | None:
+    """Keep the applied torque readable when the requested torque is orders of magnitude larger.
+
+    Returns the limits it chose (``None``: the requested torque is on the scale of the applied one).
+    """
+    finite = tau[np.isfinite(tau)]
+    if finite.size == 0:
+        return None
+    bulk = robust_limits([finite])  # a fall's last samples do not set the scale
+    scale = max(float(np.max(np.abs(bulk))) if bulk is not None else float(np.max(np.abs(finite))), tau_max or 0.0)
+    req = tau_requested[np.isfinite(tau_requested)]
+    peak = float(np.max(np.abs(req))) if req.size else 0.0
     if scale > 0 and peak > TORQUE_OFF_SCALE * scale:
-        ax.set_ylim(-6 * scale, 6 * scale)
         ax.text(0.01, 0.02, f"requested torque off scale (peak |tau| = {peak:.3g} N m)",
                 transform=ax.transAxes, fontsize="small", color="tab:orange", va="bottom")
+        return -6 * scale, 6 * scale
+    return None
 
 
 def plot_torque(t: np.ndarray, tau: np.ndarray, tau_requested: np.ndarray, impact_times: np.ndarray,
@@ -285,27 +423,43 @@ def plot_torque(t: np.ndarray, tau: np.ndarray, tau_requested: np.ndarray, impac
     free = (np.asarray(tau_free, dtype=float).reshape(len(t_free), -1)
             if t_free is not None and tau_free is not None and len(t_free) else None)
     suffix = f", {main_label}" if main_label else ""
+    x_range = (float(t[0]), float(t[-1])) if len(t) else None
+    clipped = 0
     for j, ax in enumerate(axes):
         _mark_impacts(ax, impact_times)
+        series: list[tuple[np.ndarray, np.ndarray, Any]] = []
         if j < tau.shape[1]:
             ax.plot(t, tau_requested[:, j], color="tab:orange", linewidth=1.0, label="requested" + suffix)
             ax.plot(t, tau[:, j], color="tab:blue", linewidth=1.4, label="applied" + suffix)
+            series += [(t, tau_requested[:, j], "tab:orange"), (t, tau[:, j], "tab:blue")]
         if free is not None and j < free.shape[1]:
             ax.plot(t_free, free[:, j], color="tab:green", **_FREE_STYLE, label=free_label)
+            series.append((np.asarray(t_free), free[:, j], "tab:green"))
         lim = limits[j]
-        if lim is not None and np.isfinite(lim):
+        finite_lim = float(lim) if lim is not None and np.isfinite(lim) else None
+        if finite_lim is not None:
             for sign in (1, -1):
-                ax.axhline(sign * lim, color="k", linestyle="--", linewidth=0.9,
-                           label=rf"limit $\pm${lim:g} N m" if sign > 0 else None)
-        _clamp_torque_axis(ax, tau[:, j:j + 1], tau_requested[:, j:j + 1],
-                           float(lim) if lim is not None and np.isfinite(lim) else None)
+                ax.axhline(sign * finite_lim, color="k", linestyle="--", linewidth=0.9,
+                           label=rf"limit $\pm${finite_lim:g} N m" if sign > 0 else None)
+        window = None
+        if j < tau.shape[1]:
+            window = _clamp_torque_axis(ax, tau[:, j], tau_requested[:, j], finite_lim)
+        if window is not None:
+            clipped += mark_clipped(ax, series, window, "N m", x_range)
+        else:
+            clipped += limit_axis(ax, series, () if finite_lim is None else (-finite_lim, finite_lim), "N m", x_range)
         ax.set_ylabel(f"{names[j].replace('_', ' ')} [N m]")
         ax.grid(True, alpha=0.3)
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
     axes[-1].set_xlabel("time [s]")
     if len(t):
         axes[-1].set_xlim(t[0], t[-1])
-    axes[0].set_title(title)
+    if clipped and title:
+        axes[0].set_title(f"{title}\n({CLIPPED_NOTE})")
+        w, h = fig.get_size_inches()
+        fig.set_size_inches(w, h + 0.3)  # room for the third title line
+    else:
+        axes[0].set_title(title)
     return fig
 
 
@@ -352,10 +506,70 @@ def _stick_figsize(width: float, height: float, axes_height: float = 4.0,
     return max(ax_w, 5.0) + 1.2, max(axes_height, 1.5) + 1.4
 
 
+def world_points(points: np.ndarray, step: np.ndarray, swing_foot: int) -> tuple[np.ndarray, np.ndarray]:
+    """The stored points of every sample in world coordinates, and the stance-foot position of every step.
+
+    Parameters
+    ----------
+    points : ndarray, shape (M, P, 2)
+        The robot's points per sample, relative to that step's stance foot.
+    step : ndarray of int, shape (M,)
+        Step index of each sample.
+    swing_foot : int
+        Index of the swing foot among the points.
+
+    Returns
+    -------
+    world : ndarray, shape (M, P, 2)
+    origins : ndarray, shape (max(step) + 1, 2)
+        See :func:`step_origins`.
+    """
+    pts = np.asarray(points, dtype=float)
+    step = np.asarray(step, dtype=int)
+    n_steps = int(step.max()) + 1 if step.size else 1
+    last = [int(np.flatnonzero(step == k)[-1]) for k in range(n_steps - 1) if np.any(step == k)]
+    origins = step_origins(pts[last] if last else np.zeros((0,) + pts.shape[1:]), swing_foot)
+    if len(origins) < n_steps:  # a step without samples: it starts where the last one did
+        origins = np.vstack((origins, np.repeat(origins[-1:], n_steps - len(origins), axis=0)))
+    k = np.clip(step, 0, len(origins) - 1)
+    return (pts + origins[k][:, None, :] if step.size else pts.reshape((0,) + pts.shape[1:])), origins
+
+
+def chosen_steps(n_steps: int, at_most: int) -> np.ndarray:
+    """``at_most`` step indices evenly spread over ``0 .. n_steps - 1``, the first and the last included."""
+    if n_steps <= at_most:
+        return np.arange(n_steps)
+    return np.unique(np.round(np.linspace(0, n_steps - 1, max(at_most, 2))).astype(int))
+
+
+def _compacted_shift(x_lo: np.ndarray, x_hi: np.ndarray, drawn: np.ndarray, gap: float, slope: float
+                     ) -> tuple[np.ndarray, list[tuple[float, int]]]:
+    """Shift of every drawn step that closes the ground left by the steps not drawn, and the gap markers.
+
+    ``x_lo``, ``x_hi`` are the horizontal extent of the drawn postures of each step (world coordinates).  A
+    step that does not follow the previous drawn one is moved back along the slope until its postures start
+    ``gap`` metres after those of the previous drawn step.  Returns the shift per step and, per gap, the
+    ``x`` of its marker (shifted) and the number of steps left out.
+    """
+    shift = np.zeros((len(x_lo), 2))
+    gaps: list[tuple[float, int]] = []
+    dx = 0.0
+    prev = None
+    for s in drawn:
+        if prev is not None and s != prev + 1:
+            end = x_hi[prev] + dx
+            dx = end + gap - x_lo[s]
+            gaps.append((end + 0.5 * gap, int(s - prev - 1)))
+        shift[s] = (dx, -np.tan(slope) * dx)
+        prev = s
+    return shift, gaps
+
+
 def plot_stick_figures(t: np.ndarray, points: np.ndarray, step: np.ndarray, segments: Sequence[Sequence[int]],
                        swing_segments: Sequence[bool], swing_foot: int, hip: int, interval: float = STICK_INTERVAL,
                        t_ref: np.ndarray | None = None, ref_points: np.ndarray | None = None,
-                       slope: float = 0.0, title: str = "") -> Figure:
+                       slope: float = 0.0, title: str = "", steps: Sequence[int] | None = None,
+                       gap: float = 0.3) -> Figure:
     """Stick-figure sequence of the walk (Fig. 5.3b), every segment of any robot.
 
     Parameters
@@ -380,6 +594,12 @@ def plot_stick_figures(t: np.ndarray, points: np.ndarray, step: np.ndarray, segm
         Ground slope [rad], positive downhill.
     title : str
         Figure title.
+    steps : sequence of int, optional
+        Only these steps (default: every step).  Steps that are not drawn are left out of the ground: the
+        drawn ones are moved together along the slope, ``gap`` metres apart, the gap marked with the number
+        of steps left out, and every group of drawn steps is labelled with its first step.
+    gap : float
+        Ground left between drawn steps that do not follow each other [m].
 
     Returns
     -------
@@ -387,12 +607,21 @@ def plot_stick_figures(t: np.ndarray, points: np.ndarray, step: np.ndarray, segm
     """
     pts = np.asarray(points, dtype=float)
     step = np.asarray(step, dtype=int)
-    n_steps = int(step.max()) + 1 if step.size else 1
-    last = [int(np.flatnonzero(step == k)[-1]) for k in range(n_steps - 1) if np.any(step == k)]
-    origins = step_origins(pts[last] if last else np.zeros((0,) + pts.shape[1:]), swing_foot)
+    world_all, origins = world_points(pts, step, swing_foot)
+    n_steps = len(origins)
+    drawn = np.arange(n_steps) if steps is None else np.unique(np.clip(np.asarray(steps, dtype=int), 0,
+                                                                      n_steps - 1))
     idx = stick_sample_indices(t, interval)
-    k = np.clip(step[idx], 0, len(origins) - 1)
-    world = pts[idx] + origins[k][:, None, :] if idx.size else np.zeros((0,) + pts.shape[1:])
+    idx = idx[np.isin(step[idx], drawn)] if idx.size else idx
+    k = np.clip(step[idx], 0, n_steps - 1) if idx.size else np.zeros(0, dtype=int)
+    x_lo, x_hi = origins[:, 0].copy(), origins[:, 0].copy()
+    for s in drawn:
+        xs = world_all[idx[k == s]][..., 0]
+        if xs.size:
+            x_lo[s], x_hi[s] = xs.min(), xs.max()
+    shift, gaps = _compacted_shift(x_lo, x_hi, drawn, gap, slope)
+    world = world_all[idx] + shift[k][:, None, :] if idx.size else np.zeros((0,) + pts.shape[1:])
+    feet = origins[drawn] + shift[drawn]
     seg = np.asarray(segments, dtype=int).reshape(-1, 2)
     swing_mask = np.asarray(swing_segments, dtype=bool)
     lines_st = [world[i][seg[s]] for i in range(len(idx)) for s in range(len(seg)) if not swing_mask[s]]
@@ -403,14 +632,14 @@ def plot_stick_figures(t: np.ndarray, points: np.ndarray, step: np.ndarray, segm
     allp = world.reshape(-1, 2) if world.size else np.zeros((1, 2))
     xmin, xmax = min(allp[:, 0].min(), 0.0) - 0.15, allp[:, 0].max() + 0.15
     width = max(xmax - xmin, 0.5)
-    ymin = min(allp[:, 1].min(), origins[:, 1].min()) - 0.1
-    height = allp[:, 1].max() + 0.2
+    ymin = min(allp[:, 1].min(), feet[:, 1].min()) - 0.1
+    height = allp[:, 1].max() + 0.2 + (0.12 if len(drawn) < n_steps else 0.0)
     fig = Figure(figsize=_stick_figsize(width, height - ymin), layout="constrained")
     ax = fig.subplots()
     gx = np.array([xmin, xmax])
     ax.plot(gx, -np.tan(slope) * gx, color="0.3", linewidth=1.5, zorder=0)
     ax.fill_between(gx, -np.tan(slope) * gx, ymin, color="0.9", zorder=-1, linewidth=0)
-    if t_ref is not None and ref_points is not None and len(t_ref):
+    if t_ref is not None and ref_points is not None and len(t_ref) and 0 in drawn:
         ridx = stick_sample_indices(t_ref, interval)
         rp = np.asarray(ref_points, dtype=float)[ridx]
         ax.add_collection(LineCollection([r[seg[s]] for r in rp for s in range(len(seg))], colors="0.45",
@@ -420,11 +649,22 @@ def plot_stick_figures(t: np.ndarray, points: np.ndarray, step: np.ndarray, segm
         ax.add_collection(LineCollection(lines_sw, colors=np.repeat(cols, len(seg) - per, axis=0), linewidths=1.2,
                                          alpha=0.45, zorder=2))
         ax.scatter(world[:, hip, 0], world[:, hip, 1], s=6, c=cols, zorder=3)
-    ax.plot(origins[:, 0], origins[:, 1], "k^", markersize=5, zorder=4, label="stance foot at each step")
+    ax.plot(feet[:, 0], feet[:, 1], "k^", markersize=5, zorder=4, label="stance foot at each step")
+    if gaps:
+        top = allp[:, 1].max() + 0.08
+        for x_gap, left_out in gaps:
+            y_gap = -np.tan(slope) * x_gap
+            ax.plot(x_gap, y_gap, marker="$\\approx$", color="0.2", markersize=11, linestyle="none", zorder=5)
+            ax.text(x_gap, y_gap - 0.035, f"{left_out}\nsteps", ha="center", va="top", fontsize="x-small",
+                    color="0.25")
+        firsts = [s for i, s in enumerate(drawn) if i == 0 or s != drawn[i - 1] + 1]
+        for s in firsts:
+            ax.text(origins[s, 0] + shift[s, 0], top, f"step {s}", ha="left", va="bottom", fontsize="x-small",
+                    color="0.2")
     ax.set_xlim(xmin, xmax)
     ax.set_ylim(ymin, height)
     ax.set_aspect("equal")
-    ax.set_xlabel("x [m]")
+    ax.set_xlabel("x [m]" + (" (the steps not drawn are left out)" if gaps else ""))
     ax.set_ylabel("y [m]")
     ax.legend(loc="upper right", fontsize="small")
     ax.set_title(title or f"stick figures every {interval:g} s (stance leg solid, swing leg light; "
@@ -563,4 +803,4 @@ def plot_summary(lines: Sequence[str], step_durations: np.ndarray, xi_error_afte
     _plot_error_norms(ax_e, np.asarray(xi_error_after), np.asarray(xi_error_before))
     _plot_peak_torque(ax_t, tau, tau_requested, step, tau_max)
     fig.suptitle(title)
-    return fig
+    return mark_page(fig)

@@ -26,28 +26,38 @@ def _observer_kind(data: Any) -> str:
 
 
 def plot_estimates(data: Any) -> Figure:
-    """True (solid) and estimated (dashed) joint angles and rates over the walk."""
+    """True (solid) and estimated (dashed) joint angles and rates over the walk, one row per joint.
+
+    Every joint has its own axes (angle left, rate right), so a small angle is not flattened by a large one.
+    """
+    from . import figures as F
     from .walk import _title
 
     sim = data.simulation
     t, n = sim["t"], sim["q"].shape[1]
-    fig = Figure(figsize=(11.0, 6.5), layout="constrained")
-    ax_q, ax_qd = fig.subplots(2, 1, sharex=True)
-    colors = ["C0", "C1", "C2", "C3"]
+    names = list(data.joint_names) + [f"q{i + 1}" for i in range(len(data.joint_names), n)]
+    fig = Figure(figsize=(11.0, 1.9 * n + 1.4), layout="constrained")
+    axes = np.asarray(fig.subplots(n, 2, sharex=True, squeeze=False))
+    clipped = 0
     for i in range(n):
-        ax_q.plot(t, sim["q"][:, i], color=colors[i], lw=1.2, label=f"q{i + 1}")
-        ax_q.plot(t, sim["q_hat"][:, i], color=colors[i], lw=1.0, ls="--", label=f"q{i + 1} estimated")
-        ax_qd.plot(t, sim["qd"][:, i], color=colors[i], lw=1.2, label=f"qd{i + 1}")
-        ax_qd.plot(t, sim["qd_hat"][:, i], color=colors[i], lw=1.0, ls="--", label=f"qd{i + 1} estimated")
-    for ax in (ax_q, ax_qd):
-        for ti in data.impacts["t"]:
-            ax.axvline(ti, color="0.8", lw=0.6, zorder=0)
-        ax.legend(fontsize="x-small", ncol=4, loc="upper right")
-        ax.grid(alpha=0.3)
-    ax_q.set_ylabel("angle [rad]")
-    ax_qd.set_ylabel("rate [rad/s]")
-    ax_qd.set_xlabel("t [s]")
-    fig.suptitle(_title(data, f"true (solid) and estimated (dashed) state, {_observer_kind(data)} observer"))
+        joint = names[i].replace("_", " ")
+        for col, (true, est, sym, unit) in enumerate(((sim["q"], sim["q_hat"], f"q_{{{i + 1}}}", "rad"),
+                                                      (sim["qd"], sim["qd_hat"], rf"\dot q_{{{i + 1}}}", "rad/s"))):
+            ax = axes[i, col]
+            ax.plot(t, true[:, i], color="C0", lw=1.2, label=f"${sym}$")
+            ax.plot(t, est[:, i], color="C1", lw=1.0, ls="--", label=f"${sym}$ estimated")
+            for ti in data.impacts["t"]:
+                ax.axvline(ti, color="0.8", lw=0.6, zorder=0)
+            clipped += F.limit_axis(ax, [(t, true[:, i], "C0"), (t, est[:, i], "C1")], unit=unit)
+            ax.legend(fontsize="x-small", ncol=3, loc="upper right", frameon=False)
+            ax.grid(alpha=0.3)
+            ax.set_ylabel(f"{joint} [{unit}]")
+    axes[0, 0].set_title("joint angles")
+    axes[0, 1].set_title("joint rates")
+    for col in range(2):
+        axes[-1, col].set_xlabel("t [s]")
+    what = f"true (solid) and estimated (dashed) state, {_observer_kind(data)} observer"
+    fig.suptitle(_title(data, what) + (f"\n({F.CLIPPED_NOTE})" if clipped else ""))
     return fig
 
 

@@ -13,11 +13,14 @@ reads a sweep file written by ``walkctl sweep`` (layout in
   axes: one heat map per metric, and the walked / fell map (the basin of
   attraction when the axes are initial perturbations),
 * ``monte_carlo`` -- any axis with a ``distribution``: every metric against
-  each sampled parameter, with a binned mean and its 95 % confidence band,
+  each sampled parameter, with a binned mean and its 95 % Student-t confidence band,
 * ``curves`` -- a single grid or list axis: every metric against the parameter,
 * ``failures`` (also ``<stem>_failures.txt``) and ``summary`` -- always: runs
   per status with their most frequent messages, and a text page on the sweep
   with statistics of every metric.
+
+Axis labels carry the units of the swept fields (from the schema, :mod:`walkctl.report.units`) and of
+the metrics (from their descriptions).
 
 Runs without a result are drawn in light grey: ``pending`` runs of an
 interrupted sweep, and the combinations a shortened sweep (``--limit``) never
@@ -45,9 +48,11 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from ..numerics.atomic import write_text_atomic
+from .style import mark_page, style_context
 from .sweep_data import (  # noqa: F401 - re-exported: the data helpers belong to the sweep report
     ANNOTATE_MAX_CELLS,
     COMPLETED,
+    CONFIDENCE,
     FELL_COLOR,
     MC_BINS,
     MC_MIN_PER_BIN,
@@ -76,8 +81,10 @@ from .sweep_data import (  # noqa: F401 - re-exported: the data helpers belong t
     metric_statistics,
     read_sweep,
     summary_lines,
+    t_quantile,
 )
-from .walk import FORMATS, save_figure
+from .units import description_unit, path_unit, with_unit
+from .walk import FORMATS, normalize_formats, save_figure
 
 
 def _cell_edges(values: np.ndarray) -> tuple[np.ndarray, np.ndarray, list[str] | None]:
@@ -344,8 +351,12 @@ def _scatter_outcomes(ax: Axes, x: np.ndarray, y: np.ndarray, walked: np.ndarray
 
 
 def plot_monte_carlo(x: Sequence[np.ndarray], values: np.ndarray, walked: np.ndarray, names: Sequence[str],
-                     xlabels: Sequence[str], descriptions: Sequence[str] = (), title: str = "") -> Figure:
+                     xlabels: Sequence[str], descriptions: Sequence[str] = (), title: str = "",
+                     ylabels: Sequence[str] | None = None) -> Figure:
     """Every metric against each sampled parameter, with a binned mean and its 95 % confidence band.
+
+    The band of a bin of ``n`` runs is ``mean ± t_{0.975, n-1} s / sqrt(n)`` (Student's t, right for the
+    small bins of a short study; :func:`~walkctl.report.sweep_data.binned_mean`).
 
     Parameters
     ----------
@@ -358,9 +369,11 @@ def plot_monte_carlo(x: Sequence[np.ndarray], values: np.ndarray, walked: np.nda
     names, descriptions : sequence of str
         Metric names and one-line descriptions.
     xlabels : sequence of str
-        The sampled config fields.
+        The sampled config fields (with their units).
     title : str
         Figure title.
+    ylabels : sequence of str, optional
+        Metric labels with their units (default: the names).
 
     Returns
     -------
@@ -394,7 +407,8 @@ def plot_monte_carlo(x: Sequence[np.ndarray], values: np.ndarray, walked: np.nda
         _panel_title(ax, _constant_note(names[j] if j < len(names) else f"metric {j}", yj),
                      descriptions[j] if j < len(descriptions) else "", width=52)
         ax.set_xlabel(xlabels[i])
-        ax.set_ylabel(names[j] if j < len(names) else "")
+        ax.set_ylabel(ylabels[j] if ylabels is not None and j < len(ylabels) else names[j] if j < len(names)
+                      else "")
         ax.grid(True, alpha=0.3)
     if not panels:
         _no_data(axes.ravel()[0], "no metrics recorded")
@@ -403,7 +417,8 @@ def plot_monte_carlo(x: Sequence[np.ndarray], values: np.ndarray, walked: np.nda
     if binned:
         handles += [Line2D([], [], color="k", marker="o", markersize=3, label=f"mean in ~{MC_BINS} quantile bins"),
                     Patch(facecolor="0.2", alpha=0.18,
-                          label=r"95 % confidence band (mean $\pm$ 1.96 s/$\sqrt{n}$)")]
+                          label=rf"{100 * CONFIDENCE:g} % confidence band of the bin mean, Student t "
+                                r"(mean $\pm$ $t_{0.975,\,n-1}\,s/\sqrt{n}$)")]
     if handles:
         fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize="small",
                    frameon=False)
@@ -413,7 +428,7 @@ def plot_monte_carlo(x: Sequence[np.ndarray], values: np.ndarray, walked: np.nda
 
 def plot_curves(x: np.ndarray, values: np.ndarray, walked: np.ndarray, ran: np.ndarray, names: Sequence[str],
                 xlabel: str, descriptions: Sequence[str] = (), labels: Sequence[str] | None = None,
-                title: str = "") -> Figure:
+                title: str = "", ylabels: Sequence[str] | None = None) -> Figure:
     """Every metric against the parameter of a one-axis sweep.
 
     Parameters
@@ -434,6 +449,8 @@ def plot_curves(x: np.ndarray, values: np.ndarray, walked: np.ndarray, ran: np.n
         these tick labels.
     title : str
         Figure title.
+    ylabels : sequence of str, optional
+        Metric labels with their units (default: the names).
 
     Returns
     -------
@@ -464,7 +481,8 @@ def plot_curves(x: np.ndarray, values: np.ndarray, walked: np.ndarray, ran: np.n
             ax.set_xticks(xs, [_truncate(str(s), 14) for s in labels], rotation=30 if len(labels) > 4 else 0)
             ax.set_xlim(-0.5, len(labels) - 0.5)
         ax.set_xlabel(xlabel)
-        ax.set_ylabel(names[j] if j < len(names) else "")
+        ax.set_ylabel(ylabels[j] if ylabels is not None and j < len(ylabels) else names[j] if j < len(names)
+                      else "")
         ax.grid(True, alpha=0.3)
     if n == 0:
         _no_data(axes.ravel()[0], "no metrics recorded")
@@ -509,7 +527,7 @@ def plot_text_page(lines: Sequence[str], title: str = "",
         ax.text(0.0, k + 0.5, line, ha="left", va="center", family="monospace", fontsize=9.5,
                 color=color or "k", fontweight="bold" if color else "normal")
     fig.suptitle(title)
-    return fig
+    return mark_page(fig)
 
 
 # --------------------------------------------------------------------------- figures of a sweep
@@ -521,6 +539,29 @@ def _title(data: SweepData, what: str) -> str:
     if n_pending or data.n_combinations > data.n_runs:
         note = f"\n[incomplete: {made} of {data.n_combinations} runs made]"
     return f"{data.name}: {what}{note}"
+
+
+def _base_config(data: SweepData) -> dict:
+    """The resolved base experiment of the sweep (root attribute ``base_config``), ``{}`` if unreadable."""
+    from ..io import yaml_input
+
+    try:
+        base = yaml_input.loads(str(data.attrs.get("base_config", "")) or "")
+    except Exception:  # noqa: BLE001 - only for units: a label without them is better than no figure
+        return {}
+    return base if isinstance(base, dict) else {}
+
+
+def axis_label(data: SweepData, i: int) -> str:
+    """The config path of axis ``i`` with its unit from the schema, e.g. ``"saturation.tau_max [N m]"``."""
+    path = data.axes[i].path
+    return with_unit(path, path_unit(path, _base_config(data)))
+
+
+def metric_labels(data: SweepData) -> list[str]:
+    """Every metric name with the unit of its description, e.g. ``"peak_torque [N m]"``."""
+    descriptions = list(data.metric_descriptions) + [""] * len(data.metric_names)
+    return [with_unit(n, description_unit(d)) for n, d in zip(data.metric_names, descriptions)]
 
 
 def grid_cells(data: SweepData, column: np.ndarray) -> np.ndarray:
@@ -546,7 +587,7 @@ def heatmaps_figure(data: SweepData) -> Figure:
     x, y = data.axes[0].values, data.axes[1].values
     values = values.reshape(len(data.metric_names), len(y), len(x))
     return plot_heatmaps(x, y, values, _grid_not_run(data), data.metric_names, data.metric_descriptions,
-                         xlabel=data.axes[0].path, ylabel=data.axes[1].path, title=_title(data, "metrics"))
+                         xlabel=axis_label(data, 0), ylabel=axis_label(data, 1), title=_title(data, "metrics"))
 
 
 def basin_figure(data: SweepData) -> Figure:
@@ -556,8 +597,8 @@ def basin_figure(data: SweepData) -> Figure:
     cells = grid_cells(data, outcome.astype(float))
     cells = np.where(np.isfinite(cells), cells, BASIN_NOT_RUN).astype(int)
     source = "walked metric" if "walked" in data.metric_names else "status completed"
-    return plot_basin(data.axes[0].values, data.axes[1].values, cells, xlabel=data.axes[0].path,
-                      ylabel=data.axes[1].path, title=_title(data, f"walked all steps or fell ({source})"))
+    return plot_basin(data.axes[0].values, data.axes[1].values, cells, xlabel=axis_label(data, 0),
+                      ylabel=axis_label(data, 1), title=_title(data, f"walked all steps or fell ({source})"))
 
 
 def monte_carlo_figure(data: SweepData) -> Figure:
@@ -565,8 +606,8 @@ def monte_carlo_figure(data: SweepData) -> Figure:
     ran = data.ran
     idx = data.random_axes
     return plot_monte_carlo([data.params[ran, i] for i in idx], data.metrics[ran], data.walked[ran],
-                            data.metric_names, [data.axes[i].path for i in idx], data.metric_descriptions,
-                            title=_title(data, f"Monte Carlo, {int(ran.sum())} runs"))
+                            data.metric_names, [axis_label(data, i) for i in idx], data.metric_descriptions,
+                            title=_title(data, f"Monte Carlo, {int(ran.sum())} runs"), ylabels=metric_labels(data))
 
 
 def curves_figure(data: SweepData) -> Figure:
@@ -576,8 +617,9 @@ def curves_figure(data: SweepData) -> Figure:
     if not ax.numeric:
         labels = [data.params_json[i][1:-1] if data.params_json[i].startswith("[") else data.params_json[i]
                   for i in range(data.n_runs)]
-    return plot_curves(data.params[:, 0], data.metrics, data.walked, data.ran, data.metric_names, ax.path,
-                       data.metric_descriptions, labels=labels, title=_title(data, "metrics"))
+    return plot_curves(data.params[:, 0], data.metrics, data.walked, data.ran, data.metric_names,
+                       axis_label(data, 0), data.metric_descriptions, labels=labels, title=_title(data, "metrics"),
+                       ylabels=metric_labels(data))
 
 
 def _failure_colors(lines: Sequence[str], statuses: Sequence[str]) -> list[str | None]:
@@ -618,7 +660,8 @@ FIGURES: dict[str, tuple[Callable[[SweepData], bool], Callable[[SweepData], Figu
 }
 
 
-def report_sweep(path: str | Path, out_dir: Path | None = None, formats: Sequence[str] = FORMATS) -> list[Path]:
+def report_sweep(path: str | Path, out_dir: Path | None = None, formats: str | Sequence[str] = FORMATS,
+                 style: str | Path | None = None) -> list[Path]:
     """Draw the figures of a sweep and write each as PNG and PDF, and the failure table as text.
 
     Parameters
@@ -632,6 +675,10 @@ def report_sweep(path: str | Path, out_dir: Path | None = None, formats: Sequenc
         ``monte_carlo`` if an axis has a distribution, ``curves`` for a single
         grid or list axis, and always ``failures`` (with
         ``<stem>_failures.txt``) and ``summary``.
+    formats : str or sequence of str
+        ``png`` and/or ``pdf`` (default both), or ``both``.
+    style : str or Path, optional
+        A preset, matplotlib style or style file (:mod:`walkctl.report.style`).
 
     Returns
     -------
@@ -644,17 +691,19 @@ def report_sweep(path: str | Path, out_dir: Path | None = None, formats: Sequenc
         If the file is missing, unreadable or not a sweep file.
     """
     path = Path(path)
-    data = read_sweep(path)
-    out_dir = Path(out_dir) if out_dir is not None else path.parent
-    out_dir.mkdir(parents=True, exist_ok=True)
-    written: list[Path] = []
-    for suffix, (applies, draw) in FIGURES.items():
-        if not applies(data):
-            continue
-        stem = out_dir / f"{path.stem}_{suffix}"
-        written += save_figure(draw(data), stem, formats)
-        if suffix == "failures":
-            txt = stem.with_name(f"{stem.name}.txt")
-            write_text_atomic(txt, "\n".join(failure_table(data)) + "\n")
-            written.append(txt)
+    chosen = normalize_formats(formats)
+    with style_context(style):
+        data = read_sweep(path)
+        out_dir = Path(out_dir) if out_dir is not None else path.parent
+        out_dir.mkdir(parents=True, exist_ok=True)
+        written: list[Path] = []
+        for suffix, (applies, draw) in FIGURES.items():
+            if not applies(data):
+                continue
+            stem = out_dir / f"{path.stem}_{suffix}"
+            written += save_figure(draw(data), stem, chosen)
+            if suffix == "failures":
+                txt = stem.with_name(f"{stem.name}.txt")
+                write_text_atomic(txt, "\n".join(failure_table(data)) + "\n")
+                written.append(txt)
     return written

@@ -30,7 +30,10 @@ STATUS_COLORS = {COMPLETED: WALKED_COLOR, PENDING: "0.45", "error": "#7f3b08"}
 #: binned mean of the Monte Carlo curves: number of quantile bins and fewest finite values per bin
 MC_BINS = 10
 MC_MIN_PER_BIN = 2
-#: z value of the 95 % confidence band of a bin mean
+#: confidence level of the band of a bin mean
+CONFIDENCE = 0.95
+#: the normal quantile of a 95 % band, kept for reference: the band uses Student's t (:func:`t_quantile`), which
+#: for the small bins of a short Monte Carlo study (2 runs: t = 12.7) is much wider than 1.96
 Z_95 = 1.96
 #: messages of the failure table: groups listed per status, and characters per message
 TOP_MESSAGES = 3
@@ -117,9 +120,21 @@ def failure_lines(status: Sequence[str], message: Sequence[str], n_combinations:
     return lines
 
 
+def t_quantile(n: int, confidence: float = CONFIDENCE) -> float:
+    """Student-t quantile of a two-sided ``confidence`` interval of the mean of ``n`` values (``n - 1`` dof).
+
+    ``t_quantile(2) = 12.706``, ``t_quantile(10) = 2.262``; NaN for ``n < 2``.
+    """
+    from scipy.stats import t as student_t
+
+    if n < 2:
+        return math.nan
+    return float(student_t.ppf(0.5 + 0.5 * confidence, n - 1))
+
+
 @dataclass(frozen=True)
 class BinnedMean:
-    """Mean of ``y`` in quantile bins of ``x`` with a 95 % confidence half-width per bin."""
+    """Mean of ``y`` in quantile bins of ``x`` with a 95 % Student-t confidence half-width per bin."""
 
     x: np.ndarray
     mean: np.ndarray
@@ -129,7 +144,10 @@ class BinnedMean:
 
 def binned_mean(x: np.ndarray, y: np.ndarray, n_bins: int = MC_BINS,
                 min_count: int = MC_MIN_PER_BIN) -> BinnedMean:
-    """Mean of ``y`` in about ``n_bins`` quantile bins of ``x``, with ``mean ± 1.96 std / sqrt(n)``.
+    """Mean of ``y`` in about ``n_bins`` quantile bins of ``x``, with ``mean ± t std / sqrt(n)``.
+
+    ``t`` is the Student-t quantile with ``n - 1`` degrees of freedom (:func:`t_quantile`), so the band is
+    right for the small bins of a short study (the normal 1.96 would be 6.5 times too narrow for 2 runs).
 
     Parameters
     ----------
@@ -144,7 +162,7 @@ def binned_mean(x: np.ndarray, y: np.ndarray, n_bins: int = MC_BINS,
     Returns
     -------
     BinnedMean
-        Per kept bin: mean ``x``, mean ``y``, the half-width ``1.96 s / sqrt(n)``
+        Per kept bin: mean ``x``, mean ``y``, the half-width ``t_{0.975, n-1} s / sqrt(n)``
         of its 95 % confidence band (sample standard deviation ``s``) and ``n``.
     """
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
@@ -165,7 +183,8 @@ def binned_mean(x: np.ndarray, y: np.ndarray, n_bins: int = MC_BINS,
         if k < min_count:
             continue
         std = float(np.std(y[sel], ddof=1)) if k > 1 else 0.0
-        rows.append((float(x[sel].mean()), float(y[sel].mean()), Z_95 * std / math.sqrt(k), k))
+        half = t_quantile(k) * std / math.sqrt(k) if k > 1 else 0.0
+        rows.append((float(x[sel].mean()), float(y[sel].mean()), half, k))
     if not rows:
         return BinnedMean(empty, empty, empty, np.zeros(0, dtype=int))
     cx, cm, hw, cn = (np.array(c) for c in zip(*rows))

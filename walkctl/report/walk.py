@@ -14,7 +14,11 @@ functions mu of the error dynamics (``/reference/mu``, ...) also gets
 ``..._mu_derivatives`` (Fig. 5.9); with an ``/unsaturated`` group (the same
 walk without the torque limit) the positions/velocities and torque figures
 overlay it.  Partial walks (status ``fell``, ``no_impact``, ...) are drawn
-from the data that exist, including walks without any impact.
+from the data that exist, including walks without any impact; their
+diverging last samples do not set the axes (:func:`walkctl.report.figures.limit_axis`).
+A passive walker follows no reference: its figures draw none, and it has no
+figures of mu.  ``formats`` chooses PNG and/or PDF; ``style`` a journal preset,
+a matplotlib style or a style file (:mod:`walkctl.report.style`).
 """
 
 from __future__ import annotations
@@ -27,16 +31,40 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..exceptions import ConfigError
 from ..io.results import MuData, PoincareData, UnsaturatedWalk, WalkData, read_walk
 from ..numerics.atomic import atomic_path
 from . import figures as F
 from . import mu_figures as MF
 from . import poincare_figures as PF
+from .style import fit_figure, png_dpi, style_context
 
 #: file formats written for every figure
 FORMATS = ("png", "pdf")
-#: resolution of the PNG files [dots per inch]
+#: resolution of the PNG files [dots per inch] (a style preset sets its own, see :mod:`walkctl.report.style`)
 PNG_DPI = 120
+
+
+def normalize_formats(formats: str | Sequence[str]) -> tuple[str, ...]:
+    """The figure formats as a tuple of :data:`FORMATS`: ``"png"``, ``("pdf",)``, ``"both"``, ``".png"``.
+
+    Raises
+    ------
+    ConfigError
+        For an empty selection or a format other than png and pdf.
+    """
+    items = [formats] if isinstance(formats, str) else list(formats)
+    out: list[str] = []
+    for item in items:
+        name = str(item).strip().lower().lstrip(".")
+        for f in (FORMATS if name == "both" else (name,)):
+            if f not in FORMATS:
+                raise ConfigError(f"figure format {item!r}: accepted are {', '.join(FORMATS)} and both.")
+            if f not in out:
+                out.append(f)
+    if not out:
+        raise ConfigError(f"no figure format given; accepted are {', '.join(FORMATS)} and both.")
+    return tuple(out)
 
 
 # --------------------------------------------------------------------------- figures
@@ -46,6 +74,20 @@ def _title(data: WalkData, what: str) -> str:
     name = f"{data.name}: " if data.name else ""
     status = "" if data.status == "completed" else f" [{data.status}]"
     return f"{name}{what}\n{F.saturation_label(data.saturation)}{status}"
+
+
+def _reference_title(data: WalkData, what: str) -> str:
+    """Title of a figure of the reference alone (mu, polytopes, the tuned step): no saturation, no walk status."""
+    name = f"{data.name}: " if data.name else ""
+    return f"{name}{what}"
+
+
+def has_reference_law(data: WalkData) -> bool:
+    """Whether the walk's controller follows the reference (every controller but ``passive``).
+
+    A file without a controller (a tuned reference) counts as having one: the reference is all it holds.
+    """
+    return data.controller.get("kind") != "passive"
 
 
 def _free_label(free: UnsaturatedWalk) -> str:
@@ -70,13 +112,15 @@ def positions_velocities_figure(data: WalkData) -> Figure:
     """
     sim, ref = data.simulation, data.reference
     t_step = sim["t_step"]
-    what = "joint positions and velocities (solid: plant, dotted: reference"
+    law = has_reference_law(data)
+    what = "joint positions and velocities (solid: plant" + (", dotted: reference" if law else
+                                                              "; a passive walker follows no reference")
     what += ", dashed: without saturation)" if data.unsaturated is not None else ")"
     return F.plot_positions_velocities(
         sim["t"], sim["q"], sim["qd"],
         F.reference_at(ref["t"], ref["q"], t_step), F.reference_at(ref["t"], ref["qd"], t_step),
         data.impacts["t"], F.reference_defined(ref["t"], t_step),
-        title=_title(data, what), joint_names=data.joint_names, **_overlay(data, "q", "qd"))
+        title=_title(data, what), joint_names=data.joint_names, reference=law, **_overlay(data, "q", "qd"))
 
 
 def torque_figure(data: WalkData) -> Figure:
@@ -88,14 +132,21 @@ def torque_figure(data: WalkData) -> Figure:
                          actuator_names=data.actuated_joints, **_overlay(data, "tau"))
 
 
-#: stick figures of longer walks (e.g. the long walk of ``walkctl poincare``) show only the first steps
-STICK_MAX_STEPS = 12
+#: stick figures of longer walks (e.g. the long walk of ``walkctl poincare``) show this many steps, evenly chosen
+STICK_MAX_STEPS = 8
+
+
+def _step_list(steps: Sequence[int]) -> str:
+    """``"0, 21, 43, ..., 149"``: at most 8 numbers, the last always shown."""
+    s = [str(k) for k in steps]
+    return ", ".join(s) if len(s) <= 8 else ", ".join(s[:6]) + ", ..., " + s[-1]
 
 
 def stick_figures_figure(data: WalkData) -> Figure:
     """Fig. 5.3b of a walk: stick figures every 0.08 s, each step at its stance foot.
 
-    Only the first :data:`STICK_MAX_STEPS` steps of a longer walk are drawn.
+    A walk of more than :data:`STICK_MAX_STEPS` steps shows that many, evenly chosen from the first to the
+    last (where a fall happens); the title lists them and the gaps of the steps left out are marked.
     """
     sim, ref = data.simulation, data.reference
     geo = data.geometry
@@ -105,15 +156,16 @@ def stick_figures_figure(data: WalkData) -> Figure:
                          "walkctl 0.2 to draw its stick figures")
     what = f"stick figures every {F.STICK_INTERVAL:g} s"
     n_steps = int(step.max()) + 1 if step.size else 0
+    chosen = None
     if n_steps > STICK_MAX_STEPS:
-        keep = step < STICK_MAX_STEPS
-        t, pts, step = t[keep], pts[keep], step[keep]
-        what += f", first {STICK_MAX_STEPS} of {n_steps} steps"
+        chosen = [int(k) for k in F.chosen_steps(n_steps, STICK_MAX_STEPS)]
+        what += f", {len(chosen)} of {n_steps} steps: {_step_list(chosen)}"
     names = list(geo["points"])
+    law = has_reference_law(data)
     return F.plot_stick_figures(t, pts, step, geo["segments"], geo.get("swing_segments") or [False] * len(
-        geo["segments"]), names.index("swing_foot"), names.index(geo["joints"][1]), t_ref=ref["t"],
-        ref_points=ref["points"] if ref["points"].ndim == 3 else None, slope=float(geo.get("slope", 0.0)),
-        title=_title(data, what))
+        geo["segments"]), names.index("swing_foot"), names.index(geo["joints"][1]), t_ref=ref["t"] if law else None,
+        ref_points=ref["points"] if law and ref["points"].ndim == 3 else None, slope=float(geo.get("slope", 0.0)),
+        title=_title(data, what), steps=chosen)
 
 
 def _fmt(value: Any) -> str:
@@ -268,7 +320,7 @@ def mu_polytopes_figure(data: WalkData) -> Figure:
     """Fig. 5.1 of a walk: the curve mu(t) in its box and in its prism polytope."""
     m = _mu_data(data)
     return MF.plot_mu_polytopes(m.mu, m.box, m.prism, m.simplices,
-                                title=_title(data, r"polytopes around $\mu(t)$ over one reference step"))
+                                title=_reference_title(data, r"polytopes around $\mu(t)$ over one reference step"))
 
 
 def mu_figure(data: WalkData) -> Figure:
@@ -285,14 +337,16 @@ def mu_figure(data: WalkData) -> Figure:
     has_d = m.derivative_order >= 1
     return MF.plot_mu(m.t, m.mu, m.derivatives_t if has_d else None, m.derivatives if has_d else None,
                       m1_upper=m1, m2_bounds=bounds if has_d else None,
-                      title=_title(data, r"the functions $\mu_1, \mu_2, \mu_3$ of the error dynamics over one step"))
+                      title=_reference_title(data, r"the functions $\mu_1, \mu_2, \mu_3$ of the error dynamics "
+                                                   r"over one reference step"))
 
 
 def mu_derivatives_figure(data: WalkData) -> Figure:
     """Fig. 5.9 of a walk: first to fourth time derivatives of mu."""
     m = _mu_data(data)
     return MF.plot_mu_derivatives(m.derivatives_t, m.derivatives,
-                                  title=_title(data, r"time derivatives of $\mu_1, \mu_2, \mu_3$ (exact)"))
+                                  title=_reference_title(data, r"time derivatives of $\mu_1, \mu_2, \mu_3$ "
+                                                         r"(exact) over one reference step"))
 
 
 def complete_mu(data: WalkData) -> None:
@@ -335,8 +389,8 @@ def complete_mu(data: WalkData) -> None:
 
 def mu_figures(data: WalkData) -> dict[str, Callable[[WalkData], Figure]]:
     """The figures of mu that the data of ``data`` allow: none for a passive walker (its controller uses no
-    reference) or an old file without ``/reference/mu``."""
-    if data.mu is None or data.controller.get("kind") == "passive":
+    reference, :func:`has_reference_law`) or an old file without ``/reference/mu``."""
+    if data.mu is None or not has_reference_law(data):
         return {}
     complete_mu(data)
     out: dict[str, Callable[[WalkData], Figure]] = {}
@@ -365,33 +419,53 @@ POINCARE_FIGURES: dict[str, Callable[[WalkData], Figure]] = {
 # --------------------------------------------------------------------------- writing
 
 
-def save_figure(fig: Figure, stem: Path, formats: Sequence[str] = FORMATS) -> list[Path]:
+def save_figure(fig: Figure, stem: Path, formats: str | Sequence[str] = FORMATS) -> list[Path]:
     """Write ``fig`` as ``stem.png`` and ``stem.pdf`` (or the given ``formats``), then clear it.
+
+    Inside :func:`walkctl.report.style.style_context` the figure is first fitted to the style's width
+    (:func:`~walkctl.report.style.fit_figure`) and PNG files take the style's resolution.
 
     Parameters
     ----------
     fig : Figure
     stem : Path
         Output path without suffix.
-    formats : sequence of str
-        File formats, a subset of :data:`FORMATS` (each takes about as long: PNG alone halves the time).
+    formats : str or sequence of str
+        File formats, a subset of :data:`FORMATS` (each takes about as long: PNG alone halves the time);
+        see :func:`normalize_formats`.
 
     Returns
     -------
     list of Path
         The written files.
+
+    Raises
+    ------
+    ConfigError
+        For a format other than png and pdf.
     """
+    chosen = normalize_formats(formats)
+    fit_figure(fig)
     paths = []
-    for fmt in formats:
+    for fmt in chosen:
         out = stem.with_name(f"{stem.name}.{fmt}")
         with atomic_path(out) as tmp:  # never half-written, never through a link planted at ``out``
-            fig.savefig(tmp, format=fmt, dpi=PNG_DPI if fmt == "png" else None)
+            fig.savefig(tmp, format=fmt, dpi=png_dpi(PNG_DPI) if fmt == "png" else None)
         paths.append(out)
     fig.clear()
     return paths
 
 
-def report_walk(path: str | Path, out_dir: Path | None = None, formats: Sequence[str] = FORMATS) -> list[Path]:
+def walk_figures(data: WalkData) -> dict[str, Callable[[WalkData], Figure]]:
+    """Figure suffix -> function drawing it, for every figure the data of a walk allow."""
+    from .observer_figures import observer_figures
+
+    return {**FIGURES, **(POINCARE_FIGURES if data.poincare is not None else {}), **mu_figures(data),
+            **observer_figures(data)}
+
+
+def report_walk(path: str | Path, out_dir: Path | None = None, formats: str | Sequence[str] = FORMATS,
+                style: str | Path | None = None) -> list[Path]:
     """Draw the figures of a walk and write each as PNG and PDF (``formats``).
 
     Parameters
@@ -405,6 +479,11 @@ def report_walk(path: str | Path, out_dir: Path | None = None, formats: Sequence
         ``phase_planes`` and ``convergence`` if the file has a ``/poincare``
         group, and ``mu_polytopes``, ``mu``, ``mu_derivatives`` if it has the
         functions mu, their polytopes and derivatives (see :func:`mu_figures`).
+    formats : str or sequence of str
+        ``png`` and/or ``pdf`` (default both), or ``both``.
+    style : str or Path, optional
+        A preset (``journal-column``, ``journal-page``), a matplotlib style or a style file
+        (:mod:`walkctl.report.style`).
 
     Returns
     -------
@@ -415,51 +494,58 @@ def report_walk(path: str | Path, out_dir: Path | None = None, formats: Sequence
     ------
     ResultFileError
         If the result file is missing or unreadable.
+    ConfigError
+        For an unknown format or style.
     """
     path = Path(path)
-    data = read_walk(path)
-    out_dir = Path(out_dir) if out_dir is not None else path.parent
-    out_dir.mkdir(parents=True, exist_ok=True)
-    written: list[Path] = []
-    from .observer_figures import observer_figures
-
-    figures = {**FIGURES, **(POINCARE_FIGURES if data.poincare is not None else {}), **mu_figures(data),
-               **observer_figures(data)}
-    for suffix, draw in figures.items():
-        written += save_figure(draw(data), out_dir / f"{path.stem}_{suffix}", formats)
+    chosen = normalize_formats(formats)
+    with style_context(style):
+        data = read_walk(path)
+        out_dir = Path(out_dir) if out_dir is not None else path.parent
+        out_dir.mkdir(parents=True, exist_ok=True)
+        written: list[Path] = []
+        for suffix, draw in walk_figures(data).items():
+            written += save_figure(draw(data), out_dir / f"{path.stem}_{suffix}", chosen)
     return written
 
 
-def report_reference(path: str | Path, out_dir: Path | None = None, formats: Sequence[str] = FORMATS) -> list[Path]:
+def report_reference(path: str | Path, out_dir: Path | None = None, formats: str | Sequence[str] = FORMATS,
+                     style: str | Path | None = None) -> list[Path]:
     """Figures of a tuned reference (``walkctl tune-trajectory``): its joint positions, velocities and torque over
     one step, its stick figures, and the functions mu."""
     from ..io.results import read_reference
 
     path = Path(path)
-    data = read_reference(path)
-    out_dir = Path(out_dir) if out_dir is not None else path.parent
-    out_dir.mkdir(parents=True, exist_ok=True)
-    ref = data.reference
-    n = ref["q"].shape[1] if ref["q"].ndim == 2 else 2
-    names = list(data.geometry.get("joints") or [f"q{j + 1}" for j in range(n)])
-    fig = F.plot_positions_velocities(ref["t"], ref["q"], ref["qd"], ref["q"], ref["qd"], np.zeros(0),
-                                      title=_title(data, "reference step"), joint_names=names)
-    written = save_figure(fig, out_dir / f"{path.stem}_reference", formats)
-    written += save_figure(F.plot_torque(ref["t"], ref["tau"], ref["tau"], np.zeros(0),
-                                         title=_title(data, "reference input u of the generalized Acrobot")),
-                           out_dir / f"{path.stem}_reference_torque", formats)
-    for suffix, draw in mu_figures(data).items():
-        written += save_figure(draw(data), out_dir / f"{path.stem}_{suffix}", formats)
+    chosen = normalize_formats(formats)
+    with style_context(style):
+        data = read_reference(path)
+        out_dir = Path(out_dir) if out_dir is not None else path.parent
+        out_dir.mkdir(parents=True, exist_ok=True)
+        ref = data.reference
+        n = ref["q"].shape[1] if ref["q"].ndim == 2 else 2
+        names = list(data.geometry.get("joints") or [f"q{j + 1}" for j in range(n)])
+        fig = F.plot_positions_velocities(ref["t"], ref["q"], ref["qd"], ref["q"], ref["qd"], np.zeros(0),
+                                          title=_reference_title(data, "reference step"), joint_names=names)
+        written = save_figure(fig, out_dir / f"{path.stem}_reference", chosen)
+        written += save_figure(F.plot_torque(ref["t"], ref["tau"], ref["tau"], np.zeros(0),
+                                             title=_reference_title(data, "reference input u of the generalized "
+                                                                          "Acrobot")),
+                               out_dir / f"{path.stem}_reference_torque", chosen)
+        for suffix, draw in mu_figures(data).items():
+            written += save_figure(draw(data), out_dir / f"{path.stem}_{suffix}", chosen)
     return written
 
 
-def report_study(path: str | Path, out_dir: Path | None = None, formats: Sequence[str] = FORMATS) -> list[Path]:
+def report_study(path: str | Path, out_dir: Path | None = None, formats: str | Sequence[str] = FORMATS,
+                 style: str | Path | None = None) -> list[Path]:
     """Figure of a saturation-study file: the bar charts of :func:`walkctl.studies.saturation.plot_study`."""
     from ..io.results import read_study
     from ..studies.saturation import StudyRow, plot_study
 
     path = Path(path)
+    chosen = normalize_formats(formats)
     cols = read_study(path)["columns"]
     rows = [StudyRow(**{k: cols[k][i] for k in StudyRow.__dataclass_fields__}) for i in range(len(cols["controller"]))]
     out_dir = Path(out_dir) if out_dir is not None else path.parent
-    return plot_study(rows, out_dir / f"{path.stem}_plot", formats)
+    with style_context(style):
+        return plot_study(rows, out_dir / f"{path.stem}_plot", chosen)
