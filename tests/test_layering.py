@@ -2,7 +2,7 @@
 
 Layers, bottom up: the shared base modules (exceptions, fields, registry), numerics, robots,
 linearization, trajectories, controllers, observers, simulation, analysis, io, experiment, studies,
-report, cli.  Every ``import`` in every function body counts, so no cycle hides behind a lazy import.
+report, api, cli.  Every ``import`` in every function body counts, so no cycle hides behind a lazy import.
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ import pytest
 from walkctl.numerics.jit_cache import PACKAGE, walkctl_imports  # the installed package, which the tests run
 
 LAYERS = ["exceptions", "fields", "registry", "numerics", "robots", "linearization", "trajectories", "controllers",
-          "observers", "simulation", "analysis", "io", "experiment", "studies", "report", "cli"]
+          "observers", "simulation", "analysis", "io", "experiment", "studies", "report", "api", "cli"]
 #: the base modules share the bottom layer
 RANK = {name: max(0, i - 2) for i, name in enumerate(LAYERS)}
 #: the package's front door and ``python -m walkctl`` re-export from every layer

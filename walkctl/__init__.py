@@ -3,16 +3,27 @@
 Implements M. Anderle, *Modelling and control of walking robots* (CTU Prague,
 2015); equation numbers such as (3.24) refer to that thesis.
 
-The plugin registry is the entry to everything::
+The Python API (:mod:`walkctl.api`, reference in ``docs/api.md``) runs experiments and returns typed
+results; nothing is written unless asked::
 
     import walkctl
+    walk = walkctl.simulate("experiments/acrobot_multi_step.yaml", steps=5)
+    walk.to_dataframe()                        # one row per step
+    walkctl.load("results/acrobot_multi_step.h5")
+
+The plugin registry is the entry to every part::
+
     robot = walkctl.make("robot/planar_biped", **table)
 """
 
 from .registry import list_plugins, make, register, spec
 
 __version__ = "0.2.0.dev0"
-__all__ = ["__version__", "list_plugins", "make", "register", "spec"]
+
+#: the names of the Python API, defined in :mod:`walkctl.api` and imported on first use
+_API = ("load_experiment", "simulate", "poincare", "tune", "sweep", "load", "Walk", "Poincare", "Reference", "Sweep",
+        "SaturationStudy")
+__all__ = ["__version__", "list_plugins", "make", "register", "spec", *_API]
 
 
 def __getattr__(name: str) -> object:
@@ -20,4 +31,16 @@ def __getattr__(name: str) -> object:
         from .registry import list_plugins as fn
 
         return fn
+    if name in _API:
+        # by name, not by an import statement: every compiled kernel's cache key covers the modules this file
+        # imports (walkctl.numerics.jit_cache.kernel_sources), and the API imports nearly all of walkctl
+        import importlib
+
+        value = getattr(importlib.import_module(f"{__name__}.api"), name)
+        globals()[name] = value
+        return value
     raise AttributeError(f"module 'walkctl' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_API})

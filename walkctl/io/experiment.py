@@ -54,9 +54,27 @@ class LoadedExperiment:
         return yaml.safe_dump(self.config.model_dump(mode="json"), sort_keys=False)
 
 
+def shipped_dir(name: str) -> Path | None:
+    """The ``configs`` or ``experiments`` directory shipped with walkctl, or None.
+
+    An installed wheel carries them as package data (``walkctl/_data/<name>``, mapped from the repository's
+    top-level directories by ``pyproject.toml``); a source checkout (an editable install) has them beside the
+    package.
+    """
+    package = Path(__file__).resolve().parents[1]
+    installed = package / "_data" / name
+    if installed.is_dir():
+        return installed
+    checkout = package.parent / name
+    if checkout.is_dir() and (package.parent / "pyproject.toml").is_file():
+        return checkout
+    return None
+
+
 def config_dirs(source: Path) -> list[Path]:
     """Where config blocks are looked up: $WALKCTL_CONFIG_PATH, then ``configs/``
-    beside the experiment file or in any parent, then in the working directory."""
+    beside the experiment file or in any parent, then in the working directory, and last the
+    blocks shipped with walkctl (:func:`shipped_dir`), so an experiment copied anywhere still finds them."""
     dirs = [Path(p) for p in os.environ.get(CONFIG_PATH_ENV, "").split(os.pathsep) if p]
     for parent in [source.resolve().parent, *source.resolve().parents]:
         if (parent / "configs").is_dir():
@@ -64,6 +82,9 @@ def config_dirs(source: Path) -> list[Path]:
             break
     if (Path.cwd() / "configs").is_dir():
         dirs.append(Path.cwd() / "configs")
+    shipped = shipped_dir("configs")
+    if shipped is not None:
+        dirs.append(shipped)
     return list(dict.fromkeys(dirs))
 
 

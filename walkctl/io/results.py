@@ -20,10 +20,11 @@ the kinematics.  Joint positions are stored per sample (``points``).
 
 from __future__ import annotations
 
+import io
 import json
 import math
 from collections import Counter
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -111,10 +112,14 @@ def write_reference(f: h5py.File, loaded: Any, reference: Any) -> h5py.Group:
 def write_reference_file(path: Path, loaded: Any, reference: Any, specs: list[dict[str, Any]]) -> None:
     """A ``reference`` file (``walkctl tune-trajectory``)."""
     with atomic_h5(path) as f:
-        _root(f, "reference", loaded.resolved_yaml(), list(loaded.overrides), specs, reference.robot.robot)
-        f.attrs["status"] = "tuned"
-        f.attrs["message"] = f"xi2(0) = {reference.meta.get('xi2_0')}"
-        write_reference(f, loaded, reference)
+        _fill_reference_file(f, loaded, reference, specs)
+
+
+def _fill_reference_file(f: h5py.File, loaded: Any, reference: Any, specs: list[dict[str, Any]]) -> None:
+    _root(f, "reference", loaded.resolved_yaml(), list(loaded.overrides), specs, reference.robot.robot)
+    f.attrs["status"] = "tuned"
+    f.attrs["message"] = f"xi2(0) = {reference.meta.get('xi2_0')}"
+    write_reference(f, loaded, reference)
 
 
 def read_reference_design(path: Path) -> tuple[dict[str, Any], dict[str, Any]]:
@@ -165,16 +170,64 @@ def write_walk_file(path: Path, loaded: Any, built: Any, result: Any, analysis: 
                     specs: list[dict[str, Any]], unsaturated: Any = None) -> None:
     """A ``walk`` file (``walkctl simulate``)."""
     with atomic_h5(path) as f:
-        _root(f, "walk", loaded.resolved_yaml(), list(loaded.overrides), specs, built.plant)
-        f.attrs["status"] = result.status
-        f.attrs["message"] = result.message
-        f.attrs["steps_completed"] = result.steps_completed
-        _write_walk_groups(f, loaded, built, result, analysis)
-        if unsaturated is not None:
-            write_group(f, "unsaturated", {"t": unsaturated.t, "q": unsaturated.q, "qd": unsaturated.qd,
-                                           "tau": unsaturated.tau, "step": unsaturated.step,
-                                           "t_step": unsaturated.t_step, "impact_t": unsaturated.impacts.t},
-                        {"status": unsaturated.status, "message": unsaturated.message})
+        _fill_walk_file(f, loaded, built, result, analysis, specs, unsaturated)
+
+
+def _fill_walk_file(f: h5py.File, loaded: Any, built: Any, result: Any, analysis: dict[str, Any],
+                    specs: list[dict[str, Any]], unsaturated: Any = None) -> None:
+    _root(f, "walk", loaded.resolved_yaml(), list(loaded.overrides), specs, built.plant)
+    f.attrs["status"] = result.status
+    f.attrs["message"] = result.message
+    f.attrs["steps_completed"] = result.steps_completed
+    _write_walk_groups(f, loaded, built, result, analysis)
+    if unsaturated is not None:
+        write_group(f, "unsaturated", {"t": unsaturated.t, "q": unsaturated.q, "qd": unsaturated.qd,
+                                       "tau": unsaturated.tau, "step": unsaturated.step,
+                                       "t_step": unsaturated.t_step, "impact_t": unsaturated.impacts.t},
+                    {"status": unsaturated.status, "message": unsaturated.message})
+
+
+def file_image(fill: Callable[..., None], *args: Any) -> bytes:
+    """The bytes of the HDF5 file that ``fill(f, *args)`` writes, made in memory (nothing touches the disk).
+
+    Written to disk unchanged (:func:`write_image`), they are the file the matching ``write_*_file`` writes.
+    """
+    buffer = io.BytesIO()
+    with h5py.File(buffer, "w") as f:
+        fill(f, *args)
+    return buffer.getvalue()
+
+
+def walk_image(loaded: Any, built: Any, result: Any, analysis: dict[str, Any], specs: list[dict[str, Any]],
+               unsaturated: Any = None) -> bytes:
+    """The ``walk`` file of :func:`write_walk_file`, in memory (:func:`file_image`)."""
+    return file_image(_fill_walk_file, loaded, built, result, analysis, specs, unsaturated)
+
+
+def reference_image(loaded: Any, reference: Any, specs: list[dict[str, Any]]) -> bytes:
+    """The ``reference`` file of :func:`write_reference_file`, in memory (:func:`file_image`)."""
+    return file_image(_fill_reference_file, loaded, reference, specs)
+
+
+def write_image(path: str | Path, image: bytes) -> Path:
+    """Write the bytes of a result file atomically (:func:`walkctl.numerics.atomic.atomic_path`)."""
+    from ..numerics.atomic import atomic_path
+
+    path = Path(path)
+    with atomic_path(path) as tmp:
+        tmp.write_bytes(image)
+    return path
+
+
+def read_image(image: bytes, name: str = "<in memory>") -> WalkData:
+    """Read a walk, Poincaré or reference file held in memory (e.g. from :func:`walk_image`) like a file on disk."""
+    try:
+        with h5py.File(io.BytesIO(image), "r") as f:
+            return _walk_from(f, Path(name), require_simulation=False)
+    except OSError as exc:
+        if isinstance(exc, ResultFileError):
+            raise
+        raise ResultFileError(f"{name}: cannot read as HDF5 ({exc})") from exc
 
 
 def write_poincare_file(path: Path, loaded: Any, built: Any, walk: Any, analysis: dict[str, Any],
@@ -182,24 +235,38 @@ def write_poincare_file(path: Path, loaded: Any, built: Any, walk: Any, analysis
                         distances: np.ndarray, rate: float, analytic: Any = None) -> None:
     """A ``poincare`` file (``walkctl poincare``): the long walk plus ``/poincare``."""
     with atomic_h5(path) as f:
-        _root(f, "poincare", loaded.resolved_yaml(), list(loaded.overrides), specs, built.plant)
-        f.attrs["status"] = ("stable" if result.stable else "unstable") if result.converged else "not_converged"
-        f.attrs["message"] = result.message
-        f.attrs["steps_completed"] = walk.steps_completed
-        _write_walk_groups(f, loaded, built, walk, analysis)
-        attrs = {"section": sec.name, "phase": float(getattr(sec, "phase", float("nan"))),
-                 "spectral_radius": result.spectral_radius, "stable": result.stable, "converged": result.converged,
-                 "message": result.message, "jacobian_agreement": result.jacobian_agreement, "fitted_rate": rate,
-                 "evaluations": result.evaluations, "steps": list(result.steps),
-                 "engine": result.extra.get("engine", "scipy")}
-        if analytic is not None:
-            attrs["analytic_test"] = {"eigenvalues_79": [abs(e) for e in analytic.eigenvalues_79],
-                                      "eigenvalues_saltation": [abs(e) for e in analytic.eigenvalues]}
-        g = write_group(f, "poincare", {
-            "fixed_point": result.fixed_point, "jacobian": result.jacobian,
-            "jacobian_small_step": result.jacobian_small_step, "eigenvalues": result.eigenvalues.astype(complex),
-            "residual": result.residual, "iterates": result.iterates, "residuals": result.residuals}, attrs)
-        write_group(g, "convergence", {"k": np.arange(len(distances)), "distance": distances, "states": states})
+        _fill_poincare_file(f, loaded, built, walk, analysis, specs, result, sec, states, distances, rate, analytic)
+
+
+def poincare_image(loaded: Any, built: Any, walk: Any, analysis: dict[str, Any], specs: list[dict[str, Any]],
+                   result: Any, sec: Any, states: np.ndarray, distances: np.ndarray, rate: float,
+                   analytic: Any = None) -> bytes:
+    """The ``poincare`` file of :func:`write_poincare_file`, in memory (:func:`file_image`)."""
+    return file_image(_fill_poincare_file, loaded, built, walk, analysis, specs, result, sec, states, distances, rate,
+                      analytic)
+
+
+def _fill_poincare_file(f: h5py.File, loaded: Any, built: Any, walk: Any, analysis: dict[str, Any],
+                        specs: list[dict[str, Any]], result: Any, sec: Any, states: np.ndarray,
+                        distances: np.ndarray, rate: float, analytic: Any = None) -> None:
+    _root(f, "poincare", loaded.resolved_yaml(), list(loaded.overrides), specs, built.plant)
+    f.attrs["status"] = ("stable" if result.stable else "unstable") if result.converged else "not_converged"
+    f.attrs["message"] = result.message
+    f.attrs["steps_completed"] = walk.steps_completed
+    _write_walk_groups(f, loaded, built, walk, analysis)
+    attrs = {"section": sec.name, "phase": float(getattr(sec, "phase", float("nan"))),
+             "spectral_radius": result.spectral_radius, "stable": result.stable, "converged": result.converged,
+             "message": result.message, "jacobian_agreement": result.jacobian_agreement, "fitted_rate": rate,
+             "evaluations": result.evaluations, "steps": list(result.steps),
+             "engine": result.extra.get("engine", "scipy")}
+    if analytic is not None:
+        attrs["analytic_test"] = {"eigenvalues_79": [abs(e) for e in analytic.eigenvalues_79],
+                                  "eigenvalues_saltation": [abs(e) for e in analytic.eigenvalues]}
+    g = write_group(f, "poincare", {
+        "fixed_point": result.fixed_point, "jacobian": result.jacobian,
+        "jacobian_small_step": result.jacobian_small_step, "eigenvalues": result.eigenvalues.astype(complex),
+        "residual": result.residual, "iterates": result.iterates, "residuals": result.residuals}, attrs)
+    write_group(g, "convergence", {"k": np.arange(len(distances)), "distance": distances, "states": states})
 
 
 # --------------------------------------------------------------------------- reading
@@ -493,37 +560,42 @@ def _check_lengths(path: Path, group: str, arrays: dict[str, np.ndarray]) -> Non
                               f"walkctl's or was changed.")
 
 
+def _walk_from(f: h5py.File, path: Path, require_simulation: bool) -> WalkData:
+    """The :class:`WalkData` of an open result file (``path`` names it in messages)."""
+    if require_simulation and "simulation" not in f:
+        raise ResultFileError(f"{path}: no /simulation group (is this a tuned reference only?)")
+    if "reference" not in f and not require_simulation:
+        raise ResultFileError(f"{path}: no /reference group")
+    attrs = {k: _plain(v) for k, v in f.attrs.items()}
+    analysis_attrs = f["analysis"].attrs if "analysis" in f else {}
+    reference_attrs = f["reference"].attrs if "reference" in f else {}
+    data = WalkData(
+        attrs=attrs,
+        config=_parse_config(attrs.get("config")),
+        design=_json_attr(reference_attrs, "design"),
+        controller=_json_attr(analysis_attrs, "controller"),
+        saturation=_json_attr(analysis_attrs, "saturation"),
+        reference=_arrays(f, "reference", _REFERENCE),
+        simulation=_arrays(f, "simulation", _SIMULATION),
+        impacts=_arrays(f, "simulation/impacts", _IMPACTS),
+        analysis=_arrays(f, "analysis", _ANALYSIS),
+        poincare=_read_poincare(f),
+        mu=_read_mu(f),
+        unsaturated=_read_unsaturated(f),
+        observer=_json_attr(dict(f["simulation"].attrs), "observer") if "simulation" in f else {},
+    )
+    _check_lengths(path, "simulation", data.simulation)
+    _check_lengths(path, "reference", data.reference)
+    return data
+
+
 def _read_walk(path: str | Path, require_simulation: bool) -> WalkData:
     path = Path(path)
     if not path.is_file():
         raise ResultFileError(f"{path}: no such result file")
     try:
         with h5py.File(path, "r") as f:
-            if require_simulation and "simulation" not in f:
-                raise ResultFileError(f"{path}: no /simulation group (is this a tuned reference only?)")
-            if "reference" not in f and not require_simulation:
-                raise ResultFileError(f"{path}: no /reference group")
-            attrs = {k: _plain(v) for k, v in f.attrs.items()}
-            analysis_attrs = f["analysis"].attrs if "analysis" in f else {}
-            reference_attrs = f["reference"].attrs if "reference" in f else {}
-            data = WalkData(
-                attrs=attrs,
-                config=_parse_config(attrs.get("config")),
-                design=_json_attr(reference_attrs, "design"),
-                controller=_json_attr(analysis_attrs, "controller"),
-                saturation=_json_attr(analysis_attrs, "saturation"),
-                reference=_arrays(f, "reference", _REFERENCE),
-                simulation=_arrays(f, "simulation", _SIMULATION),
-                impacts=_arrays(f, "simulation/impacts", _IMPACTS),
-                analysis=_arrays(f, "analysis", _ANALYSIS),
-                poincare=_read_poincare(f),
-                mu=_read_mu(f),
-                unsaturated=_read_unsaturated(f),
-                observer=_json_attr(dict(f["simulation"].attrs), "observer") if "simulation" in f else {},
-            )
-            _check_lengths(path, "simulation", data.simulation)
-            _check_lengths(path, "reference", data.reference)
-            return data
+            return _walk_from(f, path, require_simulation)
     except OSError as exc:
         if isinstance(exc, ResultFileError):
             raise
@@ -846,3 +918,26 @@ def read_sweep(path: str | Path) -> SweepData:
         raise ResultFileError(f"{path}: incomplete sweep file ({exc})") from exc
 
 
+
+
+def read_sweep_trajectories(path: str | Path) -> dict[int, dict[str, np.ndarray]]:
+    """The trajectories a sweep kept (``keep_trajectories``): run index -> ``{t, q, qd, tau, step}``; ``{}`` if none.
+
+    Raises
+    ------
+    ResultFileError
+        If the file cannot be read or a trajectory fails its checksum.
+    """
+    path = Path(path)
+    try:
+        with h5py.File(path, "r") as f:
+            group = f.get("runs/trajectories")
+            if not isinstance(group, h5py.Group):
+                return {}
+            spec = {"t": (), "q": (0,), "qd": (0,), "tau": (0,), "step": ()}
+            return {int(k): {name: v for name, v in _arrays(f, f"runs/trajectories/{k}", spec).items()}
+                    for k in sorted(group, key=lambda k: int(k)) if k.isdigit()}
+    except OSError as exc:
+        if isinstance(exc, ResultFileError):
+            raise
+        raise ResultFileError(f"{path}: cannot read as HDF5 ({exc})") from exc
