@@ -200,3 +200,23 @@ def test_ctrl_c_of_poincare_stops_its_workers_without_a_traceback(tmp_path):
 def test_an_error_is_blamed_on_the_override_that_set_the_field(tmp_path):
     code, out = _simulate(tmp_path, "--set", "controller=lmi_box", "--set", "controller.theta=5")
     assert code == 2 and "(--set controller.theta=5)" in out
+
+
+def test_the_unsaturated_companion_walk_is_said_and_optional(tmp_path):
+    exp = ROOT / "experiments" / "acrobot_pseudo_passive.yaml"  # +-20 N m
+    code, out = _run("simulate", str(exp), "--steps", "1", "--no-figures", "-o", str(tmp_path / "u.h5"))
+    assert code == 0 and "/unsaturated" in out
+    with h5py.File(tmp_path / "u.h5") as f:
+        assert "unsaturated" in f
+    code, out = _run("simulate", str(exp), "--steps", "1", "--no-figures", "-o", str(tmp_path / "n.h5"),
+                     "--no-unsaturated")
+    assert code == 0 and "/unsaturated" not in out
+    with h5py.File(tmp_path / "n.h5") as f:
+        assert "unsaturated" not in f
+
+
+def test_short_help_and_completion_options_exist():
+    code, out = _run("-h")
+    assert code == 0 and "--install-completion" in out and "reproduce" in out
+    code, out = _run("simulate", "-h")
+    assert code == 0 and "--no-unsaturated" in out

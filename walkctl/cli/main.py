@@ -20,7 +20,7 @@ from ..io import yaml_input
 from ..numerics.atomic import write_text_atomic
 from . import exit_codes
 
-app = typer.Typer(add_completion=False, no_args_is_help=True,
+app = typer.Typer(add_completion=True, no_args_is_help=True, context_settings={"help_option_names": ["-h", "--help"]},
                   help="Model, tune and simulate underactuated walking robots (Anderle 2015).")
 
 SetOption = typer.Option(None, "--set", help="Override a field: section.field=value (repeatable).")
@@ -121,6 +121,9 @@ def simulate(
                                            "(or walk.mp4 with ffmpeg on PATH)."),
     style: Optional[str] = StyleOption,
     formats: Optional[list[str]] = FormatOption,
+    unsaturated: bool = typer.Option(True, "--unsaturated/--no-unsaturated", help="With a torque limit, also walk "
+                                     "without it and store that walk as /unsaturated (the thesis's figures compare "
+                                     "both; about doubles the run time)."),
 ) -> None:
     """Walk the robot for N steps and write the result to HDF5 (exit 3 if it falls)."""
     from ..experiment import run_simulation
@@ -135,7 +138,8 @@ def simulate(
     loaded = _load(experiment, overrides)
     _check_steps(loaded, steps, "simulation")
     _note_compilation(loaded)
-    run = run_simulation(loaded, reference_file=reference, output=output, steps=steps, overwrite=overwrite)
+    run = run_simulation(loaded, reference_file=reference, output=output, steps=steps, overwrite=overwrite,
+                         unsaturated=unsaturated)
     res = run.result
     ctrl = run.built.controller
     for name in ("conditions", "bounds"):  # Theorem 5.3.1 constants, Theorem 5.6.1 bounds
@@ -160,6 +164,8 @@ def simulate(
     if clearance.size:
         typer.echo(f"lowest swing-foot height away from lift-off and touch-down: {np.nanmin(clearance):.4g} m"
                    " (negative: the straight swing leg passes through the ground)")
+    if unsaturated and loaded.config.saturation.kind != "none":
+        typer.echo("also walked without the torque limit, stored as /unsaturated (--no-unsaturated skips it)")
     typer.echo(f"wrote {run.path}")
     if figures if figures is not None else loaded.config.output.figures:
         _draw(run.path, chosen, style)
