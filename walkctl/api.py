@@ -106,19 +106,6 @@ def _pad(values: np.ndarray, n: int) -> np.ndarray:
     return out
 
 
-def _check_steps(loaded: LoadedExperiment, steps: int | None, section: str) -> None:
-    """``steps`` obeys the bounds of ``<section>.steps`` in the schema (before any compute)."""
-    if steps is None:
-        return
-    if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)):
-        raise ConfigError(f"steps={steps!r}: expected a whole number of steps.")
-    info = type(getattr(loaded.config, section)).model_fields["steps"]
-    lo = next((m.ge for m in info.metadata if hasattr(m, "ge")), None)
-    hi = next((m.le for m in info.metadata if hasattr(m, "le")), None)
-    if (lo is not None and steps < lo) or (hi is not None and steps > hi):
-        raise ConfigError(f"steps={steps}: out of the bounds of {section}.steps; accepted: {lo} to {hi}.")
-
-
 def _output(loaded: LoadedExperiment, output: str | os.PathLike[str] | bool | None, suffix: str,
             overwrite: bool) -> Path | None:
     """Where a run writes: nothing (None, False), the experiment's ``output.path`` (True) or ``output``; checked
@@ -1072,20 +1059,15 @@ def simulate(experiment: ExperimentLike, *, steps: int | None = None, overrides:
     >>> walk.status, walk.steps
     ('completed', 5)
     """
-    from .controllers.saturation import NoSaturation
-    from .experiment import analyse_walk, build, specs_used
-    from .experiment import walk as walk_experiment
+    from .experiment import build, specs_used
+    from .experiment.run import check_steps, simulation_walks
 
     loaded = load_experiment(experiment, overrides)
-    _check_steps(loaded, steps, "simulation")
+    check_steps(loaded, steps, "simulation", "steps=")
     path = _output(loaded, output, "", overwrite)
     with _reference_file(reference) as reference_file:
         built = build(loaded, reference_file)
-    result = walk_experiment(loaded, built, steps=steps)
-    free = None
-    if unsaturated and loaded.config.saturation.kind != "none":
-        free = walk_experiment(loaded, built, steps=steps, saturation=NoSaturation())
-    analysis = analyse_walk(built, result)
+    result, free, analysis = simulation_walks(loaded, built, steps=steps, unsaturated=unsaturated)
     image = results.walk_image(loaded, built, result, analysis, specs_used(loaded), free)
     if path is not None:
         results.write_image(path, image)
@@ -1139,7 +1121,9 @@ def poincare(experiment: ExperimentLike, *, section: Literal["time", "post_impac
         raise ConfigError(f"section={section!r}: accepted values are 'time' and 'post_impact'.")
     extra = [] if analytic_test is None else [f"poincare.analytic_test={str(bool(analytic_test)).lower()}"]
     loaded = load_experiment(experiment, [*overrides, *extra])
-    _check_steps(loaded, steps, "poincare")
+    from .experiment.run import check_steps
+
+    check_steps(loaded, steps, "poincare", "steps=")
     path = _output(loaded, output, "_poincare", overwrite)
     with tempfile.TemporaryDirectory(prefix="walkctl-") as tmp, _reference_file(reference) as reference_file:
         target = path if path is not None else Path(tmp) / "poincare.h5"

@@ -96,17 +96,6 @@ def _load(experiment: Path, overrides: Optional[list[str]]):
 OverwriteOption = typer.Option(False, "--overwrite", help="Replace an existing output that holds another result.")
 
 
-def _check_steps(loaded: Any, steps: Optional[int], section: str) -> None:
-    """``--steps`` obeys the bounds of ``<section>.steps`` in the schema (checked before any compute)."""
-    if steps is None:
-        return
-    field = type(getattr(loaded.config, section)).model_fields["steps"]
-    lo = next((m.ge for m in field.metadata if hasattr(m, "ge")), None)
-    hi = next((m.le for m in field.metadata if hasattr(m, "le")), None)
-    if (lo is not None and steps < lo) or (hi is not None and steps > hi):
-        raise ConfigError(f"--steps {steps}: out of the bounds of {section}.steps; accepted: {lo} to {hi}.")
-
-
 @app.command()
 @handled
 def simulate(
@@ -136,7 +125,9 @@ def simulate(
 
         animation_format(animate)
     loaded = _load(experiment, overrides)
-    _check_steps(loaded, steps, "simulation")
+    from ..experiment.run import check_steps
+
+    check_steps(loaded, steps, "simulation")
     _note_compilation(loaded)
     run = run_simulation(loaded, reference_file=reference, output=output, steps=steps, overwrite=overwrite,
                          unsaturated=unsaturated)
@@ -224,7 +215,9 @@ def poincare(
         raise ConfigError(f"--section {section!r}: accepted values are 'time' and 'post_impact'.")
     extra = [] if analytic_test is None else [f"poincare.analytic_test={str(analytic_test).lower()}"]
     loaded = _load(experiment, (overrides or []) + extra)
-    _check_steps(loaded, steps, "poincare")
+    from ..experiment.run import check_steps
+
+    check_steps(loaded, steps, "poincare")
     _note_compilation(loaded)
     run = run_poincare(loaded, section=section, workers=workers, steps=steps, reference_file=reference,
                        output=output, overwrite=overwrite)

@@ -31,6 +31,25 @@ from ..trajectories.reference_step import ReferenceStep
 from .build import Built, build, build_reference, build_robot, initial_state, push_events, specs_used, start_time
 
 
+def check_steps(loaded: LoadedExperiment, steps: Any, section: str, given_as: str = "--steps ") -> None:
+    """A step count given apart from the config (``--steps``, ``steps=``) obeys the schema's bounds of
+    ``<section>.steps``, checked before any compute; ``given_as`` names it in the message.
+
+    Raises
+    ------
+    ConfigError
+    """
+    if steps is None:
+        return
+    if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)):
+        raise ConfigError(f"{given_as}{steps!r}: expected a whole number of steps.")
+    info = type(getattr(loaded.config, section)).model_fields["steps"]
+    lo = next((m.ge for m in info.metadata if hasattr(m, "ge")), None)
+    hi = next((m.le for m in info.metadata if hasattr(m, "le")), None)
+    if (lo is not None and steps < lo) or (hi is not None and steps > hi):
+        raise ConfigError(f"{given_as}{steps}: out of the bounds of {section}.steps; accepted: {lo} to {hi}.")
+
+
 def overrides_tag(overrides: tuple[str, ...] | list[str]) -> str:
     """Six hex digits of the ``--set`` overrides, in the default output name of a run that has any."""
     return hashlib.sha256(json.dumps(list(overrides)).encode()).hexdigest()[:6]
@@ -185,17 +204,23 @@ def run_simulation(loaded: LoadedExperiment, *, reference_file: str | Path | Non
     saturation is also simulated and stored (``/unsaturated``), as the thesis's
     figures compare both.
     """
-    from ..controllers.saturation import NoSaturation
-
     path = output_path(loaded, output, overwrite=overwrite)  # checked before any compute
     built = build(loaded, reference_file)
+    result, free, analysis = simulation_walks(loaded, built, steps=steps, unsaturated=unsaturated)
+    results.write_walk_file(path, loaded, built, result, analysis, specs_used(loaded), free)
+    return SimulationRun(built, result, path, analysis)
+
+
+def simulation_walks(loaded: LoadedExperiment, built: Built, *, steps: int | None = None, unsaturated: bool = True
+                     ) -> tuple[WalkResult, WalkResult | None, dict[str, Any]]:
+    """(the walk, the same walk without saturation or None, the walk's analysis): what ``simulate`` stores."""
+    from ..controllers.saturation import NoSaturation
+
     result = walk(loaded, built, steps=steps)
     free = None
     if unsaturated and loaded.config.saturation.kind != "none":
         free = walk(loaded, built, steps=steps, saturation=NoSaturation())
-    analysis = analyse_walk(built, result)
-    results.write_walk_file(path, loaded, built, result, analysis, specs_used(loaded), free)
-    return SimulationRun(built, result, path, analysis)
+    return result, free, analyse_walk(built, result)
 
 
 def analyse_walk(built: Built, result: WalkResult) -> dict[str, Any]:
