@@ -31,7 +31,7 @@ from ..linearization.acrobot_xi import AcrobotLinearization
 from ..numerics.interpolation import UniformCubic
 from ..numerics.jets import Jet
 from ..robots.base import Array
-from ..trajectories.derivatives import mu_jets
+from ..trajectories.derivatives import mu_bar2, mu_jets
 from .error_dynamics import error_coordinates, mu_summary
 from .tilde_analytical import chain_gains, memo_mu_bar2_zero
 
@@ -121,8 +121,7 @@ class ExtendedAnalyticalController:
     def conditions_until(self, t_end: float) -> "Theorem541Bound":
         """min |L(t)| of Theorem 5.4.1 on [0, ``t_end``], every controller time a walk can use."""
         t = np.linspace(0.0, min(t_end, self.reference.t_max), 801)
-        d = self.reference.mu_derivatives(t, 1)
-        return Theorem541Bound(float(np.min(np.abs(d[:, 1, 0] + d[:, 0, 0] * d[:, 2, 0] - d[:, 2, 1]))))
+        return Theorem541Bound(float(np.min(np.abs(mu_bar2(self.reference.mu_derivatives(t, 1))))))
 
     def undefined_after(self, t_end: float) -> float | None:
         """The first zero of L = mu_bar2 in (T, ``t_end``], from which (5.27) is singular."""

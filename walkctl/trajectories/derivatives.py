@@ -50,6 +50,12 @@ def mu_derivatives(reference: Any, t: float | np.ndarray, order: int = 4) -> np.
     return np.moveaxis(out, -1, 0).reshape(np.shape(t) + (3, order + 1))
 
 
+def mu_bar2(d: np.ndarray) -> np.ndarray:
+    r""":math:`\bar\mu_2 = \mu_2 + \mu_1\mu_3 - \dot\mu_3` from :func:`mu_derivatives` of order >= 1, shape
+    ``d.shape[:-2]``."""
+    return d[..., 1, 0] + d[..., 0, 0] * d[..., 2, 0] - d[..., 2, 1]
+
+
 def continuation_singularity(reference: Any, t_end: float, samples: int = 201) -> float | None:
     r"""The first time in (T, ``t_end``] where :math:`\bar\mu_2 = \mu_2 + \mu_1\mu_3 - \dot\mu_3` changes
     sign along the reference's continuation, or None.
@@ -62,7 +68,7 @@ def continuation_singularity(reference: Any, t_end: float, samples: int = 201) -
     T = reference.period
     t = np.linspace(T, min(t_end, reference.t_max), samples)
     d = reference.mu_derivatives(t, 1)  # memoised per grid: a sweep's builds share the reference
-    mubar2 = d[:, 1, 0] + d[:, 0, 0] * d[:, 2, 0] - d[:, 2, 1]
+    mubar2 = mu_bar2(d)
     flips = np.flatnonzero(np.sign(mubar2[1:]) != np.sign(mubar2[:-1]))
     return float(t[flips[0] + 1]) if flips.size else None
 
@@ -82,8 +88,7 @@ def mu_bar2_zero(reference: Any, t_end: float) -> float | None:
     T = reference.period
     t_lo = t_hi - (min(t_end, reference.t_max) - T) / 200
 
-    def mubar2(t: float) -> float:
-        d = reference.mu_derivatives(np.array([t]), 1)[0]
-        return float(d[1, 0] + d[0, 0] * d[2, 0] - d[2, 1])
+    def at(t: float) -> float:
+        return float(mu_bar2(reference.mu_derivatives(np.array([t]), 1))[0])
 
-    return float(brentq(mubar2, max(T, t_lo), t_hi, xtol=1e-12))
+    return float(brentq(at, max(T, t_lo), t_hi, xtol=1e-12))
