@@ -183,6 +183,11 @@ def test_saturation_study_command(tmp_path):
         limit = f["saturation_study/lowest_limit"][0]
     assert 0.5 < limit <= 40
     assert out.with_suffix(".txt").exists() and (tmp_path / "study_plot.png").exists()
+    # report takes the study file too: its figure again and its page with the table
+    shown = _run("report", out, "--format", "png")
+    assert shown.exit_code == 0, shown.output
+    page = (tmp_path / "study.html").read_text()
+    assert "saturation study" in page and "lowest limit" in page and "data:image/png;base64," in page
 
 
 def test_saturation_study_rejects_unknown_design():

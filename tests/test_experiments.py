@@ -42,3 +42,24 @@ def test_the_verdict(outcome, steps_walked, status, result, ok):
     assert e.verdict(*result, 10, 10)[0] is ok
     # the first 2 steps of a walk expected to fall after 3 must walk
     assert e.verdict("completed", 2, 2, 10)[0] is (outcome == "walks" or steps_walked == 3)
+
+
+def test_the_readme_experiment_is_valid_and_its_gains_hold():
+    """The experiment file shown in the README loads as written, and its explicit gains satisfy (5.19)-(5.20)
+    (the README's gains once failed (5.20): simulate printed FAILS and walked on)."""
+    import re
+
+    import yaml
+
+    from walkctl.experiment import build
+    from walkctl.io.experiment import load_experiment
+
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    block = next(b for b in re.findall(r"```yaml\n(.*?)```", text, re.S) if b.startswith("name: "))
+    config = yaml.safe_load(block)
+    loaded = load_experiment(config, source=ROOT / "experiments" / "readme.yaml")
+    built = build(loaded)
+    theorem = built.controller.describe()["theorem_5_3_1"]
+    assert config["controller"]["gains"] == list(built.controller.describe()["gains"])
+    assert theorem["holds_519"] and theorem["holds_520"] and theorem["holds"]
+    assert built.conditions_used is not None and "FAILS" not in built.conditions_used.summary()

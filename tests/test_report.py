@@ -68,8 +68,8 @@ PNG = ("png",)
 
 def _expected(path: Path, out_dir: Path | None = None, names: tuple[str, ...] = FIGURES,
               formats: tuple[str, ...] = PNG) -> set[Path]:
-    out_dir = out_dir or path.parent
-    return {out_dir / f"{path.stem}_{name}.{ext}" for name in names for ext in formats}
+    out_dir = out_dir or path.parent  # the figures and the run's page (walkctl.report.run_page)
+    return {out_dir / f"{path.stem}_{name}.{ext}" for name in names for ext in formats} | {out_dir / f"{path.stem}.html"}
 
 
 def _check_png(path: Path) -> None:
@@ -89,8 +89,9 @@ def test_report_writes_every_figure(walks: dict[str, Path], kind: str, tmp_path:
     formats = ("png", "pdf") if kind == "completed" else PNG
     written = report_walk(str(path) if out_dir is None else path, out_dir=out_dir, formats=formats)
     assert set(written) == _expected(path, out_dir, formats=formats)
-    assert len(written) == len(set(written)) == len(formats) * len(FIGURES)
-    for p in written:
+    assert len(written) == len(set(written)) == len(formats) * len(FIGURES) + 1  # the page last
+    assert written[-1].suffix == ".html"
+    for p in written[:-1]:
         assert p.is_file()
         if p.suffix == ".png":
             _check_png(p)
@@ -659,9 +660,9 @@ def test_style_presets_set_the_figure_width(walks: dict[str, Path], tmp_path: Pa
     from walkctl.report import report_any
 
     written = report_any(walks["completed"], out_dir=tmp_path, formats=("png",), style=preset)
-    assert {p.suffix for p in written} == {".png"}
+    assert {p.suffix for p in written} == {".png", ".html"}
     for p in written:
-        if p.name.endswith("_summary.png"):
+        if p.name.endswith("_summary.png") or p.suffix == ".html":
             continue  # a page of text keeps its size
         assert imread(p).shape[1] == round(width * 300), p.name  # the preset's width at its 300 dpi
 
@@ -704,10 +705,10 @@ def test_formats_png_only_everywhere(walks: dict[str, Path], tmp_path: Path) -> 
     with pytest.raises(ConfigError):
         normalize_formats(())
     written = report_any(walks["fell"], out_dir=tmp_path, formats=("png",))
-    assert written and {p.suffix for p in written} == {".png"}
+    assert written and {p.suffix for p in written} == {".png", ".html"}
     assert not list(tmp_path.glob("*.pdf"))
     written = report_any(walks["fell"], out_dir=tmp_path / "s", formats="png")  # a string is one format
-    assert {p.suffix for p in written} == {".png"}
+    assert {p.suffix for p in written} == {".png", ".html"}
 
 
 def test_reference_file_report_png_only(tmp_path: Path) -> None:
@@ -717,7 +718,7 @@ def test_reference_file_report_png_only(tmp_path: Path) -> None:
     run = tune_trajectory(load_experiment(EXPERIMENT), tmp_path / "ref.h5", False)
     written = report_any(run.path, out_dir=tmp_path / "fig", formats=("png",))
     assert {p.name for p in written} >= {"ref_reference.png", "ref_reference_torque.png", "ref_mu.png"}
-    assert {p.suffix for p in written} == {".png"}
+    assert {p.suffix for p in written} == {".png", ".html"}
 
 
 def test_comparison_overlays_q_and_tau(walks: dict[str, Path], short_walk: Path) -> None:

@@ -102,7 +102,7 @@ PNG = ("png",)
 
 def _expected(path: Path, out_dir: Path, names: tuple[str, ...], formats: tuple[str, ...] = PNG) -> set[Path]:
     return ({out_dir / f"{path.stem}_{n}.{ext}" for n in names for ext in formats}
-            | {out_dir / f"{path.stem}_failures.txt"})
+            | {out_dir / f"{path.stem}_failures.txt", out_dir / f"{path.stem}.html"})
 
 
 def _check_png(path: Path) -> None:
@@ -253,7 +253,7 @@ def test_report_any_dispatches(files: dict[str, Path], tmp_path: Path) -> None:
     sweep_out = report_any(files["grid"], out_dir=tmp_path / "sweep")
     assert set(sweep_out) == _expected(files["grid"], tmp_path / "sweep", GRID_FIGURES, ("png", "pdf"))
     walk_out = report_any(files["walk"], out_dir=tmp_path / "walk", formats=PNG)
-    assert {p.name for p in walk_out} == {f"walk_{n}.png" for n in WALK_FIGURES}
+    assert {p.name for p in walk_out} == {f"walk_{n}.png" for n in WALK_FIGURES} | {"walk.html"}
     with h5py.File(files["walk"], "r") as f:
         assert f.attrs.get("kind") != "sweep"
     with pytest.raises(ResultFileError):
@@ -278,7 +278,7 @@ def test_report_of_a_sweep_without_runs_or_metrics(tmp_path: Path) -> None:
         f.create_dataset("runs/message", data=np.array([""], dtype=h5py.string_dtype()))
         f.create_dataset("runs/wall_time", data=np.array([np.nan]))
     written = report_any(path)
-    assert {p.name for p in written} == {"empty_failures.png", "empty_failures.pdf", "empty_failures.txt",
+    assert {p.name for p in written} == {"empty.html", "empty_failures.png", "empty_failures.pdf", "empty_failures.txt",
                                          "empty_summary.png", "empty_summary.pdf"}
     assert "pending" in (tmp_path / "empty_failures.txt").read_text()
 
@@ -342,9 +342,9 @@ def test_sweep_axes_carry_units(files: dict[str, Path]) -> None:
 def test_report_any_png_only_writes_png_everywhere(files: dict[str, Path], tmp_path: Path) -> None:
     for name in ("mc", "walk"):
         written = report_any(files[name], out_dir=tmp_path / name, formats=("png",))
-        assert written and {p.suffix for p in written} <= {".png", ".txt"}
+        assert written and {p.suffix for p in written} <= {".png", ".txt", ".html"}
         assert not list((tmp_path / name).glob("*.pdf"))
-    assert {p.suffix for p in report_any(files["error"], out_dir=tmp_path / "s", formats="png")} == {".png", ".txt"}
+    assert {p.suffix for p in report_any(files["error"], out_dir=tmp_path / "s", formats="png")} == {".png", ".txt", ".html"}
     with pytest.raises(ConfigError, match="accepted are png, pdf"):
         report_any(files["grid"], out_dir=tmp_path / "bad", formats=("svg",))
     assert not (tmp_path / "bad").exists()

@@ -136,3 +136,30 @@ def test_resume_refuses_a_changed_sweep(tmp_path):
         run_sweep(load_sweep(sweep_file), output=out, resume=True, progress=False)
     with pytest.raises(ConfigError, match="--resume"):
         run_sweep(load_sweep(sweep_file), output=out, progress=False)
+
+
+def test_set_overrides_change_every_run_and_name_the_output(tmp_path):
+    """``walkctl sweep --set``: applied to the base of every run after the file's overrides, stored, part of the
+    fingerprint, and a default output of its own (``-<6 hex>``) beside the sweep as written."""
+    from walkctl.studies.sweep_run import sweep_output
+
+    sweep_file = _sweep_file(tmp_path, "  - {path: controller.theta, values: [5, 10]}\n", steps=2)
+    plain = load_sweep(sweep_file)
+    three = load_sweep(sweep_file, ["simulation.steps=3"])
+    assert three.overrides_for((5,)) == ("simulation.steps=2", "simulation.steps=3", "controller.theta=5")
+    assert sweep_output(plain, None).name == "s.h5"
+    assert sweep_output(three, None).name.startswith("s-") and sweep_output(three, None) != sweep_output(plain, None)
+    out = tmp_path / "three.h5"
+    outcome = run_sweep(three, output=out, workers=1, progress=False)
+    metrics, status = _results(outcome.path)
+    with h5py.File(out) as f:
+        names = json.loads(f["runs/metrics"].attrs["names"])
+        assert "simulation.steps=3" in json.loads(f.attrs["overrides"])
+    assert status == ["completed", "completed"] and list(metrics[:, names.index("steps_walked")]) == [3, 3]
+    # the same output with other --set values is another version of the sweep
+    with pytest.raises(ConfigError, match="another version"):
+        run_sweep(plain, output=out, workers=1, progress=False)
+    typo = load_sweep(sweep_file, ["simulation.stepz=3"])
+    with pytest.raises(ConfigError, match="simulation.stepz"):  # before any run
+        run_sweep(typo, output=tmp_path / "x.h5", progress=False)
+    assert not (tmp_path / "x.h5").exists()

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 import multiprocessing
+from collections.abc import Callable, Iterator
 from concurrent.futures import Executor, ProcessPoolExecutor, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any, Sequence
@@ -206,11 +207,13 @@ class Evaluator:
     """Evaluates P at many points, in ``workers`` threads (compiled engine) or processes (scipy engine); 1: in
     this thread."""
 
-    def __init__(self, rmap: ReturnMap, workers: int = 2):
+    def __init__(self, rmap: ReturnMap, workers: int = 2, on_evaluation: Callable[[int], None] | None = None):
         self.rmap = rmap
         self.workers = max(1, int(workers))
         self._pool: Executor | None = None
         self.evaluations = 0
+        #: called with the running count after every evaluation of P (a progress display)
+        self.on_evaluation = on_evaluation
 
     def __enter__(self) -> "Evaluator":
         if self.workers > 1 and getattr(self.rmap, "compiled", False):
@@ -232,11 +235,16 @@ class Evaluator:
     def map(self, points: Sequence[Array]) -> list[Array]:
         self.evaluations += len(points)
         if self._pool is None:
-            out = [_evaluate_here(self.rmap, z) for z in points]
+            results: Iterator[tuple[Array | None, str]] = (_evaluate_here(self.rmap, z) for z in points)
         elif isinstance(self._pool, ThreadPoolExecutor):
-            out = list(self._pool.map(lambda z: _evaluate_here(self.rmap, z), points))
+            results = self._pool.map(lambda z: _evaluate_here(self.rmap, z), points)
         else:
-            out = list(self._pool.map(_evaluate, points))
+            results = self._pool.map(_evaluate, points)
+        out = []
+        for done, result in enumerate(results, self.evaluations - len(points) + 1):  # in order, as they finish
+            out.append(result)
+            if self.on_evaluation is not None:
+                self.on_evaluation(done)
         for value, message in out:
             if value is None:
                 raise ReturnMapError(message)

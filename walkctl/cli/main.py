@@ -8,6 +8,7 @@ input print one paragraph to stderr and exit with a code of
 from __future__ import annotations
 
 import functools
+import shlex
 import sys
 from pathlib import Path
 from typing import Any, Callable, Optional, Sequence
@@ -69,10 +70,13 @@ def _formats(values: Optional[list[str]]) -> tuple[str, ...]:
 
 
 def _draw(path: Path, formats: Sequence[str] = ("png", "pdf"), style: Optional[str] = None) -> None:
-    """Write the report figures of a result file and list them."""
+    """Write the report figures and the HTML page of a result file and list them."""
     from ..report import report_any
+    from .display import status
 
-    for p in report_any(path, formats=formats, style=style):
+    with status(f"drawing the figures and the page of {path.name}"):
+        written = report_any(path, formats=formats, style=style)
+    for p in written:
         typer.echo(f"wrote {p}")
 
 
@@ -129,8 +133,19 @@ def simulate(
 
     check_steps(loaded, steps, "simulation")
     _note_compilation(loaded)
-    run = run_simulation(loaded, reference_file=reference, output=output, steps=steps, overwrite=overwrite,
-                         unsaturated=unsaturated)
+    from ..experiment.run import FREE_WALK, has_free_walk
+    from .display import progress
+
+    n = steps or loaded.config.simulation.steps
+    walks = 2 if has_free_walk(loaded, unsaturated) else 1
+    with progress("simulate", n * walks, "steps") as bar:
+        bar.set(0, "building: the reference, the controller's design")
+
+        def on_step(which: str, impacts: int) -> None:  # the free walk's steps count after the walk's
+            bar.set(impacts + (n if which == FREE_WALK else 0), which)
+
+        run = run_simulation(loaded, reference_file=reference, output=output, steps=steps, overwrite=overwrite,
+                             unsaturated=unsaturated, on_step=on_step)
     res = run.result
     ctrl = run.built.controller
     for name in ("conditions", "bounds"):  # Theorem 5.3.1 constants, Theorem 5.6.1 bounds
@@ -155,7 +170,7 @@ def simulate(
     if clearance.size:
         typer.echo(f"lowest swing-foot height away from lift-off and touch-down: {np.nanmin(clearance):.4g} m"
                    " (negative: the straight swing leg passes through the ground)")
-    if unsaturated and loaded.config.saturation.kind != "none":
+    if has_free_walk(loaded, unsaturated):
         typer.echo("also walked without the torque limit, stored as /unsaturated (--no-unsaturated skips it)")
     typer.echo(f"wrote {run.path}")
     if figures if figures is not None else loaded.config.output.figures:
@@ -219,8 +234,11 @@ def poincare(
 
     check_steps(loaded, steps, "poincare")
     _note_compilation(loaded)
-    run = run_poincare(loaded, section=section, workers=workers, steps=steps, reference_file=reference,
-                       output=output, overwrite=overwrite)
+    from .display import progress
+
+    with progress("Poincaré map", unit="evaluations of P") as bar:
+        run = run_poincare(loaded, section=section, workers=workers, steps=steps, reference_file=reference,
+                           output=output, overwrite=overwrite, on_evaluation=bar.set)
     r = run.result
     typer.echo(f"section: {r.section}; {r.message}")
     if r.converged:
@@ -248,6 +266,9 @@ def poincare(
 @handled
 def sweep(
     sweep_file: Path = typer.Argument(..., help="Sweep YAML file (base experiment + axes)."),
+    overrides: Optional[list[str]] = typer.Option(None, "--set", help="Override a field of the base experiment of "
+                                                  "every run, e.g. --set simulation.steps=10 (repeatable; after "
+                                                  "the sweep file's overrides, before its axes)."),
     resume: bool = typer.Option(False, "--resume", help="Continue an interrupted sweep: run only what is missing."),
     fresh: bool = typer.Option(False, "--fresh", help="Discard the runs of an interrupted sweep and start again."),
     dask: Optional[str] = typer.Option(None, "--dask", help="'local': run on a Dask LocalCluster."),
@@ -268,13 +289,14 @@ def sweep(
     if resume and fresh:
         raise ConfigError("--resume and --fresh exclude each other.")
     target = scheduler or dask
-    outcome = run_sweep(load_sweep(sweep_file), output=output, resume=resume, fresh=fresh, scheduler=target,
+    outcome = run_sweep(load_sweep(sweep_file, overrides or ()), output=output, resume=resume, fresh=fresh, scheduler=target,
                         workers=workers, limit=limit, overwrite=overwrite)
     typer.echo(f"{outcome.total} runs ({outcome.ran} run now): "
                + ", ".join(f"{v} {k}" for k, v in sorted(outcome.counts.items())))
     typer.echo(f"wrote {outcome.path}")
     if outcome.interrupted:
-        typer.echo(f"{outcome.interrupted}; continue with: walkctl sweep {sweep_file} --resume", err=True)
+        again = "".join(f" --set {shlex.quote(o)}" for o in overrides or ())
+        typer.echo(f"{outcome.interrupted}; continue with: walkctl sweep {sweep_file}{again} --resume", err=True)
         raise typer.Exit(exit_codes.INTERRUPTED)
     if figures:
         _draw(outcome.path)
@@ -308,6 +330,7 @@ def saturation_study_command(
         plot_study,
         ranking,
         saturation_study,
+        study_rows,
         study_table,
         write_study,
     )
@@ -325,16 +348,21 @@ def saturation_study_command(
     bad = [r for r in refs if r not in trajectories]
     if bad:
         raise ConfigError(f"--reference-kind {', '.join(bad)}: accepted are {', '.join(trajectories)}.")
-    rows = saturation_study(loaded, controllers=cases, references=refs, steps=steps, hi=upper, tol=tolerance,
-                            workers=workers)
+    from .display import print_table, progress
+
+    with progress("saturation study", len(cases) * len(refs), "designs x references") as bar:
+        rows = saturation_study(loaded, controllers=cases, references=refs, steps=steps, hi=upper, tol=tolerance,
+                                workers=workers, progress=lambda r: bar.advance(
+                                    1, f"{r.controller} on {r.reference}: {r.lowest_limit:.2f} N m"))
     lines = study_table(rows)
-    for ref in refs:
-        order = ", ".join(f"{c} {v:.1f}" for c, v in ranking(rows, ref))
-        lines.append(f"ranking on {ref} (lowest limit first): {order}")
-    lines.append("thesis (section 5.2-5.6, its own robot and gains): LMI box ~25 N m; LMI prism (6 vertices), "
+    print_table(*study_rows(rows), numeric=range(2, 8))
+    notes = [f"ranking on {ref} (lowest limit first): " + ", ".join(f"{c} {v:.1f}" for c, v in ranking(rows, ref))
+             for ref in refs]
+    notes.append("thesis (section 5.2-5.6, its own robot and gains): LMI box ~25 N m; LMI prism (6 vertices), "
                  "analytical and approximate analytical ~10 N m; extended and tilde analytical ~15 N m; the convex "
                  "hull (lmi_hull) is not in the thesis")
-    for line in lines:
+    lines += notes
+    for line in notes:
         typer.echo(line)
     path = output or Path(f"results/{loaded.config.name}_saturation_study.h5")
     write_study(path, rows, loaded)
@@ -366,8 +394,11 @@ def report(
     for result in results:
         _draw(result, chosen, style)
     if len(results) > 1:
+        from .display import status
+
         out = compare or results[0].with_name(results[0].stem + "_comparison")
-        files = report_comparison(results, out, chosen, style)
+        with status(f"comparing {len(results)} walks"):
+            files = report_comparison(results, out, chosen, style)
         for line in getattr(files, "table", []):
             typer.echo(line)
         for p in files:
@@ -402,10 +433,11 @@ def list_plugins(kind: Optional[str] = typer.Argument(None, help="Only this kind
 
     if kind is not None and kind not in registry.KINDS:
         _fail(f"unknown plugin kind {kind!r}; accepted: {', '.join(registry.KINDS)}", exit_codes.CONFIG_ERROR)
-    for spec in registry.list_plugins(kind):
-        ep = spec.describe()["entry_point"]
-        note = " (deprecated)" if spec.deprecated else ""
-        typer.echo(f"{spec.kind:<11} {spec.name:<26} {ep}{note}")
+    from .display import print_table
+
+    rows = [(spec.kind, spec.name + (" (deprecated)" if spec.deprecated else ""), spec.describe()["entry_point"])
+            for spec in registry.list_plugins(kind)]
+    print_table(("kind", "name", "entry point"), rows)
 
 
 @app.command()

@@ -15,6 +15,7 @@ import hashlib
 import json
 import math
 import os
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -173,18 +174,25 @@ def check_memory(loaded: LoadedExperiment, built: Built, steps: int | None = Non
             f"Accepted: a larger sample_time or fewer steps.")
 
 
-def walk(loaded: LoadedExperiment, built: Built, *, steps: int | None = None, saturation: Any = None) -> WalkResult:
+def walk(loaded: LoadedExperiment, built: Built, *, steps: int | None = None, saturation: Any = None,
+         on_step: Callable[[int], None] | None = None) -> WalkResult:
     """The experiment's walk: its plant, initial state and start phase, pushes and fall detection.
 
     ``saturation`` replaces the configured one (e.g. to compare with no limit). A walk whose samples would
-    not fit in memory is refused first (:func:`check_memory`).
+    not fit in memory is refused first (:func:`check_memory`). ``on_step`` is called with the count of
+    impacts after each (:func:`walkctl.simulation.simulate_walk`).
     """
     check_memory(loaded, built, steps)
     q0, qd0 = initial_state(loaded, built)
     return simulate_walk(built.plant, built.controller, built.saturation if saturation is None else saturation,
                          q0, qd0, simulation_options(loaded, built, steps), built.linearization,
                          t_start=start_time(loaded, built.reference), pushes=push_events(loaded, built.reference),
-                         observer=built.observer)
+                         observer=built.observer, on_step=on_step)
+
+
+#: ``on_step(which, impacts)`` of :func:`run_simulation`: ``which`` is :data:`WALK` or :data:`FREE_WALK`
+StepReport = Callable[[str, int], None]
+WALK, FREE_WALK = "the walk", "without the torque limit"
 
 
 @dataclass
@@ -197,29 +205,36 @@ class SimulationRun:
 
 def run_simulation(loaded: LoadedExperiment, *, reference_file: str | Path | None = None,
                    output: str | Path | None = None, steps: int | None = None,
-                   unsaturated: bool = True, overwrite: bool = False) -> SimulationRun:
+                   unsaturated: bool = True, overwrite: bool = False, on_step: StepReport | None = None
+                   ) -> SimulationRun:
     """Build, walk and write the result file; the walk's status is in ``result.status``.
 
     With a saturation in the loop and ``unsaturated`` set, the same walk without
     saturation is also simulated and stored (``/unsaturated``), as the thesis's
-    figures compare both.
+    figures compare both. ``on_step(which, impacts)`` reports each impact of either walk.
     """
     path = output_path(loaded, output, overwrite=overwrite)  # checked before any compute
     built = build(loaded, reference_file)
-    result, free, analysis = simulation_walks(loaded, built, steps=steps, unsaturated=unsaturated)
+    result, free, analysis = simulation_walks(loaded, built, steps=steps, unsaturated=unsaturated, on_step=on_step)
     results.write_walk_file(path, loaded, built, result, analysis, specs_used(loaded), free)
     return SimulationRun(built, result, path, analysis)
 
 
-def simulation_walks(loaded: LoadedExperiment, built: Built, *, steps: int | None = None, unsaturated: bool = True
-                     ) -> tuple[WalkResult, WalkResult | None, dict[str, Any]]:
+def has_free_walk(loaded: LoadedExperiment, unsaturated: bool = True) -> bool:
+    """Whether ``simulate`` also walks without the torque limit (a limit in the loop, and ``unsaturated``)."""
+    return unsaturated and loaded.config.saturation.kind != "none"
+
+
+def simulation_walks(loaded: LoadedExperiment, built: Built, *, steps: int | None = None, unsaturated: bool = True,
+                     on_step: StepReport | None = None) -> tuple[WalkResult, WalkResult | None, dict[str, Any]]:
     """(the walk, the same walk without saturation or None, the walk's analysis): what ``simulate`` stores."""
     from ..controllers.saturation import NoSaturation
 
-    result = walk(loaded, built, steps=steps)
+    report = (lambda which: (lambda k: on_step(which, k))) if on_step is not None else (lambda which: None)
+    result = walk(loaded, built, steps=steps, on_step=report(WALK))
     free = None
-    if unsaturated and loaded.config.saturation.kind != "none":
-        free = walk(loaded, built, steps=steps, saturation=NoSaturation())
+    if has_free_walk(loaded, unsaturated):
+        free = walk(loaded, built, steps=steps, saturation=NoSaturation(), on_step=report(FREE_WALK))
     return result, free, analyse_walk(built, result)
 
 
@@ -241,12 +256,14 @@ class PoincareRun:
 
 def run_poincare(loaded: LoadedExperiment, *, section: str | None = None, workers: int | None = None,
                  steps: int | None = None, reference_file: str | Path | None = None,
-                 output: str | Path | None = None, overwrite: bool = False) -> PoincareRun:
+                 output: str | Path | None = None, overwrite: bool = False,
+                 on_evaluation: Callable[[int], None] | None = None) -> PoincareRun:
     """Fixed point, Jacobian and eigenvalues of the return map, plus a long walk (sections 7.1-7.2).
 
     The long walk starts at the experiment's initial state; its distance to the
     fixed point on the section, step by step, is stored with the fitted rate.
     With ``poincare.analytic_test`` the analytic test (7.5)-(7.10) is evaluated too.
+    ``on_evaluation`` is called with the count of return-map evaluations after each one.
     """
     from ..analysis.poincare import TimeSection, convergence_rate
 
@@ -260,7 +277,8 @@ def run_poincare(loaded: LoadedExperiment, *, section: str | None = None, worker
         analytic = analytic_stability(built.controller)
     n_steps = cfg.steps if steps is None else steps
     check_memory(loaded, built, max(n_steps, 1))  # the long walk's, before the fixed point's search
-    result, rmap, sec, opts = poincare_analysis(loaded, built, section=section, workers=workers)
+    result, rmap, sec, opts = poincare_analysis(loaded, built, section=section, workers=workers,
+                                                on_evaluation=on_evaluation)
     q0, qd0 = initial_state(loaded, built)
     walk_opts = replace(simulation_options(loaded, built), steps=max(n_steps, 1))  # simulation tolerances
     if isinstance(sec, TimeSection):
@@ -285,7 +303,8 @@ def run_poincare(loaded: LoadedExperiment, *, section: str | None = None, worker
 
 
 def poincare_analysis(loaded: LoadedExperiment, built: Built, *, section: str | None = None,
-                      workers: int | None = None) -> tuple[Any, Any, Any, SimulationOptions]:
+                      workers: int | None = None, on_evaluation: Callable[[int], None] | None = None
+                      ) -> tuple[Any, Any, Any, SimulationOptions]:
     """Fixed point and Jacobian of the return map of a built experiment.
 
     Returns ``(result, return_map, section, options)``.
@@ -311,7 +330,7 @@ def poincare_analysis(loaded: LoadedExperiment, built: Built, *, section: str | 
     else:
         q0, qd0 = initial_state(loaded, built)
         guess = rmap.from_state(np.concatenate((q0, qd0)))
-    with Evaluator(rmap, workers or cfg.workers) as ev:
+    with Evaluator(rmap, workers or cfg.workers, on_evaluation) as ev:
         result = find_fixed_point(ev, guess, tol=cfg.tolerance, max_iter=cfg.max_iterations, h=cfg.step,
                                   h_check=cfg.check_step)
     return result, rmap, sec, opts

@@ -622,7 +622,7 @@ def write_study_file(path: Path, loaded: Any, columns: dict[str, list[Any]], the
 
 
 def read_study(path: str | Path) -> dict[str, Any]:
-    """The columns of a ``saturation_study`` file and its thesis limits."""
+    """The columns of a ``saturation_study`` file, its thesis limits and its root attributes (``attrs``)."""
     path = Path(path)
     try:
         with h5py.File(path, "r") as f:
@@ -631,7 +631,8 @@ def read_study(path: str | Path) -> dict[str, Any]:
             for k in g:
                 data = g[k][()]
                 cols[k] = [v.decode() if isinstance(v, bytes) else v for v in data.tolist()]
-            return {"columns": cols, "thesis_limits": _json_attr(g.attrs, "thesis_limits")}
+            return {"columns": cols, "thesis_limits": _json_attr(g.attrs, "thesis_limits"),
+                    "attrs": {k: _plain(v) for k, v in f.attrs.items()}}
     except (OSError, KeyError) as exc:
         raise ResultFileError(f"{path}: not a saturation-study file (/saturation_study): {exc}") from None
 

@@ -227,7 +227,7 @@ def _writer(fmt: str, fps: float) -> animation.AbstractMovieWriter:
 
 
 @dataclass
-class _Scene:
+class Scene:
     """The world coordinates of a walk and what its frames need."""
 
     t: np.ndarray
@@ -242,7 +242,8 @@ class _Scene:
     leg: float
 
 
-def _scene(data: WalkData) -> _Scene:
+def walk_scene(data: WalkData) -> Scene:
+    """The walk of ``data`` in world coordinates, with what a frame draws (also the HTML page's player)."""
     sim, geo = data.simulation, data.geometry
     label = data.name or "the walk"
     t, pts, step = sim["t"], sim["points"], sim["step"]
@@ -265,11 +266,11 @@ def _scene(data: WalkData) -> _Scene:
     flags = list(geo.get("swing_segments") or [])[:len(seg)]
     swing[:len(flags)] = np.asarray(flags, dtype=bool)
     leg = float(geo.get("leg_length") or np.nanmax(np.abs(pts[..., 1])) or 1.0)
-    return _Scene(np.asarray(t, dtype=float), step, world, origins, seg, swing, names.index("swing_foot"),
+    return Scene(np.asarray(t, dtype=float), step, world, origins, seg, swing, names.index("swing_foot"),
                   names.index(joints[1]), float(geo.get("slope", 0.0)), leg)
 
 
-def _view(scene: _Scene, k: int, fixed: tuple[float, float, float, float] | None, aspect: float
+def _view(scene: Scene, k: int, fixed: tuple[float, float, float, float] | None, aspect: float
           ) -> tuple[float, float, float, float]:
     """Axes limits of frame ``k``: the fixed view, or a window following the hip."""
     if fixed is not None:
@@ -282,7 +283,7 @@ def _view(scene: _Scene, k: int, fixed: tuple[float, float, float, float] | None
     return hip[0] - 0.5 * width, hip[0] + 0.5 * width, bottom, bottom + height
 
 
-def _fixed_view(scene: _Scene, aspect: float) -> tuple[float, float, float, float] | None:
+def fixed_view(scene: Scene, aspect: float) -> tuple[float, float, float, float] | None:
     """A view holding the whole walk, if it is not much wider than the follow window."""
     p = scene.world.reshape(-1, 2)
     p = p[np.isfinite(p).all(axis=1)]
@@ -303,7 +304,7 @@ def _fixed_view(scene: _Scene, aspect: float) -> tuple[float, float, float, floa
     return x0, x1, y0, y1
 
 
-def _trace(scene: _Scene, k: int) -> np.ndarray:
+def _trace(scene: Scene, k: int) -> np.ndarray:
     """The swing foot's path over the current step and :data:`TRACE_STEPS` before it, up to sample ``k``."""
     s = scene.step[k]
     lo = np.searchsorted(scene.step, s - TRACE_STEPS, side="left")
@@ -350,7 +351,7 @@ def animate_walk(data: WalkData, path: str | Path, fps: float = DEFAULT_FPS, eve
     path = Path(path)
     fmt = animation_format(path)
     check_options(fmt, fps, every, max_frames)
-    scene = _scene(data)
+    scene = walk_scene(data)
     plan = frame_plan(scene.t, fps, every, max_frames)
     with style_context(style):
         fig = _draw_frames(data, plan, fmt, path, dpi, size)
@@ -383,13 +384,13 @@ class WalkFrames:
     def __init__(self, data: WalkData, plan: FramePlan | None = None, dpi: float = FRAME_DPI,
                  size: Sequence[float] = FRAME_SIZE):
         self.data = data
-        self.scene = scene = _scene(data)
+        self.scene = scene = walk_scene(data)
         self.plan = plan
         self.fig = fig = Figure(figsize=(float(size[0]), float(size[1])), dpi=dpi)
         box = (0.1, 0.13, 0.87, 0.78)
         self.ax = ax = fig.add_axes(box)
         self.aspect = (box[2] * size[0]) / (box[3] * size[1])
-        self.fixed = _fixed_view(scene, self.aspect)
+        self.fixed = fixed_view(scene, self.aspect)
         self.n_steps = int(scene.step.max()) + 1 if scene.step.size else 1
 
         p = scene.world.reshape(-1, 2)

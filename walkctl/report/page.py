@@ -2,8 +2,8 @@
 
 A :class:`Page` collects blocks and writes one HTML file with its style inline and every figure embedded as
 a base64 PNG, so the page can be mailed, archived or opened from a result directory without a server. Text is
-escaped; nothing from a result file is interpreted as markup. Used by ``walkctl reproduce`` and meant for the
-per-run pages of ``walkctl report``.
+escaped; nothing from a result file is interpreted as markup. Used by ``walkctl reproduce`` and by the
+page of every run that ``walkctl report`` draws (:mod:`walkctl.report.run_page`).
 """
 
 from __future__ import annotations
@@ -35,6 +35,15 @@ code { font-size: 0.85em; background: #f5f5f7; padding: 0 0.2em; word-break: bre
 figure { margin: 1rem 0; } figure img { max-width: 100%; border: 1px solid #eee; }
 figcaption { font-size: 0.85rem; color: #555; }
 p.small { font-size: 0.85rem; color: #444; }
+pre { font-size: 0.8rem; background: #f7f7f9; padding: 0.6rem; overflow-x: auto; }
+p.verdict { font-size: 1.05rem; padding: 0.5rem 0.7rem; border-left: 4px solid #888; background: #f6f6f8; }
+p.verdict.walks { border-color: #2e8b57; } p.verdict.falls { border-color: #c0392b; }
+div.grid > table { align-self: start; }
+canvas { border: 1px solid #ddd; max-width: 100%; } .player button, .player select { font-size: 0.9rem; }
+.player input[type=range] { width: 60%; vertical-align: middle; }
+td.label { white-space: nowrap; width: 12rem; color: #333; }
+div.grid { display: grid; grid-template-columns: repeat(auto-fit, minmax(30rem, 1fr)); column-gap: 1.5rem; }
+caption { text-align: left; font-weight: 600; padding: 0.2rem 0; }
 """
 
 
@@ -61,8 +70,9 @@ class Page:
         self.blocks.append(f"<p{cls}>{html.escape(text)}</p>")
 
     def table(self, headers: Sequence[str], rows: Sequence[Sequence[str]], row_classes: Sequence[str] = (),
-              cell_classes: Sequence[str] = (), code_columns: Sequence[int] = ()) -> None:
-        """A table; ``row_classes`` per row, ``cell_classes`` per column, ``code_columns`` shown as code."""
+              cell_classes: Sequence[str] = (), code_columns: Sequence[int] = (), caption: str | None = None) -> None:
+        """A table; ``row_classes`` per row, ``cell_classes`` per column, ``code_columns`` shown as code; no header
+        row if ``headers`` is empty."""
         head = "".join(f"<th>{html.escape(h)}</th>" for h in headers)
         body = []
         for i, row in enumerate(rows):
@@ -74,7 +84,19 @@ class Page:
                 ccls = f' class="{cell_classes[j]}"' if j < len(cell_classes) and cell_classes[j] else ""
                 cells.append(f"<td{ccls}>{text}</td>")
             body.append(f"<tr{cls}>{''.join(cells)}</tr>")
-        self.blocks.append(f"<table><thead><tr>{head}</tr></thead><tbody>{''.join(body)}</tbody></table>")
+        cap = f"<caption>{html.escape(caption)}</caption>" if caption else ""
+        thead = f"<thead><tr>{head}</tr></thead>" if headers else ""
+        self.blocks.append(f"<table>{cap}{thead}<tbody>{''.join(body)}</tbody></table>")
+
+    def preformatted(self, text: str, summary: str | None = None) -> None:
+        """Text kept as written (a configuration, a log), folded under ``summary`` if given."""
+        pre = f"<pre>{html.escape(text)}</pre>"
+        self.blocks.append(f"<details><summary>{html.escape(summary)}</summary>{pre}</details>" if summary else pre)
+
+    def markup(self, fragment: str) -> None:
+        """A block of markup built by walkctl itself (never text from a result file: that goes through
+        :meth:`text`, :meth:`table` or :meth:`preformatted`, which escape it)."""
+        self.blocks.append(fragment)
 
     def figure(self, png: bytes, caption: str) -> None:
         data = base64.b64encode(png).decode("ascii")

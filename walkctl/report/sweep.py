@@ -48,6 +48,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from ..numerics.atomic import write_text_atomic
+from .run_page import file_page, page_path
 from .style import mark_page, style_context
 from .sweep_data import (  # noqa: F401 - re-exported: the data helpers belong to the sweep report
     ANNOTATE_MAX_CELLS,
@@ -661,8 +662,9 @@ FIGURES: dict[str, tuple[Callable[[SweepData], bool], Callable[[SweepData], Figu
 
 
 def report_sweep(path: str | Path, out_dir: Path | None = None, formats: str | Sequence[str] = FORMATS,
-                 style: str | Path | None = None) -> list[Path]:
-    """Draw the figures of a sweep and write each as PNG and PDF, and the failure table as text.
+                 style: str | Path | None = None, page: bool = True) -> list[Path]:
+    """Draw the figures of a sweep and write each as PNG and PDF, the failure table as text, and the sweep's
+    HTML page (``page``, :mod:`walkctl.report.run_page`).
 
     Parameters
     ----------
@@ -679,11 +681,13 @@ def report_sweep(path: str | Path, out_dir: Path | None = None, formats: str | S
         ``png`` and/or ``pdf`` (default both), or ``both``.
     style : str or Path, optional
         A preset, matplotlib style or style file (:mod:`walkctl.report.style`).
+    page : bool
+        Also write ``<stem>.html`` (figures embedded, the summary, the configuration).
 
     Returns
     -------
     list of Path
-        The written files in drawing order, PNG before PDF for each figure.
+        The written files in drawing order, PNG before PDF for each figure, the page last.
 
     Raises
     ------
@@ -706,4 +710,8 @@ def report_sweep(path: str | Path, out_dir: Path | None = None, formats: str | S
                 txt = stem.with_name(f"{stem.name}.txt")
                 write_text_atomic(txt, "\n".join(failure_table(data)) + "\n")
                 written.append(txt)
+    if page:
+        title = f"{path.stem}: sweep of {data.n_runs} runs"
+        written.append(file_page(path, title, data.attrs, summary_lines(data), written)
+                       .write(page_path(path, out_dir)))
     return written

@@ -37,6 +37,7 @@ from ..numerics.atomic import atomic_path
 from . import figures as F
 from . import mu_figures as MF
 from . import poincare_figures as PF
+from .run_page import file_page, page_path, walk_page
 from .style import fit_figure, png_dpi, style_context
 
 #: file formats written for every figure
@@ -186,94 +187,108 @@ def _wrapped(head: str, text: str) -> list[str]:
                          break_long_words=True) or [head.rstrip()]
 
 
-def _theorem_lines(controller: dict[str, Any]) -> list[str]:
-    """Text lines on the conditions of Theorem 5.3.1, if the controller reports them."""
+#: a section of the summary: its title ("" for the head) and its (label, value) rows
+SummarySection = tuple[str, list[tuple[str, str]]]
+
+
+def _theorem_rows(controller: dict[str, Any]) -> list[SummarySection]:
+    """The conditions of Theorem 5.3.1, if the controller reports them."""
     cond = controller.get("theorem_5_3_1")
     if not isinstance(cond, dict):
         return []
     yn = lambda key: "holds" if cond.get(key) else "FAILS"  # noqa: E731
-    lines = ["", "Theorem 5.3.1 conditions"]
+    rows = []
     if "hurwitz" in cond:
-        lines.append(f"  gains Hurwitz        {yn('hurwitz')}")
+        rows.append(("gains Hurwitz", yn("hurwitz")))
     if "holds_519" in cond:
-        lines.append(f"  (5.19) M^1={_fmt(cond.get('M1_upper'))}, M_2={_fmt(cond.get('M2_lower'))},")
-        lines.append(f"         M^2={_fmt(cond.get('M2_upper'))}  {yn('holds_519')}")
+        rows.append(("(5.19)", f"M^1={_fmt(cond.get('M1_upper'))}, M_2={_fmt(cond.get('M2_lower'))}, "
+                               f"M^2={_fmt(cond.get('M2_upper'))}: {yn('holds_519')}"))
     if "holds_520" in cond:
-        lines.append(f"  (5.20) margin {_fmt(cond.get('margin_520'))} (< 0 required)  {yn('holds_520')}")
+        rows.append(("(5.20) margin", f"{_fmt(cond.get('margin_520'))} (< 0 required): {yn('holds_520')}"))
     if "holds" in cond:
-        lines.append(f"  all conditions       {yn('holds')}")
-    return lines
+        rows.append(("all conditions", yn("holds")))
+    return [("Theorem 5.3.1 conditions", rows)]
 
 
 def _peak(values: np.ndarray) -> str:
     return f"{np.abs(values).max():.4g} N m" if np.asarray(values).size else "n/a"
 
 
-def _poincare_lines(p: PoincareData | None) -> list[str]:
-    """Text lines on the Poincaré map, if the file has a ``/poincare`` group."""
+def _poincare_rows(p: PoincareData | None) -> list[SummarySection]:
+    """The Poincaré map, if the file has a ``/poincare`` group."""
     if p is None:
         return []
     moduli = np.sort(np.abs(p.eigenvalues))[::-1]
     yn = lambda flag: "yes" if flag else "NO"  # noqa: E731
+    return [("Poincaré map (chapter 7)", [
+        ("section", p.section_label),
+        ("converged", f"{yn(p.converged)}, residual {p.residual:.3g}"),
+        ("spectral rad.", f"{p.spectral_radius:.6g}  -> stable: {yn(p.stable)}"),
+        ("|eigenvalues|", ", ".join(f"{m:.4g}" for m in moduli) if moduli.size else "n/a"),
+        ("Jacobian agr.", f"{p.jacobian_agreement:.3g} (rel. difference, two FD steps)"),
+        ("fitted rate", f"{p.fitted_rate:.4g}"),
+    ])]
+
+
+def _step_rows(data: WalkData) -> list[tuple[str, str]]:
+    durations = data.analysis["step_durations"]
+    err = data.analysis["xi_error_after_impact"]
+    if not durations.size:
+        return [("impacts", "no impact")]
+    rows = [("durations [s]", f"{durations.min():.4g} .. {durations.max():.4g} (last {durations[-1]:.4g})")]
+    norms = np.linalg.norm(err.reshape(len(err), -1), axis=1) if err.size else np.zeros(0)
+    if norms.size:
+        rows.append(("||xi err|| after impact", f"first {norms[0]:.3g}, last {norms[-1]:.3g}"))
+    return rows
+
+
+def summary_sections(data: WalkData) -> list[SummarySection]:
+    """The summary of a walk as sections of (label, value) rows: the summary page's text and the HTML page's
+    tables (:mod:`walkctl.report.run_page`)."""
+    a, d, sim = data.attrs, data.design, data.simulation
+    head = [
+        ("experiment", data.name or "?"),
+        ("status", data.status),
+        ("message", str(a.get("message", ""))),
+        ("steps completed", str(a.get("steps_completed", len(data.impacts["t"])))),
+        ("simulated time", f"{sim['t'][-1]:.4g} s" if sim["t"].size else "0 s"),
+        ("saturation", F.saturation_label(data.saturation)),
+        *([("without sat.", f"{data.unsaturated.status}: {data.unsaturated.message}")]
+          if data.unsaturated is not None else []),
+        ("controller", str(data.controller.get("kind", "?"))
+         + (f", theta = {_fmt(data.controller['theta'])}" if "theta" in data.controller else "")),
+    ]
     return [
-        "",
-        "Poincaré map (chapter 7)",
-        f"  section        {p.section_label}",
-        f"  converged      {yn(p.converged)}, residual {p.residual:.3g}",
-        f"  spectral rad.  {p.spectral_radius:.6g}  -> stable: {yn(p.stable)}",
-        "  |eigenvalues|  " + (", ".join(f"{m:.4g}" for m in moduli) if moduli.size else "n/a"),
-        f"  Jacobian agr.  {p.jacobian_agreement:.3g} (rel. difference, two FD steps)",
-        f"  fitted rate    {p.fitted_rate:.4g}",
+        ("", head),
+        ("reference design", [
+            ("kind", str(d.get("kind", "?"))),
+            ("D (step len.)", f"{_fmt(d.get('step_length', '?'))} m"),
+            ("T (step time)", f"{_fmt(d.get('step_time', '?'))} s"),
+            ("xi2_0", _fmt(d.get("xi2_0", "?"))),
+        ]),
+        ("torque", [("peak |tau| requested", _peak(sim["tau_requested"])),
+                    ("peak |tau| applied", _peak(sim["tau"]))]),
+        ("steps", _step_rows(data)),
+        *_theorem_rows(data.controller),
+        *_poincare_rows(data.poincare),
+        ("provenance", [
+            ("walkctl", str(a.get("walkctl_version", "?"))),
+            ("git revision", str(a.get("git_revision", "?"))),
+            ("created", str(a.get("created", "?"))),
+            ("overrides", str(a.get("overrides", "[]"))),
+        ]),
     ]
 
 
 def summary_lines(data: WalkData) -> list[str]:
-    """The text block of the summary page."""
-    a, d, sim = data.attrs, data.design, data.simulation
-    durations = data.analysis["step_durations"]
-    err = data.analysis["xi_error_after_impact"]
-    lines = [
-        f"experiment       {data.name or '?'}",
-        f"status           {data.status}",
-        *_wrapped("message          ", str(a.get("message", ""))),
-        f"steps completed  {a.get('steps_completed', len(data.impacts['t']))}",
-        f"simulated time   {sim['t'][-1]:.4g} s" if sim["t"].size else "simulated time   0 s",
-        f"saturation       {F.saturation_label(data.saturation)}",
-        *(_wrapped("without sat.     ", f"{data.unsaturated.status}: {data.unsaturated.message}")
-          if data.unsaturated is not None else []),
-        f"controller       {data.controller.get('kind', '?')}"
-        + (f", theta = {_fmt(data.controller['theta'])}" if "theta" in data.controller else ""),
-        "",
-        "reference design",
-        f"  kind           {d.get('kind', '?')}",
-        f"  D (step len.)  {_fmt(d.get('step_length', '?'))} m",
-        f"  T (step time)  {_fmt(d.get('step_time', '?'))} s",
-        f"  xi2_0          {_fmt(d.get('xi2_0', '?'))}",
-        "",
-        "torque",
-        f"  peak |tau| requested  {_peak(sim['tau_requested'])}",
-        f"  peak |tau| applied    {_peak(sim['tau'])}",
-        "",
-        "steps",
-    ]
-    if durations.size:
-        lines.append(f"  durations [s]  {durations.min():.4g} .. {durations.max():.4g} "
-                     f"(last {durations[-1]:.4g})")
-        norms = np.linalg.norm(err.reshape(len(err), -1), axis=1) if err.size else np.zeros(0)
-        if norms.size:
-            lines.append(f"  ||xi err|| after impact  first {norms[0]:.3g}, last {norms[-1]:.3g}")
-    else:
-        lines.append("  no impact")
-    lines += _theorem_lines(data.controller)
-    lines += _poincare_lines(data.poincare)
-    lines += [
-        "",
-        "provenance",
-        f"  walkctl        {a.get('walkctl_version', '?')}",
-        f"  git revision   {a.get('git_revision', '?')}",
-        f"  created        {a.get('created', '?')}",
-        f"  overrides      {a.get('overrides', '[]')}",
-    ]
+    """The text block of the summary page: :func:`summary_sections` with aligned labels."""
+    lines: list[str] = []
+    for title, rows in summary_sections(data):
+        indent, width = ("", 17) if not title else ("  ", 15)
+        if title:
+            lines += ["", title]
+        for label, value in rows:
+            lines += _wrapped(indent + label.ljust(max(width, len(label) + 2)), value)
     return lines
 
 
@@ -465,8 +480,8 @@ def walk_figures(data: WalkData) -> dict[str, Callable[[WalkData], Figure]]:
 
 
 def report_walk(path: str | Path, out_dir: Path | None = None, formats: str | Sequence[str] = FORMATS,
-                style: str | Path | None = None) -> list[Path]:
-    """Draw the figures of a walk and write each as PNG and PDF (``formats``).
+                style: str | Path | None = None, page: bool = True) -> list[Path]:
+    """Draw the figures of a walk, write each as PNG and PDF (``formats``), and the run's HTML page.
 
     Parameters
     ----------
@@ -484,11 +499,13 @@ def report_walk(path: str | Path, out_dir: Path | None = None, formats: str | Se
     style : str or Path, optional
         A preset (``journal-column``, ``journal-page``), a matplotlib style or a style file
         (:mod:`walkctl.report.style`).
+    page : bool
+        Also write ``<stem>.html``, the self-contained page of the run (:mod:`walkctl.report.run_page`).
 
     Returns
     -------
     list of Path
-        The written files, PNG before PDF for each figure.
+        The written files, PNG before PDF for each figure, the page last.
 
     Raises
     ------
@@ -506,13 +523,15 @@ def report_walk(path: str | Path, out_dir: Path | None = None, formats: str | Se
         written: list[Path] = []
         for suffix, draw in walk_figures(data).items():
             written += save_figure(draw(data), out_dir / f"{path.stem}_{suffix}", chosen)
+    if page:
+        written.append(walk_page(data, summary_sections(data), written, path).write(page_path(path, out_dir)))
     return written
 
 
 def report_reference(path: str | Path, out_dir: Path | None = None, formats: str | Sequence[str] = FORMATS,
-                     style: str | Path | None = None) -> list[Path]:
+                     style: str | Path | None = None, page: bool = True) -> list[Path]:
     """Figures of a tuned reference (``walkctl tune-trajectory``): its joint positions, velocities and torque over
-    one step, its stick figures, and the functions mu."""
+    one step, its stick figures, and the functions mu; and its HTML page (``page``)."""
     from ..io.results import read_reference
 
     path = Path(path)
@@ -533,14 +552,19 @@ def report_reference(path: str | Path, out_dir: Path | None = None, formats: str
                                out_dir / f"{path.stem}_reference_torque", chosen)
         for suffix, draw in mu_figures(data).items():
             written += save_figure(draw(data), out_dir / f"{path.stem}_{suffix}", chosen)
+    if page:
+        lines = [f"{key:>14}: {_fmt(value)}" for key, value in data.design.items()]
+        written.append(file_page(path, f"{data.name or path.stem}: tuned reference", data.attrs, lines, written)
+                       .write(page_path(path, out_dir)))
     return written
 
 
 def report_study(path: str | Path, out_dir: Path | None = None, formats: str | Sequence[str] = FORMATS,
-                 style: str | Path | None = None) -> list[Path]:
-    """Figure of a saturation-study file: the bar charts of :func:`walkctl.studies.saturation.plot_study`."""
+                 style: str | Path | None = None, page: bool = True) -> list[Path]:
+    """Figure of a saturation-study file: the bar charts of :func:`walkctl.studies.saturation.plot_study`, and
+    its HTML page (``page``) with the study's table."""
     from ..io.results import read_study
-    from ..studies.saturation import StudyRow, plot_study
+    from ..studies.saturation import StudyRow, plot_study, study_table
 
     path = Path(path)
     chosen = normalize_formats(formats)
@@ -548,4 +572,9 @@ def report_study(path: str | Path, out_dir: Path | None = None, formats: str | S
     rows = [StudyRow(**{k: cols[k][i] for k in StudyRow.__dataclass_fields__}) for i in range(len(cols["controller"]))]
     out_dir = Path(out_dir) if out_dir is not None else path.parent
     with style_context(style):
-        return plot_study(rows, out_dir / f"{path.stem}_plot", chosen)
+        written = plot_study(rows, out_dir / f"{path.stem}_plot", chosen)
+    if page:
+        attrs = read_study(path)["attrs"]
+        written.append(file_page(path, f"{path.stem}: saturation study", attrs, study_table(rows), written)
+                       .write(page_path(path, out_dir)))
+    return written

@@ -12,6 +12,7 @@ takes the arguments of :func:`.hybrid.simulate_walk` and returns the same
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, cast
 
@@ -120,8 +121,9 @@ def compiled_system(robot: Robot, controller: Any, saturation: Any, observer: An
 
 def simulate_walk_compiled(system: CompiledSystem, robot: Robot, q0: Array, qd0: Array, z0: Array, options: Any, *,
                            t_start: float = 0.0, end_at: float | None = None, section_time: float | None = None,
-                           pushes: tuple[Any, ...] = ()) -> WalkResult:
-    """The walk of :func:`.hybrid.simulate_walk` in compiled code."""
+                           pushes: tuple[Any, ...] = (), on_step: Callable[[int], None] | None = None
+                           ) -> WalkResult:
+    """The walk of :func:`.hybrid.simulate_walk` in compiled code (``on_step``: see :func:`_run_kernel`)."""
     from .hybrid import TOO_STIFF, _fall_message
     from .kernels.loop import D_OPTIONS, O_SAMPLE_PERIOD
     from .kernels.walk import C_NFEV, C_NIMP, C_NS, C_NSEC, C_STIFF, STATUS, walk_buffers, walk_kernel
@@ -140,10 +142,10 @@ def simulate_walk_compiled(system: CompiledSystem, robot: Robot, q0: Array, qd0:
         rec, evs, work, (cnt,) = walk_buffers(capacity, options.steps, n, m, nz)
         dat = system.fresh_data()
         y = x0.copy()
-        code, k_end, t_end = walk_kernel(system.fns, dat, system.iv, y, float(t_start), int(options.steps), push_arr,
-                                         float("nan") if end_at is None else float(end_at),
-                                         float("nan") if section_time is None else float(section_time), rec, evs,
-                                         work, cnt)
+        args = (system.fns, dat, system.iv, y, float(t_start), int(options.steps), push_arr,
+                float("nan") if end_at is None else float(end_at),
+                float("nan") if section_time is None else float(section_time), rec, evs, work, cnt)
+        code, k_end, t_end = _run_kernel(walk_kernel, args, cnt, on_step)
         if STATUS[code] != "overflow":
             break
         capacity *= 4
@@ -178,6 +180,42 @@ def simulate_walk_compiled(system: CompiledSystem, robot: Robot, q0: Array, qd0:
         result.section_steps = evs[2][:nsec].astype(int).copy()
         result.section_states = evs[1][:nsec].copy()
     return result
+
+
+def _run_kernel(kernel: Callable[..., tuple[int, int, float]], args: tuple[Any, ...], cnt: np.ndarray,
+                on_step: Callable[[int], None] | None) -> tuple[int, int, float]:
+    """Run the walk kernel; with ``on_step``, in a worker thread while this one reports each new impact.
+
+    The kernel is compiled ``nogil`` and counts its impacts in ``cnt[C_NIMP]``, a buffer both threads see, so
+    polling it every 50 ms shows the walk step by step at no cost to the kernel. The thread is a daemon: an
+    interrupted command (Ctrl-C) exits without waiting for it.
+    """
+    if on_step is None:
+        return kernel(*args)
+    import threading
+
+    from .kernels.walk import C_NIMP
+
+    out: list[Any] = []
+
+    def target() -> None:
+        try:
+            out.append(kernel(*args))
+        except BaseException as exc:  # noqa: BLE001 - handed to the calling thread
+            out.append(exc)
+
+    worker = threading.Thread(target=target, name="walkctl-walk", daemon=True)
+    worker.start()
+    seen = 0
+    while worker.is_alive():
+        worker.join(0.05)
+        done = int(cnt[C_NIMP])
+        if done != seen:
+            seen = done
+            on_step(done)
+    if isinstance(out[0], BaseException):
+        raise out[0]
+    return out[0]
 
 
 def compile_engine() -> None:

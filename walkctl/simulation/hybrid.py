@@ -10,6 +10,7 @@ crossing.  A fall ends the walk and keeps every sample up to that point.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -260,7 +261,7 @@ def _fall_message(kind: str, k: int, t: float, options: SimulationOptions, robot
 def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0: Array, options: SimulationOptions,
                   linearization: Any = None, *, t_start: float = 0.0, end_at: float | None = None,
                   section_time: float | None = None, pushes: tuple[PushEvent, ...] = (), observer: Any = None,
-                  z0: Array | None = None) -> WalkResult:
+                  z0: Array | None = None, on_step: Callable[[int], None] | None = None) -> WalkResult:
     """Walk ``options.steps`` steps from ``(q0, qd0)``.
 
     Parameters
@@ -292,6 +293,9 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
     z0 : ndarray, optional
         Initial observer state; default ``observer.initial_state`` (with its
         configured initial estimation error).
+    on_step : callable, optional
+        Called with the number of impacts so far after each impact (a progress display); on the compiled
+        engine the walk then runs in a worker thread that this thread polls.
 
     Returns
     -------
@@ -310,7 +314,7 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
         system = compiled_system(robot, controller, saturation, observer, linearization, options)
         if not isinstance(system, str):
             return simulate_walk_compiled(system, robot, q0, qd0, z0, options, t_start=t_start, end_at=end_at,
-                                          section_time=section_time, pushes=pushes)
+                                          section_time=section_time, pushes=pushes, on_step=on_step)
         if options.engine == "compiled":
             raise EngineError(f"simulation.engine is compiled, but {system}; use engine auto or scipy")
     impact = SwingFootImpact(robot, options.min_step_forward)
@@ -356,6 +360,8 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
         x = np.concatenate((q_plus, qd_plus, z_plus))
         t_offset += ph.t_end
         rec.latch(t_offset, x)  # the sensors re-read the relabeled robot
+        if on_step is not None:
+            on_step(k + 1)
     else:
         if end_at is not None:
             k = options.steps

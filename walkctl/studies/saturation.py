@@ -10,7 +10,8 @@ processes.
 from __future__ import annotations
 
 import math
-from concurrent.futures import ProcessPoolExecutor
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any, Sequence
@@ -142,18 +143,38 @@ def study_case(base: Base, label: str, controller: dict[str, Any], reference: st
 
 def saturation_study(loaded: Any, *, controllers: Sequence[tuple[str, dict[str, Any]]] = DEFAULT_CONTROLLERS,
                      references: Sequence[str] = DEFAULT_REFERENCES, steps: int = 20, lo: float = 0.5,
-                     hi: float = 100.0, tol: float = 0.25, workers: int = 2) -> list[StudyRow]:
+                     hi: float = 100.0, tol: float = 0.25, workers: int = 2,
+                     progress: Callable[[StudyRow], None] | None = None) -> list[StudyRow]:
     """All (controller, reference) pairs for the loaded base experiment, in ``workers`` processes.
 
     ``controllers`` are (label, controller section) pairs; a section may name a config block
-    (``{"use": "analytical"}``) or a plugin (``{"kind": ...}``), as in an experiment.
+    (``{"use": "analytical"}``) or a plugin (``{"kind": ...}``), as in an experiment. ``progress`` is called
+    with each row as its case finishes (in any order); the rows are returned in the order of the cases.
     """
     base: Base = (loaded.config.model_dump(mode="json"), str(loaded.source))
     cases = [(base, label, ctrl, ref, steps, lo, hi, tol) for label, ctrl in controllers for ref in references]
+    report = progress or (lambda row: None)
     if workers <= 1:
-        return [study_case(*c) for c in cases]
+        rows = []
+        for c in cases:
+            rows.append(study_case(*c))
+            report(rows[-1])
+        return rows
     with ProcessPoolExecutor(workers) as pool:
-        return list(pool.map(study_case, *zip(*cases)))
+        futures = [pool.submit(study_case, *c) for c in cases]
+        for done in as_completed(futures):
+            report(done.result())
+        return [f.result() for f in futures]
+
+
+def study_rows(rows: Sequence[StudyRow]) -> tuple[list[str], list[list[str]]]:
+    """The study as (headers, rows of cells), for a printed table (:func:`study_table` is the text file's)."""
+    headers = ["controller", "reference", "lowest limit [N m]", "thesis [N m]", "peak |tau| [N m]", "rho",
+               "rho at limit", "RMS err [rad]", "note"]
+    cells = [[r.controller, r.reference, f"{r.lowest_limit:.2f}", f"{THESIS_LIMITS.get(r.controller, math.nan):.0f}",
+              f"{r.peak_torque:.1f}", f"{r.spectral_radius:.3f}", f"{r.spectral_radius_at_limit:.3f}",
+              f"{r.rms_tracking_error:.4f}", r.message[:60]] for r in rows]
+    return headers, cells
 
 
 def study_table(rows: Sequence[StudyRow]) -> list[str]:

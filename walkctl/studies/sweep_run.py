@@ -87,7 +87,8 @@ def expand_runs(sweep: Sweep, limit: int | None = None) -> tuple[list[tuple[Any,
 
 def sweep_output(sweep: Sweep, output: str | Path | None) -> Path:
     """``--output``, else the sweep's ``output`` with ``{name}`` filled in (no other placeholder: a format string
-    would let a sweep file reach attributes, ``{name.__class__}``)."""
+    would let a sweep file reach attributes, ``{name.__class__}``), tagged ``-<6 hex>`` by ``--set`` overrides
+    (:func:`walkctl.experiment.run.overrides_tag`)."""
     from ..exceptions import ConfigError
 
     if output is not None:
@@ -97,7 +98,12 @@ def sweep_output(sweep: Sweep, output: str | Path | None) -> Path:
     if "{" in filled or "}" in filled or not filled.strip():
         raise ConfigError(f"{sweep.source}: field 'output' ({template[:80]!r}) must be a file path with at most the "
                           f"placeholder {{name}} (the sweep's name).")
-    return Path(filled)
+    path = Path(filled)
+    if sweep.extra_overrides:  # as for an experiment: a --set sweep does not replace the sweep as written
+        from ..experiment.run import overrides_tag
+
+        path = path.with_name(f"{path.stem}-{overrides_tag(sweep.extra_overrides)}{path.suffix}")
+    return path
 
 
 def _check_output(path: Path, sweep: Sweep, fingerprint: dict[str, Any], has_journal: bool, overwrite: bool) -> None:
@@ -147,7 +153,7 @@ def run_sweep(sweep: Sweep, *, output: str | Path | None = None, resume: bool = 
         A damaged journal.
     """
     path = sweep_output(sweep, output)
-    base = load_experiment(sweep.base_path, list(sweep.spec.overrides))  # fails early on a bad base
+    base = load_experiment(sweep.base_path, list(sweep.overrides))  # fails early on a bad base
     runs, total = expand_runs(sweep, limit)
     fingerprint = sweep_fingerprint(sweep, base.resolved_yaml(), len(runs))  # resolves every axis value
     has_journal = journal_path(path).exists() and not fresh

@@ -25,7 +25,7 @@ import itertools
 import json
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any, Literal, Union
+from typing import TYPE_CHECKING, Annotated, Any, Literal, Sequence, Union
 
 import numpy as np
 from pydantic import Discriminator, Field, Tag, ValidationError, model_validator
@@ -136,6 +136,13 @@ class Sweep:
     source: Path
     base_path: Path
     text: str
+    #: ``walkctl sweep --set`` overrides, applied after the file's ``overrides`` and before the axes'
+    extra_overrides: tuple[str, ...] = ()
+
+    @property
+    def overrides(self) -> tuple[str, ...]:
+        """Every override of the base experiment: the file's ``overrides``, then ``--set``'s."""
+        return tuple(self.spec.overrides) + self.extra_overrides
 
     @property
     def axis_values(self) -> list[list[Any]]:
@@ -149,7 +156,7 @@ class Sweep:
 
     def overrides_for(self, params: tuple[Any, ...]) -> tuple[str, ...]:
         own = tuple(f"{ax.path}={json.dumps(v)}" for ax, v in zip(self.spec.axes, params))
-        return tuple(self.spec.overrides) + own
+        return self.overrides + own
 
     def fingerprint(self) -> str:
         """Hash of the sweep definition and its base experiment, to refuse resuming a changed sweep."""
@@ -158,8 +165,13 @@ class Sweep:
         return h.hexdigest()
 
 
-def load_sweep(path: str | Path) -> Sweep:
-    """Read and validate a sweep file; errors name the file and the field."""
+def load_sweep(path: str | Path, overrides: Sequence[str] = ()) -> Sweep:
+    """Read and validate a sweep file; errors name the file and the field.
+
+    ``overrides`` (``walkctl sweep --set``) change the base experiment of every run, after the file's own
+    ``overrides``; they are part of the sweep's fingerprint (through the resolved base), so a resumed sweep must
+    be given the same ones.
+    """
     source = Path(path)
     # bounded, UTF-8 and plain data only (walkctl.io.yaml_input); the text is kept for the fingerprint
     text = read_text(source, "the sweep file")
@@ -175,7 +187,7 @@ def load_sweep(path: str | Path) -> Sweep:
     base = (source.parent / spec.base).resolve()
     if not base.is_file():
         raise ConfigError(f"{source}: field 'base': no experiment file {base}.")
-    sweep = Sweep(spec, source, base, text)
+    sweep = Sweep(spec, source, base, text, tuple(overrides))
     if spec.combine == "zip" and len({len(v) for v in sweep.axis_values}) > 1:
         raise ConfigError(f"{source}: field 'combine': zip needs axes of equal length, got "
                           f"{[len(v) for v in sweep.axis_values]}.")

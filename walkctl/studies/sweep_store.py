@@ -84,7 +84,7 @@ def sweep_fingerprint(sweep: Sweep, base_yaml: str, n_runs: int) -> dict[str, An
         numeric = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values)
         checked = [min(values), max(values)] if numeric and values else values
         for v in dict.fromkeys(json.dumps(v, sort_keys=True) for v in checked):
-            loaded = load_experiment(sweep.base_path, [*sweep.spec.overrides, f"{ax.path}={v}"])
+            loaded = load_experiment(sweep.base_path, [*sweep.overrides, f"{ax.path}={v}"])
             resolved.append(loaded.resolved_yaml())
     return {"sweep": _digest(sweep.text), "base": _digest(base_yaml), "axes": _digest("\n---\n".join(resolved)),
             "config_path": os.environ.get(CONFIG_PATH_ENV, ""), "version": __version__, "runs": n_runs}
@@ -231,7 +231,7 @@ def write_sweep(path: Path, sweep: Sweep, runs: list[tuple[Any, ...]], records: 
              "combinations": total if total is not None else n, "shortened": total is not None and total > n,
              "fingerprint": json.dumps(fingerprint or {})}
     axes = [(sweep.spec.axes[i].path, list(values)) for i, values in enumerate(sweep.axis_values)]
-    return write_sweep_file(path, attrs, base_config, list(sweep.spec.overrides), axes, runs, metrics,
+    return write_sweep_file(path, attrs, base_config, list(sweep.overrides), axes, runs, metrics,
                             [METRICS[k] for k in metrics], records, trajectories)
 
 
