@@ -250,3 +250,18 @@ def test_first_compiled_run_says_it_compiles(monkeypatch):
     monkeypatch.setattr(compiled, "engine_is_cached", lambda: True)
     _note_compilation(load_experiment(DEFAULT_EXPERIMENT))
     assert len(lines) == 1
+
+
+def test_report_compares_several_walks_in_a_table(tmp_path):
+    """Figs. 4.7-4.8: two walks reported together; the error after each impact printed as one table."""
+    for name in ("chapter4_pseudo_passive", "chapter4_multi_step"):
+        res = _run("simulate", ROOT / "experiments" / f"{name}.yaml", "--steps", "2", "--no-figures",
+                   "-o", tmp_path / f"{name}.h5")
+        assert res.exit_code == 0, res.output
+    res = _run("report", tmp_path / "chapter4_pseudo_passive.h5", tmp_path / "chapter4_multi_step.h5",
+               "--format", "png", "--compare", tmp_path / "cmp")
+    assert res.exit_code == 0, res.output
+    assert "right after impact k" in res.output and "chapter4_multi_step (multi_step): completed, 2 steps" in res.output
+    rows = [line for line in res.output.splitlines() if line.strip("│ ").startswith(("1 ", "2 "))]
+    assert len(rows) == 2 and all(line.count("e-") + line.count("e+") == 2 for line in rows), res.output
+    assert (tmp_path / "cmp.txt").is_file() and (tmp_path / "chapter4_multi_step.html").is_file()

@@ -399,8 +399,13 @@ def report(
         out = compare or results[0].with_name(results[0].stem + "_comparison")
         with status(f"comparing {len(results)} walks"):
             files = report_comparison(results, out, chosen, style)
-        for line in getattr(files, "table", []):
-            typer.echo(line)
+        from ..report.comparison import comparison_rows
+        from .display import print_table
+
+        for w in files.walks:
+            typer.echo(f"{w.label}: {w.status}, {w.steps_completed} steps ({w.path})")
+        print_table(*comparison_rows(files.walks), title="tracking error ||xi - xi_ref|| right after impact k",
+                    numeric=range(len(files.walks) + 1))
         for p in files:
             typer.echo(f"wrote {p}")
 

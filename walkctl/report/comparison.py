@@ -56,13 +56,16 @@ class ComparisonFiles(list):
     ----------
     table : list of str
         The lines written to ``<out>.txt``.
+    walks : list of WalkSummary
+        The compared walks, for a table of one's own (:func:`comparison_rows`).
     """
 
     table: list[str]
 
-    def __init__(self, paths: Sequence[Path], table: Sequence[str]):
+    def __init__(self, paths: Sequence[Path], table: Sequence[str], walks: Sequence["WalkSummary"] = ()):
         super().__init__(paths)
         self.table = list(table)
+        self.walks = list(walks)
 
 
 def error_norms(data: WalkData) -> np.ndarray:
@@ -104,6 +107,16 @@ def summarize(paths: Sequence[str | Path]) -> list[WalkSummary]:
         steps = int(data.attrs.get("steps_completed", len(data.impacts["t"])))
         out.append(WalkSummary(label, path, data.status, steps, error_norms(data), data))
     return out
+
+
+def comparison_rows(walks: Sequence[WalkSummary]) -> tuple[list[str], list[list[str]]]:
+    """The error norms right after each impact as (headers, rows): one row per impact k, one column per walk
+    (its label), ``-`` where a walk has no such impact."""
+    headers = ["impact k"] + [w.label for w in walks]
+    n = max((len(w.error_norms) for w in walks), default=0)
+    rows = [[str(k + 1)] + [f"{w.error_norms[k]:.4e}" if k < len(w.error_norms) else "-" for w in walks]
+            for k in range(n)]
+    return headers, rows
 
 
 def comparison_table(walks: Sequence[WalkSummary]) -> list[str]:
@@ -333,4 +346,4 @@ def report_comparison(paths: Sequence[str | Path], out: str | Path, formats: str
     table = comparison_table(walks)
     txt = out.with_name(f"{out.name}.txt")
     write_text_atomic(txt, "\n".join(table) + "\n")
-    return ComparisonFiles([*written, txt], table)
+    return ComparisonFiles([*written, txt], table, walks)
