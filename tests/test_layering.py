@@ -52,3 +52,5 @@ def test_the_import_scan_sees_relative_absolute_and_lazy_imports():
     assert {"linearization", "robots", "simulation", "numerics", "observers", "trajectories"} <= found
     found = set(_imports(PACKAGE / "experiment" / "__init__.py"))
     assert found == {"experiment"}
+    found = set(_imports(PACKAGE / "api" / "__init__.py"))  # a package's modules are its layer's
+    assert found == {"api", "io"}

@@ -67,7 +67,7 @@ def test_the_wheel_carries_configs_and_experiments(tmp_path):
                    if n.startswith(f"walkctl/_data/{folder}/")}
         assert shipped == _yaml_files(src / folder), folder
     assert "walkctl/_data/configs/robots/acrobot.yaml" in names
-    assert "walkctl/cli/commands_users.py" in names and "walkctl/api.py" in names
+    assert "walkctl/cli/commands_users.py" in names and "walkctl/api/__init__.py" in names
     assert not any(n.startswith(("configs/", "experiments/", "tests/")) for n in names)  # nothing at the top level
     metadata = next(n for n in names if n.endswith(".dist-info/METADATA"))
     text = zipfile.ZipFile(wheel).read(metadata).decode()

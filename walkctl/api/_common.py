@@ -1,0 +1,198 @@
+"""What the API's results share: the base class :class:`_Result` (the result file, in memory or on disk, and
+the report's figures) and the helpers of their tables (an optional import, units, NaN padding)."""
+
+from __future__ import annotations
+
+import importlib
+import os
+import re
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ..exceptions import ConfigError, ResultFileError
+from ..io import results
+from ..io.results import WalkData
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+
+# --------------------------------------------------------------------------- helpers
+def _optional(module: str, what: str) -> Any:
+    """Import an optional dependency of the API, or say how to install it."""
+    try:
+        return importlib.import_module(module)
+    except ImportError as exc:
+        raise ImportError(f"{what} needs {module}, which is not installed. Install the API extra: "
+                          f"pip install \"walkctl[api]\" (or: pip install {module}).") from exc
+
+
+def _units_of(description: str) -> str:
+    """The units in the last ``[...]`` of a description (``"peak torque [N m]"`` -> ``"N m"``), else ``""``."""
+    found = re.findall(r"\[([^\[\]]+)\]", description)
+    return found[-1] if found else ""
+
+
+def _count(n: int, word: str) -> str:
+    """``"1 step"``, ``"3 steps"``."""
+    return f"{n} {word}" if n == 1 else f"{n} {word}s"
+
+
+def _attrs(units: str, description: str) -> dict[str, str]:
+    return {"units": units, "long_name": description}
+
+
+def _pad(values: np.ndarray, n: int) -> np.ndarray:
+    """``values`` (rows first) as float, cut or padded with NaN rows to ``n`` rows."""
+    v = np.asarray(values, dtype=float)
+    if len(v) >= n:
+        return v[:n]
+    out = np.full((n, *v.shape[1:]), np.nan)
+    out[:len(v)] = v
+    return out
+
+
+def _file_attrs(data: WalkData, name: str) -> dict[str, Any]:
+    """The root attributes of a result file worth carrying into an xarray Dataset."""
+    keep = ("kind", "status", "message", "steps_completed", "walkctl_version", "schema_version", "created", "config",
+            "overrides")
+    return {"name": name, **{k: data.attrs[k] for k in keep
+                             if k in data.attrs and isinstance(data.attrs[k], (str, int, float))}}
+
+
+# --------------------------------------------------------------------------- results
+class _Result:
+    """What every result has: its data, its file (in memory or on disk) and its figures."""
+
+    kind = "result"
+    data: Any
+
+    def __init__(self, data: Any, *, path: str | os.PathLike[str] | None = None, image: bytes | None = None) -> None:
+        self.data = data
+        self.path = None if path is None else Path(path)
+        self._image = image
+
+    @property
+    def name(self) -> str:
+        """The experiment's (or sweep's) name."""
+        return str(getattr(self.data, "name", "") or (self.path.stem if self.path is not None else ""))
+
+    def _summary(self) -> str:
+        return ""
+
+    def __repr__(self) -> str:
+        return f"<{type(self).__name__} {self.name}: {self._summary()}>"
+
+    # ----------------------------------------------------------------- files
+    def image(self) -> bytes:
+        """The bytes of the result file (the file :meth:`save` writes)."""
+        if self._image is None:
+            if self.path is None:
+                raise ResultFileError(f"{self!r} holds no result file to save.")
+            self._image = self.path.read_bytes()
+        return self._image
+
+    def save(self, path: str | os.PathLike[str], *, overwrite: bool = False) -> Path:
+        """Write the result file (HDF5, atomically): the file the command line writes for this run.
+
+        Parameters
+        ----------
+        path : str or Path
+            The file to write (``.h5``).
+        overwrite : bool
+            Replace an existing file.
+
+        Returns
+        -------
+        Path
+            ``path``; :func:`load` reads it back.
+
+        Raises
+        ------
+        ConfigError
+            If ``path`` is a directory, or exists and ``overwrite`` is false.
+        """
+        target = Path(path)
+        if target.is_dir():
+            raise ConfigError(f"{target}: a directory; give a file name (.h5).")
+        if target.exists() and not overwrite:
+            raise ConfigError(f"{target} exists; pass overwrite=True to replace it.")
+        return results.write_image(target, self.image())
+
+    # ----------------------------------------------------------------- figures
+    def _figure_functions(self) -> dict[str, Callable[[Any], Figure]]:
+        return {}
+
+    @property
+    def figure_names(self) -> list[str]:
+        """The figures :meth:`figure` can draw for this result (those ``walkctl report`` draws for its file)."""
+        return list(self._figure_functions())
+
+    def figure(self, name: str) -> Figure:
+        """Draw one report figure.
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`figure_names`, e.g. ``"positions_velocities"``, ``"torque"``, ``"stick_figures"`` or
+            ``"summary"`` for a walk, ``"heatmaps"`` or ``"curves"`` for a sweep.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+
+        Raises
+        ------
+        ValueError
+            For a figure this result has not.
+        """
+        functions = self._figure_functions()
+        if name not in functions:
+            raise ValueError(f"no figure {name!r} for this {self.kind}; available: {', '.join(functions)}")
+        return functions[name](self.data)
+
+    def figures(self, names: Sequence[str] | None = None) -> dict[str, Figure]:
+        """Draw report figures (all of :attr:`figure_names`, or ``names``).
+
+        Returns
+        -------
+        dict
+            Figure name -> matplotlib Figure.
+        """
+        return {name: self.figure(name) for name in (names if names is not None else self.figure_names)}
+
+    def save_figures(self, directory: str | os.PathLike[str], *, names: Sequence[str] | None = None,
+                     formats: Sequence[str] = ("png",), stem: str | None = None) -> list[Path]:
+        """Draw figures and write them as ``<directory>/<stem>_<figure>.<format>``.
+
+        Parameters
+        ----------
+        directory : str or Path
+            Created if missing.
+        names : sequence of str, optional
+            Figures to draw (default: all of :attr:`figure_names`).
+        formats : sequence of str
+            ``png`` and/or ``pdf``.
+        stem : str, optional
+            File name prefix (default: the result file's stem, else the name).
+
+        Returns
+        -------
+        list of Path
+            The written files.
+        """
+        from ..report.walk import save_figure
+
+        bad = [f for f in formats if f not in ("png", "pdf")]
+        if bad:
+            raise ValueError(f"formats: {bad[0]!r}; accepted are png and pdf.")
+        out = Path(directory)
+        out.mkdir(parents=True, exist_ok=True)
+        prefix = stem or (self.path.stem if self.path is not None else self.name or self.kind)
+        written: list[Path] = []
+        for name in (names if names is not None else self.figure_names):
+            written += save_figure(self.figure(name), out / f"{prefix}_{name}", formats)
+        return written
