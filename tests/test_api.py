@@ -100,6 +100,17 @@ def test_figures_from_memory(walk, tmp_path):
     assert [p.name for p in written] == ["api_dict_summary.png"] and written[0].stat().st_size > 0
 
 
+def test_report_writes_the_figures_and_the_page(walk, tmp_path):
+    with pytest.raises(ValueError, match="directory"):
+        walk.report()
+    written = walk.report(tmp_path / "rep", formats=("png",))
+    assert written[-1] == tmp_path / "rep" / "api_dict.html" and (tmp_path / "rep" / "api_dict.h5").is_file()
+    page = written[-1].read_text(encoding="utf-8")
+    assert page.count("data:image/png;base64,") == len(written) - 1 and 'id="walk-canvas"' in page
+    with pytest.raises(ConfigError, match="overwrite"):
+        walk.report(tmp_path / "rep")
+
+
 def test_output_writes_the_result_file_and_bad_steps_are_refused(tmp_path):
     out = tmp_path / "one.h5"
     w = walkctl.simulate(MULTI_STEP, steps=1, output=out)

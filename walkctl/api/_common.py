@@ -122,6 +122,43 @@ class _Result:
             raise ConfigError(f"{target} exists; pass overwrite=True to replace it.")
         return results.write_image(target, self.image())
 
+    def report(self, directory: str | os.PathLike[str] | None = None, *, formats: Sequence[str] = ("png", "pdf"),
+               style: str | None = None) -> list[Path]:
+        """Write what ``walkctl report`` writes for this result's file: every figure and the HTML page
+        ``<stem>.html`` (summary tables, the walk played in the page, the figures embedded; it opens offline).
+
+        Parameters
+        ----------
+        directory : str or Path, optional
+            Where to write (default: beside the result file). A result without a file (simulated in memory) is
+            first saved there as ``<name>.h5``, the page's source, so ``directory`` is then required.
+        formats : sequence of str
+            ``png`` and/or ``pdf`` (the page embeds the PNGs).
+        style : str, optional
+            A preset (``journal-column``, ``journal-page``), a matplotlib style or a style file.
+
+        Returns
+        -------
+        list of Path
+            The written files, the page last.
+
+        Raises
+        ------
+        ValueError
+            For an in-memory result without ``directory``.
+        ConfigError
+            If that ``<name>.h5`` exists already (as :meth:`save`).
+        """
+        from ..report import report_any
+
+        source = self.path
+        if source is None:
+            if directory is None:
+                raise ValueError(f"this {self.kind} has no result file; report(directory) saves it there first")
+            Path(directory).mkdir(parents=True, exist_ok=True)
+            source = self.save(Path(directory) / f"{self.name or self.kind}.h5")
+        return report_any(source, Path(directory) if directory is not None else None, formats, style)
+
     # ----------------------------------------------------------------- figures
     def _figure_functions(self) -> dict[str, Callable[[Any], Figure]]:
         return {}
