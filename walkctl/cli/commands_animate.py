@@ -44,9 +44,14 @@ def animate_file(result: Path, output: Optional[Path] = None, fps: float | None 
     if kind not in WALK_KINDS:
         raise ResultFileError(f"{result}: a {kind} file, which holds no walk; walkctl animate draws the walk of a "
                               f"file written by 'walkctl simulate' or 'walkctl poincare'.")
+    from .display import progress
+
     data = read_walk(result)
-    A.animate_walk(data, out, fps=rate, every=every, max_frames=frames, style=style)
+    A.walk_scene(data)  # a walk without samples or positions is refused here, before the frames are planned
     plan = A.frame_plan(data.simulation["t"], rate, every, frames)
+    with progress(f"animating {out.name}", plan.n_frames, "frames") as bar:
+        A.animate_walk(data, out, fps=rate, every=every, max_frames=frames, style=style,
+                       on_frame=lambda done, total: bar.set(done))
     return out, plan.describe()
 
 

@@ -25,7 +25,7 @@ from __future__ import annotations
 import math
 import shutil
 import textwrap
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from io import BytesIO
 from pathlib import Path
@@ -316,7 +316,7 @@ def _trace(scene: Scene, k: int) -> np.ndarray:
 
 def animate_walk(data: WalkData, path: str | Path, fps: float = DEFAULT_FPS, every: int | None = None,
                  max_frames: int = MAX_FRAMES, dpi: float = FRAME_DPI, size: Sequence[float] = FRAME_SIZE,
-                 style: str | Path | None = None) -> Path:
+                 style: str | Path | None = None, on_frame: Callable[[int, int], None] | None = None) -> Path:
     """Write the walk of ``data`` as an animation (GIF or MP4 by the suffix of ``path``).
 
     Parameters
@@ -335,6 +335,8 @@ def animate_walk(data: WalkData, path: str | Path, fps: float = DEFAULT_FPS, eve
         Resolution [dpi] and size [in] of a frame.
     style : str or Path, optional
         A preset, matplotlib style or style file for the fonts and lines (:mod:`walkctl.report.style`).
+    on_frame : callable, optional
+        ``on_frame(done, total)`` after each frame (a progress display).
 
     Returns
     -------
@@ -354,7 +356,7 @@ def animate_walk(data: WalkData, path: str | Path, fps: float = DEFAULT_FPS, eve
     scene = walk_scene(data)
     plan = frame_plan(scene.t, fps, every, max_frames)
     with style_context(style):
-        fig = _draw_frames(data, plan, fmt, path, dpi, size)
+        fig = _draw_frames(data, plan, fmt, path, dpi, size, on_frame)
     fig.clear()
     return path
 
@@ -453,7 +455,7 @@ class WalkFrames:
 
 
 def _draw_frames(data: WalkData, plan: FramePlan, fmt: str, path: Path, dpi: float,
-                 size: Sequence[float]) -> Figure:
+                 size: Sequence[float], on_frame: Callable[[int, int], None] | None = None) -> Figure:
     frames = WalkFrames(data, plan, dpi, size)
     with atomic_path(path) as tmp:
         writer = _writer(fmt, plan.fps)
@@ -461,4 +463,6 @@ def _draw_frames(data: WalkData, plan: FramePlan, fmt: str, path: Path, dpi: flo
             for n, k in enumerate(plan.indices):
                 frames.show(int(k), last=n == plan.n_frames - 1)
                 writer.grab_frame()
+                if on_frame is not None:
+                    on_frame(n + 1, plan.n_frames)
     return frames.fig
