@@ -19,10 +19,10 @@ from scipy.stats import t as student_t
 
 from walkctl.exceptions import ConfigError, ResultFileError
 from walkctl.experiment import run_simulation
+from walkctl.io import units as U
 from walkctl.io.experiment import load_experiment
 from walkctl.report import read_sweep, report_any, report_sweep
 from walkctl.report import sweep as S
-from walkctl.report import units as U
 from walkctl.studies.sweep import load_sweep, run_sweep
 from walkctl.studies.sweep_runner import RunRecord
 from walkctl.studies.sweep_store import write_sweep

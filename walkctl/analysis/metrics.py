@@ -9,7 +9,7 @@ import numpy as np
 
 from ..simulation import WalkResult
 
-#: metric name -> one-line description with units
+#: metric name -> one-line description with units in its last [...] (none: a count, flag or ratio, "1" in sweep files)
 METRICS: dict[str, str] = {
     "steps_walked": "impacts before the walk ended (up to simulation.steps)",
     "walked": "1 if every step was walked, else 0",

@@ -51,6 +51,14 @@ class PostImpactSection:
     name: str = "post_impact"
 
 
+def section_coordinates(joints: Sequence[str], section: TimeSection | PostImpactSection, nz: int = 0) -> list[str]:
+    """Names of the section's coordinates: ``q_<joint>``, ``qd_<joint>`` and the observer's ``z<i>`` on the time
+    section; after the impact without the hip angle (the second joint), which the ground fixes."""
+    if isinstance(section, TimeSection):
+        return [f"q_{j}" for j in joints] + [f"qd_{j}" for j in joints] + [f"z{i + 1}" for i in range(nz)]
+    return [f"q_{j}" for i, j in enumerate(joints) if i != 1] + [f"qd_{j}" for j in joints]
+
+
 class ReturnMap:
     """P: section -> section of a closed-loop walker.
 
@@ -106,11 +114,7 @@ class ReturnMap:
         return 2 * self.n + self.nz if isinstance(self.section, TimeSection) else 2 * self.n - 1
 
     def describe_coordinates(self) -> str:
-        names = list(self.robot.joint_names)
-        if isinstance(self.section, TimeSection):
-            return ", ".join([f"q_{j}" for j in names] + [f"qd_{j}" for j in names]
-                             + ([f"z{i + 1}" for i in range(self.nz)]))
-        return ", ".join([f"q_{j}" for i, j in enumerate(names) if i != 1] + [f"qd_{j}" for j in names])
+        return ", ".join(section_coordinates(self.robot.joint_names, self.section, self.nz))
 
     # ------------------------------------------------------------ coordinates
     def to_state(self, z: Array) -> Array:

@@ -105,13 +105,7 @@ def check_output(loaded: LoadedExperiment, path: Path, overwrite: bool = False) 
 
 def _same_configuration(path: Path, config_yaml: str) -> bool:
     """Whether ``path`` is a walkctl result file of this resolved configuration."""
-    import h5py
-
-    try:
-        with h5py.File(path, "r") as f:
-            stored = f.attrs.get("config")
-    except (OSError, ValueError):
-        return False
+    stored = results.root_attributes(path, "config").get("config")
     return isinstance(stored, str) and stored == config_yaml
 
 

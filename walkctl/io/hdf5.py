@@ -12,7 +12,7 @@ import subprocess
 from contextlib import contextmanager
 from importlib import metadata
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any, Iterator, Mapping
 
 import h5py
 import numpy as np
@@ -83,18 +83,36 @@ def atomic_h5(path: str | os.PathLike[str]) -> Iterator[h5py.File]:
             yield f
 
 
-def checked_dataset(group: h5py.Group, name: str, value: Any) -> h5py.Dataset:
-    """A dataset with HDF5's Fletcher-32 checksum where the data allow one (numeric, not scalar, not empty), so
-    that bytes changed on disk are found when the file is read instead of drawn as numbers."""
+def checked_dataset(group: h5py.Group, name: str, value: Any, units: str) -> h5py.Dataset:
+    """A dataset with its ``units`` attribute, and with HDF5's Fletcher-32 checksum where the data allow one
+    (numeric, not scalar, not empty), so that bytes changed on disk are found when the file is read instead of
+    drawn as numbers.
+
+    ``units`` is required so that no dataset is written without them (the strings are defined in
+    :data:`walkctl.io.results.UNITS`).
+    """
     data = np.asarray(value)
     filtered = data.ndim >= 1 and data.size > 0 and data.dtype.kind in "biufc"
-    return group.create_dataset(name, data=data, fletcher32=filtered)
+    ds = group.create_dataset(name, data=data, fletcher32=filtered)
+    ds.attrs["units"] = units
+    return ds
 
 
-def write_group(parent: h5py.Group, name: str, arrays: dict[str, Any], attrs: dict[str, Any] | None = None) -> h5py.Group:
+def write_group(parent: h5py.Group, name: str, arrays: dict[str, Any], units: Mapping[str, str],
+                attrs: dict[str, Any] | None = None) -> h5py.Group:
+    """The group ``name`` with one :func:`checked_dataset` per array (its units from ``units``, by name) and
+    the attributes ``attrs`` (JSON unless a plain scalar).
+
+    Raises
+    ------
+    KeyError
+        For an array without units: a dataset added to the schema needs its entry in the units table.
+    """
     g = parent.require_group(name)
     for key, value in arrays.items():
-        checked_dataset(g, key, value)
+        if key not in units:
+            raise KeyError(f"/{g.name.strip('/')}/{key} has no units; add them to walkctl.io.results.UNITS")
+        checked_dataset(g, key, value, units[key])
     for key, value in (attrs or {}).items():
         g.attrs[key] = value if isinstance(value, (str, int, float, bool, np.number)) else json.dumps(value)
     return g

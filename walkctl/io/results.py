@@ -15,7 +15,10 @@ Every file carries the root attributes of :func:`walkctl.io.hdf5.provenance`,
 ``kind``, ``schema_version`` (:data:`SCHEMA_VERSION`; files of walkctl 0.1.0
 have none and read as version 1) and ``robot``: the joint names, actuated
 joints, point names and segment lines, so that figures need no second copy of
-the kinematics.  Joint positions are stored per sample (``points``).
+the kinematics.  Joint positions are stored per sample (``points``).  Every
+dataset has a ``units`` attribute, from :data:`UNITS` (a dataset without an
+entry there is not written); readers do not need it, so older files read as
+before.
 """
 
 from __future__ import annotations
@@ -36,6 +39,7 @@ import yaml
 from ..exceptions import ResultFileError
 from . import yaml_input
 from .hdf5 import atomic_h5, checked_dataset, provenance, write_group
+from .units import description_unit, path_unit
 
 #: version of the layout written now; 1 is walkctl 0.1.0's
 SCHEMA_VERSION = 2
@@ -69,6 +73,16 @@ def file_kind(path: str | Path) -> str:
     raise ResultFileError(f"{path}: not a walkctl result file (no kind attribute and no /simulation or /reference)")
 
 
+def root_attributes(path: str | Path, *names: str) -> dict[str, Any]:
+    """The root attributes ``names`` of an existing file, as plain values; ``{}`` if it is not HDF5 (for the
+    checks made before a file is replaced)."""
+    try:
+        with h5py.File(path, "r") as f:
+            return {k: _plain(f.attrs[k]) for k in names if k in f.attrs}
+    except (OSError, ValueError):
+        return {}
+
+
 def robot_geometry(robot: Any) -> dict[str, Any]:
     """What the report needs of a robot: joint, actuator and point names, segment lines, leg length."""
     return {"joints": list(robot.joint_names), "actuated": [robot.joint_names[j] for j in robot.actuated],
@@ -92,6 +106,87 @@ def _root(f: h5py.File, kind: str, config_yaml: str, overrides: list[str], specs
         f.attrs["robot"] = json.dumps(robot_geometry(robot))
 
 
+# --------------------------------------------------------------------------- units
+# Every dataset carries a ``units`` attribute (docs/result-format.md, "Units"): an SI string ("s", "rad",
+# "rad/s", "N m", "m"), "1" for a dimensionless number, a count or an index, "text" for strings (JSON
+# included); an array whose columns differ names the units of each column, "<units> (<columns>), ...", e.g.
+# "rad (q), rad/s (qd)".  The strings are written here only: UNITS is the table, and the few that depend on the
+# file (joint names of a section, a swept field, a metric) are made by the functions below.
+
+#: the ``units`` of a dataset of strings
+TEXT = "text"
+#: xi of (3.29): p, the angular momentum sigma about the stance foot and its first two time derivatives
+XI_UNITS = "rad (xi1 = p), kg m^2/s (xi2 = sigma), N m (xi3), N m/s (xi4)"
+#: the coefficients of the error dynamics (5.8), e1' = mu1 e1 + mu2 e2 + mu3 e3, e in the units of xi
+MU_UNITS = "1/s (mu1), 1/(kg m^2) (mu2), 1/(N m s) (mu3)"
+#: the units of an observer's state when the observer names none (its ``state_units``)
+OBSERVER_UNITS = "the observer's coordinates (attribute observer of /simulation)"
+#: section coordinates in general; a file names its own columns (:func:`_poincare_units`)
+SECTION_UNITS = "rad (q), rad/s (qd), observer units (z): the section's coordinates (attribute coordinates)"
+_RESIDUAL = "fixed_point units (the largest abs(P(x) - x) over the coordinates)"
+_SAMPLES = {"t": "s", "q": "rad", "qd": "rad/s", "tau": "N m", "step": "1", "t_step": "s", "points": "m"}
+_STATES = {"q_minus": "rad", "qd_minus": "rad/s", "q_plus": "rad", "qd_plus": "rad/s"}
+
+#: group -> dataset -> ``units`` attribute; the entries in general terms are replaced by the file's own strings
+UNITS: dict[str, dict[str, str]] = {
+    "reference": {**_SAMPLES, "xi": XI_UNITS, "w": "N m/s^2", "mu": MU_UNITS},
+    "simulation": {**_SAMPLES, "tau_requested": "N m", "q_hat": "rad", "qd_hat": "rad/s", "qd_error": "rad/s",
+                   "observer_state": OBSERVER_UNITS, "estimation_error": OBSERVER_UNITS},
+    "simulation/impacts": {"t": "s", **_STATES},
+    # the hypotheses' metrics take the units of their descriptions (:func:`_analysis_units`)
+    "analysis": {"xi_error_after_impact": XI_UNITS, "xi_error_before_impact": XI_UNITS, "step_durations": "s",
+                 "swing_foot_clearance": "m"},
+    "unsaturated": {**_SAMPLES, "impact_t": "s"},
+    "poincare": {"fixed_point": SECTION_UNITS, "iterates": SECTION_UNITS,
+                 "jacobian": "fixed_point units (row) / fixed_point units (column)",
+                 "jacobian_small_step": "fixed_point units (row) / fixed_point units (column)",
+                 "eigenvalues": "1", "residual": _RESIDUAL, "residuals": _RESIDUAL},
+    "poincare/convergence": {"k": "1", "states": "rad (q), rad/s (qd), observer units (z)",
+                             "distance": "fixed_point units (Euclidean norm over the section's coordinates)"},
+    "axes": {"axis_<i>": "the swept config field's units (text for values that are not numbers)"},
+    "runs": {"params": "the swept fields' units, per column (axis paths)", "params_json": TEXT,
+             "metrics": "the metrics' units, per column (attribute names)", "status": TEXT, "message": TEXT,
+             "wall_time": "s"},
+    "runs/trajectories/<i>": {k: _SAMPLES[k] for k in ("t", "q", "qd", "tau", "step")},
+    "saturation_study": {"controller": TEXT, "reference": TEXT, "lowest_limit": "N m", "walks_unsaturated": "1",
+                         "peak_torque": "N m", "spectral_radius": "1", "spectral_radius_at_limit": "1",
+                         "rms_tracking_error": "rad", "evaluations": "1", "message": TEXT},
+}
+
+
+def _per_column(parts: Iterable[tuple[str, list[str]]]) -> str:
+    """``"rad (q_a, q_b), rad/s (qd_a, qd_b)"`` from (units, column names) pairs; pairs without columns drop."""
+    return ", ".join(f"{units} ({', '.join(cols)})" for units, cols in parts if cols)
+
+
+def _observer_units(observer: Any) -> str:
+    return str(getattr(observer, "state_units", OBSERVER_UNITS))
+
+
+def _simulation_units(observer: Any) -> dict[str, str]:
+    return {**UNITS["simulation"], "observer_state": _observer_units(observer),
+            "estimation_error": _observer_units(observer)}
+
+
+def _analysis_units() -> dict[str, str]:
+    """The units of ``/analysis``: the table's, and those of the hypotheses' metrics from their descriptions."""
+    from ..analysis.hypotheses import HYPOTHESIS_METRICS
+
+    return {**UNITS["analysis"], **{k: description_unit(d) or "1" for k, d in HYPOTHESIS_METRICS.items()}}
+
+
+def _state_units(names: list[str], observer: Any) -> str:
+    """Per-column units of states named ``q_<joint>``, ``qd_<joint>`` and ``z<i>`` (the observer's)."""
+    text = _per_column([("rad", [n for n in names if n.startswith("q_")]),
+                        ("rad/s", [n for n in names if n.startswith("qd_")])])
+    return f"{text}, {_observer_units(observer)}" if any(n.startswith("z") for n in names) else text
+
+
+def _axis_units(path: str, numeric: bool, base: dict[str, Any]) -> str:
+    """The units of a swept config field from the schema (:func:`walkctl.io.units.path_unit`)."""
+    return (path_unit(path, base) or "unknown") if numeric else TEXT
+
+
 # --------------------------------------------------------------------------- writing
 def reference_arrays(reference: Any, n: int = 701) -> dict[str, Any]:
     """The sampled reference over [0, T] as stored in ``/reference`` (constrained joints on their constraints)."""
@@ -105,7 +200,7 @@ def reference_arrays(reference: Any, n: int = 701) -> dict[str, Any]:
 def write_reference(f: h5py.File, loaded: Any, reference: Any) -> h5py.Group:
     """``/reference``: the sampled step, its design and the experiment sections it was tuned for."""
     sections = {s: getattr(loaded.config, s).model_dump(mode="json") for s in ("robot", "trajectory")}
-    return write_group(f, "reference", reference_arrays(reference),
+    return write_group(f, "reference", reference_arrays(reference), UNITS["reference"],
                        {"design": reference.describe(), "experiment_sections": sections})
 
 
@@ -156,14 +251,14 @@ def _write_walk_groups(f: h5py.File, loaded: Any, built: Any, result: Any, analy
     sim = write_group(f, "simulation", {
         "t": result.t, "q": result.q, "qd": result.qd, "tau": result.tau, "tau_requested": result.tau_requested,
         "step": result.step, "t_step": result.t_step, "points": points_of(built.plant, result.q),
-        **_observer_arrays(built, result)},
+        **_observer_arrays(built, result)}, _simulation_units(built.observer),
         {"nfev": result.nfev, "status": result.status, "message": result.message,
          "observer": built.observer.describe(), "engine": result.info.get("engine", "scipy")})
     imp = result.impacts
     write_group(sim, "impacts", {"t": imp.t, "q_minus": imp.q_minus, "qd_minus": imp.qd_minus,
-                                 "q_plus": imp.q_plus, "qd_plus": imp.qd_plus})
-    write_group(f, "analysis", dict(analysis), {"controller": built.controller.describe(),
-                                                 "saturation": built.saturation.describe()})
+                                 "q_plus": imp.q_plus, "qd_plus": imp.qd_plus}, UNITS["simulation/impacts"])
+    write_group(f, "analysis", dict(analysis), _analysis_units(), {"controller": built.controller.describe(),
+                                                                    "saturation": built.saturation.describe()})
 
 
 def write_walk_file(path: Path, loaded: Any, built: Any, result: Any, analysis: dict[str, Any],
@@ -184,7 +279,7 @@ def _fill_walk_file(f: h5py.File, loaded: Any, built: Any, result: Any, analysis
         write_group(f, "unsaturated", {"t": unsaturated.t, "q": unsaturated.q, "qd": unsaturated.qd,
                                        "tau": unsaturated.tau, "step": unsaturated.step,
                                        "t_step": unsaturated.t_step, "impact_t": unsaturated.impacts.t},
-                    {"status": unsaturated.status, "message": unsaturated.message})
+                    UNITS["unsaturated"], {"status": unsaturated.status, "message": unsaturated.message})
 
 
 def file_image(fill: Callable[..., None], *args: Any) -> bytes:
@@ -246,9 +341,24 @@ def poincare_image(loaded: Any, built: Any, walk: Any, analysis: dict[str, Any],
                       analytic)
 
 
+def _poincare_units(built: Any, sec: Any) -> tuple[list[str], dict[str, str], dict[str, str]]:
+    """(section coordinates, units of ``/poincare``, units of ``/poincare/convergence``) of this robot."""
+    from ..analysis.poincare import TimeSection, section_coordinates
+
+    joints = list(built.plant.joint_names)
+    nz = built.observer.n_states if isinstance(sec, TimeSection) else 0
+    coordinates = section_coordinates(joints, sec, nz)
+    section = _state_units(coordinates, built.observer)
+    # a time section's long walk records the observer's state with the plant's, like the section
+    states = _state_units(coordinates if nz else section_coordinates(joints, TimeSection(0.0)), built.observer)
+    return (coordinates, {**UNITS["poincare"], "fixed_point": section, "iterates": section},
+            {**UNITS["poincare/convergence"], "states": states})
+
+
 def _fill_poincare_file(f: h5py.File, loaded: Any, built: Any, walk: Any, analysis: dict[str, Any],
                         specs: list[dict[str, Any]], result: Any, sec: Any, states: np.ndarray,
                         distances: np.ndarray, rate: float, analytic: Any = None) -> None:
+    coordinates, units, convergence_units = _poincare_units(built, sec)
     _root(f, "poincare", loaded.resolved_yaml(), list(loaded.overrides), specs, built.plant)
     f.attrs["status"] = ("stable" if result.stable else "unstable") if result.converged else "not_converged"
     f.attrs["message"] = result.message
@@ -258,15 +368,16 @@ def _fill_poincare_file(f: h5py.File, loaded: Any, built: Any, walk: Any, analys
              "spectral_radius": result.spectral_radius, "stable": result.stable, "converged": result.converged,
              "message": result.message, "jacobian_agreement": result.jacobian_agreement, "fitted_rate": rate,
              "evaluations": result.evaluations, "steps": list(result.steps),
-             "engine": result.extra.get("engine", "scipy")}
+             "engine": result.extra.get("engine", "scipy"), "coordinates": coordinates}
     if analytic is not None:
         attrs["analytic_test"] = {"eigenvalues_79": [abs(e) for e in analytic.eigenvalues_79],
                                   "eigenvalues_saltation": [abs(e) for e in analytic.eigenvalues]}
     g = write_group(f, "poincare", {
         "fixed_point": result.fixed_point, "jacobian": result.jacobian,
         "jacobian_small_step": result.jacobian_small_step, "eigenvalues": result.eigenvalues.astype(complex),
-        "residual": result.residual, "iterates": result.iterates, "residuals": result.residuals}, attrs)
-    write_group(g, "convergence", {"k": np.arange(len(distances)), "distance": distances, "states": states})
+        "residual": result.residual, "iterates": result.iterates, "residuals": result.residuals}, units, attrs)
+    write_group(g, "convergence", {"k": np.arange(len(distances)), "distance": distances, "states": states},
+                convergence_units)
 
 
 # --------------------------------------------------------------------------- reading
@@ -612,13 +723,9 @@ def write_study_file(path: Path, loaded: Any, columns: dict[str, list[Any]], the
         f.attrs["status"] = "complete"
         n = len(next(iter(columns.values()), []))
         f.attrs["message"] = f"{n} (controller, reference) pairs"
-        g = f.create_group("saturation_study")
-        for name, values in columns.items():
-            if values and isinstance(values[0], str):
-                g.create_dataset(name, data=np.array(values, dtype=h5py.string_dtype()))
-            else:
-                checked_dataset(g, name, np.array(values, dtype=float))
-        g.attrs["thesis_limits"] = json.dumps(thesis_limits)
+        arrays = {name: _strings_array(values) if values and isinstance(values[0], str)
+                  else np.array(values, dtype=float) for name, values in columns.items()}
+        write_group(f, "saturation_study", arrays, UNITS["saturation_study"], {"thesis_limits": thesis_limits})
 
 
 def read_study(path: str | Path) -> dict[str, Any]:
@@ -658,40 +765,51 @@ def write_sweep_file(path: Path, attrs: dict[str, Any], config_yaml: str, overri
     counts: dict[str, int] = {}
     for s in status:
         counts[s] = counts.get(s, 0) + 1
+    base = _parse_config(config_yaml)
     with atomic_h5(path) as f:
         _root(f, "sweep", config_yaml, overrides, [], None)
         f.attrs.update(attrs)
         f.attrs.update({"complete": PENDING not in counts, "counts": json.dumps(counts),
                         "status": "complete" if PENDING not in counts else "incomplete",
                         "message": ", ".join(f"{v} {k}" for k, v in sorted(counts.items()))})
-        ax = f.create_group("axes")
-        for i, (axis_path, values) in enumerate(axes):
-            nums = [_numeric(v) for v in values]
-            data = (np.array(nums) if not any(math.isnan(x) for x in nums)
-                    else np.array([json.dumps(v) for v in values], dtype=h5py.string_dtype()))
-            ds = ax.create_dataset(f"axis_{i}", data=data)
-            ds.attrs["path"] = axis_path
-        g = f.create_group("runs")
-        checked_dataset(g, "params", np.array([[_numeric(v) for v in p] for p in params]).reshape(n, -1))
-        g.create_dataset("params_json", data=np.array([json.dumps(list(p)) for p in params],
-                                                      dtype=h5py.string_dtype()))
+        axis_units = _write_axes(f, axes, base)
+        # a column of a non-numeric axis is NaN in params: its values are in params_json
+        params_units = _per_column([(u if u != TEXT else "NaN: text in params_json", [p]) for u, (p, _) in
+                                    zip(axis_units, axes)])
+        metric_units = _per_column([(description_unit(d) or "1", [k]) for k, d in
+                                    zip(metric_names, metric_descriptions)])
         m = np.array([[records[i].metrics.get(k, math.nan) if i in records else math.nan for k in metric_names]
                       for i in range(n)]).reshape(n, len(metric_names))
-        ds = checked_dataset(g, "metrics", m)
-        ds.attrs["names"] = json.dumps(metric_names)
-        ds.attrs["descriptions"] = json.dumps(metric_descriptions)
-        g.create_dataset("status", data=np.array(status, dtype=h5py.string_dtype()))
-        g.create_dataset("message", data=np.array([records[i].message if i in records else "" for i in range(n)],
-                                                  dtype=h5py.string_dtype()))
-        checked_dataset(g, "wall_time", np.array([records[i].wall_time if i in records else math.nan
-                                                  for i in range(n)]))
-        if trajectories:
-            tg = g.create_group("trajectories")
-            for i, traj in sorted(trajectories.items()):
-                sub = tg.create_group(str(i))
-                for k, v in traj.items():
-                    checked_dataset(sub, k, v)
+        g = write_group(f, "runs", {
+            "params": np.array([[_numeric(v) for v in p] for p in params]).reshape(n, -1),
+            "params_json": _strings_array([json.dumps(list(p)) for p in params]),
+            "metrics": m, "status": _strings_array(status),
+            "message": _strings_array([records[i].message if i in records else "" for i in range(n)]),
+            "wall_time": np.array([records[i].wall_time if i in records else math.nan for i in range(n)])},
+            {**UNITS["runs"], "params": params_units or "1", "metrics": metric_units or "1"})
+        g["metrics"].attrs["names"] = json.dumps(metric_names)
+        g["metrics"].attrs["descriptions"] = json.dumps(metric_descriptions)
+        for i, traj in sorted(trajectories.items()):
+            write_group(g, f"trajectories/{i}", traj, UNITS["runs/trajectories/<i>"])
     return counts
+
+
+def _write_axes(f: h5py.File, axes: list[tuple[str, list[Any]]], base: dict[str, Any]) -> list[str]:
+    """``/axes/axis_<i>``: each axis's values (numbers, else their JSON text) and config path; returns their units."""
+    ax = f.create_group("axes")
+    units = []
+    for i, (axis_path, values) in enumerate(axes):
+        nums = [_numeric(v) for v in values]
+        numeric = not any(math.isnan(x) for x in nums)
+        data = np.array(nums) if numeric else _strings_array([json.dumps(v) for v in values])
+        units.append(_axis_units(axis_path, numeric, base))
+        checked_dataset(ax, f"axis_{i}", data, units[-1]).attrs["path"] = axis_path
+    return units
+
+
+def _strings_array(values: list[str]) -> np.ndarray:
+    """Strings as HDF5 variable-length UTF-8."""
+    return np.array(values, dtype=h5py.string_dtype())
 
 
 def _numeric(v: Any) -> float:

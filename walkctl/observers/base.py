@@ -18,6 +18,11 @@ class Observer(Protocol):
     estimated state (never to the true one).  ``latch`` samples the sensors;
     the simulation calls it at every sample instant (``sample_period``, None
     for continuous sensors) and at the start of every integration.
+
+    An observer may name the units of z (and of its estimation error) in a
+    class attribute ``state_units``, per column as in ``"rad (eta1), N m (eta3)"``;
+    result files write it as the ``units`` of ``observer_state`` and
+    ``estimation_error`` (optional, so that it is not part of the protocol).
     """
 
     n_states: int

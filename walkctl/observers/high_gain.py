@@ -101,6 +101,8 @@ class HighGainObserver:
     """
 
     n_states = 4
+    #: the units of z = eta_hat and of e = eta_hat - eta, per column (the ``units`` of their result datasets)
+    state_units = "rad (eta1), kg m^2/s (eta2), N m (eta3), N m/s (eta4)"
 
     @classmethod
     def from_config(cls, config: HighGainObserverConfig, *, robot: Any, model: Any, reference: Any = None,

@@ -60,6 +60,8 @@ class ReducedObserver:
     """
 
     n_states = 2
+    #: the units of z = (xi2_tilde, xi4_tilde) and of (e2, e4), per column (the ``units`` of their result datasets)
+    state_units = "kg m^2/s (xi2), N m/s (xi4)"
 
     @classmethod
     def from_config(cls, config: ReducedObserverConfig, *, robot: Any, model: Any, **_: Any) -> "ReducedObserver":

@@ -19,7 +19,7 @@ reads a sweep file written by ``walkctl sweep`` (layout in
   per status with their most frequent messages, and a text page on the sweep
   with statistics of every metric.
 
-Axis labels carry the units of the swept fields (from the schema, :mod:`walkctl.report.units`) and of
+Axis labels carry the units of the swept fields (from the schema, :mod:`walkctl.io.units`) and of
 the metrics (from their descriptions).
 
 Runs without a result are drawn in light grey: ``pending`` runs of an
@@ -47,6 +47,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
+from ..io.units import description_unit, path_unit, with_unit
 from ..numerics.atomic import write_text_atomic
 from .style import mark_page, style_context
 from .sweep_data import (  # noqa: F401 - re-exported: the data helpers belong to the sweep report
@@ -83,7 +84,6 @@ from .sweep_data import (  # noqa: F401 - re-exported: the data helpers belong t
     summary_lines,
     t_quantile,
 )
-from .units import description_unit, path_unit, with_unit
 from .walk import FORMATS, normalize_formats, save_figure
 
 

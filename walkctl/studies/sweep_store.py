@@ -29,6 +29,8 @@ HDF5 layout::
     /runs/status (N,)              walk status, "error", or "pending" if never run
     /runs/message (N,)  /runs/wall_time (N,)
     /runs/trajectories/<index>/    t, q, qd, tau, step (only with keep_trajectories)
+
+Every dataset has a ``units`` attribute (``docs/result-format.md``).
 """
 
 from __future__ import annotations
@@ -44,7 +46,7 @@ import numpy as np
 
 from ..analysis.metrics import METRICS
 from ..exceptions import ResultFileError
-from ..io.results import write_sweep_file
+from ..io.results import root_attributes, write_sweep_file
 from .sweep_runner import RunRecord
 from .sweep_spec import Sweep
 
@@ -237,16 +239,14 @@ def write_sweep(path: Path, sweep: Sweep, runs: list[tuple[Any, ...]], records: 
 
 def stored_fingerprint(path: Path) -> dict[str, Any] | None:
     """The fingerprint of an existing sweep result (None: not a walkctl sweep file, or none stored)."""
-    import h5py
-
-    try:
-        with h5py.File(path, "r") as f:
-            if f.attrs.get("kind") != "sweep":
-                return None
-            value = json.loads(f.attrs.get("fingerprint", "null"))
-            return value if isinstance(value, dict) and value else None
-    except (OSError, ValueError):
+    attrs = root_attributes(path, "kind", "fingerprint")
+    if attrs.get("kind") != "sweep":
         return None
+    try:
+        value = json.loads(attrs.get("fingerprint", "null"))
+    except (TypeError, ValueError):
+        return None
+    return value if isinstance(value, dict) and value else None
 
 
 def pending(runs: Iterable[Any], done: dict[int, RunRecord]) -> list[int]:

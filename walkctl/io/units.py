@@ -1,4 +1,5 @@
-"""Units of swept config fields and of metrics, for the axis labels of the sweep report.
+"""Units of swept config fields and of metrics: the ``units`` of a sweep file's axes, parameters and metrics
+(:mod:`walkctl.io.results`) and the axis labels of the sweep report.
 
 The unit of a config path (``saturation.tau_max``, ``plant.segments.stance_leg.mass``, ...) comes from the
 schema: every physical field is a :func:`walkctl.fields.quantity` whose ``json_schema_extra`` holds its
@@ -120,7 +121,7 @@ def _section_models(section: str, base: Mapping[str, Any] | None) -> list[type[B
         specs = registry.list_plugins(section)  # the base's plugin first: another axis may change the kind
         ordered = [s for s in specs if s.name == kind] + [s for s in specs if s.name != kind]
         return [m for m in (s.config_model() for s in ordered) if m is not None]
-    from ..io.schema import experiment_model
+    from .schema import experiment_model
 
     field = experiment_model().model_fields.get(section)
     return _models(field.annotation) if field is not None else []
