@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import importlib
 import os
-import re
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -15,6 +14,7 @@ import numpy as np
 from ..exceptions import ConfigError, ResultFileError
 from ..io import results
 from ..io.results import WalkData
+from ..io.units import description_unit
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -32,8 +32,7 @@ def _optional(module: str, what: str) -> Any:
 
 def _units_of(description: str) -> str:
     """The units in the last ``[...]`` of a description (``"peak torque [N m]"`` -> ``"N m"``), else ``""``."""
-    found = re.findall(r"\[([^\[\]]+)\]", description)
-    return found[-1] if found else ""
+    return description_unit(description) or ""
 
 
 def _count(n: int, word: str) -> str:

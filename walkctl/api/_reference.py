@@ -15,7 +15,7 @@ import numpy as np
 
 from ..io import results
 from ..io.experiment import LoadedExperiment
-from ..io.results import WalkData
+from ..io.results import MU_COMPONENT_UNITS, MU_UNITS, WalkData
 from ._common import _attrs, _file_attrs, _optional, _Result
 from ._experiment import ExperimentLike, _output, load_experiment
 
@@ -131,7 +131,7 @@ class Reference(_Result):
         mu = self.data.mu
         if mu is not None and mu.mu.shape == (len(ref["t"]), 3):
             for i in range(3):
-                data[f"mu{i + 1}"], units[f"mu{i + 1}"] = mu.mu[:, i], "1"
+                data[f"mu{i + 1}"], units[f"mu{i + 1}"] = mu.mu[:, i], MU_COMPONENT_UNITS[i]
         df = pd.DataFrame(data, index=pd.Index(ref["t"], name="time"))
         df.attrs["units"] = units
         df.attrs["name"] = self.name
@@ -156,7 +156,8 @@ class Reference(_Result):
         }
         mu = self.data.mu
         if mu is not None and mu.mu.shape == (len(ref["t"]), 3):
-            data_vars["mu"] = (("time", "mu_component"), mu.mu, _attrs("1", "the functions mu1, mu2, mu3 of (5.5)-(5.7)"))
+            data_vars["mu"] = (("time", "mu_component"), mu.mu, _attrs(MU_UNITS, "the functions mu1, mu2, mu3 of "
+                                                                              "(5.5)-(5.7)"))
         attrs = _file_attrs(self.data, self.name)
         attrs.update({k: v for k, v in self.data.design.items() if isinstance(v, (str, int, float))})
         coords = {"time": ("time", ref["t"], _attrs("s", "time within the step")),

@@ -28,7 +28,7 @@ if TYPE_CHECKING:
 
 #: the components of xi (3.29) and their units
 XI_COMPONENTS = ("p", "sigma", "sigma_dot", "sigma_ddot")
-XI_UNITS = "rad, kg m^2/s, N m, N m/s (p, sigma, sigma', sigma'')"
+XI_UNITS = results.XI_UNITS
 
 
 class Walk(_Result):

@@ -117,8 +117,9 @@ def _root(f: h5py.File, kind: str, config_yaml: str, overrides: list[str], specs
 TEXT = "text"
 #: xi of (3.29): p, the angular momentum sigma about the stance foot and its first two time derivatives
 XI_UNITS = "rad (xi1 = p), kg m^2/s (xi2 = sigma), N m (xi3), N m/s (xi4)"
-#: the coefficients of the error dynamics (5.8), e1' = mu1 e1 + mu2 e2 + mu3 e3, e in the units of xi
-MU_UNITS = "1/s (mu1), 1/(kg m^2) (mu2), 1/(N m s) (mu3)"
+#: the coefficients of the error dynamics (5.4), e1' = mu1 e1 + mu2 e2 + mu3 e3, e in the units of xi: one per mu_i
+MU_COMPONENT_UNITS = ("1/s", "1/(kg m^2)", "1/(N m s)")
+MU_UNITS = ", ".join(f"{u} (mu{i + 1})" for i, u in enumerate(MU_COMPONENT_UNITS))
 #: the units of an observer's state when the observer names none (its ``state_units``)
 OBSERVER_UNITS = "the observer's coordinates (attribute observer of /simulation)"
 #: section coordinates in general; a file names its own columns (:func:`_poincare_units`)
