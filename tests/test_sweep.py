@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -111,7 +112,7 @@ def test_killed_sweep_resumes_to_the_same_result(tmp_path, sig):
         os.killpg(proc.pid, sig)  # the whole process group: parent and workers die at once
     else:
         proc.send_signal(sig)
-    proc.wait(timeout=60)
+    proc.communicate(timeout=60)  # waits, and closes the pipes
     done_before = _journal_records(journal)
     assert 3 <= done_before < 10, "the sweep was not interrupted in the middle"
     if sig == signal.SIGTERM:
@@ -119,7 +120,9 @@ def test_killed_sweep_resumes_to_the_same_result(tmp_path, sig):
         assert out.exists()  # partial results written on a graceful stop
     resumed = subprocess.run(cmd + ["--resume"], capture_output=True, text=True, timeout=300)
     assert resumed.returncode == 0, resumed.stderr
-    assert f"{10 - done_before} run now" in resumed.stdout or "run now" in resumed.stdout
+    ran = re.search(r"10 runs \((\d+) run now\)", resumed.stdout)
+    # only what is missing runs again (a torn last line of a killed sweep counts as missing)
+    assert ran and 10 - done_before <= int(ran.group(1)) <= 10 - done_before + 1, resumed.stdout
     reference = run_sweep(load_sweep(sweep_file), output=tmp_path / "ref.h5", workers=1, progress=False)
     m_res, s_res = _results(out)
     m_ref, s_ref = _results(reference.path)

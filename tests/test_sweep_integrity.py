@@ -133,7 +133,9 @@ def test_a_torn_tail_is_cut_off_and_the_next_record_starts_on_its_own_line(tmp_p
     j.close()
     lines = path.read_text().splitlines()
     assert [json.loads(x)["index"] for x in lines[1:]] == [0, 2]
-    assert sorted(Journal(path, fp, resume=True, fresh=False).records) == [0, 2]
+    again = Journal(path, fp, resume=True, fresh=False)
+    assert sorted(again.records) == [0, 2]
+    again.close()
 
 
 @pytest.mark.parametrize("content", ["not json at all\n", '{"fingerprint": "an old string"}\n', ""])
