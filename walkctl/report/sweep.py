@@ -711,7 +711,7 @@ def report_sweep(path: str | Path, out_dir: Path | None = None, formats: str | S
                 write_text_atomic(txt, "\n".join(failure_table(data)) + "\n")
                 written.append(txt)
     if page:
-        title = f"{path.stem}: sweep of {data.n_runs} runs"
+        title = f"{data.name}: sweep, {data.n_runs} runs"
         written.append(file_page(path, title, data.attrs, summary_lines(data), written)
                        .write(page_path(path, out_dir)))
     return written
