@@ -67,7 +67,7 @@ def test_every_combination_walks_a_step_or_is_refused_clearly(robot, gait, contr
         assert str(exc), "a design error must say why"
         return
     result = walk(loaded, built)
-    assert result.status in ("completed", "fell", "singular", "no_impact", "contact_lost", "joint_limit",
+    assert result.status in ("completed", "fell", "singular", "diverged", "no_impact", "contact_lost", "joint_limit",
                              "integration_failed"), result.message
     assert result.t.size and result.q.shape[1] == built.plant.n_dof
     assert result.tau.shape[1] == built.plant.n_inputs

@@ -190,8 +190,8 @@ def test_thesis_observer_gains_walk_when_the_controller_clock_holds_at_T(mode, w
                                   "simulation.engine=compiled"])
     res = walk(loaded, build(loaded))
     assert (res.status == "completed") is walks, res.message
-    if not walks:
-        assert res.steps_completed == 1 and res.status == "singular"
+    if not walks:  # the unsaturated law runs away on its way to the singular set (issue 16: it ended there)
+        assert res.steps_completed == 1 and res.status == "diverged", res.message
 
 
 @pytest.mark.parametrize("engine", ["compiled", "scipy"])

@@ -68,6 +68,9 @@ def _load(name: str, overrides: list[str]):
 OLD_BEHAVIOUR = {"four_link_high_gain_observer": ["observer.dynamics=embedded"]}
 #: walks that now end at the zero of their law's divisor mu_bar2, before 0.1.0's next impact
 CONTROLLER_SINGULAR = ("chapter5_tilde_analytical",)
+#: 0.1.0's falls that ended inside a blow-up, qd_hip = -2.76e7 and -2.63e7 rad/s in its x_final (the "-2.8e7
+#: rad/s" of issue 16): they now end where a joint rate reaches simulation.max_joint_rate, in the same step, earlier
+DIVERGED = ("chapter4_pseudo_passive", "four_link_high_gain_observer")
 
 
 def _overrides(rec: dict, engine: str, name: str = "") -> list[str]:
@@ -98,6 +101,12 @@ def test_walk_gives_the_numbers_of_walkctl_010(name, engine):
         assert (res.status, res.steps_completed) == ("controller_singular", 0), res.message
         assert float(res.t[-1]) == pytest.approx(built.controller_horizon, abs=1e-12)
         assert built.controller_horizon < rec["impact_t"][0]
+        return
+    if name in DIVERGED:
+        assert (res.status, res.steps_completed) == ("diverged", rec["steps_completed"]), res.message
+        assert rec["t_end"] - 1e-2 < float(res.t[-1]) < rec["t_end"]
+        assert np.abs(res.qd[-1]).max() == pytest.approx(1000.0, rel=1e-9)
+        np.testing.assert_allclose(res.impacts.t, rec["impact_t"], rtol=0, atol=1e-5)  # compiled: 1.5e-6 s
         return
     assert (res.status, res.steps_completed) == (rec["status"], rec["steps_completed"]), res.message
     if tight:

@@ -137,7 +137,7 @@ def simulation_options(loaded: LoadedExperiment, built: Built, steps: int | None
     return SimulationOptions(
         steps=steps or s.steps, method=s.method, rtol=s.rtol, atol=s.atol,
         max_step_duration=s.max_step_time * period, min_hip_height=s.min_hip_height * leg,
-        min_step_forward=s.min_step_forward * leg, sample_time=s.sample_time,
+        min_step_forward=s.min_step_forward * leg, sample_time=s.sample_time, max_joint_rate=s.max_joint_rate,
         check_hypotheses=s.check_hypotheses, engine=s.engine, max_evaluations=s.max_evaluations,
         controller_clock_end=s.hold_after * period if s.reference_end == "hold" else math.inf,
         controller_horizon=built.controller_horizon)

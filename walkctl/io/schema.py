@@ -129,6 +129,12 @@ class SimulationConfig(Strict):
         description="a step that needs more right-hand-side evaluations than this ends the walk as "
                     "integration_failed: the closed loop has become too stiff to integrate (a robot spinning out "
                     "of control, an observer diverging); a normal step takes 1e3-1e4")
+    max_joint_rate: float = quantity(1000.0, "rad/s", "project choice (docs/result-format.md, status diverged)",
+                                     "a joint rate reaching this ends the walk as diverged: the closed loop has left "
+                                     "the physical range (an unsaturated law near its singular set, a diverging "
+                                     "observer), and the walk ends where it did instead of deep in the blow-up, whose "
+                                     "last samples reach 1e6-1e8 rad/s; walks stay under 40 rad/s, the wildest shipped "
+                                     "fall reaches 140 rad/s", gt=10, le=1e6)
     min_hip_height: float = quantity(0.5, "1", "project choice",
                                      "the robot has fallen when the hip is lower than this fraction of the leg length",
                                      gt=0, lt=1)
@@ -173,7 +179,7 @@ class Expect(Strict):
                                                            "early")
     steps_walked: int | None = Field(None, ge=0, description="falls: the impacts before it ends (0: in the first "
                                                              "step)")
-    status: Literal["no_impact", "fell", "singular", "integration_failed", "contact_lost", "joint_limit",
+    status: Literal["no_impact", "fell", "singular", "diverged", "integration_failed", "contact_lost", "joint_limit",
                     "impact_infeasible", "controller_singular"] | None = Field(None, description="falls: how it ends")
     why: str = Field(description="one or two sentences: why, with the numbers that show it")
 

@@ -97,7 +97,8 @@ def compiled_system(robot: Robot, controller: Any, saturation: Any, observer: An
     opts = np.array([options.rtol, options.atol, options.step_limit, options.min_hip_height,
                      options.min_step_forward, options.sample_time, period, SINGULAR_MARGIN, scale,
                      math.sin(robot.slope), math.cos(robot.slope), 1.0 if sing else 0.0,
-                     float(options.max_evaluations), float(options.controller_clock_end)])
+                     float(options.max_evaluations), float(options.controller_clock_end),
+                     float(options.max_joint_rate)])
     assert opts.size == loop.OPT
     kernels = ((rk.accel, kt.ACCEL, "the robot's accel"), (rk.guard, kt.GUARD, "the robot's guard"),
                (rk.impact, kt.IMPACT, "the robot's impact"), (rk.push, kt.PUSH, "the robot's push"),

@@ -3,6 +3,12 @@
 Each guard is a callable ``g(t, x)`` with the ``terminal`` and ``direction``
 fields that :func:`scipy.integrate.solve_ivp` reads, and a ``status`` naming
 what its firing means.  ``x`` is the plant state ``(q, qd)``.
+
+A fall ends at the root of its guard, so the last sample and ``x_final`` of a
+fallen walk are the state at the fall event.  :class:`RateBound` makes that
+true of a closed loop that diverges as well: without it such a walk runs on
+to the next root (the singular set, say) or to the integrator's failure, and
+its last samples hold rates of 1e4-1e7 rad/s.
 """
 
 from __future__ import annotations
@@ -72,6 +78,30 @@ class NearSingular:
 
     def __call__(self, t: float, x: Array) -> float:
         return abs(self.linearization.singularity_measure(x[:2])) - self.margin
+
+
+@dataclass(frozen=True)
+class RateBound:
+    """A joint rate reaching ``max_rate`` [rad/s]: the closed loop diverges, and the walk ends there.
+
+    A walking robot's joints turn at a few rad/s (under 40 rad/s in every shipped walk, 140 rad/s in the
+    wildest fall); a law whose torque grows without bound, an unsaturated linearizing feedback near its
+    singular set or a diverging observer, drives the rates to 1e4-1e7 rad/s within milliseconds.  Ending
+    at the bound (``simulation.max_joint_rate``) stores the state where the robot left the physical range,
+    with rates of that size, instead of the samples of the blow-up.  ``n`` is the number of joints.
+    """
+
+    n: int
+    max_rate: float
+    terminal: bool = True
+    direction: float = -1.0
+    status: str = "diverged"
+
+    def __call__(self, t: float, x: Array) -> float:
+        rate = 0.0
+        for v in x[self.n:2 * self.n]:  # max |qd_j| as the compiled guard computes it
+            rate = max(rate, abs(float(v)))
+        return self.max_rate - rate
 
 
 @dataclass(frozen=True)

@@ -5,6 +5,23 @@ controller's clock reset to zero.  The step ends at the first accepted
 :class:`SwingFootImpact`; ground crossings that the guard rejects (the
 straight leg passing the stance foot) restart the integration just past the
 crossing.  A fall ends the walk and keeps every sample up to that point.
+
+The fall event is where the walk's last sample and ``x_final`` are taken:
+
+* a guard's root (``fell``, ``singular``, ``diverged``, ``contact_lost``,
+  ``joint_limit``): the state on the guard, found by the event location;
+* ``no_impact``/``controller_singular``: the state at the step's time limit;
+* ``integration_failed``: the last accepted integration step, where the
+  integrator gave up (its step size fell below the spacing of the floats)
+  or where the step's evaluation budget ran out (checked after every
+  accepted step, as the compiled engine does).  A law that is undefined at a
+  trial point of a step (``SingularityError`` from the controller) counts as
+  a rejected step, as the compiled kernels' NaN does.
+
+``diverged`` (:class:`~.guards.RateBound`) is what keeps a blow-up readable:
+an unsaturated law near its singular set drives the joint rates from tens
+to 1e6 rad/s within a millisecond, and the walk now ends where a rate
+reaches ``max_joint_rate`` instead of at the next root inside the blow-up.
 """
 
 from __future__ import annotations
@@ -19,7 +36,7 @@ from scipy.integrate import solve_ivp
 from ..exceptions import EngineError, SingularityError
 from ..linearization.acrobot_xi import SINGULAR_MARGIN
 from ..robots.base import Array, Robot
-from .guards import HipTooLow, JointRange, NearSingular, StanceContact, SwingFootImpact
+from .guards import HipTooLow, JointRange, NearSingular, RateBound, StanceContact, SwingFootImpact
 from .result import Impacts, WalkResult
 
 #: integration time past a rejected ground crossing before guards are re-armed [s]
@@ -29,8 +46,16 @@ TOO_STIFF = ("more than {limit:,} right-hand-side evaluations in this step: the 
              "integrate (simulation.max_evaluations)")
 
 
+#: consecutive undefined (NaN) evaluations after which a solve is abandoned: scipy's solver rejects a NaN step and
+#: retries smaller (about 200 evaluations down to the float spacing), but a NaN at a solve's first evaluation
+#: gives it a NaN step size, which it retries for ever
+_UNDEFINED_RUN = 2000
+
+
 class _TooStiff(Exception):
-    """Raised by the right-hand side of a step over its evaluation budget."""
+    """Raised by the right-hand side when a step cannot go on: twice over its evaluation budget (the budget itself
+    ends the walk at an accepted step, :class:`_EvaluationBudget`), or undefined :data:`_UNDEFINED_RUN` times in a
+    row."""
 
 
 @dataclass(frozen=True)
@@ -38,7 +63,8 @@ class SimulationOptions:
     """Integrator and fall-detection settings of :func:`simulate_walk`.
 
     ``max_step_duration`` [s] ends a step without impact as ``no_impact``;
-    ``min_hip_height`` and ``min_step_forward`` are in metres.  ``engine``:
+    ``min_hip_height`` and ``min_step_forward`` are in metres; a joint rate
+    reaching ``max_joint_rate`` [rad/s] ends the walk as ``diverged``.  ``engine``:
     ``compiled`` runs :mod:`.kernels` (an error if a plugin has no kernel),
     ``scipy`` runs solve_ivp, ``auto`` the compiled engine when it can.
     A step that takes more than ``max_evaluations`` right-hand sides ends the
@@ -53,6 +79,8 @@ class SimulationOptions:
     min_hip_height: float = 0.5
     min_step_forward: float = 0.02
     sample_time: float = 0.002
+    #: a joint rate [rad/s] that no walk reaches: the closed loop diverges (:class:`~.guards.RateBound`)
+    max_joint_rate: float = 1000.0
     check_hypotheses: bool = False
     engine: str = "auto"
     #: right-hand-side evaluations allowed in one step before the walk ends as too stiff
@@ -111,10 +139,15 @@ class ClosedLoop:
         self.clock_end = clock_end  # the controller's clock stops there (SimulationOptions.controller_clock_end)
         self.evaluations = 0
         self.budget = 0  # no limit
+        #: the last controller time at which the step was within its budget (:class:`_EvaluationBudget`)
+        self.t_within = -math.inf
+        #: why the law was last undefined (a SingularityError's message), and how many evaluations in a row
+        self.undefined = ""
+        self.undefined_run = 0
 
     def start_step(self, budget: int) -> None:
         """Count the right-hand sides of a new step against ``budget``."""
-        self.evaluations, self.budget = 0, budget
+        self.evaluations, self.budget, self.t_within = 0, budget, -math.inf
 
     def torques(self, t: float, x: Array) -> tuple[Array, Array]:
         n = self.n
@@ -128,9 +161,19 @@ class ClosedLoop:
 
     def __call__(self, t: float, x: Array) -> Array:
         self.evaluations += 1
-        if self.budget and self.evaluations > self.budget:
+        if self.budget and self.evaluations > 2 * self.budget:
             raise _TooStiff()
-        _, tau = self.torques(t, x)
+        try:
+            if not np.isfinite(x).all():  # a trial point past an undefined one: the solver is rejecting the step
+                raise SingularityError(self.undefined or "a non-finite state")
+            _, tau = self.torques(t, x)
+        except SingularityError as exc:
+            # undefined at this trial point: NaN makes the solver reject the step, as the kernels' NaN does
+            self.undefined, self.undefined_run = str(exc), self.undefined_run + 1
+            if self.undefined_run > _UNDEFINED_RUN:
+                raise _TooStiff() from exc
+            return np.full(x.shape, np.nan)
+        self.undefined_run = 0
         n = self.n
         qdd = self.robot.acceleration(x[:n], x[n:2 * n], tau)
         if self._plain:
@@ -141,6 +184,29 @@ class ClosedLoop:
     def latch(self, t_global: float, x: Array) -> None:
         """Sample the observer's sensors at the global time ``t_global``."""
         self.observer.latch(t_global, x[: self.n], x[self.n:2 * self.n])
+
+
+@dataclass
+class _EvaluationBudget:
+    """The step's evaluation budget as an event: it fires after the first accepted step that takes the count past
+    ``loop.budget``, with its root at that step's start, the last state the step reached within the budget.
+
+    solve_ivp evaluates events after each accepted step and locates a sign change on the step's dense output;
+    the value is +1 while the budget lasts and ``loop.t_within - t`` once it is spent, so brentq finds the root at
+    once, exactly at the start of the step that spent it, where the compiled engine stops too.
+    """
+
+    loop: ClosedLoop
+    terminal: bool = True
+    direction: float = -1.0
+    status: str = "integration_failed"
+
+    def __call__(self, t: float, x: Array) -> float:
+        loop = self.loop
+        if not loop.budget or loop.evaluations <= loop.budget:
+            loop.t_within = max(loop.t_within, t)
+            return 1.0
+        return loop.t_within - t
 
 
 @dataclass
@@ -164,6 +230,9 @@ class _Recorder:
     chunks: list[tuple[Array, Any, int, float, tuple[float, Array]]] = field(default_factory=list)
     nfev: int = 0
     latched: tuple[float, Array] = (0.0, np.zeros(0))
+    #: (controller time, state) at the start of the current solve_ivp call, the last accepted state when it fails
+    #: before its first step
+    start: tuple[float, Array] = (0.0, np.zeros(0))
 
     def latch(self, t_global: float, x: Array) -> None:
         self.loop.latch(t_global, x)
@@ -178,6 +247,7 @@ class _Recorder:
             if period is not None:
                 nxt = (np.floor((t_offset + t0) / period + 1e-9) + 1.0) * period - t_offset
                 t_seg = min(t1, float(nxt))
+            self.start, self.loop.undefined = (t0, x), ""
             sol = solve_ivp(self.loop, (t0, t_seg), x, method=o.method, rtol=o.rtol, atol=o.atol,
                             dense_output=True, events=self.guards if events else None)
             self.nfev += sol.nfev
@@ -194,18 +264,22 @@ class _Recorder:
         while True:
             try:
                 sol = self._solve(t0, t_limit, x, k, t_offset, events=True)
-            except SingularityError as exc:
-                return _Phase("singular", x, t0, str(exc))
+            except SingularityError as exc:  # from a guard (StanceContact's torques) at an accepted state
+                return _Phase("singular", self.start[1], self.start[0], str(exc))
             except _TooStiff:
-                return _Phase("integration_failed", x, t0, TOO_STIFF.format(limit=self.options.max_evaluations))
+                return self._stuck()
             t_end = float(sol.t[-1])
             x = sol.y[:, -1]
             if sol.status == -1:
-                return _Phase("integration_failed", x, t_end, sol.message)
+                why = self.loop.undefined
+                return _Phase("integration_failed", x, t_end, sol.message + (f" (the law is undefined there: {why})"
+                                                                             if why else ""))
             fired = [i for i, te in enumerate(sol.t_events) if len(te)]
             if not fired:
                 return _Phase("limit", x, t_end)
             guard = self.guards[fired[0]]
+            if isinstance(guard, _EvaluationBudget):
+                return _Phase("integration_failed", x, t_end, TOO_STIFF.format(limit=self.options.max_evaluations))
             if guard is not self.impact:
                 return _Phase(guard.status, x, t_end)
             if self.impact.accepts(x):
@@ -214,8 +288,13 @@ class _Recorder:
             try:
                 nudge = self._solve(t_end, t_end + _REARM_TIME, x, k, t_offset, events=False)
             except _TooStiff:
-                return _Phase("integration_failed", x, t_end, TOO_STIFF.format(limit=self.options.max_evaluations))
+                return self._stuck()
             t0, x = float(nudge.t[-1]), nudge.y[:, -1]
+
+    def _stuck(self) -> _Phase:
+        """A solve abandoned before its first accepted step (:class:`_TooStiff`): the walk ends at its start."""
+        why = self.loop.undefined or TOO_STIFF.format(limit=self.options.max_evaluations)
+        return _Phase("integration_failed", self.start[1], self.start[0], why)
 
 
 def _impact_violation(robot: Robot, q: Array, qd: Array) -> str:
@@ -244,6 +323,9 @@ def _fall_message(kind: str, k: int, t: float, options: SimulationOptions, robot
     if kind == "contact_lost":
         return (f"step {k}: the stance foot lifts off or slips at t = {t:.4g} s after the last impact (ground force "
                 f"leaves the friction cone, mu = {robot.friction:g}; section 2.2)")
+    if kind == "diverged":
+        return (f"step {k}: a joint rate reached {options.max_joint_rate:.4g} rad/s at t = {t:.4g} s after the last "
+                f"impact: the closed loop diverges (simulation.max_joint_rate)")
     if kind == "joint_limit":
         return f"step {k}: a joint reaches the end of its range at t = {t:.4g} s after the last impact"
     if kind == "controller_singular":
@@ -317,6 +399,7 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
     guards: list[Any] = [impact, HipTooLow(robot, options.min_hip_height)]
     if linearization is not None:
         guards.append(NearSingular(linearization, SINGULAR_MARGIN))
+    guards += [RateBound(n, options.max_joint_rate), _EvaluationBudget(loop)]
     if options.check_hypotheses:
         guards.append(StanceContact(loop))
         if any(r is not None for r in getattr(getattr(robot, "topology", None), "ranges", ())):

@@ -10,7 +10,7 @@ import numpy as np
 from ..robots.base import Array
 
 #: statuses that end a walk early; every one keeps what was simulated
-FALL_STATUSES = ("fell", "no_impact", "singular", "integration_failed", "section_missed", "contact_lost",
+FALL_STATUSES = ("fell", "no_impact", "singular", "diverged", "integration_failed", "section_missed", "contact_lost",
                  "joint_limit", "impact_infeasible", "controller_singular")
 
 

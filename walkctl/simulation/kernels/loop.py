@@ -41,8 +41,8 @@ F_ACCEL, F_GUARD, F_IMPACT, F_PUSH, F_DYN, F_GA, F_CTRL, F_EST, F_DER, F_OIMP, F
 N_DATA = D_G
 # indices into options
 (O_RTOL, O_ATOL, O_MAX_DURATION, O_MIN_HIP, O_MIN_FORWARD, O_SAMPLE_TIME, O_SAMPLE_PERIOD, O_SING_MARGIN,
- O_SING_SCALE, O_SIN_SLOPE, O_COS_SLOPE, O_GUARD_SINGULAR, O_MAX_EVALUATIONS, O_CLOCK_END) = range(14)
-OPT = 14
+ O_SING_SCALE, O_SIN_SLOPE, O_COS_SLOPE, O_GUARD_SINGULAR, O_MAX_EVALUATIONS, O_CLOCK_END, O_MAX_RATE) = range(15)
+OPT = 15
 # indices into iv
 I_N, I_M, I_NZ, I_WRAP, I_CONSTRAINTS, I_NEEDS_GA, I_ACTUATED = range(7)
 
@@ -175,8 +175,9 @@ def sample_outputs(t, x, fns, dat, iv, req, tau, qh, qdh):
 @njit(cache=True, _nrt=False, inline="always")
 def guards(t, x, fns, dat, iv, g):
     """Guard values: g[0] swing-foot height (impact), g[1] hip height above its minimum, g[2] the relative
-    det(Phi_2) above its margin (the singular set of the linearization); returns the swing foot's forward
-    distance, which decides whether a crossing is an impact."""
+    det(Phi_2) above its margin (the singular set of the linearization), g[3] the rate bound above the largest
+    |qd_j| (:class:`walkctl.simulation.guards.RateBound`); returns the swing foot's forward distance, which
+    decides whether a crossing is an impact."""
     o = dat[D_OPTIONS]
     pts = dat[D_PTS]
     call_guard(fns[F_GUARD], dat[D_PLANT], x, pts)
@@ -192,6 +193,11 @@ def guards(t, x, fns, dat, iv, g):
         g[2] = abs(det / o[O_SING_SCALE]) - o[O_SING_MARGIN]
     else:
         g[2] = 1.0
+    n = iv[I_N]
+    rate = 0.0
+    for i in range(n):
+        rate = max(rate, abs(x[n + i]))
+    g[3] = o[O_MAX_RATE] - rate
     return pts[0] * c - pts[1] * s
 
 

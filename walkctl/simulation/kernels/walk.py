@@ -7,7 +7,9 @@ change is located by Brent's method on the dense output, and the earliest
 terminal event ends the piece; a ground crossing behind the stance foot is
 rejected and integrated past by 1e-7 s; samples are recorded on the grid of
 ``numpy.arange(t0, t_end, sample_time)`` plus the piece's end, from the step
-whose interval holds them.  Status codes: :data:`STATUS`.
+whose interval holds them.  Status codes: :data:`STATUS`.  A step over its
+evaluation budget ends the walk at the accepted state before it (the
+reference engine's ``_EvaluationBudget``).
 
 Everything here runs without numba's reference counting (``_nrt=False``):
 the arrays are allocated by the caller (:func:`walk_buffers`), and
@@ -44,15 +46,16 @@ from .loop import (
     sample_outputs,
 )
 
-STATUS = ("completed", "no_impact", "fell", "singular", "integration_failed", "section_missed", "overflow")
+STATUS = ("completed", "no_impact", "fell", "singular", "integration_failed", "section_missed", "overflow", "diverged")
 S_COMPLETED, S_NO_IMPACT, S_SECTION_MISSED, S_OVERFLOW = 0, 1, 5, 6
 # outcomes of a phase
-PH_IMPACT, PH_LIMIT, PH_FELL, PH_SINGULAR, PH_FAILED = 0, 1, 2, 3, 4
+PH_IMPACT, PH_LIMIT, PH_FELL, PH_SINGULAR, PH_FAILED, PH_DIVERGED = 0, 1, 2, 3, 4, 7
 # outcomes of a piece
 P_DONE, P_FIRED, P_FAILED, P_FULL = 0, 1, 2, 3
-N_GUARDS = 3
-#: the guards' directions (scipy's ``event.direction``): impact and hip falling, singular set either way
-DIRECTION = np.array([-1.0, -1.0, 0.0])
+N_GUARDS = 4
+#: the guards' directions (scipy's ``event.direction``): impact and hip falling, singular set either way, a joint
+#: rate rising to its bound
+DIRECTION = np.array([-1.0, -1.0, 0.0, -1.0])
 REARM_TIME = 1e-7
 BRENT_ITER = 100
 # counters: samples, impacts, sections, the last step with a section state, evaluations, evaluations when the
@@ -259,14 +262,16 @@ def _piece(t0, t_seg, y, events, k, t_offset, section_time, rec, evs, work, cnt,
         if not accepted:
             outcome = P_FAILED
             break
-        if cnt[C_NFEV] - cnt[C_STEP0] > o[O_MAX_EVALUATIONS]:  # too stiff to integrate: end the walk
-            cnt[C_STIFF] = 1
-            outcome = P_FAILED
-            break
         for i in range(dim):
             y_old[i] = y[i]
         _dense(t, h, y_old, y_new, f_new, K, F, tmp, fns, dat, iv)
         cnt[C_NFEV] += 3
+        # too stiff to integrate: end the walk at the step's start, y, where the reference engine's budget event
+        # has its root (it counts this step's evaluations, the dense output's included, as here)
+        if cnt[C_NFEV] - cnt[C_STEP0] > o[O_MAX_EVALUATIONS]:
+            cnt[C_STIFF] = 1
+            outcome = P_FAILED
+            break
         t_old = t
         t = t_new
         for i in range(dim):
@@ -312,9 +317,9 @@ def _piece(t0, t_seg, y, events, k, t_offset, section_time, rec, evs, work, cnt,
     n_grid = max(0, int(math.ceil((t - t0) / dt)))
     cnt[C_NS] = first + min(n_grid, cnt[C_NS] - first)
     if cnt[C_NS] == first or rec[0][cnt[C_NS] - 1] - t_offset < t:
-        if t > t0:  # as scipy's OdeSolution at its end: the last step's interpolant
+        if t > t0 and outcome != P_FAILED:  # as scipy's OdeSolution at its end: the last step's interpolant
             rk.dense_eval(F, t_old, h, y_old, t, tmp2)
-        else:
+        else:  # nothing integrated, or a failed step: h is the rejected step's, so the end is y itself
             for i in range(dim):
                 tmp2[i] = y[i]
         _record(rec, work, cnt, t, t_offset, tmp2, k, fns, dat, iv)
@@ -360,6 +365,8 @@ def _phase(t0, t_limit, y, k, t_offset, section_time, rec, evs, work, cnt, fns, 
             return PH_FELL, t
         if fired == 2:
             return PH_SINGULAR, t
+        if fired == 3:
+            return PH_DIVERGED, t
         if _guards_once(t, y, fns, dat, iv, g) > min_fwd:
             return PH_IMPACT, t
         # a crossing behind the stance foot: integrate past it without events, then again with them
