@@ -108,7 +108,7 @@ def simulate(
     reference: Optional[Path] = typer.Option(None, "--reference", help="Reuse the tuned reference in this HDF5 file."),
     output: Optional[Path] = typer.Option(None, "--output", "-o", help="Result file (default: output.path)."),
     steps: Optional[int] = typer.Option(None, "--steps", min=1, help="Override simulation.steps."),
-    figures: Optional[bool] = typer.Option(None, "--figures/--no-figures", help="Draw the report figures."),
+    figures: Optional[bool] = typer.Option(None, "--figures/--no-figures", help="Draw the report figures and the HTML page <name>.html."),
     overwrite: bool = OverwriteOption,
     animate: Optional[Path] = typer.Option(None, "--animate", help="Also write the walk as an animation: walk.gif "
                                            "(or walk.mp4 with ffmpeg on PATH)."),
@@ -218,7 +218,7 @@ def poincare(
     steps: Optional[int] = typer.Option(None, "--steps", min=0, help="Steps of the long walk (poincare.steps)."),
     reference: Optional[Path] = typer.Option(None, "--reference", help="Reuse the tuned reference in this file."),
     output: Optional[Path] = typer.Option(None, "--output", "-o", help="Result file."),
-    figures: Optional[bool] = typer.Option(None, "--figures/--no-figures", help="Draw the report figures."),
+    figures: Optional[bool] = typer.Option(None, "--figures/--no-figures", help="Draw the report figures and the HTML page."),
     analytic_test: Optional[bool] = typer.Option(None, "--analytic-test/--no-analytic-test",
                                                  help="Also the analytic test (7.5)-(7.10) (poincare.analytic_test)."),
     overwrite: bool = OverwriteOption,
@@ -276,7 +276,7 @@ def sweep(
     workers: Optional[int] = typer.Option(None, "--workers", min=1, help="Worker processes (default: all cores)."),
     limit: Optional[int] = typer.Option(None, "--limit", min=1, help="Only the first N runs (a shortened sweep)."),
     output: Optional[Path] = typer.Option(None, "--output", "-o", help="Result file (default: the sweep's output)."),
-    figures: bool = typer.Option(True, "--figures/--no-figures", help="Draw the sweep's report figures."),
+    figures: bool = typer.Option(True, "--figures/--no-figures", help="Draw the sweep's report figures and its HTML page."),
     overwrite: bool = typer.Option(False, "--overwrite", help="Replace an existing result of another sweep (or of "
                                    "another version of this one)."),
 ) -> None:
@@ -382,7 +382,7 @@ def report(
     formats: Optional[list[str]] = FormatOption,
     style: Optional[str] = StyleOption,
 ) -> None:
-    """Draw the figures of results (PNG and PDF next to each file); several walks are also compared."""
+    """Draw the figures and the HTML page of result files (beside each file); several walks are also compared."""
     from ..report import report_comparison
     from ..report.style import check_style
 
