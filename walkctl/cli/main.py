@@ -108,7 +108,8 @@ def simulate(
     reference: Optional[Path] = typer.Option(None, "--reference", help="Reuse the tuned reference in this HDF5 file."),
     output: Optional[Path] = typer.Option(None, "--output", "-o", help="Result file (default: output.path)."),
     steps: Optional[int] = typer.Option(None, "--steps", min=1, help="Override simulation.steps."),
-    figures: Optional[bool] = typer.Option(None, "--figures/--no-figures", help="Draw the report figures and the HTML page <name>.html."),
+    figures: Optional[bool] = typer.Option(None, "--figures/--no-figures",
+                                           help="Draw the report figures and the HTML page <name>.html."),
     overwrite: bool = OverwriteOption,
     animate: Optional[Path] = typer.Option(None, "--animate", help="Also write the walk as an animation: walk.gif "
                                            "(or walk.mp4 with ffmpeg on PATH)."),
@@ -276,7 +277,8 @@ def sweep(
     workers: Optional[int] = typer.Option(None, "--workers", min=1, help="Worker processes (default: all cores)."),
     limit: Optional[int] = typer.Option(None, "--limit", min=1, help="Only the first N runs (a shortened sweep)."),
     output: Optional[Path] = typer.Option(None, "--output", "-o", help="Result file (default: the sweep's output)."),
-    figures: bool = typer.Option(True, "--figures/--no-figures", help="Draw the sweep's report figures and its HTML page."),
+    figures: bool = typer.Option(True, "--figures/--no-figures",
+                                 help="Draw the sweep's report figures and its HTML page."),
     overwrite: bool = typer.Option(False, "--overwrite", help="Replace an existing result of another sweep (or of "
                                    "another version of this one)."),
 ) -> None:
