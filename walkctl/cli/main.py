@@ -153,7 +153,8 @@ def simulate(
         if hasattr(ctrl, name):
             typer.echo(getattr(ctrl, name).summary())
     if run.built.conditions_used is not None:
-        typer.echo(f"  over every controller time the walk can use, [0, {run.built.window_end / run.built.reference.period:.4g} T]"
+        span = run.built.window_end / run.built.reference.period
+        typer.echo(f"  over every controller time the walk can use, [0, {span:.4g} T]"
                    f" (simulation.reference_end: {loaded.config.simulation.reference_end}): "
                    f"{run.built.conditions_used.summary()}")
     desc = ctrl.describe()
@@ -219,7 +220,8 @@ def poincare(
     steps: Optional[int] = typer.Option(None, "--steps", min=0, help="Steps of the long walk (poincare.steps)."),
     reference: Optional[Path] = typer.Option(None, "--reference", help="Reuse the tuned reference in this file."),
     output: Optional[Path] = typer.Option(None, "--output", "-o", help="Result file."),
-    figures: Optional[bool] = typer.Option(None, "--figures/--no-figures", help="Draw the report figures and the HTML page."),
+    figures: Optional[bool] = typer.Option(None, "--figures/--no-figures",
+                                           help="Draw the report figures and the HTML page."),
     analytic_test: Optional[bool] = typer.Option(None, "--analytic-test/--no-analytic-test",
                                                  help="Also the analytic test (7.5)-(7.10) (poincare.analytic_test)."),
     overwrite: bool = OverwriteOption,
