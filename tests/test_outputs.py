@@ -164,11 +164,17 @@ def test_results_get_the_users_umask(tmp_path):
     assert stat.S_IMODE((tmp_path / "a.h5").stat().st_mode) == 0o644
 
 
+def _default_ctrl_c() -> None:
+    """In the child: Ctrl-C as in a terminal. A test run started in the background by a non-interactive shell
+    inherits SIGINT ignored (POSIX), and Python then installs no KeyboardInterrupt handler."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def test_ctrl_c_of_simulate_says_so_and_writes_nothing(tmp_path):
     out = tmp_path / "c.h5"
     proc = subprocess.Popen([sys.executable, "-m", "walkctl.cli", "simulate", str(EXP), "--set",
                              "simulation.engine=scipy", "--steps", "2000", "--no-figures", "-o", str(out)],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=_default_ctrl_c)
     time.sleep(4)
     proc.send_signal(signal.SIGINT)
     stdout, stderr = proc.communicate(timeout=60)
@@ -182,7 +188,7 @@ def test_ctrl_c_of_poincare_stops_its_workers_without_a_traceback(tmp_path):
     proc = subprocess.Popen([sys.executable, "-m", "walkctl.cli", "poincare", str(EXP), "--set",
                              "simulation.engine=scipy", "--workers", "2", "--no-figures", "-o",
                              str(tmp_path / "p.h5")], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True)
+                            start_new_session=True, preexec_fn=_default_ctrl_c)
     deadline = time.time() + 120
     while time.time() < deadline and proc.poll() is None:
         kids = subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True, text=True).stdout.split()
