@@ -6,36 +6,26 @@ function of its case.  Each local worker process keeps a
 :class:`~walkctl.experiment.BuildCache`, so that a study of 1681 variants of
 one experiment tunes its gait and designs its controller once per worker, not
 1681 times, while every run still reaches the journal as soon as it is done.
-Dask workers get the cases in batches (:func:`batches`), each with its own cache.
+Dask workers get the cases one by one, a few queued per worker, and keep a cache of their own
+(:func:`~.sweep_runner.run_case_on_worker`): a killed Dask sweep loses only the runs in flight, as a local one.
 """
 
 from __future__ import annotations
 
 import itertools
-import math
 import os
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
-from typing import Iterable, Iterator, Sequence
+from typing import Iterable, Iterator
 
 from ..experiment import BuildCache
-from .sweep_runner import RunCase, RunRecord, init_worker, run_batch, run_case
+from .sweep_runner import RunCase, RunRecord, init_worker, run_case, run_case_on_worker
 
-#: batches per worker: enough to balance the load and to report progress, few enough to build rarely
-BATCHES_PER_WORKER = 4
-#: the largest batch (runs lost at most per worker when a sweep is killed)
-MAX_BATCH = 64
 #: seconds to reach a Dask scheduler before the sweep is refused
 CONNECT_TIMEOUT = 10.0
-
-
-def batches(cases: Sequence[RunCase], workers: int) -> list[list[RunCase]]:
-    """``cases`` in consecutive batches of about len / (workers * BATCHES_PER_WORKER), at most MAX_BATCH."""
-    size = max(1, min(MAX_BATCH, math.ceil(len(cases) / (workers * BATCHES_PER_WORKER))))
-    return [list(cases[i:i + size]) for i in range(0, len(cases), size)]
-
-
 #: runs queued per worker beyond the one it runs: keeps the workers busy, and little to cancel on Ctrl-C
 QUEUED_PER_WORKER = 2
+#: the same for a Dask worker, whose runs cross the network and the scheduler (a few ms each)
+DASK_QUEUED_PER_WORKER = 8
 
 
 def local_records(cases: Iterable[RunCase], workers: int | None = None) -> Iterator[RunRecord]:
@@ -74,7 +64,7 @@ def local_records(cases: Iterable[RunCase], workers: int | None = None) -> Itera
             stop_pool(pool)
 
 
-def dask_records(cases: Sequence[RunCase], scheduler: str, workers: int | None = None) -> Iterator[RunRecord]:
+def dask_records(cases: Iterable[RunCase], scheduler: str, workers: int | None = None) -> Iterator[RunRecord]:
     """Run ``cases`` on a Dask cluster: ``scheduler`` is ``tcp://host:port`` or ``local``.
 
     ``local`` starts a ``LocalCluster`` of ``workers`` single-threaded processes.
@@ -106,9 +96,14 @@ def dask_records(cases: Sequence[RunCase], scheduler: str, workers: int | None =
 
         client.run(single_threaded_blas)
         n_workers = max(1, len(client.scheduler_info().get("workers", {})) or (workers or 1))
-        futures = client.map(run_batch, batches(cases, n_workers), pure=False)
-        for fut in dask_as_completed(futures):
-            yield from fut.result()
+        queue = iter(cases)  # submitted lazily: a sweep of millions of runs is not a million futures at once
+        first = itertools.islice(queue, n_workers * (1 + DASK_QUEUED_PER_WORKER))
+        running = dask_as_completed([client.submit(run_case_on_worker, c, pure=False) for c in first])
+        for fut in running:
+            nxt = next(queue, None)
+            if nxt is not None:
+                running.add(client.submit(run_case_on_worker, nxt, pure=False))
+            yield fut.result()
     finally:
         client.close()
         if cluster is not None:

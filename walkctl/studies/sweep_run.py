@@ -165,7 +165,7 @@ def run_sweep(sweep: Sweep, *, output: str | Path | None = None, resume: bool = 
     cases = (RunCase(i, str(sweep.base_path), sweep.overrides_for(runs[i]), metrics, keep) for i in todo)
     interrupted = ""
     ran = 0
-    records = (local_records(cases, workers) if scheduler is None else dask_records(list(cases), scheduler, workers))
+    records = (local_records(cases, workers) if scheduler is None else dask_records(cases, scheduler, workers))
     try:
         with _sigterm_as_interrupt(), _progress(progress, len(runs), len(runs) - len(todo)) as advance:
             try:

@@ -64,12 +64,16 @@ def init_worker() -> None:
     _WORKER_CACHE = BuildCache()
 
 
-def run_batch(cases: list[RunCase]) -> list[RunRecord]:
-    """Run cases in this process, building each distinct reference and controller once (:class:`BuildCache`)."""
-    from ..experiment import BuildCache
+def run_case_on_worker(case: RunCase) -> RunRecord:
+    """:func:`run_case` on a Dask worker: the worker process keeps one :class:`BuildCache` for every run it is
+    given (made at its first run), as a local pool's worker does (:func:`init_worker`), so runs can be sent one
+    by one and each reaches the journal as soon as it is done."""
+    global _WORKER_CACHE
+    if _WORKER_CACHE is None:
+        from ..experiment import BuildCache
 
-    cache = BuildCache()
-    return [run_case(case, cache) for case in cases]
+        _WORKER_CACHE = BuildCache()
+    return run_case(case)
 
 
 def run_case(case: RunCase, cache: Any = None) -> RunRecord:
