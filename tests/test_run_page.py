@@ -73,6 +73,12 @@ def test_page_states_the_verdict_and_summary_as_tables(page: tuple[Path, list[Pa
     assert "steps completed" in cells and cells[cells.index("steps completed") + 1] == "2"
     assert "(5.20) margin" in cells and "saturation" in cells
     assert "The resolved configuration" in text and html.escape("name: chapter5_analytical") in text
+    # the step-by-step table: one row per step, the last one unfinished (the fall), durations as stored
+    steps = re.search(r"<summary>(\d+) steps: impact time", text)
+    assert steps and int(steps.group(1)) == 3
+    durations = data.analysis["step_durations"]
+    for k, d in enumerate(durations):
+        assert f"<tr><td>{k + 1}</td><td>{data.impacts['t'][k]:.4g}</td><td>{d:.4g}</td>" in text
 
 
 def test_player_data_is_the_walk(falling_walk: Path, page: tuple[Path, list[Path]]) -> None:

@@ -9,8 +9,6 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
 from ..exceptions import ConfigError, ResultFileError
 from ..io import results
 from ..io.results import WalkData
@@ -42,16 +40,6 @@ def _count(n: int, word: str) -> str:
 
 def _attrs(units: str, description: str) -> dict[str, str]:
     return {"units": units, "long_name": description}
-
-
-def _pad(values: np.ndarray, n: int) -> np.ndarray:
-    """``values`` (rows first) as float, cut or padded with NaN rows to ``n`` rows."""
-    v = np.asarray(values, dtype=float)
-    if len(v) >= n:
-        return v[:n]
-    out = np.full((n, *v.shape[1:]), np.nan)
-    out[:len(v)] = v
-    return out
 
 
 def _file_attrs(data: WalkData, name: str) -> dict[str, Any]:

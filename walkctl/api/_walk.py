@@ -13,7 +13,9 @@ import numpy as np
 from ..io import results
 from ..io.experiment import LoadedExperiment
 from ..io.results import WalkData
-from ._common import _attrs, _count, _file_attrs, _optional, _pad, _Result, _units_of
+from ..report.step_table import n_steps, reference_at_samples, step_columns
+from ..report.step_table import pad as _pad
+from ._common import _attrs, _count, _file_attrs, _optional, _Result, _units_of
 from ._experiment import ExperimentLike, _output, load_experiment
 from ._reference import Reference, _reference_file
 
@@ -139,67 +141,15 @@ class Walk(_Result):
 
     # ----------------------------------------------------------------- tables
     def _n_steps(self) -> int:
-        sim, d = self.data.simulation, self.data
-        n = int(sim["step"].max()) + 1 if sim["step"].size else 0
-        return max([n, len(d.impacts["t"])] + [len(v) for v in d.analysis.values()])
+        return n_steps(self.data)
 
     def _reference_at_samples(self) -> tuple[np.ndarray, np.ndarray]:
         """The reference's q and qd at each sample's controller clock ``t_step`` (the end values held past T)."""
-        ref, sim = self.data.reference, self.data.simulation
-        n = sim["q"].shape[1] if sim["q"].ndim == 2 else 0
-        if not ref["t"].size or ref["q"].shape[-1] != n:
-            return np.full(sim["q"].shape, np.nan), np.full(sim["q"].shape, np.nan)
-        tq = sim["t_step"]
-        q = np.column_stack([np.interp(tq, ref["t"], ref["q"][:, j]) for j in range(n)]).reshape(-1, n)
-        qd = np.column_stack([np.interp(tq, ref["t"], ref["qd"][:, j]) for j in range(n)]).reshape(-1, n)
-        return q, qd
+        return reference_at_samples(self.data)
 
     def _step_columns(self) -> tuple[dict[str, np.ndarray], dict[str, str]]:
         """Per-step columns (each of length :meth:`_n_steps`) and their descriptions with units."""
-        from ..analysis.hypotheses import HYPOTHESIS_METRICS
-
-        d, sim = self.data, self.data.simulation
-        n = self._n_steps()
-        steps = sim["step"].astype(int) if sim["step"].size else np.zeros(0, int)
-        q_ref, _ = self._reference_at_samples()
-        err = np.linalg.norm(sim["q"] - q_ref, axis=1) if sim["q"].size else np.zeros(0)
-        tau = np.abs(sim["tau"]).reshape(len(sim["t"]), -1) if sim["tau"].size else np.zeros((len(sim["t"]), 0))
-        rms = np.full(n, np.nan)
-        peak = np.full(n, np.nan)
-        for k in range(n):
-            mask = steps == k
-            if mask.any():
-                rms[k] = float(np.sqrt(np.mean(err[mask] ** 2)))
-                if tau.shape[1]:
-                    peak[k] = float(tau[mask].max())
-        a = d.analysis
-
-        def norms(name: str) -> np.ndarray:
-            v = np.asarray(a.get(name, np.zeros((0, 4))), dtype=float)
-            return np.linalg.norm(v.reshape(len(v), -1), axis=1) if v.size else np.zeros(0)
-
-        cols = {
-            "impact_time": _pad(d.impacts["t"], n),
-            "duration": _pad(a.get("step_durations", np.zeros(0)), n),
-            "rms_tracking_error": rms,
-            "peak_torque": peak,
-            "xi_error_after_impact": _pad(norms("xi_error_after_impact"), n),
-            "xi_error_before_impact": _pad(norms("xi_error_before_impact"), n),
-            "swing_foot_clearance": _pad(a.get("swing_foot_clearance", np.zeros(0)), n),
-            **{k: _pad(a.get(k, np.zeros(0)), n) for k in HYPOTHESIS_METRICS},
-        }
-        described = {
-            "impact_time": "time of the step's impact [s]",
-            "duration": "time from the previous impact (or the start) to the step's impact [s]",
-            "rms_tracking_error": "RMS over the step of ||q - q_ref(t_step)|| [rad]",
-            "peak_torque": "largest |applied torque| in the step [N m]",
-            "xi_error_after_impact": "||xi - xi_ref(0)|| right after the step's impact, xi of (3.29) in mixed units [1]",
-            "xi_error_before_impact": "||xi - xi_ref(t)|| just before the step's impact, xi of (3.29) in mixed units "
-                                      "[1]",
-            "swing_foot_clearance": "lowest swing-foot height away from lift-off and touch-down [m]",
-            **HYPOTHESIS_METRICS,
-        }
-        return cols, described
+        return step_columns(self.data)
 
     def to_dataframe(self, what: Literal["steps", "samples"] = "steps") -> pandas.DataFrame:
         """The walk as a pandas table.

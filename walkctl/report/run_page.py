@@ -24,6 +24,7 @@ import numpy as np
 from ..io.results import WalkData
 from .animation import TRACE_STEPS, fixed_view, frame_plan, walk_scene
 from .page import Page
+from .step_table import step_columns
 
 #: size of the player's canvas [px] (16:9, as the GIF frames of walkctl animate)
 CANVAS = (720, 405)
@@ -161,10 +162,35 @@ def walk_page(data: WalkData, sections: Sequence[tuple[str, Sequence[tuple[str, 
         if title != "provenance":
             page.table((), rows, cell_classes=("label", ""), caption=title or "the run")
     page.markup("</div>")
+    _step_table(page, data)
     page.heading("Figures")
     _figures(page, path.stem, written)
     _provenance(page, data.attrs)
     return page
+
+
+#: the per-step columns of the page (of :func:`walkctl.report.step_table.step_columns`), with their headers
+STEP_COLUMNS = {"impact_time": "impact at [s]", "duration": "duration [s]",
+                "xi_error_after_impact": "||xi - xi_ref|| after impact", "rms_tracking_error": "RMS ||q - q_ref|| [rad]",
+                "peak_torque": "peak |tau| [N m]", "swing_foot_clearance": "lowest swing foot [m]"}
+#: at most this many rows of the per-step table (the first and the last steps of a longer walk)
+STEP_ROWS = 200
+
+
+def _step_table(page: Page, data: WalkData) -> None:
+    """The numbers behind the per-step figures, one row per step (folded: a 150-step walk is a long table)."""
+    cols, _ = step_columns(data)
+    n = len(cols["impact_time"])
+    if not n:
+        return
+    keep = list(range(n)) if n <= STEP_ROWS else [*range(STEP_ROWS // 2), *range(n - STEP_ROWS // 2, n)]
+    fmt = lambda v: "-" if not np.isfinite(v) else f"{v:.4g}"  # noqa: E731
+    rows = [[str(k + 1)] + [fmt(float(cols[c][k])) for c in STEP_COLUMNS] for k in keep]
+    page.heading("Step by step")
+    page.markup(f"<details><summary>{n} steps: impact time, duration, errors, peak torque, clearance"
+                f"{' (the first and last ' + str(STEP_ROWS // 2) + ')' if n > STEP_ROWS else ''}</summary>")
+    page.table(["step", *STEP_COLUMNS.values()], rows)
+    page.markup("</details>")
 
 
 def file_page(path: Path, title: str, attrs: dict[str, Any], lines: Sequence[str], written: Sequence[Path]
