@@ -114,6 +114,36 @@ def test_every_result_kind_gets_a_page(tmp_path: Path, falling_walk: Path) -> No
     assert not _data_uris(text) and "Figures written as PDF only" in text and "fall_torque.pdf" in text
 
 
+def test_a_file_of_walkctl_010_gets_every_figure_but_the_stick_figures(tmp_path: Path, falling_walk: Path) -> None:
+    """0.1.0 stored no joint positions, no geometry, no schema version: its report skips what needs them."""
+    old = tmp_path / "old.h5"
+    shutil.copy(falling_walk, old)
+    with h5py.File(old, "a") as f:
+        del f["simulation/points"], f["reference/points"]
+        for key in ("robot", "schema_version", "kind"):
+            f.attrs.pop(key, None)
+    written = report_any(old, formats=("png",))
+    assert {p.name for p in written} >= {"old_positions_velocities.png", "old_torque.png", "old.html"}
+    assert not any("stick_figures" in p.name for p in written)
+    text = written[-1].read_text(encoding="utf-8")
+    assert 'id="walk-canvas"' not in text and "Step by step" in text
+
+
+def test_a_poincare_page_judges_the_map_and_its_long_walk(tmp_path: Path) -> None:
+    """The root status of a Poincaré file is the map's verdict (stable); its long walk is judged by expect:."""
+    from walkctl.experiment import run_poincare
+
+    exp = ROOT / "experiments" / "compass_gait_passive.yaml"
+    run = run_poincare(load_experiment(exp), steps=5, output=tmp_path / "p.h5")
+    assert run.result.stable and run.walk.status == "completed"
+    text = report_any(run.path, formats=("png",))[-1].read_text(encoding="utf-8")
+    verdict = re.search(r'<p class="verdict (\w+)">(.*?)</p>', text)
+    assert verdict and verdict.group(1) == "walks", text[:2000]
+    assert verdict.group(2).startswith("Poincaré map: stable (spectral radius")
+    assert "the long walk: completed: walked 5 steps" in verdict.group(2) and "NOT as expected" not in text
+    assert "as expected" in verdict.group(2)
+
+
 # --------------------------------------------------------------------------- a real browser
 
 CHROMIUM, DRIVER = shutil.which("chromium") or "/usr/bin/chromium", shutil.which("chromedriver") or "/usr/bin/chromedriver"
@@ -166,10 +196,17 @@ def test_page_in_headless_chromium(browser, page: tuple[Path, list[Path]]) -> No
     images = _wait(lambda: browser.execute_script(
         "const i = [...document.images]; return i.every(x => x.complete) && i.map(x => x.naturalWidth);"))
     assert images and len(images) == sum(p.suffix == ".png" for p in written) and min(images) > 100
-    # the player runs: the frame advances by itself, the canvas is drawn, pause stops it, the slider seeks
+    # the player runs: the frame advances by itself, the canvas is drawn, pause stops it, the slider seeks.
+    # The walk lasts 2.3 s: slowed to 0.1x (23 s), it is still playing when the checks below come, on a busy
+    # machine too.
+    browser.execute_script("const s = document.getElementById('walk-speed'); s.value = '0.1'; "
+                           "s.dispatchEvent(new Event('change'));")
     canvas = browser.find_element("id", "walk-canvas")
+    if browser.find_element("id", "walk-play").text == "play":  # it played to the end while the page loaded
+        browser.find_element("id", "walk-play").click()  # play again, from the first frame
     first = int(canvas.get_attribute("data-frame"))
     assert _wait(lambda: int(canvas.get_attribute("data-frame")) > first)
+    assert browser.find_element("id", "walk-play").text == "pause"  # playing, so the click below pauses
     inked = browser.execute_script(
         "const c = document.getElementById('walk-canvas'); const p = c.getContext('2d').getImageData(0, 0, "
         "c.width, c.height).data; let n = 0; for (let i = 3; i < p.length; i += 4) if (p[i] > 0) n++; return n;")

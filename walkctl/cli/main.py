@@ -50,8 +50,9 @@ def handled(fn: Callable[..., Any]) -> Callable[..., Any]:
         except DesignError as exc:
             _fail(str(exc), exit_codes.DESIGN_FAILED)
         except KeyboardInterrupt:  # click would print "Aborted!" and exit 1
-            _fail("interrupted (Ctrl-C) before the result was written; nothing was changed.",
-                  exit_codes.INTERRUPTED)
+            # every file is written whole or not at all (numerics.atomic): what was listed as written is complete
+            _fail("interrupted (Ctrl-C); a file not listed above as written was not written or changed, and "
+                  "those listed are complete.", exit_codes.INTERRUPTED)
 
     return wrapper
 

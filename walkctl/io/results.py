@@ -476,6 +476,14 @@ class WalkData:
     unsaturated: UnsaturatedWalk | None = None
     #: the observer's description (gains, sensors): the attribute ``observer`` of ``/simulation``
     observer: dict[str, Any] = field(default_factory=dict)
+    #: the attributes of ``/simulation`` (``status``, ``message`` of the walk itself: of a Poincaré file's
+    #: long walk, whose root ``status`` is the map's verdict; ``engine``, ``nfev``)
+    simulation_attrs: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def walk_status(self) -> str:
+        """How the walk itself ended (``completed``, a fall status): ``/simulation``'s ``status``, else the root's."""
+        return str(self.simulation_attrs.get("status", self.status))
 
     @property
     def name(self) -> str:
@@ -695,6 +703,8 @@ def _walk_from(f: h5py.File, path: Path, require_simulation: bool) -> WalkData:
         mu=_read_mu(f),
         unsaturated=_read_unsaturated(f),
         observer=_json_attr(dict(f["simulation"].attrs), "observer") if "simulation" in f else {},
+        simulation_attrs={k: _plain(v) for k, v in f["simulation"].attrs.items() if k != "observer"}
+        if "simulation" in f else {},
     )
     _check_lengths(path, "simulation", data.simulation)
     _check_lengths(path, "reference", data.reference)

@@ -133,8 +133,8 @@ class SimulationConfig(Strict):
                                      "a joint rate reaching this ends the walk as diverged: the closed loop has left "
                                      "the physical range (an unsaturated law near its singular set, a diverging "
                                      "observer), and the walk ends where it did instead of deep in the blow-up, whose "
-                                     "last samples reach 1e6-1e8 rad/s; walks stay under 40 rad/s, the wildest shipped "
-                                     "fall reaches 140 rad/s", gt=10, le=1e6)
+                                     "last samples reached 2.5e5-2.9e8 rad/s; walks stay under 40 rad/s, the "
+                                     "wildest shipped fall reaches 140 rad/s", gt=10, le=1e6)
     min_hip_height: float = quantity(0.5, "1", "project choice",
                                      "the robot has fallen when the hip is lower than this fraction of the leg length",
                                      gt=0, lt=1)

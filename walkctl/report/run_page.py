@@ -129,29 +129,46 @@ def _provenance(page: Page, attrs: dict[str, Any]) -> None:
 
 
 def _verdict(data: WalkData) -> tuple[str, str]:
-    """The page's first line (status, message, and the experiment's ``expect:`` against the walk) and its class."""
+    """The page's first line and its class (walks / falls).
+
+    A walk: its status and message, and the experiment's ``expect:`` judged against it. A Poincaré file: the
+    map's verdict (the root ``status``), then its long walk's (``/simulation``), judged the same way.
+    """
+    from pydantic import ValidationError
+
     from ..io.schema import Expect
 
-    a = data.attrs
-    line = f"{data.status}: {a.get('message', '')}"
+    walk_message = str(data.simulation_attrs.get("message", data.attrs.get("message", "")))
+    p = data.poincare
+    if p is None:
+        line, good, section = f"{data.walk_status}: {walk_message}", data.walk_status == "completed", "simulation"
+    else:
+        line = (f"Poincaré map: {data.status} (spectral radius {p.spectral_radius:.4g}, {p.section_label}); "
+                f"the long walk: {data.walk_status}: {walk_message}")
+        good, section = p.converged and p.stable, "poincare"
     expect = data.config.get("expect")
     if isinstance(expect, dict):
-        steps = int(a.get("steps_completed", 0))
-        planned = int((data.config.get("simulation") or {}).get("steps", steps))
+        steps = int(data.attrs.get("steps_completed", 0))
+        planned = int((data.config.get(section) or {}).get("steps", steps))
         # a completed walk of fewer steps than planned was cut short by --steps: judge the steps it was asked for
-        asked = steps if data.status == "completed" and steps < planned else planned
-        line += ". " + Expect.model_validate(expect).verdict(data.status, steps, asked, planned)[1]
-    return line, "walks" if data.status == "completed" else "falls"
+        asked = steps if data.walk_status == "completed" and steps < planned else planned
+        try:
+            line += ". " + Expect.model_validate(expect).verdict(data.walk_status, steps, asked, planned)[1]
+        except ValidationError:  # an expect: of another walkctl version: no judgement rather than a wrong one
+            pass
+    return line, "walks" if good else "falls"
 
 
 def walk_page(data: WalkData, sections: Sequence[tuple[str, Sequence[tuple[str, str]]]], written: Sequence[Path],
-              path: Path) -> Page:
+              path: Path, player: bool = True) -> Page:
     """The page of a walk (see the module): ``sections`` are :func:`walkctl.report.walk.summary_sections`,
-    ``written`` the files the report wrote for the result file ``path``."""
-    page = Page(f"{data.name or path.stem}: {data.status}")
+    ``written`` the files the report wrote for the result file ``path``; ``player``: the file stores the joint
+    positions the player draws (:func:`walkctl.report.walk.has_positions`)."""
+    page = Page(f"{data.name or path.stem}: {data.status}" + (f", the walk {data.walk_status}"
+                                                              if data.walk_status != data.status else ""))
     line, css = _verdict(data)
     page.text(line, f"verdict {css}")
-    if data.simulation["t"].size and np.asarray(data.simulation.get("points", np.zeros(0))).ndim == 3:
+    if player and data.simulation["t"].size:
         page.heading("The walk")
         page.markup(player_markup(data))
         page.text(f"Played at the walk's own pace (choose the speed); {PLAYER_FPS:g} frames per second of walk "

@@ -152,7 +152,7 @@ def stick_figures_figure(data: WalkData) -> Figure:
     sim, ref = data.simulation, data.reference
     geo = data.geometry
     t, pts, step = sim["t"], sim["points"], sim["step"]
-    if pts.ndim != 3 or not geo.get("segments"):
+    if not has_positions(data):
         raise ValueError("the result file stores no joint positions (/simulation/points); re-run the walk with "
                          "walkctl 0.2 to draw its stick figures")
     what = f"stick figures every {F.STICK_INTERVAL:g} s"
@@ -250,6 +250,8 @@ def summary_sections(data: WalkData) -> list[SummarySection]:
         ("experiment", data.name or "?"),
         ("status", data.status),
         ("message", str(a.get("message", ""))),
+        *([("the long walk", f"{data.walk_status}: {data.simulation_attrs.get('message', '')}")]
+          if data.walk_status != data.status else []),
         ("steps completed", str(a.get("steps_completed", len(data.impacts["t"])))),
         ("simulated time", f"{sim['t'][-1]:.4g} s" if sim["t"].size else "0 s"),
         ("saturation", F.saturation_label(data.saturation)),
@@ -475,8 +477,15 @@ def walk_figures(data: WalkData) -> dict[str, Callable[[WalkData], Figure]]:
     """Figure suffix -> function drawing it, for every figure the data of a walk allow."""
     from .observer_figures import observer_figures
 
-    return {**FIGURES, **(POINCARE_FIGURES if data.poincare is not None else {}), **mu_figures(data),
+    base = {k: v for k, v in FIGURES.items() if k != "stick_figures" or has_positions(data)}
+    return {**base, **(POINCARE_FIGURES if data.poincare is not None else {}), **mu_figures(data),
             **observer_figures(data)}
+
+
+def has_positions(data: WalkData) -> bool:
+    """Whether the file stores the robot's points per sample and its geometry (not files of walkctl 0.1.0),
+    which the stick figures and the animations draw."""
+    return data.simulation["points"].ndim == 3 and bool(data.geometry.get("segments"))
 
 
 def report_walk(path: str | Path, out_dir: Path | None = None, formats: str | Sequence[str] = FORMATS,
@@ -524,7 +533,8 @@ def report_walk(path: str | Path, out_dir: Path | None = None, formats: str | Se
         for suffix, draw in walk_figures(data).items():
             written += save_figure(draw(data), out_dir / f"{path.stem}_{suffix}", chosen)
     if page:
-        written.append(walk_page(data, summary_sections(data), written, path).write(page_path(path, out_dir)))
+        written.append(walk_page(data, summary_sections(data), written, path, has_positions(data))
+                       .write(page_path(path, out_dir)))
     return written
 
 

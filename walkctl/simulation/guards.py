@@ -8,7 +8,7 @@ A fall ends at the root of its guard, so the last sample and ``x_final`` of a
 fallen walk are the state at the fall event.  :class:`RateBound` makes that
 true of a closed loop that diverges as well: without it such a walk runs on
 to the next root (the singular set, say) or to the integrator's failure, and
-its last samples hold rates of 1e4-1e7 rad/s.
+its last samples hold rates of 2.5e5-2.9e8 rad/s (measured: docs/result-format.md).
 """
 
 from __future__ import annotations
@@ -86,7 +86,7 @@ class RateBound:
 
     A walking robot's joints turn at a few rad/s (under 40 rad/s in every shipped walk, 140 rad/s in the
     wildest fall); a law whose torque grows without bound, an unsaturated linearizing feedback near its
-    singular set or a diverging observer, drives the rates to 1e4-1e7 rad/s within milliseconds.  Ending
+    singular set or a diverging observer, drives the rates to 2.5e5-2.9e8 rad/s within milliseconds.  Ending
     at the bound (``simulation.max_joint_rate``) stores the state where the robot left the physical range,
     with rates of that size, instead of the samples of the blow-up.  ``n`` is the number of joints.
     """

@@ -376,8 +376,9 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
         Initial observer state; default ``observer.initial_state`` (with its
         configured initial estimation error).
     on_step : callable, optional
-        Called with the number of impacts so far after each impact (a progress display); on the compiled
-        engine the walk then runs in a worker thread that this thread polls.
+        Called with the number of impacts so far (a progress display): after each impact on the scipy engine;
+        on the compiled engine the walk then runs in a worker thread that this thread polls every 50 ms, and
+        the count comes at each poll that finds it changed and at the end.
 
     Returns
     -------

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import threading
 import time
 import traceback
 from dataclasses import dataclass, field
@@ -64,16 +65,21 @@ def init_worker() -> None:
     _WORKER_CACHE = BuildCache()
 
 
+#: the build caches of a Dask worker, one per thread: a worker may run several cases at once (``--nthreads``),
+#: and the built observer's sensors keep state during a walk, so two threads never share one
+_DASK_CACHES = threading.local()
+
+
 def run_case_on_worker(case: RunCase) -> RunRecord:
-    """:func:`run_case` on a Dask worker: the worker process keeps one :class:`BuildCache` for every run it is
+    """:func:`run_case` on a Dask worker: each of its threads keeps one :class:`BuildCache` for every run it is
     given (made at its first run), as a local pool's worker does (:func:`init_worker`), so runs can be sent one
     by one and each reaches the journal as soon as it is done."""
-    global _WORKER_CACHE
-    if _WORKER_CACHE is None:
+    cache = getattr(_DASK_CACHES, "cache", None)
+    if cache is None:
         from ..experiment import BuildCache
 
-        _WORKER_CACHE = BuildCache()
-    return run_case(case)
+        cache = _DASK_CACHES.cache = BuildCache()
+    return run_case(case, cache)
 
 
 def run_case(case: RunCase, cache: Any = None) -> RunRecord:

@@ -20,7 +20,6 @@ number of workers.
 
 from __future__ import annotations
 
-import hashlib
 import itertools
 import json
 from dataclasses import dataclass
@@ -157,12 +156,6 @@ class Sweep:
     def overrides_for(self, params: tuple[Any, ...]) -> tuple[str, ...]:
         own = tuple(f"{ax.path}={json.dumps(v)}" for ax, v in zip(self.spec.axes, params))
         return self.overrides + own
-
-    def fingerprint(self) -> str:
-        """Hash of the sweep definition and its base experiment, to refuse resuming a changed sweep."""
-        h = hashlib.sha256(self.text.encode())
-        h.update(self.base_path.read_bytes())
-        return h.hexdigest()
 
 
 def load_sweep(path: str | Path, overrides: Sequence[str] = ()) -> Sweep:

@@ -281,11 +281,17 @@ def _piece(t0, t_seg, y, events, k, t_offset, section_time, rec, evs, work, cnt,
         root = np.inf
         if events:
             _guards_once(t, y, fns, dat, iv, g_new)
+            # every guard's crossing is decided on the step's end values before any root is sought: _brentq
+            # evaluates the guards into g, which would hide a later guard's crossing found earlier in time
+            active = 0
             for e in range(N_GUARDS):
                 up = g[e] <= 0 and g_new[e] >= 0
                 down = g[e] >= 0 and g_new[e] <= 0
                 d = DIRECTION[e]
                 if (up and d > 0) or (down and d < 0) or ((up or down) and d == 0):
+                    active |= 1 << e
+            for e in range(N_GUARDS):
+                if (active >> e) & 1:
                     r = _brentq(e, F, t_old, h, y_old, t_old, t, fns, dat, iv, tmp2, g)
                     if r < root:
                         root = r
