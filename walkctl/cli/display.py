@@ -26,7 +26,6 @@ from rich.table import Table
 PIPE_WIDTH = 160
 
 
-
 class Tracker:
     """What a progress bar is told: :meth:`advance` by some units, or :meth:`set` the count."""
 

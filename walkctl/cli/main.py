@@ -131,12 +131,11 @@ def simulate(
 
         animation_format(animate)
     loaded = _load(experiment, overrides)
-    from ..experiment.run import check_steps
+    from ..experiment.run import FREE_WALK, check_steps, has_free_walk
+    from .display import progress
 
     check_steps(loaded, steps, "simulation")
     _note_compilation(loaded)
-    from ..experiment.run import FREE_WALK, has_free_walk
-    from .display import progress
 
     n = steps or loaded.config.simulation.steps
     walks = 2 if has_free_walk(loaded, unsaturated) else 1

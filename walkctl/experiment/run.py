@@ -11,6 +11,7 @@ available here::
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import math
@@ -224,7 +225,9 @@ def simulation_walks(loaded: LoadedExperiment, built: Built, *, steps: int | Non
     """(the walk, the same walk without saturation or None, the walk's analysis): what ``simulate`` stores."""
     from ..controllers.saturation import NoSaturation
 
-    report = (lambda which: (lambda k: on_step(which, k))) if on_step is not None else (lambda which: None)
+    def report(which: str) -> Callable[[int], None] | None:
+        return None if on_step is None else functools.partial(on_step, which)
+
     result = walk(loaded, built, steps=steps, on_step=report(WALK))
     free = None
     if has_free_walk(loaded, unsaturated):

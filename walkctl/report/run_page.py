@@ -225,7 +225,7 @@ def file_page(path: Path, title: str, attrs: dict[str, Any], lines: Sequence[str
     return page
 
 
-def page_path(path: Path, out_dir: Path | None) -> Path:
-    """``<out_dir>/<stem>.html`` (default: beside the result file)."""
-    return (Path(out_dir) if out_dir is not None else path.parent) / f"{path.stem}.html"
+def page_path(directory: Path, path: Path) -> Path:
+    """The page of the result file ``path`` in the report's ``directory``: ``<directory>/<stem>.html``."""
+    return directory / f"{path.stem}.html"
 

@@ -713,5 +713,5 @@ def report_sweep(path: str | Path, out_dir: Path | None = None, formats: str | S
     if page:
         title = f"{data.name}: sweep, {data.n_runs} runs"
         written.append(file_page(path, title, data.attrs, summary_lines(data), written)
-                       .write(page_path(path, out_dir)))
+                       .write(page_path(out_dir, path)))
     return written

@@ -534,7 +534,7 @@ def report_walk(path: str | Path, out_dir: Path | None = None, formats: str | Se
             written += save_figure(draw(data), out_dir / f"{path.stem}_{suffix}", chosen)
     if page:
         written.append(walk_page(data, summary_sections(data), written, path, has_positions(data))
-                       .write(page_path(path, out_dir)))
+                       .write(page_path(out_dir, path)))
     return written
 
 
@@ -565,7 +565,7 @@ def report_reference(path: str | Path, out_dir: Path | None = None, formats: str
     if page:
         lines = [f"{key:>14}: {_fmt(value)}" for key, value in data.design.items()]
         written.append(file_page(path, f"{data.name or path.stem}: tuned reference", data.attrs, lines, written)
-                       .write(page_path(path, out_dir)))
+                       .write(page_path(out_dir, path)))
     return written
 
 
@@ -586,5 +586,5 @@ def report_study(path: str | Path, out_dir: Path | None = None, formats: str | S
     if page:
         attrs = read_study(path)["attrs"]
         written.append(file_page(path, f"{path.stem}: saturation study", attrs, study_table(rows), written)
-                       .write(page_path(path, out_dir)))
+                       .write(page_path(out_dir, path)))
     return written

@@ -97,21 +97,17 @@ def dask_records(cases: Iterable[RunCase], scheduler: str, workers: int | None =
         client.run(single_threaded_blas)
         queue = iter(cases)  # submitted lazily: a sweep of millions of runs is not a million futures at once
         running = dask_as_completed()
-        inflight = 0
 
         def top_up() -> None:  # as many queued as the workers there are now (workers may join or leave)
-            nonlocal inflight
             target = max(1, len(client.scheduler_info().get("workers", {})) or (workers or 1))
-            while inflight < target * (1 + DASK_QUEUED_PER_WORKER):
+            while running.count() < target * (1 + DASK_QUEUED_PER_WORKER):
                 case = next(queue, None)
                 if case is None:
                     return
                 running.add(client.submit(run_case_on_worker, case, pure=False))
-                inflight += 1
 
         top_up()
         for fut in running:
-            inflight -= 1
             top_up()
             yield fut.result()
     finally:
