@@ -188,7 +188,8 @@ def _run_kernel(kernel: Callable[..., tuple[int, int, float]], args: tuple[Any, 
     """Run the walk kernel; with ``on_step``, in a worker thread while this one reports each new impact.
 
     The kernel is compiled ``nogil`` and counts its impacts in ``cnt[C_NIMP]``, a buffer both threads see, so
-    polling it every 50 ms shows the walk step by step at no cost to the kernel: ``on_step`` gets the count at
+    polling it every 50 ms shows the walk step by step without slowing the kernel (the thread's start and its
+    last poll add about 5 ms to a 90 ms walk of 150 steps): ``on_step`` gets the count at
     each poll that found it changed (several impacts between two polls are one call) and at the end. A retry
     with larger buffers counts from 0 again. The thread is a daemon: an interrupted command (Ctrl-C) exits
     without waiting for it (a library caller's interrupted walk runs on to its end in the background).
