@@ -1,18 +1,27 @@
 from __future__ import annotations
 
 import functools
+import os
 import warnings
 from pathlib import Path
 
-import numpy as np
-import pytest
-import yaml
-
-import walkctl
-from walkctl.robots.biped_table import PlanarBipedConfig
-from walkctl.robots.planar_biped import PlanarBiped
-
 ROOT = Path(__file__).resolve().parents[1]
+#: the suite's own cache of generated models and compiled kernels, kept between runs and separate from the
+#: user's $WALKCTL_CACHE_DIR (a test never runs a kernel the user's cache holds, and a run of the suite never
+#: fills the user's cache); set before walkctl is imported, which reads it when it registers numba's cache
+#: locator.  $WALKCTL_TEST_CACHE_DIR moves it.  Subprocesses of the tests (the CLI) inherit it.
+TEST_CACHE = Path(os.environ.get("WALKCTL_TEST_CACHE_DIR") or ROOT / ".walkctl-test-cache")
+os.environ["WALKCTL_CACHE_DIR"] = str(TEST_CACHE)
+os.environ.pop("NUMBA_CACHE_DIR", None)
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+import yaml  # noqa: E402
+
+import walkctl  # noqa: E402
+from walkctl.robots.biped_table import PlanarBipedConfig  # noqa: E402
+from walkctl.robots.planar_biped import PlanarBiped  # noqa: E402
+
 DEFAULT_EXPERIMENT = ROOT / "experiments" / "acrobot_pseudo_passive.yaml"
 ROBOT_BLOCKS = sorted(p.stem for p in (ROOT / "configs" / "robots").glob("*.yaml"))
 

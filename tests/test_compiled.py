@@ -103,10 +103,24 @@ EXPERIMENTS = sorted(p.stem for p in (ROOT / "experiments").glob("*.yaml"))
 
 @pytest.mark.parametrize("name", EXPERIMENTS)
 def test_compiled_engine_reproduces_the_scipy_engine_over_20_steps(name):
+    """The compiled engine against the scipy engine's walk recorded on another machine, on the same design.
+
+    A design the solver does not reproduce to rounding across CPUs is replayed from the record (``overrides``:
+    the LMI gain, ``tests/data/record_scipy_engine.py``); everything else is built here.  What is left differs
+    by rounding only, in the build (the tuned reference: qd(0) by up to 2.4e-12 relative between numpy's
+    BLAS kernels) and in the scipy engine's dot products.  At rtol 1e-12 the impact times are within 1e-9 s:
+    measured on an Intel Xeon (Ice Lake, AVX-512) with every OPENBLAS_CORETYPE of its numpy and scipy
+    (Prescott, Nehalem, Sandybridge, Haswell, Zen, SkylakeX) and with NUMBA_CPU_NAME=generic, the largest
+    difference from the record is 2.6e-10 s (the live comparison below, on one build, 1.9e-10 s), so 1e-9
+    leaves a factor 4 for CPUs not emulated.  Before the LMI gain was replayed, Haswell's kernels (an AMD EPYC
+    runs them) put chapter5_lmi_prism's impacts 2.5e-7 s off.
+    """
     assert name in SCIPY["walks"], f"no scipy walk recorded for {name}: run tests/data/record_scipy_engine.py {name}"
-    loaded, built = _experiment(name)
+    recorded = SCIPY["walks"][name]
+    loaded, built = _experiment(name, *recorded.get("overrides", []))
     q0, qd0 = initial_state(loaded, built)
-    for which, rec in SCIPY["walks"][name].items():
+    for which in ("default", "tight"):
+        rec = recorded[which]
         opts = dataclasses.replace(simulation_options(loaded, built, SCIPY["about"]["steps"]), engine="compiled",
                                    rtol=rec["rtol"], atol=rec["atol"])
         res = simulate_walk(built.plant, built.controller, built.saturation, q0, qd0, opts, built.linearization,
@@ -126,6 +140,24 @@ def test_compiled_engine_reproduces_the_scipy_engine_over_20_steps(name):
                 np.testing.assert_allclose(res.x_final, x, rtol=0, atol=1e-9 * max(1.0, float(np.abs(x).max())))
         elif res.status == "completed":
             np.testing.assert_allclose(res.impacts.t, rec["impact_t"], rtol=0, atol=1e-6)
+
+
+def test_the_replayed_lmi_gains_are_the_lmi_design_of_this_machine():
+    """The recorded LMI gains (replayed by the 20-step comparison) against a fresh solve of (5.14) here.
+
+    The optimum of (5.14) is the smallest gain bound kappa; where Q and Y are not unique on the optimal face
+    the interior-point solver's K depends on its arithmetic: 1.9e-8 (chapter5_lmi_box) and 1.4e-7
+    (acrobot_reduced_observer_thesis_gains) relative between numpy's SkylakeX and Haswell BLAS kernels, 4e-5
+    between walkctl 0.1.0's solver versions and today's (``tests/test_regression.py``).  1e-4 relative holds
+    the design to what a solver can promise and still catches a changed design (a different polytope moves K
+    by percents).
+    """
+    replayed = {name: w["overrides"] for name, w in SCIPY["walks"].items() if w.get("overrides")}
+    assert replayed, "no LMI design is replayed: record_scipy_engine.py found none"
+    for name, overrides in replayed.items():
+        (gain,) = (json.loads(o.split("=", 1)[1]) for o in overrides if o.startswith("controller.gain="))
+        _, built = _experiment(name)
+        np.testing.assert_allclose(built.controller.design.gain, gain, rtol=1e-4, err_msg=name)
 
 
 #: (experiment, steps): every robot but the 5-link, every controller and observer kind

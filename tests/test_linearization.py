@@ -125,3 +125,33 @@ def test_involutivity_check(robot):
     assert rep.coefficient_38_error < 1e-10
     assert rep.lie_g_sigma < 1e-10 and rep.lie_g_lf_sigma < 1e-9
     assert rep.alpha_error < 1e-10
+
+
+def test_the_constraint_branch_at_the_steps_ends_does_not_depend_on_rounding():
+    """A reference lands at s = 1 up to rounding (|s(T) - 1| ~ 5e-12): on either side the quartic holds, with
+    the same phi'' on both engines; the tangent starts only END_BAND past the end (docs/thesis-corrections.md,
+    "Rounding at the step's ends").  With the switch at s = 1 these rounding-sized offsets gave phi'' = 0 on
+    one side and the quartic's curvature on the other."""
+    from walkctl.linearization.joint_constraints import END_BAND, JointConstraint
+    from walkctl.linearization.kernels import constraint_values
+
+    c = JointConstraint.matching(2.9, 3.3, start_value=-0.2, end_value=-0.25, start_slope=0.3, end_slope=-0.4,
+                                 bend=-0.1)
+    span = c.q2_end - c.q2_start
+    C = np.array([1.0, 0.0, 0.0, 12.0, 1.0, c.q2_start, c.q2_end, *c.coefficients])
+    out = np.empty(3)
+    for end, s_end, side in ((c.q2_end, 1.0, 1.0), (c.q2_start, 0.0, -1.0)):
+        for offset in (-5e-12, 5e-12, -0.5 * END_BAND, 0.5 * END_BAND):
+            q2 = end + offset * span
+            on_quartic = np.array(c._quartic((q2 - c.q2_start) / span, 1.0 / span))
+            np.testing.assert_array_equal(c.evaluate(q2), on_quartic)
+            np.testing.assert_array_equal(np.ravel(c.evaluate(np.array([q2]))), on_quartic)
+            constraint_values(C, q2, out)
+            np.testing.assert_allclose(out, on_quartic, rtol=1e-14, atol=1e-14)
+        assert abs(on_quartic[2]) > 0.1  # a curvature the tangent would have dropped
+        switch = end + side * END_BAND * span
+        inside, outside = c.evaluate(switch - side * 1e-12), c.evaluate(switch + side * 1e-12)
+        np.testing.assert_allclose(inside[:2], outside[:2], rtol=0, atol=1e-10)  # phi, phi' continuous
+        assert outside[2] == 0.0
+        constraint_values(C, switch + side * 1e-12, out)
+        np.testing.assert_allclose(out, outside, rtol=1e-14, atol=1e-14)

@@ -23,11 +23,15 @@ Acrobot and 4-link models) before the robots became tables.  Tolerances, and why
   requests +-1600 N m against a 15 N m limit, and where the clipped torque flips sign (t = 0.796 s) a
   difference of 2e-7 becomes 8e-2, so its first impact moves by 1.5 ms.  That the engines integrate the same
   equations is shown at tight tolerances in ``tests/test_compiled.py`` (there the two agree to 5e-11);
-* Poincaré, on both engines: the fixed point to 1e-8, and the eigenvalues to 2e-5 (measured: at most
-  5.3e-6, for the 6-D section with the reduced observer): they come from central-difference Jacobians
-  whose entries carry the integration noise rtol/h ~ 1e-7, amplified by the eigenvalues' conditioning.
-  The two engines' eigenvalues differ by less than one engine's change between the Jacobian's two step
-  sizes (reduced observer: 3.8e-6 between engines, 8.8e-6 between step sizes).
+* Poincaré, on both engines: the fixed point to 1e-8, and the eigenvalues to 2e-5 or twice their change
+  between the Jacobian's two step sizes, whichever is larger.  They come from central-difference Jacobians
+  whose entries carry the integration noise rtol/h ~ 1e-7, amplified by the eigenvalues' conditioning, and
+  that noise is a different draw on every CPU: with numpy's Haswell BLAS kernels (an AMD EPYC runs them)
+  acrobot_pseudo_passive's eigenvalues are 5.9e-5 from 0.1.0's on the compiled engine (1.1e-7 with the
+  SkylakeX kernels of the recording machine).  The change between the step sizes h = 1e-5 and 1e-6
+  measures that noise on the machine at hand (the smaller step's is ten times larger): 7.5e-5 there, so
+  the deviation was 0.79 of it; the reduced observer, 5.9e-6 of 2.8e-5.  The two engines' eigenvalues
+  differ by less than that change too (reduced observer: 3.8e-6 between engines, 8.8e-6 between step sizes).
 
 Two walks differ from 0.1.0 on purpose (docs/observers.md):
 
@@ -134,4 +138,5 @@ def test_poincare_fixed_point_and_eigenvalues_of_walkctl_010(name, engine):
     np.testing.assert_allclose(result.fixed_point, rec["fixed_point"], rtol=0, atol=1e-8)
     old = np.array(rec["eigenvalues_re"]) + 1j * np.array(rec["eigenvalues_im"])
     order = lambda e: np.array(sorted(e, key=lambda z: (-round(abs(z), 6), z.imag)))  # noqa: E731
-    np.testing.assert_allclose(order(result.eigenvalues), order(old), rtol=0, atol=2e-5)
+    noise = float(np.abs(order(result.eigenvalues) - order(np.linalg.eigvals(result.jacobian_small_step))).max())
+    np.testing.assert_allclose(order(result.eigenvalues), order(old), rtol=0, atol=max(2e-5, 2 * noise))

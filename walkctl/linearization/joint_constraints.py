@@ -30,6 +30,18 @@ from typing import Any
 
 import numpy as np
 
+#: the quartic holds on [-END_BAND, 1 + END_BAND] in s, continued beyond by its tangents there (phi and phi'
+#: continuous).  A reference step starts at s = 0 and lands at s = 1 by construction; the shipped 4- and
+#: 5-link steps overshoot to s = 1.016-1.071 and come back.  With the switch exactly at s = 1 the rounding of
+#: q2(T) (s(T) - 1 = -4.8e-12 with numpy's SkylakeX BLAS kernels, +3.6e-12 with its Sandybridge ones, on the
+#: 4-link) chose the branch at t = T, and with it the jet of phi'' there, mu3'(T), M_2 of (5.19) and the
+#: designed K~1: -41.94 against -39.69 (docs/thesis-corrections.md, "Rounding at the step's ends").  With the
+#: switch END_BAND past the ends, |s(T) - 1| <= 1.4e-11 on every kernel (measured on the 4-link pseudo-passive
+#: and multi-step steps and the 5-link), 7000 times inside the band, and K~1 agrees to 1e-10 between kernels;
+#: the tangent's slope moves by phi'' END_BAND, so over an overshoot of 0.07 phi moves by up to 7e-9 rad and
+#: the tuned xi2(0) by 1.6e-10 (relative).
+END_BAND = 1e-7
+
 
 @dataclass(frozen=True)
 class JointConstraint:
@@ -72,22 +84,23 @@ class JointConstraint:
     def evaluate(self, q2: Any) -> tuple[Any, Any, Any]:
         """(phi, dphi/dq2, d^2 phi/dq2^2) at q2 (float, array or jet).
 
-        Outside the step (s < 0 or s > 1) phi continues as the tangent line of
-        its end: a late or overshooting step keeps finite knee commands instead
-        of following the quartic's s^4 growth.
+        Outside the step (s < 0 or s > 1, beyond :data:`END_BAND`) phi continues as the
+        tangent line of its end: a late or overshooting step keeps finite knee commands
+        instead of following the quartic's s^4 growth.
         """
         inv = 1.0 / (self.q2_end - self.q2_start)
         s = (q2 - self.q2_start) * inv
-        if isinstance(s, float) and 0.0 <= s <= 1.0:  # the hot path: a float inside the step
+        if isinstance(s, float) and -END_BAND <= s <= 1.0 + END_BAND:  # the hot path: a float inside the step
             return self._quartic(s, inv)
         s0 = s.c[0] if hasattr(s, "c") else s
         if isinstance(s0, np.ndarray):
             from ..numerics.jets import select
 
             inside = self._quartic(s, inv)
-            out = [select((s0 >= 0) & (s0 <= 1), a, b) for a, b in zip(inside, self._tangent(s, inv))]
+            on_quartic = (s0 >= -END_BAND) & (s0 <= 1.0 + END_BAND)
+            out = [select(on_quartic, a, b) for a, b in zip(inside, self._tangent(s, inv))]
             return out[0], out[1], out[2]
-        if 0.0 <= s0 <= 1.0:
+        if -END_BAND <= s0 <= 1.0 + END_BAND:
             return self._quartic(s, inv)
         return self._tangent(s, inv)
 
@@ -100,7 +113,8 @@ class JointConstraint:
 
     def _tangent(self, s: Any, inv: float) -> tuple[Any, Any, Any]:
         s0 = s.c[0] if hasattr(s, "c") else s
-        end = np.where(np.asarray(s0) > 1.0, 1.0, 0.0) if isinstance(s0, np.ndarray) else (1.0 if s0 > 1 else 0.0)
+        hi, lo = 1.0 + END_BAND, -END_BAND  # tangent where the quartic ends: phi and phi' continuous
+        end = np.where(np.asarray(s0) > 1.0, hi, lo) if isinstance(s0, np.ndarray) else (hi if s0 > 1 else lo)
         v, d, _ = self._quartic(end, inv)
         return v + d * (s - end) / inv, d + 0.0 * s, 0.0 * s
 

@@ -13,6 +13,7 @@ from numba import njit
 
 from ..numerics import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source)
 from ..numerics.kernels import gamma_eval
+from .joint_constraints import END_BAND
 
 HEADER = 5
 PER = 7
@@ -36,10 +37,10 @@ def constraint_values(C, q2, out):
         c0, c1, c2, c3, c4 = C[b + 2], C[b + 3], C[b + 4], C[b + 5], C[b + 6]
         inv = 1.0 / (q2e - q2s)
         s = (q2 - q2s) * inv
-        if 0.0 <= s <= 1.0:
+        if -END_BAND <= s <= 1.0 + END_BAND:
             v, d, dd = _quartic(c0, c1, c2, c3, c4, s, inv)
         else:
-            end = 1.0 if s > 1.0 else 0.0
+            end = 1.0 + END_BAND if s > 1.0 else -END_BAND
             v0, d0, _ = _quartic(c0, c1, c2, c3, c4, end, inv)
             v, d, dd = v0 + d0 * (s - end) / inv, d0 + 0.0 * s, 0.0 * s
         out[3 * k] = v
