@@ -130,3 +130,110 @@ def test_unreachable_section_reports_failure_with_partial_results(tmp_path):
     with h5py.File(tmp_path / "p.h5") as f:
         assert f.attrs["status"] == "not_converged"
         assert f["poincare/iterates"].shape[0] >= 1
+
+
+# ------------------------------------------------------------------ the hypotheses of section 2.2, vectorized
+def _hypothesis_report_per_sample(robot, result):
+    """The per-sample loop that ``hypothesis_report`` replaced (walkctl 0.2.0.dev0 before issue 21): the oracle."""
+    from walkctl.analysis.hypotheses import HYPOTHESIS_METRICS, _ground_frame, _ranges
+
+    steps = np.unique(result.step) if len(result.t) else np.zeros(0, int)
+    out = {k: np.full(len(steps), np.nan) for k in HYPOTHESIS_METRICS}
+    ranges = _ranges(robot)
+    lo = np.array([r[0] if r else -np.inf for r in ranges])
+    hi = np.array([r[1] if r else np.inf for r in ranges])
+    for i, k in enumerate(steps):
+        mask = result.step == k
+        forces = []
+        for q, qd, tau in zip(result.q[mask], result.qd[mask], result.tau[mask]):
+            qdd = robot.acceleration(q, qd, tau)
+            forces.append(robot.stance_reaction(q, qd, qdd))
+        F = np.array(forces).reshape(-1, 2)
+        if len(F):
+            out["min_normal_force"][i] = float(F[:, 1].min())
+            with np.errstate(divide="ignore", invalid="ignore"):
+                ratio = np.abs(F[:, 0]) / F[:, 1]
+            out["max_friction_ratio"][i] = float(np.max(np.where(F[:, 1] > 0, ratio, np.inf)))
+        excess = np.maximum(result.q[mask] - hi, lo - result.q[mask])
+        out["max_range_violation"][i] = float(max(0.0, float(np.max(excess)) if excess.size else 0.0))
+        if k < len(result.impacts):
+            qde, impulse = robot.impact(result.impacts.q_minus[k], result.impacts.qd_minus[k])
+            t_imp, n_imp = _ground_frame(robot, impulse)
+            out["impact_normal_impulse"][i] = n_imp
+            out["impact_friction_ratio"][i] = abs(t_imp) / n_imp if n_imp > 0 else math.inf
+            out["liftoff_velocity"][i] = _ground_frame(robot, qde[robot.n_dof:])[1]
+    return out
+
+
+class _ScalarOnly:
+    """A robot without the ``*_batch`` methods (a plugin's): ``over_samples`` calls it sample by sample."""
+
+    def __init__(self, robot):
+        self._robot = robot
+
+    def __getattr__(self, name):
+        if name.endswith("_batch"):
+            raise AttributeError(name)
+        return getattr(self._robot, name)
+
+
+def _random_walk(robot, steps=6, per_step=400, seed=1):
+    """Samples near upright with moderate rates and torques, ``steps`` steps, an impact at the end of all but the
+    last: the ground carries the robot (N well above 0), so the friction ratios are well defined."""
+    from walkctl.simulation.result import Impacts, WalkResult
+
+    rng = np.random.default_rng(seed)
+    n, m, N = robot.n_dof, robot.n_inputs, steps * per_step
+    q = robot.topology.upright + rng.normal(scale=0.25, size=(N, n))
+    qd = rng.normal(scale=0.5, size=(N, n))
+    tau = rng.normal(scale=2.0, size=(N, m))
+    ends = np.arange(1, steps) * per_step - 1
+    impacts = Impacts(t=ends * 1e-3, q_minus=q[ends], qd_minus=qd[ends], q_plus=q[ends], qd_plus=qd[ends])
+    return WalkResult(t=np.arange(N) * 1e-3, q=q, qd=qd, tau=tau, tau_requested=tau,
+                      step=np.repeat(np.arange(steps), per_step), t_step=np.tile(np.arange(per_step) * 1e-3, steps),
+                      impacts=impacts, status="completed", message="")
+
+
+@pytest.mark.parametrize("name", ["acrobot", "four_link", "five_link"])
+def test_hypothesis_report_equals_the_per_sample_loop(name):
+    """The vectorized report (the generated model on arrays, one LAPACK solve for all samples) equals the loop.
+
+    Tolerances, from the two ways the numbers are computed:
+
+    * the normal and tangential forces: the loop solves D qdd = B tau - h by the generated unrolled Cholesky,
+      the batch by LAPACK's LU; both are backward stable, so qdd differs by about cond(D) eps |qdd| (measured
+      up to 3e-13 relative for the 4-link's random states).  dJ_c/dt qd is a central difference with h = 1e-6
+      (2.7 and Newton's law, ``PlanarBiped.stance_reaction``), which turns an ulp of difference in J_c (numpy's
+      sin and cos against math's, 1 ulp where they differ) into eps |J_c| |qd| / h, about 4e-10 m/s^2 here,
+      times the total mass (at most 32 kg): below 1.3e-8 N.  Allowed: 1e-7 N, ten times that bound (measured:
+      3e-13 N on the machine of the change, where numpy's and math's sine agree);
+    * the friction ratio |T|/N moves by at most 1e-7 (1 + |T|/N) / N; with N >= M g / 10 >= 9.8 N (asserted)
+      that is below 1.1e-8 (1 + ratio), allowed as a relative 2e-8 plus 2e-8 absolute;
+    * the range violations are the same comparisons on the same numbers (exact), and the impacts are solved
+      by the same code in both (exact).
+    """
+    from walkctl.analysis.hypotheses import hypothesis_report
+
+    robot = load_robot(name)
+    walk = _random_walk(robot)
+    expected = _hypothesis_report_per_sample(robot, walk)
+    weight = robot.total_mass * robot.gravity
+    assert np.all(expected["min_normal_force"] > weight / 10)  # the precondition of the ratio's tolerance
+    for fast in (hypothesis_report(robot, walk), hypothesis_report(_ScalarOnly(robot), walk)):
+        assert fast.keys() == expected.keys()
+        np.testing.assert_allclose(fast["min_normal_force"], expected["min_normal_force"], rtol=0, atol=1e-7)
+        np.testing.assert_allclose(fast["max_friction_ratio"], expected["max_friction_ratio"], rtol=2e-8, atol=2e-8)
+        for key in ("max_range_violation", "impact_normal_impulse", "impact_friction_ratio", "liftoff_velocity"):
+            np.testing.assert_array_equal(fast[key], expected[key], err_msg=key)
+    assert np.isnan(expected["impact_normal_impulse"][-1])  # the last step has no impact
+    if name == "five_link":
+        assert np.any(expected["max_range_violation"] > 0)  # the knees' ranges are exercised
+
+
+def test_hypothesis_report_of_an_empty_walk():
+    from walkctl.analysis.hypotheses import HYPOTHESIS_METRICS, hypothesis_report
+
+    robot = load_robot("acrobot")
+    walk = _random_walk(robot, steps=1, per_step=0)
+    report = hypothesis_report(robot, walk)
+    assert report.keys() == HYPOTHESIS_METRICS.keys() and all(v.shape == (0,) for v in report.values())

@@ -66,3 +66,24 @@ def test_an_experiment_can_be_a_mapping_with_block_names():
     cfg = load_experiment({"robot": "acrobot", "trajectory": "pseudo_passive", "controller": "analytical"},
                           source=DEFAULT_EXPERIMENT).config
     assert cfg.robot.kind == "planar_biped" and cfg.name == "experiment"
+
+
+def test_points_of_equals_the_per_sample_joint_positions():
+    """``points_of`` evaluates the generated point terms on all samples at once (``PlanarBiped.joint_positions_batch``);
+    the same expressions, so equal to the per-sample loop up to numpy's sin/cos against math's (an ulp: 1e-14 m
+    allowed).  A robot without the batch method is called sample by sample."""
+    import numpy as np
+
+    from walkctl.io.results import points_of
+
+    from .conftest import load_robot
+
+    robot = load_robot("five_link")
+    q = robot.topology.upright + np.random.default_rng(2).uniform(-0.5, 0.5, (200, robot.n_dof))
+    loop = np.array([robot.joint_positions(x) for x in q])
+    np.testing.assert_allclose(points_of(robot, q), loop, rtol=0, atol=1e-14)
+
+    class ScalarOnly:
+        n_dof, point_names, joint_positions = robot.n_dof, robot.point_names, robot.joint_positions
+
+    np.testing.assert_array_equal(points_of(ScalarOnly(), q), loop)

@@ -182,3 +182,29 @@ def test_swing_foot_height_on_a_slope():
 def test_compass_gait_block_has_a_hip_mass(compass):
     assert compass.total_mass == pytest.approx(20.0)
     assert compass.symmetric_legs
+
+
+def test_batch_methods_equal_the_per_sample_ones(any_robot):
+    """The ``*_batch`` methods run the same generated code on arrays (numpy's sin and cos).
+
+    Tolerances: positions, heights and J_c are the same expressions, so they differ only where numpy's sin or
+    cos differs from math's (at most an ulp: 1e-15 m, 1e-15 of |J_c| allowed as 1e-14); qdd is solved by LAPACK
+    instead of the unrolled Cholesky, which differ by about cond(D) eps |qdd| (cond(D) < 1e3 for these states:
+    rtol 1e-11); the stance force's central difference (h = 1e-6) turns an ulp of J_c into eps |J_c| |qd| / h,
+    about 1e-9 m/s^2 at |qd| = 2.5 rad/s, times M <= 32 kg: 1e-7 N allowed.
+    """
+    r = any_robot
+    rng = np.random.default_rng(7)
+    N, n = 300, r.n_dof
+    q = r.topology.upright + rng.uniform(-0.4, 0.4, (N, n))
+    qd = rng.uniform(-2.5, 2.5, (N, n))
+    tau = rng.uniform(-5, 5, (N, r.n_inputs))
+    qdd = np.array([r.acceleration(*x) for x in zip(q, qd, tau)])
+    np.testing.assert_allclose(r.acceleration_batch(q, qd, tau), qdd, rtol=1e-11, atol=1e-11)
+    np.testing.assert_allclose(r.stance_reaction_batch(q, qd, qdd),
+                               [r.stance_reaction(*x) for x in zip(q, qd, qdd)], rtol=0, atol=1e-7)
+    np.testing.assert_allclose(r.com_jacobian_batch(q), [r.com_jacobian(x) for x in q], rtol=0, atol=1e-14)
+    np.testing.assert_allclose(r.joint_positions_batch(q), [r.joint_positions(x) for x in q], rtol=0, atol=1e-14)
+    np.testing.assert_allclose(r.swing_foot_height_batch(q), [r.swing_foot_height(x) for x in q], rtol=0,
+                               atol=1e-14)
+    assert r.joint_positions_batch(q[:0]).shape == (0, len(r.point_names), 2)

@@ -24,7 +24,7 @@ import math
 
 import numpy as np
 
-from ..robots.base import Robot
+from ..robots.base import Robot, over_samples
 from ..simulation import WalkResult
 
 #: metric -> description with units, per step
@@ -45,26 +45,31 @@ def _ranges(robot: Robot) -> list[tuple[float, float] | None]:
 
 
 def hypothesis_report(robot: Robot, result: WalkResult) -> dict[str, np.ndarray]:
-    """Per-step arrays of :data:`HYPOTHESIS_METRICS` (NaN where a step has no impact)."""
-    steps = np.unique(result.step) if len(result.t) else np.zeros(0, int)
+    """Per-step arrays of :data:`HYPOTHESIS_METRICS` (NaN where a step has no impact).
+
+    The ground force of every sample comes from (2.7) and Newton's law for the whole robot, evaluated on all
+    samples at once (:func:`~walkctl.robots.base.over_samples`: a :class:`~walkctl.robots.planar_biped.PlanarBiped`
+    runs its generated model on arrays), then reduced per step; the impacts (2.36) are solved one by one.
+    ``tests/test_analysis.py`` checks the result against the per-sample loop.
+    """
+    steps, index = (np.unique(result.step, return_inverse=True) if len(result.t)
+                    else (np.zeros(0, int), np.zeros(0, int)))
     out = {k: np.full(len(steps), np.nan) for k in HYPOTHESIS_METRICS}
-    ranges = _ranges(robot)
-    lo = np.array([r[0] if r else -np.inf for r in ranges])
-    hi = np.array([r[1] if r else np.inf for r in ranges])
+    if len(steps):
+        q, qd = np.asarray(result.q, dtype=float), np.asarray(result.qd, dtype=float)
+        qdd = over_samples(robot, "acceleration", q, qd, np.asarray(result.tau, dtype=float)).reshape(q.shape)
+        F = over_samples(robot, "stance_reaction", q, qd, qdd).reshape(-1, 2)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ratio = np.where(F[:, 1] > 0, np.abs(F[:, 0]) / F[:, 1], np.inf)
+        out["min_normal_force"] = _per_step(np.minimum, F[:, 1], index, len(steps), np.inf)
+        out["max_friction_ratio"] = _per_step(np.maximum, ratio, index, len(steps), -np.inf)
+        ranges = _ranges(robot)
+        lo = np.array([r[0] if r else -np.inf for r in ranges])
+        hi = np.array([r[1] if r else np.inf for r in ranges])
+        excess = np.max(np.maximum(q - hi, lo - q), axis=1)
+        # fmax: 0 where a step's excess is NaN, as max(0.0, nan) of the per-step definition
+        out["max_range_violation"] = np.fmax(_per_step(np.maximum, excess, index, len(steps), -np.inf), 0.0)
     for i, k in enumerate(steps):
-        mask = result.step == k
-        forces = []
-        for q, qd, tau in zip(result.q[mask], result.qd[mask], result.tau[mask]):
-            qdd = robot.acceleration(q, qd, tau)
-            forces.append(robot.stance_reaction(q, qd, qdd))
-        F = np.array(forces).reshape(-1, 2)
-        if len(F):
-            out["min_normal_force"][i] = float(F[:, 1].min())
-            with np.errstate(divide="ignore", invalid="ignore"):
-                ratio = np.abs(F[:, 0]) / F[:, 1]
-            out["max_friction_ratio"][i] = float(np.max(np.where(F[:, 1] > 0, ratio, np.inf)))
-        excess = np.maximum(result.q[mask] - hi, lo - result.q[mask])
-        out["max_range_violation"][i] = float(max(0.0, float(np.max(excess)) if excess.size else 0.0))
         if k < len(result.impacts):
             qm, qdm = result.impacts.q_minus[k], result.impacts.qd_minus[k]
             qde, impulse = robot.impact(qm, qdm)
@@ -73,6 +78,14 @@ def hypothesis_report(robot: Robot, result: WalkResult) -> dict[str, np.ndarray]
             out["impact_friction_ratio"][i] = abs(t_imp) / n_imp if n_imp > 0 else math.inf
             out["liftoff_velocity"][i] = _ground_frame(robot, qde[robot.n_dof:])[1]
     return out
+
+
+def _per_step(reduce: np.ufunc, values: np.ndarray, index: np.ndarray, count: int, start: float) -> np.ndarray:
+    """``reduce`` (np.minimum or np.maximum) of ``values`` over the samples of each step (``index``: the step's
+    position of every sample)."""
+    acc = np.full(count, start)
+    reduce.at(acc, index, values)
+    return acc
 
 
 def _ground_frame(robot: Robot, v: np.ndarray) -> tuple[float, float]:

@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 
 from ..linearization.acrobot_xi import AcrobotLinearization
-from ..robots.base import Robot
+from ..robots.base import Robot, over_samples
 from ..simulation import WalkResult
 
 
@@ -36,10 +36,11 @@ def swing_foot_clearance(robot: Robot, result: WalkResult, period: float, margin
     value means the foot passed through the ground, which a straight-legged
     Acrobot must do at mid-step (``docs/thesis-corrections.md`` item 12).
     """
-    steps = np.unique(result.step)
-    out = np.full(len(steps), np.nan)
-    for i, k in enumerate(steps):
-        mask = (result.step == k) & (result.t_step > margin * period) & (result.t_step < (1 - margin) * period)
-        if mask.any():
-            out[i] = min(robot.swing_foot_height(q) for q in result.q[mask])
+    steps, index = np.unique(result.step, return_inverse=True)
+    out = np.full(len(steps), np.inf)
+    keep = (result.t_step > margin * period) & (result.t_step < (1 - margin) * period)
+    if keep.any():
+        heights = over_samples(robot, "swing_foot_height", np.asarray(result.q, dtype=float)[keep]).reshape(-1)
+        np.minimum.at(out, index.reshape(-1)[keep], heights)
+    out[np.isinf(out)] = np.nan  # a step without a sample away from lift-off and touch-down
     return out

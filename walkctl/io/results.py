@@ -93,8 +93,10 @@ def robot_geometry(robot: Any) -> dict[str, Any]:
 
 def points_of(robot: Any, q: np.ndarray) -> np.ndarray:
     """Joint positions of every sample, shape (N, n_points, 2)."""
+    from ..robots.base import over_samples
+
     q = np.asarray(q, dtype=float).reshape(-1, robot.n_dof)
-    return np.array([robot.joint_positions(x) for x in q]).reshape(len(q), len(robot.point_names), 2)
+    return over_samples(robot, "joint_positions", q).reshape(len(q), len(robot.point_names), 2)
 
 
 def _root(f: h5py.File, kind: str, config_yaml: str, overrides: list[str], specs: list[dict[str, Any]],

@@ -18,7 +18,7 @@ from ..numerics import Array
 if TYPE_CHECKING:
     from ..numerics.kernel_types import RobotKernel
 
-__all__ = ["Array", "Robot", "KernelRobot", "GeneralizedAcrobot", "capabilities"]
+__all__ = ["Array", "Robot", "KernelRobot", "GeneralizedAcrobot", "capabilities", "over_samples"]
 
 Trig = Callable[[Any], Any]
 
@@ -139,6 +139,22 @@ class GeneralizedAcrobot(Protocol):
     def impact_map(self, q: Array, qd: Array) -> tuple[Array, Array]: ...
     def impact_velocity_matrix(self, q: Array) -> Array: ...
     def describe(self) -> dict[str, Any]: ...
+
+
+def over_samples(robot: Any, method: str, *samples: Array) -> Array:
+    """``robot.<method>`` of every sample, stacked: shape (N, ...) for ``samples`` of shape (N, ...) each.
+
+    A robot with ``<method>_batch`` (:class:`~walkctl.robots.planar_biped.PlanarBiped`: its generated model
+    evaluated on arrays) does it in one call; any other robot is called sample by sample.
+    """
+    import numpy as np
+
+    batch = getattr(robot, f"{method}_batch", None)
+    if callable(batch):
+        return np.asarray(batch(*samples))
+    one = getattr(robot, method)
+    rows = [np.asarray(one(*row), dtype=float) for row in zip(*samples)]
+    return np.array(rows) if rows else np.zeros((0,))
 
 
 def capabilities(robot: Robot) -> frozenset[str]:

@@ -187,6 +187,78 @@ class PlanarBiped:
         return np.array([F[0] * self._cos_slope - F[1] * self._sin_slope,
                          F[0] * self._sin_slope + F[1] * self._cos_slope])
 
+    # ------------------------------------------------ over many samples at once
+    # The generated functions take sin and cos as arguments and use only + - * /, so the same source runs on
+    # arrays of samples with numpy's sin and cos: one pass of numpy per expression instead of one Python call
+    # per sample (the analysis and the result file of a 150-step walk evaluate 53 000 samples).
+
+    def _terms(self, fn: Callable[..., tuple[Any, ...]], *columns: Array) -> Array:
+        """``fn`` of the generated model on arrays of samples: shape (N, number of terms).
+
+        ``columns`` are the coordinates' arrays, each shape (N,); a term that the generated code
+        reduced to a constant is broadcast to every sample.
+        """
+        size = len(columns[0]) if columns else 0
+        terms = fn(self.p, *columns, sin=np.sin, cos=np.cos)
+        return np.column_stack([np.broadcast_to(np.asarray(t, dtype=float), (size,)) for t in terms]
+                               ).reshape(size, len(terms))
+
+    def _upper_to_full(self, upper: Array) -> Array:
+        """(N, n (n + 1) / 2) upper triangles, row-major, to (N, n, n) symmetric matrices."""
+        n = self.n_dof
+        i, j = np.triu_indices(n)
+        D = np.empty((len(upper), n, n))
+        D[:, i, j] = upper
+        D[:, j, i] = upper
+        return D
+
+    def acceleration_batch(self, q: Array, qd: Array, tau: Array) -> Array:
+        """qdd from (2.7) of every sample, shape (N, n), for ``q``, ``qd`` (N, n) and ``tau`` (N, n_inputs).
+
+        D and h come from the generated ``dynamics_terms`` (the terms :meth:`acceleration`'s unrolled Cholesky
+        solve uses) and D qdd = B tau - h is solved by LAPACK for all samples at once; the two agree to
+        rounding (``tests/test_robots.py``).
+        """
+        q, qd = _samples(q, self.n_dof), _samples(qd, self.n_dof)
+        n = self.n_dof
+        terms = self._terms(self._gen.dynamics_terms, *q.T, *qd.T)
+        up = n * (n + 1) // 2
+        f = np.zeros((len(q), n))
+        f[:, list(self.actuated)] = np.asarray(tau, dtype=float).reshape(len(q), self.n_inputs)
+        rhs = f - terms[:, up:]
+        return np.asarray(np.linalg.solve(self._upper_to_full(terms[:, :up]), rhs[..., None])[..., 0], dtype=float)
+
+    def com_jacobian_batch(self, q: Array) -> Array:
+        """:meth:`com_jacobian` of every sample, shape (N, 2, n)."""
+        n = self.n_dof
+        q = _samples(q, n)
+        m = n * (n + 1) // 2
+        terms = self._terms(self._gen.impact_terms, *q.T)
+        return terms[:, m:m + 2 * n].reshape(len(q), n, 2).transpose(0, 2, 1) / self.total_mass
+
+    def stance_reaction_batch(self, q: Array, qd: Array, qdd: Array) -> Array:
+        """:meth:`stance_reaction` of every sample, shape (N, 2): the same formula on arrays."""
+        n = self.n_dof
+        q, qd, qdd = _samples(q, n), _samples(qd, n), _samples(qdd, n)
+        h = 1e-6
+        dJ = self.com_jacobian_batch(q + h * qd) - self.com_jacobian_batch(q - h * qd)
+        djqd = np.einsum("kij,kj->ki", dJ, qd) / (2 * h)
+        a = np.einsum("kij,kj->ki", self.com_jacobian_batch(q), qdd) + djqd
+        F = self.total_mass * (a + np.array([0.0, self.gravity]))
+        return np.column_stack((F[:, 0] * self._cos_slope - F[:, 1] * self._sin_slope,
+                                F[:, 0] * self._sin_slope + F[:, 1] * self._cos_slope))
+
+    def joint_positions_batch(self, q: Array) -> Array:
+        """:meth:`joint_positions` of every sample, shape (N, n_points, 2)."""
+        q = _samples(q, self.n_dof)
+        return self._terms(self._gen.point_terms, *q.T).reshape(len(q), len(self.point_names), 2)
+
+    def swing_foot_height_batch(self, q: Array) -> Array:
+        """:meth:`swing_foot_height` of every sample, shape (N,)."""
+        q = _samples(q, self.n_dof)
+        g = self._terms(self._gen.guard_terms, *q.T)
+        return g[:, 0] * self._sin_slope + g[:, 1] * self._cos_slope
+
     def swing_foot_height_gradient(self, q: Array) -> Array:
         """d(swing-foot height)/dq, shape (n,)."""
         J = self.swing_foot_jacobian(q)
@@ -279,6 +351,11 @@ def _symmetric(upper: tuple[float, ...] | list[float], n: int) -> Array:
             D[i, j] = D[j, i] = upper[k]
             k += 1
     return D
+
+
+def _samples(v: Any, n: int) -> Array:
+    """Samples as a float array of shape (N, n)."""
+    return np.asarray(v, dtype=float).reshape(-1, n)
 
 
 def _floats(v: Any) -> list[float]:
