@@ -327,7 +327,7 @@ def test_report_poincare_real(tmp_path: Path) -> None:
 def test_report_comparison(walks: dict[str, Path], short_walk: Path, tmp_path: Path) -> None:
     paths = [short_walk, walks["fell"], walks["no_impact"]]
     out = tmp_path / "cmp" / "comparison"
-    written = report_comparison(paths, out)
+    written = report_comparison(paths, out, formats="both")
     assert list(written) == [out.with_name(f"comparison{fig}.{ext}") for fig in ("", "_positions", "_torques")
                              for ext in ("png", "pdf")] + [out.with_name("comparison.txt")]
     for png, pdf in zip(written[0:6:2], written[1:6:2]):
@@ -709,6 +709,19 @@ def test_formats_png_only_everywhere(walks: dict[str, Path], tmp_path: Path) -> 
     assert not list(tmp_path.glob("*.pdf"))
     written = report_any(walks["fell"], out_dir=tmp_path / "s", formats="png")  # a string is one format
     assert {p.suffix for p in written} == {".png", ".html"}
+    written = report_any(walks["fell"], out_dir=tmp_path / "default")  # the default: PNG alone
+    assert {p.suffix for p in written} == {".png", ".html"}
+
+
+def test_the_command_line_checks_formats_without_matplotlib() -> None:
+    """``--format`` is checked, and a run without figures made, without importing matplotlib (issue 21)."""
+    import subprocess
+    import sys
+
+    code = ("import sys; from walkctl.cli.main import _formats; from walkctl.report import report_any; "
+            "assert _formats(None) == ('png',) and _formats(['both']) == ('png', 'pdf'); "
+            "assert 'matplotlib' not in sys.modules, 'matplotlib imported'")
+    subprocess.run([sys.executable, "-c", code], check=True)
 
 
 def test_reference_file_report_png_only(tmp_path: Path) -> None:

@@ -250,8 +250,8 @@ def test_binned_mean() -> None:
 
 
 def test_report_any_dispatches(files: dict[str, Path], tmp_path: Path) -> None:
-    sweep_out = report_any(files["grid"], out_dir=tmp_path / "sweep")
-    assert set(sweep_out) == _expected(files["grid"], tmp_path / "sweep", GRID_FIGURES, ("png", "pdf"))
+    sweep_out = report_any(files["grid"], out_dir=tmp_path / "sweep")  # the default format: PNG
+    assert set(sweep_out) == _expected(files["grid"], tmp_path / "sweep", GRID_FIGURES, ("png",))
     walk_out = report_any(files["walk"], out_dir=tmp_path / "walk", formats=PNG)
     assert {p.name for p in walk_out} == {f"walk_{n}.png" for n in WALK_FIGURES} | {"walk.html"}
     with h5py.File(files["walk"], "r") as f:
@@ -277,7 +277,7 @@ def test_report_of_a_sweep_without_runs_or_metrics(tmp_path: Path) -> None:
         f.create_dataset("runs/status", data=np.array(["pending"], dtype=h5py.string_dtype()))
         f.create_dataset("runs/message", data=np.array([""], dtype=h5py.string_dtype()))
         f.create_dataset("runs/wall_time", data=np.array([np.nan]))
-    written = report_any(path)
+    written = report_any(path, formats="both")
     assert {p.name for p in written} == {"empty.html", "empty_failures.png", "empty_failures.pdf", "empty_failures.txt",
                                          "empty_summary.png", "empty_summary.pdf"}
     assert "pending" in (tmp_path / "empty_failures.txt").read_text()

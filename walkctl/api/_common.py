@@ -109,7 +109,7 @@ class _Result:
             raise ConfigError(f"{target} exists; pass overwrite=True to replace it.")
         return results.write_image(target, self.image())
 
-    def report(self, directory: str | os.PathLike[str] | None = None, *, formats: Sequence[str] = ("png", "pdf"),
+    def report(self, directory: str | os.PathLike[str] | None = None, *, formats: Sequence[str] = ("png",),
                style: str | None = None) -> list[Path]:
         """Write what ``walkctl report`` writes for this result's file: every figure and the HTML page
         ``<stem>.html`` (summary tables, the walk played in the page, the figures embedded; it opens offline).
@@ -120,7 +120,7 @@ class _Result:
             Where to write (default: beside the result file). A result without a file (simulated in memory) is
             first saved there as ``<name>.h5``, the page's source, so ``directory`` is then required.
         formats : sequence of str
-            ``png`` and/or ``pdf`` (the page embeds the PNGs).
+            ``png`` (the default) and/or ``pdf`` (the page embeds the PNGs).
         style : str, optional
             A preset (``journal-column``, ``journal-page``), a matplotlib style or a style file.
 

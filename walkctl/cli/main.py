@@ -59,18 +59,18 @@ def handled(fn: Callable[..., Any]) -> Callable[..., Any]:
 
 StyleOption = typer.Option(None, "--style", help="Figure style: journal-column (3.5 in wide), journal-page (7 in), "
                            "a matplotlib style name or a style file (.mplstyle).")
-FormatOption = typer.Option(None, "--format", help="Figure format: png, pdf or both (repeatable; default both, "
-                            "each takes about as long).")
+FormatOption = typer.Option(None, "--format", help="Figure format: png, pdf or both (repeatable; default png; "
+                            "each format takes about as long to write).")
 
 
 def _formats(values: Optional[list[str]]) -> tuple[str, ...]:
-    """The figure formats of ``--format`` (png, pdf, both; default both); ConfigError for anything else."""
-    from ..report.walk import normalize_formats
+    """The figure formats of ``--format`` (png, pdf, both; default png); ConfigError for anything else."""
+    from ..report.formats import DEFAULT_FORMATS, normalize_formats
 
-    return tuple(normalize_formats(values or ("both",)))
+    return tuple(normalize_formats(values or DEFAULT_FORMATS))
 
 
-def _draw(path: Path, formats: Sequence[str] = ("png", "pdf"), style: Optional[str] = None) -> None:
+def _draw(path: Path, formats: Sequence[str] = ("png",), style: Optional[str] = None) -> None:
     """Write the report figures and the HTML page of a result file and list them."""
     from ..report import report_any
     from .display import status
@@ -122,10 +122,12 @@ def simulate(
 ) -> None:
     """Walk the robot for N steps and write the result to HDF5 (exit 3 if it falls)."""
     from ..experiment import run_simulation
-    from ..report.style import check_style
 
     chosen = _formats(formats)  # every option is checked before any compute
-    check_style(style)
+    if style is not None:  # (matplotlib is imported only for figures)
+        from ..report.style import check_style
+
+        check_style(style)
     if animate is not None:
         from ..report.animation import animation_format
 

@@ -1,13 +1,13 @@
 """Figures of walks (thesis Figs. 4.7-4.8, 5.3b, 5.7, 5.8a, 7.1-7.5 and a summary page) and of sweeps.
 
 ``report_walk(path)`` reads a result file written by ``walkctl simulate`` (or
-``walkctl poincare``) and writes PNG and PDF figures next to it;
+``walkctl poincare``) and writes PNG figures (PDF too with ``formats="both"``) next to it;
 ``report_sweep(path)`` does the same for a sweep file written by ``walkctl
 sweep`` (heat maps, basin of attraction, Monte Carlo curves, failures);
 ``report_any(path)`` picks the report from the file's root attribute ``kind``
 (walk, poincare, reference, sweep, saturation_study); ``report_comparison(paths, out)`` compares several walks in
 figures (error norms, q(t) and tau(t) overlaid) and a text table; ``animate_walk(data, path)`` writes
-the walk as a GIF or MP4.  Every report takes ``formats`` (png, pdf) and ``style`` (a journal preset, a
+the walk as a GIF or MP4.  Every report takes ``formats`` (png, pdf; default png) and ``style`` (a journal preset, a
 matplotlib style or a style file).  The plotting helpers are in
 :mod:`walkctl.report.figures`, :mod:`walkctl.report.poincare_figures` and
 :mod:`walkctl.report.sweep`.
@@ -18,13 +18,33 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
+from importlib import import_module
+from typing import TYPE_CHECKING, Any
+
 from ..exceptions import ResultFileError
 from ..io.results import file_kind
-from .animation import animate_walk
-from .comparison import report_comparison
-from .style import PRESETS, check_style, style_context
-from .sweep import read_sweep, report_sweep
-from .walk import FORMATS, normalize_formats, read_walk, report_reference, report_study, report_walk
+from .formats import DEFAULT_FORMATS, FORMATS, normalize_formats
+
+if TYPE_CHECKING:
+    from .animation import animate_walk
+    from .comparison import report_comparison
+    from .style import PRESETS, check_style, style_context
+    from .sweep import read_sweep, report_sweep
+    from .walk import read_walk, report_reference, report_study, report_walk
+
+#: name -> the submodule that defines it: imported on first use (PEP 562), so that importing
+#: :mod:`walkctl.report` (or :mod:`walkctl.report.formats`) does not import matplotlib
+_LAZY = {"animate_walk": "animation", "report_comparison": "comparison", "PRESETS": "style",
+         "check_style": "style", "style_context": "style", "read_sweep": "sweep", "report_sweep": "sweep",
+         "read_walk": "walk", "report_reference": "walk", "report_study": "walk", "report_walk": "walk"}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        value = getattr(import_module(f".{_LAZY[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def is_sweep_file(path: str | Path) -> bool:
@@ -35,7 +55,7 @@ def is_sweep_file(path: str | Path) -> bool:
         return False
 
 
-def report_any(path: str | Path, out_dir: Path | None = None, formats: str | Sequence[str] = FORMATS,
+def report_any(path: str | Path, out_dir: Path | None = None, formats: str | Sequence[str] = DEFAULT_FORMATS,
                style: str | Path | None = None) -> list[Path]:
     """Draw the figures of a result file: :func:`report_sweep` for a sweep, else :func:`report_walk`.
 
@@ -47,7 +67,7 @@ def report_any(path: str | Path, out_dir: Path | None = None, formats: str | Seq
     out_dir : Path, optional
         Directory for the figures; default: the result file's directory.
     formats : str or sequence of str
-        ``png`` and/or ``pdf`` (default both), or ``both``; every report writes only these.
+        ``png`` and/or ``pdf`` (default ``png``), or ``both``; every report writes only these.
     style : str or Path, optional
         A preset (``journal-column``: 3.5 in wide, ``journal-page``: 7 in), a matplotlib style or a style
         file, applied to every figure (:mod:`walkctl.report.style`).
@@ -64,6 +84,10 @@ def report_any(path: str | Path, out_dir: Path | None = None, formats: str | Seq
     ConfigError
         For an unknown format or style (checked before anything is drawn).
     """
+    from .style import check_style
+    from .sweep import report_sweep
+    from .walk import report_reference, report_study, report_walk
+
     chosen = normalize_formats(formats)
     check_style(style)
     kind = file_kind(path)
@@ -76,5 +100,6 @@ def report_any(path: str | Path, out_dir: Path | None = None, formats: str | Seq
     return report_walk(path, out_dir, chosen, style)
 
 
-__all__ = ["PRESETS", "animate_walk", "is_sweep_file", "normalize_formats", "read_sweep", "read_walk", "report_any",
-           "report_comparison", "report_sweep", "report_walk", "style_context"]
+__all__ = ["DEFAULT_FORMATS", "FORMATS", "PRESETS", "animate_walk", "check_style", "is_sweep_file", "normalize_formats",
+           "read_sweep", "read_walk", "report_any", "report_comparison", "report_reference", "report_study",
+           "report_sweep", "report_walk", "style_context"]

@@ -30,7 +30,8 @@ from ..numerics.atomic import write_text_atomic
 from . import figures as F
 from .poincare_figures import positive
 from .style import style_context
-from .walk import FORMATS, WalkData, normalize_formats, read_walk, save_figure
+from .formats import DEFAULT_FORMATS, normalize_formats
+from .walk import WalkData, read_walk, save_figure
 
 #: colour of the status text of a walk that did not complete
 _FAILED_COLOR = "tab:red"
@@ -299,7 +300,7 @@ def plot_torques_overlay(walks: Sequence[WalkSummary], title: str = "") -> Figur
 OVERLAYS = {"positions": plot_positions_overlay, "torques": plot_torques_overlay}
 
 
-def report_comparison(paths: Sequence[str | Path], out: str | Path, formats: str | Sequence[str] = FORMATS,
+def report_comparison(paths: Sequence[str | Path], out: str | Path, formats: str | Sequence[str] = DEFAULT_FORMATS,
                       style: str | Path | None = None) -> ComparisonFiles:
     """Compare several walks in one figure and a text table.
 
@@ -313,7 +314,7 @@ def report_comparison(paths: Sequence[str | Path], out: str | Path, formats: str
         and ``<out>_torques`` (:data:`OVERLAYS`, as PNG and PDF) and
         ``<out>.txt`` (its directory is created).
     formats : str or sequence of str
-        ``png`` and/or ``pdf`` (default both), or ``both``.
+        ``png`` and/or ``pdf`` (default ``png``), or ``both``.
     style : str or Path, optional
         A preset, matplotlib style or style file (:mod:`walkctl.report.style`).
 

@@ -85,7 +85,8 @@ from .sweep_data import (  # noqa: F401 - re-exported: the data helpers belong t
     summary_lines,
     t_quantile,
 )
-from .walk import FORMATS, normalize_formats, save_figure
+from .formats import DEFAULT_FORMATS, normalize_formats
+from .walk import save_figure
 
 
 def _cell_edges(values: np.ndarray) -> tuple[np.ndarray, np.ndarray, list[str] | None]:
@@ -661,7 +662,7 @@ FIGURES: dict[str, tuple[Callable[[SweepData], bool], Callable[[SweepData], Figu
 }
 
 
-def report_sweep(path: str | Path, out_dir: Path | None = None, formats: str | Sequence[str] = FORMATS,
+def report_sweep(path: str | Path, out_dir: Path | None = None, formats: str | Sequence[str] = DEFAULT_FORMATS,
                  style: str | Path | None = None, page: bool = True) -> list[Path]:
     """Draw the figures of a sweep and write each as PNG and PDF, the failure table as text, and the sweep's
     HTML page (``page``, :mod:`walkctl.report.run_page`).
@@ -678,7 +679,7 @@ def report_sweep(path: str | Path, out_dir: Path | None = None, formats: str | S
         grid or list axis, and always ``failures`` (with
         ``<stem>_failures.txt``) and ``summary``.
     formats : str or sequence of str
-        ``png`` and/or ``pdf`` (default both), or ``both``.
+        ``png`` and/or ``pdf`` (default ``png``), or ``both``.
     style : str or Path, optional
         A preset, matplotlib style or style file (:mod:`walkctl.report.style`).
     page : bool

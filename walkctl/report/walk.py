@@ -37,35 +37,13 @@ from ..numerics.atomic import atomic_path
 from . import figures as F
 from . import mu_figures as MF
 from . import poincare_figures as PF
+from .formats import DEFAULT_FORMATS, FORMATS, normalize_formats
 from .run_page import file_page, page_path, walk_page
 from .style import fit_figure, png_dpi, style_context
 
 #: file formats written for every figure
-FORMATS = ("png", "pdf")
 #: resolution of the PNG files [dots per inch] (a style preset sets its own, see :mod:`walkctl.report.style`)
 PNG_DPI = 120
-
-
-def normalize_formats(formats: str | Sequence[str]) -> tuple[str, ...]:
-    """The figure formats as a tuple of :data:`FORMATS`: ``"png"``, ``("pdf",)``, ``"both"``, ``".png"``.
-
-    Raises
-    ------
-    ConfigError
-        For an empty selection or a format other than png and pdf.
-    """
-    items = [formats] if isinstance(formats, str) else list(formats)
-    out: list[str] = []
-    for item in items:
-        name = str(item).strip().lower().lstrip(".")
-        for f in (FORMATS if name == "both" else (name,)):
-            if f not in FORMATS:
-                raise ConfigError(f"figure format {item!r}: accepted are {', '.join(FORMATS)} and both.")
-            if f not in out:
-                out.append(f)
-    if not out:
-        raise ConfigError(f"no figure format given; accepted are {', '.join(FORMATS)} and both.")
-    return tuple(out)
 
 
 # --------------------------------------------------------------------------- figures
@@ -436,8 +414,8 @@ POINCARE_FIGURES: dict[str, Callable[[WalkData], Figure]] = {
 # --------------------------------------------------------------------------- writing
 
 
-def save_figure(fig: Figure, stem: Path, formats: str | Sequence[str] = FORMATS) -> list[Path]:
-    """Write ``fig`` as ``stem.png`` and ``stem.pdf`` (or the given ``formats``), then clear it.
+def save_figure(fig: Figure, stem: Path, formats: str | Sequence[str] = DEFAULT_FORMATS) -> list[Path]:
+    """Write ``fig`` as ``stem.png`` (or in the given ``formats``, e.g. also ``stem.pdf``), then clear it.
 
     Inside :func:`walkctl.report.style.style_context` the figure is first fitted to the style's width
     (:func:`~walkctl.report.style.fit_figure`) and PNG files take the style's resolution.
@@ -448,8 +426,8 @@ def save_figure(fig: Figure, stem: Path, formats: str | Sequence[str] = FORMATS)
     stem : Path
         Output path without suffix.
     formats : str or sequence of str
-        File formats, a subset of :data:`FORMATS` (each takes about as long: PNG alone halves the time);
-        see :func:`normalize_formats`.
+        File formats, a subset of :data:`~.formats.FORMATS`, default :data:`~.formats.DEFAULT_FORMATS` (PNG;
+        each format takes about as long); see :func:`~.formats.normalize_formats`.
 
     Returns
     -------
@@ -488,9 +466,9 @@ def has_positions(data: WalkData) -> bool:
     return data.simulation["points"].ndim == 3 and bool(data.geometry.get("segments"))
 
 
-def report_walk(path: str | Path, out_dir: Path | None = None, formats: str | Sequence[str] = FORMATS,
+def report_walk(path: str | Path, out_dir: Path | None = None, formats: str | Sequence[str] = DEFAULT_FORMATS,
                 style: str | Path | None = None, page: bool = True) -> list[Path]:
-    """Draw the figures of a walk, write each as PNG and PDF (``formats``), and the run's HTML page.
+    """Draw the figures of a walk, write each as PNG (and PDF: ``formats``), and the run's HTML page.
 
     Parameters
     ----------
@@ -504,7 +482,7 @@ def report_walk(path: str | Path, out_dir: Path | None = None, formats: str | Se
         group, and ``mu_polytopes``, ``mu``, ``mu_derivatives`` if it has the
         functions mu, their polytopes and derivatives (see :func:`mu_figures`).
     formats : str or sequence of str
-        ``png`` and/or ``pdf`` (default both), or ``both``.
+        ``png`` and/or ``pdf`` (default ``png``), or ``both``.
     style : str or Path, optional
         A preset (``journal-column``, ``journal-page``), a matplotlib style or a style file
         (:mod:`walkctl.report.style`).
@@ -538,7 +516,7 @@ def report_walk(path: str | Path, out_dir: Path | None = None, formats: str | Se
     return written
 
 
-def report_reference(path: str | Path, out_dir: Path | None = None, formats: str | Sequence[str] = FORMATS,
+def report_reference(path: str | Path, out_dir: Path | None = None, formats: str | Sequence[str] = DEFAULT_FORMATS,
                      style: str | Path | None = None, page: bool = True) -> list[Path]:
     """Figures of a tuned reference (``walkctl tune-trajectory``): its joint positions, velocities and torque over
     one step, its stick figures, and the functions mu; and its HTML page (``page``)."""
@@ -569,7 +547,7 @@ def report_reference(path: str | Path, out_dir: Path | None = None, formats: str
     return written
 
 
-def report_study(path: str | Path, out_dir: Path | None = None, formats: str | Sequence[str] = FORMATS,
+def report_study(path: str | Path, out_dir: Path | None = None, formats: str | Sequence[str] = DEFAULT_FORMATS,
                  style: str | Path | None = None, page: bool = True) -> list[Path]:
     """Figure of a saturation-study file: the bar charts of :func:`walkctl.studies.saturation.plot_study`, and
     its HTML page (``page``) with the study's table."""

@@ -32,7 +32,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from ..exceptions import EngineError, SingularityError
 from ..linearization.acrobot_xi import SINGULAR_MARGIN
@@ -241,6 +240,8 @@ class _Recorder:
 
     def _solve(self, t0: float, t1: float, x: Array, k: int, t_offset: float, events: bool) -> Any:
         """solve_ivp from t0 to t1, cut at the sensors' sample instants (sample-and-hold)."""
+        from scipy.integrate import solve_ivp  # here: a walk on the compiled engine does not import scipy.integrate
+
         o = self.options
         period = self.loop.observer.sample_period
         while True:

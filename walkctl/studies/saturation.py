@@ -196,8 +196,8 @@ def ranking(rows: Sequence[StudyRow], reference: str) -> list[tuple[str, float]]
     return sorted(sel, key=lambda x: (math.isnan(x[1]), x[1]))
 
 
-def plot_study(rows: Sequence[StudyRow], path: Path, formats: Sequence[str] = ("png", "pdf")) -> list[Path]:
-    """Bar charts of lowest limit, peak torque, spectral radius and RMS error per design (PNG and PDF)."""
+def plot_study(rows: Sequence[StudyRow], path: Path, formats: Sequence[str] = ("png",)) -> list[Path]:
+    """Bar charts of lowest limit, peak torque, spectral radius and RMS error per design (PNG; ``formats`` adds PDF)."""
     from matplotlib.figure import Figure
 
     labels = sorted({r.controller for r in rows}, key=[c for c, _ in DEFAULT_CONTROLLERS].index
