@@ -247,6 +247,10 @@ def test_first_compiled_run_says_it_compiles(monkeypatch):
     assert not lines  # the scipy engine compiles nothing
     _note_compilation(load_experiment(DEFAULT_EXPERIMENT))
     assert len(lines) == 1 and lines[0][1] and "walkctl precompile" in lines[0][0]  # on stderr
+    assert f"about {compiled.COMPILE_SECONDS:.0f} s" in lines[0][0]  # the measured time
+    _note_compilation(load_experiment(DEFAULT_EXPERIMENT), compiles=False)  # a walk: engine auto weighs scipy
+    assert len(lines) == 2 and "scipy engine" in lines[1][0] and "walkctl precompile" in lines[1][0]
+    lines.pop()
     monkeypatch.setattr(compiled, "engine_is_cached", lambda: True)
     _note_compilation(load_experiment(DEFAULT_EXPERIMENT))
     assert len(lines) == 1

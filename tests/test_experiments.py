@@ -18,7 +18,9 @@ EXPERIMENTS = sorted((ROOT / "experiments").glob("*.yaml"))
 
 @pytest.mark.parametrize("path", EXPERIMENTS, ids=lambda p: p.stem)
 def test_experiment_does_what_it_expects(path):
-    loaded, built = built_experiment(path.stem)  # engine auto: every shipped plugin has a kernel
+    # the compiled engine asked for by name: it raises if a shipped plugin had no kernel (engine auto would run
+    # a short walk on the scipy engine while the engine is not in the cache)
+    loaded, built = built_experiment(path.stem, "simulation.engine=compiled")
     expect = loaded.config.expect
     assert expect is not None, f"{path.name} has no expect: field"
     res = walk(loaded, built)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pytest
 
@@ -143,3 +145,71 @@ def test_the_controller_clock_stops_at_clock_end(robot, reference):
         np.testing.assert_array_equal(held.torques(t, x)[0], free.torques(T, x)[0])
         assert not np.allclose(free.torques(t, x)[0], free.torques(T, x)[0])
     np.testing.assert_array_equal(held.torques(0.5 * T, x)[0], free.torques(0.5 * T, x)[0])
+
+
+# ------------------------------------------------------------------ engine auto's choice (issue 21)
+@functools.lru_cache(maxsize=1)
+def _multi_step():
+    from .conftest import built_experiment
+
+    return built_experiment("acrobot_multi_step")
+
+
+def _auto_walk(monkeypatch, cached, steps=2, planned=0.0, compile_seconds=None):
+    import dataclasses
+
+    import walkctl.simulation.compiled as compiled
+    from walkctl.experiment.run import initial_state, simulation_options, start_time
+
+    monkeypatch.setattr(compiled, "engine_is_cached", lambda: cached)
+    if compile_seconds is not None:
+        monkeypatch.setattr(compiled, "COMPILE_SECONDS", compile_seconds)
+    loaded, built = _multi_step()
+    opts = dataclasses.replace(simulation_options(loaded, built, steps), engine="auto", planned_steps=planned)
+    q0, qd0 = initial_state(loaded, built)
+    return simulate_walk(built.plant, built.controller, built.saturation, q0, qd0, opts, built.linearization,
+                         t_start=start_time(loaded, built.reference))
+
+
+def _scipy_walk(steps):
+    import dataclasses
+
+    from walkctl.experiment.run import initial_state, simulation_options, start_time
+
+    loaded, built = _multi_step()
+    opts = dataclasses.replace(simulation_options(loaded, built, steps), engine="scipy")
+    q0, qd0 = initial_state(loaded, built)
+    return simulate_walk(built.plant, built.controller, built.saturation, q0, qd0, opts, built.linearization,
+                         t_start=start_time(loaded, built.reference))
+
+
+def _same_walk(a, b):
+    np.testing.assert_array_equal(a.q, b.q)
+    np.testing.assert_array_equal(a.impacts.t, b.impacts.t)
+    assert (a.status, a.nfev) == (b.status, b.nfev)
+
+
+def test_auto_runs_a_short_walk_on_scipy_while_the_engine_is_not_compiled(monkeypatch):
+    """Not in the cache: one step takes well under a second on the scipy engine, against COMPILE_SECONDS; the
+    probe step is then the whole walk, the scipy engine's exactly, and the choice is recorded."""
+    res = _auto_walk(monkeypatch, cached=False, steps=1)
+    assert res.info["engine"] == "scipy" and res.success and res.steps_completed == 1
+    choice = res.info["engine_choice"]
+    assert choice.startswith("auto: scipy") and "1 steps take about" in choice and "walkctl precompile" in choice
+    ref = _scipy_walk(1)
+    _same_walk(res, ref)
+    assert "engine_choice" not in ref.info  # an engine asked for by name
+
+
+@pytest.mark.slow
+def test_auto_compiles_when_the_walk_would_take_longer_on_scipy(monkeypatch):
+    """A longer walk on scipy walks its probe step again: the scipy engine's result exactly.  A study of many
+    walks (planned_steps = inf) compiles without a probe; a walk whose estimate exceeds the compile time compiles
+    after its probe step; with the engine in the cache, auto says so."""
+    _same_walk(_auto_walk(monkeypatch, cached=False, steps=2), _scipy_walk(2))
+    res = _auto_walk(monkeypatch, cached=False, planned=float("inf"))
+    assert res.info["engine"] == "compiled" and "a study of many walks" in res.info["engine_choice"]
+    res = _auto_walk(monkeypatch, cached=False, compile_seconds=1e-3)
+    assert res.info["engine"] == "compiled" and "would take about" in res.info["engine_choice"]
+    res = _auto_walk(monkeypatch, cached=True)
+    assert res.info["engine"] == "compiled" and "cache" in res.info["engine_choice"]

@@ -81,15 +81,28 @@ def _draw(path: Path, formats: Sequence[str] = ("png",), style: Optional[str] = 
         typer.echo(f"wrote {p}")
 
 
-def _note_compilation(loaded: Any) -> None:
-    """Tell the user why the first compiled run of an environment is slow (on stderr)."""
-    if loaded.config.simulation.engine == "scipy":
-        return
-    from ..simulation.compiled import engine_is_cached
+def _note_compilation(loaded: Any, compiles: bool = True) -> None:
+    """Tell the user why the first compiled run of an environment is slow (on stderr).
 
-    if not engine_is_cached():
-        typer.echo("walkctl: compiling the simulation engine for this environment (once, about 20-30 s; "
-                   "`walkctl precompile` does it ahead of time)", err=True)
+    ``compiles``: the command compiles whenever the engine is not cached (a Poincaré analysis); False for a walk
+    on ``engine: auto``, which first weighs the scipy engine's time against compiling
+    (:func:`walkctl.simulation.compiled.auto_engine`).
+    """
+    engine = loaded.config.simulation.engine
+    if engine == "scipy":
+        return
+    from ..simulation import compiled
+
+    if compiled.engine_is_cached():
+        return
+    about = (f"once, about {compiled.COMPILE_SECONDS:.0f} s on a quiet 2-core machine; `walkctl precompile` does "
+             f"it ahead of time")
+    if compiles or engine == "compiled":
+        typer.echo(f"walkctl: compiling the simulation engine for this environment ({about})", err=True)
+    else:
+        typer.echo(f"walkctl: the simulation engine is not compiled in this environment yet: a walk that would "
+                   f"take less time on the scipy engine runs there, a longer one compiles it first ({about})",
+                   err=True)
 
 
 def _load(experiment: Path, overrides: Optional[list[str]]):
@@ -137,7 +150,7 @@ def simulate(
     from .display import progress
 
     check_steps(loaded, steps, "simulation")
-    _note_compilation(loaded)
+    _note_compilation(loaded, compiles=False)
 
     n = steps or loaded.config.simulation.steps
     walks = 2 if has_free_walk(loaded, unsaturated) else 1
@@ -166,6 +179,8 @@ def simulate(
         typer.echo(f"LMI re-check: worst vertex eigenvalue {desc['design']['worst_margin']:.3g} "
                    f"({desc['design']['vertices']} vertices), K = {desc['gain']}")
     typer.echo(f"{res.status}: {res.message} ({res.steps_completed} impacts, {res.nfev} RHS evaluations)")
+    typer.echo(f"engine: {res.info.get('engine', 'scipy')}"
+               + (f" ({res.info['engine_choice']})" if res.info.get("engine_choice") else ""))
     expect = loaded.config.expect
     if expect is not None:
         full = loaded.config.simulation.steps

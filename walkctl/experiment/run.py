@@ -126,7 +126,10 @@ def tune_trajectory(loaded: LoadedExperiment, output: str | Path | None = None, 
     return TuneRun(reference, path)
 
 
-def simulation_options(loaded: LoadedExperiment, built: Built, steps: int | None = None) -> SimulationOptions:
+def simulation_options(loaded: LoadedExperiment, built: Built, steps: int | None = None,
+                       planned_steps: float = 0.0) -> SimulationOptions:
+    """The walk's :class:`~walkctl.simulation.SimulationOptions` from the config (``steps`` replaces
+    ``simulation.steps``; ``planned_steps``: see :attr:`~walkctl.simulation.SimulationOptions.planned_steps`)."""
     s = loaded.config.simulation
     leg = built.plant.leg_length
     period = built.reference.period
@@ -136,7 +139,7 @@ def simulation_options(loaded: LoadedExperiment, built: Built, steps: int | None
         min_step_forward=s.min_step_forward * leg, sample_time=s.sample_time, max_joint_rate=s.max_joint_rate,
         check_hypotheses=s.check_hypotheses, engine=s.engine, max_evaluations=s.max_evaluations,
         controller_clock_end=s.hold_after * period if s.reference_end == "hold" else math.inf,
-        controller_horizon=built.controller_horizon)
+        controller_horizon=built.controller_horizon, planned_steps=planned_steps)
 
 
 #: the share of the machine's memory one walk's samples may take
@@ -170,17 +173,18 @@ def check_memory(loaded: LoadedExperiment, built: Built, steps: int | None = Non
 
 
 def walk(loaded: LoadedExperiment, built: Built, *, steps: int | None = None, saturation: Any = None,
-         on_step: Callable[[int], None] | None = None) -> WalkResult:
+         on_step: Callable[[int], None] | None = None, planned_steps: float = 0.0) -> WalkResult:
     """The experiment's walk: its plant, initial state and start phase, pushes and fall detection.
 
     ``saturation`` replaces the configured one (e.g. to compare with no limit). A walk whose samples would
     not fit in memory is refused first (:func:`check_memory`). ``on_step`` is called with the count of
-    impacts after each (:func:`walkctl.simulation.simulate_walk`).
+    impacts after each (:func:`walkctl.simulation.simulate_walk`). ``planned_steps``: the steps walked with
+    this experiment in all (``math.inf`` for a study of many walks), for ``engine: auto``'s choice.
     """
     check_memory(loaded, built, steps)
     q0, qd0 = initial_state(loaded, built)
     return simulate_walk(built.plant, built.controller, built.saturation if saturation is None else saturation,
-                         q0, qd0, simulation_options(loaded, built, steps), built.linearization,
+                         q0, qd0, simulation_options(loaded, built, steps, planned_steps), built.linearization,
                          t_start=start_time(loaded, built.reference), pushes=push_events(loaded, built.reference),
                          observer=built.observer, on_step=on_step)
 
@@ -228,10 +232,13 @@ def simulation_walks(loaded: LoadedExperiment, built: Built, *, steps: int | Non
     def report(which: str) -> Callable[[int], None] | None:
         return None if on_step is None else functools.partial(on_step, which)
 
-    result = walk(loaded, built, steps=steps, on_step=report(WALK))
+    # engine auto weighs the steps of both walks
+    planned = (2 if has_free_walk(loaded, unsaturated) else 1) * (steps or loaded.config.simulation.steps)
+    result = walk(loaded, built, steps=steps, on_step=report(WALK), planned_steps=planned)
     free = None
     if has_free_walk(loaded, unsaturated):
-        free = walk(loaded, built, steps=steps, saturation=NoSaturation(), on_step=report(FREE_WALK))
+        free = walk(loaded, built, steps=steps, saturation=NoSaturation(), on_step=report(FREE_WALK),
+                    planned_steps=planned)
     return result, free, analyse_walk(built, result)
 
 

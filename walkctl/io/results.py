@@ -256,7 +256,9 @@ def _write_walk_groups(f: h5py.File, loaded: Any, built: Any, result: Any, analy
         "step": result.step, "t_step": result.t_step, "points": points_of(built.plant, result.q),
         **_observer_arrays(built, result)}, _simulation_units(built.observer),
         {"nfev": result.nfev, "status": result.status, "message": result.message,
-         "observer": built.observer.describe(), "engine": result.info.get("engine", "scipy")})
+         "observer": built.observer.describe(), "engine": result.info.get("engine", "scipy"),
+         # why engine auto chose it (simulation.compiled.auto_engine); empty for an engine asked for by name
+         "engine_choice": result.info.get("engine_choice", "")})
     imp = result.impacts
     write_group(sim, "impacts", {"t": imp.t, "q_minus": imp.q_minus, "qd_minus": imp.qd_minus,
                                  "q_plus": imp.q_plus, "qd_plus": imp.qd_plus}, UNITS["simulation/impacts"])

@@ -243,6 +243,58 @@ def compile_engine() -> None:
     walk_kernel.compile(tuple(typeof(a) for a in args))
 
 
+#: seconds the first compiled walk of an environment spends compiling: the walk kernel and the kernels of the
+#: built-in plugins and of the Acrobot's generated model, measured with ``walkctl precompile --jobs 1
+#: experiments/acrobot_multi_step.yaml`` on a 2-core AMD EPYC machine (issue 21): 54 s of CPU time, which is the
+#: wall time of a quiet machine (the compilation is single-threaded; at load 4.2 the parts took 55.5 + 12.1 +
+#: 17.4 = 85 s of wall time).  ``engine: auto`` weighs it against the scipy engine's time (:func:`auto_engine`)
+COMPILE_SECONDS = 54.0
+
+
+def auto_engine(options: Any, first_step: Callable[[], WalkResult]) -> tuple[str, str, WalkResult | None]:
+    r"""Which engine ``engine: auto`` runs a walk on, why (a sentence for the result file), and the probe walk.
+
+    The cost model: once compiled, the engine is in the disk cache and a walk costs it next to nothing, so
+    with the engine cached (:func:`engine_is_cached`) the answer is ``compiled``.  Before that, the first
+    compiled walk costs :data:`COMPILE_SECONDS` more, and the scipy engine costs about
+    :math:`t_1 \cdot S` for :math:`S` planned steps (``options.planned_steps``, else ``options.steps``),
+    with :math:`t_1` the measured time of the walk's first step on the scipy engine (``first_step()``, the
+    probe; it adapts the estimate to the robot, the controller's and the observer's cost per evaluation and
+    to how stiff the loop is: 0.15-0.2 s for the Acrobot, 2 s for the 4-link or an observer).  The scipy
+    engine runs when :math:`t_1 S < ` :data:`COMPILE_SECONDS`; else the engine is compiled.  A study of many
+    walks (``planned_steps = inf``) compiles without a probe.
+
+    Returns
+    -------
+    engine : str
+        ``compiled`` or ``scipy`` (``compiled`` may still fall back on scipy when a plugin has no kernel).
+    reason : str
+        Why, with the estimate.
+    probe : WalkResult or None
+        The first step on the scipy engine, when it was walked (None otherwise).
+    """
+    import time
+
+    if engine_is_cached():
+        return "compiled", "auto: compiled, found in this environment's cache", None
+    planned = float(options.planned_steps or options.steps)
+    if math.isinf(planned):
+        return "compiled", (f"auto: compiled, about {COMPILE_SECONDS:.0f} s once for this environment, for a study "
+                            f"of many walks"), None
+    start = time.perf_counter()
+    probe = first_step()
+    per_step = time.perf_counter() - start
+    estimate = per_step * planned
+    if estimate < COMPILE_SECONDS:
+        return "scipy", (f"auto: scipy, as the compiled engine is not compiled in this environment yet: "
+                         f"{planned:.0f} steps take about {estimate:.1f} s on the scipy engine (the first took "
+                         f"{per_step:.2f} s), compiling about {COMPILE_SECONDS:.0f} s (`walkctl precompile` "
+                         f"does it once)"), probe
+    return "compiled", (f"auto: compiled, about {COMPILE_SECONDS:.0f} s once for this environment, since "
+                        f"{planned:.0f} steps would take about {estimate:.0f} s on the scipy engine (the first "
+                        f"took {per_step:.2f} s)"), probe
+
+
 def engine_is_cached() -> bool:
     """Whether the walk kernel is in the disk cache (False: the first compiled walk compiles it, 20-30 s).
 

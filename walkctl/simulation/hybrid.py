@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -66,7 +66,9 @@ class SimulationOptions:
     ``min_hip_height`` and ``min_step_forward`` are in metres; a joint rate
     reaching ``max_joint_rate`` [rad/s] ends the walk as ``diverged``.  ``engine``:
     ``compiled`` runs :mod:`.kernels` (an error if a plugin has no kernel),
-    ``scipy`` runs solve_ivp, ``auto`` the compiled engine when it can.
+    ``scipy`` runs solve_ivp, ``auto`` the compiled engine when it can and when it pays: while the engine is
+    not compiled in this environment, a walk whose ``planned_steps`` would take less time on the scipy engine
+    than compiling runs on the scipy engine (:func:`.compiled.auto_engine`).
     A step that takes more than ``max_evaluations`` right-hand sides ends the
     walk as ``integration_failed`` (:data:`TOO_STIFF`).
     """
@@ -90,6 +92,10 @@ class SimulationOptions:
     #: controller time [s] from which the control law itself is undefined (a design dividing by the reference's
     #: mu_bar2 on a continuation where it vanishes): a step reaching it ends as ``controller_singular``
     controller_horizon: float = math.inf
+    #: the steps the caller will walk with this closed loop in all, of which this walk is part (``engine: auto``
+    #: compiles the engine when they would take longer on the scipy engine); 0: this walk's ``steps``;
+    #: ``math.inf``: a study of many walks (a sweep, a bisection), which compiles whenever it can
+    planned_steps: float = 0.0
 
     @property
     def step_limit(self) -> float:
@@ -392,15 +398,34 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
     obs = loop.observer
     if z0 is None:
         z0 = obs.initial_state(t_start, np.asarray(q0, dtype=float), np.asarray(qd0, dtype=float))
+    choice = ""
+    if options.engine == "auto":
+        from .compiled import auto_engine
+
+        def first_step() -> WalkResult:
+            return simulate_walk(robot, controller, saturation, q0, qd0, replace(options, engine="scipy", steps=1),
+                                 linearization, t_start=t_start, section_time=section_time, pushes=pushes,
+                                 observer=observer, z0=z0)
+
+        engine, choice, probe = auto_engine(options, first_step)
+        if engine == "scipy":
+            options = replace(options, engine="scipy")
+            if probe is not None and end_at is None and (not probe.success or options.steps == 1):
+                probe.info["engine_choice"] = choice  # the walk ended in its first step: it is the whole walk
+                return probe
     if options.engine != "scipy":
         from .compiled import compiled_system, simulate_walk_compiled
 
         system = compiled_system(robot, controller, saturation, observer, linearization, options)
         if not isinstance(system, str):
-            return simulate_walk_compiled(system, robot, q0, qd0, z0, options, t_start=t_start, end_at=end_at,
-                                          section_time=section_time, pushes=pushes, on_step=on_step)
+            result = simulate_walk_compiled(system, robot, q0, qd0, z0, options, t_start=t_start, end_at=end_at,
+                                            section_time=section_time, pushes=pushes, on_step=on_step)
+            if choice:
+                result.info["engine_choice"] = choice
+            return result
         if options.engine == "compiled":
             raise EngineError(f"simulation.engine is compiled, but {system}; use engine auto or scipy")
+        choice = f"auto: scipy, because {system}"
     impact = SwingFootImpact(robot, options.min_step_forward)
     guards: list[Any] = [impact, HipTooLow(robot, options.min_hip_height)]
     if linearization is not None:
@@ -464,6 +489,8 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
     result = _assemble(loop, rec.chunks, imp_rows, n, status, message, rec.nfev)
     result.x_final = x
     result.info["engine"] = "scipy"
+    if choice:
+        result.info["engine_choice"] = choice
     if section_time is not None:
         found: dict[int, Array] = {}
         for t_local, dense, k, _, _ in rec.chunks:

@@ -75,7 +75,7 @@ def _verdict(base: Base, overrides: list[str], tau_max: float | None, steps: int
     sat = "saturation={kind: none}" if tau_max is None else f"saturation={{kind: clip, tau_max: {tau_max!r}}}"
     loaded = load_experiment(base[0], overrides + [sat, f"simulation.steps={steps}"], source=base[1])
     built = build(loaded)
-    res = walk(loaded, built)
+    res = walk(loaded, built, planned_steps=math.inf)  # a bisection of many walks: engine auto compiles
     m = walk_metrics(built, res, swing_foot_clearance(built.plant, res, built.reference.period))
     rho = math.nan
     if res.success and poincare:

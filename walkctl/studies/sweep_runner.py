@@ -96,7 +96,7 @@ def run_case(case: RunCase, cache: Any = None) -> RunRecord:
     try:
         loaded = load_experiment(case.base_path, list(case.overrides))
         built = build(loaded, cache=cache if cache is not None else _WORKER_CACHE)
-        res = walk(loaded, built)
+        res = walk(loaded, built, planned_steps=math.inf)  # a study of many walks: engine auto compiles
         values = walk_metrics(built, res, swing_foot_clearance(built.plant, res, built.reference.period))
         if "spectral_radius" in case.metrics:
             pr = poincare_analysis(loaded, built, workers=1)[0]
