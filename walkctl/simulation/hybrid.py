@@ -412,6 +412,7 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
             options = replace(options, engine="scipy")
             if probe is not None and end_at is None and (not probe.success or options.steps == 1):
                 probe.info["engine_choice"] = choice  # the walk ended in its first step: it is the whole walk
+                probe.info["compile_deferred"] = True
                 return probe
     if options.engine != "scipy":
         from .compiled import compiled_system, simulate_walk_compiled
@@ -491,6 +492,8 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
     result.info["engine"] = "scipy"
     if choice:
         result.info["engine_choice"] = choice
+        # engine auto chose scipy because compiling would have taken longer (not for want of a kernel)
+        result.info["compile_deferred"] = choice.startswith("auto: scipy, as")
     if section_time is not None:
         found: dict[int, Array] = {}
         for t_local, dense, k, _, _ in rec.chunks:
