@@ -1,6 +1,6 @@
 """Compile the compiled engine before it is needed (``walkctl precompile``).
 
-The first walk in a fresh environment compiles the engine (the walk kernel, about 20 s on the project's
+The first compiled walk in a fresh environment compiles the engine (the walk kernel, about 20 s on the project's
 machine) and every plugin kernel it meets (a robot table's generated model, about 10 s for the 4-link);
 later processes load them from the disk caches (:mod:`walkctl.numerics.cache`, ``docs/compiled-engine.md``).
 Processes that start together (the workers of a sweep, of a test run) would each compile the same code.

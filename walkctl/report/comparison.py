@@ -311,7 +311,7 @@ def report_comparison(paths: Sequence[str | Path], out: str | Path, formats: str
     out : str or Path
         Output path without suffix, e.g. ``results/comparison``; writes
         ``<out>.png``, ``<out>.pdf`` (error norms and steps), ``<out>_positions``
-        and ``<out>_torques`` (:data:`OVERLAYS`, as PNG and PDF) and
+        and ``<out>_torques`` (:data:`OVERLAYS`, as PNG, and PDF with ``formats``) and
         ``<out>.txt`` (its directory is created).
     formats : str or sequence of str
         ``png`` and/or ``pdf`` (default ``png``), or ``both``.

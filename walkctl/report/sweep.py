@@ -7,7 +7,7 @@
 
 reads a sweep file written by ``walkctl sweep`` (layout in
 :mod:`walkctl.studies.sweep_store`) and writes, next to it, whichever of these apply
-(each as PNG and PDF, named ``<stem>_<figure>``):
+(each as PNG, and PDF with ``formats``, named ``<stem>_<figure>``):
 
 * ``heatmaps`` and ``basin`` -- a product of exactly two numeric grid or list
   axes: one heat map per metric, and the walked / fell map (the basin of
@@ -664,7 +664,7 @@ FIGURES: dict[str, tuple[Callable[[SweepData], bool], Callable[[SweepData], Figu
 
 def report_sweep(path: str | Path, out_dir: Path | None = None, formats: str | Sequence[str] = DEFAULT_FORMATS,
                  style: str | Path | None = None, page: bool = True) -> list[Path]:
-    """Draw the figures of a sweep and write each as PNG and PDF, the failure table as text, and the sweep's
+    """Draw the figures of a sweep and write each as PNG (and PDF: ``formats``), the failure table as text, and the sweep's
     HTML page (``page``, :mod:`walkctl.report.run_page`).
 
     Parameters

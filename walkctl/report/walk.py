@@ -1,4 +1,4 @@
-"""Report of one walk: read a result file, draw its figures, write PNG and PDF.
+"""Report of one walk: read a result file, draw its figures, write PNG (and PDF with ``formats``).
 
 ::
 

@@ -245,9 +245,10 @@ def compile_engine() -> None:
 
 #: seconds the first compiled walk of an environment spends compiling: the walk kernel and the kernels of the
 #: built-in plugins and of the Acrobot's generated model, measured with ``walkctl precompile --jobs 1
-#: experiments/acrobot_multi_step.yaml`` on a 2-core AMD EPYC machine (issue 21): 54 s of CPU time, which is the
-#: wall time of a quiet machine (the compilation is single-threaded; at load 4.2 the parts took 55.5 + 12.1 +
-#: 17.4 = 85 s of wall time).  ``engine: auto`` weighs it against the scipy engine's time (:func:`auto_engine`)
+#: experiments/acrobot_multi_step.yaml`` on a 2-core Intel Xeon (2.60 GHz) machine (issue 21): 54 s of CPU
+#: time, which is the wall time of a quiet machine (the compilation is single-threaded; at load 4.2 the parts
+#: took 55.5 + 12.1 + 17.4 = 85 s of wall time).  ``engine: auto`` weighs it against the scipy engine's time
+#: (:func:`auto_engine`)
 COMPILE_SECONDS = 54.0
 
 
@@ -296,7 +297,8 @@ def auto_engine(options: Any, first_step: Callable[[], WalkResult]) -> tuple[str
 
 
 def engine_is_cached() -> bool:
-    """Whether the walk kernel is in the disk cache (False: the first compiled walk compiles it, 20-30 s).
+    """Whether the walk kernel is in the disk cache (False: the first compiled walk compiles it, see
+    :data:`COMPILE_SECONDS`).
 
     Reads numba's cache index path (numba internals; True when it cannot tell).
     """
