@@ -61,7 +61,10 @@ def machine() -> list[str]:
 
 
 def timed(argv: list[str], env: dict[str, str], cwd: Path) -> tuple[float, str]:
-    """(wall seconds from process start to exit, stdout) of one process; an error for a failed one."""
+    """(wall seconds from process start to exit, stdout) of one process; an error for a failed one.
+
+    ``cwd`` must not hold a ``walkctl/`` (``python -m`` and ``-c`` put it first on the path): a temporary
+    directory, so that the tree on ``PYTHONPATH`` is the one that runs."""
     t0 = time.perf_counter()
     proc = subprocess.run(argv, capture_output=True, text=True, env=env, cwd=cwd)
     wall = time.perf_counter() - t0
@@ -92,7 +95,8 @@ def engine_of(stdout: str) -> str:
 # ------------------------------------------------------------------------------------------------ sections
 def floor(repeat: int) -> tuple[list[str], float]:
     env = environment(ROOT)
-    t = median(lambda: timed([sys.executable, "-c", "import numpy, numba"], env, ROOT)[0], repeat)
+    t = median(lambda: timed([sys.executable, "-c", "import numpy, numba"], env, Path(tempfile.gettempdir()))[0],
+               repeat)
     return [f"- import floor, `python -c 'import numpy, numba'`: {t:.2f} s (median of {repeat})"], t
 
 
@@ -102,14 +106,14 @@ def warm(trees: dict[str, Path], repeat: int, floor_s: float, tmp: Path) -> list
     times, engines = [], []
     for label, source in trees.items():
         env = environment(source, WALKCTL_CACHE_DIR=str(tmp / f"warm-{label}"))
-        argv = [sys.executable, "-m", "walkctl", "simulate", str(EXPERIMENT), "--steps", "150", "--no-figures",
-                "--overwrite", "-o", str(tmp / f"warm-{label}.h5")]
+        argv = [sys.executable, "-m", "walkctl", "simulate", str(source / EXPERIMENT.relative_to(ROOT)), "--steps",
+                "150", "--no-figures", "--overwrite", "-o", str(tmp / f"warm-{label}.h5")]
         # warm: the engine and the experiment's kernels compiled (as the background compilation after a first
         # run on the scipy engine leaves them), then one run that loads every cache
-        timed([sys.executable, "-m", "walkctl", "precompile", str(EXPERIMENT), "--jobs", "1"], env, ROOT)
-        timed(argv, env, ROOT)
-        times.append(median(lambda: timed(argv, env, ROOT)[0], repeat))
-        engines.append(engine_of(timed(argv, env, ROOT)[1]))
+        timed([sys.executable, "-m", "walkctl", "precompile", argv[4], "--jobs", "1"], env, tmp)
+        timed(argv, env, tmp)
+        times.append(median(lambda: timed(argv, env, tmp)[0], repeat))
+        engines.append(engine_of(timed(argv, env, tmp)[1]))
     rows.append(f"| whole process, median of {repeat} | " + " | ".join(f"{t:.2f} s" for t in times) + " |")
     rows.append("| engine | " + " | ".join(engines) + " |")
     rows.append(f"| target: 1.0 s + the floor ({floor_s:.2f} s) | " + " | ".join(
@@ -126,16 +130,17 @@ def first_run(trees: dict[str, Path], tmp: Path) -> list[str]:
     for label, source in trees.items():
         run = tmp / f"first-{label}"
         run.mkdir()
-        argv = [sys.executable, "-m", "walkctl", "simulate", str(EXPERIMENT), "-o", str(run / "a" / "walk.h5")]
+        argv = [sys.executable, "-m", "walkctl", "simulate", str(source / EXPERIMENT.relative_to(ROOT)), "-o",
+                str(run / "a" / "walk.h5")]
         env = environment(source, WALKCTL_CACHE_DIR=str(run / "cache-a"), PYTHONPYCACHEPREFIX=str(run / "pyc"))
-        t, out = timed(argv, env, ROOT)
+        t, out = timed(argv, env, run)
         every.append(t)
         engines.append(engine_of(out))
         copy = run / "src"  # walkctl's modules without bytecode, the installed packages' bytecode in use
         shutil.copytree(source / "walkctl", copy / "walkctl", ignore=shutil.ignore_patterns("__pycache__"))
         env = environment(copy, WALKCTL_CACHE_DIR=str(run / "cache-b"), PYTHONDONTWRITEBYTECODE="1")
         argv[-1] = str(run / "b" / "walk.h5")
-        own.append(timed(argv, env, ROOT)[0])
+        own.append(timed(argv, env, run)[0])
     rows.append("| no bytecode at all (`PYTHONPYCACHEPREFIX` empty) | " + " | ".join(f"{t:.1f} s" for t in every) + " |")
     rows.append("| no bytecode of walkctl (as after `pip install`) | " + " | ".join(f"{t:.1f} s" for t in own) + " |")
     rows.append("| engine | " + " | ".join(engines) + " |")
@@ -193,7 +198,7 @@ def parts(source: Path, tmp: Path) -> list[str]:
     run = tmp / "parts"
     run.mkdir()
     env = environment(source, WALKCTL_CACHE_DIR=str(run / "cache"), PYTHONPYCACHEPREFIX=str(run / "pyc"))
-    t, out = timed([sys.executable, "-c", _PARTS, str(EXPERIMENT), str(run / "walk.h5")], env, ROOT)
+    t, out = timed([sys.executable, "-c", _PARTS, str(EXPERIMENT), str(run / "walk.h5")], env, run)
     marks: dict[str, float] = json.loads(out.strip().splitlines()[-1])
     rows = ["| first run, part by part (cold cache, no bytecode) | seconds |", "| --- | --- |"]
     rows += [f"| {name} | {sec:.2f} |" for name, sec in marks.items()]

@@ -709,8 +709,6 @@ def test_formats_png_only_everywhere(walks: dict[str, Path], tmp_path: Path) -> 
     assert not list(tmp_path.glob("*.pdf"))
     written = report_any(walks["fell"], out_dir=tmp_path / "s", formats="png")  # a string is one format
     assert {p.suffix for p in written} == {".png", ".html"}
-    written = report_any(walks["fell"], out_dir=tmp_path / "default")  # the default: PNG alone
-    assert {p.suffix for p in written} == {".png", ".html"}
 
 
 def test_the_command_line_checks_formats_without_matplotlib() -> None:

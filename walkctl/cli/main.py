@@ -95,8 +95,8 @@ def _note_compilation(loaded: Any, compiles: bool = True) -> None:
 
     if compiled.engine_is_cached():
         return
-    about = (f"once, about {compiled.COMPILE_SECONDS:.0f} s on a quiet 2-core machine; `walkctl precompile` does "
-             f"it ahead of time")
+    about = (f"once, about {compiled.COMPILE_SECONDS:.0f} s of CPU, measured on a 2-core machine; `walkctl "
+             f"precompile` does it ahead of time")
     if compiles or engine == "compiled":
         typer.echo(f"walkctl: compiling the simulation engine for this environment ({about})", err=True)
     else:

@@ -451,6 +451,44 @@ def save_figure(fig: Figure, stem: Path, formats: str | Sequence[str] = DEFAULT_
     return paths
 
 
+def save_figures(data: WalkData, figures: dict[str, Callable[[WalkData], Figure]], stem: Path,
+                 formats: Sequence[str]) -> list[Path]:
+    """Draw every figure of ``figures`` and save it as ``<stem>_<suffix>.<format>``; the files in that order.
+
+    With more than one core and ``os.fork`` (Linux, macOS), a forked child draws every other figure while
+    this process draws the rest: drawing and writing a figure is single-threaded Python (text layout and
+    PNG encoding take most of it), 0.3-1.2 s each, and a fork shares every imported module and the data
+    without copying.  If the child fails, this process draws its figures too (and raises what fails).
+    """
+    import os
+
+    names = list(figures)
+
+    def draw(subset: list[str]) -> None:
+        for suffix in subset:
+            save_figure(figures[suffix](data), stem.with_name(f"{stem.name}_{suffix}"), formats)
+
+    mine, theirs = names[::2], names[1::2]
+    child = 0
+    if theirs and (os.cpu_count() or 1) > 1 and hasattr(os, "fork"):
+        child = os.fork()
+        if child == 0:  # pragma: no cover (the child's coverage is not collected)
+            code = 1
+            try:
+                draw(theirs)
+                code = 0
+            finally:
+                os._exit(code)
+    draw(mine)
+    if child:
+        _, status = os.waitpid(child, 0)
+        if os.waitstatus_to_exitcode(status) != 0:
+            draw(theirs)
+    else:
+        draw(theirs)
+    return [stem.with_name(f"{stem.name}_{suffix}.{fmt}") for suffix in names for fmt in normalize_formats(formats)]
+
+
 def walk_figures(data: WalkData) -> dict[str, Callable[[WalkData], Figure]]:
     """Figure suffix -> function drawing it, for every figure the data of a walk allow."""
     from .observer_figures import observer_figures
@@ -507,9 +545,7 @@ def report_walk(path: str | Path, out_dir: Path | None = None, formats: str | Se
         data = read_walk(path)
         out_dir = Path(out_dir) if out_dir is not None else path.parent
         out_dir.mkdir(parents=True, exist_ok=True)
-        written: list[Path] = []
-        for suffix, draw in walk_figures(data).items():
-            written += save_figure(draw(data), out_dir / f"{path.stem}_{suffix}", chosen)
+        written = save_figures(data, walk_figures(data), out_dir / path.stem, chosen)
     if page:
         written.append(walk_page(data, summary_sections(data), written, path, has_positions(data))
                        .write(page_path(out_dir, path)))
