@@ -59,18 +59,18 @@ def handled(fn: Callable[..., Any]) -> Callable[..., Any]:
 
 StyleOption = typer.Option(None, "--style", help="Figure style: journal-column (3.5 in wide), journal-page (7 in), "
                            "a matplotlib style name or a style file (.mplstyle).")
-FormatOption = typer.Option(None, "--format", help="Figure format: png, pdf or both (repeatable; default both, "
-                            "each takes about as long).")
+FormatOption = typer.Option(None, "--format", help="Figure format: png, pdf or both (repeatable; default png; "
+                            "each format takes about as long to write).")
 
 
 def _formats(values: Optional[list[str]]) -> tuple[str, ...]:
-    """The figure formats of ``--format`` (png, pdf, both; default both); ConfigError for anything else."""
-    from ..report.walk import normalize_formats
+    """The figure formats of ``--format`` (png, pdf, both; default png); ConfigError for anything else."""
+    from ..report.formats import DEFAULT_FORMATS, normalize_formats
 
-    return tuple(normalize_formats(values or ("both",)))
+    return tuple(normalize_formats(values or DEFAULT_FORMATS))
 
 
-def _draw(path: Path, formats: Sequence[str] = ("png", "pdf"), style: Optional[str] = None) -> None:
+def _draw(path: Path, formats: Sequence[str] = ("png",), style: Optional[str] = None) -> None:
     """Write the report figures and the HTML page of a result file and list them."""
     from ..report import report_any
     from .display import status
@@ -81,15 +81,61 @@ def _draw(path: Path, formats: Sequence[str] = ("png", "pdf"), style: Optional[s
         typer.echo(f"wrote {p}")
 
 
-def _note_compilation(loaded: Any) -> None:
-    """Tell the user why the first compiled run of an environment is slow (on stderr)."""
-    if loaded.config.simulation.engine == "scipy":
-        return
-    from ..simulation.compiled import engine_is_cached
+def _note_compilation(loaded: Any, compiles: bool = True) -> None:
+    """Tell the user why the first compiled run of an environment is slow (on stderr).
 
-    if not engine_is_cached():
-        typer.echo("walkctl: compiling the simulation engine for this environment (once, about 20-30 s; "
-                   "`walkctl precompile` does it ahead of time)", err=True)
+    ``compiles``: the command compiles whenever the engine is not cached (a Poincaré analysis); False for a walk
+    on ``engine: auto``, which first weighs the scipy engine's time against compiling
+    (:func:`walkctl.simulation.compiled.auto_engine`).
+    """
+    engine = loaded.config.simulation.engine
+    if engine == "scipy":
+        return
+    from ..simulation import compiled
+
+    if compiled.engine_is_cached():
+        return
+    about = (f"once, about {compiled.COMPILE_SECONDS:.0f} s of CPU, measured on a 2-core machine; `walkctl "
+             f"precompile` does it ahead of time")
+    if compiles or engine == "compiled":
+        typer.echo(f"walkctl: compiling the simulation engine for this environment ({about})", err=True)
+    else:
+        typer.echo(f"walkctl: the simulation engine is not compiled in this environment yet: a walk that would "
+                   f"take less time on the scipy engine runs there, a longer one compiles it first ({about})",
+                   err=True)
+
+
+#: set to 0 to keep ``simulate`` from compiling the engine in the background after a walk on the scipy engine
+BACKGROUND_COMPILE_ENV = "WALKCTL_BACKGROUND_COMPILE"
+
+
+def _compile_in_background(experiment: Path) -> Optional[int]:
+    """Start ``walkctl precompile <experiment> --jobs 1`` as a detached process; its pid, or None.
+
+    After a walk that ``engine: auto`` ran on the scipy engine because compiling would have taken longer, the
+    engine is compiled for the next runs while the user reads this one (on a 2-core machine the compilation
+    takes the core the command no longer uses).  One at a time per cache directory: a marker file
+    ``background-precompile.pid`` in :func:`~walkctl.numerics.cache.cache_dir` holds the running one's pid.
+    ``WALKCTL_BACKGROUND_COMPILE=0`` turns it off.
+    """
+    import os
+    import subprocess
+
+    from ..numerics.cache import cache_dir
+
+    if os.environ.get(BACKGROUND_COMPILE_ENV, "1") == "0":
+        return None
+    marker = cache_dir() / "background-precompile.pid"
+    try:
+        os.kill(int(marker.read_text().strip()), 0)
+        return None  # one is running
+    except (OSError, ValueError):
+        pass
+    proc = subprocess.Popen([sys.executable, "-m", "walkctl", "precompile", str(experiment), "--jobs", "1"],
+                            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    write_text_atomic(marker, f"{proc.pid}\n")
+    return proc.pid
 
 
 def _load(experiment: Path, overrides: Optional[list[str]]):
@@ -122,10 +168,12 @@ def simulate(
 ) -> None:
     """Walk the robot for N steps and write the result to HDF5 (exit 3 if it falls)."""
     from ..experiment import run_simulation
-    from ..report.style import check_style
 
     chosen = _formats(formats)  # every option is checked before any compute
-    check_style(style)
+    if style is not None:  # (matplotlib is imported only for figures)
+        from ..report.style import check_style
+
+        check_style(style)
     if animate is not None:
         from ..report.animation import animation_format
 
@@ -135,7 +183,7 @@ def simulate(
     from .display import progress
 
     check_steps(loaded, steps, "simulation")
-    _note_compilation(loaded)
+    _note_compilation(loaded, compiles=False)
 
     n = steps or loaded.config.simulation.steps
     walks = 2 if has_free_walk(loaded, unsaturated) else 1
@@ -164,6 +212,8 @@ def simulate(
         typer.echo(f"LMI re-check: worst vertex eigenvalue {desc['design']['worst_margin']:.3g} "
                    f"({desc['design']['vertices']} vertices), K = {desc['gain']}")
     typer.echo(f"{res.status}: {res.message} ({res.steps_completed} impacts, {res.nfev} RHS evaluations)")
+    typer.echo(f"engine: {res.info.get('engine', 'scipy')}"
+               + (f" ({res.info['engine_choice']})" if res.info.get("engine_choice") else ""))
     expect = loaded.config.expect
     if expect is not None:
         full = loaded.config.simulation.steps
@@ -182,6 +232,9 @@ def simulate(
 
         movie, frames = animate_file(run.path, animate, style=style)
         typer.echo(f"wrote {movie} ({frames})")
+    if res.info.get("compile_deferred") and _compile_in_background(experiment) is not None:
+        typer.echo("walkctl: compiling the simulation engine in the background for the next runs (`walkctl "
+                   f"precompile`; {BACKGROUND_COMPILE_ENV}=0 turns this off)", err=True)
     if not res.success:
         raise typer.Exit(exit_codes.FELL)
 

@@ -93,8 +93,10 @@ def robot_geometry(robot: Any) -> dict[str, Any]:
 
 def points_of(robot: Any, q: np.ndarray) -> np.ndarray:
     """Joint positions of every sample, shape (N, n_points, 2)."""
+    from ..robots.base import over_samples
+
     q = np.asarray(q, dtype=float).reshape(-1, robot.n_dof)
-    return np.array([robot.joint_positions(x) for x in q]).reshape(len(q), len(robot.point_names), 2)
+    return over_samples(robot, "joint_positions", q).reshape(len(q), len(robot.point_names), 2)
 
 
 def _root(f: h5py.File, kind: str, config_yaml: str, overrides: list[str], specs: list[dict[str, Any]],
@@ -254,7 +256,9 @@ def _write_walk_groups(f: h5py.File, loaded: Any, built: Any, result: Any, analy
         "step": result.step, "t_step": result.t_step, "points": points_of(built.plant, result.q),
         **_observer_arrays(built, result)}, _simulation_units(built.observer),
         {"nfev": result.nfev, "status": result.status, "message": result.message,
-         "observer": built.observer.describe(), "engine": result.info.get("engine", "scipy")})
+         "observer": built.observer.describe(), "engine": result.info.get("engine", "scipy"),
+         # why engine auto chose it (simulation.compiled.auto_engine); empty for an engine asked for by name
+         "engine_choice": result.info.get("engine_choice", "")})
     imp = result.impacts
     write_group(sim, "impacts", {"t": imp.t, "q_minus": imp.q_minus, "qd_minus": imp.qd_minus,
                                  "q_plus": imp.q_plus, "qd_plus": imp.qd_plus}, UNITS["simulation/impacts"])

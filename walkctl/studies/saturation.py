@@ -75,7 +75,7 @@ def _verdict(base: Base, overrides: list[str], tau_max: float | None, steps: int
     sat = "saturation={kind: none}" if tau_max is None else f"saturation={{kind: clip, tau_max: {tau_max!r}}}"
     loaded = load_experiment(base[0], overrides + [sat, f"simulation.steps={steps}"], source=base[1])
     built = build(loaded)
-    res = walk(loaded, built)
+    res = walk(loaded, built, planned_steps=math.inf)  # a bisection of many walks: engine auto compiles
     m = walk_metrics(built, res, swing_foot_clearance(built.plant, res, built.reference.period))
     rho = math.nan
     if res.success and poincare:
@@ -196,8 +196,8 @@ def ranking(rows: Sequence[StudyRow], reference: str) -> list[tuple[str, float]]
     return sorted(sel, key=lambda x: (math.isnan(x[1]), x[1]))
 
 
-def plot_study(rows: Sequence[StudyRow], path: Path, formats: Sequence[str] = ("png", "pdf")) -> list[Path]:
-    """Bar charts of lowest limit, peak torque, spectral radius and RMS error per design (PNG and PDF)."""
+def plot_study(rows: Sequence[StudyRow], path: Path, formats: Sequence[str] = ("png",)) -> list[Path]:
+    """Bar charts of lowest limit, peak torque, spectral radius and RMS error per design (PNG; ``formats`` adds PDF)."""
     from matplotlib.figure import Figure
 
     labels = sorted({r.controller for r in rows}, key=[c for c, _ in DEFAULT_CONTROLLERS].index
