@@ -270,30 +270,3 @@ def test_report_compares_several_walks_in_a_table(tmp_path):
     assert len(rows) == 2 and all(line.count("e-") + line.count("e+") == 2 for line in rows), res.output
     assert (tmp_path / "cmp.txt").is_file() and (tmp_path / "chapter4_multi_step.html").is_file()
 
-
-def test_a_walk_on_scipy_compiles_the_engine_in_the_background_once(monkeypatch, tmp_path):
-    """After engine auto chose scipy for want of a compiled engine, simulate starts one detached
-    ``walkctl precompile <experiment>`` per cache directory (a marker holds its pid); the variable turns it off."""
-    import os
-    import subprocess
-
-    from walkctl.cli import main as cli
-
-    started = []
-
-    class FakeProcess:
-        pid = os.getpid()  # alive, as a running compilation is
-
-        def __init__(self, argv, **kwargs):
-            started.append((argv, kwargs))
-
-    monkeypatch.setenv("WALKCTL_CACHE_DIR", str(tmp_path))
-    monkeypatch.setattr(subprocess, "Popen", FakeProcess)
-    monkeypatch.setenv(cli.BACKGROUND_COMPILE_ENV, "0")
-    assert cli._compile_in_background(DEFAULT_EXPERIMENT) is None and not started
-    monkeypatch.delenv(cli.BACKGROUND_COMPILE_ENV)
-    assert cli._compile_in_background(DEFAULT_EXPERIMENT) == os.getpid()
-    argv, kwargs = started[0]
-    assert argv[1:4] == ["-m", "walkctl", "precompile"] and str(DEFAULT_EXPERIMENT) in argv
-    assert kwargs["start_new_session"] and (tmp_path / "background-precompile.pid").read_text().strip() == str(os.getpid())
-    assert cli._compile_in_background(DEFAULT_EXPERIMENT) is None and len(started) == 1  # one is running

@@ -105,39 +105,6 @@ def _note_compilation(loaded: Any, compiles: bool = True) -> None:
                    err=True)
 
 
-#: set to 0 to keep ``simulate`` from compiling the engine in the background after a walk on the scipy engine
-BACKGROUND_COMPILE_ENV = "WALKCTL_BACKGROUND_COMPILE"
-
-
-def _compile_in_background(experiment: Path) -> Optional[int]:
-    """Start ``walkctl precompile <experiment> --jobs 1`` as a detached process; its pid, or None.
-
-    After a walk that ``engine: auto`` ran on the scipy engine because compiling would have taken longer, the
-    engine is compiled for the next runs while the user reads this one (on a 2-core machine the compilation
-    takes the core the command no longer uses).  One at a time per cache directory: a marker file
-    ``background-precompile.pid`` in :func:`~walkctl.numerics.cache.cache_dir` holds the running one's pid.
-    ``WALKCTL_BACKGROUND_COMPILE=0`` turns it off.
-    """
-    import os
-    import subprocess
-
-    from ..numerics.cache import cache_dir
-
-    if os.environ.get(BACKGROUND_COMPILE_ENV, "1") == "0":
-        return None
-    marker = cache_dir() / "background-precompile.pid"
-    try:
-        os.kill(int(marker.read_text().strip()), 0)
-        return None  # one is running
-    except (OSError, ValueError):
-        pass
-    proc = subprocess.Popen([sys.executable, "-m", "walkctl", "precompile", str(experiment), "--jobs", "1"],
-                            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
-    write_text_atomic(marker, f"{proc.pid}\n")
-    return proc.pid
-
-
 def _load(experiment: Path, overrides: Optional[list[str]]):
     from ..io.experiment import load_experiment
 
@@ -232,9 +199,10 @@ def simulate(
 
         movie, frames = animate_file(run.path, animate, style=style)
         typer.echo(f"wrote {movie} ({frames})")
-    if res.info.get("compile_deferred") and _compile_in_background(experiment) is not None:
-        typer.echo("walkctl: compiling the simulation engine in the background for the next runs (`walkctl "
-                   f"precompile`; {BACKGROUND_COMPILE_ENV}=0 turns this off)", err=True)
+    if res.info.get("compile_deferred"):
+        # no compilation in the background: no process outlives its command
+        typer.echo("walkctl: `walkctl precompile` compiles the engine once for this environment; long walks, "
+                   "Poincaré analyses and sweeps then run 50-100x faster", err=True)
     if not res.success:
         raise typer.Exit(exit_codes.FELL)
 

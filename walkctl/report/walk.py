@@ -479,7 +479,15 @@ def save_figures(data: WalkData, figures: dict[str, Callable[[WalkData], Figure]
                 code = 0
             finally:
                 os._exit(code)
-    draw(mine)
+    try:
+        draw(mine)
+    except BaseException:  # Ctrl-C or a failure here: the child does not outlive this call
+        if child:
+            import signal
+
+            os.kill(child, signal.SIGKILL)
+            os.waitpid(child, 0)
+        raise
     if child:
         _, status = os.waitpid(child, 0)
         if os.waitstatus_to_exitcode(status) != 0:
