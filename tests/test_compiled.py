@@ -4,8 +4,8 @@
 * Every experiment, 20 steps, against the scipy engine's walks recorded by
   ``tests/data/record_scipy_engine.py`` (minutes of scipy time, too long to repeat here): the same status
   and steps at the experiment's tolerances, with impact times within 1e-6 s for walks that complete;
-  at rtol 1e-12 (atol 1e-13) impact and end times within 1e-9 s and final states within 1e-9 of their
-  size.  At the experiments' rtol 1e-9 the engines differ by up to 2.4e-7 s
+  at rtol 1e-12 (atol 1e-13) impact and end times and final states within ten times what a change of CPU
+  moved them by (measured, see the test's docstring), at least 1e-9.  At the experiments' rtol 1e-9 the engines differ by up to 2.4e-7 s
   (acrobot_high_gain_observer): a 1-ulp rounding difference (numpy's BLAS dot product in the Runge-Kutta
   stages against the kernel's loop) changes the step sequence, and the walk amplifies it to the size of
   the integration error, as it amplifies a 1e-13 change of the initial state on the scipy engine alone.
@@ -106,17 +106,23 @@ def test_compiled_engine_reproduces_the_scipy_engine_over_20_steps(name):
     """The compiled engine against the scipy engine's walk recorded on another machine, on the same design.
 
     A design the solver does not reproduce to rounding across CPUs is replayed from the record (``overrides``:
-    the LMI gain, ``tests/data/record_scipy_engine.py``); everything else is built here.  What is left differs
-    by rounding only, in the build (the tuned reference: qd(0) by up to 2.4e-12 relative between numpy's
-    BLAS kernels) and in the scipy engine's dot products.  At rtol 1e-12 the impact times are within 1e-9 s:
-    measured on an Intel Xeon (Ice Lake, AVX-512) with every OPENBLAS_CORETYPE of its numpy and scipy
-    (Prescott, Nehalem, Sandybridge, Haswell, Zen, SkylakeX) and with NUMBA_CPU_NAME=generic, the largest
-    difference from the record is 2.6e-10 s (the live comparison below, on one build, 1.9e-10 s), so 1e-9
-    leaves a factor 4 for CPUs not emulated.  Before the LMI gain was replayed, Haswell's kernels (an AMD EPYC
-    runs them) put chapter5_lmi_prism's impacts 2.5e-7 s off.
+    the LMI gain, ``tests/data/record_scipy_engine.py``); everything else is built here, so what is left
+    differs by rounding, in the build (the tuned reference: its table by up to 3e-11 relative between numpy's
+    BLAS kernels) and in the scipy engine's dot products, and each walk amplifies it in its own way.  At rtol
+    1e-12 the impact times, the end time and the final state (relative to its size) are compared to ten
+    times the largest difference that ``tests/data/measure_cpu_spread.py`` measured for that walk over
+    numpy's and scipy's BLAS kernels (OPENBLAS_CORETYPE Prescott, Nehalem, Sandybridge, Haswell = Zen,
+    SkylakeX) and NUMBA_CPU_NAME=generic (``cpu_spread`` in the record: what a CPU changes), and to at least
+    1e-9 (the engines on one machine: up to 2.7e-10 s).  Most walks moved by 1e-14 to 7e-10 s; the reduced
+    observer behind a 20 N m clip by 1.8e-8 s with the Sandybridge kernels.  The factor ten is for CPUs not
+    emulated.  Before the LMI gain was replayed, Haswell's kernels (an AMD EPYC runs them) put
+    chapter5_lmi_prism's impacts 2.5e-7 s off.
     """
     assert name in SCIPY["walks"], f"no scipy walk recorded for {name}: run tests/data/record_scipy_engine.py {name}"
     recorded = SCIPY["walks"][name]
+    spread = SCIPY.get("cpu_spread", {}).get("walks", {}).get(name)
+    assert spread is not None, f"no CPU spread measured for {name}: run tests/data/measure_cpu_spread.py --write"
+    tol = {k: max(1e-9, 10 * spread.get(k, 0.0)) for k in ("impact_t", "t_end", "x_final")}
     loaded, built = _experiment(name, *recorded.get("overrides", []))
     q0, qd0 = initial_state(loaded, built)
     for which in ("default", "tight"):
@@ -133,11 +139,11 @@ def test_compiled_engine_reproduces_the_scipy_engine_over_20_steps(name):
             continue
         assert (res.status, res.steps_completed) == (rec["status"], rec["steps_completed"]), (which, res.message)
         if which == "tight":
-            np.testing.assert_allclose(res.impacts.t, rec["impact_t"], rtol=0, atol=1e-9)
-            assert float(res.t[-1]) == pytest.approx(rec["t_end"], abs=1e-9)
+            np.testing.assert_allclose(res.impacts.t, rec["impact_t"], rtol=0, atol=tol["impact_t"])
+            assert float(res.t[-1]) == pytest.approx(rec["t_end"], abs=tol["t_end"])
             if res.status == "completed":
                 x = np.array(rec["x_final"])
-                np.testing.assert_allclose(res.x_final, x, rtol=0, atol=1e-9 * max(1.0, float(np.abs(x).max())))
+                np.testing.assert_allclose(res.x_final, x, rtol=0, atol=tol["x_final"] * max(1.0, float(np.abs(x).max())))
         elif res.status == "completed":
             np.testing.assert_allclose(res.impacts.t, rec["impact_t"], rtol=0, atol=1e-6)
 

@@ -8,7 +8,9 @@ recorded experiment (``tests/data/scipy_engine_20_steps.json``, with its replaye
 record's rtol 1e-12 and prints the largest difference of the impact times and the end time from the
 record, and of the final state relative to its size:
 
-    python tests/data/measure_cpu_spread.py [SETTING ...]     # e.g. OPENBLAS_CORETYPE=Haswell
+    python tests/data/measure_cpu_spread.py [--write] [SETTING ...]     # e.g. OPENBLAS_CORETYPE=Haswell
+
+``--write`` stores the largest difference per experiment in the record as ``cpu_spread``.
 
 Kernels a CPU cannot run (SkylakeX without AVX-512) fall back inside OpenBLAS; the settings that took are
 printed from threadpoolctl.
@@ -69,8 +71,13 @@ def walks() -> None:
 
 
 def main() -> None:
-    settings = sys.argv[1:] or SETTINGS
+    """Print the differences per setting; with ``--write``, store the largest per experiment in the record
+    (``cpu_spread``), which ``tests/test_compiled.py`` derives its tolerances from."""
+    args = sys.argv[1:]
+    write = "--write" in args
+    settings = [a for a in args if a != "--write"] or SETTINGS
     worst: dict[str, float] = {}
+    per_walk: dict[str, dict[str, float]] = {}
     for setting in settings:
         env = dict(os.environ)
         if setting:
@@ -90,7 +97,14 @@ def main() -> None:
             for k in ("impact_t", "t_end", "x_final"):
                 if k in row:
                     worst[k] = max(worst.get(k, 0.0), row[k])
+                    per_walk.setdefault(name, {})[k] = max(per_walk.get(name, {}).get(k, 0.0), row[k])
     print("largest over every setting:", ", ".join(f"{k} {v:.2g}" for k, v in worst.items()))
+    if write:
+        record = json.loads(RECORD.read_text())
+        record["cpu_spread"] = {"how": "tests/data/measure_cpu_spread.py --write: the largest difference from the "
+                                       "record over the settings, at the record's rtol 1e-12",
+                                "settings": [s or "machine defaults" for s in settings], "walks": per_walk}
+        RECORD.write_text(json.dumps(record, indent=1) + "\n")
 
 
 if __name__ == "__main__":
