@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import html
 import re
 import shutil
 from pathlib import Path
@@ -86,3 +87,15 @@ def test_a_bad_manifest_entry_names_the_file_and_field(tmp_path):
     with pytest.raises(ConfigError, match=r"bad\.yaml: field 'check'"):
         load_manifest(manifest)
     assert not Path(tmp_path / "nothing").exists()
+
+
+def test_the_report_names_the_machine_as_result_files_do():
+    """The Markdown's machine line and the page's machine table: the facts of a result file's ``machine``."""
+    from walkctl.numerics.machine import cpu_model
+    from walkctl.report.reproduction import html_page, markdown
+
+    model, source = cpu_model()
+    md = markdown([], quick=True)
+    assert re.search(rf"^Machine: {re.escape(model)} \(LLVM: .+\); numpy .+BLAS of ", md, re.M), md
+    text = html_page([], quick=True, root=ROOT, seconds=0.0).render()
+    assert "<caption>machine</caption>" in text and html.escape(f"{model} (from {source})") in text

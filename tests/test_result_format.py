@@ -146,3 +146,38 @@ def test_a_dataset_without_units_is_not_written(tmp_path):
     with h5py.File(tmp_path / "x.h5", "w") as f:
         with pytest.raises(KeyError, match="/g/extra has no units"):
             write_group(f, "g", {"t": np.zeros(3), "extra": np.zeros(3)}, {"t": "s"})
+
+
+@pytest.mark.parametrize("name", RUNS)
+def test_every_kind_of_file_records_the_machine(files, name):
+    """The root attribute ``machine``: CPU model, numpy/scipy/numba/llvmlite versions, numpy's and scipy's BLAS."""
+    import llvmlite
+    import numba
+    import scipy
+
+    from walkctl.numerics.machine import cpu_model
+
+    with h5py.File(files[name], "r") as f:
+        record = results.machine_of(f.attrs)
+    assert (record["cpu_model"], record["cpu_model_source"]) == cpu_model()
+    assert record["versions"] == {"numpy": np.__version__, "scipy": scipy.__version__, "numba": numba.__version__,
+                                  "llvmlite": llvmlite.__version__}
+    assert record["llvm_host_cpu"] and record["architecture"] and record["python"]
+    used_by = {lib["used_by"] for lib in record["blas"]}
+    assert record["blas"] and used_by <= {"numpy", "scipy", "scipy_openblas", "system"}
+    for lib in record["blas"]:
+        assert {"internal_api", "version", "num_threads", "library"} <= lib.keys(), lib
+    assert isinstance(record["environment"], dict)
+
+
+def test_a_file_written_before_the_machine_was_recorded_reads_as_before(files, tmp_path):
+    for name, read in (("walk", results.read_walk), ("sweep", results.read_sweep), ("study", results.read_study)):
+        old = shutil.copy(files[name], tmp_path / f"{name}.h5")
+        with h5py.File(old, "r+") as f:
+            del f.attrs["machine"]
+            assert results.machine_of(f.attrs) == {}
+        after = read(old)
+        attrs = after["attrs"] if isinstance(after, dict) else after.attrs
+        assert "machine" not in attrs and results.machine_of(attrs) == {}
+        if name == "walk":
+            assert after.machine == {} and read(files[name]).machine["cpu_model"]

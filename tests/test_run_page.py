@@ -115,18 +115,50 @@ def test_every_result_kind_gets_a_page(tmp_path: Path, falling_walk: Path) -> No
 
 
 def test_a_file_of_walkctl_010_gets_every_figure_but_the_stick_figures(tmp_path: Path, falling_walk: Path) -> None:
-    """0.1.0 stored no joint positions, no geometry, no schema version: its report skips what needs them."""
+    """0.1.0 stored no joint positions, no geometry, no schema version, no machine: its report skips what needs
+    them."""
     old = tmp_path / "old.h5"
     shutil.copy(falling_walk, old)
     with h5py.File(old, "a") as f:
         del f["simulation/points"], f["reference/points"]
-        for key in ("robot", "schema_version", "kind"):
+        for key in ("robot", "schema_version", "kind", "machine"):
             f.attrs.pop(key, None)
     written = report_any(old, formats=("png",))
     assert {p.name for p in written} >= {"old_positions_velocities.png", "old_torque.png", "old.html"}
     assert not any("stick_figures" in p.name for p in written)
     text = written[-1].read_text(encoding="utf-8")
     assert 'id="walk-canvas"' not in text and "Step by step" in text
+    assert "Provenance" in text and "<caption>machine</caption>" not in text
+
+
+def _machine_table(text: str) -> dict[str, str]:
+    """The rows of the page's "machine" table, label to value (unescaped)."""
+    table = re.search(r"<table><caption>machine</caption>(.*?)</table>", text, re.S)
+    assert table, "the page has no machine table"
+    cells = [html.unescape(c) for c in re.findall(r"<td[^>]*>(.*?)</td>", table.group(1))]
+    return dict(zip(cells[::2], cells[1::2]))
+
+
+def test_the_page_shows_the_machine_the_file_was_written_on(page: tuple[Path, list[Path]], falling_walk: Path,
+                                                             tmp_path: Path) -> None:
+    """A walk's page and the page of the other kinds (:func:`walkctl.report.run_page.file_page`) show the CPU model,
+    the numerical packages' versions and the BLAS of the file's root attribute ``machine``."""
+    import numba
+
+    from walkctl.io.results import machine_of
+    from walkctl.numerics.machine import cpu_model
+    from walkctl.report.run_page import file_page
+
+    model, source = cpu_model()
+    data = read_walk(falling_walk)
+    assert data.machine == machine_of(data.attrs) and data.machine["cpu_model"] == model
+    for text in (page[0].read_text(encoding="utf-8"),
+                 file_page(falling_walk, "a sweep", data.attrs, [], []).write(tmp_path / "f.html").read_text()):
+        rows = _machine_table(text)
+        assert rows["CPU"] == f"{model} (from {source})"
+        assert rows["numpy"] == np.__version__ and rows["numba"] == numba.__version__
+        assert {"scipy", "llvmlite", "LLVM host CPU"} <= rows.keys()
+        assert any(label.startswith("BLAS of ") for label in rows), rows
 
 
 def test_a_poincare_page_judges_the_map_and_its_long_walk(tmp_path: Path) -> None:

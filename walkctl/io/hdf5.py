@@ -17,11 +17,18 @@ from typing import Any, Iterator, Mapping
 import h5py
 import numpy as np
 
-_PACKAGES = ("walkctl", "numpy", "scipy", "sympy", "numba", "pydantic", "h5py", "control", "cvxpy", "matplotlib",
-             "typer", "pyyaml")
+_PACKAGES = ("walkctl", "numpy", "scipy", "sympy", "numba", "llvmlite", "pydantic", "h5py", "control", "cvxpy",
+             "matplotlib", "typer", "pyyaml", "threadpoolctl")
 
 
 def package_versions() -> dict[str, str]:
+    """The installed versions of walkctl and the packages it computes with (``not installed`` for a missing one).
+
+    Returns
+    -------
+    dict of str to str
+        Package name to version, in the order of ``_PACKAGES``.
+    """
     out = {}
     for name in _PACKAGES:
         try:
@@ -58,8 +65,26 @@ def git_revision() -> str:
 
 
 def provenance(config_yaml: str, overrides: list[str], specs: list[dict[str, Any]]) -> dict[str, str]:
-    """Root attributes every walkctl HDF5 file carries."""
+    """Root attributes every walkctl HDF5 file carries: what made it, from what, and on which machine.
+
+    Parameters
+    ----------
+    config_yaml
+        The resolved experiment (YAML).
+    overrides
+        The ``--set`` arguments.
+    specs
+        ``{id, entry_point, defaults}`` of every registry plugin used.
+
+    Returns
+    -------
+    dict of str to str
+        ``walkctl_version``, ``config``, ``overrides`` (JSON), ``git_revision``, ``created``,
+        ``package_versions`` (JSON), ``machine`` (JSON: :func:`walkctl.numerics.machine.machine`, the CPU, the
+        numerical packages, the BLAS in use) and ``specs`` (JSON); ``docs/result-format.md`` describes them.
+    """
     from .. import __version__
+    from ..numerics.machine import machine
 
     return {
         "walkctl_version": __version__,
@@ -68,6 +93,7 @@ def provenance(config_yaml: str, overrides: list[str], specs: list[dict[str, Any
         "git_revision": git_revision(),
         "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
         "package_versions": json.dumps(package_versions()),
+        "machine": json.dumps(machine()),
         "specs": json.dumps(specs),
     }
 

@@ -11,8 +11,10 @@ Result kinds, named by the root attribute ``kind`` (``docs/result-format.md``):
 * ``sweep`` and ``saturation_study`` -- written by :mod:`walkctl.studies`
   through the writers here.
 
-Every file carries the root attributes of :func:`walkctl.io.hdf5.provenance`,
-``kind``, ``schema_version`` (:data:`SCHEMA_VERSION`; files of walkctl 0.1.0
+Every file carries the root attributes of :func:`walkctl.io.hdf5.provenance`
+(among them ``machine``: the CPU, the numerical packages and the BLAS in use,
+read back by :func:`machine_of`; files written before it have none and read
+as before), ``kind``, ``schema_version`` (:data:`SCHEMA_VERSION`; files of walkctl 0.1.0
 have none and read as version 1) and ``robot``: the joint names, actuated
 joints, point names and segment lines, so that figures need no second copy of
 the kinematics.  Joint positions are stored per sample (``points``).  Every
@@ -71,6 +73,26 @@ def file_kind(path: str | Path) -> str:
     except OSError as exc:
         raise ResultFileError(f"{path}: cannot read as HDF5 ({exc})") from None
     raise ResultFileError(f"{path}: not a walkctl result file (no kind attribute and no /simulation or /reference)")
+
+
+def machine_of(attrs: h5py.AttributeManager | dict[str, Any]) -> dict[str, Any]:
+    """The machine a file was written on: its root attribute ``machine``, decoded
+    (:func:`walkctl.numerics.machine.machine`).
+
+    Parameters
+    ----------
+    attrs
+        A file's root attributes (as read, or the ``attrs`` of :class:`WalkData`, :class:`SweepData` or
+        :func:`read_study`).
+
+    Returns
+    -------
+    dict
+        ``cpu_model``, ``versions``, ``blas``, ...; ``{}`` for a file written before walkctl recorded the
+        machine (or whose attribute is not a JSON object).
+    """
+    record = _json_attr(attrs, "machine")
+    return record if isinstance(record, dict) else {}
 
 
 def root_attributes(path: str | Path, *names: str) -> dict[str, Any]:
@@ -493,6 +515,11 @@ class WalkData:
     @property
     def status(self) -> str:
         return str(self.attrs.get("status", "unknown"))
+
+    @property
+    def machine(self) -> dict[str, Any]:
+        """The machine the file was written on (:func:`machine_of`; ``{}`` for older files)."""
+        return machine_of(self.attrs)
 
     @property
     def geometry(self) -> dict[str, Any]:

@@ -2,8 +2,9 @@
 
 The table has a row per claim: thesis claim | equation/figure | our command | our number | verdict. The page
 adds, per claim, the figure the manifest names (drawn from the claim's result file), then the corrections of
-``docs/thesis-corrections.md`` with their tests, and the provenance (version, git revision, packages). The
-Markdown's verdict column is what ``--against`` compares a later run with (:func:`read_verdicts`).
+``docs/thesis-corrections.md`` with their tests, and the provenance (version, git revision, packages, and the
+machine as every result file records it: CPU model, numerical packages, BLAS; the Markdown names it in one line).
+The Markdown's verdict column is what ``--against`` compares a later run with (:func:`read_verdicts`).
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from typing import Sequence
 
 from ..io.hdf5 import git_revision, package_versions
 from ..numerics.atomic import write_text_atomic
+from ..numerics.machine import NUMERICAL_PACKAGES, machine, machine_rows, machine_summary
 from ..studies.reproduce import CHANGED, ClaimResult
 from .page import Page, figure_png
 
@@ -43,6 +45,7 @@ def markdown(results: Sequence[ClaimResult], quick: bool) -> str:
              f"{_dt.date.today().isoformat()}). Verdicts: reproduced; reproduced with a correction (of "
              f"`docs/thesis-corrections.md`); differs, and why; not comparable (the thesis gives no parameters). "
              f"The commands run on the repository's experiments; `--quick` runs shorter walks.", "",
+             f"Machine: {machine_summary(machine())}.", "",
              "| id | thesis claim | equation/figure | our command | our number | verdict |",
              "| --- | --- | --- | --- | --- | --- |"]
     for r in sorted(results, key=lambda r: (r.claim.chapter, r.id)):
@@ -130,7 +133,9 @@ def html_page(results: Sequence[ClaimResult], quick: bool, root: Path, seconds: 
     page.table(["", ""], [["walkctl", __version__], ["git revision", git_revision()],
                           ["created", _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")],
                           ["mode", "quick" if quick else "full"],
-                          *[[k, v] for k, v in versions.items() if k != "walkctl"]])
+                          *[[k, v] for k, v in versions.items() if k != "walkctl" and k not in NUMERICAL_PACKAGES]])
+    # the facts every result file records (its root attribute machine), of the process that wrote the report
+    page.table((), machine_rows(machine()), cell_classes=("label", ""), caption="machine")
     return page
 
 

@@ -21,7 +21,8 @@ from typing import Any
 
 import numpy as np
 
-from ..io.results import WalkData
+from ..io.results import WalkData, machine_of
+from ..numerics.machine import machine_rows
 from .animation import TRACE_STEPS, fixed_view, frame_plan, walk_scene
 from .page import Page
 from .step_table import step_columns
@@ -119,10 +120,15 @@ def _figures(page: Page, stem: str, written: Sequence[Path]) -> None:
 
 
 def _provenance(page: Page, attrs: dict[str, Any]) -> None:
+    """What made the file, and the machine it was made on (a file written before walkctl recorded the machine has
+    no machine table)."""
     rows = [(k, str(attrs[k])) for k in ("walkctl_version", "git_revision", "created", "overrides", "package_versions")
             if k in attrs]
     page.heading("Provenance")
     page.table((), rows, cell_classes=("label", ""))
+    machine = machine_rows(machine_of(attrs))
+    if machine:
+        page.table((), machine, cell_classes=("label", ""), caption="machine")
     if attrs.get("config"):
         page.preformatted(str(attrs["config"]), "The resolved configuration (YAML): run it again with "
                                                 "walkctl simulate on a file holding this text")
