@@ -117,3 +117,29 @@ def test_init_copies_the_examples_and_refuses_to_overwrite(tmp_path, monkeypatch
     a_file.write_text("x")
     assert runner.invoke(app, ["init", str(a_file)]).exit_code == exit_codes.CONFIG_ERROR
 
+
+
+def _lower_bound(requirement: str) -> tuple[str, set[str], str]:
+    """(name, extras, lowest version allowed) of a requirement with a ``>=`` bound or a ``==X.*`` pin."""
+    from packaging.requirements import Requirement
+
+    req = Requirement(requirement)
+    bounds = [s.version.removesuffix(".*") for s in req.specifier if s.operator in (">=", "==")]
+    assert len(bounds) == 1, f"{requirement}: no single lower bound for .ci/constraints-lowest.txt to pin"
+    return req.name.lower(), set(req.extras), bounds[0]
+
+
+def test_the_lowest_constraints_pin_every_dependency_at_its_lower_bound():
+    """``.ci/constraints-lowest.txt`` (the suite's run at the lowest versions, ``.ci/run``) pins every dependency
+    and every package of the test extra at the bound pyproject.toml gives, so that a raised bound is tested."""
+    from packaging.version import Version
+
+    lines = (ROOT / ".ci" / "constraints-lowest.txt").read_text(encoding="utf-8").splitlines()
+    pins = dict(line.split("==") for line in (ln.split("#")[0].strip() for ln in lines) if line)
+    wanted = {}
+    for requirement in PYPROJECT["project"]["dependencies"] + PYPROJECT["project"]["optional-dependencies"]["test"]:
+        name, extras, bound = _lower_bound(requirement)
+        wanted[name] = bound
+        wanted.update({extra: bound for extra in extras})  # dask[distributed]: distributed at dask's version
+    assert set(pins) == set(wanted), f"pin {sorted(set(wanted) - set(pins))}; remove {sorted(set(pins) - set(wanted))}"
+    assert {k: v for k, v in pins.items() if Version(v) != Version(wanted[k])} == {}, wanted
