@@ -114,3 +114,11 @@ def pytest_configure(config):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", DeprecationWarning)
         precompile(sorted((ROOT / "experiments").glob("*.yaml")), jobs=2)
+
+
+def pytest_collection_modifyitems(config, items):
+    """Mark slow the parametrized cases a test module lists in its ``SLOW_CASES`` (whole tests carry
+    ``@pytest.mark.slow`` themselves)."""
+    for item in items:
+        if item.name in getattr(item.module, "SLOW_CASES", ()):
+            item.add_marker(pytest.mark.slow)

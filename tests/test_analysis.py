@@ -65,6 +65,7 @@ def multi_step_run(tmp_path_factory):
     return run_poincare(load_experiment(ROOT / "experiments" / "acrobot_multi_step.yaml"), output=out, steps=150)
 
 
+@pytest.mark.slow
 def test_multi_step_closed_loop_fixed_point_and_stability(multi_step_run):
     r = multi_step_run.result
     assert r.converged and r.residual < 1e-8

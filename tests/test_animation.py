@@ -56,6 +56,7 @@ def _expected_frames(t: np.ndarray, fps: float) -> int:
     return n + (0 if on_grid else 1)
 
 
+@pytest.mark.slow
 def test_gif_has_the_real_time_frames_and_reads_back(walk_file: Path, tmp_path: Path) -> None:
     data = read_walk(walk_file)
     t = data.simulation["t"]

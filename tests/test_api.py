@@ -89,6 +89,7 @@ def test_save_and_load_round_trip(walk, tmp_path):
     assert walk.save(path, overwrite=True) == path
 
 
+@pytest.mark.slow
 def test_figures_from_memory(walk, tmp_path):
     from matplotlib.figure import Figure
 
@@ -100,6 +101,7 @@ def test_figures_from_memory(walk, tmp_path):
     assert [p.name for p in written] == ["api_dict_summary.png"] and written[0].stat().st_size > 0
 
 
+@pytest.mark.slow
 def test_report_writes_the_figures_and_the_page(walk, tmp_path):
     with pytest.raises(ValueError, match="directory"):
         walk.report()
@@ -211,6 +213,7 @@ def test_config_show_schema_and_version():
     assert version.exit_code == 0 and version.output.strip() == f"walkctl {walkctl.__version__}"
 
 
+@pytest.mark.slow
 def test_the_quickstart_example_runs(tmp_path):
     proc = subprocess.run([sys.executable, str(ROOT / "examples" / "quickstart_api.py"), str(tmp_path)],
                           capture_output=True, text=True, timeout=300, cwd=tmp_path)

@@ -17,6 +17,15 @@ from walkctl.exceptions import DesignError
 from walkctl.linearization import AcrobotLinearization
 from walkctl.simulation import SimulationOptions, simulate_walk
 
+#: cases of parametrized tests that take more than 2 s (measured; marked slow by tests/conftest.py, deselected by
+#: the README's `python -m pytest`, run by `.ci/run`)
+SLOW_CASES = frozenset({
+    'test_every_controller_tracks_both_references_and_is_stable[pseudo_passive-lmi]',
+    'test_jets_of_a_whole_time_grid_equal_the_jets_of_each_time[five_link]',
+    'test_jets_of_a_whole_time_grid_equal_the_jets_of_each_time[four_link]',
+})
+
+
 CONTROLLERS = ["analytical", "lmi", "extended_analytical", "approximate_analytical", "tilde_analytical"]
 REFERENCES = ["pseudo_passive", "multi_step"]
 
@@ -106,6 +115,7 @@ def test_extended_transformation_gives_constant_closed_loop(robot, refs):
         np.testing.assert_allclose(ctrl.gain(t), K_hat, rtol=1e-5, atol=1e-6 * np.abs(K_hat).max())
 
 
+@pytest.mark.slow
 def test_approximate_analytical_eta_chain(robot, refs):
     """(5.41): eta5' = eta6 + o(e) with a quadratic residual; eta6' = eta7, eta7' = eta8, eta8' = mu."""
     ref = refs["multi_step"]
@@ -171,6 +181,7 @@ def test_tilde_error_dynamics(robot, refs):
     assert ctrl.bounds.holds
 
 
+@pytest.mark.slow
 def test_analytic_hybrid_test_agrees_with_numeric_poincare(robot, refs):
     ref = refs["multi_step"]
     ctrl = walkctl.make("controller", "extended_analytical", robot=ref.robot, reference=ref)

@@ -135,6 +135,7 @@ def test_tuning_failure_exit_code(tmp_path):
     assert not (tmp_path / "r.h5").exists()
 
 
+@pytest.mark.slow
 def test_list_and_check_linearization():
     res = _run("list")
     assert res.exit_code == 0 and "analytical" in res.output and "pseudo_passive" in res.output
@@ -172,6 +173,7 @@ def test_poincare_rejects_unknown_section():
     _assert_clean_error(res, exit_codes.CONFIG_ERROR, "post_impact")
 
 
+@pytest.mark.slow
 def test_saturation_study_command(tmp_path):
     out = tmp_path / "study.h5"
     res = _run("saturation-study", ROOT / "experiments" / "acrobot_multi_step.yaml", "--controller", "analytical",
@@ -256,6 +258,7 @@ def test_first_compiled_run_says_it_compiles(monkeypatch):
     assert len(lines) == 1
 
 
+@pytest.mark.slow
 def test_report_compares_several_walks_in_a_table(tmp_path):
     """Figs. 4.7-4.8: two walks reported together; the error after each impact printed as one table."""
     for name in ("chapter4_pseudo_passive", "chapter4_multi_step"):

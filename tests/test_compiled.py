@@ -35,6 +35,25 @@ from walkctl.simulation import PushEvent, simulate_walk
 from .conftest import ROBOT_BLOCKS, ROOT, built_experiment, load_robot
 
 
+#: cases of parametrized tests that take more than 2 s (measured; marked slow by tests/conftest.py, deselected by
+#: the README's `python -m pytest`, run by `.ci/run`)
+SLOW_CASES = frozenset({
+    'test_compiled_engine_reproduces_the_scipy_engine_over_20_steps[acrobot_high_gain_observer]',
+    'test_compiled_engine_reproduces_the_scipy_engine_over_20_steps[acrobot_reduced_observer_pseudo_passive]',
+    'test_compiled_engine_reproduces_the_scipy_engine_over_20_steps[chapter5_approximate_analytical]',
+    'test_compiled_engine_reproduces_the_scipy_engine_over_20_steps[chapter5_extended_analytical]',
+    'test_compiled_engine_reproduces_the_scipy_engine_over_20_steps[chapter7_analytic_test]',
+    'test_compiled_engine_reproduces_the_scipy_engine_over_20_steps[five_link_pseudo_passive]',
+    'test_compiled_engine_reproduces_the_scipy_engine_over_20_steps[four_link_high_gain_observer]',
+    'test_compiled_engine_reproduces_the_scipy_engine_over_20_steps[four_link_multi_step]',
+    'test_compiled_engine_reproduces_the_scipy_engine_over_20_steps[four_link_pseudo_passive]',
+    'test_engines_agree_live_at_tight_tolerance[acrobot_high_gain_observer-2]',
+    'test_engines_agree_live_at_tight_tolerance[chapter5_approximate_analytical-2]',
+    'test_engines_agree_live_at_tight_tolerance[four_link_high_gain_observer-2]',
+    'test_engines_agree_live_at_tight_tolerance[four_link_pseudo_passive-2]',
+})
+
+
 @njit(cache=True)
 def _robot_kernels(fns, P, q, qd, f, out_acc, out_guard, out_dyn, out_imp, out_push):
     x = np.concatenate((q, qd))
@@ -148,6 +167,7 @@ def test_compiled_engine_reproduces_the_scipy_engine_over_20_steps(name):
             np.testing.assert_allclose(res.impacts.t, rec["impact_t"], rtol=0, atol=1e-6)
 
 
+@pytest.mark.slow
 def test_the_replayed_lmi_gains_are_the_lmi_design_of_this_machine():
     """The recorded LMI gains (replayed by the 20-step comparison) against a fresh solve of (5.14) here.
 
@@ -204,6 +224,7 @@ def test_pushes_and_the_poincare_section_take_the_same_path():
     assert np.abs(plain.x_final - a.x_final).max() > 1e-2  # the pushes did act
 
 
+@pytest.mark.slow
 def test_sampled_noisy_sensors_take_the_same_path():
     loaded, built = _experiment(
         "acrobot_reduced_observer",

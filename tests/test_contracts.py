@@ -25,6 +25,23 @@ from walkctl.io.experiment import load_experiment
 
 from .conftest import ROOT
 
+#: cases of parametrized tests that take more than 2 s (measured; marked slow by tests/conftest.py, deselected by
+#: the README's `python -m pytest`, run by `.ci/run`)
+SLOW_CASES = frozenset({
+    'test_every_combination_walks_a_step_or_is_refused_clearly[compass_gait-multi_step-extended_analytical-high_gain]',
+    'test_every_combination_walks_a_step_or_is_refused_clearly[compass_gait-multi_step-lmi_prism-high_gain]',
+    'test_every_combination_walks_a_step_or_is_refused_clearly[compass_gait-pseudo_passive-lmi_prism-high_gain]',
+    'test_every_combination_walks_a_step_or_is_refused_clearly[five_link-five_link_pseudo_passive-analytical-high_gain]',
+    'test_every_combination_walks_a_step_or_is_refused_clearly[five_link-five_link_pseudo_passive-approximate_analytical-high_gain]',
+    'test_every_combination_walks_a_step_or_is_refused_clearly[five_link-five_link_pseudo_passive-extended_analytical-high_gain]',
+    'test_every_combination_walks_a_step_or_is_refused_clearly[five_link-five_link_pseudo_passive-lmi_prism-high_gain]',
+    'test_every_combination_walks_a_step_or_is_refused_clearly[four_link-four_link_pseudo_passive-analytical-high_gain]',
+    'test_every_combination_walks_a_step_or_is_refused_clearly[four_link-four_link_pseudo_passive-approximate_analytical-high_gain]',
+    'test_every_combination_walks_a_step_or_is_refused_clearly[four_link-four_link_pseudo_passive-extended_analytical-high_gain]',
+    'test_every_combination_walks_a_step_or_is_refused_clearly[four_link-four_link_pseudo_passive-lmi_prism-high_gain]',
+})
+
+
 #: every robot table with the gaits shipped for it
 GAITS = {"acrobot": ["pseudo_passive", "multi_step"], "compass_gait": ["pseudo_passive", "multi_step"],
          "four_link": ["four_link_pseudo_passive"], "five_link": ["five_link_pseudo_passive"]}

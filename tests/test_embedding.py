@@ -77,6 +77,7 @@ def test_straight_knees_give_back_the_acrobot(four_link, robot, reference):
     assert ref_m.meta["xi2_0"] == pytest.approx(reference.meta["xi2_0"], rel=1e-10)
 
 
+@pytest.mark.slow
 def test_embedded_xi_obeys_3_48_along_a_constrained_4_link_motion(four_link, gait):
     """Integrate the full 4-link with the knee-constraint controller and check xi' = (xi2/d11, xi3, xi4, w)."""
     model = gait.robot
@@ -113,6 +114,7 @@ def test_zero_error_closed_loop_reproduces_the_reference(four_link, gait):
     assert np.max(np.abs(sol.y[:, -1] - gait.full_state(gait.period))) < 1e-7
 
 
+@pytest.mark.slow
 def test_pseudo_passive_gait_lands_clears_the_ground_and_scuffing_is_rejected(four_link, gait):
     q0, qT = gait.robot.full_postures
     assert np.max(np.abs(gait.full_state(gait.period)[:4] - qT)) < 1e-8
@@ -148,6 +150,7 @@ def test_cyclic_knee_slopes_put_the_singular_set_across_every_step(four_link):
     assert min(end) > 0 and max(mid) < 0
 
 
+@pytest.mark.slow
 def test_four_link_pseudo_passive_walk_settles_on_its_own_periodic_walk(tmp_path):
     """Analytical law (Theta = 20) through the embedding: 12 steps, post-impact error converging."""
     from walkctl.experiment import build, walk
@@ -168,6 +171,7 @@ def test_four_link_pseudo_passive_walk_settles_on_its_own_periodic_walk(tmp_path
     assert abs(durations[-1] - durations[-2]) < 1e-4
 
 
+@pytest.mark.slow
 def test_five_link_walks_20_steps_to_a_stable_fixed_point_with_a_torque_peak_after_each_impact():
     """RABBIT through the embedding (knees and torso constrained): docs/four-link.md, "The 5-link"."""
     from walkctl.experiment import build, poincare_analysis, walk

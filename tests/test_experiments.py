@@ -13,6 +13,17 @@ from walkctl.experiment import walk
 
 from .conftest import ROOT, built_experiment
 
+#: cases of parametrized tests that take more than 2 s (measured; marked slow by tests/conftest.py, deselected by
+#: the README's `python -m pytest`, run by `.ci/run`)
+SLOW_CASES = frozenset({
+    'test_experiment_does_what_it_expects[acrobot_reduced_observer_thesis_gains]',
+    'test_experiment_does_what_it_expects[five_link_pseudo_passive]',
+    'test_experiment_does_what_it_expects[four_link_high_gain_observer]',
+    'test_experiment_does_what_it_expects[four_link_multi_step]',
+    'test_experiment_does_what_it_expects[four_link_pseudo_passive]',
+})
+
+
 EXPERIMENTS = sorted((ROOT / "experiments").glob("*.yaml"))
 
 

@@ -24,6 +24,13 @@ from walkctl.simulation import simulate_walk
 
 from .conftest import built_experiment
 
+#: cases of parametrized tests that take more than 2 s (measured; marked slow by tests/conftest.py, deselected by
+#: the README's `python -m pytest`, run by `.ci/run`)
+SLOW_CASES = frozenset({
+    'test_a_fall_ends_at_its_event_on_both_engines[no_impact]',
+})
+
+
 BASIN = ("acrobot_multi_step", "simulation.steps=20", "simulation.start_phase=0.5",
          "simulation.initial_error.velocity=0.0")
 

@@ -118,6 +118,7 @@ def test_collocated_linearization_makes_q2_double_integrator(robot, rng):
         assert qdd[0] == pytest.approx(form.J * v + form.R, rel=1e-12, abs=1e-12)
 
 
+@pytest.mark.slow
 def test_involutivity_check(robot):
     rep = check_involutivity(robot, samples=4)
     assert rep.delta1_involutive

@@ -14,6 +14,13 @@ from walkctl.linearization.acrobot_xi import AcrobotLinearization
 from walkctl.observers.sensors import LaserTriangulation
 
 
+#: cases of parametrized tests that take more than 2 s (measured; marked slow by tests/conftest.py, deselected by
+#: the README's `python -m pytest`, run by `.ci/run`)
+SLOW_CASES = frozenset({
+    'test_clipped_high_gain_estimates_make_a_large_theta_walk[80.0]',
+})
+
+
 @pytest.fixture(scope="module")
 def acrobot(robot):
     return robot
@@ -66,6 +73,7 @@ def test_reduced_observer_error_decays_at_k2_over_d11(acrobot, reference):
     assert abs(e[-1, 1]) < 0.01 * abs(e[0, 1])  # e4 follows at about k4, driven by beta(qd_hat) - beta(qd)
 
 
+@pytest.mark.slow
 def test_high_gain_observer_error_decays_at_theta_times_the_placed_poles(acrobot, reference):
     """After the peaking, ||e|| decays at about Theta min|p~|; the nonlinear terms of (6.23) do not scale
     with Theta, so the agreement improves as Theta grows (measured: 0.69 of the design at Theta = 20,
@@ -151,6 +159,7 @@ def test_noise_seeds_make_runs_reproducible_bit_for_bit(tmp_path):
     assert not np.array_equal(a.qd_hat[-1], c.qd_hat[-1])
 
 
+@pytest.mark.slow
 def test_four_link_high_gain_observer_estimates_q1(tmp_path):
     """Section 6.1.3 through the embedding: q1 is estimated, everything else is measured.  (With 20 % initial
     error the peaking of the estimate throws this 4-link gait off in its first step; 5 % is used here.)"""
@@ -195,6 +204,7 @@ def test_thesis_observer_gains_walk_when_the_controller_clock_holds_at_T(mode, w
 
 
 @pytest.mark.parametrize("engine", ["compiled", "scipy"])
+@pytest.mark.slow
 def test_a_design_dividing_by_mu_bar2_ends_at_its_own_singularity_on_the_continuation(engine):
     """Under reference_end: continue the extended law (5.24) divides by mu_bar2, which vanishes on the
     multi-step reference's continuation at 1.13 T: with the observer's slow steps the walk ends there, at the
@@ -304,6 +314,7 @@ def _four_link_observer(*overrides):
     return loaded, build(loaded)
 
 
+@pytest.mark.slow
 def test_four_link_observer_term_off_the_constraints_is_the_robots_own_eta_dynamics():
     """delta = Phi_2 (qdd_robot - qdd_embedded) vanishes when the knees move on their constraints (knee torques
     that keep phi_k'' qd2^2 + phi_k' qdd2), and off them (knees bent 0.05 rad, rates 0.6 rad/s off: an impact's
@@ -342,6 +353,7 @@ def test_four_link_observer_term_off_the_constraints_is_the_robots_own_eta_dynam
 
 
 @pytest.mark.parametrize("engine", ["compiled", "scipy"])
+@pytest.mark.slow
 def test_four_link_observer_converges_through_impacts_with_the_robots_dynamics(engine):
     """docs/observers.md: with dynamics: robot the q1 error falls from 0.047 rad in step 1 to below 1e-5 after
     two impacts; with the thesis's embedded model it grows after every impact and the walk fails in step 3."""

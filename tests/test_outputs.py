@@ -135,6 +135,7 @@ def test_a_tampered_reference_is_a_result_file_error_not_a_tuning_failure(tmp_pa
     assert code == 5 and "stored xi2_0" in out
 
 
+@pytest.mark.slow
 def test_figures_are_written_atomically_and_never_through_a_planted_symlink(tmp_path):
     from walkctl.numerics.atomic import atomic_path
     from walkctl.report import report_any
@@ -170,6 +171,7 @@ def _default_ctrl_c() -> None:
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
+@pytest.mark.slow
 def test_ctrl_c_of_simulate_says_so_and_writes_nothing(tmp_path):
     out = tmp_path / "c.h5"
     proc = subprocess.Popen([sys.executable, "-m", "walkctl.cli", "simulate", str(EXP), "--set",
@@ -183,6 +185,7 @@ def test_ctrl_c_of_simulate_says_so_and_writes_nothing(tmp_path):
     assert not out.exists() and not list(tmp_path.glob(".*.tmp"))
 
 
+@pytest.mark.slow
 def test_ctrl_c_of_poincare_stops_its_workers_without_a_traceback(tmp_path):
     """The workers leave Ctrl-C to the command (numerics.processes.die_with_parent), which stops the pool."""
     proc = subprocess.Popen([sys.executable, "-m", "walkctl.cli", "poincare", str(EXP), "--set",

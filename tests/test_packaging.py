@@ -53,6 +53,7 @@ def _sources(tmp_path: Path) -> Path:
     return src
 
 
+@pytest.mark.slow
 def test_the_wheel_carries_configs_and_experiments(tmp_path):
     src = _sources(tmp_path)
     proc = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--quiet", "-w", str(tmp_path / "dist"),

@@ -56,6 +56,27 @@ from walkctl.io.experiment import load_experiment
 
 from .conftest import ROOT
 
+#: cases of parametrized tests that take more than 2 s (measured; marked slow by tests/conftest.py, deselected by
+#: the README's `python -m pytest`, run by `.ci/run`)
+SLOW_CASES = frozenset({
+    'test_poincare_fixed_point_and_eigenvalues_of_walkctl_010[acrobot_multi_step-scipy]',
+    'test_poincare_fixed_point_and_eigenvalues_of_walkctl_010[acrobot_pseudo_passive-scipy]',
+    'test_poincare_fixed_point_and_eigenvalues_of_walkctl_010[acrobot_reduced_observer-scipy]',
+    'test_walk_gives_the_numbers_of_walkctl_010[acrobot_high_gain_observer-scipy]',
+    'test_walk_gives_the_numbers_of_walkctl_010[acrobot_reduced_observer-scipy]',
+    'test_walk_gives_the_numbers_of_walkctl_010[acrobot_reduced_observer_lowest_gains-scipy]',
+    'test_walk_gives_the_numbers_of_walkctl_010[chapter4_multi_step-scipy]',
+    'test_walk_gives_the_numbers_of_walkctl_010[chapter4_pseudo_passive-scipy]',
+    'test_walk_gives_the_numbers_of_walkctl_010[chapter5_approximate_analytical-scipy]',
+    'test_walk_gives_the_numbers_of_walkctl_010[chapter5_extended_analytical-compiled]',
+    'test_walk_gives_the_numbers_of_walkctl_010[chapter5_extended_analytical-scipy]',
+    'test_walk_gives_the_numbers_of_walkctl_010[four_link_high_gain_observer-compiled]',
+    'test_walk_gives_the_numbers_of_walkctl_010[four_link_high_gain_observer-scipy]',
+    'test_walk_gives_the_numbers_of_walkctl_010[four_link_pseudo_passive-compiled]',
+    'test_walk_gives_the_numbers_of_walkctl_010[four_link_pseudo_passive-scipy]',
+})
+
+
 RECORDED = json.loads((ROOT / "tests" / "data" / "regression_0.1.0.json").read_text())
 #: Poincaré analyses run here (the 8-D ones of the high-gain observer and the 4-link take minutes on the scipy
 #: engine; their fixed points and eigenvalues agreed to 1.6e-9 and 6e-5 when measured, see the closing note)

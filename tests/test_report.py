@@ -82,6 +82,7 @@ def _check_png(path: Path) -> None:
 
 
 @pytest.mark.parametrize("kind", ["completed", "fell", "no_impact"])
+@pytest.mark.slow
 def test_report_writes_every_figure(walks: dict[str, Path], kind: str, tmp_path: Path) -> None:
     """Every figure, and no Poincaré figure without /poincare; beside the result file by default."""
     path = walks[kind]
@@ -276,6 +277,7 @@ def _add_synthetic_poincare(src: Path, dst: Path, section: str) -> np.ndarray:
 
 
 @pytest.mark.parametrize("section", ["post_impact", "time"])
+@pytest.mark.slow
 def test_report_poincare_synthetic(short_walk: Path, tmp_path: Path, section: str) -> None:
     path = tmp_path / f"poincare_{section}.h5"
     x_star = _add_synthetic_poincare(short_walk, path, section)
@@ -300,6 +302,7 @@ def test_a_walk_without_poincare_reads_without_it(short_walk: Path) -> None:
     assert read_walk(short_walk).poincare is None
 
 
+@pytest.mark.slow
 def test_report_poincare_real(tmp_path: Path) -> None:
     run_poincare = getattr(walkctl.experiment, "run_poincare", None)
     if run_poincare is None:
@@ -324,6 +327,7 @@ def test_report_poincare_real(tmp_path: Path) -> None:
 # --------------------------------------------------------------------------- comparison
 
 
+@pytest.mark.slow
 def test_report_comparison(walks: dict[str, Path], short_walk: Path, tmp_path: Path) -> None:
     paths = [short_walk, walks["fell"], walks["no_impact"]]
     out = tmp_path / "cmp" / "comparison"
@@ -398,6 +402,7 @@ def test_read_walk_mu_and_unsaturated(mu_walk: Path) -> None:
     assert any(line.startswith("without sat.") for line in summary_lines(data))
 
 
+@pytest.mark.slow
 def test_report_mu_figures(mu_walk: Path, tmp_path: Path) -> None:
     written = report_walk(mu_walk, out_dir=tmp_path, formats=PNG)
     assert set(written) == _expected(mu_walk, tmp_path)
@@ -455,6 +460,7 @@ def test_old_file_without_mu_or_unsaturated(mu_walk: Path, tmp_path: Path) -> No
     assert not any("saturation" in t for t in labels)
 
 
+@pytest.mark.slow
 def test_file_whose_experiment_cannot_be_rebuilt_gets_only_the_mu_figure(mu_walk: Path, tmp_path: Path) -> None:
     """Without a readable experiment the report cannot derive mu's derivatives: the mu figure, without mu_bar2."""
     path = _strip(mu_walk, tmp_path / "mu_only.h5", tuple(n for n in _NEW_DATASETS if n != "reference/mu"))
@@ -655,6 +661,7 @@ def test_reference_only_figures_carry_no_saturation_subtitle(mu_walk: Path) -> N
 
 
 @pytest.mark.parametrize("preset, width", [("journal-column", 3.5), ("journal-page", 7.0)])
+@pytest.mark.slow
 def test_style_presets_set_the_figure_width(walks: dict[str, Path], tmp_path: Path, preset: str,
                                             width: float) -> None:
     from walkctl.report import report_any
@@ -694,6 +701,7 @@ def test_style_context_fonts_file_and_errors(walks: dict[str, Path], tmp_path: P
         report_walk(walks["completed"], out_dir=tmp_path, formats=PNG, style=bad)
 
 
+@pytest.mark.slow
 def test_formats_png_only_everywhere(walks: dict[str, Path], tmp_path: Path) -> None:
     from walkctl.exceptions import ConfigError
     from walkctl.report import report_any
@@ -722,6 +730,7 @@ def test_the_command_line_checks_formats_without_matplotlib() -> None:
     subprocess.run([sys.executable, "-c", code], check=True)
 
 
+@pytest.mark.slow
 def test_reference_file_report_png_only(tmp_path: Path) -> None:
     from walkctl.experiment import tune_trajectory
     from walkctl.report import report_any

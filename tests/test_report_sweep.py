@@ -27,6 +27,13 @@ from walkctl.studies.sweep import load_sweep, run_sweep
 from walkctl.studies.sweep_runner import RunRecord
 from walkctl.studies.sweep_store import write_sweep
 
+#: cases of parametrized tests that take more than 2 s (measured; marked slow by tests/conftest.py, deselected by
+#: the README's `python -m pytest`, run by `.ci/run`)
+SLOW_CASES = frozenset({
+    'test_report_writes_the_figures_that_apply[grid-figures0]',
+})
+
+
 ROOT = Path(__file__).resolve().parents[1]
 MULTI_STEP = ROOT / "experiments" / "acrobot_multi_step.yaml"
 GRID_FIGURES = ("heatmaps", "basin", "failures", "summary")
@@ -249,6 +256,7 @@ def test_binned_mean() -> None:
     assert S.binned_mean(np.array([1.0]), np.array([1.0])).x.size == 0
 
 
+@pytest.mark.slow
 def test_report_any_dispatches(files: dict[str, Path], tmp_path: Path) -> None:
     sweep_out = report_any(files["grid"], out_dir=tmp_path / "sweep")  # the default format: PNG
     assert set(sweep_out) == _expected(files["grid"], tmp_path / "sweep", GRID_FIGURES, ("png",))
@@ -339,6 +347,7 @@ def test_sweep_axes_carry_units(files: dict[str, Path]) -> None:
     assert curves.axes[0].get_xlabel() == "trajectory.step_length [m]"
 
 
+@pytest.mark.slow
 def test_report_any_png_only_writes_png_everywhere(files: dict[str, Path], tmp_path: Path) -> None:
     for name in ("mc", "walk"):
         written = report_any(files[name], out_dir=tmp_path / name, formats=("png",))

@@ -41,6 +41,7 @@ def test_the_committed_report_has_a_verdict_for_every_claim():
     assert CHANGED not in verdicts.values()
 
 
+@pytest.mark.slow
 def test_claims_run_judge_and_write_a_table_and_a_self_contained_page(tmp_path):
     m = load_manifest(MANIFEST)
     results = run_manifest(m, tmp_path, quick=True, workers=1, only=CHEAP)

@@ -16,6 +16,13 @@ from walkctl.io.hdf5 import write_group
 
 from .conftest import ROOT
 
+#: cases of parametrized tests that take more than 2 s (measured; marked slow by tests/conftest.py, deselected by
+#: the README's `python -m pytest`, run by `.ci/run`)
+SLOW_CASES = frozenset({
+    'test_every_dataset_has_units_and_a_row_of_the_page[walk]',
+})
+
+
 EXPERIMENTS = ROOT / "experiments"
 DOC = (ROOT / "docs" / "result-format.md").read_text(encoding="utf-8")
 #: the table rows of the page, split into their cells

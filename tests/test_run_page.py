@@ -51,6 +51,7 @@ def _data_uris(text: str) -> list[bytes]:
     return [base64.b64decode(m) for m in re.findall(r'src="data:image/png;base64,([A-Za-z0-9+/=]+)"', text)]
 
 
+@pytest.mark.slow
 def test_page_embeds_every_figure_and_fetches_nothing(page: tuple[Path, list[Path]]) -> None:
     path, written = page
     assert path.name == "fall.html" and path.is_file()
@@ -100,6 +101,7 @@ def test_player_data_is_the_walk(falling_walk: Path, page: tuple[Path, list[Path
     assert json.loads(raw.group(1))["t"] == d["t"]
 
 
+@pytest.mark.slow
 def test_every_result_kind_gets_a_page(tmp_path: Path, falling_walk: Path) -> None:
     from walkctl.experiment import tune_trajectory
 
@@ -114,6 +116,7 @@ def test_every_result_kind_gets_a_page(tmp_path: Path, falling_walk: Path) -> No
     assert not _data_uris(text) and "Figures written as PDF only" in text and "fall_torque.pdf" in text
 
 
+@pytest.mark.slow
 def test_a_file_of_walkctl_010_gets_every_figure_but_the_stick_figures(tmp_path: Path, falling_walk: Path) -> None:
     """0.1.0 stored no joint positions, no geometry, no schema version, no machine: its report skips what needs
     them."""
@@ -161,6 +164,7 @@ def test_the_page_shows_the_machine_the_file_was_written_on(page: tuple[Path, li
         assert any(label.startswith("BLAS of ") for label in rows), rows
 
 
+@pytest.mark.slow
 def test_a_poincare_page_judges_the_map_and_its_long_walk(tmp_path: Path) -> None:
     """The root status of a Poincaré file is the map's verdict (stable); its long walk is judged by expect:."""
     from walkctl.experiment import run_poincare

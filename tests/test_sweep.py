@@ -63,6 +63,7 @@ def test_one_and_two_local_workers_give_identical_results(tmp_path):
     assert not journal_path(one.path).exists()  # a complete sweep leaves only its HDF5 file
 
 
+@pytest.mark.slow
 def test_dask_local_cluster_matches_local_pool(tmp_path):
     pytest.importorskip("dask.distributed")
     sweep = load_sweep(_sweep_file(tmp_path, MC_AXIS))
@@ -97,6 +98,7 @@ def _journal_records(path) -> int:
 
 
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGKILL])
+@pytest.mark.slow
 def test_killed_sweep_resumes_to_the_same_result(tmp_path, sig):
     axes = "  - {path: plant.segments.stance_leg.mass, distribution: uniform, low: 4.5, high: 5.5, samples: 10}\n"
     sweep_file = _sweep_file(tmp_path, axes, steps=4)

@@ -68,6 +68,7 @@ class _Killed(BaseException):
     """Stands for kill -9: nothing after it runs, no handler sees it."""
 
 
+@pytest.mark.slow
 def test_kills_at_random_points_then_resume_give_the_uninterrupted_result_bit_for_bit(tmp_path, monkeypatch):
     """20 trials (seeded): the sweep dies at a random run, half the time in the middle of writing its journal
     line (a torn tail) or between its trajectory and its line; the resumed result equals an uninterrupted run's,
