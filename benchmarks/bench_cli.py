@@ -11,8 +11,7 @@ Prints a markdown report: the machine and its load, then
   default format, in a fresh temporary ``$WALKCTL_CACHE_DIR`` (and no ``$NUMBA_CACHE_DIR``), with every module
   compiled to bytecode anew (``PYTHONPYCACHEPREFIX`` to an empty temporary directory: no ``.pyc`` of walkctl or
   of any installed package is used) and, as after ``pip install``, with only walkctl's own modules uncompiled
-  (a copy of the package on ``PYTHONPATH``, ``PYTHONDONTWRITEBYTECODE``); against the target of 15 s (the
-  compilation that ``simulate`` would start in the background after it is off: ``WALKCTL_BACKGROUND_COMPILE=0``);
+  (a copy of the package on ``PYTHONPATH``, ``PYTHONDONTWRITEBYTECODE``); against the target of 15 s;
 * the same first run part by part (imports, model generation, the rest of the build, the walk, the analysis,
   the result file, the figures, the page), timed by a driver that calls what ``walkctl simulate`` calls;
 * ``hypothesis_report`` on a 150-step compiled walk: the per-sample loop it replaced (kept here as the
@@ -77,7 +76,6 @@ def environment(source: Path, **extra: str) -> dict[str, str]:
     """The environment of a process that runs walkctl from ``source`` (a source tree with ``walkctl/``)."""
     env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR", "PYTHONPYCACHEPREFIX",
                                                             "PYTHONDONTWRITEBYTECODE")}
-    env["WALKCTL_BACKGROUND_COMPILE"] = "0"  # no compilation left running behind a measurement
     env["PYTHONPATH"] = os.pathsep.join([str(source), *filter(None, [os.environ.get("PYTHONPATH")])])
     env.update(extra)
     return env
