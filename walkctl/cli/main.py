@@ -187,8 +187,9 @@ def simulate(
         typer.echo(expect.verdict(res.status, res.steps_completed, steps or full, full)[1])
     clearance = run.analysis["swing_foot_clearance"]
     if clearance.size:
-        typer.echo(f"lowest swing-foot height away from lift-off and touch-down: {np.nanmin(clearance):.4g} m"
-                   " (negative: the straight swing leg passes through the ground)")
+        lowest = float(np.nanmin(clearance))
+        through = " (negative: the swing foot passes through the ground)" if lowest < 0 else ""
+        typer.echo(f"lowest swing-foot height away from lift-off and touch-down: {lowest:.4g} m{through}")
     if has_free_walk(loaded, unsaturated):
         typer.echo("also walked without the torque limit, stored as /unsaturated (--no-unsaturated skips it)")
     typer.echo(f"wrote {run.path}")
