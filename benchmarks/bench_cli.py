@@ -29,7 +29,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import shutil
 import statistics
 import subprocess
@@ -40,23 +39,12 @@ from pathlib import Path
 from typing import Any, Callable
 
 import numpy as np
+from bench_engines import machine  # the machine and its load, as every benchmark prints them
 
 ROOT = Path(__file__).resolve().parents[1]
 EXPERIMENT = ROOT / "experiments" / "acrobot_multi_step.yaml"
 #: the targets of issue 21 [s]: the warm command within the floor plus this, the first run within the other
 WARM_ALLOWANCE, FIRST_RUN_TARGET = 1.0, 15.0
-
-
-def machine() -> list[str]:
-    cpu = next((line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
-                if line.startswith("model name")), platform.processor())
-    import numba
-    import scipy
-
-    load = ", ".join(f"{v:.2f}" for v in os.getloadavg())
-    return [f"- machine: {os.cpu_count()} cores, {cpu}; Python {platform.python_version()}, numpy {np.__version__}, "
-            f"scipy {scipy.__version__}, numba {numba.__version__}",
-            f"- load average (1, 5, 15 min) at the start: {load}"]
 
 
 def timed(argv: list[str], env: dict[str, str], cwd: Path) -> tuple[float, str]:
@@ -106,8 +94,8 @@ def warm(trees: dict[str, Path], repeat: int, floor_s: float, tmp: Path) -> list
         env = environment(source, WALKCTL_CACHE_DIR=str(tmp / f"warm-{label}"))
         argv = [sys.executable, "-m", "walkctl", "simulate", str(source / EXPERIMENT.relative_to(ROOT)), "--steps",
                 "150", "--no-figures", "--overwrite", "-o", str(tmp / f"warm-{label}.h5")]
-        # warm: the engine and the experiment's kernels compiled (as the background compilation after a first
-        # run on the scipy engine leaves them), then one run that loads every cache
+        # warm: the engine and the experiment's kernels compiled (as `walkctl precompile` leaves them), then
+        # one run that loads every cache
         timed([sys.executable, "-m", "walkctl", "precompile", argv[4], "--jobs", "1"], env, tmp)
         timed(argv, env, tmp)
         times.append(median(lambda: timed(argv, env, tmp)[0], repeat))
@@ -142,7 +130,7 @@ def first_run(trees: dict[str, Path], tmp: Path) -> list[str]:
     rows.append("| no bytecode at all (`PYTHONPYCACHEPREFIX` empty) | " + " | ".join(f"{t:.1f} s" for t in every) + " |")
     rows.append("| no bytecode of walkctl (as after `pip install`) | " + " | ".join(f"{t:.1f} s" for t in own) + " |")
     rows.append("| engine | " + " | ".join(engines) + " |")
-    rows.append(f"| target | " + " | ".join(f"{FIRST_RUN_TARGET:.0f} s ({'met' if t <= FIRST_RUN_TARGET else 'missed'})"
+    rows.append("| target | " + " | ".join(f"{FIRST_RUN_TARGET:.0f} s ({'met' if t <= FIRST_RUN_TARGET else 'missed'})"
                                            for t in every) + " |")
     return rows
 
@@ -204,43 +192,11 @@ def parts(source: Path, tmp: Path) -> list[str]:
     return rows
 
 
-def _hypotheses_per_sample(robot: Any, result: Any) -> dict[str, np.ndarray]:
-    """The per-sample loop of ``hypothesis_report`` before issue 21: the baseline."""
-    import math
-
-    from walkctl.analysis.hypotheses import HYPOTHESIS_METRICS, _ground_frame, _ranges
-
-    steps = np.unique(result.step) if len(result.t) else np.zeros(0, int)
-    out = {k: np.full(len(steps), np.nan) for k in HYPOTHESIS_METRICS}
-    ranges = _ranges(robot)
-    lo = np.array([r[0] if r else -np.inf for r in ranges])
-    hi = np.array([r[1] if r else np.inf for r in ranges])
-    for i, k in enumerate(steps):
-        mask = result.step == k
-        forces = []
-        for q, qd, tau in zip(result.q[mask], result.qd[mask], result.tau[mask]):
-            qdd = robot.acceleration(q, qd, tau)
-            forces.append(robot.stance_reaction(q, qd, qdd))
-        F = np.array(forces).reshape(-1, 2)
-        if len(F):
-            out["min_normal_force"][i] = float(F[:, 1].min())
-            with np.errstate(divide="ignore", invalid="ignore"):
-                ratio = np.abs(F[:, 0]) / F[:, 1]
-            out["max_friction_ratio"][i] = float(np.max(np.where(F[:, 1] > 0, ratio, np.inf)))
-        excess = np.maximum(result.q[mask] - hi, lo - result.q[mask])
-        out["max_range_violation"][i] = float(max(0.0, float(np.max(excess)) if excess.size else 0.0))
-        if k < len(result.impacts):
-            qde, impulse = robot.impact(result.impacts.q_minus[k], result.impacts.qd_minus[k])
-            t_imp, n_imp = _ground_frame(robot, impulse)
-            out["impact_normal_impulse"][i] = n_imp
-            out["impact_friction_ratio"][i] = abs(t_imp) / n_imp if n_imp > 0 else math.inf
-            out["liftoff_velocity"][i] = _ground_frame(robot, qde[robot.n_dof:])[1]
-    return out
-
-
 def analysis(repeat: int) -> list[str]:
     import warnings
 
+    sys.path.insert(0, str(ROOT))  # tests.oracles: the loop it replaced, the oracle of tests/test_analysis.py
+    from tests.oracles import hypothesis_report_per_sample
     from walkctl.analysis.hypotheses import hypothesis_report
     from walkctl.experiment import build
     from walkctl.experiment.run import walk
@@ -260,9 +216,9 @@ def analysis(repeat: int) -> list[str]:
             return time.perf_counter() - t0
         return run
 
-    before = median(seconds(lambda: _hypotheses_per_sample(robot, result)), max(1, repeat // 2))
+    before = median(seconds(lambda: hypothesis_report_per_sample(robot, result)), max(1, repeat // 2))
     after = median(seconds(lambda: hypothesis_report(robot, result)), repeat)
-    a, b = _hypotheses_per_sample(robot, result), hypothesis_report(robot, result)
+    a, b = hypothesis_report_per_sample(robot, result), hypothesis_report(robot, result)
     diff = max(float(np.nanmax(np.abs(a[k] - b[k]))) if np.isfinite(a[k]).any() else 0.0 for k in a)
     return ["| `hypothesis_report`, 150-step walk | per-sample loop (before) | vectorized (after) | speed-up |",
             "| --- | --- | --- | --- |",

@@ -21,13 +21,11 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import platform
 import sys
 import warnings
 from pathlib import Path
 
 import numpy as np
-import scipy
 
 ROOT = Path(__file__).resolve().parents[2]
 OUT = ROOT / "tests" / "data" / "scipy_engine_20_steps.json"
@@ -36,22 +34,11 @@ TIGHT = {"rtol": 1e-12, "atol": 1e-13}
 
 
 def machine() -> dict:
-    """The CPU, the BLAS kernels and the versions of the recording machine."""
-    import llvmlite
-    import numba
-    from threadpoolctl import threadpool_info
+    """The steps and tolerances of the record, and the recording machine (:func:`walkctl.numerics.machine.machine`:
+    the CPU, the BLAS kernels in use and the versions)."""
+    from walkctl.numerics.machine import machine as machine_record
 
-    cpu = platform.processor()
-    try:
-        cpu = next(line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
-                   if line.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
-    blas = sorted({f"{i.get('internal_api')} {i.get('version')} {i.get('architecture')}" for i in threadpool_info()
-                   if i.get("user_api") == "blas"})
-    return {"steps": STEPS, "tight": TIGHT, "python": platform.python_version(), "scipy": scipy.__version__,
-            "numpy": np.__version__, "numba": numba.__version__, "llvmlite": llvmlite.__version__,
-            "machine": platform.machine(), "cpu": cpu, "blas": blas}
+    return {"steps": STEPS, "tight": TIGHT, **machine_record()}
 
 
 def replayed_design(built) -> list[str]:

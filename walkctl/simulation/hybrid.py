@@ -398,7 +398,7 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
     obs = loop.observer
     if z0 is None:
         z0 = obs.initial_state(t_start, np.asarray(q0, dtype=float), np.asarray(qd0, dtype=float))
-    choice = ""
+    choice, deferred = "", False  # deferred: auto chose scipy because compiling would take longer
     if options.engine == "auto":
         from .compiled import auto_engine
 
@@ -409,7 +409,7 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
 
         engine, choice, probe = auto_engine(options, first_step)
         if engine == "scipy":
-            options = replace(options, engine="scipy")
+            options, deferred = replace(options, engine="scipy"), True
             if probe is not None and end_at is None and (not probe.success or options.steps == 1):
                 probe.info["engine_choice"] = choice  # the walk ended in its first step: it is the whole walk
                 probe.info["compile_deferred"] = True
@@ -492,8 +492,7 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
     result.info["engine"] = "scipy"
     if choice:
         result.info["engine_choice"] = choice
-        # engine auto chose scipy because compiling would have taken longer (not for want of a kernel)
-        result.info["compile_deferred"] = choice.startswith("auto: scipy, as")
+        result.info["compile_deferred"] = deferred  # not when scipy ran for want of a kernel
     if section_time is not None:
         found: dict[int, Array] = {}
         for t_local, dense, k, _, _ in rec.chunks:
