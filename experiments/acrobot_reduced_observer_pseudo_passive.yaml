@@ -18,8 +18,10 @@ simulation:
   initial_error: {velocity: 0.05, position: 0.0}
   reference_end: continue
 expect:
-  outcome: walks
+  outcome: infeasible
+  violation: torque
   why: >-
-    on the reference's continuation it walks 20 steps, unsaturated, with 9.8 kN m at the hip in the first
-    step (5.0, 2.0, 2.6 kN m in the next three, 472 and 274 N m in the fifth and sixth); with
-    reference_end: hold it stops after 1 step (no impact).
+    on the reference's continuation it walks 20 steps, unsaturated, with 9.8 kN m at the hip at the start of
+    the first step (5.0, 2.0, 2.6 kN m in the next three), 250 times the Acrobot's 39 N m: not a walk a
+    robot could do. Clipped at 39 N m (saturation: actuator) it slips at 0.18 s (|T|/N 0.601 > 0.6) and
+    reaches the singular set in the first step; with reference_end: hold it stops after 1 step (no impact).

@@ -19,7 +19,10 @@ simulation:
   initial_error: {velocity: 0.05, position: 0.0}
 poincare: {section: time, phase: 0.5, steps: 60}
 expect:
-  outcome: walks
+  outcome: infeasible
+  violation: torque
   why: >-
-    the LMI design (5.2) rides out the slow decay of e2 (k2/d11 = 2.9 /s) and walks 20 steps, with 180 N
-    m at its peak (unsaturated).
+    the LMI design (5.2) rides out the slow decay of e2 (k2/d11 = 2.9 /s) and walks 20 steps, unsaturated,
+    but asks 122.5 N m at t = 0 (190.8 N m at its peak) of a 39 N m actuator, and its stance foot slips
+    (|T|/N up to 13.5 > 0.6). Clipped at 39 N m it still walks 20 steps, and slips by a hair at 0.18 s
+    (|T|/N 0.6001 > 0.6).

@@ -13,7 +13,10 @@ simulation:
   steps: 5
   initial_error: {velocity: 0.05, position: 0.0}
 expect:
-  outcome: walks
+  outcome: infeasible
+  violation: torque
   why: >-
     the multi-step reference repeats itself through the impact, so the thesis's K~ at Theta = 20 keeps
-    the walk on it (peak 956 N m, unsaturated).
+    the walk on it, unsaturated, but at 956 N m at t = 0 (the 39 N m actuator's limit x 24.5) and with the
+    stance foot pulled off the ground (normal force -1.3 N). Clipped at 39 N m (saturation: actuator) it
+    slips at 0.38 s (|T|/N 0.72 > 0.6) and reaches the singular set in the second step.

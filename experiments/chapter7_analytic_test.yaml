@@ -15,7 +15,10 @@ simulation:
   initial_error: {velocity: 0.05, position: 0.0}
 poincare: {section: time, phase: 0.5, steps: 60, analytic_test: true}
 expect:
-  outcome: walks
+  outcome: infeasible
+  violation: torque
   why: >-
     the extended design makes the error dynamics linear and time-invariant along the multi-step reference,
-    and the walk converges to the stable fixed point whose spectrum the analytic test reproduces.
+    and the walk converges to the stable fixed point whose spectrum the analytic test reproduces; unsaturated,
+    as the analysis of (7.5)-(7.10) assumes, its initial error asks 51.8 N m at t = 0 of the 39 N m
+    actuator. Clipped at 39 N m (saturation: actuator) it walks the 20 steps feasibly.

@@ -21,7 +21,11 @@ simulation:
   initial_error: {velocity: 0.05, position: 0.0}
 poincare: {section: time, phase: 0.5, steps: 40, max_iterations: 40}
 expect:
-  outcome: walks
+  outcome: infeasible
+  violation: torque
   why: >-
-    the analytical law at Theta = 25 walks and has a stable fixed point (spectral radius 0.194), with a
-    13 kN m hip torque at each step start (docs/four-link.md).
+    the analytical law at Theta = 25 walks 20 steps and has a stable fixed point (spectral radius 0.194),
+    but with 5.5 kN m at the hip at t = 0 and a steady 13.1 kN m at each step start against RABBIT's
+    100 N m, the stance foot pulled off the ground (normal force -1.8 kN) and the hip at 20.05 rad/s
+    in step 1 (limit 20): the constrained joints leave their constraints at every impact
+    (docs/four-link.md). Clipped at 100 N m it fails in the first step.

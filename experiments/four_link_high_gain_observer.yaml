@@ -18,7 +18,9 @@ simulation:
   max_step_time: 1.5
   initial_error: {velocity: 0.05, position: 0.0}
 expect:
-  outcome: walks
+  outcome: infeasible
+  violation: torque
   why: >-
     the observer's model includes the robot's own dynamics off the knee constraints, so the q1 estimate
-    converges through every impact (max error 0.047 rad in step 1, 3e-6 rad from step 3 on).
+    converges through every impact (max error 0.047 rad in step 1, 3e-6 rad from step 3 on); the walk
+    it estimates asks 107 N m at t = 0 (1.5 kN m at its peak) of a 39 N m actuator (docs/four-link.md).

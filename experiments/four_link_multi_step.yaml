@@ -19,8 +19,10 @@ simulation:
   initial_error: {velocity: 0.05, position: 0.0}
 poincare: {section: time, phase: 0.5, steps: 150, max_iterations: 40}
 expect:
-  outcome: walks
+  outcome: infeasible
+  violation: torque
   why: >-
     the analytical law at Theta = 20 tracks the embedded Acrobot's multi-step reference; the knee loop
-    absorbs the knee-velocity jump of every impact, and the walk settles on a stable periodic orbit near the
-    reference (spectral radius 0.754).
+    absorbs the knee-velocity jump of every impact, and the walk settles on a stable periodic orbit of its
+    own (spectral radius 0.754), at 3.3 kN m after every impact against the 39 N m actuators, with the
+    stance foot pulled off the ground. Clipped at 39 N m it falls in the second step (docs/four-link.md).

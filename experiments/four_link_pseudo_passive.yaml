@@ -21,7 +21,9 @@ simulation:
   initial_error: {velocity: 0.05, position: 0.0}
 poincare: {section: time, phase: 0.5, steps: 150}
 expect:
-  outcome: walks
+  outcome: infeasible
+  violation: torque
   why: >-
     the analytical law at Theta = 20 converges to its own periodic walk (the impacts break the knee
-    constraints), with about 1.4 kN m at the hip after each impact.
+    constraints), with 582 N m at t = 0 and about 1.4 kN m at the hip after each impact against the
+    39 N m actuators. Clipped at 39 N m it falls in the second step (docs/four-link.md).

@@ -10,7 +10,7 @@ import numpy as np
 
 def hypothesis_report_per_sample(robot, result):
     """The per-sample loop that ``hypothesis_report`` replaced (walkctl 0.2.0.dev0 before issue 21)."""
-    from walkctl.analysis.hypotheses import HYPOTHESIS_METRICS, _ground_frame, _ranges
+    from walkctl.analysis.hypotheses import HYPOTHESIS_METRICS, ground_frame, _ranges
 
     steps = np.unique(result.step) if len(result.t) else np.zeros(0, int)
     out = {k: np.full(len(steps), np.nan) for k in HYPOTHESIS_METRICS}
@@ -33,8 +33,8 @@ def hypothesis_report_per_sample(robot, result):
         out["max_range_violation"][i] = float(max(0.0, float(np.max(excess)) if excess.size else 0.0))
         if k < len(result.impacts):
             qde, impulse = robot.impact(result.impacts.q_minus[k], result.impacts.qd_minus[k])
-            t_imp, n_imp = _ground_frame(robot, impulse)
+            t_imp, n_imp = ground_frame(robot, impulse)
             out["impact_normal_impulse"][i] = n_imp
             out["impact_friction_ratio"][i] = abs(t_imp) / n_imp if n_imp > 0 else math.inf
-            out["liftoff_velocity"][i] = _ground_frame(robot, qde[robot.n_dof:])[1]
+            out["liftoff_velocity"][i] = ground_frame(robot, qde[robot.n_dof:])[1]
     return out

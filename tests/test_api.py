@@ -39,7 +39,9 @@ def test_dict_experiment_walks_in_memory_with_a_compact_repr(walk):
     assert isinstance(walk, Walk) and walk.path is None
     assert walk.status == "completed" and walk.steps == 2 and walk.success
     assert walk.config["controller"]["theta"] == 12.0 and walk.loaded is not None and walk.result is not None
-    assert re.fullmatch(r"<Walk api_dict: completed, 2 steps, \d+\.\d s, peak \|tau\| [\d.]+ N m>", repr(walk))
+    assert re.fullmatch(r"<Walk api_dict: completed, (feasible|infeasible \(\w+\)), 2 steps, \d+\.\d s, peak \|tau\| "
+                        r"[\d.]+ N m>", repr(walk))
+    assert walk.feasible is (walk.feasibility is not None and walk.feasibility.feasible)
     assert walk.peak_torque <= 40.0 + 1e-9  # the torque limit
     assert walk.q.shape == (len(walk.t), 2) and walk.joint_names == ["pivot", "hip"]
 

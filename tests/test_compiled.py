@@ -202,8 +202,9 @@ def test_engines_agree_live_at_tight_tolerance(name, steps):
 
 
 def test_engines_take_the_same_steps_where_the_rounding_agrees():
-    """The multi-step Acrobot: the same evaluations, samples and torques to rounding, at the default rtol."""
-    loaded, built = _experiment("acrobot_multi_step")
+    """The multi-step Acrobot, unsaturated: the same evaluations, samples and torques to rounding, at the default
+    rtol (clipped at its 39 N m, the engines' states differ by 1.4e-12 rad around the clip's corner)."""
+    loaded, built = _experiment("acrobot_multi_step", "saturation=none")
     a, b = _both(loaded, built, 3)
     assert a.nfev == b.nfev and a.t.shape == b.t.shape
     np.testing.assert_allclose(b.t, a.t, rtol=0, atol=1e-12)
@@ -213,7 +214,7 @@ def test_engines_take_the_same_steps_where_the_rounding_agrees():
 
 
 def test_pushes_and_the_poincare_section_take_the_same_path():
-    loaded, built = _experiment("acrobot_multi_step")
+    loaded, built = _experiment("acrobot_multi_step", "saturation=none")
     T = built.reference.period
     pushes = (PushEvent(0, 0.3 * T, (2.0, 0.0)), PushEvent(1, 0.5 * T, (-1.5, 0.5)))
     a, b = _both(loaded, built, 2, tol=1e-11, pushes=pushes, end_at=0.5 * T, section_time=0.5 * T, t_start=0.5 * T)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import pytest
 
+from walkctl.analysis.feasibility import judge
 from walkctl.experiment import walk
 
 from .conftest import ROOT, built_experiment
@@ -37,8 +38,9 @@ def test_experiment_does_what_it_expects(path):
     res = walk(loaded, built)
     assert res.info["engine"] == "compiled"
     steps = loaded.config.simulation.steps
-    ok, sentence = expect.verdict(res.status, res.steps_completed, steps, steps)
-    assert ok, f"{path.name}: {sentence}: {res.message}"
+    verdict = judge(built.plant, res, built.reference.period, loaded.config.feasibility)
+    ok, sentence = expect.verdict(res.status, res.steps_completed, steps, steps, verdict)
+    assert ok, f"{path.name}: {sentence}: {res.message}; {verdict.verdict()}"
 
 
 @pytest.mark.parametrize("outcome,steps_walked,status,result,ok", [
@@ -55,6 +57,25 @@ def test_the_verdict(outcome, steps_walked, status, result, ok):
     assert e.verdict(*result, 10, 10)[0] is ok
     # the first 2 steps of a walk expected to fall after 3 must walk
     assert e.verdict("completed", 2, 2, 10)[0] is (outcome == "walks" or steps_walked == 3)
+
+
+def test_the_verdict_of_feasibility():
+    """``walks`` needs a feasible walk; ``infeasible`` a completed one that is not, with the condition named."""
+    from walkctl.analysis.feasibility import Feasibility, Violation, not_judged
+    from walkctl.io.schema import Expect
+
+    ok = Feasibility(("torque",), (), True)
+    bad = Feasibility(("torque", "friction"), (Violation("friction", 0, 0.2, 0.2, 0.7, 0.6, ""),
+                                               Violation("torque", 0, 0.0, 0.0, 91.0, 39.0, "N m", "hip")), True)
+    walks = Expect(outcome="walks", why="a test")
+    assert walks.verdict("completed", 10, 10, 10, ok)[0]
+    assert not walks.verdict("completed", 10, 10, 10, bad)[0]
+    assert walks.verdict("completed", 10, 10, 10, not_judged())[0]  # not judged: the old meaning
+    assert bad.first is not None and bad.first.condition == "torque"  # the earliest, t = 0
+    assert Expect(outcome="infeasible", violation="torque", why="a test").verdict("completed", 10, 10, 10, bad)[0]
+    assert not Expect(outcome="infeasible", violation="friction", why="a").verdict("completed", 10, 10, 10, bad)[0]
+    assert not Expect(outcome="infeasible", why="a test").verdict("completed", 10, 10, 10, ok)[0]
+    assert not Expect(outcome="infeasible", why="a test").verdict("singular", 3, 10, 10, bad)[0]
 
 
 def test_the_readme_experiment_is_valid_and_its_gains_hold():

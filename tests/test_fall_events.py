@@ -31,7 +31,8 @@ SLOW_CASES = frozenset({
 })
 
 
-BASIN = ("acrobot_multi_step", "simulation.steps=20", "simulation.start_phase=0.5",
+# unsaturated, as the basin sweep was run before the experiment took the robot's actuator limit
+BASIN = ("acrobot_multi_step", "saturation=none", "simulation.steps=20", "simulation.start_phase=0.5",
          "simulation.initial_error.velocity=0.0")
 
 #: status -> (experiment, overrides): a real walk of the shipped configurations that ends so
@@ -41,7 +42,8 @@ FALLS = {
     "no_impact": ("chapter4_pseudo_passive", ()),
     "diverged": (BASIN[0], BASIN[1:] + ("simulation.initial_error.offsets.q_pivot=-0.1",
                                         "simulation.initial_error.offsets.qd_pivot=-1.5")),
-    "integration_failed": ("acrobot_multi_step", ("simulation.max_evaluations=1500", "simulation.steps=2")),
+    "integration_failed": ("acrobot_multi_step", ("saturation=none", "simulation.max_evaluations=1500",
+                                                  "simulation.steps=2")),
 }
 
 

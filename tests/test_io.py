@@ -30,7 +30,7 @@ def test_block_with_field_override(tmp_path, monkeypatch):
     exp.write_text("robot: {use: compass_gait, slope: 0.05}\ntrajectory: pseudo_passive\ncontroller: passive\n")
     cfg = load_experiment(exp).config
     assert cfg.robot.point_masses[0].mass == 10.0 and cfg.robot.slope == 0.05
-    assert cfg.observer.kind == "none" and cfg.saturation.kind == "none"
+    assert cfg.observer.kind == "none" and cfg.saturation.kind == "actuator"  # a saturation left out: the robot's
 
 
 def test_overrides_reach_nested_fields():

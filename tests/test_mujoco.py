@@ -31,9 +31,12 @@ def _mjcf(robot) -> tuple[str, list[int]]:
     def body(k: int, pos: float) -> str:
         s = topo.segments[k]
         order.append(s.coordinate)
+        # MuJoCo refuses a body without rotational inertia (a point mass, as three_link_torso's): 1e-12 kg m^2
+        # changes the mass matrix by 1e-12, under the comparison's 1e-9
+        inertia = max(s.inertia, 1e-12)
         inner = [f'<joint name="j{k}" type="hinge" axis="0 1 0" pos="0 0 0"/>',
-                 f'<inertial pos="0 0 {s.com!r}" mass="{s.mass!r}" diaginertia="{s.inertia!r} {s.inertia!r} '
-                 f'{s.inertia!r}"/>']
+                 f'<inertial pos="0 0 {s.com!r}" mass="{s.mass!r}" diaginertia="{inertia!r} {inertia!r} '
+                 f'{inertia!r}"/>']
         for (seg, at_tip), m in masses_at.items():
             if seg == k and m > 0:
                 z = s.length if at_tip else 0.0

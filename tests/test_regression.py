@@ -90,7 +90,9 @@ def _load(name: str, overrides: list[str]):
 
 
 #: 0.1.0's behaviour where the default changed since
-OLD_BEHAVIOUR = {"four_link_high_gain_observer": ["observer.dynamics=embedded"]}
+OLD_BEHAVIOUR = {"four_link_high_gain_observer": ["observer.dynamics=embedded"],
+                 # 0.1.0 walked it unsaturated; it now clips at the Acrobot's 39 N m actuator
+                 "acrobot_multi_step": ["saturation=none"]}
 #: walks that now end at the zero of their law's divisor mu_bar2, before 0.1.0's next impact
 CONTROLLER_SINGULAR = ("chapter5_tilde_analytical",)
 #: 0.1.0's falls that ended inside a blow-up, qd_hip = -2.76e7 and -2.63e7 rad/s in its x_final (the "-2.8e7

@@ -70,7 +70,9 @@ def files(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
     d = tmp_path_factory.mktemp("sweeps")
     grid_yaml = _sweep_file(d, "small_grid", {
         "description": "Torque limit against initial velocity error, 3 x 2 grid, 2 steps.",
-        "overrides": ["simulation.steps=2", "saturation={kind: clip, tau_max: 20.0}"],
+        # judged but not stopped: the figures' subject is walked / fell / pending, not the friction cone (at
+        # mu = 0.6 each of these 2-step walks slips at some sample)
+        "overrides": ["simulation.steps=2", "saturation={kind: clip, tau_max: 20.0}", "simulation.stop_on=[]"],
         "axes": [{"path": "saturation.tau_max", "grid": {"start": 2.0, "stop": 24.0, "num": 3}},
                  {"path": "simulation.initial_error.velocity", "grid": {"start": -0.2, "stop": 0.2, "num": 2}}],
         "metrics": ["steps_walked", "walked", "peak_torque", "rms_tracking_error"]})

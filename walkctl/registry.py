@@ -287,6 +287,8 @@ def _register_builtins() -> None:
       config="walkctl.controllers.saturation:NoSaturationConfig")
     r("saturation", "clip", "walkctl.controllers.saturation:ClipSaturation.from_config",
       config="walkctl.controllers.saturation:ClipSaturationConfig")
+    r("saturation", "actuator", "walkctl.controllers.saturation:ActuatorSaturation.from_config",
+      config="walkctl.controllers.saturation:ActuatorSaturationConfig")
 
 
 _register_builtins()

@@ -33,3 +33,11 @@ hip: hip
 swing_foot: swing_tibia
 gravity: 9.81
 slope: 0.0
+# RABBIT's actuator bounds and foot friction as in FROST's gait optimization of this robot
+# (example/rabbit/model/get_bounds.m: torque -100..100 N m on the four actuated joints, joint rates
+# -20..20 rad/s; example/rabbit/domains/RightStance.m: mu = 0.6), commit 1494a24.
+friction: 0.6
+actuators:
+  torque_limit: 100.0
+  rate_limit: 20.0
+  source: ayonga/frost-dev example/rabbit/model/get_bounds.m (commit 1494a24)

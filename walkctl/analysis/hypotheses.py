@@ -14,8 +14,9 @@ rests on the hypotheses H1-H7.  The physics behind them, checked here:
   away from the ground;
 * every joint stays within its range (knee hyperextension is a joint limit).
 
-Each is a per-step metric of every walk; ``simulation.check_hypotheses`` also
-ends the walk where one fails (:mod:`walkctl.simulation.guards`).
+Each is a per-step metric of every walk; the feasibility verdict
+(:mod:`walkctl.analysis.feasibility`) judges them sample by sample, and ``simulation.stop_on`` ends the walk
+where one fails.
 """
 
 from __future__ import annotations
@@ -73,10 +74,10 @@ def hypothesis_report(robot: Robot, result: WalkResult) -> dict[str, np.ndarray]
         if k < len(result.impacts):
             qm, qdm = result.impacts.q_minus[k], result.impacts.qd_minus[k]
             qde, impulse = robot.impact(qm, qdm)
-            t_imp, n_imp = _ground_frame(robot, impulse)
+            t_imp, n_imp = ground_frame(robot, impulse)
             out["impact_normal_impulse"][i] = n_imp
             out["impact_friction_ratio"][i] = abs(t_imp) / n_imp if n_imp > 0 else math.inf
-            out["liftoff_velocity"][i] = _ground_frame(robot, qde[robot.n_dof:])[1]
+            out["liftoff_velocity"][i] = ground_frame(robot, qde[robot.n_dof:])[1]
     return out
 
 
@@ -88,7 +89,8 @@ def _per_step(reduce: np.ufunc, values: np.ndarray, index: np.ndarray, count: in
     return acc
 
 
-def _ground_frame(robot: Robot, v: np.ndarray) -> tuple[float, float]:
+def ground_frame(robot: Robot, v: np.ndarray) -> tuple[float, float]:
+    """(tangential, normal) components of a planar vector in the frame of the sloped ground."""
     s, c = math.sin(robot.slope), math.cos(robot.slope)
     return float(v[0] * c - v[1] * s), float(v[0] * s + v[1] * c)
 

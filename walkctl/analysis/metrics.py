@@ -14,7 +14,9 @@ METRICS: dict[str, str] = {
     "steps_walked": "impacts before the walk ended (up to simulation.steps)",
     "walked": "1 if every step was walked, else 0",
     "spectral_radius": "largest |eigenvalue| of the Poincare map at its fixed point (time section t = T/2)",
+    "feasible": "1 if every step was walked as a robot could (walkctl.analysis.feasibility), else 0",
     "peak_torque": "largest |applied torque| [N m]",
+    "peak_requested_torque": "largest |torque the controller asked for| [N m]",
     "rms_torque": "RMS applied torque over the walk [N m]",
     "rms_tracking_error": "RMS of ||q - q_ref(t_step)|| over the walk [rad]",
     "min_clearance": "lowest swing-foot height away from lift-off and touch-down [m]",
@@ -35,8 +37,9 @@ def _steady_estimation_error(result: WalkResult) -> float:
     return _rms(np.linalg.norm(result.qd_hat[late] - result.qd[late], axis=1))
 
 
-def walk_metrics(built: Any, result: WalkResult, clearance: np.ndarray) -> dict[str, float]:
-    """Every metric of :data:`METRICS` except ``spectral_radius``."""
+def walk_metrics(built: Any, result: WalkResult, clearance: np.ndarray, feasibility: Any = None) -> dict[str, float]:
+    """Every metric of :data:`METRICS` except ``spectral_radius`` (``feasible`` from ``feasibility``, the walk's
+    :class:`~walkctl.analysis.feasibility.Feasibility`: NaN without one)."""
     ref = built.reference
     plant = built.plant
     tau = result.tau
@@ -50,7 +53,11 @@ def walk_metrics(built: Any, result: WalkResult, clearance: np.ndarray) -> dict[
     return {
         "steps_walked": float(result.steps_completed),
         "walked": float(result.success),
+        "feasible": math.nan if feasibility is None or not feasibility.checked
+        else float(result.success and feasibility.feasible),
         "peak_torque": float(np.max(np.abs(tau))) if tau.size else math.nan,
+        "peak_requested_torque": float(np.max(np.abs(result.tau_requested))) if result.tau_requested.size
+        else math.nan,
         "rms_torque": _rms(tau),
         "rms_tracking_error": _rms(np.linalg.norm(result.q - q_ref, axis=1)) if len(result.t) else math.nan,
         "min_clearance": float(np.nanmin(clearance)) if np.isfinite(clearance).any() else math.nan,

@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
+from ..analysis.feasibility import Feasibility, from_dict
 from ..io import results
 from ..io.experiment import LoadedExperiment
 from ..io.results import WalkData
@@ -88,6 +89,19 @@ class Walk(_Result):
         return float(t[-1] - t[0]) if t.size else 0.0
 
     @property
+    def feasibility(self) -> Feasibility | None:
+        """Could a robot do this walk: the verdict of :func:`walkctl.analysis.feasibility.judge` (``feasible``,
+        ``first`` violation, ``verdict()`` in words); None for a file written before walkctl 0.2."""
+        return from_dict(self.data.feasibility)
+
+    @property
+    def feasible(self) -> bool:
+        """Whether every step was walked and a robot could do it (torque, friction, lift-off, clearance, joint
+        ranges and rates within the robot's limits)."""
+        verdict = self.feasibility
+        return self.success and verdict is not None and verdict.feasible
+
+    @property
     def peak_torque(self) -> float:
         """Largest applied |tau| over the walk [N m] (NaN without samples)."""
         tau = self.data.simulation["tau"]
@@ -129,7 +143,11 @@ class Walk(_Result):
         return self.data.simulation["tau"]
 
     def _summary(self) -> str:
-        return (f"{self.status}, {_count(self.steps, 'step')}, {self.duration:.1f} s, "
+        verdict = self.feasibility
+        # the verdict of a walk that walked its steps (a fall is the status already)
+        judged = "" if verdict is None or not verdict.checked or not self.success else \
+            ", feasible" if verdict.feasible else f", infeasible ({verdict.first.condition if verdict.first else '?'})"
+        return (f"{self.status}{judged}, {_count(self.steps, 'step')}, {self.duration:.1f} s, "
                 f"peak |tau| {self.peak_torque:.3g} N m")
 
     def _figure_functions(self) -> dict[str, Callable[[Any], Figure]]:

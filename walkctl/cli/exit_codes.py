@@ -15,5 +15,9 @@ RESULT_FILE_ERROR = 5
 DESIGN_FAILED = 6
 #: walkctl reproduce: a claim no longer gives the verdict its manifest documents (or differs from --against)
 REPRODUCTION_CHANGED = 7
+#: walkctl simulate: every step was walked, but not as a robot could (the feasibility verdict names the first
+#: violation: a torque beyond its actuator's limit, slipping, a joint out of range...); a walk that
+#: ``simulation.stop_on`` ended at its violation exits FELL
+INFEASIBLE = 8
 #: a sweep was interrupted (Ctrl-C, SIGTERM, a crashed worker); resume it with --resume
 INTERRUPTED = 130

@@ -8,6 +8,7 @@ input print one paragraph to stderr and exit with a code of
 from __future__ import annotations
 
 import functools
+import math
 import shlex
 import sys
 from pathlib import Path
@@ -181,10 +182,13 @@ def simulate(
     typer.echo(f"{res.status}: {res.message} ({res.steps_completed} impacts, {res.nfev} RHS evaluations)")
     typer.echo(f"engine: {res.info.get('engine', 'scipy')}"
                + (f" ({res.info['engine_choice']})" if res.info.get("engine_choice") else ""))
+    verdict = run.analysis["feasibility"]
+    typer.echo(f"feasibility: {verdict.verdict()}")
+    typer.echo(_saturation_line(run.analysis, verdict))
     expect = loaded.config.expect
     if expect is not None:
         full = loaded.config.simulation.steps
-        typer.echo(expect.verdict(res.status, res.steps_completed, steps or full, full)[1])
+        typer.echo(expect.verdict(res.status, res.steps_completed, steps or full, full, verdict)[1])
     clearance = run.analysis["swing_foot_clearance"]
     if clearance.size:
         lowest = float(np.nanmin(clearance))
@@ -206,6 +210,21 @@ def simulate(
                    "Poincaré analyses and sweeps then run 50-100x faster", err=True)
     if not res.success:
         raise typer.Exit(exit_codes.FELL)
+    if verdict.checked and not verdict.feasible:
+        raise typer.Exit(exit_codes.INFEASIBLE)
+
+
+def _saturation_line(analysis: dict[str, Any], verdict: Any) -> str:
+    """The torque the controller asked for against what the actuators gave, in one line."""
+    peaks, limits = verdict.peaks, verdict.limits
+    lim = [v for v in limits.get("torque_limit", []) if v is not None]
+    bound = f" (limit {min(lim):.4g} N m)" if lim and min(lim) == max(lim) else " (limits per actuator)" if lim \
+        else " (the robot states no torque limit)"
+    share = analysis.get("saturated_fraction", np.zeros(0))
+    clipped = f"; saturated in {np.count_nonzero(share > 0)} of {share.size} steps, at most " \
+              f"{100 * float(np.max(share)):.3g} % of a step's samples" if share.size and np.any(share > 0) else ""
+    return (f"torque: peak applied {peaks.get('torque', float('nan')):.4g} N m, requested "
+            f"{peaks.get('requested_torque', float('nan')):.4g} N m{bound}{clipped}")
 
 
 @app.command("tune-trajectory")
@@ -280,6 +299,8 @@ def poincare(
             typer.echo(f"numeric Poincaré, |eigenvalues|: {fmt(r.eigenvalues)}")
         typer.echo(f"long walk: {run.walk.status}, {run.walk.steps_completed} steps; fitted rate of "
                    f"||x_k - x*|| = {run.fitted_rate:.6g}")
+    if run.feasibility is not None:
+        typer.echo(f"long walk's feasibility: {run.feasibility.verdict()}")
     typer.echo(f"wrote {run.path}")
     if figures if figures is not None else loaded.config.output.figures:
         _draw(run.path)
@@ -384,6 +405,15 @@ def saturation_study_command(
     print_table(*study_rows(rows), numeric=range(2, 8))
     notes = [f"ranking on {ref} (lowest limit first): " + ", ".join(f"{c} {v:.1f}" for c, v in ranking(rows, ref))
              for ref in refs]
+    from ..analysis.feasibility import actuator_limits
+    from ..experiment import build_robot
+
+    robot = build_robot(loaded)
+    own = [float(v) for v in actuator_limits(robot)[0]]
+    notes.append("the robot's own actuators: " + (", ".join(f"{v:g}" for v in own) + " N m ("
+                 + getattr(getattr(robot, "topology", None), "limits_source", "") + "); a lowest limit above "
+                 "them is not a walk this robot could do" if all(math.isfinite(v) for v in own) else
+                 "no torque limit stated in the robot table"))
     notes.append("thesis (section 5.2-5.6, its own robot and gains): LMI box ~25 N m; LMI prism (6 vertices), "
                  "analytical and approximate analytical ~10 N m; extended and tilde analytical ~15 N m; the convex "
                  "hull (lmi_hull) is not in the thesis")

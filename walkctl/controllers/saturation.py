@@ -1,8 +1,9 @@
-"""Torque saturation plugins: ``none`` and ``clip`` (+/- tau_max per actuator)."""
+"""Torque saturation plugins: ``none``, ``clip`` (+/- tau_max per actuator) and ``actuator`` (the robot's own
+limits, ``actuators.torque_limit`` of its table)."""
 
 from __future__ import annotations
 
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, ClassVar, Literal
 
 import numpy as np
 from pydantic import Field
@@ -18,15 +19,27 @@ class NoSaturationConfig(Strict):
     """Applied torque = requested torque."""
 
     kind: Literal["none"] = "none"
+    #: whether ``simulate`` also walks without the limit, to compare (the thesis's figures of Chapter 5 do)
+    compare_unsaturated: ClassVar[bool] = False
 
 
 class ClipSaturationConfig(Strict):
     """Clip every actuator to +/- its limit."""
 
     kind: Literal["clip"] = "clip"
+    compare_unsaturated: ClassVar[bool] = True
     tau_max: _Limit | dict[str, _Limit] = quantity(
         10.0, "N m", "sections 5.2-5.3 use +/-10 N m", "torque limit +/- tau_max: one for every actuator, or a "
         "mapping by joint name (actuators left out are unlimited)")
+
+
+class ActuatorSaturationConfig(Strict):
+    """Clip every actuator to the robot's own limit (``actuators.torque_limit`` of its table); the default
+    saturation of an experiment that names none. A robot that states no limit is not limited."""
+
+    kind: Literal["actuator"] = "actuator"
+    #: the robot's own limit is the walk; the request is recorded beside the applied torque
+    compare_unsaturated: ClassVar[bool] = False
 
 
 class NoSaturation:
@@ -79,3 +92,32 @@ class ClipSaturation:
     def describe(self) -> dict[str, Any]:
         limit = self.tau_max if isinstance(self.tau_max, float) else dict(zip(self.joints or [], self.tau_max.tolist()))
         return {"kind": "clip", "tau_max": limit}
+
+
+class ActuatorSaturation(ClipSaturation):
+    """Symmetric clipping of each actuator to the robot's ``actuators.torque_limit`` [N m] (unlimited where the
+    table states none): what the motors can give, as the feasibility verdict judges it."""
+
+    @classmethod
+    def from_config(cls, config: ActuatorSaturationConfig, *, biped: Any = None,  # type: ignore[override]
+                    **_: Any) -> "ActuatorSaturation":
+        """The registry's entry point: the limits of ``biped`` (the experiment's robot)."""
+        m = int(biped.n_inputs)
+        limits = np.asarray(getattr(biped, "torque_limit", np.full(m, np.inf)), dtype=float).reshape(m)
+        return cls(limits, [biped.joint_names[j] for j in biped.actuated],
+                   getattr(getattr(biped, "topology", None), "limits_source", ""))
+
+    def __init__(self, tau_max: Array, joints: list[str], source: str = ""):
+        super().__init__(tau_max, joints)
+        self.source = source
+
+    @property
+    def limited(self) -> bool:
+        """Whether any actuator has a finite limit."""
+        return bool(np.isfinite(np.asarray(self.tau_max, dtype=float)).any())
+
+    def describe(self) -> dict[str, Any]:
+        limits = np.asarray(self.tau_max, dtype=float).reshape(-1)
+        return {"kind": "actuator", "tau_max": {j: (float(v) if np.isfinite(v) else None)
+                                                for j, v in zip(self.joints or [], limits)},
+                "source": self.source or "the robot states no limit: unlimited"}

@@ -23,6 +23,7 @@ from typing import Any
 
 import numpy as np
 
+from ..analysis import feasibility as feas
 from ..analysis.hypotheses import hypothesis_report
 from ..analysis.tracking import tracking_errors
 from ..exceptions import ConfigError
@@ -137,7 +138,7 @@ def simulation_options(loaded: LoadedExperiment, built: Built, steps: int | None
         steps=steps or s.steps, method=s.method, rtol=s.rtol, atol=s.atol,
         max_step_duration=s.max_step_time * period, min_hip_height=s.min_hip_height * leg,
         min_step_forward=s.min_step_forward * leg, sample_time=s.sample_time, max_joint_rate=s.max_joint_rate,
-        check_hypotheses=s.check_hypotheses, engine=s.engine, max_evaluations=s.max_evaluations,
+        engine=s.engine, max_evaluations=s.max_evaluations,
         controller_clock_end=s.hold_after * period if s.reference_end == "hold" else math.inf,
         controller_horizon=built.controller_horizon, planned_steps=planned_steps)
 
@@ -173,20 +174,39 @@ def check_memory(loaded: LoadedExperiment, built: Built, steps: int | None = Non
 
 
 def walk(loaded: LoadedExperiment, built: Built, *, steps: int | None = None, saturation: Any = None,
-         on_step: Callable[[int], None] | None = None, planned_steps: float = 0.0) -> WalkResult:
+         on_step: Callable[[int], None] | None = None, planned_steps: float = 0.0,
+         stop_on: tuple[str, ...] | None = None) -> WalkResult:
     """The experiment's walk: its plant, initial state and start phase, pushes and fall detection.
 
     ``saturation`` replaces the configured one (e.g. to compare with no limit). A walk whose samples would
     not fit in memory is refused first (:func:`check_memory`). ``on_step`` is called with the count of
     impacts after each (:func:`walkctl.simulation.simulate_walk`). ``planned_steps``: the steps walked with
     this experiment in all (``math.inf`` for a study of many walks), for ``engine: auto``'s choice.
+    ``stop_on`` replaces ``simulation.stop_on``: the walk ends, as ``infeasible``, at the first violation of
+    one of these conditions of the feasibility verdict (:func:`walkctl.analysis.feasibility.stopped`).
     """
     check_memory(loaded, built, steps)
     q0, qd0 = initial_state(loaded, built)
-    return simulate_walk(built.plant, built.controller, built.saturation if saturation is None else saturation,
-                         q0, qd0, simulation_options(loaded, built, steps, planned_steps), built.linearization,
-                         t_start=start_time(loaded, built.reference), pushes=push_events(loaded, built.reference),
-                         observer=built.observer, on_step=on_step)
+    result = simulate_walk(built.plant, built.controller, built.saturation if saturation is None else saturation,
+                           q0, qd0, simulation_options(loaded, built, steps, planned_steps), built.linearization,
+                           t_start=start_time(loaded, built.reference), pushes=push_events(loaded, built.reference),
+                           observer=built.observer, on_step=on_step)
+    conditions = loaded.config.simulation.stop_on if stop_on is None else stop_on
+    if conditions:
+        verdict = feas.judge(built.plant, result, built.reference.period, loaded.config.feasibility,
+                             tuple(conditions))
+        result = feas.stopped(result, verdict)
+    return result
+
+
+def study_stop_on(loaded: LoadedExperiment, exclude: tuple[str, ...] = ()) -> tuple[str, ...]:
+    """The ``stop_on`` of a study's walks (sweeps, saturation studies): the experiment's when it sets
+    ``simulation.stop_on``, else every condition of the feasibility verdict but ``exclude``, so that a walk
+    counts as walked only when a robot could do it."""
+    sim = loaded.config.simulation
+    if "stop_on" in sim.model_fields_set or sim.check_hypotheses:
+        return tuple(sim.stop_on)
+    return tuple(c for c in feas.CONDITIONS if c not in exclude)
 
 
 #: ``on_step(which, impacts)`` of :func:`run_simulation`: ``which`` is :data:`WALK` or :data:`FREE_WALK`
@@ -220,8 +240,9 @@ def run_simulation(loaded: LoadedExperiment, *, reference_file: str | Path | Non
 
 
 def has_free_walk(loaded: LoadedExperiment, unsaturated: bool = True) -> bool:
-    """Whether ``simulate`` also walks without the torque limit (a limit in the loop, and ``unsaturated``)."""
-    return unsaturated and loaded.config.saturation.kind != "none"
+    """Whether ``simulate`` also walks without the torque limit: ``unsaturated``, and a saturation whose config
+    model asks for the comparison (``compare_unsaturated``: ``clip``, as the thesis's Chapter 5 figures)."""
+    return unsaturated and bool(getattr(type(loaded.config.saturation), "compare_unsaturated", True))
 
 
 def simulation_walks(loaded: LoadedExperiment, built: Built, *, steps: int | None = None, unsaturated: bool = True,
@@ -239,12 +260,15 @@ def simulation_walks(loaded: LoadedExperiment, built: Built, *, steps: int | Non
     if has_free_walk(loaded, unsaturated):
         free = walk(loaded, built, steps=steps, saturation=NoSaturation(), on_step=report(FREE_WALK),
                     planned_steps=planned)
-    return result, free, analyse_walk(built, result)
+    return result, free, analyse_walk(built, result, loaded.config.feasibility)
 
 
-def analyse_walk(built: Built, result: WalkResult) -> dict[str, Any]:
-    """Tracking errors, step durations, clearance and the hypotheses of section 2.2, per step."""
-    return {**tracking_errors(built.reference, built.plant, result), **hypothesis_report(built.plant, result)}
+def analyse_walk(built: Built, result: WalkResult, config: feas.FeasibilityConfig | None = None) -> dict[str, Any]:
+    """Tracking errors, step durations, clearance, the hypotheses of section 2.2 and the saturated share, per
+    step, and the feasibility verdict under ``"feasibility"`` (:func:`walkctl.analysis.feasibility.judge`)."""
+    return {**tracking_errors(built.reference, built.plant, result), **hypothesis_report(built.plant, result),
+            "saturated_fraction": feas.saturated_fraction(built.plant, result),
+            "feasibility": feas.judge(built.plant, result, built.reference.period, config)}
 
 
 @dataclass
@@ -256,6 +280,8 @@ class PoincareRun:
     fitted_rate: float
     path: Path
     analytic: Any = None  # analysis.hybrid_stability.AnalyticStability
+    #: the long walk's feasibility verdict (walkctl.analysis.feasibility.Feasibility)
+    feasibility: Any = None
 
 
 def run_poincare(loaded: LoadedExperiment, *, section: str | None = None, workers: int | None = None,
@@ -301,9 +327,10 @@ def run_poincare(loaded: LoadedExperiment, *, section: str | None = None, worker
                  else np.full(len(reduced), np.nan))
     floor = max(1e-10, 100 * walk_opts.rtol)  # below this the distance is integration noise
     rate = convergence_rate(distances, floor=floor) if result.converged else float("nan")
-    results.write_poincare_file(path, loaded, built, long_walk, analyse_walk(built, long_walk), specs_used(loaded),
+    analysis = analyse_walk(built, long_walk, loaded.config.feasibility)
+    results.write_poincare_file(path, loaded, built, long_walk, analysis, specs_used(loaded),
                                 result, sec, states, distances, rate, analytic)
-    return PoincareRun(built, result, long_walk, distances, rate, path, analytic)
+    return PoincareRun(built, result, long_walk, distances, rate, path, analytic, analysis["feasibility"])
 
 
 def poincare_analysis(loaded: LoadedExperiment, built: Built, *, section: str | None = None,

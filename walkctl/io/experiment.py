@@ -120,8 +120,8 @@ def _known_blocks(section: str, source: Path) -> list[str]:
 
 def _resolve_section(section: str, value: Any, source: Path, origin: str) -> tuple[dict[str, Any], str]:
     """A section as a plain mapping with ``kind``, and the block it came from."""
-    if value is None:
-        value = "none"
+    if value is None:  # an observer left out is none; a saturation, the robot's own limits
+        value = "actuator" if section == "saturation" else "none"
     if isinstance(value, str):
         value = {"use": value}
     if not isinstance(value, dict):

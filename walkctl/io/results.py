@@ -160,7 +160,7 @@ UNITS: dict[str, dict[str, str]] = {
     "simulation/impacts": {"t": "s", **_STATES},
     # the hypotheses' metrics take the units of their descriptions (:func:`_analysis_units`)
     "analysis": {"xi_error_after_impact": XI_UNITS, "xi_error_before_impact": XI_UNITS, "step_durations": "s",
-                 "swing_foot_clearance": "m"},
+                 "swing_foot_clearance": "m", "saturated_fraction": "1"},
     "unsaturated": {**_SAMPLES, "impact_t": "s"},
     "poincare": {"fixed_point": SECTION_UNITS, "iterates": SECTION_UNITS,
                  "jacobian": "fixed_point units (row) / fixed_point units (column)",
@@ -284,8 +284,13 @@ def _write_walk_groups(f: h5py.File, loaded: Any, built: Any, result: Any, analy
     imp = result.impacts
     write_group(sim, "impacts", {"t": imp.t, "q_minus": imp.q_minus, "qd_minus": imp.qd_minus,
                                  "q_plus": imp.q_plus, "qd_plus": imp.qd_plus}, UNITS["simulation/impacts"])
-    write_group(f, "analysis", dict(analysis), _analysis_units(), {"controller": built.controller.describe(),
-                                                                    "saturation": built.saturation.describe()})
+    arrays = {k: v for k, v in analysis.items() if k != "feasibility"}
+    write_group(f, "analysis", arrays, _analysis_units(), {"controller": built.controller.describe(),
+                                                           "saturation": built.saturation.describe()})
+    verdict = analysis.get("feasibility")
+    if verdict is not None:  # the root's: could a robot do this walk (walkctl.analysis.feasibility)
+        f.attrs["feasible"] = "yes" if verdict.feasible else "not judged" if not verdict.checked else "no"
+        f.attrs["feasibility"] = json.dumps(verdict.as_dict())
 
 
 def write_walk_file(path: Path, loaded: Any, built: Any, result: Any, analysis: dict[str, Any],
@@ -521,6 +526,12 @@ class WalkData:
         return str(self.attrs.get("status", "unknown"))
 
     @property
+    def feasibility(self) -> dict[str, Any]:
+        """The walk's feasibility verdict (root attribute ``feasibility``, :meth:`walkctl.analysis.feasibility.
+        Feasibility.as_dict`); ``{}`` for a file written before walkctl 0.2."""
+        return _json_attr(self.attrs, "feasibility")
+
+    @property
     def machine(self) -> dict[str, Any]:
         """The machine the file was written on (:func:`machine_of`; ``{}`` for older files)."""
         return machine_of(self.attrs)
@@ -557,7 +568,8 @@ _SIMULATION = {"t": (), "q": (2,), "qd": (2,), "tau": (1,), "tau_requested": (1,
                "q_hat": (2,), "qd_hat": (2,), "estimation_error": (2,), "points": (0, 2)}
 _IMPACTS = {"t": (), "q_minus": (2,), "qd_minus": (2,), "q_plus": (2,), "qd_plus": (2,)}
 _ANALYSIS = {"xi_error_after_impact": (4,), "xi_error_before_impact": (4,), "step_durations": (),
-             "swing_foot_clearance": (), **{k: () for k in ("min_normal_force", "max_friction_ratio",
+             "swing_foot_clearance": (), "saturated_fraction": (),
+             **{k: () for k in ("min_normal_force", "max_friction_ratio",
                                                             "impact_normal_impulse", "impact_friction_ratio",
                                                             "liftoff_velocity", "max_range_violation")}}
 _MU = {"mu": (3,), "mu_derivatives_t": (), "mu_derivatives": (3, 5), "polytope_box": (3,),

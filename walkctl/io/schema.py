@@ -19,6 +19,7 @@ from typing import Annotated, Any, Literal, Protocol, Union
 
 from pydantic import BaseModel, Field, create_model, model_validator
 
+from ..analysis.feasibility import FeasibilityConfig
 from ..fields import Strict, quantity
 
 SECTIONS: tuple[str, ...] = ("robot", "trajectory", "controller", "observer", "saturation")
@@ -141,10 +142,24 @@ class SimulationConfig(Strict):
     min_step_forward: float = quantity(0.02, "1", "docs/thesis-corrections.md item 12",
                                        "the swing foot must be this fraction of the leg length in front of the "
                                        "stance foot for a ground crossing to count as an impact", ge=0, lt=1)
-    sample_time: float = quantity(0.002, "s", "project choice", "spacing of the recorded samples", gt=1e-5, le=1)
-    check_hypotheses: bool = Field(False, description="end the walk when a hypothesis of section 2.2 fails (stance "
-                                   "foot lifting off or slipping, an infeasible impact impulse, the trailing foot not "
-                                   "lifting off, a joint out of its range); the checks are always reported")
+    sample_time: float = quantity(0.001, "s", "project choice: the feasibility verdict judges every sample, and "
+                                  "1 ms resolves the torque peak after an impact", "spacing of the recorded samples",
+                                  gt=1e-5, le=1)
+    stop_on: tuple[Literal["torque", "friction", "liftoff", "clearance", "range", "rate"], ...] = Field(
+        (), description="end the walk, as infeasible, at the first sample that breaks one of these conditions of "
+                        "the feasibility verdict (walkctl.analysis.feasibility); empty: judge and record only. "
+                        "Sweeps and saturation studies judge their walks with every condition unless set")
+    check_hypotheses: bool = Field(False, description="deprecated (walkctl 0.2): stop_on: [friction, liftoff, "
+                                   "range], the hypotheses of section 2.2; kept one release as an alias")
+
+    @model_validator(mode="after")
+    def _alias(self) -> "SimulationConfig":
+        if self.check_hypotheses:
+            warnings.warn("simulation.check_hypotheses is deprecated; write simulation.stop_on: [friction, liftoff, "
+                          "range]", DeprecationWarning, stacklevel=2)
+            if not self.stop_on:
+                object.__setattr__(self, "stop_on", ("friction", "liftoff", "range"))
+        return self
 
 
 class PoincareConfig(Strict):
@@ -175,21 +190,37 @@ class Expect(Strict):
     """What an experiment is expected to do at its full length (``simulation.steps``): the one statement of it,
     read by the test suite (``tests/test_experiments.py``) and printed beside the outcome by ``walkctl simulate``."""
 
-    outcome: Literal["walks", "falls"] = Field(description="walks: every step of simulation.steps; falls: it ends "
-                                                           "early")
+    outcome: Literal["walks", "falls", "infeasible"] = Field(
+        description="walks: every step of simulation.steps, feasibly (walkctl.analysis.feasibility); infeasible: "
+                    "every step, but not as a robot could (the verdict names the condition); falls: it ends early")
     steps_walked: int | None = Field(None, ge=0, description="falls: the impacts before it ends (0: in the first "
                                                              "step)")
     status: Literal["no_impact", "fell", "singular", "diverged", "integration_failed", "contact_lost", "joint_limit",
-                    "impact_infeasible", "controller_singular"] | None = Field(None, description="falls: how it ends")
+                    "impact_infeasible", "controller_singular", "infeasible"] | None = Field(
+        None, description="falls: how it ends")
+    violation: Literal["torque", "friction", "liftoff", "clearance", "range", "rate"] | None = Field(
+        None, description="infeasible: the condition of the first violation")
     why: str = Field(description="one or two sentences: why, with the numbers that show it")
 
-    def verdict(self, status: str, steps_completed: int, steps: int, full: int) -> tuple[bool, str]:
+    def verdict(self, status: str, steps_completed: int, steps: int, full: int,
+                feasibility: Any = None) -> tuple[bool, str]:
         """(the walk of ``steps`` steps did what is expected of the first ``steps`` of ``full``, a sentence
-        saying what was expected and what happened)."""
-        walks = self.outcome == "walks" or (self.steps_walked is not None and steps <= self.steps_walked)
-        if walks:
-            ok = status == "completed" and steps_completed >= steps
-            want = f"walks {steps} steps"
+        saying what was expected and what happened).
+
+        ``feasibility`` is the walk's :class:`~walkctl.analysis.feasibility.Feasibility` (None: not judged, as
+        for a result file written before walkctl 0.2): ``walks`` needs a feasible walk, ``infeasible`` a
+        completed walk that is not."""
+        completed = status == "completed" and steps_completed >= steps
+        feasible = None if feasibility is None or not feasibility.checked else feasibility.feasible
+        first = None if feasibility is None else feasibility.first
+        walks = self.outcome != "falls" or (self.steps_walked is not None and steps <= self.steps_walked)
+        if walks and self.outcome == "infeasible":
+            ok = completed and feasible is False and (self.violation is None or (
+                first is not None and first.condition == self.violation))
+            want = f"walks {steps} steps infeasibly" + (f" ({self.violation})" if self.violation else "")
+        elif walks:
+            ok = completed and feasible is not False
+            want = f"walks {steps} steps feasibly"
         else:
             ok = status != "completed" and (self.steps_walked is None or steps_completed == self.steps_walked) and (
                 self.status is None or status == self.status)
@@ -197,6 +228,8 @@ class Expect(Strict):
                 f" ({self.status})" if self.status else "")
         got = f"walked {steps_completed} steps" if status == "completed" else (
             f"fell after {steps_completed} steps ({status})")
+        if status == "completed" and feasible is not None:
+            got += " feasibly" if feasible else f" infeasibly ({first.condition if first else '?'})"
         part = "" if steps == full else f" (of the {full} steps the expectation is for)"
         return ok, f"expected: {want}{part}; {got}: {'as expected' if ok else 'NOT as expected'}"
 
@@ -244,6 +277,8 @@ class ExperimentConfig(Protocol):
     def output(self) -> OutputConfig: ...
     @property
     def expect(self) -> Expect | None: ...
+    @property
+    def feasibility(self) -> FeasibilityConfig: ...
 
     def model_dump(self, *, mode: str = ..., exclude: set[str] | None = ...) -> dict[str, Any]: ...
 
@@ -273,6 +308,8 @@ def _experiment_model(registry_signature: tuple[str, ...]) -> type[BaseModel]:
                                           "{stance_leg: {mass: 5.5}}; a mirrored leg follows its counterpart); the "
                                           "controller and reference keep the robot's"))
     fields["poincare"] = (PoincareConfig, Field(default_factory=PoincareConfig))
+    fields["feasibility"] = (FeasibilityConfig, Field(default_factory=FeasibilityConfig,
+                                                      description="how the walks are judged: could a robot do them"))
     fields["output"] = (OutputConfig, Field(default_factory=OutputConfig))
     fields["expect"] = (Expect | None, Field(None, description="what the experiment is expected to do at its full "
                                                                "length, and why"))

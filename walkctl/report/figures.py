@@ -69,10 +69,15 @@ def saturation_label(saturation: Mapping[str, Any] | None) -> str:
     """
     if not saturation or saturation.get("kind", "none") == "none":
         return "without saturation"
-    if saturation.get("kind") == "clip" and "tau_max" in saturation:
+    if saturation.get("kind") in ("clip", "actuator") and "tau_max" in saturation:  # actuator: the robot's own
         limit = saturation["tau_max"]
         if isinstance(limit, Mapping):  # per actuator: "±20 N m hip, ±40 N m stance_knee"
-            return "with saturation " + ", ".join(f"±{float(v):g} N m {k}" for k, v in limit.items())
+            limits = {k: v for k, v in limit.items() if v is not None}  # None: unlimited
+            if not limits:
+                return "without saturation (the robot states no limit)"
+            if len(set(limits.values())) == 1 and len(limits) == len(limit):
+                return f"with saturation ±{float(next(iter(limits.values()))):g} N m"
+            return "with saturation " + ", ".join(f"±{float(v):g} N m {k}" for k, v in limits.items())
         return f"with saturation ±{float(limit):g} N m"
     return f"with saturation {saturation.get('kind')}"
 
@@ -81,10 +86,13 @@ def saturation_limit(saturation: Mapping[str, Any] | None,
                      actuators: Sequence[str] | None = None) -> float | list[float] | None:
     """The symmetric torque limit of a ``clip`` saturation (a list in actuator order for per-joint limits),
     else ``None``."""
-    if saturation and saturation.get("kind") == "clip" and "tau_max" in saturation:
+    if saturation and saturation.get("kind") in ("clip", "actuator") and "tau_max" in saturation:
         limit = saturation["tau_max"]
         if isinstance(limit, dict):
-            return [float(limit.get(a, float("inf"))) for a in (actuators or list(limit))]
+            values = [limit.get(a) for a in (actuators or list(limit))]
+            if all(v is None for v in values):  # the robot states no limit
+                return None
+            return [float("inf") if v is None else float(v) for v in values]
         return float(limit)
     return None
 

@@ -142,6 +142,7 @@ def _verdict(data: WalkData) -> tuple[str, str]:
     """
     from pydantic import ValidationError
 
+    from ..analysis.feasibility import from_dict
     from ..io.schema import Expect
 
     walk_message = str(data.simulation_attrs.get("message", data.attrs.get("message", "")))
@@ -152,6 +153,10 @@ def _verdict(data: WalkData) -> tuple[str, str]:
         line = (f"Poincaré map: {data.status} (spectral radius {p.spectral_radius:.4g}, {p.section_label}); "
                 f"the long walk: {data.walk_status}: {walk_message}")
         good, section = p.converged and p.stable, "poincare"
+    feasibility = from_dict(data.feasibility)
+    if feasibility is not None:
+        line += f". Feasibility: {feasibility.verdict()}"
+        good = good and feasibility.feasible
     expect = data.config.get("expect")
     if isinstance(expect, dict):
         steps = int(data.attrs.get("steps_completed", 0))
@@ -159,7 +164,8 @@ def _verdict(data: WalkData) -> tuple[str, str]:
         # a completed walk of fewer steps than planned was cut short by --steps: judge the steps it was asked for
         asked = steps if data.walk_status == "completed" and steps < planned else planned
         try:
-            line += ". " + Expect.model_validate(expect).verdict(data.walk_status, steps, asked, planned)[1]
+            line += ". " + Expect.model_validate(expect).verdict(data.walk_status, steps, asked, planned,
+                                                                  feasibility)[1]
         except ValidationError:  # an expect: of another walkctl version: no judgement rather than a wrong one
             pass
     return line, "walks" if good else "falls"

@@ -23,6 +23,8 @@ a matplotlib style or a style file (:mod:`walkctl.report.style`).
 
 from __future__ import annotations
 
+import math
+
 import textwrap
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -248,6 +250,7 @@ def summary_sections(data: WalkData) -> list[SummarySection]:
         ]),
         ("torque", [("peak |tau| requested", _peak(sim["tau_requested"])),
                     ("peak |tau| applied", _peak(sim["tau"]))]),
+        *_feasibility_rows(data.feasibility),
         ("steps", _step_rows(data)),
         *_theorem_rows(data.controller),
         *_poincare_rows(data.poincare),
@@ -258,6 +261,35 @@ def summary_sections(data: WalkData) -> list[SummarySection]:
             ("overrides", str(a.get("overrides", "[]"))),
         ]),
     ]
+
+
+def _feasibility_rows(stored: dict[str, Any]) -> list[SummarySection]:
+    """The verdict of :mod:`walkctl.analysis.feasibility`: each quantity's worst value against its limit."""
+    if not stored:
+        return []
+    peaks, limits = stored.get("peaks", {}), stored.get("limits", {})
+
+    def worst(key: str, fmt: str, units: str) -> str:
+        v = peaks.get(key)
+        return "?" if v is None else f"{v:{fmt}}{units}"
+
+    def bound(values: list[Any]) -> str:
+        finite = sorted({float(v) for v in values if v is not None})
+        return "unlimited" if not finite else " / ".join(f"{v:.4g}" for v in finite)
+
+    first = stored.get("first") or {}
+    clearance = worst("min_clearance", ".4g", " m") + ("" if stored.get("clearance_judged") else " (not judged)")
+    rows = [("verdict", str(stored.get("verdict", "?"))),
+            ("first violation", f"{first.get('condition')} {first.get('joint', '')}, step {first.get('step')}, "
+                                f"t = {first.get('time', math.nan):.4f} s" if first else "none"),
+            ("peak torque / limit", f"{worst('torque', '.4g', '')} / {bound(limits.get('torque_limit', []))} N m"),
+            ("peak rate / limit", f"{worst('rate', '.4g', '')} / {bound(limits.get('rate_limit', []))} rad/s"),
+            ("friction |T|/N / mu", f"{worst('friction_ratio', '.3g', '')} / {limits.get('friction', '?')}"),
+            ("impact |T|/N", worst("impact_friction_ratio", ".3g", "")),
+            ("lowest normal force", worst("min_normal_force", ".4g", " N")),
+            ("lift-off velocity", worst("liftoff_velocity", ".3g", " m/s")),
+            ("lowest swing foot", clearance)]
+    return [("feasibility", rows)]
 
 
 def summary_lines(data: WalkData) -> list[str]:

@@ -96,6 +96,22 @@ class PointMassConfig(Strict):
     mass: float = quantity(..., "kg", ASSUMED, "point mass", ge=0, le=1e3)
 
 
+_TorqueLimit = Annotated[float, Field(gt=0, le=1e5)]
+_RateLimit = Annotated[float, Field(gt=0, le=1e4)]
+
+
+class ActuatorsConfig(Strict):
+    """The motors' limits: what a walk may ask of them (the feasibility verdict, :mod:`walkctl.analysis.feasibility`,
+    and ``saturation: actuator``).  One value for every actuated joint, or a mapping by joint name (joints left
+    out are unlimited)."""
+
+    torque_limit: _TorqueLimit | dict[str, _TorqueLimit] | None = quantity(
+        None, "N m", "the table's source", "peak torque of each actuator, +/-; null: unlimited")
+    rate_limit: _RateLimit | dict[str, _RateLimit] | None = quantity(
+        None, "rad/s", "the table's source", "largest joint rate of each actuated joint, +/-; null: unlimited")
+    source: str = Field(ASSUMED, description="where the limits come from")
+
+
 class PlanarBipedConfig(Strict):
     """A planar biped described by a table of segments (robots as data).
 
@@ -117,6 +133,8 @@ class PlanarBipedConfig(Strict):
                             "direction", ge=-0.5, le=0.5)
     friction: float = quantity(1.0, "1", ASSUMED, "Coulomb friction coefficient at the stance foot, for the "
                                "friction-cone check of hypothesis H5 (section 2.2)", gt=0, le=10)
+    actuators: ActuatorsConfig = Field(default_factory=ActuatorsConfig,
+                                       description="the motors' torque and rate limits, with their source")
 
     @model_validator(mode="after")
     def _consistent(self) -> "PlanarBipedConfig":
@@ -127,6 +145,19 @@ class PlanarBipedConfig(Strict):
     def leg_length(self) -> float:
         """Stance foot to hip with straight legs [m]."""
         return BipedTopology.from_config(self).leg_length
+
+
+def _per_joint(limit: float | dict[str, float] | None, by_coord: list["Segment"], name: str) -> tuple[float, ...]:
+    """``actuators.<name>`` per coordinate: the value on every actuated joint (or the mapping's), inf elsewhere."""
+    driven = [s.joint for s in by_coord if s.actuated]
+    if isinstance(limit, dict):
+        unknown = sorted(set(limit) - set(driven))
+        if unknown:
+            raise ValueError(f"actuators.{name} names {', '.join(unknown)}, which no motor drives; the actuated "
+                             f"joints are {', '.join(driven)}")
+        return tuple(float(limit.get(s.joint, math.inf)) if s.actuated else math.inf for s in by_coord)
+    value = math.inf if limit is None else float(limit)
+    return tuple(value if s.actuated else math.inf for s in by_coord)
 
 
 @dataclass(frozen=True)
@@ -186,6 +217,10 @@ class BipedTopology:
     friction: float
     source: str = ""
     mirror_of: dict[int, int] = field(default_factory=dict)
+    #: per coordinate: the actuator's peak torque [N m] and largest rate [rad/s]; inf: unlimited or passive
+    torque_limit: tuple[float, ...] = ()
+    rate_limit: tuple[float, ...] = ()
+    limits_source: str = ""
 
     # ------------------------------------------------------------ building
     @classmethod
@@ -279,11 +314,15 @@ class BipedTopology:
         cls._check_point_masses(masses, points, mirror_of, stance, swing, rows)
 
         R, c, up = cls._relabeling(A, stance, swing, off, coord, n)
+        by_coord = sorted(segments, key=lambda s: s.coordinate)
+        torque = _per_joint(cfg.actuators.torque_limit, by_coord, "torque_limit")
+        rate = _per_joint(cfg.actuators.rate_limit, by_coord, "rate_limit")
         return cls(segments=segments, joint_names=tuple(rows[i].joint for i in order), angle_map=A,
                    stance_path=tuple(stance), swing_path=tuple(swing), off_path=tuple(off), points=tuple(points),
                    point_masses=tuple(masses), relabel_matrix=R, relabel_offset=c, upright=up,
                    gravity=float(cfg.gravity), slope=float(cfg.slope), friction=float(cfg.friction),
-                   source=cfg.source, mirror_of=mirror_of)
+                   source=cfg.source, mirror_of=mirror_of, torque_limit=torque, rate_limit=rate,
+                   limits_source=cfg.actuators.source)
 
     @staticmethod
     def _resolve(rows: list[SegmentConfig], index: dict[str, int], mirror_of: dict[int, int],

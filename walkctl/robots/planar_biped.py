@@ -44,6 +44,10 @@ class PlanarBiped:
         self.gravity = topo.gravity
         self.slope = topo.slope
         self.friction = topo.friction
+        #: peak torque of each actuator [N m], shape (n_inputs,), and largest rate of each joint [rad/s], shape
+        #: (n_dof,): the table's ``actuators`` (inf: unlimited; a passive joint has no rate limit)
+        self.torque_limit = np.array([topo.torque_limit[j] for j in self.actuated], dtype=float)
+        self.rate_limit = np.array(topo.rate_limit, dtype=float)
         self.total_mass = topo.total_mass
         self.leg_length = topo.leg_length
         self.point_names = tuple(p[0] for p in topo.points)
@@ -340,7 +344,14 @@ class PlanarBiped:
         return {"kind": "planar_biped", "joints": list(self.joint_names), "actuated": list(self.actuated_joints),
                 "points": list(self.point_names), "total_mass": self.total_mass, "leg_length": self.leg_length,
                 "relabel_matrix": self.topology.relabel_matrix.tolist(),
-                "relabel_offset": self.topology.relabel_offset.tolist(), "source": self.topology.source}
+                "relabel_offset": self.topology.relabel_offset.tolist(), "source": self.topology.source,
+                "friction": self.friction, "torque_limit": _finite(self.torque_limit),
+                "rate_limit": _finite(self.rate_limit), "limits_source": self.topology.limits_source}
+
+
+def _finite(values: Array) -> list[float | None]:
+    """A list for JSON: None where unlimited."""
+    return [float(v) if math.isfinite(v) else None for v in values]
 
 
 def _symmetric(upper: tuple[float, ...] | list[float], n: int) -> Array:

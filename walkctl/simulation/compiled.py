@@ -58,8 +58,6 @@ def compiled_system(robot: Robot, controller: Any, saturation: Any, observer: An
 
     if options.method not in COMPILED_METHODS:
         return f"the integrator {options.method} has no compiled kernel (only {', '.join(COMPILED_METHODS)})"
-    if options.check_hypotheses:
-        return "simulation.check_hypotheses runs on the scipy engine"
     observer = observer if observer is not None else NoObserver()
     for name, plugin in (("robot", robot), ("controller", controller), ("saturation", saturation),
                          ("observer", observer)):

@@ -36,7 +36,7 @@ import numpy as np
 from ..exceptions import EngineError, SingularityError
 from ..linearization.acrobot_xi import SINGULAR_MARGIN
 from ..robots.base import Array, Robot
-from .guards import HipTooLow, JointRange, NearSingular, RateBound, StanceContact, SwingFootImpact
+from .guards import HipTooLow, NearSingular, RateBound, SwingFootImpact
 from .result import Impacts, WalkResult
 
 #: integration time past a rejected ground crossing before guards are re-armed [s]
@@ -80,10 +80,9 @@ class SimulationOptions:
     max_step_duration: float = 2.0
     min_hip_height: float = 0.5
     min_step_forward: float = 0.02
-    sample_time: float = 0.002
+    sample_time: float = 0.001
     #: a joint rate [rad/s] that no walk reaches: the closed loop diverges (:class:`~.guards.RateBound`)
     max_joint_rate: float = 1000.0
-    check_hypotheses: bool = False
     engine: str = "auto"
     #: right-hand-side evaluations allowed in one step before the walk ends as too stiff
     max_evaluations: int = 1_000_000
@@ -272,7 +271,7 @@ class _Recorder:
         while True:
             try:
                 sol = self._solve(t0, t_limit, x, k, t_offset, events=True)
-            except SingularityError as exc:  # from a guard (StanceContact's torques) at an accepted state
+            except SingularityError as exc:  # from the law, evaluated by a guard at an accepted state
                 return _Phase("singular", self.start[1], self.start[0], str(exc))
             except _TooStiff:
                 return self._stuck()
@@ -303,23 +302,6 @@ class _Recorder:
         """A solve abandoned before its first accepted step (:class:`_TooStiff`): the walk ends at its start."""
         why = self.loop.undefined or TOO_STIFF.format(limit=self.options.max_evaluations)
         return _Phase("integration_failed", self.start[1], self.start[0], why)
-
-
-def _impact_violation(robot: Robot, q: Array, qd: Array) -> str:
-    """Why the impact of (2.36) breaks H3-H5 at (q, qd), or "" if it does not."""
-    import math
-
-    qde, impulse = robot.impact(q, qd)
-    s, c = math.sin(robot.slope), math.cos(robot.slope)
-    T, N = impulse[0] * c - impulse[1] * s, impulse[0] * s + impulse[1] * c
-    if N <= 0:
-        return f"the ground would have to pull the landing foot down (normal impulse {N:.3g} N s)"
-    if abs(T) > robot.friction * N:
-        return f"the landing foot slips (|T|/N = {abs(T) / N:.3g} > mu = {robot.friction:g})"
-    v = qde[robot.n_dof:]
-    if v[0] * s + v[1] * c < 0:
-        return f"the trailing foot would move into the ground ({v[0] * s + v[1] * c:.3g} m/s) instead of lifting off"
-    return ""
 
 
 def _fall_message(kind: str, k: int, t: float, options: SimulationOptions, robot: Robot, x: Array, detail: str) -> str:
@@ -432,10 +414,6 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
     if linearization is not None:
         guards.append(NearSingular(linearization, SINGULAR_MARGIN))
     guards += [RateBound(n, options.max_joint_rate), _EvaluationBudget(loop)]
-    if options.check_hypotheses:
-        guards.append(StanceContact(loop))
-        if any(r is not None for r in getattr(getattr(robot, "topology", None), "ranges", ())):
-            guards.append(JointRange(robot))
     rec = _Recorder(loop, options, guards, impact)
     imp_rows: list[tuple[float, Array, Array, Array, Array]] = []
     x = np.concatenate((q0, qd0, z0)).astype(float)
@@ -460,11 +438,6 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
             status = options.limit_status() if ph.kind == "limit" else ph.kind
             message = _fall_message(status, k, ph.t_end, options, robot, x, ph.message)
             break
-        if options.check_hypotheses:
-            bad = _impact_violation(robot, x[:n], x[n:2 * n])
-            if bad:
-                status, message = "impact_infeasible", f"step {k}: at the impact, t = {ph.t_end:.4g} s: {bad}"
-                break
         q_plus, qd_plus = robot.impact_map(x[:n], x[n:2 * n])
         z_plus = obs.impact(x[:n], x[n:2 * n], x[2 * n:])  # the estimate goes through the impact map itself
         imp_rows.append((t_offset + ph.t_end, x[:n].copy(), x[n:2 * n].copy(), q_plus, qd_plus))

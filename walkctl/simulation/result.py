@@ -11,7 +11,7 @@ from ..robots.base import Array
 
 #: statuses that end a walk early; every one keeps what was simulated
 FALL_STATUSES = ("fell", "no_impact", "singular", "diverged", "integration_failed", "section_missed", "contact_lost",
-                 "joint_limit", "impact_infeasible", "controller_singular")
+                 "joint_limit", "impact_infeasible", "controller_singular", "infeasible")
 
 
 @dataclass
@@ -78,6 +78,31 @@ class WalkResult:
     z: Array | None = None
     q_hat: Array | None = None
     qd_hat: Array | None = None
+
+    def stopped_at(self, samples: int, impacts: int, status: str, message: str) -> "WalkResult":
+        """This walk as if it had ended after its first ``samples`` samples and ``impacts`` impacts.
+
+        A walk that breaks a condition of ``simulation.stop_on`` is the same walk up to there (the condition
+        does not act on the dynamics), so stopping it afterwards gives what stopping it then would have.
+        ``x_final`` is the state of the last sample kept.
+        """
+        keep = slice(0, samples)
+        k = slice(0, impacts)
+        last = samples - 1
+        def cut(a: Array | None) -> Array | None:
+            return None if a is None else a[keep]
+
+        in_section = None if self.section_steps is None else self.section_steps < impacts
+        return WalkResult(
+            t=self.t[keep], q=self.q[keep], qd=self.qd[keep], tau=self.tau[keep],
+            tau_requested=self.tau_requested[keep], step=self.step[keep], t_step=self.t_step[keep],
+            impacts=Impacts(self.impacts.t[k], self.impacts.q_minus[k], self.impacts.qd_minus[k],
+                            self.impacts.q_plus[k], self.impacts.qd_plus[k]),
+            status=status, message=message, nfev=self.nfev,
+            x_final=np.concatenate((self.q[last], self.qd[last])) if samples > 0 else self.x_final,
+            section_states=None if self.section_states is None else self.section_states[in_section],
+            section_steps=None if self.section_steps is None else self.section_steps[in_section],
+            info=dict(self.info), z=cut(self.z), q_hat=cut(self.q_hat), qd_hat=cut(self.qd_hat))
 
     @property
     def success(self) -> bool:

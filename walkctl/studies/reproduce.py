@@ -196,15 +196,19 @@ def _walk(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple[dic
     values: dict[str, Any] = {"status": res.status, "steps_completed": res.steps_completed,
                               "peak_torque": float(np.max(np.abs(res.tau))) if res.tau.size else 0.0,
                               "walked": float(res.success)}
-    outcome = "walks" if res.success else f"falls in step {res.steps_completed + 1} ({res.status})"
+    verdict = run.analysis["feasibility"]
+    first = verdict.first
+    values["feasible"] = float(verdict.feasible)
+    outcome = ("walks" + ("" if first is None else f" infeasibly ({first.condition})")) if res.success else \
+        f"falls in step {res.steps_completed + 1} ({res.status})"
     values["outcome"] = outcome
-    text = f"{outcome}, {n_steps} steps run, peak |tau| {values['peak_torque']:.3g} N m"
+    text = f"{outcome}, {n_steps} steps run, peak |tau| {values['peak_torque']:.3g} N m; {verdict.verdict()}"
     errors = run.analysis.get("xi_error_after_impact")
     if errors is not None and len(errors):
         values["last_impact_error"] = float(np.linalg.norm(errors[-1]))
     expect = loaded.config.expect
     if expect is not None:
-        ok, sentence = expect.verdict(res.status, res.steps_completed, n_steps, full)
+        ok, sentence = expect.verdict(res.status, res.steps_completed, n_steps, full, verdict)
         values["as_expected"] = ok
         text += f"; {sentence}"
     return values, text, str(run.path)

@@ -67,16 +67,23 @@ Base = tuple[dict[str, Any], str]
 def _verdict(base: Base, overrides: list[str], tau_max: float | None, steps: int,
              poincare: bool = False) -> tuple[bool, dict[str, float]]:
     """Walk ``steps`` steps with the limit tau_max (None: unsaturated); optionally the Poincaré verdict too."""
+    from ..analysis.feasibility import judge
     from ..analysis.metrics import walk_metrics
     from ..analysis.tracking import swing_foot_clearance
     from ..experiment import build, poincare_analysis, walk
+    from ..experiment.run import study_stop_on
     from ..io.experiment import load_experiment
 
     sat = "saturation={kind: none}" if tau_max is None else f"saturation={{kind: clip, tau_max: {tau_max!r}}}"
     loaded = load_experiment(base[0], overrides + [sat, f"simulation.steps={steps}"], source=base[1])
     built = build(loaded)
-    res = walk(loaded, built, planned_steps=math.inf)  # a bisection of many walks: engine auto compiles
-    m = walk_metrics(built, res, swing_foot_clearance(built.plant, res, built.reference.period))
+    # a bisection of many walks: engine auto compiles. Every condition of the feasibility verdict but the torque
+    # ends a walk: the torque limit is what the study varies (the clip keeps the torque within it), and its
+    # unsaturated walk is the baseline the thesis compares with (the robot's own limit is reported beside it)
+    res = walk(loaded, built, planned_steps=math.inf, stop_on=study_stop_on(loaded, exclude=("torque",)))
+    verdict = judge(built.plant, res, built.reference.period, loaded.config.feasibility,
+                    tuple(c for c in study_stop_on(loaded, exclude=("torque",))))
+    m = walk_metrics(built, res, swing_foot_clearance(built.plant, res, built.reference.period), verdict)
     rho = math.nan
     if res.success and poincare:
         pr = poincare_analysis(loaded, built, workers=1)[0]

@@ -89,15 +89,19 @@ def run_case(case: RunCase, cache: Any = None) -> RunRecord:
     worker process's own (:func:`init_worker`), none in the main process.
     """
     from ..analysis.tracking import swing_foot_clearance
+    from ..analysis.feasibility import judge
     from ..experiment import build, poincare_analysis, walk
+    from ..experiment.run import study_stop_on
 
     t0 = time.perf_counter()
     nan = {m: math.nan for m in case.metrics}
     try:
         loaded = load_experiment(case.base_path, list(case.overrides))
         built = build(loaded, cache=cache if cache is not None else _WORKER_CACHE)
-        res = walk(loaded, built, planned_steps=math.inf)  # a study of many walks: engine auto compiles
-        values = walk_metrics(built, res, swing_foot_clearance(built.plant, res, built.reference.period))
+        # a study of many walks: engine auto compiles; a walk counts as walked only while a robot could do it
+        res = walk(loaded, built, planned_steps=math.inf, stop_on=study_stop_on(loaded))
+        verdict = judge(built.plant, res, built.reference.period, loaded.config.feasibility)
+        values = walk_metrics(built, res, swing_foot_clearance(built.plant, res, built.reference.period), verdict)
         if "spectral_radius" in case.metrics:
             pr = poincare_analysis(loaded, built, workers=1)[0]
             values["spectral_radius"] = pr.spectral_radius if pr.converged else math.nan
