@@ -24,7 +24,7 @@ def main(out_dir: Path) -> None:
             "robot": "acrobot",
             "trajectory": {"use": "multi_step", "step_length": 0.25},  # a block with one field changed
             "controller": {"kind": "analytical", "theta": 10.0},
-            "saturation": {"kind": "clip", "tau_max": 40.0},  # N m
+            "saturation": {"kind": "clip", "tau_max": 35.0},  # N m, within the Acrobot's 39 N m motor
             "simulation": {"steps": 3, "initial_error": {"velocity": 0.05}},
         },
         overrides=["controller.theta=12"],  # like --set on the command line

@@ -221,5 +221,5 @@ def test_the_quickstart_example_runs(tmp_path):
                           capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert (tmp_path / "quickstart_torque.png").is_file() and (tmp_path / "quickstart_sweep.h5").is_file()
-    assert "<Walk quickstart: completed, 3 steps" in proc.stdout
+    assert "<Walk quickstart: completed, feasible, 3 steps" in proc.stdout  # clipped at the Acrobot's 39 N m
     assert sorted(p.name for p in tmp_path.iterdir()) == ["quickstart_sweep.h5", "quickstart_torque.png"]

@@ -264,7 +264,9 @@ def test_report_compares_several_walks_in_a_table(tmp_path):
     for name in ("chapter4_pseudo_passive", "chapter4_multi_step"):
         res = _run("simulate", ROOT / "experiments" / f"{name}.yaml", "--steps", "2", "--no-figures",
                    "-o", tmp_path / f"{name}.h5")
-        assert res.exit_code == 0, res.output
+        # unsaturated as in the thesis: both walk their 2 steps, neither as a 39 N m hip motor could
+        assert res.exit_code == exit_codes.INFEASIBLE, res.output
+        assert "feasibility: infeasible: torque hip" in res.output
     res = _run("report", tmp_path / "chapter4_pseudo_passive.h5", tmp_path / "chapter4_multi_step.h5",
                "--format", "png", "--compare", tmp_path / "cmp")
     assert res.exit_code == 0, res.output

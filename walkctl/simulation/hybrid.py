@@ -478,8 +478,16 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
 
 
 def _sample_times(t0: float, t1: float, dt: float) -> Array:
-    ts = np.arange(t0, t1, dt)
-    return np.append(ts, t1) if (len(ts) == 0 or ts[-1] < t1) else ts
+    """The grid t0 + i dt before t1, and t1 (the piece's end).
+
+    A grid point within 1e-9 dt of t1 is left to t1: where a sensor's period equals the sample time, every
+    piece ends on the grid to rounding, and whether ``arange`` kept that point as well depended on the last
+    bit of t1, which the engines compute differently (1 ms samples with a 1 kHz encoder: 3282 samples on this
+    engine, 3150 on the compiled one, for the same walk).  The compiled engine counts the grid the same way.
+    """
+    n = max(0, math.ceil((t1 - t0) / dt - 1e-9))
+    ts = t0 + dt * np.arange(n)
+    return np.append(ts, t1) if (n == 0 or ts[-1] < t1) else ts
 
 
 def _assemble(loop: ClosedLoop, chunks: list, imp_rows: list, n: int, status: str, message: str,

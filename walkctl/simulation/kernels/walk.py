@@ -5,9 +5,10 @@ fresh DOP853 solve (initial step selection included), cut at the sensors'
 sample instants; after every accepted step the guards are evaluated, a sign
 change is located by Brent's method on the dense output, and the earliest
 terminal event ends the piece; a ground crossing behind the stance foot is
-rejected and integrated past by 1e-7 s; samples are recorded on the grid of
-``numpy.arange(t0, t_end, sample_time)`` plus the piece's end, from the step
-whose interval holds them.  Status codes: :data:`STATUS`.  A step over its
+rejected and integrated past by 1e-7 s; samples are recorded on the grid
+``t0 + i sample_time`` before the piece's end (a point within 1e-9 of a sample
+time of the end left to it) plus the end, as the reference engine's
+``hybrid._sample_times``, from the step whose interval holds them.  Status codes: :data:`STATUS`.  A step over its
 evaluation budget ends the walk at the accepted state before it (the
 reference engine's ``_EvaluationBudget``).
 
@@ -319,8 +320,9 @@ def _piece(t0, t_seg, y, events, k, t_offset, section_time, rec, evs, work, cnt,
             t = root
             outcome = P_FIRED
             break
-    # numpy's arange(t0, t, dt) has ceil((t - t0) / dt) points: drop those past it, then add the end
-    n_grid = max(0, int(math.ceil((t - t0) / dt)))
+    # the reference engine's grid (hybrid._sample_times) has ceil((t - t0) / dt - 1e-9) points, a point within
+    # 1e-9 dt of the end left to the end: drop those past it, then add the end
+    n_grid = max(0, int(math.ceil((t - t0) / dt - 1e-9)))
     cnt[C_NS] = first + min(n_grid, cnt[C_NS] - first)
     if cnt[C_NS] == first or rec[0][cnt[C_NS] - 1] - t_offset < t:
         if t > t0 and outcome != P_FAILED:  # as scipy's OdeSolution at its end: the last step's interpolant
