@@ -182,7 +182,8 @@ def swing_leg_shortens(robot: Robot) -> bool:
 
 
 def judge(robot: Robot, result: WalkResult, period: float, config: FeasibilityConfig | None = None,
-          conditions: tuple[str, ...] = CONDITIONS) -> Feasibility:
+          conditions: tuple[str, ...] = CONDITIONS, *, hypotheses: dict[str, np.ndarray] | None = None,
+          forces: np.ndarray | None = None) -> Feasibility:
     """The feasibility verdict of ``result`` on ``robot`` (the plant that walked).
 
     Parameters
@@ -197,6 +198,10 @@ def judge(robot: Robot, result: WalkResult, period: float, config: FeasibilityCo
         The experiment's ``feasibility:`` settings.
     conditions : tuple of str
         The conditions to judge (a subset of :data:`CONDITIONS`; ``simulation.stop_on`` judges only its own).
+    hypotheses, forces : optional
+        The :func:`~walkctl.analysis.hypotheses.hypothesis_report` and the
+        :func:`~walkctl.analysis.hypotheses.ground_forces` of ``result``, when computed already (the analysis of
+        a walk computes them once for both).
 
     Returns
     -------
@@ -248,7 +253,7 @@ def judge(robot: Robot, result: WalkResult, period: float, config: FeasibilityCo
                 end = r[0] if q[i, j] < r[0] else r[1]
                 at(i, "range", q[i, j], end, "rad", names[j], "angle beyond its range's end")
     if "friction" in judged or "liftoff" in judged:
-        _ground(robot, result, q, qd, tau, judged, peaks, first_sample, at, found)
+        _ground(robot, result, forces, hypotheses, judged, peaks, first_sample, at, found)
     if len(t):  # the lowest swing foot is reported whether or not it is judged
         _clearance(robot, result, period, config, "clearance" in judged, peaks, first_sample, at)
     limits = {"torque_limit": [_json_float(v) for v in torque_lim], "rate_limit": [_json_float(v) for v in rate_lim],
@@ -272,16 +277,16 @@ def _first_over(values: np.ndarray, limits: np.ndarray, joints: list[str], units
         at(i, condition, values[i, j], limits[j], units, joints[j], what)
 
 
-def _ground(robot: Robot, result: WalkResult, q: np.ndarray, qd: np.ndarray, tau: np.ndarray,
+def _ground(robot: Robot, result: WalkResult, forces: np.ndarray | None, hypotheses: dict[str, np.ndarray] | None,
             judged: tuple[str, ...], peaks: dict[str, float], first_sample: Any, at: Any,
             found: list[Violation]) -> None:
-    """Stance-foot forces at the samples, and the impulse and lift-off at each impact."""
-    from .hypotheses import ground_frame
+    """Stance-foot forces at the samples, and the impulse and lift-off at each impact (the hypothesis report's
+    per-step values where given: step k ends with impact k)."""
+    from .hypotheses import ground_forces, ground_frame
 
     mu = float(robot.friction)
     if len(result.t):
-        qdd = over_samples(robot, "acceleration", q, qd, tau).reshape(q.shape)
-        F = over_samples(robot, "stance_reaction", q, qd, qdd).reshape(-1, 2)
+        F = ground_forces(robot, result) if forces is None else forces
         with np.errstate(divide="ignore", invalid="ignore"):
             ratio = np.where(F[:, 1] > 0, np.abs(F[:, 0]) / F[:, 1], np.inf)
         peaks["min_normal_force"] = float(np.min(F[:, 1]))
@@ -296,10 +301,15 @@ def _ground(robot: Robot, result: WalkResult, q: np.ndarray, qd: np.ndarray, tau
     imp = result.impacts
     worst_ratio, worst_lift = 0.0, math.inf
     for k in range(len(imp)):
-        qde, impulse = robot.impact(imp.q_minus[k], imp.qd_minus[k])
-        tangential, normal = ground_frame(robot, impulse)
-        lift = ground_frame(robot, qde[robot.n_dof:])[1]
-        ratio_k = abs(tangential) / normal if normal > 0 else math.inf
+        if hypotheses is not None:  # its steps are 0, 1, ...: step k's entries are impact k's
+            normal = float(hypotheses["impact_normal_impulse"][k])
+            ratio_k = float(hypotheses["impact_friction_ratio"][k])
+            lift = float(hypotheses["liftoff_velocity"][k])
+        else:
+            qde, impulse = robot.impact(imp.q_minus[k], imp.qd_minus[k])
+            tangential, normal = ground_frame(robot, impulse)
+            lift = ground_frame(robot, qde[robot.n_dof:])[1]
+            ratio_k = abs(tangential) / normal if normal > 0 else math.inf
         worst_ratio, worst_lift = max(worst_ratio, ratio_k), min(worst_lift, lift)
         tk = float(imp.t[k])
         start = float(imp.t[k - 1]) if k else float(result.t[0]) if len(result.t) else 0.0

@@ -45,8 +45,19 @@ def _ranges(robot: Robot) -> list[tuple[float, float] | None]:
     return list(topo.ranges) if topo is not None else [None] * robot.n_dof
 
 
-def hypothesis_report(robot: Robot, result: WalkResult) -> dict[str, np.ndarray]:
-    """Per-step arrays of :data:`HYPOTHESIS_METRICS` (NaN where a step has no impact).
+def ground_forces(robot: Robot, result: WalkResult) -> np.ndarray:
+    """The stance foot's ground force (tangential, normal) [N] at every sample, shape (N, 2): the acceleration of
+    (2.7) under the applied torques, then Newton's law for the whole robot, on all samples at once."""
+    if not len(result.t):
+        return np.zeros((0, 2))
+    q, qd = np.asarray(result.q, dtype=float), np.asarray(result.qd, dtype=float)
+    qdd = over_samples(robot, "acceleration", q, qd, np.asarray(result.tau, dtype=float)).reshape(q.shape)
+    return np.asarray(over_samples(robot, "stance_reaction", q, qd, qdd), dtype=float).reshape(-1, 2)
+
+
+def hypothesis_report(robot: Robot, result: WalkResult, forces: np.ndarray | None = None) -> dict[str, np.ndarray]:
+    """Per-step arrays of :data:`HYPOTHESIS_METRICS` (NaN where a step has no impact); ``forces``: the
+    :func:`ground_forces` of ``result``, when computed already.
 
     The ground force of every sample comes from (2.7) and Newton's law for the whole robot, evaluated on all
     samples at once (:func:`~walkctl.robots.base.over_samples`: a :class:`~walkctl.robots.planar_biped.PlanarBiped`
@@ -57,9 +68,8 @@ def hypothesis_report(robot: Robot, result: WalkResult) -> dict[str, np.ndarray]
                     else (np.zeros(0, int), np.zeros(0, int)))
     out = {k: np.full(len(steps), np.nan) for k in HYPOTHESIS_METRICS}
     if len(steps):
-        q, qd = np.asarray(result.q, dtype=float), np.asarray(result.qd, dtype=float)
-        qdd = over_samples(robot, "acceleration", q, qd, np.asarray(result.tau, dtype=float)).reshape(q.shape)
-        F = over_samples(robot, "stance_reaction", q, qd, qdd).reshape(-1, 2)
+        q = np.asarray(result.q, dtype=float)
+        F = ground_forces(robot, result) if forces is None else forces
         with np.errstate(divide="ignore", invalid="ignore"):
             ratio = np.where(F[:, 1] > 0, np.abs(F[:, 0]) / F[:, 1], np.inf)
         out["min_normal_force"] = _per_step(np.minimum, F[:, 1], index, len(steps), np.inf)

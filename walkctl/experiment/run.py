@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from ..analysis import feasibility as feas
-from ..analysis.hypotheses import hypothesis_report
+from ..analysis.hypotheses import ground_forces, hypothesis_report
 from ..analysis.tracking import tracking_errors
 from ..exceptions import ConfigError
 from ..io import results
@@ -266,9 +266,12 @@ def simulation_walks(loaded: LoadedExperiment, built: Built, *, steps: int | Non
 def analyse_walk(built: Built, result: WalkResult, config: feas.FeasibilityConfig | None = None) -> dict[str, Any]:
     """Tracking errors, step durations, clearance, the hypotheses of section 2.2 and the saturated share, per
     step, and the feasibility verdict under ``"feasibility"`` (:func:`walkctl.analysis.feasibility.judge`)."""
-    return {**tracking_errors(built.reference, built.plant, result), **hypothesis_report(built.plant, result),
+    forces = ground_forces(built.plant, result)  # once, for the hypotheses and the verdict
+    hypotheses = hypothesis_report(built.plant, result, forces)
+    return {**tracking_errors(built.reference, built.plant, result), **hypotheses,
             "saturated_fraction": feas.saturated_fraction(built.plant, result),
-            "feasibility": feas.judge(built.plant, result, built.reference.period, config)}
+            "feasibility": feas.judge(built.plant, result, built.reference.period, config,
+                                      hypotheses=hypotheses, forces=forces)}
 
 
 @dataclass

@@ -51,14 +51,18 @@ def step_columns(data: WalkData) -> tuple[dict[str, np.ndarray], dict[str, str]]
     q_ref, _ = reference_at_samples(data)
     err = np.linalg.norm(sim["q"] - q_ref, axis=1) if sim["q"].size else np.zeros(0)
     tau = np.abs(sim["tau"]).reshape(len(sim["t"]), -1) if sim["tau"].size else np.zeros((len(sim["t"]), 0))
+    req = np.abs(sim["tau_requested"]).reshape(len(sim["t"]), -1) if sim["tau_requested"].size else tau[:, :0]
     rms = np.full(n, np.nan)
     peak = np.full(n, np.nan)
+    peak_req = np.full(n, np.nan)
     for k in range(n):
         mask = steps == k
         if mask.any():
             rms[k] = float(np.sqrt(np.mean(err[mask] ** 2)))
             if tau.shape[1]:
                 peak[k] = float(tau[mask].max())
+            if req.shape[1] and len(req) == len(mask):
+                peak_req[k] = float(req[mask].max())
     a = data.analysis
 
     def norms(name: str) -> np.ndarray:
@@ -70,6 +74,8 @@ def step_columns(data: WalkData) -> tuple[dict[str, np.ndarray], dict[str, str]]
         "duration": pad(a.get("step_durations", np.zeros(0)), n),
         "rms_tracking_error": rms,
         "peak_torque": peak,
+        "peak_requested_torque": peak_req,
+        "saturated_fraction": pad(a.get("saturated_fraction", np.zeros(0)), n),
         "xi_error_after_impact": pad(norms("xi_error_after_impact"), n),
         "xi_error_before_impact": pad(norms("xi_error_before_impact"), n),
         "swing_foot_clearance": pad(a.get("swing_foot_clearance", np.zeros(0)), n),
@@ -80,6 +86,8 @@ def step_columns(data: WalkData) -> tuple[dict[str, np.ndarray], dict[str, str]]
         "duration": "time from the previous impact (or the start) to the step's impact [s]",
         "rms_tracking_error": "RMS over the step of ||q - q_ref(t_step)|| [rad]",
         "peak_torque": "largest |applied torque| in the step [N m]",
+        "peak_requested_torque": "largest |torque the controller asked for| in the step [N m]",
+        "saturated_fraction": "share of the step's samples at which the saturation clipped a request [1]",
         "xi_error_after_impact": "||xi - xi_ref(0)|| right after the step's impact, xi of (3.29) in mixed units [1]",
         "xi_error_before_impact": "||xi - xi_ref(t)|| just before the step's impact, xi of (3.29) in mixed units "
                                   "[1]",
