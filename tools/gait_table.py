@@ -44,7 +44,8 @@ def row(name: str, steps: int, poincare: bool) -> list[str]:
     judged = "feasible" if verdict.feasible else f"{first.condition} (step {first.step})" if first else "?"
     return [name, loaded.config.saturation.kind, f(limit), f(m["transient_peak_torque_0"]),
             f(m["transient_peak_torque"]), f(m["orbit_peak_torque_0"]), f(m["orbit_peak_torque"]),
-            f(m["orbit_friction_ratio"]), f(m["orbit_constraint_error"]), f(m["speed"]), f(m["step_length"]),
+            "N <= 0" if m["orbit_friction_ratio"] == math.inf else f(m["orbit_friction_ratio"]),
+            f(m["orbit_constraint_error"]), f(m["speed"]), f(m["step_length"]),
             f(m["period"]), f(m["cost_of_transport"]), f(rho, ".4g"),
             judged if res.success else f"{res.status} after {res.steps_completed} steps"]
 
