@@ -223,9 +223,9 @@ def model_fields(model: Any, prefix: str, seen: frozenset[Any] = frozenset()) ->
 def schema_groups() -> dict[str, list[FieldDoc]]:
     """The config schema by group: ``<section>/<plugin>`` for every registered plugin (sensors as
     ``sensor/<name>``, inside ``observer.sensors``), ``experiment`` (name, description), ``simulation``,
-    ``poincare``, ``output`` and ``expect``."""
+    ``poincare``, ``feasibility``, ``output`` and ``expect``."""
     from .. import registry
-    from ..io.schema import SECTIONS, Expect, OutputConfig, PoincareConfig, SimulationConfig
+    from ..io.schema import SECTIONS, Expect, FeasibilityConfig, OutputConfig, PoincareConfig, SimulationConfig
 
     groups: dict[str, list[FieldDoc]] = {}
     for kind in (*SECTIONS, "sensor"):
@@ -240,8 +240,8 @@ def schema_groups() -> dict[str, list[FieldDoc]]:
         FieldDoc("description", "str", '""', "", "", "", "free text"),
         FieldDoc("plant", "dict", "{}", "", "", "", "model mismatch: robot fields whose values differ in the simulated "
                  "plant, overlaid on the robot section (e.g. plant.segments.stance_leg.mass)")]
-    for name, model in (("simulation", SimulationConfig), ("poincare", PoincareConfig), ("output", OutputConfig),
-                        ("expect", Expect)):
+    for name, model in (("simulation", SimulationConfig), ("poincare", PoincareConfig),
+                        ("feasibility", FeasibilityConfig), ("output", OutputConfig), ("expect", Expect)):
         groups[name] = list(model_fields(model, name))
     return groups
 

@@ -190,7 +190,7 @@ def simulate(
         full = loaded.config.simulation.steps
         typer.echo(expect.verdict(res.status, res.steps_completed, steps or full, full, verdict)[1])
     clearance = run.analysis["swing_foot_clearance"]
-    if clearance.size:
+    if np.isfinite(clearance).any():  # none: no sample away from lift-off and touch-down
         lowest = float(np.nanmin(clearance))
         through = " (negative: the swing foot passes through the ground)" if lowest < 0 else ""
         typer.echo(f"lowest swing-foot height away from lift-off and touch-down: {lowest:.4g} m{through}")
