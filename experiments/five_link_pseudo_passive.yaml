@@ -25,7 +25,7 @@ expect:
   violation: torque
   why: >-
     the analytical law at Theta = 25 walks 20 steps and has a stable fixed point (spectral radius 0.194),
-    but with 5.5 kN m at the hip at t = 0 and a steady 13.1 kN m at each step start against RABBIT's
-    100 N m, the stance foot pulled off the ground (normal force -1.8 kN) and the hip at 20.05 rad/s
-    in step 1 (limit 20): the constrained joints leave their constraints at every impact
-    (docs/four-link.md). Clipped at 100 N m it fails in the first step.
+    but its swing hip motor needs 5.5 kN m at t = 0 and both hip motors a steady 13.1 kN m at each step
+    start against RABBIT's 100 N m, the stance foot is pulled off the ground (normal force -1.8 kN) and the
+    swing hip motor turns at 20.9 rad/s in step 2 (limit 20): the constrained joints leave their
+    constraints at every impact (docs/four-link.md). Clipped at 100 N m per motor it fails in the first step.

@@ -39,9 +39,11 @@ def test_dict_experiment_walks_in_memory_with_a_compact_repr(walk):
     assert isinstance(walk, Walk) and walk.path is None
     assert walk.status == "completed" and walk.steps == 2 and walk.success
     assert walk.config["controller"]["theta"] == 12.0 and walk.loaded is not None and walk.result is not None
-    assert re.fullmatch(r"<Walk api_dict: completed, (feasible|infeasible \(\w+\)), 2 steps, \d+\.\d s, peak \|tau\| "
+    # clipped at 40 N m, above the Acrobot's 39 N m motor, and the 5 % initial error needs more: infeasible
+    assert re.fullmatch(r"<Walk api_dict: completed, infeasible \(torque\), 2 steps, \d+\.\d s, peak \|tau\| "
                         r"[\d.]+ N m>", repr(walk))
-    assert walk.feasible is (walk.feasibility is not None and walk.feasibility.feasible)
+    assert walk.feasible is False and walk.feasibility is not None
+    assert walk.feasibility.first is not None and walk.feasibility.first.value == pytest.approx(40.0)
     assert walk.peak_torque <= 40.0 + 1e-9  # the torque limit
     assert walk.q.shape == (len(walk.t), 2) and walk.joint_names == ["pivot", "hip"]
 

@@ -76,13 +76,21 @@ def test_stop_on_keeps_the_walk_up_to_its_first_violation():
 
 
 def test_an_impact_violation_stops_before_that_impact():
-    loaded, built, full = _walk("acrobot_multi_step")
-    k = 1
-    v = feas.Feasibility(("liftoff",), (feas.Violation("liftoff", k, float(full.impacts.t[k]), 0.7, -0.1, 0.0,
-                                                         "m/s", "trailing foot", impact=k),), False)
+    # no initial error: the stance foot's |T|/N stays below 0.07 over the steps, the impact impulse's is 0.42
+    overrides = ("simulation.initial_error.velocity=0.0", "robot.friction=0.3")
+    loaded, built, full = _walk("acrobot_multi_step", *overrides)
+    v = feas.judge(built.plant, full, built.reference.period, loaded.config.feasibility, ("friction",))
+    first = v.first
+    assert first is not None and (first.condition, first.impact, first.joint) == ("friction", 0, "landing foot")
+    assert first.value > 0.3 and first.time == pytest.approx(float(full.impacts.t[0]), abs=0)
     stopped = feas.stopped(full, v)
-    assert len(stopped.impacts) == k and set(np.unique(stopped.step)) == {0, 1}
-    assert stopped.t[-1] == pytest.approx(full.impacts.t[k], abs=1e-12)  # the state at the impact, not after
+    assert len(stopped.impacts) == 0 and set(np.unique(stopped.step)) == {0}  # the step up to the impact only
+    assert stopped.t[-1] == pytest.approx(full.impacts.t[0], abs=1e-12)  # the state at the impact, not after
+    # a violation at the next step's first sample shares the impact's time, and comes after the impact's
+    tk = float(full.impacts.t[0])
+    after = feas.Violation("torque", 1, tk, 0.0, 50.0, 39.0, "N m", "hip", sample=int(np.argmax(full.step == 1)))
+    both = feas.Feasibility(("torque", "friction"), (after, first), False)
+    assert both.first is first and feas.stopped(full, both).steps_completed == 0
 
 
 def test_the_clearance_is_judged_where_the_swing_leg_has_a_knee():
@@ -140,12 +148,51 @@ def test_a_limit_for_a_joint_no_motor_drives_is_refused():
 
 
 def test_a_deprecated_check_hypotheses_is_stop_on_the_hypotheses():
-    with pytest.warns(DeprecationWarning, match="stop_on"):
+    with pytest.warns(FutureWarning, match="stop_on"):  # shown to users of the command line, as it should
+
         exp = load_experiment(ROOT / "experiments" / "acrobot_multi_step.yaml", ["simulation.check_hypotheses=true"])
     assert exp.config.simulation.stop_on == ("friction", "liftoff", "range")
 
 
-def test_limits_of_a_robot_without_a_table_are_infinite():
+def test_the_limits_of_a_table_and_of_a_robot_without_one():
     loaded, built = built_experiment("acrobot_multi_step")
     torque, rate = feas.actuator_limits(built.plant)
-    assert torque.tolist() == [39.0] and rate[0] == math.inf and rate[1] == 17.9
+    assert torque.tolist() == [39.0] and rate.tolist() == [17.9]  # the hip motor, configs/robots/acrobot.yaml
+
+    class NoTable:  # a robot plugin that states no limits (the Robot protocol does not require them)
+        n_inputs, n_dof, actuated = 1, 2, (1,)
+
+    torque, rate = feas.actuator_limits(NoTable())
+    assert torque.tolist() == [math.inf] and rate.tolist() == [math.inf]
+    rows, names = feas.motor_map(NoTable())
+    assert rows.tolist() == [[0.0, 1.0]] and names == ("q2",)
+
+
+def test_rabbits_hip_motors_sit_between_the_torso_and_the_femurs():
+    """The motors' torques by virtual work: u . (M qd) = tau . qd for any torques and rates; the swing hip motor
+    turns q2 - q5, so its torque is tau_hip and the stance hip motor's tau_torso + tau_hip."""
+    import yaml
+
+    from walkctl.robots.biped_table import PlanarBipedConfig
+    from walkctl.robots.planar_biped import PlanarBiped
+
+    table = yaml.safe_load((ROOT / "configs" / "robots" / "five_link.yaml").read_text(encoding="utf-8"))
+    rabbit = PlanarBiped(PlanarBipedConfig(**table))
+    rng = np.random.default_rng(3)
+    tau, qd = rng.normal(size=(7, 4)), rng.normal(size=(7, 5))
+    u = feas.motor_torques(rabbit, tau)
+    rows, names = feas.motor_map(rabbit)
+    np.testing.assert_allclose(np.sum(u * (qd @ rows.T), axis=1), np.sum(tau * qd[:, 1:], axis=1), rtol=1e-12)
+    hip, torso = names.index("swing_hip"), names.index("stance_hip")
+    np.testing.assert_allclose(u[:, hip], tau[:, 0], rtol=1e-12)  # the actuated joints: hip, knees, torso
+    np.testing.assert_allclose(u[:, torso], tau[:, 3] + tau[:, 0], rtol=1e-12)
+    # saturation: actuator clips the motors, not the joints
+    from walkctl.controllers.saturation import ActuatorSaturation, ActuatorSaturationConfig, MotorSaturation
+
+    sat = ActuatorSaturation.from_config(ActuatorSaturationConfig(), biped=rabbit)
+    assert isinstance(sat, MotorSaturation) and not callable(getattr(sat, "kernel", None))  # scipy engine
+    big = np.array([150.0, 20.0, -30.0, -80.0])  # hip, stance knee, swing knee, torso [N m]
+    clipped = feas.motor_torques(rabbit, sat.apply(big))
+    assert np.abs(clipped).max() == pytest.approx(100.0) and np.all(np.abs(clipped) <= 100.0 + 1e-9)
+    small = np.array([30.0, 20.0, -30.0, -40.0])
+    np.testing.assert_allclose(sat.apply(small), small, rtol=1e-15)

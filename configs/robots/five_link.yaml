@@ -37,7 +37,15 @@ slope: 0.0
 # (example/rabbit/model/get_bounds.m: torque -100..100 N m on the four actuated joints, joint rates
 # -20..20 rad/s; example/rabbit/domains/RightStance.m: mu = 0.6), commit 1494a24.
 friction: 0.6
+# RABBIT's motors are its two knees and two hips, each hip between the torso and a femur; here q2 (hip) is
+# the swing femur relative to the stance femur and q5 (torso) the torso relative to the stance femur, so the
+# stance hip motor turns q5 and the swing hip motor q2 - q5 (the limits hold for the motors).
 actuators:
   torque_limit: 100.0
   rate_limit: 20.0
   source: ayonga/frost-dev example/rabbit/model/get_bounds.m (commit 1494a24)
+  motors:
+    - {name: stance_knee, between: [stance_tibia, stance_femur]}
+    - {name: swing_knee, between: [swing_femur, swing_tibia]}
+    - {name: stance_hip, between: [stance_femur, torso]}
+    - {name: swing_hip, between: [torso, swing_femur]}

@@ -33,3 +33,7 @@ actuators:
   source: >-
     RABBIT's limits (FROST example/rabbit/model/get_bounds.m) scaled by dynamic similarity to 35 kg and 1 m
     legs: 0.398 m g l and 5.71 sqrt(g / l)
+  # the hip motors sit between the torso and each leg (q2 is the angle between the legs)
+  motors:
+    - {name: stance_hip, between: [stance_leg, torso]}
+    - {name: swing_hip, between: [torso, swing_leg]}

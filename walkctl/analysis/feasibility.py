@@ -5,7 +5,7 @@ every recorded sample (``simulation.sample_time`` apart, 1 ms by default; the fi
 its state at t = 0+, just after the impact) and at every impact:
 
 ``torque``
-    the applied torque of each actuator is within the robot's ``actuators.torque_limit`` (a saturation that
+    the torque of each motor is within the robot's ``actuators.torque_limit`` (a saturation that
     clips at that limit never lets it out; the requested torque is reported beside it);
 ``friction``
     the stance foot's normal force is positive and :math:`|T| \\le \\mu N` (section 2.2, hypothesis H5),
@@ -18,7 +18,11 @@ its state at t = 0+, just after the impact) and at every impact:
 ``range``
     no joint leaves its range (``segments[].range``);
 ``rate``
-    no actuated joint turns faster than ``actuators.rate_limit``.
+    no motor turns faster than ``actuators.rate_limit``.
+
+The motors are the actuated joints unless the table lists ``actuators.motors`` (RABBIT's hip motors sit
+between the torso and each femur): their torques u follow from the generalized torques by virtual work,
+:math:`\\tau = M_a^T u` (:func:`motor_torques`), their rates are :math:`M \\dot q`.
 
 A swing leg without a knee cannot shorten, so its foot must pass through the ground at mid-step
 (``docs/thesis-corrections.md`` item 12): for such a robot the clearance is not judged unless
@@ -126,7 +130,9 @@ class Feasibility:
 
     @property
     def first(self) -> Violation | None:
-        return min(self.violations, key=lambda v: (v.time, CONDITIONS.index(v.condition))) if self.violations else None
+        # at an impact's time the impact comes before the next step's first sample (t = 0+), which shares it
+        return min(self.violations, key=lambda v: (v.time, v.impact < 0, CONDITIONS.index(v.condition))) \
+            if self.violations else None
 
     def verdict(self) -> str:
         """One line: ``feasible``, ``feasible (foot scuffing not judged)`` or ``infeasible: <first violation>``."""
@@ -168,11 +174,39 @@ def not_judged() -> Feasibility:
 
 
 def actuator_limits(robot: Robot) -> tuple[np.ndarray, np.ndarray]:
-    """(peak torque per actuator [N m], shape (m,); largest rate per joint [rad/s], shape (n,)); inf where the
-    robot states none (a robot without ``torque_limit``/``rate_limit`` attributes is unlimited)."""
-    torque = np.asarray(getattr(robot, "torque_limit", np.full(robot.n_inputs, np.inf)), dtype=float)
-    rate = np.asarray(getattr(robot, "rate_limit", np.full(robot.n_dof, np.inf)), dtype=float)
-    return torque.reshape(robot.n_inputs), rate.reshape(robot.n_dof)
+    """(peak torque per motor [N m], largest rate per motor [rad/s]), each of shape (m,); inf where the robot
+    states none (a robot without ``torque_limit``/``rate_limit`` attributes is unlimited)."""
+    m = robot.n_inputs
+    torque = np.asarray(getattr(robot, "torque_limit", np.full(m, np.inf)), dtype=float)
+    rate = np.asarray(getattr(robot, "rate_limit", np.full(m, np.inf)), dtype=float)
+    return torque.reshape(m), rate.reshape(m)
+
+
+def motor_map(robot: Robot) -> tuple[np.ndarray, tuple[str, ...]]:
+    """(M, names): the motors' angles are ``M @ q``, shape (m, n); without a table's motors, one per actuated
+    joint (rows of the identity) named after it."""
+    names = tuple(getattr(robot, "joint_names", [f"q{j + 1}" for j in range(robot.n_dof)]))
+    rows = getattr(robot, "motor_map", None)
+    if rows is None:
+        rows = np.zeros((robot.n_inputs, robot.n_dof))
+        for i, j in enumerate(robot.actuated):
+            rows[i, j] = 1.0
+        return rows, tuple(names[j] for j in robot.actuated)
+    return np.asarray(rows, dtype=float), tuple(robot.motor_names)  # type: ignore[attr-defined]  # a table's
+
+
+def motor_torques(robot: Robot, tau: np.ndarray) -> np.ndarray:
+    """The motors' torques u [N m] behind generalized torques ``tau`` of the actuated joints, shape (..., m).
+
+    By virtual work :math:`\\tau = M_a^T u`, with :math:`M_a` the motor map's block on the actuated joints
+    (:func:`motor_map`), so :math:`u = M_a^{-T} \\tau`; the identity for a robot whose motors are its joints.
+    """
+    rows, _ = motor_map(robot)
+    block = rows[:, list(robot.actuated)]
+    tau = np.asarray(tau, dtype=float)
+    if np.array_equal(block, np.eye(len(block))):
+        return tau
+    return np.linalg.solve(block.T, tau.reshape(-1, len(block)).T).T.reshape(tau.shape)
 
 
 def swing_leg_shortens(robot: Robot) -> bool:
@@ -214,6 +248,7 @@ def judge(robot: Robot, result: WalkResult, period: float, config: FeasibilityCo
     judged = tuple(c for c in conditions if c != "clearance" or clearance_judged)
     torque_lim, rate_lim = actuator_limits(robot)
     names = tuple(getattr(robot, "joint_names", [f"q{j + 1}" for j in range(robot.n_dof)]))
+    rows, motors = motor_map(robot)
     act = list(robot.actuated)
     found: list[Violation] = []
     peaks: dict[str, float] = {}
@@ -223,6 +258,8 @@ def judge(robot: Robot, result: WalkResult, period: float, config: FeasibilityCo
     q, qd = np.asarray(result.q, dtype=float), np.asarray(result.qd, dtype=float)
     tau = np.asarray(result.tau, dtype=float).reshape(len(t), -1)
     req = np.asarray(result.tau_requested, dtype=float).reshape(len(t), -1)
+    u, u_req = motor_torques(robot, tau), motor_torques(robot, req)  # the motors' torques and rates
+    omega = qd @ rows.T
 
     def first_sample(bad: np.ndarray) -> int | None:
         idx = np.flatnonzero(bad)
@@ -233,15 +270,13 @@ def judge(robot: Robot, result: WalkResult, period: float, config: FeasibilityCo
                                units, joint, what, sample=i))
 
     if len(t):
-        peaks["torque"] = float(np.max(np.abs(tau))) if tau.size else 0.0
-        peaks["requested_torque"] = float(np.max(np.abs(req))) if req.size else 0.0
-        peaks["rate"] = float(np.max(np.abs(qd[:, act]))) if act else 0.0
+        peaks["torque"] = float(np.max(np.abs(u))) if u.size else 0.0
+        peaks["requested_torque"] = float(np.max(np.abs(u_req))) if u_req.size else 0.0
+        peaks["rate"] = float(np.max(np.abs(omega))) if omega.size else 0.0
     if "torque" in judged and len(t):
-        _first_over(np.abs(tau), torque_lim, [names[j] for j in act], "N m", "applied torque", first_sample, at,
-                    "torque")
+        _first_over(np.abs(u), torque_lim, list(motors), "N m", "applied torque", first_sample, at, "torque")
     if "rate" in judged and len(t) and act:
-        _first_over(np.abs(qd[:, act]), rate_lim[act], [names[j] for j in act], "rad/s", "joint rate", first_sample,
-                    at, "rate")
+        _first_over(np.abs(omega), rate_lim, list(motors), "rad/s", "motor rate", first_sample, at, "rate")
     if "range" in judged and len(t):
         ranges = list(getattr(getattr(robot, "topology", None), "ranges", [None] * robot.n_dof))
         for j, r in enumerate(ranges):
@@ -257,11 +292,11 @@ def judge(robot: Robot, result: WalkResult, period: float, config: FeasibilityCo
     if len(t):  # the lowest swing foot is reported whether or not it is judged
         _clearance(robot, result, period, config, "clearance" in judged, peaks, first_sample, at)
     limits = {"torque_limit": [_json_float(v) for v in torque_lim], "rate_limit": [_json_float(v) for v in rate_lim],
-              "friction": float(robot.friction), "actuated": [names[j] for j in act],
+              "friction": float(robot.friction), "actuated": [names[j] for j in act], "motors": list(motors),
               "clearance_window": list(config.clearance_window), "min_clearance": config.min_clearance,
               "source": getattr(getattr(robot, "topology", None), "limits_source", "")}
     first_of: dict[str, Violation] = {}
-    for v in sorted(found, key=lambda v: v.time):
+    for v in sorted(found, key=lambda v: (v.time, v.impact < 0)):
         first_of.setdefault(v.condition, v)
     ordered = tuple(first_of[c] for c in CONDITIONS if c in first_of)
     return Feasibility(judged, ordered, clearance_judged, peaks, limits)
@@ -269,11 +304,13 @@ def judge(robot: Robot, result: WalkResult, period: float, config: FeasibilityCo
 
 def _first_over(values: np.ndarray, limits: np.ndarray, joints: list[str], units: str, what: str, first_sample: Any,
                 at: Any, condition: str) -> None:
-    """The earliest sample at which any column of ``values`` exceeds its limit (with :data:`LIMIT_SLACK`)."""
+    """The earliest sample at which any column of ``values`` exceeds its limit (with :data:`LIMIT_SLACK`); of the
+    columns over their limits there, the one furthest over it."""
     over = values > limits * (1 + LIMIT_SLACK)
     i = first_sample(over.any(axis=1))
     if i is not None:
-        j = int(np.flatnonzero(over[i])[0])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            j = int(np.argmax(np.where(over[i], values[i] / limits, -np.inf)))
         at(i, condition, values[i, j], limits[j], units, joints[j], what)
 
 
@@ -300,6 +337,11 @@ def _ground(robot: Robot, result: WalkResult, forces: np.ndarray | None, hypothe
                 at(i, "friction", ratio[i], mu, "", "stance foot", "friction ratio |T|/N")
     imp = result.impacts
     worst_ratio, worst_lift = 0.0, math.inf
+    step = np.asarray(result.step, dtype=int)
+    clock = np.full(len(imp), np.nan)  # the controller's clock at each impact: its step's last sample
+    if len(imp) and len(step):
+        done = step < len(imp)
+        np.fmax.at(clock, step[done], np.asarray(result.t_step, dtype=float)[done])
     for k in range(len(imp)):
         if hypotheses is not None:  # its steps are 0, 1, ...: step k's entries are impact k's
             normal = float(hypotheses["impact_normal_impulse"][k])
@@ -312,8 +354,7 @@ def _ground(robot: Robot, result: WalkResult, forces: np.ndarray | None, hypothe
             ratio_k = abs(tangential) / normal if normal > 0 else math.inf
         worst_ratio, worst_lift = max(worst_ratio, ratio_k), min(worst_lift, lift)
         tk = float(imp.t[k])
-        start = float(imp.t[k - 1]) if k else float(result.t[0]) if len(result.t) else 0.0
-        where = (k, tk, tk - start)
+        where = (k, tk, float(clock[k]))
         if "friction" in judged and normal <= 0:
             found.append(Violation("friction", *where, normal, 0.0, "N s", "landing foot", "normal impact impulse",
                                    impact=k))

@@ -95,11 +95,14 @@ class Walk(_Result):
         return from_dict(self.data.feasibility)
 
     @property
-    def feasible(self) -> bool:
+    def feasible(self) -> bool | None:
         """Whether every step was walked and a robot could do it (torque, friction, lift-off, clearance, joint
-        ranges and rates within the robot's limits)."""
+        ranges and rates within the robot's limits); None for a walk that was not judged (``feasibility.check:
+        false``, or a file written before walkctl 0.2's verdict)."""
         verdict = self.feasibility
-        return self.success and verdict is not None and verdict.feasible
+        if verdict is None or not verdict.checked:
+            return None
+        return self.success and verdict.feasible
 
     @property
     def peak_torque(self) -> float:

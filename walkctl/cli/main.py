@@ -184,7 +184,7 @@ def simulate(
                + (f" ({res.info['engine_choice']})" if res.info.get("engine_choice") else ""))
     verdict = run.analysis["feasibility"]
     typer.echo(f"feasibility: {verdict.verdict()}")
-    typer.echo(_saturation_line(run.analysis, verdict))
+    typer.echo(_saturation_line(run.built.plant, res, run.analysis))
     expect = loaded.config.expect
     if expect is not None:
         full = loaded.config.simulation.steps
@@ -214,17 +214,22 @@ def simulate(
         raise typer.Exit(exit_codes.INFEASIBLE)
 
 
-def _saturation_line(analysis: dict[str, Any], verdict: Any) -> str:
-    """The torque the controller asked for against what the actuators gave, in one line."""
-    peaks, limits = verdict.peaks, verdict.limits
-    lim = [v for v in limits.get("torque_limit", []) if v is not None]
-    bound = f" (limit {min(lim):.4g} N m)" if lim and min(lim) == max(lim) else " (limits per actuator)" if lim \
+def _saturation_line(robot: Any, result: Any, analysis: dict[str, Any]) -> str:
+    """The motors' torque the controller asked for against what they gave, in one line."""
+    from ..analysis.feasibility import actuator_limits, motor_torques
+
+    def peak(tau: Any) -> float:
+        u = motor_torques(robot, np.asarray(tau, dtype=float))
+        return float(np.max(np.abs(u))) if u.size else float("nan")
+
+    lim = [float(v) for v in actuator_limits(robot)[0] if np.isfinite(v)]
+    bound = f" (limit {min(lim):.4g} N m)" if lim and min(lim) == max(lim) else " (limits per motor)" if lim \
         else " (the robot states no torque limit)"
     share = analysis.get("saturated_fraction", np.zeros(0))
     clipped = f"; saturated in {np.count_nonzero(share > 0)} of {share.size} steps, at most " \
               f"{100 * float(np.max(share)):.3g} % of a step's samples" if share.size and np.any(share > 0) else ""
-    return (f"torque: peak applied {peaks.get('torque', float('nan')):.4g} N m, requested "
-            f"{peaks.get('requested_torque', float('nan')):.4g} N m{bound}{clipped}")
+    return (f"torque: peak applied {peak(result.tau):.4g} N m, requested {peak(result.tau_requested):.4g} N m"
+            f"{bound}{clipped}")
 
 
 @app.command("tune-trajectory")

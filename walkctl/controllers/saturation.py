@@ -96,16 +96,23 @@ class ClipSaturation:
 
 class ActuatorSaturation(ClipSaturation):
     """Symmetric clipping of each actuator to the robot's ``actuators.torque_limit`` [N m] (unlimited where the
-    table states none): what the motors can give, as the feasibility verdict judges it."""
+    table states none): what the motors can give, as the feasibility verdict judges it. For a robot whose motors
+    are its actuated joints; :class:`MotorSaturation` for one whose table lists other ``motors``."""
 
     @classmethod
     def from_config(cls, config: ActuatorSaturationConfig, *, biped: Any = None,  # type: ignore[override]
-                    **_: Any) -> "ActuatorSaturation":
-        """The registry's entry point: the limits of ``biped`` (the experiment's robot)."""
+                    **_: Any) -> "ActuatorSaturation | MotorSaturation":
+        """The registry's entry point: the limits of ``biped`` (the simulated robot, whose motors they are)."""
         m = int(biped.n_inputs)
         limits = np.asarray(getattr(biped, "torque_limit", np.full(m, np.inf)), dtype=float).reshape(m)
-        return cls(limits, [biped.joint_names[j] for j in biped.actuated],
-                   getattr(getattr(biped, "topology", None), "limits_source", ""))
+        names = [str(n) for n in getattr(biped, "motor_names", [biped.joint_names[j] for j in biped.actuated])]
+        source = getattr(getattr(biped, "topology", None), "limits_source", "")
+        rows = getattr(biped, "motor_map", None)
+        if rows is not None:
+            block = np.asarray(rows, dtype=float)[:, list(biped.actuated)]
+            if not np.array_equal(block, np.eye(m)):
+                return MotorSaturation(limits, names, source, block)
+        return cls(limits, names, source)
 
     def __init__(self, tau_max: Array, joints: list[str], source: str = ""):
         super().__init__(tau_max, joints)
@@ -121,3 +128,27 @@ class ActuatorSaturation(ClipSaturation):
         return {"kind": "actuator", "tau_max": {j: (float(v) if np.isfinite(v) else None)
                                                 for j, v in zip(self.joints or [], limits)},
                 "source": self.source or "the robot states no limit: unlimited"}
+
+
+class MotorSaturation:
+    """``saturation: actuator`` for motors that are not the actuated joints (RABBIT's hip motors between the
+    torso and each femur): each motor's torque :math:`u = M_a^{-T}\\tau` is clipped to its limit and mapped back,
+    :math:`\\tau = M_a^T \\mathrm{clip}(u)` (:func:`walkctl.analysis.feasibility.motor_torques`).
+
+    It has no kernel: walks with it run on the scipy engine (``engine: auto`` chooses it).
+    """
+
+    def __init__(self, tau_max: Array, motors: list[str], source: str, block: Array):
+        self.tau_max = np.asarray(tau_max, dtype=float)
+        self.motors = motors
+        self.source = source
+        self.block = np.asarray(block, dtype=float)
+
+    def apply(self, tau: Array) -> Array:
+        u = np.linalg.solve(self.block.T, np.asarray(tau, dtype=float))
+        return self.block.T @ np.clip(u, -self.tau_max, self.tau_max)
+
+    def describe(self) -> dict[str, Any]:
+        return {"kind": "actuator", "tau_max": {j: (float(v) if np.isfinite(v) else None)
+                                                for j, v in zip(self.motors, self.tau_max)},
+                "motor_map": self.block.tolist(), "source": self.source}

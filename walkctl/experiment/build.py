@@ -38,7 +38,7 @@ STAGES: dict[str, tuple[str, ...]] = {
     "reference": ("robot", "trajectory"),
     "controller": ("robot", "trajectory", "controller"),
     "observer": ("robot", "trajectory", "observer"),
-    "saturation": ("robot", "saturation"),
+    "saturation": ("robot", "plant", "saturation"),
 }
 _T = TypeVar("_T")
 
@@ -251,8 +251,9 @@ def build(loaded: LoadedExperiment, reference_file: str | Path | None = None, ca
     controller = cache.get(loaded, "controller", make_controller, stored)
     observer = cache.get(loaded, "observer", lambda: registry.make(
         "observer", c.observer.kind, robot=robot, model=model, reference=reference, **_params(c.observer)), stored)
+    # the motors' limits are the simulated robot's (plant: overlays them too)
     saturation = cache.get(loaded, "saturation", lambda: registry.make(
-        "saturation", c.saturation.kind, biped=robot, **_params(c.saturation)))
+        "saturation", c.saturation.kind, biped=plant, **_params(c.saturation)))
     lin = AcrobotLinearization(model) if cspec.singular_guard else None
     sim = c.simulation
     horizon, window_end = math.inf, math.nan

@@ -289,7 +289,9 @@ def _write_walk_groups(f: h5py.File, loaded: Any, built: Any, result: Any, analy
                                                            "saturation": built.saturation.describe()})
     verdict = analysis.get("feasibility")
     if verdict is not None:  # the root's: could a robot do this walk (walkctl.analysis.feasibility)
-        f.attrs["feasible"] = "yes" if verdict.feasible else "not judged" if not verdict.checked else "no"
+        # yes / no: every step walked, and could a robot do it; "ended early": no violation before the walk ended
+        f.attrs["feasible"] = ("not judged" if not verdict.checked else "no" if not verdict.feasible
+                               else "yes" if result.status == "completed" else "ended early")
         f.attrs["feasibility"] = json.dumps(verdict.as_dict())
 
 

@@ -147,7 +147,8 @@ class SimulationConfig(Strict):
                                   gt=1e-5, le=1)
     stop_on: tuple[Literal["torque", "friction", "liftoff", "clearance", "range", "rate"], ...] = Field(
         (), description="end the walk, as infeasible, at the first sample that breaks one of these conditions of "
-                        "the feasibility verdict (walkctl.analysis.feasibility); empty: judge and record only. "
+                        "the feasibility verdict (walkctl.analysis.feasibility); empty: judge and record only; "
+                        "clearance is judged as feasibility.clearance says (auto: only on legs with knees). "
                         "Sweeps and saturation studies judge their walks with every condition unless set")
     check_hypotheses: bool = Field(False, description="deprecated (walkctl 0.2): stop_on: [friction, liftoff, "
                                    "range], the hypotheses of section 2.2; kept one release as an alias")
@@ -156,7 +157,7 @@ class SimulationConfig(Strict):
     def _alias(self) -> "SimulationConfig":
         if self.check_hypotheses:
             warnings.warn("simulation.check_hypotheses is deprecated; write simulation.stop_on: [friction, liftoff, "
-                          "range]", DeprecationWarning, stacklevel=2)
+                          "range]", FutureWarning, stacklevel=2)
             if not self.stop_on:
                 object.__setattr__(self, "stop_on", ("friction", "liftoff", "range"))
         return self
@@ -214,13 +215,18 @@ class Expect(Strict):
         feasible = None if feasibility is None or not feasibility.checked else feasibility.feasible
         first = None if feasibility is None else feasibility.first
         walks = self.outcome != "falls" or (self.steps_walked is not None and steps <= self.steps_walked)
+        judged = "" if feasible is None else " feasibly"
         if walks and self.outcome == "infeasible":
-            ok = completed and feasible is False and (self.violation is None or (
-                first is not None and first.condition == self.violation))
+            # a shorter run may end before the violation: then only its condition, if it came, is judged
+            ok = completed and (feasible is False or (steps < full and feasible is not None)) and (
+                self.violation is None or first is None or first.condition == self.violation)
             want = f"walks {steps} steps infeasibly" + (f" ({self.violation})" if self.violation else "")
-        elif walks:
+        elif walks and self.outcome == "walks":
             ok = completed and feasible is not False
-            want = f"walks {steps} steps feasibly"
+            want = f"walks {steps} steps{judged}"
+        elif walks:  # the first steps of a walk expected to fall after more: walked, feasible or not
+            ok = completed
+            want = f"walks {steps} steps"
         else:
             ok = status != "completed" and (self.steps_walked is None or steps_completed == self.steps_walked) and (
                 self.status is None or status == self.status)

@@ -87,6 +87,8 @@ def saturation_limit(saturation: Mapping[str, Any] | None,
     """The symmetric torque limit of a ``clip`` saturation (a list in actuator order for per-joint limits),
     else ``None``."""
     if saturation and saturation.get("kind") in ("clip", "actuator") and "tau_max" in saturation:
+        if "motor_map" in saturation:  # the limits hold for motors that are not the joints: no line per joint
+            return None
         limit = saturation["tau_max"]
         if isinstance(limit, dict):
             values = [limit.get(a) for a in (actuators or list(limit))]

@@ -156,7 +156,7 @@ def _verdict(data: WalkData) -> tuple[str, str]:
     feasibility = from_dict(data.feasibility)
     if feasibility is not None:
         line += f". Feasibility: {feasibility.verdict()}"
-        good = good and feasibility.feasible
+        good = good and (feasibility.feasible or not feasibility.checked)
     expect = data.config.get("expect")
     if isinstance(expect, dict):
         steps = int(data.attrs.get("steps_completed", 0))

@@ -282,9 +282,12 @@ def _feasibility_rows(stored: dict[str, Any]) -> list[SummarySection]:
     rows = [("verdict", str(stored.get("verdict", "?"))),
             ("first violation", f"{first.get('condition')} {first.get('joint', '')}, step {first.get('step')}, "
                                 f"t = {first.get('time', math.nan):.4f} s" if first else "none"),
-            ("peak torque / limit", f"{worst('torque', '.4g', '')} / {bound(limits.get('torque_limit', []))} N m"),
-            ("peak rate / limit", f"{worst('rate', '.4g', '')} / {bound(limits.get('rate_limit', []))} rad/s"),
-            ("friction |T|/N / mu", f"{worst('friction_ratio', '.3g', '')} / {limits.get('friction', '?')}"),
+            ("peak motor torque / limit", f"{worst('torque', '.4g', '')} / {bound(limits.get('torque_limit', []))} "
+                                          "N m"),
+            ("peak motor rate / limit", f"{worst('rate', '.4g', '')} / {bound(limits.get('rate_limit', []))} rad/s"),
+            ("friction |T|/N / mu", ("N <= 0 (the foot would be pulled down)" if peaks.get("friction_ratio") is None
+                                     and (peaks.get("min_normal_force") or 1.0) <= 0
+                                     else worst("friction_ratio", ".3g", "")) + f" / {limits.get('friction', '?')}"),
             ("impact |T|/N", worst("impact_friction_ratio", ".3g", "")),
             ("lowest normal force", worst("min_normal_force", ".4g", " N")),
             ("lift-off velocity", worst("liftoff_velocity", ".3g", " m/s")),

@@ -100,16 +100,31 @@ _TorqueLimit = Annotated[float, Field(gt=0, le=1e5)]
 _RateLimit = Annotated[float, Field(gt=0, le=1e4)]
 
 
+class MotorConfig(Strict):
+    """A motor between two segments: it turns ``between[1]`` relative to ``between[0]``."""
+
+    name: str = Field(..., pattern=_NAME, description="motor name, e.g. stance_hip")
+    between: tuple[str, str] = Field(..., description="the two segments it joins: (base, driven)")
+
+
 class ActuatorsConfig(Strict):
     """The motors' limits: what a walk may ask of them (the feasibility verdict, :mod:`walkctl.analysis.feasibility`,
-    and ``saturation: actuator``).  One value for every actuated joint, or a mapping by joint name (joints left
-    out are unlimited)."""
+    and ``saturation: actuator``).  One value for every motor, or a mapping by motor name (motors left out are
+    unlimited).
+
+    The motors are the actuated joints unless ``motors`` names them: a robot whose coordinates are not its
+    motors' angles (RABBIT's hip motors sit between the torso and each femur, while its coordinate q2 is the
+    angle between the femurs) lists them, and its limits hold for the motors' torques and rates.
+    """
 
     torque_limit: _TorqueLimit | dict[str, _TorqueLimit] | None = quantity(
         None, "N m", "the table's source", "peak torque of each actuator, +/-; null: unlimited")
     rate_limit: _RateLimit | dict[str, _RateLimit] | None = quantity(
         None, "rad/s", "the table's source", "largest joint rate of each actuated joint, +/-; null: unlimited")
     source: str = Field(ASSUMED, description="where the limits come from")
+    motors: tuple[MotorConfig, ...] | None = Field(
+        None, description="the motors, one per actuated joint, each between two segments; null: a motor at each "
+                          "actuated joint")
 
 
 class PlanarBipedConfig(Strict):
@@ -147,17 +162,53 @@ class PlanarBipedConfig(Strict):
         return BipedTopology.from_config(self).leg_length
 
 
-def _per_joint(limit: float | dict[str, float] | None, by_coord: list["Segment"], name: str) -> tuple[float, ...]:
-    """``actuators.<name>`` per coordinate: the value on every actuated joint (or the mapping's), inf elsewhere."""
-    driven = [s.joint for s in by_coord if s.actuated]
-    if isinstance(limit, dict):
-        unknown = sorted(set(limit) - set(driven))
+def _motors(motors: tuple[MotorConfig, ...] | None, segments: tuple["Segment", ...], names: list[str],
+            A: Array) -> tuple[tuple[str, ...], Array]:
+    """(motor names, motor map (m, n)): the motors' angles are ``motor_map @ q``.
+
+    Without ``motors`` each actuated joint is a motor (rows of the identity). A motor between segments a and b
+    turns b relative to a, so its row is ``A[b] - A[a]`` of the absolute angles ``phi = A q``. By virtual work
+    the generalized torques are ``tau = M^T u`` for motor torques u; every motor row must vanish on the passive
+    joints and the square block on the actuated ones must be invertible (so u follows from tau).
+    """
+    n = len(segments)
+    by_coord = sorted(segments, key=lambda s: s.coordinate)
+    actuated = [s.coordinate for s in by_coord if s.actuated]
+    if motors is None:
+        rows = np.zeros((len(actuated), n))
+        for i, j in enumerate(actuated):
+            rows[i, j] = 1.0
+        return tuple(by_coord[j].joint for j in actuated), rows
+    index = {nm: i for i, nm in enumerate(names)}
+    rows = np.zeros((len(motors), n))
+    for i, m in enumerate(motors):
+        unknown = [s for s in m.between if s not in index]
         if unknown:
-            raise ValueError(f"actuators.{name} names {', '.join(unknown)}, which no motor drives; the actuated "
-                             f"joints are {', '.join(driven)}")
-        return tuple(float(limit.get(s.joint, math.inf)) if s.actuated else math.inf for s in by_coord)
+            raise ValueError(f"actuators.motors {m.name!r}: {', '.join(unknown)} is not a segment; segments: "
+                             f"{', '.join(names)}")
+        rows[i] = A[index[m.between[1]]] - A[index[m.between[0]]]
+    if len({m.name for m in motors}) != len(motors):
+        raise ValueError("actuators.motors: motor names must be unique")
+    passive = [j for j in range(n) if j not in actuated]
+    if len(motors) != len(actuated) or np.any(rows[:, passive] != 0):
+        raise ValueError(f"actuators.motors: there must be one motor per actuated joint ({len(actuated)}), each "
+                         f"turning actuated joints only (the stance-foot pivot is passive)")
+    if abs(np.linalg.det(rows[:, actuated])) < 1e-9:
+        raise ValueError("actuators.motors: the motors' angles must determine the actuated joints (their map is "
+                         "singular)")
+    return tuple(m.name for m in motors), rows
+
+
+def _per_motor(limit: float | dict[str, float] | None, motors: tuple[str, ...], name: str) -> tuple[float, ...]:
+    """``actuators.<name>`` per motor: the one value, or the mapping's (inf for a motor left out)."""
+    if isinstance(limit, dict):
+        unknown = sorted(set(limit) - set(motors))
+        if unknown:
+            raise ValueError(f"actuators.{name} names {', '.join(unknown)}, which is no motor; the motors are "
+                             f"{', '.join(motors)}")
+        return tuple(float(limit.get(m, math.inf)) for m in motors)
     value = math.inf if limit is None else float(limit)
-    return tuple(value if s.actuated else math.inf for s in by_coord)
+    return tuple(value for _ in motors)
 
 
 @dataclass(frozen=True)
@@ -217,10 +268,13 @@ class BipedTopology:
     friction: float
     source: str = ""
     mirror_of: dict[int, int] = field(default_factory=dict)
-    #: per coordinate: the actuator's peak torque [N m] and largest rate [rad/s]; inf: unlimited or passive
+    #: per motor: its peak torque [N m] and largest rate [rad/s] (inf: unlimited), its name, and the row of its
+    #: angle in q: motor angles = ``motor_map @ q`` (:func:`_motors`)
     torque_limit: tuple[float, ...] = ()
     rate_limit: tuple[float, ...] = ()
     limits_source: str = ""
+    motor_names: tuple[str, ...] = ()
+    motor_map: Array = field(default_factory=lambda: np.zeros((0, 0)))
 
     # ------------------------------------------------------------ building
     @classmethod
@@ -314,15 +368,15 @@ class BipedTopology:
         cls._check_point_masses(masses, points, mirror_of, stance, swing, rows)
 
         R, c, up = cls._relabeling(A, stance, swing, off, coord, n)
-        by_coord = sorted(segments, key=lambda s: s.coordinate)
-        torque = _per_joint(cfg.actuators.torque_limit, by_coord, "torque_limit")
-        rate = _per_joint(cfg.actuators.rate_limit, by_coord, "rate_limit")
+        motor_names, motor_map = _motors(cfg.actuators.motors, segments, names, A)
+        torque = _per_motor(cfg.actuators.torque_limit, motor_names, "torque_limit")
+        rate = _per_motor(cfg.actuators.rate_limit, motor_names, "rate_limit")
         return cls(segments=segments, joint_names=tuple(rows[i].joint for i in order), angle_map=A,
                    stance_path=tuple(stance), swing_path=tuple(swing), off_path=tuple(off), points=tuple(points),
                    point_masses=tuple(masses), relabel_matrix=R, relabel_offset=c, upright=up,
                    gravity=float(cfg.gravity), slope=float(cfg.slope), friction=float(cfg.friction),
                    source=cfg.source, mirror_of=mirror_of, torque_limit=torque, rate_limit=rate,
-                   limits_source=cfg.actuators.source)
+                   limits_source=cfg.actuators.source, motor_names=motor_names, motor_map=motor_map)
 
     @staticmethod
     def _resolve(rows: list[SegmentConfig], index: dict[str, int], mirror_of: dict[int, int],

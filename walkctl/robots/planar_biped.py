@@ -44,9 +44,11 @@ class PlanarBiped:
         self.gravity = topo.gravity
         self.slope = topo.slope
         self.friction = topo.friction
-        #: peak torque of each actuator [N m], shape (n_inputs,), and largest rate of each joint [rad/s], shape
-        #: (n_dof,): the table's ``actuators`` (inf: unlimited; a passive joint has no rate limit)
-        self.torque_limit = np.array([topo.torque_limit[j] for j in self.actuated], dtype=float)
+        #: the motors (the table's ``actuators``): their names, their angles' rows in q, shape (n_inputs, n_dof),
+        #: and each one's peak torque [N m] and largest rate [rad/s], shape (n_inputs,) (inf: unlimited)
+        self.motor_names = topo.motor_names
+        self.motor_map = np.array(topo.motor_map, dtype=float)
+        self.torque_limit = np.array(topo.torque_limit, dtype=float)
         self.rate_limit = np.array(topo.rate_limit, dtype=float)
         self.total_mass = topo.total_mass
         self.leg_length = topo.leg_length
@@ -346,7 +348,8 @@ class PlanarBiped:
                 "relabel_matrix": self.topology.relabel_matrix.tolist(),
                 "relabel_offset": self.topology.relabel_offset.tolist(), "source": self.topology.source,
                 "friction": self.friction, "torque_limit": _finite(self.torque_limit),
-                "rate_limit": _finite(self.rate_limit), "limits_source": self.topology.limits_source}
+                "rate_limit": _finite(self.rate_limit), "motors": list(self.motor_names),
+                "motor_map": self.motor_map.tolist(), "limits_source": self.topology.limits_source}
 
 
 def _finite(values: Array) -> list[float | None]:

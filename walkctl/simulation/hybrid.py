@@ -486,7 +486,7 @@ def _sample_times(t0: float, t1: float, dt: float) -> Array:
     engine, 3150 on the compiled one, for the same walk).  The compiled engine counts the grid the same way.
     """
     n = max(0, math.ceil((t1 - t0) / dt - 1e-9))
-    ts = t0 + dt * np.arange(n)
+    ts: Array = t0 + dt * np.arange(n, dtype=float)
     return np.append(ts, t1) if (n == 0 or ts[-1] < t1) else ts
 
 

@@ -99,7 +99,8 @@ class WalkResult:
             impacts=Impacts(self.impacts.t[k], self.impacts.q_minus[k], self.impacts.qd_minus[k],
                             self.impacts.q_plus[k], self.impacts.qd_plus[k]),
             status=status, message=message, nfev=self.nfev,
-            x_final=np.concatenate((self.q[last], self.qd[last])) if samples > 0 else self.x_final,
+            x_final=(np.concatenate((self.q[last], self.qd[last], *(() if self.z is None else (self.z[last],))))
+                     if samples > 0 else self.x_final),
             section_states=None if self.section_states is None else self.section_states[in_section],
             section_steps=None if self.section_steps is None else self.section_steps[in_section],
             info=dict(self.info), z=cut(self.z), q_hat=cut(self.q_hat), qd_hat=cut(self.qd_hat))
