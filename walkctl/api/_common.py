@@ -100,11 +100,12 @@ class _Result:
         Raises
         ------
         ConfigError
-            If ``path`` is a directory, or exists and ``overwrite`` is false.
+            If ``path`` is a directory, a device, FIFO or socket (even with ``overwrite``), or cannot be
+            written (:func:`walkctl.io.outputs.check_output`), or exists and ``overwrite`` is false.
         """
-        target = Path(path)
-        if target.is_dir():
-            raise ConfigError(f"{target}: a directory; give a file name (.h5).")
+        from ..io.outputs import check_output
+
+        target = check_output(path)
         if target.exists() and not overwrite:
             raise ConfigError(f"{target} exists; pass overwrite=True to replace it.")
         return results.write_image(target, self.image())
@@ -134,11 +135,17 @@ class _Result:
         ValueError
             For an in-memory result without ``directory``.
         ConfigError
-            If that ``<name>.h5`` exists already (as :meth:`save`).
+            If that ``<name>.h5`` exists already (as :meth:`save`), or ``directory`` (default: the result
+            file's folder) is a file or cannot be written (:func:`walkctl.io.outputs.check_output_folder`).
         """
+        from ..io.outputs import check_output_folder
         from ..report import report_any
 
         source = self.path
+        where = Path(directory) if directory is not None else source.parent if source is not None else None
+        if where is not None:  # before anything is drawn: report("walk.html") names a file, not a folder
+            check_output_folder(where, what="report folder", hint="report() takes the folder to write the figures "
+                                "and the page into.")
         if source is None:
             if directory is None:
                 raise ValueError(f"this {self.kind} has no result file; report(directory) saves it there first")

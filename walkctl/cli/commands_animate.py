@@ -21,7 +21,8 @@ def animate_file(result: Path, output: Optional[Path] = None, fps: float | None 
     Raises
     ------
     ConfigError
-        For a bad output name, an MP4 without ffmpeg, options out of range or an unknown style.
+        For a bad output (the result itself, a folder, a device or FIFO, an unwritable place: before any
+        frame is drawn), an MP4 without ffmpeg, options out of range or an unknown style.
     ResultFileError
         If ``result`` is missing, not a walk, or has no samples or stored joint positions.
     """
@@ -38,8 +39,9 @@ def animate_file(result: Path, output: Optional[Path] = None, fps: float | None 
     check_style(style)
     if not result.is_file():
         raise ResultFileError(f"{result}: no such result file. Run 'walkctl simulate' first.")
-    if out.resolve() == result.resolve():
-        raise ResultFileError(f"{out}: is the result file itself; give another output (-o walk.gif).")
+    from ..io.outputs import check_output
+
+    check_output(out, inputs=(result,), what="animation")  # never the result, a folder or a device; writable
     kind = file_kind(result)
     if kind not in WALK_KINDS:
         raise ResultFileError(f"{result}: a {kind} file, which holds no walk; walkctl animate draws the walk of a "

@@ -33,9 +33,15 @@ def register(app: typer.Typer) -> None:
         from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
         from ..exceptions import ConfigError
+        from ..io.outputs import check_output, check_output_folder
         from ..report.reproduction import read_verdicts, write_reproduction
         from ..studies.reproduce import CHANGED, load_manifest, run_manifest
 
+        # -o names the folder of reproduction.md, reproduction.html and the runs' files, checked before any claim
+        check_output_folder(output, what="output folder of reproduce", hint="-o takes a folder (default "
+                            "results/reproduction), not a file.")
+        for name in ("reproduction.md", "reproduction.html"):
+            check_output(output / name, inputs=(against,), what="report")
         m = load_manifest(manifest)
         committed = None
         if against is not None:

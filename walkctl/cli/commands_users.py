@@ -6,6 +6,8 @@ Registered by :func:`walkctl.cli.main._register_command_modules` through :func:`
 from __future__ import annotations
 
 import json
+import os
+import stat
 import types
 import typing
 from collections.abc import Iterator
@@ -42,9 +44,13 @@ def init_files() -> list[tuple[Path, Path]]:
 
 
 def copy_examples(directory: Path, force: bool = False) -> list[Path]:
-    """Copy the shipped experiments and config blocks into ``directory`` (``experiments/``, ``configs/``).
+    """Copy the shipped experiments and config blocks into ``directory`` (``experiments/``, ``configs/``), all
+    or nothing.
 
-    Nothing is copied if a file would be replaced and ``force`` is false.
+    Every target is checked before the first file is written (a folder or a device in a file's way, an
+    existing file without ``force``, a folder that cannot be written); the files are then written into a
+    hidden temporary folder (beside ``directory`` if it is missing, inside it otherwise) and renamed into
+    place, so a failure while copying (a full disk) leaves ``directory`` as it was.
 
     Returns
     -------
@@ -54,19 +60,30 @@ def copy_examples(directory: Path, force: bool = False) -> list[Path]:
     Raises
     ------
     ConfigError
-        ``directory`` is a file, or files exist there (without ``force``), or a directory is in a file's way.
+        ``directory`` is a file or cannot be written, or files exist there (without ``force``), or a folder or
+        a special file is in a file's way, or a file cannot be written (nothing is copied then).
     """
     from ..exceptions import ConfigError
-    from ..numerics.atomic import write_text_atomic
+    from ..io.outputs import check_output_folder, special_kind
 
     if directory.exists() and not directory.is_dir():
         raise ConfigError(f"{directory}: not a directory; give a folder to copy the examples into (it is created if "
                           f"missing).")
+    check_output_folder(directory, what="folder of walkctl init")
     files = init_files()
-    in_the_way = [directory / rel for _, rel in files if (directory / rel).is_dir()]
-    if in_the_way:
-        raise ConfigError(f"{directory}: {in_the_way[0]} is a directory where walkctl init would write a file; "
-                          f"nothing was copied. Choose another folder.")
+    for _, rel in files:  # a folder, a device or a file where a file or a folder of the copy must go
+        target = directory / rel
+        for place in (target, *[directory / p for p in rel.parents if str(p) != "."]):
+            if not os.path.lexists(place):
+                continue
+            mode = os.lstat(place).st_mode
+            wanted_dir = place != target
+            kind = special_kind(mode) or ("a file" if wanted_dir and not stat.S_ISDIR(mode) else
+                                          "a directory" if not wanted_dir and stat.S_ISDIR(mode) else None)
+            if kind is not None:
+                raise ConfigError(f"{directory}: {place} is {kind} where walkctl init would write "
+                                  f"{'a folder' if wanted_dir else 'a file'}; nothing was copied. Choose another "
+                                  f"folder, or move it away.")
     existing = [directory / rel for _, rel in files if (directory / rel).exists()]
     if existing and not force:
         shown = ", ".join(str(p) for p in existing[:4]) + (f" and {len(existing) - 4} more" if len(existing) > 4
@@ -74,16 +91,48 @@ def copy_examples(directory: Path, force: bool = False) -> list[Path]:
         raise ConfigError(f"{directory}: {len(existing)} of the {len(files)} files to copy exist already ({shown}); "
                           f"nothing was copied. Pass --force to replace them with the shipped versions, or choose "
                           f"another folder.")
-    written: list[Path] = []
-    for source, rel in files:
-        target = directory / rel
+    return _copy_all_or_nothing(directory, files)
+
+
+def _copy_all_or_nothing(directory: Path, files: list[tuple[Path, Path]]) -> list[Path]:
+    """Write ``files`` into a temporary folder, then rename them into ``directory`` (see :func:`copy_examples`)."""
+    import shutil
+    import tempfile
+
+    from ..exceptions import ConfigError
+    from ..numerics.atomic import write_text_atomic
+
+    missing = not directory.exists()
+    beside = directory.parent if str(directory.parent) else Path(".")
+    if missing:
+        beside.mkdir(parents=True, exist_ok=True)
+    stage = Path(tempfile.mkdtemp(prefix=f".{directory.name or 'walkctl'}.init-", dir=beside if missing
+                                  else directory))
+    try:
         try:
-            write_text_atomic(target, source.read_text(encoding="utf-8"))
+            for source, rel in files:
+                write_text_atomic(stage / rel, source.read_text(encoding="utf-8"))
         except OSError as exc:
-            raise ConfigError(f"{directory}: cannot write {target} ({exc.strerror or exc}); {len(written)} files were "
-                              f"copied before. Choose a folder you can write to.") from None
-        written.append(target)
-    return written
+            raise ConfigError(f"{directory}: cannot write the copy ({exc.strerror or exc}); nothing was copied "
+                              f"and {directory} is as it was. Free space, or choose a folder you can write "
+                              f"to.") from None
+        mask = os.umask(0)
+        os.umask(mask)
+        if missing:  # one rename: the whole folder appears at once
+            os.chmod(stage, 0o777 & ~mask)  # mkdtemp makes it 0700
+            os.replace(stage, directory)
+        else:  # renames within one file system: each file is whole, and they cannot fail for lack of space
+            for top in INIT_FOLDERS:
+                if not (directory / top).exists():
+                    os.replace(stage / top, directory / top)
+                    continue
+                for _, rel in files:
+                    if rel.parts[0] == top and (stage / rel).exists():
+                        (directory / rel).parent.mkdir(parents=True, exist_ok=True)
+                        os.replace(stage / rel, directory / rel)
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
+    return [directory / rel for _, rel in files]
 
 
 # --------------------------------------------------------------------------- walkctl schema

@@ -143,9 +143,11 @@ def simulate(
 
         check_style(style)
     if animate is not None:
+        from ..io.outputs import check_output
         from ..report.animation import animation_format
 
         animation_format(animate)
+        check_output(animate, inputs=(experiment, reference), what="animation")
     loaded = _load(experiment, overrides)
     from ..experiment.run import FREE_WALK, check_steps, has_free_walk
     from .display import progress
@@ -395,6 +397,12 @@ def saturation_study_command(
     bad = [r for r in refs if r not in trajectories]
     if bad:
         raise ConfigError(f"--reference-kind {', '.join(bad)}: accepted are {', '.join(trajectories)}.")
+    from ..io.outputs import check_output
+
+    path = output or Path(f"results/{loaded.config.name}_saturation_study.h5")
+    for target, role in ((path, "output"), (path.with_suffix(".txt"), "table"),
+                         (path.with_name(path.stem + "_plot.png"), "plot")):  # every output, before the study
+        check_output(target, inputs=(experiment,), source=experiment, what=role)
     from .display import print_table, progress
 
     with progress("saturation study", len(cases) * len(refs), "designs x references") as bar:
@@ -420,7 +428,6 @@ def saturation_study_command(
     lines += notes
     for line in notes:
         typer.echo(line)
-    path = output or Path(f"results/{loaded.config.name}_saturation_study.h5")
     write_study(path, rows, loaded)
     write_text_atomic(path.with_suffix(".txt"), "\n".join(lines) + "\n")
     typer.echo(f"wrote {path}")
@@ -444,15 +451,21 @@ def report(
 
     chosen = _formats(formats)
     check_style(style)
+    from ..io.outputs import check_output
+
     for result in results:
         if not result.is_file():
             raise ResultFileError(f"{result}: no such result file. Run 'walkctl simulate' first.")
+    for result in results:  # the page and the figures go beside each file: that folder must take them
+        check_output(result.with_suffix(".html"), inputs=results, what="page")
+    out = compare or results[0].with_name(results[0].stem + "_comparison")
+    if len(results) > 1:
+        check_output(out.with_name(out.name + ".txt"), inputs=results, what="comparison table")
     for result in results:
         _draw(result, chosen, style)
     if len(results) > 1:
         from .display import status
 
-        out = compare or results[0].with_name(results[0].stem + "_comparison")
         with status(f"comparing {len(results)} walks"):
             files = report_comparison(results, out, chosen, style)
         from ..report.comparison import comparison_rows
@@ -476,12 +489,14 @@ def export_model(
 ) -> None:
     """Write a robot as MuJoCo MJCF: a free planar base at the stance foot, walkctl's joint names and angles."""
     from ..io.experiment import load_robot_section
+    from ..io.outputs import check_output
     from ..robots.mjcf import to_mjcf
 
     if fmt != "mjcf":
         raise ConfigError(f"--format {fmt!r}: the accepted format is mjcf.")
+    # before the robot is built: never its own input (a robot table replaced by MJCF), a folder or a device
+    path = check_output(output or Path(f"{Path(robot).stem}.xml"), inputs=(robot,))
     built = load_robot_section(robot)
-    path = output or Path(f"{Path(robot).stem}.xml")
     write_text_atomic(path, to_mjcf(built))
     typer.echo(f"wrote {path} ({built.n_dof} joints: {', '.join(built.joint_names)}; MuJoCo orders them along the "
                f"tree, match them by name)")

@@ -59,9 +59,10 @@ def overrides_tag(overrides: tuple[str, ...] | list[str]) -> str:
 
 
 def output_path(loaded: LoadedExperiment, output: str | Path | None, suffix: str = "", *,
-                overwrite: bool = False) -> Path:
+                overwrite: bool = False, inputs: tuple[str | Path | None, ...] = ()) -> Path:
     """``-o`` if given, else ``output.path`` with ``{name}`` filled in, ``-<overrides_tag>`` when there are
-    ``--set`` overrides, and ``suffix`` before the extension; checked by :func:`check_output`."""
+    ``--set`` overrides, and ``suffix`` before the extension; checked by :func:`check_output` (``inputs``: the
+    command's input files besides the experiment, e.g. ``--reference``)."""
     if output is not None:
         path = Path(output)
     else:
@@ -73,37 +74,32 @@ def output_path(loaded: LoadedExperiment, output: str | Path | None, suffix: str
         path = Path(filled)
         tag = f"-{overrides_tag(loaded.overrides)}" if loaded.overrides else ""
         path = path.with_name(path.stem + tag + suffix + path.suffix)
-    check_output(loaded, path, overwrite)
+    check_output(loaded, path, overwrite, inputs)
     return path
 
 
-def check_output(loaded: LoadedExperiment, path: Path, overwrite: bool = False) -> None:
+def check_output(loaded: LoadedExperiment, path: Path, overwrite: bool = False,
+                 inputs: tuple[str | Path | None, ...] = ()) -> None:
     """Refuse, before any compute, an output that cannot be written or would destroy something.
 
-    Refused: an empty name, a directory, a place that cannot be created or written, the experiment file
-    itself, and an existing file that is not a result of the same configuration (the root attribute
+    Refused: what :func:`walkctl.io.outputs.check_output` refuses (an empty name, a directory, a device, FIFO
+    or socket even with ``overwrite``, the experiment file or another of ``inputs``, a place where no file can
+    be created), and an existing file that is not a result of the same configuration (the root attribute
     ``config`` equal to this run's resolved configuration) unless ``overwrite``.
 
     Raises
     ------
     ConfigError
     """
-    where = f"{loaded.source}: the output {str(path)!r}"
-    if not str(path) or str(path) == ".":
-        raise ConfigError(f"{loaded.source}: the output path is empty; give a file name (.h5) with -o or "
-                          f"output.path.")
-    if path.is_dir():
-        raise ConfigError(f"{where} is a directory; give a file name (.h5).")
-    if isinstance(loaded.source, Path) and path.exists() and path.resolve() == loaded.source.resolve():
-        raise ConfigError(f"{where} is the experiment file itself; writing the result there would destroy it. "
-                          f"Give another -o.")
-    parent = path.parent if str(path.parent) else Path(".")
-    existing = next((p for p in (parent, *parent.parents) if p.exists()), Path("."))
-    if not existing.is_dir() or not os.access(existing, os.W_OK | os.X_OK):
-        raise ConfigError(f"{where} cannot be written: {existing} is not a writable directory.")
+    from ..io.outputs import check_output as check_file
+
+    source = loaded.source if isinstance(loaded.source, Path) else None
+    check_file(path, inputs=(("the experiment file itself", source), *inputs), source=loaded.source)
+    # only a regular file (or a link) gets here: opening it to read its configuration cannot block
     if path.exists() and not overwrite and not _same_configuration(path, loaded.resolved_yaml()):
-        raise ConfigError(f"{where} exists and holds another result (not a walkctl result of this "
-                          f"configuration); it is replaced only with --overwrite. Give another -o, or --overwrite.")
+        raise ConfigError(f"{loaded.source}: the output {str(path)!r} exists and holds another result (not a "
+                          f"walkctl result of this configuration); it is replaced only with --overwrite. Give "
+                          f"another -o, or --overwrite.")
 
 
 def _same_configuration(path: Path, config_yaml: str) -> bool:
@@ -167,7 +163,8 @@ def check_memory(loaded: LoadedExperiment, built: Built, steps: int | None = Non
         total = 8.0 * 2**30
     if need > MEMORY_SHARE * total:
         raise ConfigError(
-            f"{loaded.source}: fields 'simulation.sample_time' and 'simulation.steps': {steps or loaded.config.simulation.steps} "
+            f"{loaded.source}: fields 'simulation.sample_time' and 'simulation.steps': "
+            f"{steps or loaded.config.simulation.steps} "
             f"steps sampled every {loaded.config.simulation.sample_time:g} s record up to {samples:,} samples, about "
             f"{need / 2**30:.1f} GiB, more than {MEMORY_SHARE:.0%} of this machine's {total / 2**30:.1f} GiB. "
             f"Accepted: a larger sample_time or fewer steps.")
@@ -232,7 +229,7 @@ def run_simulation(loaded: LoadedExperiment, *, reference_file: str | Path | Non
     saturation is also simulated and stored (``/unsaturated``), as the thesis's
     figures compare both. ``on_step(which, impacts)`` reports each impact of either walk.
     """
-    path = output_path(loaded, output, overwrite=overwrite)  # checked before any compute
+    path = output_path(loaded, output, overwrite=overwrite, inputs=(reference_file,))  # before any compute
     built = build(loaded, reference_file)
     result, free, analysis = simulation_walks(loaded, built, steps=steps, unsaturated=unsaturated, on_step=on_step)
     results.write_walk_file(path, loaded, built, result, analysis, specs_used(loaded), free)
@@ -298,7 +295,7 @@ def run_poincare(loaded: LoadedExperiment, *, section: str | None = None, worker
     from ..analysis.poincare import TimeSection, convergence_rate
 
     cfg = loaded.config.poincare
-    path = output_path(loaded, output, "_poincare", overwrite=overwrite)
+    path = output_path(loaded, output, "_poincare", overwrite=overwrite, inputs=(reference_file,))
     built = build(loaded, reference_file)
     analytic = None
     if cfg.analytic_test:

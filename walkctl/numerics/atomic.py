@@ -5,16 +5,49 @@ temporary file beside the target (``.<name>.<pid>.<random>.tmp``), which is flus
 permissions of a file created under the user's umask, and renamed onto the target. A rename replaces a
 symlink planted at the target instead of writing through it, and a reader sees the old file or the new one,
 never a part. Temporary files left by a process that no longer runs (killed mid-write) are removed when the
-same target is written again.
+same target is written again. A target that exists and is not a regular file or a symlink (a device, a
+FIFO, a socket) is never replaced: :class:`~walkctl.exceptions.ConfigError` before the body runs and again
+just before the rename (:func:`refuse_special`).
 """
 
 from __future__ import annotations
 
 import os
+import stat
 import tempfile
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Iterator
+
+from ..exceptions import ConfigError
+
+
+def special_kind(mode: int) -> str | None:
+    """The kind of a non-regular file from its ``st_mode`` ("a FIFO", "a character device", ...), or None for a
+    regular file, a directory or a symlink."""
+    for test, name in ((stat.S_ISFIFO, "a FIFO (named pipe)"), (stat.S_ISCHR, "a character device"),
+                       (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket"),
+                       (getattr(stat, "S_ISDOOR", None), "a door"), (getattr(stat, "S_ISPORT", None), "an event port")):
+        if test is not None and test(mode):
+            return name
+    if stat.S_ISREG(mode) or stat.S_ISDIR(mode) or stat.S_ISLNK(mode):
+        return None
+    return "a special file"
+
+
+def refuse_special(path: str | os.PathLike[str], where: str = "", what: str = "output") -> None:
+    """Raise :class:`~walkctl.exceptions.ConfigError` if ``path`` exists and is neither a regular file, a
+    directory nor a symlink (by ``lstat``: nothing is opened, so a FIFO cannot block); ``where`` starts the
+    message, ``what`` names the file's role."""
+    try:
+        mode = os.lstat(path).st_mode
+    except OSError:
+        return
+    kind = special_kind(mode)
+    if kind is not None:
+        raise ConfigError(f"{where}the {what} {str(path)!r} is {kind}, not a regular file; walkctl never opens or "
+                          f"replaces such a file, even with --overwrite. Give a file name in a folder (e.g. "
+                          f"results/walk.h5).")
 
 
 def _umask() -> int:
@@ -63,8 +96,15 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
 
     The body writes the temporary file by name (``h5py.File(tmp, "w")``, ``fig.savefig(tmp, format=...)``)
     and closes it. On an exception the temporary file is removed and ``path`` is left as it was.
+
+    Raises
+    ------
+    ConfigError
+        ``path`` is a device, a FIFO or a socket (checked by ``lstat``, never opened): a rename would replace
+        it with a regular file.
     """
     path = Path(path)
+    refuse_special(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     remove_stale_temporaries(path)
     fd, name = tempfile.mkstemp(prefix=f".{path.name}.{os.getpid()}.", suffix=".tmp", dir=path.parent)
@@ -75,6 +115,7 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
         with open(tmp, "rb") as f:
             os.fsync(f.fileno())
         os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes it 0600
+        refuse_special(path)  # again: one may have been made there while the body ran
         os.replace(tmp, path)
         _fsync_dir(path.parent)
     except BaseException:

@@ -109,13 +109,12 @@ def sweep_output(sweep: Sweep, output: str | Path | None) -> Path:
 def _check_output(path: Path, sweep: Sweep, fingerprint: dict[str, Any], has_journal: bool, overwrite: bool) -> None:
     """Refuse an output that is one of the sweep's inputs, or an existing result of another sweep."""
     from ..exceptions import ConfigError
+    from ..io.outputs import check_output
 
-    for what, source in (("the sweep file", sweep.source), ("its base experiment", sweep.base_path)):
-        if path.resolve() == Path(source).resolve():
-            raise ConfigError(f"{sweep.source}: the output {path} is {what}; writing the result there would "
-                              f"destroy it. Give another --output.")
-    if path.is_dir():
-        raise ConfigError(f"{sweep.source}: the output {path} is a directory; give a file name (.h5).")
+    # the inputs, a directory, a device or FIFO (never opened), an unwritable place: before the first run
+    inputs = (("the sweep file", sweep.source), ("its base experiment", sweep.base_path))
+    check_output(path, inputs=inputs, source=sweep.source)
+    check_output(journal_path(path), inputs=inputs, source=sweep.source, what="journal")
     if not path.exists() or has_journal or overwrite:
         return
     stored = stored_fingerprint(path)
