@@ -185,9 +185,6 @@ _WORKER_MAP: ReturnMap | None = None
 
 def _init_worker(rmap: ReturnMap) -> None:
     global _WORKER_MAP
-    from ..numerics.processes import die_with_parent
-
-    die_with_parent()
     _WORKER_MAP = rmap
     single_threaded_blas()
 
@@ -223,9 +220,10 @@ class Evaluator:
         if self.workers > 1 and getattr(self.rmap, "compiled", False):
             self._pool = ThreadPoolExecutor(self.workers)
         elif self.workers > 1:
+            from ..numerics.processes import process_pool
+
             ctx = multiprocessing.get_context("fork")
-            self._pool = ProcessPoolExecutor(self.workers, mp_context=ctx, initializer=_init_worker,
-                                             initargs=(self.rmap,))
+            self._pool = process_pool(self.workers, mp_context=ctx, initializer=_init_worker, initargs=(self.rmap,))
         return self
 
     def __exit__(self, *exc: Any) -> None:

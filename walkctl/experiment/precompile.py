@@ -11,7 +11,6 @@ the walk kernel does not depend on the plugins, which it calls by address.
 from __future__ import annotations
 
 import time
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Sequence
 
@@ -73,6 +72,14 @@ def precompile(experiments: Sequence[str | Path] = (), jobs: int = 2) -> list[tu
     paths = _robots([str(p) for p in experiments])  # loads (checks) every file
     if jobs <= 1:
         return [_engine(), _modules(), *(_robot_models(p) for p in paths)]
-    with ProcessPoolExecutor(max_workers=jobs) as pool:
+    from ..numerics.processes import process_pool, stop_pool
+
+    pool = process_pool(jobs)  # its workers die with the command, even under kill -9
+    try:
         parts = [pool.submit(_engine), *(pool.submit(_robot_models, p) for p in paths), pool.submit(_modules)]
-        return [f.result() for f in parts]
+        out = [f.result() for f in parts]
+    except BaseException:  # Ctrl-C or a failed part: the other compilations are not wanted
+        stop_pool(pool)
+        raise
+    pool.shutdown()
+    return out

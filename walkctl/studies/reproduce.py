@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 import os
 import time
-from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, Future, wait
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Literal, Sequence
@@ -269,10 +269,8 @@ _RUNNERS: dict[str, Callable[..., tuple[dict[str, Any], str, Any]]] = {
 
 
 def _init_worker() -> None:
-    from ..numerics.processes import die_with_parent
     from ..numerics.threads import single_threaded_blas
 
-    die_with_parent()
     single_threaded_blas()
 
 
@@ -299,9 +297,9 @@ def run_manifest(manifest: Manifest, out_dir: str | Path, *, quick: bool = False
             if progress:
                 progress(results[a[1]])
     else:
-        from ..numerics.processes import stop_pool
+        from ..numerics.processes import process_pool, stop_pool
 
-        pool = ProcessPoolExecutor(workers, initializer=_init_worker)
+        pool = process_pool(workers, initializer=_init_worker)
         pending: set[Future[ClaimResult]] = {pool.submit(run_claim, *a) for a in args}
         try:
             while pending:

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import as_completed
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any, Sequence
@@ -167,11 +167,19 @@ def saturation_study(loaded: Any, *, controllers: Sequence[tuple[str, dict[str, 
             rows.append(study_case(*c))
             report(rows[-1])
         return rows
-    with ProcessPoolExecutor(workers) as pool:
+    from ..numerics.processes import process_pool, stop_pool
+
+    pool = process_pool(workers)  # its workers die with the command, even under kill -9
+    try:
         futures = [pool.submit(study_case, *c) for c in cases]
         for done in as_completed(futures):
             report(done.result())
-        return [f.result() for f in futures]
+        out = [f.result() for f in futures]
+    except BaseException:  # Ctrl-C or a failed case: the remaining cases are not wanted
+        stop_pool(pool)
+        raise
+    pool.shutdown()
+    return out
 
 
 def study_rows(rows: Sequence[StudyRow]) -> tuple[list[str], list[list[str]]]:

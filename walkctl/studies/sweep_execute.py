@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import itertools
 import os
-from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, Future, wait
 from typing import Iterable, Iterator
 
 from ..experiment import BuildCache
@@ -35,7 +35,7 @@ def local_records(cases: Iterable[RunCase], workers: int | None = None) -> Itera
     pool at once (:func:`~walkctl.numerics.processes.stop_pool`): what finished has been yielded, the runs in
     flight are lost, and no worker outlives the command.
     """
-    from ..numerics.processes import stop_pool
+    from ..numerics.processes import process_pool, stop_pool
 
     workers = workers or os.cpu_count() or 1
     if workers == 1:
@@ -43,7 +43,7 @@ def local_records(cases: Iterable[RunCase], workers: int | None = None) -> Itera
         for case in cases:
             yield run_case(case, cache)
         return
-    pool = ProcessPoolExecutor(max_workers=workers, initializer=init_worker)
+    pool = process_pool(workers, initializer=init_worker)
     queue = iter(cases)
     inflight: set[Future[RunRecord]] = {pool.submit(run_case, c)
                                         for c in itertools.islice(queue, workers * (1 + QUEUED_PER_WORKER))}

@@ -57,10 +57,9 @@ def init_worker() -> None:
     """Initializer of a sweep's worker process: single-threaded BLAS and a build cache for its runs."""
     global _WORKER_CACHE
     from ..experiment import BuildCache
-    from ..numerics.processes import die_with_parent
     from ..numerics.threads import single_threaded_blas
 
-    die_with_parent()
+    # (the pool's own start, numerics.processes.process_pool, has made the worker die with its parent)
     single_threaded_blas()
     _WORKER_CACHE = BuildCache()
 
@@ -88,8 +87,8 @@ def run_case(case: RunCase, cache: Any = None) -> RunRecord:
     ``cache`` (a :class:`~walkctl.experiment.BuildCache`) shares the built parts between runs; default: the
     worker process's own (:func:`init_worker`), none in the main process.
     """
-    from ..analysis.tracking import swing_foot_clearance
     from ..analysis.feasibility import judge
+    from ..analysis.tracking import swing_foot_clearance
     from ..experiment import build, poincare_analysis, walk
     from ..experiment.run import study_stop_on
 
