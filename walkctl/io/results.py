@@ -46,6 +46,13 @@ from .units import description_unit, path_unit
 #: version of the layout written now; 1 is walkctl 0.1.0's
 SCHEMA_VERSION = 2
 KINDS = ("walk", "poincare", "reference", "sweep", "saturation_study")
+#: root attribute ``checksums``: every numeric dataset (not scalar, not empty) carries HDF5's Fletcher-32
+#: checksum (:func:`walkctl.io.hdf5.checked_dataset`); in a file without the attribute (written before it), the
+#: checksums that are there are verified
+CHECKSUMS = "fletcher32"
+#: the per-sample datasets whose every value must be finite, and the groups that hold them
+FINITE = ("t", "q", "qd", "tau")
+_SAMPLE_GROUPS = ("simulation", "unsaturated", "reference", "runs/trajectories/")
 
 
 def file_kind(path: str | Path) -> str:
@@ -62,6 +69,10 @@ def file_kind(path: str | Path) -> str:
     try:
         with h5py.File(path, "r") as f:
             kind = _plain(f.attrs.get("kind", ""))
+            if kind is not None and not isinstance(kind, str):
+                raise ResultFileError(f"{path}: the root attribute 'kind' is {type(kind).__name__} "
+                                      f"{str(kind)[:60]}, not one of {', '.join(KINDS)}; the file is not "
+                                      f"walkctl's or was changed.")
             if kind:
                 return str(kind)
             if "poincare" in f:
@@ -71,6 +82,8 @@ def file_kind(path: str | Path) -> str:
             if "reference" in f:
                 return "reference"
     except OSError as exc:
+        if isinstance(exc, ResultFileError):
+            raise
         raise ResultFileError(f"{path}: cannot read as HDF5 ({exc})") from None
     raise ResultFileError(f"{path}: not a walkctl result file (no kind attribute and no /simulation or /reference)")
 
@@ -126,6 +139,7 @@ def _root(f: h5py.File, kind: str, config_yaml: str, overrides: list[str], specs
     f.attrs.update(provenance(config_yaml, overrides, specs))
     f.attrs["kind"] = kind
     f.attrs["schema_version"] = SCHEMA_VERSION
+    f.attrs["checksums"] = CHECKSUMS  # a reader then refuses a numeric dataset without one (rewritten)
     if robot is not None:
         f.attrs["robot"] = json.dumps(robot_geometry(robot))
 
@@ -246,8 +260,11 @@ def read_reference_design(path: Path) -> tuple[dict[str, Any], dict[str, Any]]:
     """(design, experiment sections) of the tuned reference stored in ``path``."""
     try:
         with h5py.File(path, "r") as f:
+            verify_file(f, path, keep=lambda name: False)  # a file given as an input is checked like any read
             design = json.loads(_plain(f["reference"].attrs["design"]))
             stored = json.loads(_plain(f["reference"].attrs["experiment_sections"]))
+    except ResultFileError:
+        raise
     except (OSError, KeyError, TypeError, ValueError) as exc:
         raise ResultFileError(f"{path}: no tuned reference found (/reference with 'design' and "
                               f"'experiment_sections' attributes): {type(exc).__name__}. Write one with "
@@ -599,8 +616,87 @@ def _plain(value: Any) -> Any:
     return value
 
 
-def _arrays(f: h5py.File, group: str, spec: dict[str, tuple[int, ...]]) -> dict[str, np.ndarray]:
-    """Datasets of ``group``; a missing group or dataset reads as an empty array.
+def _damaged(path: Any, what: str) -> ResultFileError:
+    return ResultFileError(f"{path}: {what}. The file was changed or damaged after walkctl wrote it; write it "
+                           f"again (the command that made it).")
+
+
+def _check_samples(path: Any, name: str, value: np.ndarray) -> None:
+    """A per-sample dataset (:data:`FINITE`) of a sample group: finite, and a time that never runs backwards."""
+    if value.dtype.kind not in "biufc":
+        return
+    bad = ~np.isfinite(value)
+    if bad.any():
+        first = int(np.argwhere(bad)[0][0])
+        raise _damaged(path, f"/{name} holds {int(bad.sum())} values that are not finite (NaN or inf; the first "
+                             f"in row {first}); walkctl writes finite samples there")
+    if name.rsplit("/", 1)[-1] == "t" and value.ndim == 1 and value.size > 1:
+        back = np.flatnonzero(np.diff(value) < 0)
+        if back.size:
+            i = int(back[0])
+            raise _damaged(path, f"/{name} runs backwards (row {i + 1}: {value[i + 1]:.6g} s after {value[i]:.6g} "
+                                 f"s); time never decreases in a walkctl file")
+
+
+def _is_sample(name: str) -> bool:
+    group, _, leaf = name.rpartition("/")
+    return leaf in FINITE and (group in _SAMPLE_GROUPS or group.startswith("runs/trajectories/"))
+
+
+def verify_file(f: h5py.File, path: Any = None, keep: Callable[[str], bool] = lambda name: True
+                ) -> dict[str, np.ndarray]:
+    """Read every dataset of an open result file once, so that each checksum is verified, and check the samples.
+
+    Parameters
+    ----------
+    f
+        The open file.
+    path
+        Names the file in messages (default: its file name).
+    keep
+        Which datasets' values to return (by name, without the leading ``/``); the others are read, checked
+        and dropped (a sweep's trajectories, when only its table is wanted).
+
+    Returns
+    -------
+    dict of str to ndarray
+        The values read, by name, for the readers to use instead of reading again.
+
+    Raises
+    ------
+    ResultFileError
+        A dataset whose checksum fails (Fletcher-32 reads as an OSError), a numeric dataset without one in a
+        file that says every one has one (root attribute ``checksums``), a per-sample dataset (t, q, qd, tau of
+        a walk, a reference or a kept trajectory) with NaN or inf, or a time that runs backwards.
+    """
+    path = path if path is not None else f.filename
+    required = _plain(f.attrs.get("checksums", "")) == CHECKSUMS
+    found: list[tuple[str, h5py.Dataset]] = []  # the objects as visited: a lookup by path costs as much again
+    f.visititems(lambda name, obj: found.append((name, obj)) if isinstance(obj, h5py.Dataset) else None)
+    out: dict[str, np.ndarray] = {}
+    for name, ds in found:
+        numeric = ds.dtype.kind in "biufc" and ds.ndim >= 1 and ds.size > 0
+        if numeric and required and not ds.fletcher32:
+            raise _damaged(path, f"/{name} has no checksum, though walkctl writes one on every numeric dataset "
+                                 f"(root attribute checksums = {CHECKSUMS})")
+        if not numeric or not ds.fletcher32:
+            continue  # strings and scalars carry no checksum: they are read and checked where they are used
+        try:
+            value = np.asarray(ds[()])
+        except (OSError, ValueError, TypeError) as exc:  # a Fletcher-32 mismatch reads as OSError
+            raise _damaged(path, f"/{name} cannot be read: its data fail their checksum or are damaged "
+                                 f"({type(exc).__name__}: {str(exc)[:120]})") from None
+        if _is_sample(name):
+            _check_samples(path, name, value)
+        if keep(name):
+            out[name] = value
+    return out
+
+
+def _arrays(f: h5py.File, group: str, spec: dict[str, tuple[int, ...]],
+            verified: dict[str, np.ndarray] | None = None) -> dict[str, np.ndarray]:
+    """Datasets of ``group``; a missing group or dataset reads as an empty array; ``verified``: the values
+    :func:`verify_file` read (taken from there instead of read again).
 
     Raises
     ------
@@ -615,12 +711,17 @@ def _arrays(f: h5py.File, group: str, spec: dict[str, tuple[int, ...]]) -> dict[
         if not isinstance(ds, h5py.Dataset):
             out[name] = np.zeros((0, *tail))
             continue
-        try:
-            value = np.asarray(ds[()])
-        except (OSError, ValueError, TypeError) as exc:  # a Fletcher-32 mismatch reads as OSError
-            raise ResultFileError(f"{f.filename}: /{group}/{name} cannot be read: its data fail their checksum or "
-                                  f"are damaged ({type(exc).__name__}: {str(exc)[:120]}). The file was changed "
-                                  f"after walkctl wrote it; write it again.") from None
+        key = f"{group}/{name}"
+        if verified is not None and key in verified:
+            value = verified[key]
+        else:
+            try:
+                value = np.asarray(ds[()])
+            except (OSError, ValueError, TypeError) as exc:  # a Fletcher-32 mismatch reads as OSError
+                raise _damaged(f.filename, f"/{group}/{name} cannot be read: its data fail their checksum or are "
+                                           f"damaged ({type(exc).__name__}: {str(exc)[:120]})") from None
+            if _is_sample(key):
+                _check_samples(f.filename, key, value)
         if value.ndim != 1 + len(tail) or value.dtype.kind not in "biufc":
             raise ResultFileError(f"{f.filename}: /{group}/{name} has shape {value.shape} and type {value.dtype}; "
                                   f"walkctl writes {1 + len(tail)}-dimensional numbers there. The file is not "
@@ -641,14 +742,14 @@ def _float_attr(attrs: h5py.AttributeManager, key: str) -> float:
         return math.nan
 
 
-def _read_poincare(f: h5py.File) -> PoincareData | None:
+def _read_poincare(f: h5py.File, verified: dict[str, np.ndarray] | None = None) -> PoincareData | None:
     """The ``/poincare`` group, or ``None`` if the file has none."""
     g = f.get("poincare")
     if not isinstance(g, h5py.Group):
         return None
     a = g.attrs
-    arrays = _arrays(f, "poincare", _POINCARE)
-    conv = _arrays(f, "poincare/convergence", _CONVERGENCE)
+    arrays = _arrays(f, "poincare", _POINCARE, verified)
+    conv = _arrays(f, "poincare/convergence", _CONVERGENCE, verified)
     return PoincareData(
         section=str(_plain(a.get("section", "?"))), phase=_float_attr(a, "phase"),
         spectral_radius=_float_attr(a, "spectral_radius"), stable=bool(a.get("stable", False)),
@@ -657,9 +758,9 @@ def _read_poincare(f: h5py.File) -> PoincareData | None:
         **arrays, **conv)
 
 
-def _read_mu(f: h5py.File) -> MuData | None:
+def _read_mu(f: h5py.File, verified: dict[str, np.ndarray] | None = None) -> MuData | None:
     """The functions mu in ``/reference``, or ``None`` if the file has no ``/reference/mu`` on ``/reference/t``."""
-    a = _arrays(f, "reference", {"t": (), **_MU})
+    a = _arrays(f, "reference", {"t": (), **_MU}, verified)
     if a["mu"].size == 0 or a["mu"].shape != (len(a["t"]), 3):
         return None
     return MuData(t=a["t"], mu=a["mu"], derivatives_t=a["mu_derivatives_t"], derivatives=a["mu_derivatives"],
@@ -668,12 +769,12 @@ def _read_mu(f: h5py.File) -> MuData | None:
                   summary=_json_attr(f["reference"].attrs, "mu_summary"))
 
 
-def _read_unsaturated(f: h5py.File) -> UnsaturatedWalk | None:
+def _read_unsaturated(f: h5py.File, verified: dict[str, np.ndarray] | None = None) -> UnsaturatedWalk | None:
     """The ``/unsaturated`` group, or ``None`` if the file has none (or it has no samples)."""
     g = f.get("unsaturated")
     if not isinstance(g, h5py.Group):
         return None
-    arrays = _arrays(f, "unsaturated", _UNSATURATED)
+    arrays = _arrays(f, "unsaturated", _UNSATURATED, verified)
     if arrays["t"].size == 0:
         return None
     return UnsaturatedWalk(status=str(_plain(g.attrs.get("status", "unknown"))),
@@ -729,6 +830,7 @@ def _walk_from(f: h5py.File, path: Path, require_simulation: bool) -> WalkData:
         raise ResultFileError(f"{path}: no /simulation group (is this a tuned reference only?)")
     if "reference" not in f and not require_simulation:
         raise ResultFileError(f"{path}: no /reference group")
+    verified = verify_file(f, path)  # every dataset, those this reader does not use included
     attrs = {k: _plain(v) for k, v in f.attrs.items()}
     analysis_attrs = f["analysis"].attrs if "analysis" in f else {}
     reference_attrs = f["reference"].attrs if "reference" in f else {}
@@ -738,20 +840,59 @@ def _walk_from(f: h5py.File, path: Path, require_simulation: bool) -> WalkData:
         design=_json_attr(reference_attrs, "design"),
         controller=_json_attr(analysis_attrs, "controller"),
         saturation=_json_attr(analysis_attrs, "saturation"),
-        reference=_arrays(f, "reference", _REFERENCE),
-        simulation=_arrays(f, "simulation", _SIMULATION),
-        impacts=_arrays(f, "simulation/impacts", _IMPACTS),
-        analysis=_arrays(f, "analysis", _ANALYSIS),
-        poincare=_read_poincare(f),
-        mu=_read_mu(f),
-        unsaturated=_read_unsaturated(f),
+        reference=_arrays(f, "reference", _REFERENCE, verified),
+        simulation=_arrays(f, "simulation", _SIMULATION, verified),
+        impacts=_arrays(f, "simulation/impacts", _IMPACTS, verified),
+        analysis=_arrays(f, "analysis", _ANALYSIS, verified),
+        poincare=_read_poincare(f, verified),
+        mu=_read_mu(f, verified),
+        unsaturated=_read_unsaturated(f, verified),
         observer=_json_attr(dict(f["simulation"].attrs), "observer") if "simulation" in f else {},
         simulation_attrs={k: _plain(v) for k, v in f["simulation"].attrs.items() if k != "observer"}
         if "simulation" in f else {},
     )
     _check_lengths(path, "simulation", data.simulation)
     _check_lengths(path, "reference", data.reference)
+    if require_simulation and data.simulation["t"].size == 0:
+        raise ResultFileError(f"{path}: /simulation holds no samples (an empty /simulation/t); a walkctl walk "
+                              f"has at least its initial state. The file is not walkctl's or was changed.")
+    _check_geometry(path, data)
     return data
+
+
+def _check_geometry(path: Path, data: WalkData) -> None:
+    """The root attribute ``robot`` (:func:`robot_geometry`) agrees with the samples: one joint name per column
+    of q, the actuated joints among them and one per column of tau, segments between named points."""
+    if "robot" not in data.attrs:
+        return  # a file of walkctl 0.1.0: joint names are made up (q1, q2, ...)
+    geo = _json_attr(data.attrs, "robot")
+
+    def bad(what: str) -> ResultFileError:
+        return ResultFileError(f"{path}: the root attribute 'robot' {what}; it describes the robot whose joints "
+                               f"the datasets hold. The file is not walkctl's or was changed.")
+
+    if not isinstance(geo, dict):
+        raise bad("is not a JSON object")
+    joints, actuated, points = geo.get("joints"), geo.get("actuated"), geo.get("points")
+    for key, names in (("joints", joints), ("actuated", actuated), ("points", points)):
+        if not isinstance(names, list) or not all(isinstance(n, str) and n for n in names) \
+                or len(set(names)) != len(names):
+            raise bad(f"has '{key}' {str(names)[:80]}, not a list of distinct names")
+    assert isinstance(joints, list) and isinstance(actuated, list) and isinstance(points, list)
+    missing = [a for a in actuated if a not in joints]
+    if missing:
+        raise bad(f"names the actuated joints {', '.join(missing[:4])}, which are not among its joints "
+                  f"{', '.join(joints[:8])}")
+    q, tau = data.simulation["q"], data.simulation["tau"]  # (a reference may be the generalized Acrobot's)
+    if q.size and q.ndim == 2 and q.shape[1] != len(joints):
+        raise bad(f"names {len(joints)} joints ({', '.join(joints[:8])}) but /simulation/q has {q.shape[1]} columns")
+    if tau.size and tau.ndim == 2 and tau.shape[1] != len(actuated):
+        raise bad(f"names {len(actuated)} actuated joints but /simulation/tau has {tau.shape[1]} columns")
+    segments = geo.get("segments", [])
+    if not isinstance(segments, list) or not all(
+            isinstance(seg, list) and len(seg) == 2 and all(isinstance(i, int) and 0 <= i < len(points) for i in seg)
+            for seg in segments):
+        raise bad(f"has 'segments' {str(segments)[:80]}, not pairs of indices of its {len(points)} points")
 
 
 def _read_walk(path: str | Path, require_simulation: bool) -> WalkData:
@@ -787,6 +928,7 @@ def read_study(path: str | Path) -> dict[str, Any]:
     path = Path(path)
     try:
         with h5py.File(path, "r") as f:
+            verify_file(f, path, keep=lambda name: False)
             g = f["saturation_study"]
             cols: dict[str, Any] = {}
             for k in g:
@@ -794,6 +936,8 @@ def read_study(path: str | Path) -> dict[str, Any]:
                 cols[k] = [v.decode() if isinstance(v, bytes) else v for v in data.tolist()]
             return {"columns": cols, "thesis_limits": _json_attr(g.attrs, "thesis_limits"),
                     "attrs": {k: _plain(v) for k, v in f.attrs.items()}}
+    except ResultFileError:
+        raise
     except (OSError, KeyError) as exc:
         raise ResultFileError(f"{path}: not a saturation-study file (/saturation_study): {exc}") from None
 
@@ -1053,6 +1197,8 @@ def read_sweep(path: str | Path) -> SweepData:
                 raise ResultFileError(f"{path}: not a sweep file (root attribute kind = {attrs.get('kind')!r})")
             if "runs" not in f:
                 raise ResultFileError(f"{path}: no /runs group")
+            # every dataset's checksum, the kept trajectories' too (read, checked, dropped: the table is wanted)
+            verify_file(f, path, keep=lambda name: False)
             try:
                 spec = yaml_input.loads(str(attrs.get("sweep", "")) or "") or {}
             except yaml.YAMLError:
@@ -1107,8 +1253,9 @@ def read_sweep_trajectories(path: str | Path) -> dict[int, dict[str, np.ndarray]
             group = f.get("runs/trajectories")
             if not isinstance(group, h5py.Group):
                 return {}
+            verified = verify_file(f, path)
             spec = {"t": (), "q": (0,), "qd": (0,), "tau": (0,), "step": ()}
-            return {int(k): {name: v for name, v in _arrays(f, f"runs/trajectories/{k}", spec).items()}
+            return {int(k): {name: v for name, v in _arrays(f, f"runs/trajectories/{k}", spec, verified).items()}
                     for k in sorted(group, key=lambda k: int(k)) if k.isdigit()}
     except OSError as exc:
         if isinstance(exc, ResultFileError):
