@@ -44,6 +44,12 @@ from ..fields import ASSUMED, Strict, quantity
 from ..numerics import Array
 
 _NAME = r"^[A-Za-z_][A-Za-z0-9_]*$"
+#: the lightest segment [kg] and the shortest [m] a table may have: a milligram, a micrometre. Below them a
+#: segment is no longer a body of a walking robot, and the model's arithmetic stops being meaningful: the mass
+#: matrix's determinant scales as m^2 l^4 and the embedding divides by it (1e-300 kg passed ``gt=0`` and
+#: divided by zero in linearization/embedding.py). A point without mass is a point mass of 0, not a segment.
+MIN_SEGMENT_MASS = 1e-6
+MIN_SEGMENT_LENGTH = 1e-6
 _Angle = Annotated[float, Field(ge=-10, le=10)]
 
 
@@ -54,11 +60,14 @@ class SegmentConfig(Strict):
     parent: str | None = Field(..., description="the segment it is attached to at that segment's distal end; "
                                                 "null for the stance-side segment on the ground")
     joint: str = Field(..., pattern=_NAME, description="name of the joint at the proximal end; its angle is "
-                                                       "the segment's angle relative to the parent's (absolute for the root)")
+                                                       "the segment's angle relative to the parent's (absolute for "
+                                                       "the root)")
     mirror: str | None = Field(None, description="copy length, mass, inertia and the centre of mass (measured from "
                                                  "the other end) from this segment of the other leg")
-    length: float | None = quantity(None, "m", ASSUMED, "segment length", gt=0, le=10)
-    mass: float | None = quantity(None, "kg", ASSUMED, "segment mass", gt=0, le=1e3)
+    length: float | None = quantity(None, "m", ASSUMED, "segment length (a micrometre at least)",
+                                    ge=MIN_SEGMENT_LENGTH, le=10)
+    mass: float | None = quantity(None, "kg", ASSUMED, "segment mass (a milligram at least)", ge=MIN_SEGMENT_MASS,
+                                  le=1e3)
     com: float | None = quantity(None, "m", ASSUMED, "distance from the proximal joint to the centre of mass, along "
                                  "the segment", ge=0, le=10)
     inertia: float | None = quantity(None, "kg m^2", ASSUMED + "; null means a uniform rod m l^2/12",
