@@ -266,13 +266,16 @@ def _check_kinds(data: dict[str, Any], source: Path, overrides: tuple[str, ...] 
 def _origin(source: Path, overrides: tuple[str, ...] | list[str], loc: list[str]) -> str:
     """The file, and the ``--set`` that set the field at ``loc``: of the overrides covering it, the most specific
     (``controller.theta=5`` rather than ``controller=lmi_box`` for an error at ``controller.theta``), the
-    last of equals (it wins)."""
+    last of equals (it wins); else one that set a field below ``loc`` (``--set foo.bar=1`` made ``foo``)."""
     dotted = ".".join(loc)
     best: tuple[int, int, str] | None = None
     for i, o in enumerate(overrides):
         key = o.partition("=")[0].strip()
         if dotted == key or dotted.startswith(key + "."):
             rank = (key.count(".") + 1, i, o)
+            best = rank if best is None or rank > best else best
+        elif key.startswith(dotted + "."):  # the --set made the field: --set foo.bar=1 is an unknown 'foo'
+            rank = (0, i, o)
             best = rank if best is None or rank > best else best
     return f"{source} (--set {clip(best[2])})" if best is not None else str(source)
 
@@ -322,6 +325,11 @@ def _accepted(err: ErrorDetails, loc: list[Any]) -> str:
 
 def _format_validation(exc: ValidationError, source: Path, overrides: tuple[str, ...] | list[str]) -> str:
     errors = exc.errors()
+    # a tuple whose item failed is also "too short" after validation (pydantic drops the failed item): the
+    # item's error says it all, a second paragraph about the count would be false
+    failed = [tuple(e["loc"]) for e in errors]
+    errors = [e for e in errors if not (e["type"] == "too_short" and any(
+        len(other) > len(e["loc"]) and other[:len(e["loc"])] == tuple(e["loc"]) for other in failed))]
     parts: list[str] = []
     for err in errors:
         loc = list(err["loc"])
