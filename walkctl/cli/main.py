@@ -260,7 +260,7 @@ def poincare(
     overrides: Optional[list[str]] = SetOption,
     section: Optional[str] = typer.Option(None, "--section", help="'time' (t = phase*T, default) or 'post_impact'."),
     workers: Optional[int] = typer.Option(None, "--workers", min=1, help="Processes evaluating the return map."),
-    steps: Optional[int] = typer.Option(None, "--steps", min=0, help="Steps of the long walk (poincare.steps)."),
+    steps: Optional[int] = typer.Option(None, "--steps", min=1, help="Steps of the long walk (poincare.steps)."),
     reference: Optional[Path] = typer.Option(None, "--reference", help="Reuse the tuned reference in this file."),
     output: Optional[Path] = typer.Option(None, "--output", "-o", help="Result file."),
     figures: Optional[bool] = typer.Option(None, "--figures/--no-figures",

@@ -303,11 +303,11 @@ def run_poincare(loaded: LoadedExperiment, *, section: str | None = None, worker
 
         analytic = analytic_stability(built.controller)
     n_steps = cfg.steps if steps is None else steps
-    check_memory(loaded, built, max(n_steps, 1))  # the long walk's, before the fixed point's search
+    check_memory(loaded, built, n_steps)  # the long walk's, before the fixed point's search
     result, rmap, sec, opts = poincare_analysis(loaded, built, section=section, workers=workers,
                                                 on_evaluation=on_evaluation)
     q0, qd0 = initial_state(loaded, built)
-    walk_opts = replace(simulation_options(loaded, built), steps=max(n_steps, 1))  # simulation tolerances
+    walk_opts = replace(simulation_options(loaded, built), steps=n_steps)  # simulation tolerances
     if isinstance(sec, TimeSection):
         long_walk = simulate_walk(built.plant, built.controller, built.saturation, q0, qd0, walk_opts,
                                   built.linearization, t_start=start_time(loaded, built.reference),

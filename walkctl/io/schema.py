@@ -179,7 +179,8 @@ class PoincareConfig(Strict):
     check_step: float = Field(1e-6, gt=0, le=1e-1, description="second step, to check the Jacobian")
     rtol: float = Field(1e-12, gt=0, le=1e-3, description="solve_ivp relative tolerance for P")
     atol: float = Field(1e-12, gt=0, le=1e-3, description="solve_ivp absolute tolerance for P")
-    steps: int = Field(150, ge=0, le=100000, description="steps of the long walk that shows the convergence")
+    steps: int = Field(150, ge=1, le=100000, description="steps of the long walk that shows the convergence (at "
+                       "least one: the rate needs the distance after a step)")
     workers: int = Field(2, ge=1, le=256, description="processes evaluating P in parallel")
     analytic_test: bool = Field(False, description="also evaluate the analytic test (7.5)-(7.10), with and without "
                                 "the saltation term of the moving impact time (needs a design with a time-varying "
