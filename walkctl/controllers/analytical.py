@@ -78,6 +78,10 @@ class Theorem531Conditions:
                 f"(5.20) M^1 - M_2 K1/K2 = {self.margin_520:.4g} -> {yn(self.holds_520)}")
 
 
+def _complex(r: complex) -> str:
+    return f"{r.real:.4g}" if abs(r.imag) <= 1e-12 * max(1.0, abs(r)) else f"{r.real:.4g}{r.imag:+.4g}i"
+
+
 def hurwitz_chain(gains: tuple[float, float, float, float]) -> bool:
     """Whether lambda^3 - K4 lambda^2 - K3 lambda - K2 is Hurwitz."""
     roots = np.roots([1.0, -gains[3], -gains[2], -gains[1]])
@@ -145,9 +149,19 @@ class AnalyticalController:
                  normalized_poles: tuple[float, float, float], k1_margin: float):
         self.robot = robot
         self.reference = reference
-        self.gains = tuple(float(k) for k in gains) if gains is not None else design_gains(
-            reference, normalized_poles, k1_margin)
+        self.gains: tuple[float, float, float, float] = (
+            (float(gains[0]), float(gains[1]), float(gains[2]), float(gains[3])) if gains is not None
+            else design_gains(reference, normalized_poles, k1_margin))
         self.designed = gains is None
+        if not hurwitz_chain(self.gains):  # given gains: the design's first condition, checked before any walk
+            from ..exceptions import DesignError
+
+            roots = np.roots([1.0, -self.gains[3], -self.gains[2], -self.gains[1]])
+            raise DesignError(
+                f"field 'controller.gains' {list(self.gains)}: Theorem 5.3.1 fails, lambda^3 - K~4 lambda^2 - "
+                f"K~3 lambda - K~2 is not Hurwitz (roots {', '.join(_complex(r) for r in roots)}), so the error "
+                f"chain diverges. Accepted: gains whose roots all have negative real parts, e.g. "
+                f"[-9, -6, -12, -8], or gains: null to design them (docs/thesis-corrections.md item 5).")
         self.theta = float(theta)
         self.lin = AcrobotLinearization(robot)
         k1, k2, k3, k4 = self.gains
