@@ -182,6 +182,10 @@ def run_sweep(sweep: Sweep, *, output: str | Path | None = None, resume: bool = 
     except BaseException:
         journal.close(remove=not journal.records)  # e.g. an unreachable scheduler: no journal left to block
         raise
+    if interrupted and not pending(runs, journal.records):
+        # the signal came after the last run was in (while the pool shut down): the sweep is complete, and
+        # "interrupted, --resume" would send the user to resume a sweep with nothing left to run
+        interrupted = ""
     trajectories = journal.trajectories_of(sorted(journal.records)) if keep else {}
     counts = write_sweep(path, sweep, runs, journal.records, trajectories, base.resolved_yaml(), total, fingerprint)
     journal.close(remove="pending" not in counts)  # a journal on disk means an unfinished sweep
