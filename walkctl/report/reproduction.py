@@ -24,8 +24,27 @@ _ROW_CLASS = {"reproduced": "reproduced", "reproduced with a correction": "corre
               "not comparable": "notcomparable", CHANGED: "changed"}
 
 
+#: what a table cell escapes: the manifest's text is data, never markup (no HTML, link, emphasis or code span of
+#: its own, no extra column); CommonMark's backslash escapes keep it readable as it is
+_MARKUP = re.compile(r"([\\`|<>\[\]*_&~!#])")
+
+
 def _cell(text: str) -> str:
-    return " ".join(str(text).split()).replace("|", "\\|")
+    """Text as one Markdown table cell: on one line, every markup character escaped."""
+    return _MARKUP.sub(r"\\\1", " ".join(str(text).split()))
+
+
+#: a backslash escape of :data:`_MARKUP`, undone when a table is read back
+_MARKUP_ESCAPE = re.compile(r"\\([\\`|<>\[\]*_&~!#])")
+
+
+def _code(text: str) -> str:
+    """Text as a code span in a table cell: delimited by more backticks than it holds in a row (inside a code
+    span a backslash is literal), with only the column separator escaped (GFM's tables need it there too)."""
+    flat = " ".join(str(text).split()).replace("|", "\\|")
+    ticks = "`" * (max((len(run) for run in re.findall(r"`+", flat)), default=0) + 1)
+    pad = " " if flat.startswith("`") or flat.endswith("`") else ""
+    return f"{ticks}{pad}{flat}{pad}{ticks}"
 
 
 def _verdict_text(r: ClaimResult) -> str:
@@ -50,7 +69,7 @@ def markdown(results: Sequence[ClaimResult], quick: bool) -> str:
              "| --- | --- | --- | --- | --- | --- |"]
     for r in sorted(results, key=lambda r: (r.claim.chapter, r.id)):
         number = r.text if not r.error else f"error: {r.error}"
-        lines.append(f"| {r.id} | {_cell(r.claim.claim)} | {_cell(r.claim.where)} | `{_cell(r.command)}` | "
+        lines.append(f"| {_cell(r.id)} | {_cell(r.claim.claim)} | {_cell(r.claim.where)} | {_code(r.command)} | "
                      f"{_cell(number)} | {_cell(_verdict_text(r))} |")
     counts: dict[str, int] = {}
     for r in results:
@@ -63,7 +82,7 @@ def read_verdicts(path: str | Path) -> dict[str, str]:
     """{claim id: verdict} of a Markdown table written by :func:`markdown` (the verdict's first words)."""
     verdicts = {}
     for line in Path(path).read_text(encoding="utf-8").splitlines():
-        cells = [c.strip() for c in re.split(r"(?<!\\)\|", line)[1:-1]]
+        cells = [_MARKUP_ESCAPE.sub(r"\1", c.strip()) for c in re.split(r"(?<!\\)\|", line)[1:-1]]
         if len(cells) == 6 and cells[0] not in ("id", "---"):
             verdict = cells[5]
             for v in ("reproduced with a correction", "reproduced", "differs", "not comparable", CHANGED):
