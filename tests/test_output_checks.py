@@ -156,6 +156,8 @@ def test_walk_report_into_a_file_is_a_config_error(tmp_path):
     page.write_text("mine")
     with pytest.raises(ConfigError, match="not a folder"):
         walk.report(page)
+    with pytest.raises(ConfigError, match="not a folder"):
+        walk.save_figures(page)
     with pytest.raises(ConfigError, match="FIFO"):
         os.mkfifo(tmp_path / "p.h5")
         walk.save(tmp_path / "p.h5", overwrite=True)

@@ -214,13 +214,21 @@ class _Result:
         -------
         list of Path
             The written files.
+
+        Raises
+        ------
+        ConfigError
+            ``directory`` is a file or cannot be written (before any figure is drawn).
         """
         from ..report.walk import save_figure
 
         bad = [f for f in formats if f not in ("png", "pdf")]
         if bad:
             raise ValueError(f"formats: {bad[0]!r}; accepted are png and pdf.")
-        out = Path(directory)
+        from ..io.outputs import check_output_folder
+
+        out = check_output_folder(directory, what="figure folder", hint="save_figures() takes the folder to write "
+                                  "the figures into.")
         out.mkdir(parents=True, exist_ok=True)
         prefix = stem or (self.path.stem if self.path is not None else self.name or self.kind)
         written: list[Path] = []
