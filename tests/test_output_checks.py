@@ -49,6 +49,13 @@ def test_simulate_onto_a_fifo_is_refused_without_opening_it(fifo, overwrite):
     assert time.perf_counter() - start < 10  # refused before the walk (and the check did not block on the pipe)
 
 
+def test_a_link_to_a_fifo_is_refused_too(fifo):
+    link = fifo.with_name("link.h5")
+    link.symlink_to(fifo)
+    code, out = _run("simulate", EXP, "--steps", "1", "--no-figures", "-o", link)  # opening it to compare hung
+    assert code == 2 and "FIFO" in out and link.is_symlink() and _is_fifo(fifo)
+
+
 @pytest.mark.parametrize("command", [("simulate", EXP, "--steps", "1", "--no-figures", "--overwrite"),
                                      ("tune-trajectory", EXP, "--overwrite"), ("export-model", "acrobot"),
                                      ("saturation-study", EXP, "--steps", "1"),

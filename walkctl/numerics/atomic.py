@@ -37,13 +37,14 @@ def special_kind(mode: int) -> str | None:
 
 def refuse_special(path: str | os.PathLike[str], where: str = "", what: str = "output") -> None:
     """Raise :class:`~walkctl.exceptions.ConfigError` if ``path`` exists and is neither a regular file, a
-    directory nor a symlink (by ``lstat``: nothing is opened, so a FIFO cannot block); ``where`` starts the
-    message, ``what`` names the file's role."""
-    try:
-        mode = os.lstat(path).st_mode
-    except OSError:
-        return
-    kind = special_kind(mode)
+    directory nor a symlink, or is a symlink to such a file (by ``lstat`` and ``stat``: nothing is opened, so
+    a FIFO cannot block); ``where`` starts the message, ``what`` names the file's role."""
+    kind = None
+    for look in (os.lstat, os.stat):  # the file, and what a link there points to (reading it would block too)
+        try:
+            kind = kind or special_kind(look(path).st_mode)
+        except OSError:  # missing, or a dangling link
+            pass
     if kind is not None:
         raise ConfigError(f"{where}the {what} {str(path)!r} is {kind}, not a regular file; walkctl never opens or "
                           f"replaces such a file, even with --overwrite. Give a file name in a folder (e.g. "
