@@ -164,3 +164,12 @@ def test_a_sweep_is_verified_whole_its_kept_trajectories_included(tmp_path):
         results.read_sweep(back)
     code, out = _run("report", nan)
     assert code == 5 and "/runs/trajectories/" in out
+
+
+def test_a_reference_that_is_a_fifo_is_refused_without_opening_it(tmp_path):
+    import os
+
+    fifo = tmp_path / "ref.h5"
+    os.mkfifo(fifo)  # h5py would block in open() until a writer came
+    code, out = _run("simulate", EXP, "--reference", fifo, "--steps", "1", "--no-figures", "-o", tmp_path / "w.h5")
+    assert code == 5 and str(fifo) in out

@@ -258,6 +258,9 @@ def _fill_reference_file(f: h5py.File, loaded: Any, reference: Any, specs: list[
 
 def read_reference_design(path: Path) -> tuple[dict[str, Any], dict[str, Any]]:
     """(design, experiment sections) of the tuned reference stored in ``path``."""
+    if not Path(path).is_file():  # missing, a folder, or a FIFO that opening would block on
+        raise ResultFileError(f"{path}: no such reference file (a regular file written by 'walkctl "
+                              f"tune-trajectory').")
     try:
         with h5py.File(path, "r") as f:
             verify_file(f, path, keep=lambda name: False)  # a file given as an input is checked like any read
