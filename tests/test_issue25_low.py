@@ -35,7 +35,8 @@ def test_a_segment_below_the_physical_floor_is_refused_in_one_paragraph(tmp_path
     false error (the segments tuple 'too short' after pydantic dropped the failed item)."""
     code, out = _run("simulate", EXP, "--set", f"robot.segments.stance_leg.{field}={value}", "--steps", "1",
                      "--no-figures", "-o", tmp_path / "m.h5")
-    assert code == 2 and f"robot.segments.0.{field}" in out and "1e-06" in out
+    assert code == 2 and f"field 'robot.segments.stance_leg.{field}'" in out and "1e-06" in out
+    assert f"(--set robot.segments.stance_leg.{field}={value})" in out  # the index named as --set spells it
     assert out.count("field '") == 1 and "at least 2 items" not in out, out
 
 

@@ -238,7 +238,7 @@ def load_experiment(path: str | os.PathLike[str] | dict[str, Any], overrides: li
         # the model experiment_model() makes has the fields ExperimentConfig describes
         config = cast(ExperimentConfig, experiment_model().model_validate(data))
     except ValidationError as exc:
-        raise ConfigError(_format_validation(exc, source, overrides)) from None
+        raise ConfigError(_format_validation(exc, source, overrides, data)) from None
     return LoadedExperiment(config, source, tuple(overrides), blocks)
 
 
@@ -323,7 +323,24 @@ def _accepted(err: ErrorDetails, loc: list[Any]) -> str:
     return err["msg"].lower()
 
 
-def _format_validation(exc: ValidationError, source: Path, overrides: tuple[str, ...] | list[str]) -> str:
+def _named(data: Any, loc: list[Any]) -> list[Any]:
+    """``loc`` with the index of a named entry (a segment of a robot table) replaced by its name, as ``--set``
+    spells it (``robot.segments.stance_leg.mass``, not ``robot.segments.0.mass``)."""
+    out: list[Any] = []
+    node = data
+    for key in loc:
+        if isinstance(node, list) and isinstance(key, int) and 0 <= key < len(node):
+            node = node[key]
+            name = node.get("name") if isinstance(node, dict) else None
+            out.append(name if isinstance(name, str) and name else key)
+        else:
+            out.append(key)
+            node = node.get(key) if isinstance(node, dict) else None
+    return out
+
+
+def _format_validation(exc: ValidationError, source: Path, overrides: tuple[str, ...] | list[str],
+                       data: Any = None) -> str:
     errors = exc.errors()
     # a tuple whose item failed is also "too short" after validation (pydantic drops the failed item): the
     # item's error says it all, a second paragraph about the count would be false
@@ -334,7 +351,7 @@ def _format_validation(exc: ValidationError, source: Path, overrides: tuple[str,
     for err in errors:
         loc = list(err["loc"])
         # drop the discriminator tag that pydantic puts after a plugin section
-        shown = [x for i, x in enumerate(loc) if not (i == 1 and loc[0] in SECTIONS)]
+        shown = _named(data, [x for i, x in enumerate(loc) if not (i == 1 and loc[0] in SECTIONS)])
         dotted = clip(".".join(str(x) for x in shown))
         got = "" if err["type"] == "missing" else f" (got {quote(err.get('input'))})"
         origin = _origin(source, overrides, [str(x) for x in shown])
