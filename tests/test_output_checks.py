@@ -78,6 +78,9 @@ def test_the_atomic_writer_never_renames_onto_a_special_file(fifo):
             tmp.write_text("x")
             os.mkfifo(fifo.with_name("late.h5"))
     assert _is_fifo(fifo) and _is_fifo(fifo.with_name("late.h5")) and not list(fifo.parent.glob(".*.tmp"))
+    (fifo.parent / "figure.png").mkdir()  # e.g. a figure's name taken by a folder
+    with pytest.raises(ConfigError, match="directory"):
+        write_text_atomic(fifo.parent / "figure.png", "x")
 
 
 @pytest.mark.parametrize("command", [("simulate", EXP, "--no-figures"), ("tune-trajectory", EXP),

@@ -102,10 +102,13 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
     ------
     ConfigError
         ``path`` is a device, a FIFO or a socket (checked by ``lstat``, never opened): a rename would replace
-        it with a regular file.
+        it with a regular file; or a directory.
     """
     path = Path(path)
     refuse_special(path)
+    if path.is_dir():  # a rename onto it fails after the work (IsADirectoryError): say so first
+        raise ConfigError(f"the output {str(path)!r} is a directory; walkctl writes a file there. Move the "
+                          f"directory away or give another output.")
     path.parent.mkdir(parents=True, exist_ok=True)
     remove_stale_temporaries(path)
     fd, name = tempfile.mkstemp(prefix=f".{path.name}.{os.getpid()}.", suffix=".tmp", dir=path.parent)
