@@ -130,6 +130,7 @@ def _read_only(monkeypatch, folder: Path) -> None:
     monkeypatch.setattr(outputs.tempfile, "mkstemp", mkstemp)
 
 
+@pytest.mark.slow  # about 2 s at load 4: a walk, then report and animate
 def test_report_and_animate_into_a_read_only_folder_are_one_paragraph(tmp_path, monkeypatch):
     walk = _walk_file(tmp_path)
     _read_only(monkeypatch, tmp_path)
@@ -184,6 +185,7 @@ def test_init_refuses_a_special_file_in_the_way_before_copying_anything(tmp_path
     assert sorted(p for p in tmp_path.rglob("*") if p.is_file() or p.is_symlink()) == []
 
 
+@pytest.mark.slow  # about 2 s at load 4: three copies of 84 files, each synced
 def test_init_is_all_or_nothing_when_a_copy_fails(tmp_path, monkeypatch):
     import walkctl.numerics.atomic as atomic
 
