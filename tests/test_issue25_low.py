@@ -127,3 +127,31 @@ def read_verdicts_of(md: str) -> dict[str, str]:
         path = Path(tmp) / "r.md"
         path.write_text(md)
         return read_verdicts(path)
+
+
+@pytest.mark.slow
+def test_ctrl_c_of_a_dask_sweep_is_one_paragraph_without_worker_warnings(tmp_path):
+    """Every worker logged "... ended with CancelledError" (and the nanny its kills) under the message."""
+    import os
+    import signal
+    import subprocess
+    import sys
+
+    pytest.importorskip("dask.distributed")
+    out = tmp_path / "d.h5"
+    journal = tmp_path / "d.h5.journal.jsonl"
+    proc = subprocess.Popen([sys.executable, "-m", "walkctl.cli", "sweep",
+                             str(ROOT / "experiments" / "sweeps" / "mass_mismatch_analytical.yaml"), "--dask", "local",
+                             "--workers", "2", "--limit", "40", "--no-figures", "-o", str(out), "--set",
+                             "simulation.engine=scipy"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env={**os.environ, "PYTHONPATH": str(ROOT)},
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    deadline = time.time() + 180
+    while time.time() < deadline and proc.poll() is None:  # runs are in flight once the first is journaled
+        if journal.exists() and len(journal.read_text().splitlines()) >= 2:
+            break
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == exit_codes.INTERRUPTED, stderr
+    assert "--resume" in stderr and "CancelledError" not in stderr and "WARNING" not in stderr, stderr

@@ -79,8 +79,12 @@ def dask_records(cases: Iterable[RunCase], scheduler: str, workers: int | None =
         raise ConfigError("the Dask executor needs dask[distributed]: pip install 'walkctl[dask]'") from exc
     cluster = None
     if scheduler == "local":
+        import logging
+
+        # silence_logs=ERROR: an interrupt cancels the runs in flight, which every worker would log as a warning
+        # ("... ended with CancelledError") under the one paragraph that says what happened; errors still show
         cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-                               dashboard_address=None)
+                               dashboard_address=None, silence_logs=logging.ERROR)
         client = Client(cluster)
     else:
         try:
