@@ -155,3 +155,23 @@ def test_ctrl_c_of_a_dask_sweep_is_one_paragraph_without_worker_warnings(tmp_pat
     stdout, stderr = proc.communicate(timeout=120)
     assert proc.returncode == exit_codes.INTERRUPTED, stderr
     assert "--resume" in stderr and "CancelledError" not in stderr and "WARNING" not in stderr, stderr
+
+
+@pytest.mark.slow  # 2.5 s: a tuning and a rebuild
+def test_a_stored_reference_with_an_absurd_xi2_is_one_paragraph_without_runtime_warnings(tmp_path):
+    import json
+    import warnings
+
+    import h5py
+
+    ref = tmp_path / "r.h5"
+    assert _run("tune-trajectory", EXP, "-o", ref)[0] == 0
+    with h5py.File(ref, "r+") as f:
+        design = json.loads(f["reference"].attrs["design"])
+        design["xi2_0"] = 1e308
+        f["reference"].attrs["design"] = json.dumps(design)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        code, out = _run("simulate", EXP, "--reference", ref, "--steps", "1", "--no-figures", "-o", tmp_path / "w.h5")
+    assert code == 5 and "xi2_0 = 1e+308" in out
+    assert not [w for w in caught if issubclass(w.category, RuntimeWarning)], [str(w.message) for w in caught]

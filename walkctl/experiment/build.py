@@ -11,6 +11,7 @@ controller of the whole robot.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import math
@@ -174,8 +175,13 @@ def build_reference(loaded: LoadedExperiment, robot: Robot, reference_file: str 
     params = _params(cfg)
     if reference_file is not None:
         params["xi2_0"] = _stored_xi2(loaded, Path(reference_file))
+    # a stored xi2_0 comes from a file: a damaged one (1e308) overflows on its way to the error below, whose
+    # paragraph says what is wrong; numpy's RuntimeWarnings around it would only repeat it, badly
+    quiet = np.errstate(over="ignore", invalid="ignore", divide="ignore") if reference_file is not None \
+        else contextlib.nullcontext()
     try:
-        reference = registry.make("trajectory", cfg.kind, robot=robot, **params)
+        with quiet:
+            reference = registry.make("trajectory", cfg.kind, robot=robot, **params)
         if reference_file is not None and abs(reference.landing_error()) > STORED_LANDING_TOLERANCE:
             raise TuningError(f"its swing foot is {reference.landing_error():.3g} m above the ground at T")
         return reference
