@@ -238,7 +238,7 @@ def load_experiment(path: str | os.PathLike[str] | dict[str, Any], overrides: li
         # the model experiment_model() makes has the fields ExperimentConfig describes
         config = cast(ExperimentConfig, experiment_model().model_validate(data))
     except ValidationError as exc:
-        raise ConfigError(_format_validation(exc, source, overrides)) from None
+        raise ConfigError(_format_validation(exc, source, overrides, data)) from None
     return LoadedExperiment(config, source, tuple(overrides), blocks)
 
 
@@ -266,13 +266,16 @@ def _check_kinds(data: dict[str, Any], source: Path, overrides: tuple[str, ...] 
 def _origin(source: Path, overrides: tuple[str, ...] | list[str], loc: list[str]) -> str:
     """The file, and the ``--set`` that set the field at ``loc``: of the overrides covering it, the most specific
     (``controller.theta=5`` rather than ``controller=lmi_box`` for an error at ``controller.theta``), the
-    last of equals (it wins)."""
+    last of equals (it wins); else one that set a field below ``loc`` (``--set foo.bar=1`` made ``foo``)."""
     dotted = ".".join(loc)
     best: tuple[int, int, str] | None = None
     for i, o in enumerate(overrides):
         key = o.partition("=")[0].strip()
         if dotted == key or dotted.startswith(key + "."):
             rank = (key.count(".") + 1, i, o)
+            best = rank if best is None or rank > best else best
+        elif key.startswith(dotted + "."):  # the --set made the field: --set foo.bar=1 is an unknown 'foo'
+            rank = (0, i, o)
             best = rank if best is None or rank > best else best
     return f"{source} (--set {clip(best[2])})" if best is not None else str(source)
 
@@ -320,13 +323,35 @@ def _accepted(err: ErrorDetails, loc: list[Any]) -> str:
     return err["msg"].lower()
 
 
-def _format_validation(exc: ValidationError, source: Path, overrides: tuple[str, ...] | list[str]) -> str:
+def _named(data: Any, loc: list[Any]) -> list[Any]:
+    """``loc`` with the index of a named entry (a segment of a robot table) replaced by its name, as ``--set``
+    spells it (``robot.segments.stance_leg.mass``, not ``robot.segments.0.mass``)."""
+    out: list[Any] = []
+    node = data
+    for key in loc:
+        if isinstance(node, list) and isinstance(key, int) and 0 <= key < len(node):
+            node = node[key]
+            name = node.get("name") if isinstance(node, dict) else None
+            out.append(name if isinstance(name, str) and name else key)
+        else:
+            out.append(key)
+            node = node.get(key) if isinstance(node, dict) else None
+    return out
+
+
+def _format_validation(exc: ValidationError, source: Path, overrides: tuple[str, ...] | list[str],
+                       data: Any = None) -> str:
     errors = exc.errors()
+    # a tuple whose item failed is also "too short" after validation (pydantic drops the failed item): the
+    # item's error says it all, a second paragraph about the count would be false
+    failed = [tuple(e["loc"]) for e in errors]
+    errors = [e for e in errors if not (e["type"] == "too_short" and any(
+        len(other) > len(e["loc"]) and other[:len(e["loc"])] == tuple(e["loc"]) for other in failed))]
     parts: list[str] = []
     for err in errors:
         loc = list(err["loc"])
         # drop the discriminator tag that pydantic puts after a plugin section
-        shown = [x for i, x in enumerate(loc) if not (i == 1 and loc[0] in SECTIONS)]
+        shown = _named(data, [x for i, x in enumerate(loc) if not (i == 1 and loc[0] in SECTIONS)])
         dotted = clip(".".join(str(x) for x in shown))
         got = "" if err["type"] == "missing" else f" (got {quote(err.get('input'))})"
         origin = _origin(source, overrides, [str(x) for x in shown])

@@ -109,13 +109,12 @@ def sweep_output(sweep: Sweep, output: str | Path | None) -> Path:
 def _check_output(path: Path, sweep: Sweep, fingerprint: dict[str, Any], has_journal: bool, overwrite: bool) -> None:
     """Refuse an output that is one of the sweep's inputs, or an existing result of another sweep."""
     from ..exceptions import ConfigError
+    from ..io.outputs import check_output
 
-    for what, source in (("the sweep file", sweep.source), ("its base experiment", sweep.base_path)):
-        if path.resolve() == Path(source).resolve():
-            raise ConfigError(f"{sweep.source}: the output {path} is {what}; writing the result there would "
-                              f"destroy it. Give another --output.")
-    if path.is_dir():
-        raise ConfigError(f"{sweep.source}: the output {path} is a directory; give a file name (.h5).")
+    # the inputs, a directory, a device or FIFO (never opened), an unwritable place: before the first run
+    inputs = (("the sweep file", sweep.source), ("its base experiment", sweep.base_path))
+    check_output(path, inputs=inputs, source=sweep.source)
+    check_output(journal_path(path), inputs=inputs, source=sweep.source, what="journal")
     if not path.exists() or has_journal or overwrite:
         return
     stored = stored_fingerprint(path)
@@ -183,6 +182,10 @@ def run_sweep(sweep: Sweep, *, output: str | Path | None = None, resume: bool = 
     except BaseException:
         journal.close(remove=not journal.records)  # e.g. an unreachable scheduler: no journal left to block
         raise
+    if interrupted and not pending(runs, journal.records):
+        # the signal came after the last run was in (while the pool shut down): the sweep is complete, and
+        # "interrupted, --resume" would send the user to resume a sweep with nothing left to run
+        interrupted = ""
     trajectories = journal.trajectories_of(sorted(journal.records)) if keep else {}
     counts = write_sweep(path, sweep, runs, journal.records, trajectories, base.resolved_yaml(), total, fingerprint)
     journal.close(remove="pending" not in counts)  # a journal on disk means an unfinished sweep
