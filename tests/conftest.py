@@ -11,7 +11,14 @@ ROOT = Path(__file__).resolve().parents[1]
 #: fills the user's cache); set before walkctl is imported, which reads it when it registers numba's cache
 #: locator.  $WALKCTL_TEST_CACHE_DIR moves it.  Subprocesses of the tests (the CLI) inherit it.
 TEST_CACHE = Path(os.environ.get("WALKCTL_TEST_CACHE_DIR") or ROOT / ".walkctl-test-cache")
+# walkctl loads cached code only from a folder no one else can write (walkctl.numerics.cache): one made under a
+# umask of 002 would make every run of the suite compile everything in memory, so the suite's own folder is
+# made private to the user
+TEST_CACHE.mkdir(parents=True, exist_ok=True, mode=0o700)
+if TEST_CACHE.stat().st_uid == getattr(os, "geteuid", lambda: -1)():
+    TEST_CACHE.chmod(TEST_CACHE.stat().st_mode & 0o755)
 os.environ["WALKCTL_CACHE_DIR"] = str(TEST_CACHE)
+os.environ.pop("WALKCTL_STRICT_CACHE", None)
 os.environ.pop("NUMBA_CACHE_DIR", None)
 
 import numpy as np  # noqa: E402

@@ -71,6 +71,9 @@ def precompile(experiments: Sequence[str | Path] = (), jobs: int = 2) -> list[tu
     compiling anything.
     """
     paths = _robots([str(p) for p in experiments])  # loads (checks) every file
+    from ..numerics.cache import state
+
+    state()  # the cache is checked (and a note printed) once, here, not in every worker
     if jobs <= 1:
         return [_engine(), _modules(), *(_robot_models(p) for p in paths)]
     with ProcessPoolExecutor(max_workers=jobs) as pool:

@@ -298,13 +298,12 @@ def engine_is_cached() -> bool:
     """Whether the walk kernel is in the disk cache (False: the first compiled walk compiles it, see
     :data:`COMPILE_SECONDS`).
 
-    Reads numba's cache index path (numba internals; True when it cannot tell).
+    Reads numba's cache index (numba internals; True when it cannot tell).
     """
-    import os
-
     try:
+        from ..numerics.jit_cache import index_is_intact
         from .kernels.walk import walk_kernel
 
-        return bool(walk_kernel.signatures) or os.path.exists(walk_kernel._cache._cache_file._index_path)
+        return bool(walk_kernel.signatures) or index_is_intact(walk_kernel._cache)
     except Exception:  # noqa: BLE001  (a numba without these internals: say nothing)
         return True
