@@ -6,6 +6,7 @@ Registered by :func:`walkctl.cli.main._register_command_modules` through :func:`
 from __future__ import annotations
 
 import json
+import os
 import types
 import typing
 from collections.abc import Iterator
@@ -348,5 +349,17 @@ def register(app: typer.Typer) -> None:
         def root(
             version: bool = typer.Option(False, "--version", callback=show_version, is_eager=True,
                                          help="Print walkctl's version and exit."),
+            strict_cache: bool = typer.Option(False, "--strict-cache", help="Exit 2 when the cache of compiled "
+                                              "code is not trusted (not yours, or writable by others), instead of "
+                                              "compiling in memory (also WALKCTL_STRICT_CACHE=1)."),
         ) -> None:
-            pass
+            from ..numerics import cache
+
+            if strict_cache:
+                os.environ[cache.STRICT_ENV] = "1"  # the library's switch; inherited by worker processes
+            if cache.strict():  # check now, before any command computes, rather than at the first kernel
+                try:
+                    cache.state()
+                except cache.CacheError as exc:
+                    typer.echo(f"error: {exc}", err=True)
+                    raise typer.Exit(exit_codes.CONFIG_ERROR) from None

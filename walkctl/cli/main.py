@@ -96,8 +96,11 @@ def _note_compilation(loaded: Any, compiles: bool = True) -> None:
 
     if compiled.engine_is_cached():
         return
+    from ..numerics import cache
+
     about = (f"once, about {compiled.COMPILE_SECONDS:.0f} s of CPU, measured on a 2-core machine; `walkctl "
-             f"precompile` does it ahead of time")
+             f"precompile` does it ahead of time") if cache.persistent() else (
+        f"for this run only, about {compiled.COMPILE_SECONDS:.0f} s of CPU: the cache is not kept, see above")
     if compiles or engine == "compiled":
         typer.echo(f"walkctl: compiling the simulation engine for this environment ({about})", err=True)
     else:
