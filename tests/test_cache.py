@@ -159,17 +159,30 @@ def test_an_unknown_owner_or_no_flock_is_an_untrusted_cache(fresh, monkeypatch, 
         cache.state()
 
 
-def test_strict_cache_exits_2_with_one_paragraph(tmp_path):
-    shared = tmp_path / "shared"
-    shared.mkdir(mode=0o777)
-    shared.chmod(0o777)
-    env = {**ENV, cache.CACHE_ENV: str(shared)}
-    for args, extra in ((["--strict-cache"], {}), ([], {cache.STRICT_ENV: "1"})):
-        proc = subprocess.run([sys.executable, "-m", "walkctl.cli", *args, "schema", "simulation"],
-                              capture_output=True, text=True, env={**env, **extra}, timeout=120)
-        assert proc.returncode == 2, proc.stderr
-        assert proc.stderr.startswith("error: ") and proc.stderr.count("\n") == 1, proc.stderr
-        assert str(shared) in proc.stderr and "Traceback" not in proc.stderr
+def _cli(*args: str):
+    from typer.testing import CliRunner
+
+    from walkctl.cli.main import app
+
+    return CliRunner().invoke(app, [str(a) for a in args])
+
+
+def _one_paragraph(result, code: int, *fragments: str) -> None:
+    assert result.exit_code == code, result.output
+    assert result.output.startswith("error: ") and result.output.count("\n") == 1, result.output
+    assert "Traceback" not in result.output and all(f in result.output for f in fragments), result.output
+
+
+@pytest.mark.parametrize("how", ["option", "environment"])
+def test_strict_cache_exits_2_with_one_paragraph(fresh, monkeypatch, how):
+    fresh.mkdir()
+    fresh.chmod(0o777)
+    if how == "environment":
+        monkeypatch.setenv(cache.STRICT_ENV, "1")
+    else:
+        monkeypatch.setenv(cache.STRICT_ENV, "")  # restored after the test: the option sets it for the run
+    _one_paragraph(_cli(*(["--strict-cache"] if how == "option" else []), "schema", "simulation"), 2, str(fresh),
+                   "writable by group or others", "--strict-cache")
 
 
 def test_the_suite_runs_on_its_own_trusted_cache():
@@ -216,6 +229,7 @@ def _tiny(folder: Path, name: str):
 
     spec = importlib.util.spec_from_file_location(name, folder / "tiny.py")
     module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module  # numba rebuilds a cached function's environment from its module's name
     spec.loader.exec_module(module)
     return module
 
@@ -251,15 +265,13 @@ def test_damaged_or_foreign_numba_files_are_recompiled_not_unpickled(fresh, caps
     assert not _tiny(models, "tiny_e").f.stats.cache_misses
 
 
-def test_a_file_as_the_cache_is_one_paragraph(tmp_path):
-    blocker = tmp_path / "cache"
-    blocker.write_text("not a folder")
-    proc = subprocess.run([sys.executable, "-m", "walkctl.cli", "simulate", str(ROOT / "experiments" /
-                           "acrobot_multi_step.yaml"), "--steps", "1", "--no-figures", "-o", str(tmp_path / "w.h5")],
-                          capture_output=True, text=True, env={**ENV, cache.CACHE_ENV: str(blocker)}, timeout=120)
-    assert proc.returncode == 2, proc.stderr
-    assert proc.stderr.count("\n") == 1 and "WALKCTL_CACHE_DIR" in proc.stderr and str(blocker) in proc.stderr
-    assert "Traceback" not in proc.stderr and not (tmp_path / "w.h5").exists()
+def test_a_file_as_the_cache_is_one_paragraph(fresh, tmp_path):
+    fresh.write_text("not a folder")
+    out = tmp_path / "w.h5"
+    result = _cli("simulate", ROOT / "experiments" / "acrobot_multi_step.yaml", "--steps", "1", "--no-figures",
+                  "-o", out)
+    _one_paragraph(result, 2, "WALKCTL_CACHE_DIR", str(fresh), "not a folder")
+    assert not out.exists()
 
 
 def _read_only(monkeypatch):
@@ -295,10 +307,12 @@ def test_a_read_only_cold_cache_compiles_in_memory_and_says_so(fresh, fake_gener
 
 # ---------------------------------------------------------------------------------------- the lock
 BUILDER = textwrap.dedent("""
-    import os, sys, time
-    from walkctl.robots import biped_codegen, biped_symbolic
-    from walkctl.robots.biped_table import BipedTopology, PlanarBipedConfig
+    import os, sys, time, types
     import yaml
+    # a stand-in for the sympy generator, without sympy's import (a second of the test)
+    biped_symbolic = sys.modules["walkctl.robots.biped_symbolic"] = types.ModuleType("walkctl.robots.biped_symbolic")
+    from walkctl.robots import biped_codegen
+    from walkctl.robots.biped_table import BipedTopology, PlanarBipedConfig
 
     def generate(topo):
         print("generating", flush=True)
@@ -333,6 +347,55 @@ def test_two_processes_never_build_one_entry_at_once(tmp_path):
     assert first.returncode == 0 and out == "loaded built True\n", err
     assert second.returncode == 0 and out2 == "loaded built False\n", err2  # not built again
     assert waiting.startswith("walkctl: waiting for another walkctl process") and err2 == "", (waiting, err2)
+
+
+NUMBA_BUILDER = textwrap.dedent("""
+    import importlib.util, os, sys, time
+    from numba.core import caching
+    from walkctl.numerics import jit_cache  # noqa: F401  (walkctl's locator and checked cache files)
+    from walkctl.numerics.cache import cache_dir
+
+    go = sys.argv[1]
+    save = caching.Cache.save_overload
+
+    def slow_save(self, sig, data):  # still under the build lock (released after the save)
+        print("compiled", flush=True)
+        deadline = time.monotonic() + 60
+        while go != "-" and not os.path.exists(go) and time.monotonic() < deadline:
+            time.sleep(0.01)
+        save(self, sig, data)
+
+    caching.Cache.save_overload = slow_save
+    path = cache_dir("models") / "tiny.py"
+    spec = importlib.util.spec_from_file_location("tiny", path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["tiny"] = module  # numba rebuilds a cached function's environment from its module's name
+    spec.loader.exec_module(module)
+    assert module.f(1.0) == 2.0
+    print("misses", sum(module.f.stats.cache_misses.values()), flush=True)
+""")
+
+
+@pytest.mark.slow
+def test_two_processes_never_compile_one_kernel_at_once(tmp_path):
+    """numba's entries too: the second process waits for the first one's save and loads its kernel."""
+    root = tmp_path / "cache"
+    (root / "models").mkdir(parents=True, mode=0o700)
+    (root / "models" / "tiny.py").write_text(TINY)
+    env = {**ENV, cache.CACHE_ENV: str(root)}
+    go = tmp_path / "go"
+    first = subprocess.Popen([sys.executable, "-c", NUMBA_BUILDER, str(go)], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True, env=env)
+    assert first.stdout.readline() == "compiled\n"  # compiled, not saved yet: the lock is held
+    second = subprocess.Popen([sys.executable, "-c", NUMBA_BUILDER, "-"], stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, text=True, env=env)
+    waiting = second.stderr.readline()
+    go.touch()
+    out, err = first.communicate(timeout=120)
+    out2, err2 = second.communicate(timeout=120)
+    assert first.returncode == 0 and out == "misses 1\n", err
+    assert second.returncode == 0 and out2 == "misses 0\n", err2  # loaded, not compiled again
+    assert waiting.startswith("walkctl: waiting for another walkctl process") and "tiny.f" in waiting, waiting
 
 
 def test_a_killed_holder_leaves_no_stale_lock(tmp_path):
