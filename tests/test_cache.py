@@ -305,6 +305,22 @@ def test_a_read_only_cold_cache_compiles_in_memory_and_says_so(fresh, fake_gener
     assert err.count("\n") == 1 and "in memory for this run" in err and cache.CACHE_ENV in err
 
 
+def test_read_only_numba_caches_load_what_they_hold_and_say_what_they_cannot_keep(fresh, monkeypatch, capsys):
+    models = cache.cache_dir("models")
+    (models / "tiny.py").write_text(TINY)
+    assert _tiny(models, "tiny_ro_a").f(1.0) == 2.0
+    _read_only(monkeypatch)
+    capsys.readouterr()
+    warm = _tiny(models, "tiny_ro_b").f
+    assert warm(1.0) == 2.0 and not warm.stats.cache_misses and capsys.readouterr().err == ""  # used as it is
+    for index in Path(cache.cache_dir("numba")).rglob("tiny.f-*.nbi"):
+        index.unlink()
+    cold = _tiny(models, "tiny_ro_c").f
+    assert cold(1.0) == 2.0 and cold.stats.cache_misses
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "in memory for this run" in err and cache.CACHE_ENV in err, err
+
+
 # ---------------------------------------------------------------------------------------- the lock
 BUILDER = textwrap.dedent("""
     import os, sys, time, types
