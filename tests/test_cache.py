@@ -473,7 +473,9 @@ def test_kill_9_during_a_cold_precompile_never_breaks_the_next_run(tmp_path):
     assert precompile(tmp_path / "measure").wait(timeout=1800) == 0
     duration = time.perf_counter() - t0
     rng = np.random.default_rng(2025)
-    for i, when in enumerate(sorted(rng.uniform(0, duration, kills))):
+    times = sorted(rng.uniform(0, duration, kills))
+    print(f"cold precompile: {duration:.1f} s; kill -9 at {', '.join(f'{t:.1f}' for t in times)} s")
+    for i, when in enumerate(times):
         folder = tmp_path / f"kill{i}"
         proc = precompile(folder)
         try:

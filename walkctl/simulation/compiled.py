@@ -277,8 +277,12 @@ def auto_engine(options: Any, first_step: Callable[[], WalkResult]) -> tuple[str
     if engine_is_cached():
         return "compiled", "auto: compiled, found in this environment's cache", None
     planned = float(options.planned_steps or options.steps)
+    from ..numerics.cache import persistent
+
+    # the truth about the cost: an untrusted or unwritable cache keeps nothing, so it is paid on every run
+    once = "once for this environment" if persistent() else "for this run only (the cache is not kept)"
     if math.isinf(planned):
-        return "compiled", (f"auto: compiled, about {COMPILE_SECONDS:.0f} s once for this environment, for a study "
+        return "compiled", (f"auto: compiled, about {COMPILE_SECONDS:.0f} s {once}, for a study "
                             f"of many walks"), None
     start = time.perf_counter()
     probe = first_step()
@@ -289,7 +293,7 @@ def auto_engine(options: Any, first_step: Callable[[], WalkResult]) -> tuple[str
                          f"{planned:.0f} steps take about {estimate:.1f} s on the scipy engine (the first took "
                          f"{per_step:.2f} s), compiling about {COMPILE_SECONDS:.0f} s (`walkctl precompile` "
                          f"does it once)"), probe
-    return "compiled", (f"auto: compiled, about {COMPILE_SECONDS:.0f} s once for this environment, since "
+    return "compiled", (f"auto: compiled, about {COMPILE_SECONDS:.0f} s {once}, since "
                         f"{planned:.0f} steps would take about {estimate:.0f} s on the scipy engine (the first "
                         f"took {per_step:.2f} s)"), probe
 
