@@ -120,7 +120,7 @@ def test_an_untrusted_cache_is_neither_run_nor_written_and_the_run_says_so(fresh
     assert sorted(p.name for p in (fresh / "models").iterdir()) == before  # nothing written to the shared folder
 
 
-def test_a_trusted_cache_with_a_group_writable_file_regenerates_it(fresh, fake_generator, capsys):
+def test_a_trusted_cache_with_a_group_writable_file_regenerates_it(fresh, fake_generator, capsys, monkeypatch):
     topo = _topology()
     witness = _plant(fresh / "models", topo)
     py, _ = biped_codegen.generated_paths(topo)
@@ -128,6 +128,12 @@ def test_a_trusted_cache_with_a_group_writable_file_regenerates_it(fresh, fake_g
     assert biped_codegen.load_model(topo).MARK == "generated" and not witness.exists()
     assert "writable by group or others" in capsys.readouterr().err
     assert py.stat().st_mode & 0o077 == 0  # replaced by walkctl's own file
+    py.chmod(0o664)
+    biped_codegen._loaded.clear()
+    biped_codegen._entries.clear()
+    monkeypatch.setenv(cache.STRICT_ENV, "1")
+    with pytest.raises(cache.CacheError, match="chmod -R go-w"):
+        biped_codegen.load_model(topo)
 
 
 def test_a_trusted_entry_is_loaded_without_regenerating(fresh, fake_generator, capsys):

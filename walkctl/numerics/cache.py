@@ -300,6 +300,21 @@ def write_checked(path: Path, payload: bytes) -> None:
     write_private(path, checked_bytes(payload))
 
 
+def entry_untrusted(path: Path, top: Path) -> str | None:
+    """:func:`untrusted_reason` for a file of the cache folder ``top``; in strict mode a failure raises.
+
+    Raises
+    ------
+    CacheError
+        In strict mode, for a file that fails the check.
+    """
+    reason = untrusted_reason(path, top)
+    if reason is not None and strict():
+        raise CacheError(f"the cache entry {path} is not loaded: {reason}. Fix it with `chmod -R go-w {top}`, "
+                         f"or set {CACHE_ENV} to a folder of your own.")
+    return reason
+
+
 def read_checked(path: Path, top: Path) -> tuple[bytes | None, str]:
     """The payload of a checksummed file and "" or, when it may not or cannot be used, None and why.
 
@@ -310,11 +325,8 @@ def read_checked(path: Path, top: Path) -> tuple[bytes | None, str]:
     CacheError
         In strict mode, for a file that fails the trust check.
     """
-    reason = untrusted_reason(path, top)
+    reason = entry_untrusted(path, top)
     if reason is not None:
-        if strict():
-            raise CacheError(f"the cache entry {path} is not loaded: {reason}. Fix it with `chmod -R go-w {top}`, "
-                             f"or set {CACHE_ENV} to a folder of your own.")
         return None, f"untrusted: {reason}"
     try:
         data = path.read_bytes()

@@ -140,22 +140,19 @@ def _read_entry(py_path: Path, nb_path: Path, top: Path) -> tuple[tuple[str, str
     payload, why = cache.read_checked(manifest, top)
     if payload is None:
         return None, why
+    for path in (py_path, nb_path):  # before the try: in strict mode an untrusted file is an error
+        reason = cache.entry_untrusted(path, top)
+        if reason is not None:
+            return None, f"untrusted: {reason}"
     try:
         sums = json.loads(payload)
         texts = []
         for path in (py_path, nb_path):
-            reason = cache.untrusted_reason(path, top)
-            if reason is not None:
-                if cache.strict():
-                    raise cache.CacheError(f"the cache entry {path} is not loaded: {reason}. Fix it with "
-                                           f"`chmod -R go-w {top}`, or set {cache.CACHE_ENV} to a folder of "
-                                           f"your own.")
-                return None, f"untrusted: {reason}"
             text = path.read_text(encoding="utf-8")
             if _sha(text) != sums[path.name]:
                 return None, "damaged" if text.strip() else "empty"
             texts.append(text)
-    except (OSError, ValueError, KeyError, TypeError):
+    except (OSError, ValueError, KeyError, TypeError):  # a missing or undecodable module, a garbled manifest
         return None, "damaged"
     return (texts[0], texts[1]), ""
 
