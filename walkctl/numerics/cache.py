@@ -206,7 +206,7 @@ def _not_used(configured: Path, reason: str, fix: str) -> CacheState:
 
 
 def _state(configured: Path, strict_mode: bool) -> CacheState:
-    own = f"or set {CACHE_ENV} to a folder of your own"
+    own = f"set {CACHE_ENV} to a folder of your own"
     if configured.exists() and not configured.is_dir():
         raise CacheError(f"the cache folder {configured} is not a folder: walkctl keeps its generated models and "
                          f"compiled kernels there. Remove it, or set {CACHE_ENV} to a folder of your own.")
@@ -216,7 +216,7 @@ def _state(configured: Path, strict_mode: bool) -> CacheState:
         return _not_used(configured, f"it cannot be created: {exc.strerror}", own)
     reason = untrusted_reason(configured)
     if reason is not None:
-        fix = f"`chmod go-w {configured}` {own}" if "writable" in reason else own
+        fix = f"`chmod go-w {configured}`, or {own}" if "writable" in reason else own
         return _not_used(configured, reason, fix)
     reason = _flock_reason(configured)
     if reason is not None:
