@@ -193,10 +193,11 @@ def test_strict_cache_exits_2_with_one_paragraph(fresh, monkeypatch, how):
 
 def test_the_suite_runs_on_its_own_trusted_cache():
     state = cache.state()
-    assert state.trusted and state.root == TEST_CACHE.resolve() or state.root == TEST_CACHE
+    assert state.trusted and state.root in (TEST_CACHE, TEST_CACHE.resolve()), state
     from walkctl.simulation.kernels.walk import walk_kernel
 
-    assert Path(walk_kernel._cache._cache_path).is_relative_to(TEST_CACHE / "numba")
+    assert Path(walk_kernel._cache._cache_path).is_relative_to(state.root / "numba")
+    assert biped_codegen.generated_paths(_topology())[0].is_relative_to(state.root / "models")
 
 
 # ---------------------------------------------------------------------------------------- damage
