@@ -19,6 +19,7 @@ import numpy as np
 
 from ..robots.base import Robot
 from ..simulation.result import WalkResult
+from .feasibility import motor_torques
 from .hypotheses import ground_forces
 
 
@@ -45,7 +46,8 @@ def orbit_metrics(plant: Robot, model: Any, result: WalkResult, last: int = 10) 
     Returns
     -------
     dict
-        ``orbit_peak_torque_0`` and ``transient_peak_torque_0`` [N m] (at t = 0+), ``orbit_peak_torque``,
+        ``orbit_peak_torque_0`` and ``transient_peak_torque_0`` [N m] (at t = 0+; the motors' torques,
+        :func:`~walkctl.analysis.feasibility.motor_torques`), ``orbit_peak_torque``,
         ``transient_peak_torque`` [N m] (over the step), ``orbit_friction_ratio`` [1],
         ``orbit_constraint_error`` [rad/s] (largest |e_k| after the orbit's impacts), ``speed`` [m/s],
         ``step_length`` [m], ``period`` [s], ``cost_of_transport`` [1], all of the orbit; NaN where the walk
@@ -58,7 +60,7 @@ def orbit_metrics(plant: Robot, model: Any, result: WalkResult, last: int = 10) 
     if n_imp <= last:
         return out
     first = n_imp - last  # the orbit: steps first .. n_imp - 1, each ended by its impact
-    tau = np.abs(np.asarray(result.tau, dtype=float)).reshape(len(result.t), -1)
+    tau = np.abs(motor_torques(plant, np.asarray(result.tau, dtype=float).reshape(len(result.t), -1)))  # motors
     step = np.asarray(result.step, dtype=int)
     starts = np.r_[True, np.diff(step) != 0]  # the first sample of each step: t = 0+ after its impact
     orbit, transient = _steps_mask(result, first, n_imp), _steps_mask(result, 0, first)

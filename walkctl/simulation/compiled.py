@@ -277,8 +277,12 @@ def auto_engine(options: Any, first_step: Callable[[], WalkResult]) -> tuple[str
     if engine_is_cached():
         return "compiled", "auto: compiled, found in this environment's cache", None
     planned = float(options.planned_steps or options.steps)
+    from ..numerics.cache import persistent
+
+    # the truth about the cost: an untrusted or unwritable cache keeps nothing, so it is paid on every run
+    once = "once for this environment" if persistent() else "for this run only (the cache is not kept)"
     if math.isinf(planned):
-        return "compiled", (f"auto: compiled, about {COMPILE_SECONDS:.0f} s once for this environment, for a study "
+        return "compiled", (f"auto: compiled, about {COMPILE_SECONDS:.0f} s {once}, for a study "
                             f"of many walks"), None
     start = time.perf_counter()
     probe = first_step()
@@ -289,7 +293,7 @@ def auto_engine(options: Any, first_step: Callable[[], WalkResult]) -> tuple[str
                          f"{planned:.0f} steps take about {estimate:.1f} s on the scipy engine (the first took "
                          f"{per_step:.2f} s), compiling about {COMPILE_SECONDS:.0f} s (`walkctl precompile` "
                          f"does it once)"), probe
-    return "compiled", (f"auto: compiled, about {COMPILE_SECONDS:.0f} s once for this environment, since "
+    return "compiled", (f"auto: compiled, about {COMPILE_SECONDS:.0f} s {once}, since "
                         f"{planned:.0f} steps would take about {estimate:.0f} s on the scipy engine (the first "
                         f"took {per_step:.2f} s)"), probe
 
@@ -298,13 +302,12 @@ def engine_is_cached() -> bool:
     """Whether the walk kernel is in the disk cache (False: the first compiled walk compiles it, see
     :data:`COMPILE_SECONDS`).
 
-    Reads numba's cache index path (numba internals; True when it cannot tell).
+    Reads numba's cache index (numba internals; True when it cannot tell).
     """
-    import os
-
     try:
+        from ..numerics.jit_cache import index_is_intact
         from .kernels.walk import walk_kernel
 
-        return bool(walk_kernel.signatures) or os.path.exists(walk_kernel._cache._cache_file._index_path)
+        return bool(walk_kernel.signatures) or index_is_intact(walk_kernel._cache)
     except Exception:  # noqa: BLE001  (a numba without these internals: say nothing)
         return True
