@@ -14,7 +14,7 @@ its last samples hold rates of 2.5e5-2.9e8 rad/s (measured: docs/result-format.m
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Protocol
+from typing import Protocol
 
 from ..robots.base import Array, Robot
 
