@@ -2,7 +2,7 @@
 
 Runs ``walkctl simulate experiments/acrobot_multi_step.yaml --steps 150 --no-figures`` (the walk, its analysis
 and its result file, 1 ms samples) with the verdict (the default) and with ``--set feasibility.check=false``,
-interleaved, after one warm-up run of each; prints the machine and its load, the median and spread of each, and
+interleaved, after ``walkctl precompile`` of the experiment and one warm-up run of each; prints the machine and its load, the median and spread of each, and
 their ratio against the issue's bound of 1.2. Also times ``judge`` alone on the walk of one run.
 
     python benchmarks/bench_feasibility.py               # about a minute on a quiet 2-core machine
@@ -59,11 +59,14 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
     args = ap.parse_args()
-    print(machine())
+    print("\n".join(machine()))
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "walk.h5"
         on, off = [], []
-        run([], out), run(["--set", "feasibility.check=false"], out)  # warm the caches
+        # the engine compiled once for the environment (as after `walkctl precompile`), then the caches warmed
+        subprocess.run([sys.executable, "-m", "walkctl", "precompile", str(EXPERIMENT)], check=True,
+                       capture_output=True, cwd=out.parent, env={**os.environ, "PYTHONPATH": str(ROOT)})
+        run([], out), run(["--set", "feasibility.check=false"], out)
         for _ in range(args.repeat):
             on.append(run([], out))
             off.append(run(["--set", "feasibility.check=false"], out))
