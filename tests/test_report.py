@@ -21,6 +21,7 @@ import walkctl.experiment
 from walkctl.exceptions import ResultFileError
 from walkctl.experiment import run_simulation
 from walkctl.io.experiment import load_experiment
+from walkctl.io.hdf5 import checked_dataset
 from walkctl.report import figures as F
 from walkctl.report import mu_figures as MF
 from walkctl.report import poincare_figures as PF
@@ -260,15 +261,16 @@ def _add_synthetic_poincare(src: Path, dst: Path, section: str) -> np.ndarray:
         coords = states if section == "time" else states[:, [0, 2, 3]]
         g = f.create_group("poincare")
         jac = np.diag(np.linspace(0.6, 0.1, x_star.size))
+        # with checksums, as walkctl writes every numeric dataset (a file without them is refused as changed)
         for name, value in {"fixed_point": x_star, "jacobian": jac, "jacobian_small_step": jac,
                             "eigenvalues": np.linalg.eigvals(jac).astype(np.complex128),
                             "iterates": np.vstack((states[0, :x_star.size], x_star)),
                             "residuals": np.array([1e-3, 1e-11])}.items():
-            g[name] = value
+            checked_dataset(g, name, value, "1")
         c = g.create_group("convergence")
-        c["k"] = np.arange(1, len(states) + 1)
-        c["distance"] = np.linalg.norm(coords - x_star, axis=1)  # last one is 0: masked
-        c["states"] = states
+        checked_dataset(c, "k", np.arange(1, len(states) + 1), "1")
+        checked_dataset(c, "distance", np.linalg.norm(coords - x_star, axis=1), "1")  # last one is 0: masked
+        checked_dataset(c, "states", states, "1")
         g.attrs.update(section=section, spectral_radius=0.6, stable=True, converged=True, message="synthetic",
                        jacobian_agreement=2e-7, fitted_rate=math.nan)
         if section == "time":
