@@ -175,7 +175,10 @@ def _cli(*args: str):
 
 def _one_paragraph(result, code: int, *fragments: str) -> None:
     assert result.exit_code == code, result.output
-    assert result.output.startswith("error: ") and result.output.count("\n") == 1, result.output
+    # the progress display of older rich versions (the lowest pyproject.toml allows) leaves an empty line
+    # before it when the error ends the build it shows: one paragraph all the same
+    text = result.output.strip("\n")
+    assert text.startswith("error: ") and "\n" not in text, result.output
     assert "Traceback" not in result.output and all(f in result.output for f in fragments), result.output
 
 
