@@ -129,3 +129,15 @@ def pytest_collection_modifyitems(config, items):
     for item in items:
         if item.name in getattr(item.module, "SLOW_CASES", ()):
             item.add_marker(pytest.mark.slow)
+
+
+def run_cli(*args: object) -> tuple[int, str]:
+    """(exit code, standard output and error) of ``walkctl ARGS`` run in-process; never a traceback."""
+    from typer.testing import CliRunner
+
+    from walkctl.cli.main import app
+
+    res = CliRunner().invoke(app, [str(a) for a in args])
+    out = res.stdout + (res.stderr if res.stderr_bytes is not None else "")
+    assert "Traceback" not in out, out
+    return res.exit_code, out

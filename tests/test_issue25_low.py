@@ -8,24 +8,17 @@ import re
 import time
 
 import pytest
-from typer.testing import CliRunner
 
 import walkctl
 from walkctl.cli import exit_codes
-from walkctl.cli.main import app
 from walkctl.exceptions import ConfigError
 
-from .conftest import ROOT
+from .conftest import ROOT, run_cli
 
 EXP = ROOT / "experiments" / "acrobot_multi_step.yaml"
-runner = CliRunner()
 
 
-def _run(*args: object) -> tuple[int, str]:
-    res = runner.invoke(app, [str(a) for a in args])
-    out = res.stdout + (res.stderr if res.stderr_bytes is not None else "")
-    assert "Traceback" not in out, out
-    return res.exit_code, out
+_run = run_cli
 
 
 @pytest.mark.parametrize("field,value", [("mass", "1e-300"), ("mass", "0"), ("length", "1e-300"),

@@ -11,24 +11,17 @@ from pathlib import Path
 import h5py
 import numpy as np
 import pytest
-from typer.testing import CliRunner
 
 import walkctl
-from walkctl.cli.main import app
 from walkctl.exceptions import ResultFileError
 from walkctl.io import results
 
-from .conftest import ROOT
+from .conftest import ROOT, run_cli
 
 EXP = ROOT / "experiments" / "acrobot_multi_step.yaml"
-runner = CliRunner()
 
 
-def _run(*args: object) -> tuple[int, str]:
-    res = runner.invoke(app, [str(a) for a in args])
-    out = res.stdout + (res.stderr if res.stderr_bytes is not None else "")
-    assert "Traceback" not in out, out
-    return res.exit_code, out
+_run = run_cli
 
 
 @pytest.fixture(scope="module")

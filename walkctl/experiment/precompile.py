@@ -75,14 +75,9 @@ def precompile(experiments: Sequence[str | Path] = (), jobs: int = 2) -> list[tu
     state()  # the cache is checked (and a note printed) once, here, not in every worker
     if jobs <= 1:
         return [_engine(), _modules(), *(_robot_models(p) for p in paths)]
-    from ..numerics.processes import process_pool, stop_pool
+    from ..numerics.processes import running_pool
 
-    pool = process_pool(jobs)  # its workers die with the command, even under kill -9
-    try:
+    # its workers die with the command, even under kill -9; Ctrl-C or a failed part stops the others
+    with running_pool(jobs) as pool:
         parts = [pool.submit(_engine), *(pool.submit(_robot_models, p) for p in paths), pool.submit(_modules)]
-        out = [f.result() for f in parts]
-    except BaseException:  # Ctrl-C or a failed part: the other compilations are not wanted
-        stop_pool(pool)
-        raise
-    pool.shutdown()
-    return out
+        return [f.result() for f in parts]

@@ -16,8 +16,9 @@ import signal
 import sys
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor
+from contextlib import contextmanager
 from multiprocessing.context import BaseContext
 from typing import Any
 
@@ -102,3 +103,16 @@ def stop_pool(pool: ProcessPoolExecutor) -> None:
             p.terminate()
     for p in processes:
         p.join(timeout=5)
+
+
+@contextmanager
+def running_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
+    """A :func:`process_pool` for a ``with`` block: shut down when the block ends, and stopped at once
+    (:func:`stop_pool`) when it raises, Ctrl-C included, since the remaining work is then not wanted."""
+    pool = process_pool(workers)
+    try:
+        yield pool
+    except BaseException:
+        stop_pool(pool)
+        raise
+    pool.shutdown()

@@ -167,19 +167,14 @@ def saturation_study(loaded: Any, *, controllers: Sequence[tuple[str, dict[str, 
             rows.append(study_case(*c))
             report(rows[-1])
         return rows
-    from ..numerics.processes import process_pool, stop_pool
+    from ..numerics.processes import running_pool
 
-    pool = process_pool(workers)  # its workers die with the command, even under kill -9
-    try:
+    # its workers die with the command, even under kill -9; Ctrl-C or a failed case stops the remaining ones
+    with running_pool(workers) as pool:
         futures = [pool.submit(study_case, *c) for c in cases]
         for done in as_completed(futures):
             report(done.result())
-        out = [f.result() for f in futures]
-    except BaseException:  # Ctrl-C or a failed case: the remaining cases are not wanted
-        stop_pool(pool)
-        raise
-    pool.shutdown()
-    return out
+        return [f.result() for f in futures]
 
 
 def study_rows(rows: Sequence[StudyRow]) -> tuple[list[str], list[list[str]]]:
