@@ -319,13 +319,12 @@ def _ground(robot: Robot, result: WalkResult, forces: np.ndarray | None, hypothe
             found: list[Violation]) -> None:
     """Stance-foot forces at the samples, and the impulse and lift-off at each impact (the hypothesis report's
     per-step values where given: step k ends with impact k)."""
-    from .hypotheses import ground_forces, ground_frame
+    from .hypotheses import friction_ratio, ground_forces, ground_frame
 
     mu = float(robot.friction)
     if len(result.t):
         F = ground_forces(robot, result) if forces is None else forces
-        with np.errstate(divide="ignore", invalid="ignore"):
-            ratio = np.where(F[:, 1] > 0, np.abs(F[:, 0]) / F[:, 1], np.inf)
+        ratio = friction_ratio(F)
         peaks["min_normal_force"] = float(np.min(F[:, 1]))
         peaks["friction_ratio"] = float(np.max(ratio))
         if "friction" in judged:

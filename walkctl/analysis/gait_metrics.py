@@ -20,7 +20,7 @@ import numpy as np
 from ..robots.base import Robot
 from ..simulation.result import WalkResult
 from .feasibility import motor_torques
-from .hypotheses import ground_forces
+from .hypotheses import friction_ratio, ground_forces
 
 
 def _steps_mask(result: WalkResult, first: int, stop: int) -> np.ndarray:
@@ -69,9 +69,7 @@ def orbit_metrics(plant: Robot, model: Any, result: WalkResult, last: int = 10) 
             out[f"{name}_peak_torque"] = float(tau[mask].max())
             out[f"{name}_peak_torque_0"] = float(tau[mask & starts].max())
     F = ground_forces(plant, result)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = np.where(F[:, 1] > 0, np.abs(F[:, 0]) / F[:, 1], np.inf)
-    out["orbit_friction_ratio"] = float(ratio[orbit].max())
+    out["orbit_friction_ratio"] = float(friction_ratio(F)[orbit].max())
     error = getattr(model, "constraint_error", None)
     if callable(error) and plant.n_dof > 2:
         k = plant.n_dof - 2

@@ -55,6 +55,12 @@ def ground_forces(robot: Robot, result: WalkResult) -> np.ndarray:
     return np.asarray(over_samples(robot, "stance_reaction", q, qd, qdd), dtype=float).reshape(-1, 2)
 
 
+def friction_ratio(forces: np.ndarray) -> np.ndarray:
+    """|T| / N of :func:`ground_forces` (shape (N, 2)), per sample; inf where N <= 0 (no cone holds the foot)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(forces[:, 1] > 0, np.abs(forces[:, 0]) / forces[:, 1], np.inf)
+
+
 def hypothesis_report(robot: Robot, result: WalkResult, forces: np.ndarray | None = None) -> dict[str, np.ndarray]:
     """Per-step arrays of :data:`HYPOTHESIS_METRICS` (NaN where a step has no impact); ``forces``: the
     :func:`ground_forces` of ``result``, when computed already.
@@ -70,8 +76,7 @@ def hypothesis_report(robot: Robot, result: WalkResult, forces: np.ndarray | Non
     if len(steps):
         q = np.asarray(result.q, dtype=float)
         F = ground_forces(robot, result) if forces is None else forces
-        with np.errstate(divide="ignore", invalid="ignore"):
-            ratio = np.where(F[:, 1] > 0, np.abs(F[:, 0]) / F[:, 1], np.inf)
+        ratio = friction_ratio(F)
         out["min_normal_force"] = _per_step(np.minimum, F[:, 1], index, len(steps), np.inf)
         out["max_friction_ratio"] = _per_step(np.maximum, ratio, index, len(steps), -np.inf)
         ranges = _ranges(robot)
