@@ -1,5 +1,5 @@
-"""The example plugin of the README (examples/walkctl_hip_pd): registered through its entry point, it runs on
-both engines, and its kernel gives the torques of its Python law."""
+"""The example plugin of docs/plugins.md (examples/walkctl_hip_pd): registered through its entry point, it runs on
+both engines, its kernel gives the torques of its Python oracle, and it passes ``walkctl check-plugin``."""
 
 from __future__ import annotations
 
@@ -56,5 +56,16 @@ def test_the_example_plugin_walks_on_both_engines_with_the_same_torques(hip_pd):
     # the kernel's torque at the compiled walk's samples is the Python law's (at the controller's clock, which
     # stops at simulation.hold_after * T)
     clock_end = simulation_options(loaded, built, 2).controller_clock_end
-    python = np.array([built.controller.torque(min(t, clock_end), q, qd)[0] for t, q, qd in zip(b.t_step, b.q, b.qd)])
+    python = np.array([built.controller.oracle_torque(min(t, clock_end), q, qd)[0]
+                       for t, q, qd in zip(b.t_step, b.q, b.qd)])
     np.testing.assert_allclose(b.tau_requested[:, 0], python, rtol=1e-12, atol=1e-9)
+
+
+@pytest.mark.slow
+def test_the_example_plugin_passes_check_plugin(hip_pd):
+    """The checker of the docs' recipe on the example: config, protocol, layout, docstring, kernel vs oracle
+    (on the two-joint robots it accepts; the others refuse it before anything is computed)."""
+    report = walkctl.check_plugin("hip_pd", states=200)
+    assert report.passed, report.summary()
+    refused = [c for c in report.checks if c.name.endswith("refused")]
+    assert {c.name.split("/")[0] for c in refused} == {"four_link", "five_link"}, report.summary()

@@ -11,13 +11,13 @@ def test_the_sources_cover_what_the_walk_kernel_inlines_and_reads():
     # loop.py is inlined into walk.py; guards.py's CONTACT_RESOLUTION and kernel_types' intrinsics are
     # compiled in; the plugins' kernels call numerics/kernels.py
     assert {"simulation/kernels/walk.py", "simulation/kernels/loop.py", "simulation/kernels/dop853.py",
-            "simulation/guards.py", "numerics/kernel_types.py", "numerics/kernels.py", "controllers/kernels.py",
+            "simulation/guards.py", "numerics/kernel_types.py", "numerics/kernels.py", "controllers/analytical.py",
             "observers/kernels.py", "trajectories/kernels.py", "linearization/kernels.py"} <= names
     assert "io/schema.py" not in names and "report/walk.py" not in names  # editing these recompiles nothing
 
 
 def test_walkctl_kernels_use_the_locator_and_its_stamp_covers_every_source(monkeypatch):
-    from walkctl.controllers.kernels import analytical
+    from walkctl.controllers.analytical import analytical_kernel as analytical
     from walkctl.simulation.kernels.walk import walk_kernel
 
     for fn in (walk_kernel, analytical):

@@ -23,7 +23,9 @@ __version__ = "0.2.0.dev0"
 #: the names of the Python API, defined in :mod:`walkctl.api` and imported on first use
 _API = ("load_experiment", "simulate", "poincare", "tune", "sweep", "load", "Walk", "Poincare", "Reference", "Sweep",
         "SaturationStudy")
-__all__ = ["__version__", "list_plugins", "make", "register", "spec", *_API]
+#: names defined elsewhere, imported on first use too: the plugin checker (``walkctl check-plugin``)
+_LAZY = {"check_plugin": "walkctl.experiment.check", "PluginCheck": "walkctl.experiment.check"}
+__all__ = ["__version__", "list_plugins", "make", "register", "spec", *_API, *_LAZY]
 
 
 def __getattr__(name: str) -> object:
@@ -31,12 +33,12 @@ def __getattr__(name: str) -> object:
         from .registry import list_plugins as fn
 
         return fn
-    if name in _API:
+    if name in _API or name in _LAZY:
         # by name, not by an import statement: every compiled kernel's cache key covers the modules this file
         # imports (walkctl.numerics.jit_cache.kernel_sources), and the API imports nearly all of walkctl
         import importlib
 
-        value = getattr(importlib.import_module(f"{__name__}.api"), name)
+        value = getattr(importlib.import_module(_LAZY.get(name, f"{__name__}.api")), name)
         globals()[name] = value
         return value
     raise AttributeError(f"module 'walkctl' has no attribute {name!r}")

@@ -19,5 +19,7 @@ REPRODUCTION_CHANGED = 7
 #: violation: a torque beyond its actuator's limit, slipping, a joint out of range...); a walk that
 #: ``simulation.stop_on`` ended at its violation exits FELL
 INFEASIBLE = 8
+#: walkctl check-plugin: the plugin fails one of its contracts (the report names it)
+CHECK_FAILED = 9
 #: a sweep was interrupted (Ctrl-C, SIGTERM, a crashed worker); resume it with --resume
 INTERRUPTED = 130

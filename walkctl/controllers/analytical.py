@@ -29,7 +29,11 @@ from pydantic import Field
 from ..exceptions import SingularityError
 from ..fields import Strict, quantity
 from ..linearization.acrobot_xi import AcrobotLinearization
+from ..numerics.jit import entry_point
+from ..numerics.kernel_data import Slot, documented
+from ..numerics.kernel_types import CTRL, CTRL_ARGUMENTS, ControllerKernel, controller_layout
 from ..robots.base import Array
+from .law import KernelTorque, linearizing_input, tracking_errors
 
 
 class AnalyticalConfig(Strict):
@@ -126,7 +130,24 @@ def design_gains(reference: Any, normalized_poles: tuple[float, float, float], k
     return float(k1), float(k2), float(k3), float(k4)
 
 
-class AnalyticalController:
+#: K of :func:`analytical_kernel`: the gains of (5.18) with Theta applied
+LAYOUT = controller_layout(
+    Slot("c1", 1, "1/s^3", "Theta^3 K~1"), Slot("c2", 1, "1/s^3", "Theta^3 K~2"),
+    Slot("c3", 1, "1/s^2", "Theta^2 K~3"), Slot("c4", 1, "1/s", "Theta K~4"))
+AT = LAYOUT.at
+
+
+@entry_point(CTRL)
+@documented(CTRL_ARGUMENTS, K=LAYOUT)
+def analytical_kernel(t, q, qd, g, C, R, K, out, work):  # noqa: ANN001, ANN201 - numba types (CTRL)
+    """Theorem 5.3.1: w = w_ref + c1 e1 + (c2 - c1 mu3) e2 + c3 e3 + c4 e4, u = (w - beta)/alpha into out[0]."""
+    e1, e2, e3, e4, w_ref, mu3, alpha, beta = tracking_errors(t, q, qd, g, C, R)
+    c1 = K[AT.c1]
+    w = w_ref + c1 * e1 + (K[AT.c2] - c1 * mu3) * e2 + K[AT.c3] * e3 + K[AT.c4] * e4
+    out[0] = linearizing_input(w, alpha, beta)
+
+
+class AnalyticalController(KernelTorque):
     """Theorem 5.3.1 tracking law for the Acrobot (registered as ``analytical``).
 
     Parameters
@@ -178,7 +199,7 @@ class AnalyticalController:
         return theorem_531_conditions(self.reference, (k1, k2, k3, k4), t_end=t_end)
 
     def feedback(self, t: float, q: Array, qd: Array) -> tuple[float, float, float]:
-        """(w, alpha, beta) at one instant."""
+        """(w, alpha, beta) at one instant, in Python: the oracle of :func:`analytical_kernel`."""
         x1, x2, x3, x4, alpha, beta, _ = self.lin._xi_alpha_beta(q[0], q[1], qd[0], qd[1])
         # not error_coordinates(): the law also needs mu3 from the same controller_terms() call (hot path)
         r1, r2, r3, r4, w_ref, mu3 = self.reference.controller_terms(t)
@@ -187,19 +208,18 @@ class AnalyticalController:
         w = w_ref + c1 * e1 + (c2 - c1 * mu3) * e2 + c3 * e3 + c4 * e4
         return w, alpha, beta
 
-    def torque(self, t: float, q: Array, qd: Array) -> Array:
+    def oracle_torque(self, t: float, q: Array, qd: Array) -> Array:
+        """The law in Python (the test oracle of the kernel; no engine calls it)."""
         w, alpha, beta = self.feedback(t, q, qd)
         if alpha == 0.0:
             raise SingularityError(f"alpha(q) = 0 at q = {list(q)}: the linearizing feedback is undefined")
         return np.array([(w - beta) / alpha])
 
-    def kernel(self) -> Any:
-        """The compiled law (:func:`walkctl.controllers.kernels.analytical`)."""
-        from ..numerics.kernel_types import ControllerKernel
-        from . import kernels
-
-        return ControllerKernel(kernels.analytical, np.array(self._k, dtype=float), reference=self.reference,
-                                model=self.robot)
+    def kernel(self) -> ControllerKernel:
+        """The law both engines run: :func:`analytical_kernel` with its gains."""
+        c1, c2, c3, c4 = self._k
+        return ControllerKernel(analytical_kernel, LAYOUT.pack(c1=c1, c2=c2, c3=c3, c4=c4), reference=self.reference,
+                                model=self.robot, layout=LAYOUT)
 
     def describe(self) -> dict[str, Any]:
         return {"kind": "analytical", "gains": list(self.gains), "designed": self.designed, "theta": self.theta,

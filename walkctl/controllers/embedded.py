@@ -20,13 +20,74 @@ realizes :math:`\\dot\\xi_4 = w` of (3.48) exactly.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
-from ..exceptions import ConfigError
-from ..robots.base import Array, GeneralizedAcrobot, Robot
+from ..exceptions import ConfigError, SingularityError
+from ..numerics.jit import compiled, inlined
+from ..numerics.kernel_types import DYN, GA, GA_BASE, address, call_dyn, call_ga
+from ..robots.base import Array, GeneralizedAcrobot, KernelRobot, Robot
 from .base import Controller
+
+
+@inlined
+def constrained_joint_torques(u, q, qd, g, C, dyn, n, mc, acc, tau):  # noqa: ANN001, ANN201 - numba types
+    """The joint torques tau (n - 1,) that realize the generalized Acrobot's input ``u`` on the whole robot.
+
+    The loop sets the hip's acceleration from u, each constrained joint's to
+    phi'' qd2^2 + phi' qdd2 - kp (q - phi) - kd (qd - phi' qd2), the stance ankle's from the first row of
+    D qdd + h = B tau, and reads the joint torques off the other rows.  Both engines call it (the compiled
+    engine's :func:`walkctl.simulation.kernels.loop.requested_torque` inlines it).
+
+    Parameters
+    ----------
+    u : float, N m
+        The generalized Acrobot's input.
+    q, qd : (n,), rad and rad/s
+        The state (or its estimate).
+    g : (GA_BASE + 3 mc + 1,), SI
+        The model's ga output at (q1, q2, qd1, qd2) (:data:`walkctl.numerics.kernel_types.CTRL_ARGUMENTS`).
+    C : (C,), -
+        The model's constraints: C[1], C[2] are kp [1/s^2] and kd [1/s].
+    dyn : (n (n + 1)/2 + n,), SI
+        The model robot's dyn output at (q, qd): D's upper triangle row-major, then h.
+    n, mc : int
+        Joints and constrained joints (mc = n - 2).
+    acc : (n,), rad/s^2
+        Scratch: the accelerations.
+    tau : (n - 1,), N m
+        The result.
+    """
+    kp, kd = C[1], C[2]
+    d11, d12, d22, h1, h2 = g[0], g[1], g[2], g[4], g[5]
+    det = d11 * d22 - d12 * d12
+    a2 = (d11 * (u - h2) - d12 * (-h1)) / det
+    qd2 = qd[1]
+    acc[0] = 0.0
+    acc[1] = a2
+    for i in range(mc):
+        f, df, ddf = g[10 + 3 * i], g[11 + 3 * i], g[12 + 3 * i]
+        acc[2 + i] = df * a2 + ddf * qd2 * qd2 - kp * (q[2 + i] - f) - kd * (qd[2 + i] - df * qd2)
+    hoff = n * (n + 1) // 2
+    s = 0.0
+    for j in range(1, n):
+        s += dyn[j] * acc[j]
+    acc[0] = -(s + dyn[hoff]) / dyn[0]
+    for r in range(1, n):
+        val = dyn[hoff + r]
+        for j in range(n):
+            a, b = (r, j) if r <= j else (j, r)
+            val += dyn[a * n - a * (a - 1) // 2 + (b - a)] * acc[j]
+        tau[r - 1] = val
+
+
+@compiled
+def _torques_from_python(ga, dyn_fn, P, C, u, q, qd, g, dyn, acc, tau):  # noqa: ANN001, ANN202 - numba types
+    """:func:`constrained_joint_torques` with the model's ga and dyn computed first (the scipy engine's call)."""
+    call_ga(ga, P, C, q[0], q[1], qd[0], qd[1], g)
+    call_dyn(dyn_fn, P, q, qd, dyn)
+    constrained_joint_torques(u, q, qd, g, C, dyn, q.size, int(C[0]), acc, tau)
 
 
 class ConstrainedJointController:
@@ -55,10 +116,39 @@ class ConstrainedJointController:
         return getattr(self.inner, name)
 
     def torque(self, t: float, q: Array, qd: Array) -> Array:
+        """The joint torques: the inner kernel's u through :func:`constrained_joint_torques`, as compiled."""
+        q = np.ascontiguousarray(q, dtype=float)
+        qd = np.ascontiguousarray(qd, dtype=float)
+        u = float(self.inner.torque(t, q[:2], qd[:2])[0])
+        buffers = self.__dict__.get("_buffers")
+        if buffers is None:
+            from ..linearization.kernels import constraint_data
+
+            mk = cast(KernelRobot, self.model.robot).kernel()
+            buffers = self.__dict__["_buffers"] = (
+                address(mk.ga, GA, "the model's ga"), address(mk.dyn, DYN, "the model's dyn"),
+                np.ascontiguousarray(mk.params, dtype=float), constraint_data(self.model),
+                GA_BASE + 3 * len(self.model.constrained_joints) + 1)
+        ga, dyn_fn, P, C, g_size = buffers
+        n = self._n
+        g, dyn, acc, tau = np.zeros(g_size), np.zeros(n * (n + 1) // 2 + n), np.zeros(n), np.zeros(n - 1)
+        _torques_from_python(ga, dyn_fn, P, C, u, q, qd, g, dyn, acc, tau)
+        if not np.all(np.isfinite(tau)):
+            raise SingularityError(f"the constrained-joint loop is undefined at t = {t:.6g}, q = {q.tolist()}")
+        return tau
+
+    def __getstate__(self) -> dict[str, Any]:  # the kernel addresses belong to one process
+        state = dict(self.__dict__)
+        state.pop("_buffers", None)
+        return state
+
+    def oracle_torque(self, t: float, q: Array, qd: Array) -> Array:
+        """The loop in Python around the inner design's Python law (the test oracle of :meth:`torque`)."""
         n = self._n
         qf, qdf = q.tolist() if isinstance(q, np.ndarray) else list(q), qd.tolist() if isinstance(qd, np.ndarray) else list(qd)
         q1, q2, qd1, qd2 = qf[0], qf[1], qdf[0], qdf[1]
-        u = float(self.inner.torque(t, np.array([q1, q2]), np.array([qd1, qd2]))[0])
+        oracle = getattr(self.inner, "oracle_torque", self.inner.torque)  # a law without a kernel is its own
+        u = float(oracle(t, np.array([q1, q2]), np.array([qd1, qd2]))[0])
         _, a2 = self.model.reduced_acceleration(q1, q2, qd1, qd2, u)
         vals = self.model.constraint_values(q2)
         kp, kd = self.kp, self.kd

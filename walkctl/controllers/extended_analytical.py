@@ -30,9 +30,14 @@ from ..fields import Strict
 from ..linearization.acrobot_xi import AcrobotLinearization
 from ..numerics.interpolation import UniformCubic
 from ..numerics.jets import Jet
+from ..numerics.jit import entry_point
+from ..numerics.kernel_data import Slot, documented
+from ..numerics.kernel_types import CTRL, CTRL_ARGUMENTS, ControllerKernel, controller_layout
+from ..numerics.kernels import spline_data, spline_scalar
 from ..robots.base import Array
 from ..trajectories.derivatives import mu_bar2, mu_jets
 from .error_dynamics import error_coordinates, mu_summary
+from .law import KernelTorque, linearizing_input, tracking_errors
 from .tilde_analytical import chain_gains, memo_mu_bar2_zero
 
 
@@ -81,7 +86,24 @@ class Theorem541Bound:
         return f"Theorem 5.4.1: min |L| = min |mu_bar2| = {self.L_min:.4g} -> {'holds' if self.holds else 'FAILS'}"
 
 
-class ExtendedAnalyticalController:
+#: K of :func:`extended_analytical_kernel`
+LAYOUT = controller_layout(Slot("gain", None, "1/s^4 .. 1/s", "spline table of K^(t) (5.35), 4 columns "
+                                "(walkctl.numerics.kernels.spline_data)"))
+AT = LAYOUT.at
+
+
+@entry_point(CTRL)
+@documented(CTRL_ARGUMENTS, K=LAYOUT)
+def extended_analytical_kernel(t, q, qd, g, C, R, K, out, work):  # noqa: ANN001, ANN201 - numba types (CTRL)
+    """Theorem 5.4.1: w = w_ref + K^(t) e with the tabulated gain, u = (w - beta)/alpha into out[0]."""
+    e1, e2, e3, e4, w_ref, _, alpha, beta = tracking_errors(t, q, qd, g, C, R)
+    o = AT.gain
+    w = (w_ref + spline_scalar(K, o, t, 0) * e1 + spline_scalar(K, o, t, 1) * e2 + spline_scalar(K, o, t, 2) * e3
+         + spline_scalar(K, o, t, 3) * e4)
+    out[0] = linearizing_input(w, alpha, beta)
+
+
+class ExtendedAnalyticalController(KernelTorque):
     """Theorem 5.4.1 tracking law (registered as ``extended_analytical``).
 
     Parameters
@@ -131,7 +153,8 @@ class ExtendedAnalyticalController:
         """K^(t) of (5.35), shape t.shape + (4,)."""
         return self._gain(t)
 
-    def torque(self, t: float, q: Array, qd: Array) -> Array:
+    def oracle_torque(self, t: float, q: Array, qd: Array) -> Array:
+        """The law in Python (the test oracle of :func:`extended_analytical_kernel`; no engine calls it)."""
         e, w_ref, alpha, beta = error_coordinates(self.lin, self.reference, t, q, qd)
         g = self._gain
         w = w_ref + g.scalar(t, 0) * e[0] + g.scalar(t, 1) * e[1] + g.scalar(t, 2) * e[2] + g.scalar(t, 3) * e[3]
@@ -139,13 +162,10 @@ class ExtendedAnalyticalController:
             raise SingularityError(f"alpha(q) = 0 at q = {list(q)}")
         return np.array([(w - beta) / alpha])
 
-    def kernel(self) -> Any:
-        from ..numerics.kernel_types import ControllerKernel
-        from ..numerics.kernels import spline_data
-        from . import kernels
-
-        return ControllerKernel(kernels.extended_analytical, spline_data(self._gain), reference=self.reference,
-                                model=self.robot)
+    def kernel(self) -> ControllerKernel:
+        """The law both engines run: :func:`extended_analytical_kernel` with the gain table."""
+        return ControllerKernel(extended_analytical_kernel, LAYOUT.pack(gain=spline_data(self._gain)),
+                                reference=self.reference, model=self.robot, layout=LAYOUT)
 
     def describe(self) -> dict[str, Any]:
         return {"kind": "extended_analytical", "poles": self.poles.tolist(), "chain_gain": self.K.tolist(),

@@ -29,8 +29,12 @@ from pydantic import Field
 from ..exceptions import DesignError, SingularityError
 from ..fields import Strict, quantity
 from ..linearization.acrobot_xi import AcrobotLinearization
+from ..numerics.jit import entry_point
+from ..numerics.kernel_data import Slot, documented
+from ..numerics.kernel_types import CTRL, CTRL_ARGUMENTS, ControllerKernel, controller_layout
 from ..robots.base import Array
 from .error_dynamics import B, controllability_measure, error_coordinates, error_matrix, mu_summary
+from .law import KernelTorque, linearizing_input, tracking_errors
 
 
 class LMIConfig(Strict):
@@ -190,7 +194,22 @@ def solve_lmi(vertices: Array, *, decay: float = 0.0, margin: float = 1e-6, gain
     return LMIDesign(K.ravel(), Qv, vertices, worst, solver, prob.status)
 
 
-class LMIController:
+#: K of :func:`lmi_kernel`
+LAYOUT = controller_layout(Slot("k", 4, "1/s^4, 1/s^3, 1/s^2, 1/s", "the LMI gain K = Y Q^-1 of section 5.2"))
+AT = LAYOUT.at
+
+
+@entry_point(CTRL)
+@documented(CTRL_ARGUMENTS, K=LAYOUT)
+def lmi_kernel(t, q, qd, g, C, R, K, out, work):  # noqa: ANN001, ANN201 - numba types (CTRL)
+    """Section 5.2: w = w_ref + K e with the LMI gain, u = (w - beta)/alpha into out[0]."""
+    e1, e2, e3, e4, w_ref, _, alpha, beta = tracking_errors(t, q, qd, g, C, R)
+    k = AT.k
+    w = w_ref + K[k] * e1 + K[k + 1] * e2 + K[k + 2] * e3 + K[k + 3] * e4
+    out[0] = linearizing_input(w, alpha, beta)
+
+
+class LMIController(KernelTorque):
     """w = w_ref + K e with K from the LMI design (registered as ``lmi``).
 
     Parameters
@@ -231,7 +250,8 @@ class LMIController:
         self.vertices = vertices
         self._k = tuple(float(k) for k in self.gain)
 
-    def torque(self, t: float, q: Array, qd: Array) -> Array:
+    def oracle_torque(self, t: float, q: Array, qd: Array) -> Array:
+        """The law in Python (the test oracle of :func:`lmi_kernel`; no engine calls it)."""
         e, w_ref, alpha, beta = error_coordinates(self.lin, self.reference, t, q, qd)
         k1, k2, k3, k4 = self._k
         w = w_ref + k1 * e[0] + k2 * e[1] + k3 * e[2] + k4 * e[3]
@@ -239,12 +259,10 @@ class LMIController:
             raise SingularityError(f"alpha(q) = 0 at q = {list(q)}")
         return np.array([(w - beta) / alpha])
 
-    def kernel(self) -> Any:
-        from ..numerics.kernel_types import ControllerKernel
-        from . import kernels
-
-        return ControllerKernel(kernels.lmi, np.array(self._k, dtype=float), reference=self.reference,
-                                model=self.robot)
+    def kernel(self) -> ControllerKernel:
+        """The law both engines run: :func:`lmi_kernel` with the designed gain."""
+        return ControllerKernel(lmi_kernel, LAYOUT.pack(k=self._k), reference=self.reference, model=self.robot,
+                                layout=LAYOUT)
 
     def describe(self) -> dict[str, Any]:
         return {"kind": "lmi", "polytope": self.polytope, "gain": self.gain.tolist(),

@@ -29,8 +29,13 @@ from ..exceptions import DesignError, SingularityError
 from ..fields import Strict, quantity
 from ..linearization.acrobot_xi import AcrobotLinearization
 from ..numerics.interpolation import UniformCubic
+from ..numerics.jit import entry_point
+from ..numerics.kernel_data import Slot, documented
+from ..numerics.kernel_types import CTRL, CTRL_ARGUMENTS, ControllerKernel, controller_layout
+from ..numerics.kernels import spline_data, spline_scalar
 from ..robots.base import Array
 from .error_dynamics import error_coordinates, mu_summary
+from .law import KernelTorque, linearizing_input, tracking_errors
 
 
 class TildeAnalyticalConfig(Strict):
@@ -97,7 +102,26 @@ def memo_mu_bar2_zero(controller: Any, t_end: float) -> float | None:
     return memo[t_end]
 
 
-class TildeAnalyticalController:
+#: K of :func:`tilde_analytical_kernel`
+LAYOUT = controller_layout(
+    Slot("k", 4, "1/s^4 .. 1/s", "the applied gains (Theta^4 K1, Theta^3 K2, Theta^2 K3, Theta K4) of (5.57)"),
+    Slot("mu", None, "1, 1/s", "spline table of mu3(t) and mu_bar2(t) (walkctl.numerics.kernels.spline_data)"))
+AT = LAYOUT.at
+
+
+@entry_point(CTRL)
+@documented(CTRL_ARGUMENTS, K=LAYOUT)
+def tilde_analytical_kernel(t, q, qd, g, C, R, K, out, work):  # noqa: ANN001, ANN201 - numba types (CTRL)
+    """Theorem 5.6.1: w = w_ref + k1 (e1 - mu3 e2)/mu_bar2 + k2 e2 + k3 e3 + k4 e4, u into out[0]."""
+    e1, e2, e3, e4, w_ref, _, alpha, beta = tracking_errors(t, q, qd, g, C, R)
+    mu3 = spline_scalar(K, AT.mu, t, 0)
+    mubar2 = spline_scalar(K, AT.mu, t, 1)
+    k = AT.k
+    w = w_ref + K[k] * (e1 - mu3 * e2) / mubar2 + K[k + 1] * e2 + K[k + 2] * e3 + K[k + 3] * e4
+    out[0] = linearizing_input(w, alpha, beta)
+
+
+class TildeAnalyticalController(KernelTorque):
     r"""Theorem 5.6.1 tracking law (registered as ``tilde_analytical``).
 
     Parameters
@@ -153,7 +177,8 @@ class TildeAnalyticalController:
         """The first zero of the divisor mu_bar2 in (T, ``t_end``], from which the law (5.57) is undefined."""
         return memo_mu_bar2_zero(self, t_end)
 
-    def torque(self, t: float, q: Array, qd: Array) -> Array:
+    def oracle_torque(self, t: float, q: Array, qd: Array) -> Array:
+        """The law in Python (the test oracle of :func:`tilde_analytical_kernel`; no engine calls it)."""
         e, w_ref, alpha, beta = error_coordinates(self.lin, self.reference, t, q, qd)
         mu3 = self._table.scalar(t, 0)
         mubar2 = self._table.scalar(t, 1)
@@ -163,13 +188,10 @@ class TildeAnalyticalController:
             raise SingularityError(f"alpha(q) = 0 at q = {list(q)}")
         return np.array([(w - beta) / alpha])
 
-    def kernel(self) -> Any:
-        from ..numerics.kernel_types import ControllerKernel
-        from ..numerics.kernels import spline_data
-        from . import kernels
-
-        return ControllerKernel(kernels.tilde_analytical, kernels.data([list(self._k), spline_data(self._table)]),
-                                reference=self.reference, model=self.robot)
+    def kernel(self) -> ControllerKernel:
+        """The law both engines run: :func:`tilde_analytical_kernel` with its gains and the mu table."""
+        return ControllerKernel(tilde_analytical_kernel, LAYOUT.pack(k=self._k, mu=spline_data(self._table)),
+                                reference=self.reference, model=self.robot, layout=LAYOUT)
 
     def describe(self) -> dict[str, Any]:
         return {"kind": "tilde_analytical", "gains": self.gains.tolist(), "theta": self.theta,

@@ -24,12 +24,19 @@ def _engine() -> tuple[str, float]:
 
 
 def _modules() -> tuple[str, float]:
-    """The built-in plugins' kernels: cfuncs, compiled when their modules are imported."""
+    """The built-in plugins' kernels: cfuncs, compiled when their modules are imported (a controller's in its
+    own module, the others' in their packages' ``kernels``)."""
     import importlib
 
+    from .. import registry
+
     t0 = time.perf_counter()
-    for module in ("controllers", "observers", "trajectories", "linearization", "numerics"):
+    for module in ("observers", "trajectories", "linearization", "numerics"):
         importlib.import_module(f"walkctl.{module}.kernels")
+    for spec in registry.list_plugins():
+        if isinstance(spec.entry_point, str) and spec.entry_point.startswith("walkctl."):
+            importlib.import_module(spec.entry_point.partition(":")[0])
+    importlib.import_module("walkctl.controllers.embedded")
     return "the built-in plugins' kernels", time.perf_counter() - t0
 
 

@@ -67,11 +67,15 @@ def walkctl_imports(path: Path) -> set[Path]:
 
 
 def _imports_numba(path: Path) -> bool:
+    """Whether the module compiles numba code: it imports numba, or walkctl's decorators (:mod:`.jit`)."""
     text = path.read_text(encoding="utf-8")
-    if "numba" not in text:  # most modules: no parse
+    if "numba" not in text and "jit import" not in text:  # most modules: no parse
         return False
     for node in ast.parse(text).body:
         if isinstance(node, ast.ImportFrom) and (node.module or "").split(".")[0] == "numba":
+            return True
+        if isinstance(node, ast.ImportFrom) and (node.module or "").split(".")[-1] == "jit" and (
+                node.level > 0 or (node.module or "").startswith("walkctl.")):
             return True
         if isinstance(node, ast.Import) and any(a.name.split(".")[0] == "numba" for a in node.names):
             return True

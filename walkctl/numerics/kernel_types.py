@@ -46,6 +46,8 @@ from numba.core import cgutils
 from numba.extending import intrinsic
 
 from . import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source: before any cache=True)
+from .jit import compiled
+from .kernel_data import Argument, Layout
 
 A = types.float64[::1]
 F8 = types.float64
@@ -114,10 +116,55 @@ call_derivative = caller(OBS_DERIVATIVE)
 call_obs_impact = caller(OBS_IMPACT)
 call_latch = caller(OBS_LATCH)
 
+# ------------------------------------------------------------------------------- calls from Python
+# The scipy engine and the checks call a plugin's cfunc through these, so that both engines run the same
+# compiled law (one njit dispatch, about 1 us, per call).
+@compiled
+def run_ctrl(addr, t, q, qd, g, C, R, K, out, work):  # noqa: ANN001, ANN201 - numba types
+    """Call the controller kernel at ``addr`` (signature :data:`CTRL`)."""
+    call_ctrl(addr, t, q, qd, g, C, R, K, out, work)
+
+
+@compiled
+def run_ga(addr, P, C, q1, q2, qd1, qd2, out):  # noqa: ANN001, ANN201 - numba types
+    """Call the generalized-Acrobot kernel at ``addr`` (signature :data:`GA`)."""
+    call_ga(addr, P, C, q1, q2, qd1, qd2, out)
+
+
+@compiled
+def run_dyn(addr, P, q, qd, out):  # noqa: ANN001, ANN201 - numba types
+    """Call the dynamics kernel at ``addr`` (signature :data:`DYN`)."""
+    call_dyn(addr, P, q, qd, out)
+
+
 #: floats of scratch every kernel may use
 WORK = 256
 #: entries of the ga output: 10 embedded terms, 3 per constrained joint, d11''
 GA_BASE = 10
+
+
+#: the arguments of a controller kernel (:data:`CTRL`), for :func:`walkctl.numerics.kernel_data.signature_block`
+CTRL_ARGUMENTS = (
+    Argument("t", "float", "s", "the controller's clock: time since the step's impact (held at its end under "
+             "simulation.reference_end: hold)"),
+    Argument("q", "(n,)", "rad", "joint angles, or their estimates under an observer"),
+    Argument("qd", "(n,)", "rad/s", "joint rates, or their estimates"),
+    Argument("g", f"({GA_BASE} + 3 m_c + 1,)", "SI", "the model's ga output at (q, qd): d11, d12, d22, dd11/dq2, "
+             "h1, h2, s = xi3, ds/dq1, ds/dq2, the Hessian term, then phi, phi', phi'' of each of the m_c "
+             "constrained joints, then d^2 d11/dq2^2 (computed once by the engine; unused without a model)"),
+    Argument("C", "(C,)", "-", "the model's constraints (walkctl.linearization.kernels.constraint_data)"),
+    Argument("R", "(R,)", "-", "the reference table (walkctl.trajectories.kernels.reference_data: period, "
+             "t_max, xi2..xi4 at 0, w_ref = a + b t, then the spline table of its columns)"),
+    Argument("K", "(K,)", "-", "the controller's own data, in its declared layout"),
+    Argument("out", "(m + 8,)", "N m", "the result: u of the generalized Acrobot in out[0] (NaN on its "
+             "singular set), or every actuator's torque for a law without a model"),
+    Argument("work", f"({WORK},)", "-", "scratch the kernel may use"),
+)
+
+
+def controller_layout(*slots: Any) -> Layout:
+    """The layout of a controller's ``K`` (:class:`~walkctl.numerics.kernel_data.Layout` of these slots)."""
+    return Layout("K", slots)
 
 
 # ------------------------------------------------------------------------------- what plugins return
@@ -132,6 +179,8 @@ class ControllerKernel:
     wrap: bool = False
     reference: Any = None
     model: Any = None
+    #: the declared layout of ``data`` (:mod:`walkctl.numerics.kernel_data`), or None for an undeclared one
+    layout: Layout | None = None
 
 
 @dataclass(frozen=True)

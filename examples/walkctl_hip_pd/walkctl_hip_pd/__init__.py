@@ -1,4 +1,4 @@
-"""An example walkctl plugin: a controller, its config model, and its kernel for the compiled engine.
+"""An example walkctl plugin: a controller in one module (law, config, kernel data, registration).
 
 The law is a PD on the hip angle of the reference step,
 
@@ -6,7 +6,8 @@ The law is a PD on the hip angle of the reference step,
 
 a deliberately simple law (it does not stabilize the walk the way the Chapter 5 designs do) that shows
 every piece a plugin needs.  Use it in an experiment as ``controller: {kind: hip_pd, kp: 200, kd: 20}``
-after ``pip install -e examples/walkctl_hip_pd``.  See "Extending walkctl" in the README.
+after ``pip install -e examples/walkctl_hip_pd``; check it with ``walkctl check-plugin hip_pd``.  See
+``docs/plugins.md``.
 """
 
 from __future__ import annotations
@@ -14,11 +15,13 @@ from __future__ import annotations
 from typing import Any, Literal
 
 import numpy as np
-from numba import cfunc
 
 import walkctl
+from walkctl.controllers.law import KernelTorque
 from walkctl.fields import Strict, quantity
-from walkctl.numerics.kernel_types import CTRL, ControllerKernel
+from walkctl.numerics.jit import entry_point
+from walkctl.numerics.kernel_data import Slot, documented
+from walkctl.numerics.kernel_types import CTRL, CTRL_ARGUMENTS, ControllerKernel, controller_layout
 from walkctl.numerics.kernels import spline_scalar
 from walkctl.trajectories.kernels import R_TABLE
 
@@ -34,8 +37,25 @@ class HipPDConfig(Strict):
     kd: float = quantity(20.0, "N m s/rad", "example choice", "damping", gt=0, le=1e4)
 
 
-class HipPDController:
-    """tau = kp (q2_ref - q2) + kd (qd2_ref - qd2), the reference indexed by the time since the last impact."""
+#: the kernel's data K, declared once: the kernel reads K[AT.kp], the controller packs it by name
+LAYOUT = controller_layout(Slot("kp", 1, "N m/rad", "stiffness"), Slot("kd", 1, "N m s/rad", "damping"))
+AT = LAYOUT.at
+
+
+@entry_point(CTRL)
+@documented(CTRL_ARGUMENTS, K=LAYOUT)
+def hip_pd_kernel(t, q, qd, g, C, R, K, out, work):  # noqa: ANN001, ANN201 - a numba signature (CTRL)
+    """The law, which both engines run: the torque goes to out[0]."""
+    out[0] = (K[AT.kp] * (spline_scalar(R, R_TABLE, t, Q2) - q[1])
+              + K[AT.kd] * (spline_scalar(R, R_TABLE, t, QD2) - qd[1]))
+
+
+class HipPDController(KernelTorque):
+    """tau = kp (q2_ref - q2) + kd (qd2_ref - qd2), the reference indexed by the time since the last impact.
+
+    ``torque`` (from :class:`~walkctl.controllers.law.KernelTorque`) runs :func:`hip_pd_kernel`;
+    ``oracle_torque`` is the law in Python, which ``walkctl check-plugin`` compares with it.
+    """
 
     def __init__(self, reference: Any, kp: float, kd: float):
         self.reference = reference
@@ -46,23 +66,18 @@ class HipPDController:
         """The registry calls this with the config and the context (robot, reference, biped, ...)."""
         return cls(reference, config.kp, config.kd)
 
-    def torque(self, t: float, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-        """The scipy engine's law (and the reference of the kernel)."""
+    def kernel(self) -> ControllerKernel:
+        """The compiled law, its data K packed by name, and the reference whose table it reads."""
+        return ControllerKernel(hip_pd_kernel, LAYOUT.pack(kp=self.kp, kd=self.kd), reference=self.reference,
+                                layout=LAYOUT)
+
+    def oracle_torque(self, t: float, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """The same law in Python: the test oracle of the kernel (no engine calls it)."""
         q2_ref, qd2_ref = float(self.reference.q(t)[1]), float(self.reference.qd(t)[1])
         return np.array([self.kp * (q2_ref - q[1]) + self.kd * (qd2_ref - qd[1])])
 
-    def kernel(self) -> ControllerKernel:
-        """The compiled engine's law: the cfunc below, its data K = (kp, kd), and the reference it reads."""
-        return ControllerKernel(hip_pd_kernel, np.array([self.kp, self.kd]), reference=self.reference)
-
     def describe(self) -> dict[str, Any]:
         return {"kind": "hip_pd", "kp": self.kp, "kd": self.kd}
-
-
-@cfunc(CTRL, cache=True, _nrt=False)
-def hip_pd_kernel(t, q, qd, g, C, R, K, out, work):  # noqa: ANN001 - a numba signature (CTRL)
-    """The same law in compiled code: R is the reference table, K = (kp, kd); the torque goes to out[0]."""
-    out[0] = K[0] * (spline_scalar(R, R_TABLE, t, Q2) - q[1]) + K[1] * (spline_scalar(R, R_TABLE, t, QD2) - qd[1])
 
 
 def register_plugins() -> None:

@@ -17,6 +17,7 @@ import math
 
 from numba import njit
 
+from ...controllers.embedded import constrained_joint_torques
 from ...numerics import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source)
 from ...numerics.kernel_types import (
     call_accel,
@@ -70,12 +71,8 @@ def estimate(t, x, fns, dat, iv, qh, qdh):
 
 @njit(cache=True, _nrt=False, inline="always")
 def requested_torque(t, qh, qdh, fns, dat, iv, tau):
-    """The controller's torques into tau (m,): its u through the constrained-joint loop when ``wrap``.
-
-    The loop (:class:`walkctl.controllers.embedded.ConstrainedJointController`) sets the hip's acceleration
-    from u, each constrained joint's to phi'' qd2^2 + phi' qdd2 - kp (q - phi) - kd (qd - phi' qd2), the
-    stance ankle's from the first row of D qdd + h = B tau, and reads the joint torques off the other rows.
-    """
+    """The controller's torques into tau (m,): its u through the constrained-joint loop
+    (:func:`walkctl.controllers.embedded.constrained_joint_torques`) when ``wrap``."""
     n, m, wrap = iv[I_N], iv[I_M], iv[I_WRAP]
     g = dat[D_G]
     if iv[I_NEEDS_GA] != 0:
@@ -87,33 +84,9 @@ def requested_torque(t, qh, qdh, fns, dat, iv, tau):
         for j in range(m):
             tau[j] = u[j]
         return
-    C = dat[D_CONS]
-    mc = iv[I_CONSTRAINTS]
-    kp, kd = C[1], C[2]
-    d11, d12, d22, h1, h2 = g[0], g[1], g[2], g[4], g[5]
-    det = d11 * d22 - d12 * d12
-    a2 = (d11 * (u[0] - h2) - d12 * (-h1)) / det
-    qd2 = qdh[1]
-    acc = dat[D_ACC]
-    acc[0] = 0.0
-    acc[1] = a2
-    for i in range(mc):
-        f, df, ddf = g[10 + 3 * i], g[11 + 3 * i], g[12 + 3 * i]
-        acc[2 + i] = df * a2 + ddf * qd2 * qd2 - kp * (qh[2 + i] - f) - kd * (qdh[2 + i] - df * qd2)
     dyn = dat[D_DYN]
     call_dyn(fns[F_DYN], dat[D_MODEL], qh, qdh, dyn)
-    # D's upper triangle row-major, then h
-    hoff = n * (n + 1) // 2
-    s = 0.0
-    for j in range(1, n):
-        s += dyn[j] * acc[j]
-    acc[0] = -(s + dyn[hoff]) / dyn[0]
-    for r in range(1, n):
-        val = dyn[hoff + r]
-        for j in range(n):
-            a, b = (r, j) if r <= j else (j, r)
-            val += dyn[a * n - a * (a - 1) // 2 + (b - a)] * acc[j]
-        tau[r - 1] = val
+    constrained_joint_torques(u[0], qh, qdh, g, dat[D_CONS], dyn, n, iv[I_CONSTRAINTS], dat[D_ACC], tau)
 
 
 @njit(cache=True, _nrt=False, inline="always")

@@ -1,0 +1,244 @@
+"""``walkctl check-plugin``: a registered plugin against its contracts, as Gymnasium's environment checker.
+
+For a controller :func:`check_plugin` checks
+
+* its config model: the defaults validate, and dump to YAML and back unchanged;
+* on every shipped robot and gait it is compatible with (the blocks of ``configs/``), that the registry builds
+  it and that it has the members of :class:`~walkctl.controllers.base.Controller`, with a JSON-able
+  ``describe()``;
+* where it has a compiled kernel (``kernel()``): that the kernel declares its data layout, that its packed
+  data fit it, that its docstring lists the kernel's arguments (:mod:`walkctl.numerics.kernel_data`), and that
+  it agrees with the plugin's Python oracle (``oracle_torque``) at ``states`` seeded random states: joint angles
+  uniform within the robot table's joint ranges (the reference's span widened by
+  :data:`ANGLE_MARGIN` where a joint has none), rates uniform within 3x the reference's largest rate of each
+  joint, times uniform on the step.  Agreement: ``|kernel - oracle| <= tol max(|oracle|, 1 N m)``, with the
+  plugin's ``oracle_tolerance`` or :data:`RELATIVE_TOLERANCE`; both undefined (the singular set) agrees.
+
+An observer, saturation, trajectory or sensor gets the config round trip (the observers' kernels have no
+Python oracle in the single-source form yet: the walks of both engines compare them, ``tests/test_compiled.py``).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, cast
+
+import numpy as np
+import yaml
+
+from .. import registry
+from ..exceptions import ConfigError, DesignError, SingularityError, WalkctlError
+
+if TYPE_CHECKING:
+    from .build import BuildCache, Built
+
+#: the kernel against its oracle, relative to max(|oracle|, 1 N m), unless the plugin declares its own
+RELATIVE_TOLERANCE = 1e-10
+#: rad added on both sides of the reference's span of a joint without a range in its table
+ANGLE_MARGIN = 0.3
+#: the shipped robot tables with the gaits shipped for them (``configs/``)
+SHIPPED_GAITS = {"acrobot": ("pseudo_passive", "multi_step"), "compass_gait": ("pseudo_passive", "multi_step"),
+                 "four_link": ("four_link_pseudo_passive",), "five_link": ("five_link_pseudo_passive",)}
+
+
+@dataclass(frozen=True)
+class Check:
+    """One check: what, whether it passed, and the numbers."""
+
+    name: str
+    passed: bool
+    detail: str
+
+
+@dataclass
+class PluginCheck:
+    """What :func:`check_plugin` found for one plugin."""
+
+    plugin: str
+    checks: list[Check] = field(default_factory=list)
+
+    @property
+    def passed(self) -> bool:
+        return all(c.passed for c in self.checks)
+
+    def add(self, name: str, passed: bool, detail: str) -> None:
+        self.checks.append(Check(name, bool(passed), detail))
+
+    def summary(self) -> str:
+        lines = [f"{self.plugin}: {'passes' if self.passed else 'FAILS'} {len(self.checks)} checks"]
+        lines += [f"  {'ok  ' if c.passed else 'FAIL'} {c.name}: {c.detail}" for c in self.checks]
+        return "\n".join(lines)
+
+
+def check_plugin(name: str, *, states: int = 1000, seed: int = 0, gaits: Mapping[str, Sequence[str]] | None = None,
+                 cache: BuildCache | None = None) -> PluginCheck:
+    """Check the plugin ``name`` (``"controller/analytical"``, or a bare controller name) against its contracts.
+
+    Parameters
+    ----------
+    name : str
+        A plugin id, or the name of a controller.
+    states : int
+        Random states at which a kernel is compared with its oracle, per robot and gait.
+    seed : int
+        Seed of those states.
+    gaits : mapping, optional
+        Robot table -> gaits to check on (default :data:`SHIPPED_GAITS`).
+    cache : BuildCache, optional
+        Reuse the references and designs built before (the test suite checks every plugin with one).
+
+    Raises
+    ------
+    PluginNotFoundError
+        For an unknown plugin, with a "did you mean".
+    """
+    kind, sep, short = name.partition("/")
+    if not sep:
+        kind, short = "controller", name
+    spec = registry.spec(kind, short)
+    report = PluginCheck(spec.id)
+    _config_round_trip(spec, report)
+    if kind == "controller":
+        from ..io.experiment import shipped_dir
+        from .build import BuildCache
+
+        folder = shipped_dir("experiments")
+        if folder is None:
+            raise ConfigError("walkctl is installed without its experiments/ and configs/ (the robots and gaits "
+                              "a plugin is checked on); reinstall it from a wheel or a source checkout.")
+        cache = cache if cache is not None else BuildCache()
+        for robot, names in (gaits or SHIPPED_GAITS).items():
+            for gait in names:
+                _check_controller_on(spec.name, robot, gait, report, states, seed, folder, cache)
+    return report
+
+
+def _config_round_trip(spec: registry.PluginSpec, report: PluginCheck) -> None:
+    model = spec.config_model()
+    if model is None:
+        report.add("config", True, "no config model (keyword arguments)")
+        return
+    try:
+        config = model(**{k: v for k, v in spec.defaults.items() if k in model.model_fields})
+        text = yaml.safe_dump(config.model_dump(mode="json"), sort_keys=False)
+        back = model(**yaml.safe_load(text))
+    except Exception as exc:  # a config model that cannot validate its own defaults
+        report.add("config round trip", False, f"{type(exc).__name__}: {str(exc)[:300]}")
+        return
+    report.add("config round trip", back == config, "defaults -> YAML -> model " +
+               ("unchanged" if back == config else f"changed: {config!r} -> {back!r}"))
+
+
+def _check_controller_on(name: str, robot: str, gait: str, report: PluginCheck, states: int, seed: int,
+                         folder: Path, cache: BuildCache) -> None:
+    from ..io.experiment import load_experiment
+    from .build import build
+
+    where = f"{robot}/{gait}"
+    data = {"name": f"check-{name}-{robot}-{gait}", "robot": robot, "trajectory": gait,
+            "controller": {"kind": name}, "observer": "none", "saturation": "none", "simulation": {"steps": 1}}
+    try:
+        built = build(load_experiment(data, source=folder / "check.yaml"), cache=cache)
+    except ConfigError as exc:
+        if "field 'controller.kind'" in str(exc):  # not compatible with this robot: refused, as it must be
+            report.add(f"{where} refused", True, str(exc).split(". ")[0][:160])
+            return
+        report.add(f"{where} build", False, str(exc)[:300])
+        return
+    except DesignError as exc:  # no design on this gait: a result of the theory, not of the plugin
+        report.add(f"{where} design", True, f"no design on this gait: {str(exc)[:160]}")
+        return
+    except WalkctlError as exc:
+        report.add(f"{where} build", False, f"{type(exc).__name__}: {str(exc)[:300]}")
+        return
+    controller = built.controller
+    missing = [m for m in ("torque", "describe") if not callable(getattr(controller, m, None))]
+    try:
+        json.dumps(controller.describe())
+        described = ""
+    except (TypeError, ValueError) as exc:
+        described = f"; describe() is not JSON-able: {exc}"
+    report.add(f"{where} protocol", not missing and not described,
+               f"missing {missing}{described}" if missing or described else "torque, describe")
+    if callable(getattr(controller, "kernel", None)):
+        _check_kernel(controller, built, where, report, states, seed)
+
+
+def _check_kernel(controller: object, built: Built, where: str, report: PluginCheck, states: int,
+                  seed: int) -> None:
+    from ..numerics.kernel_data import documented_arguments, kernel_doc
+
+    kernel = controller.kernel()  # type: ignore[attr-defined]
+    if kernel is None:
+        report.add(f"{where} kernel", True, "none (the scipy engine runs the law)")
+        return
+    layout = kernel.layout
+    if layout is None:
+        report.add(f"{where} kernel data", False, "the kernel declares no layout of its data (ControllerKernel.layout)")
+    else:
+        fits = kernel.data.size >= layout.fixed_size and (layout.variable or kernel.data.size == max(layout.fixed_size, 1))
+        report.add(f"{where} kernel data", fits, f"{kernel.data.size} floats in the layout "
+                   f"{', '.join(s.name for s in layout.slots)} (fixed part {layout.fixed_size})")
+    import inspect
+
+    fn = getattr(kernel.function, "_pyfunc", kernel.function)
+    params = list(inspect.signature(fn).parameters)
+    documented = documented_arguments(kernel_doc(kernel.function))
+    report.add(f"{where} kernel docstring", documented == params,
+               f"documents {documented}" if documented == params else
+               f"documents {documented or 'nothing'}, the kernel takes {params}")
+    oracle = getattr(controller, "oracle_torque", None)
+    if not callable(oracle):
+        report.add(f"{where} kernel vs oracle", False, "a kernel without a Python oracle (oracle_torque)")
+        return
+    tol = float(getattr(controller, "oracle_tolerance", RELATIVE_TOLERANCE))
+    worst, agree, undefined, where_worst = 0.0, 0, 0, ""
+    for t, q, qd in random_states(built, states, seed):
+        a, b = _torque_or_none(controller.torque, t, q, qd), _torque_or_none(oracle, t, q, qd)  # type: ignore[attr-defined]
+        if a is None or b is None:
+            if a is None and b is None:
+                undefined += 1
+                agree += 1
+            else:
+                worst, where_worst = math.inf, f"t = {t:.4g}, q = {np.round(q, 4).tolist()}: only one is undefined"
+            continue
+        err = float(np.max(np.abs(a - b) / np.maximum(np.abs(b), 1.0)))
+        if err > worst:
+            worst, where_worst = err, f"t = {t:.4g}, q = {np.round(q, 4).tolist()}"
+        agree += err <= tol
+    report.add(f"{where} kernel vs oracle", agree == states,
+               f"{agree}/{states} states within {tol:.0e} (largest relative difference {worst:.2e}"
+               f"{' at ' + where_worst if worst > tol else ''}; {undefined} undefined in both)")
+
+
+def _torque_or_none(law: object, t: float, q: np.ndarray, qd: np.ndarray) -> np.ndarray | None:
+    try:
+        with np.errstate(all="ignore"):
+            u = np.asarray(cast("Callable[..., Any]", law)(t, q, qd), dtype=float)
+    except (SingularityError, ZeroDivisionError, FloatingPointError):
+        return None
+    return u if np.all(np.isfinite(u)) else None
+
+
+def random_states(built: Built, states: int, seed: int) -> list[tuple[float, np.ndarray, np.ndarray]]:
+    """``states`` seeded random (t, q, qd) of the built experiment's robot (see the module docstring)."""
+    robot, reference = built.robot, built.reference
+    period = float(reference.period)
+    grid = np.linspace(0.0, period, 201)
+    xs = np.array([reference.state(float(t)) for t in grid])
+    model = reference.robot
+    if xs.shape[1] != 2 * robot.n_dof:
+        xs = np.array([model.lift_state(x) for x in xs])
+    n = robot.n_dof
+    ranges = list(getattr(getattr(robot, "topology", None), "ranges", [None] * n))
+    lo, hi = xs[:, :n].min(0) - ANGLE_MARGIN, xs[:, :n].max(0) + ANGLE_MARGIN
+    for j, r in enumerate(ranges):
+        if r is not None:
+            lo[j], hi[j] = r
+    rate = 3.0 * np.maximum(np.abs(xs[:, n:]).max(0), 1e-3)
+    rng = np.random.default_rng(seed)
+    return [(float(rng.uniform(0.0, period)), rng.uniform(lo, hi), rng.uniform(-rate, rate)) for _ in range(states)]

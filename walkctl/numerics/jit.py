@@ -1,0 +1,32 @@
+"""The numba decorators of walkctl's kernels, typed: every kernel is compiled with the same options.
+
+``cache=True`` (numba's disk cache, located and stamped by :mod:`.jit_cache`) and ``_nrt=False`` (no numba
+runtime: a kernel allocates nothing, so it runs without the GIL's bookkeeping and is callable by address).
+numba's own stubs do not know ``_nrt``; these wrappers keep that one ``type: ignore`` here.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any, TypeVar
+
+from numba import cfunc, njit
+
+from . import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source: before any cache=True)
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+
+def compiled(function: F) -> F:
+    """``numba.njit(cache=True, _nrt=False)``: a helper the kernels call (also callable from Python)."""
+    return njit(cache=True, _nrt=False)(function)  # type: ignore[call-overload]
+
+
+def inlined(function: F) -> F:
+    """As :func:`compiled`, inlined into its callers by numba (the engine's hot path)."""
+    return njit(cache=True, _nrt=False, inline="always")(function)  # type: ignore[call-overload]
+
+
+def entry_point(signature: Any) -> Callable[[Callable[..., Any]], Any]:
+    """``numba.cfunc(signature, cache=True, _nrt=False)``: a kernel the engine calls by address."""
+    return cfunc(signature, cache=True, _nrt=False)  # type: ignore[call-arg]
