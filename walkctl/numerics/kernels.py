@@ -68,3 +68,47 @@ def gamma_eval(G, off, q2):
     t2 = t * t
     return (v0 * (2 * t2 * t - 3 * t2 + 1) + s0 * (t2 * t - 2 * t2 + t) + v1 * (3 * t2 - 2 * t2 * t)
             + s1 * (t2 * t - t2)) + shift
+
+
+@njit(cache=True, _nrt=False)
+def solve_dense(A, B):
+    """Solve A X = B in place by Gaussian elimination with partial pivoting: B (n, k) becomes X, A is overwritten.
+
+    The impact (2.36) and push kernels of every robot call it: one small cached function instead of numba's
+    LAPACK binding compiled into each robot's module (``np.linalg.solve`` there took 12.7 of the 17.8 s of the
+    Acrobot model's first compile, measured).  Returns False, with B set to NaN, when a pivot is 0.
+    """
+    n = A.shape[0]
+    k = B.shape[1]
+    for c in range(n):
+        p = c
+        best = abs(A[c, c])
+        for r in range(c + 1, n):
+            v = abs(A[r, c])
+            if v > best:
+                best = v
+                p = r
+        if best == 0.0:
+            for r in range(n):
+                for j in range(k):
+                    B[r, j] = math.nan
+            return False
+        if p != c:
+            for j in range(n):
+                A[c, j], A[p, j] = A[p, j], A[c, j]
+            for j in range(k):
+                B[c, j], B[p, j] = B[p, j], B[c, j]
+        for r in range(c + 1, n):
+            f = A[r, c] / A[c, c]
+            if f != 0.0:
+                for j in range(c + 1, n):
+                    A[r, j] -= f * A[c, j]
+                for j in range(k):
+                    B[r, j] -= f * B[c, j]
+    for c in range(n - 1, -1, -1):
+        for j in range(k):
+            v = B[c, j]
+            for r in range(c + 1, n):
+                v -= A[c, r] * B[r, j]
+            B[c, j] = v / A[c, c]
+    return True
