@@ -190,8 +190,12 @@ def test_rabbits_hip_motors_sit_between_the_torso_and_the_femurs():
     from walkctl.controllers.saturation import ActuatorSaturation, ActuatorSaturationConfig, MotorSaturation
 
     sat = ActuatorSaturation.from_config(ActuatorSaturationConfig(), biped=rabbit)
-    assert isinstance(sat, MotorSaturation) and not callable(getattr(sat, "kernel", None))  # scipy engine
+    assert isinstance(sat, MotorSaturation) and callable(getattr(sat, "kernel", None))  # both engines
     big = np.array([150.0, 20.0, -30.0, -80.0])  # hip, stance knee, swing knee, torso [N m]
+    # the law both engines run against its numpy oracle: the motor map's entries are 0 and +-1, exact in both
+    np.testing.assert_array_equal(sat.apply(big), sat.oracle_apply(big))
+    for request in rng.normal(scale=150.0, size=(50, 4)):
+        np.testing.assert_allclose(sat.apply(request), sat.oracle_apply(request), rtol=1e-14, atol=1e-12)
     clipped = feas.motor_torques(rabbit, sat.apply(big))
     assert np.abs(clipped).max() == pytest.approx(100.0) and np.all(np.abs(clipped) <= 100.0 + 1e-9)
     small = np.array([30.0, 20.0, -30.0, -40.0])

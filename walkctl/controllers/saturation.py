@@ -1,5 +1,12 @@
 """Torque saturation plugins: ``none``, ``clip`` (+/- tau_max per actuator) and ``actuator`` (the robot's own
-limits, ``actuators.torque_limit`` of its table)."""
+limits, ``actuators.torque_limit`` of its table).
+
+Every saturation is one law, :func:`motor_clip`: each motor's torque :math:`u = M_a^{-T}\\tau` is clipped to
+its limit and mapped back, :math:`\\tau = M_a^T \\mathrm{clip}(u)`, with :math:`M_a` the identity where the
+motors are the actuated joints (then it is the joint-wise clip, bit for bit).  The compiled engine inlines it
+(:func:`walkctl.simulation.kernels.loop.saturate`); ``apply``, which the scipy engine calls, runs the same
+function.  Its data, :data:`LAYOUT`, come from the plugin's ``kernel(m)``.
+"""
 
 from __future__ import annotations
 
@@ -10,7 +17,77 @@ from pydantic import Field
 
 from ..exceptions import ConfigError
 from ..fields import Strict, quantity
+from ..numerics.jit import compiled, inlined
+from ..numerics.kernel_data import Layout, Slot
 from ..robots.base import Array
+
+#: the data of :func:`motor_clip`
+LAYOUT = Layout("S", (
+    Slot("motors", 1, "-", "the number m of motors (= actuators)"),
+    Slot("tables", None, "N m, 1", "the limits of the m motors (inf: none), then M_a^-T and M_a^T row-major (m x m "
+                                   "each; the identity for motors that are the actuated joints)"),
+))
+AT = LAYOUT.at
+
+
+@inlined
+def motor_clip(tau_req, S, tau, u):  # noqa: ANN001, ANN201 - numba types
+    """tau = M_a^T clip(M_a^-T tau_req, -limit, limit) into tau (m,), S in :data:`LAYOUT`.
+
+    Parameters
+    ----------
+    tau_req : (m,), N m
+        The requested joint torques of the actuated joints.
+    S : (1 + m + 2 m^2,), N m and 1
+        ``S.motors`` at 0, then the limits, M_a^-T and M_a^T (:data:`LAYOUT`).
+    tau : (m,), N m
+        The applied torques.
+    u : (m,), N m
+        Scratch: the motors' clipped torques.
+    """
+    m = int(S[AT.motors])
+    lim = AT.tables
+    inv = lim + m
+    fwd = inv + m * m
+    for i in range(m):
+        v = 0.0
+        for j in range(m):
+            a = S[inv + i * m + j]
+            if a != 0.0:  # the identity map gives tau_req exactly (and no 0 * inf)
+                v += a * tau_req[j]
+        if v > S[lim + i]:
+            v = S[lim + i]
+        elif v < -S[lim + i]:
+            v = -S[lim + i]
+        u[i] = v
+    for i in range(m):
+        v = 0.0
+        for j in range(m):
+            a = S[fwd + i * m + j]
+            if a != 0.0:
+                v += a * u[j]
+        tau[i] = v
+
+
+@compiled
+def _apply(tau_req, S, tau, u):  # noqa: ANN001, ANN202 - numba types
+    motor_clip(tau_req, S, tau, u)
+
+
+def saturation_data(limits: Array, block: Array | None = None) -> Array:
+    """:data:`LAYOUT` for these motor limits (m,) and motor map M_a (m, m; None: the identity)."""
+    limits = np.asarray(limits, dtype=float).reshape(-1)
+    m = limits.size
+    M = np.eye(m) if block is None else np.asarray(block, dtype=float)
+    return LAYOUT.pack(motors=float(m), tables=np.concatenate((limits, np.linalg.inv(M.T).ravel(), M.T.ravel())))
+
+
+def apply_saturation(S: Array, tau: Array) -> Array:
+    """:func:`motor_clip` from Python: the applied torques (m,) for the requested ``tau``."""
+    req = np.ascontiguousarray(tau, dtype=float).reshape(-1)
+    out = np.zeros(req.size)
+    _apply(req, np.ascontiguousarray(S, dtype=float), out, np.zeros(req.size))
+    return out
 
 _Limit = Annotated[float, Field(gt=0, le=1e5)]
 
@@ -53,8 +130,8 @@ class NoSaturation:
         return tau
 
     def kernel(self, m: int) -> Array:
-        """The compiled engine's limits: none."""
-        return np.full(m, np.inf)
+        """The data of :func:`motor_clip`: no limit."""
+        return saturation_data(np.full(m, np.inf))
 
     def describe(self) -> dict[str, Any]:
         return {"kind": "none"}
@@ -83,11 +160,16 @@ class ClipSaturation:
         self.joints = joints
 
     def apply(self, tau: Array) -> Array:
+        """The applied torques: :func:`motor_clip`, as the compiled engine runs it."""
+        return apply_saturation(self.kernel(np.size(tau)), tau)
+
+    def oracle_apply(self, tau: Array) -> Array:
+        """The clip in numpy (the test oracle of :meth:`apply`)."""
         return np.clip(tau, -self.tau_max, self.tau_max)
 
     def kernel(self, m: int) -> Array:
-        """The compiled engine's limits, one per actuator."""
-        return np.array(np.broadcast_to(np.asarray(self.tau_max, dtype=float), (m,)))
+        """The data of :func:`motor_clip`: the limit of each actuator, the identity motor map."""
+        return saturation_data(np.broadcast_to(np.asarray(self.tau_max, dtype=float), (m,)))
 
     def describe(self) -> dict[str, Any]:
         limit = self.tau_max if isinstance(self.tau_max, float) else dict(zip(self.joints or [], self.tau_max.tolist()))
@@ -135,7 +217,7 @@ class MotorSaturation:
     torso and each femur): each motor's torque :math:`u = M_a^{-T}\\tau` is clipped to its limit and mapped back,
     :math:`\\tau = M_a^T \\mathrm{clip}(u)` (:func:`walkctl.analysis.feasibility.motor_torques`).
 
-    It has no kernel: walks with it run on the scipy engine (``engine: auto`` chooses it).
+    Both engines run :func:`motor_clip` with this motor map.
     """
 
     def __init__(self, tau_max: Array, motors: list[str], source: str, block: Array):
@@ -143,10 +225,22 @@ class MotorSaturation:
         self.motors = motors
         self.source = source
         self.block = np.asarray(block, dtype=float)
+        self._data = saturation_data(self.tau_max, self.block)
 
     def apply(self, tau: Array) -> Array:
+        """The applied torques: :func:`motor_clip`, as the compiled engine runs it."""
+        return apply_saturation(self._data, tau)
+
+    def oracle_apply(self, tau: Array) -> Array:
+        """The motor-space clip in numpy (the test oracle of :meth:`apply`)."""
         u = np.linalg.solve(self.block.T, np.asarray(tau, dtype=float))
         return self.block.T @ np.clip(u, -self.tau_max, self.tau_max)
+
+    def kernel(self, m: int) -> Array:
+        """The data of :func:`motor_clip`: the motors' limits and map."""
+        if m != self.tau_max.size:
+            raise ValueError(f"{m} actuators, {self.tau_max.size} motors")
+        return self._data
 
     def describe(self) -> dict[str, Any]:
         return {"kind": "actuator", "tau_max": {j: (float(v) if np.isfinite(v) else None)

@@ -18,6 +18,7 @@ import math
 from numba import njit
 
 from ...controllers.embedded import constrained_joint_torques
+from ...controllers.saturation import motor_clip
 from ...numerics import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source)
 from ...numerics.kernel_types import (
     call_accel,
@@ -91,15 +92,8 @@ def requested_torque(t, qh, qdh, fns, dat, iv, tau):
 
 @njit(cache=True, _nrt=False, inline="always")
 def saturate(tau_req, dat, tau):
-    """Clip each actuator's torque to +-its limit (infinite for none)."""
-    lim = dat[D_LIMITS]
-    for j in range(tau_req.size):
-        v = tau_req[j]
-        if v > lim[j]:
-            v = lim[j]
-        elif v < -lim[j]:
-            v = -lim[j]
-        tau[j] = v
+    """The applied torques: the saturation's law (:func:`walkctl.controllers.saturation.motor_clip`)."""
+    motor_clip(tau_req, dat[D_LIMITS], tau, dat[D_U])
 
 
 @njit(cache=True, _nrt=False, inline="always")
