@@ -42,6 +42,7 @@ from ..numerics.kernel_types import CTRL, CTRL_ARGUMENTS, ControllerKernel, cont
 from ..numerics.kernels import spline_data, spline_scalar
 from ..robots.base import Array
 from ..trajectories.derivatives import state_jets
+from ..trajectories.kernels import AT as REF
 from ..trajectories.kernels import reference_terms
 from .error_dynamics import mu_summary
 from .law import KernelTorque
@@ -132,7 +133,7 @@ def _jdiv(a, b, out):  # noqa: ANN001, ANN202 - numba types
 def _eta(t, x1, x2, x3, x4, alpha, beta, tau, d11, d12, h1, h2, det, dd11, ddd11, qd2, K, R, work):  # noqa: ANN001, ANN202, E501
     """(eta5, eta6, eta7, eta8, mu) for the torque tau: ApproximateAnalyticalController.coordinates."""
     r1, xi2, xi3, xi4, w, _ = reference_terms(R, t)
-    b = R[6]
+    b = R[REF.w + 1]  # b of w_ref = a + b t
     off = AT.psi
     # reference jets of order 3: psi1, psi2, psi3, psi3' from the table rows (derivatives / k!)
     fact = (1.0, 1.0, 2.0, 6.0)

@@ -23,10 +23,8 @@ from walkctl.numerics.jit import entry_point
 from walkctl.numerics.kernel_data import Slot, documented
 from walkctl.numerics.kernel_types import CTRL, CTRL_ARGUMENTS, ControllerKernel, controller_layout
 from walkctl.numerics.kernels import spline_scalar
-from walkctl.trajectories.kernels import R_TABLE
-
-#: columns of the reference table (walkctl.trajectories.kernels): q2 and qd2
-Q2, QD2 = 4, 6
+from walkctl.trajectories.kernels import AT as REF
+from walkctl.trajectories.kernels import COLUMN
 
 
 class HipPDConfig(Strict):
@@ -46,8 +44,9 @@ AT = LAYOUT.at
 @documented(CTRL_ARGUMENTS, K=LAYOUT)
 def hip_pd_kernel(t, q, qd, g, C, R, K, out, work):  # noqa: ANN001, ANN201 - a numba signature (CTRL)
     """The law, which both engines run: the torque goes to out[0]."""
-    out[0] = (K[AT.kp] * (spline_scalar(R, R_TABLE, t, Q2) - q[1])
-              + K[AT.kd] * (spline_scalar(R, R_TABLE, t, QD2) - qd[1]))
+    q2_ref = spline_scalar(R, REF.table, t, COLUMN.q2)  # the reference's table, by name
+    qd2_ref = spline_scalar(R, REF.table, t, COLUMN.qd2)
+    out[0] = K[AT.kp] * (q2_ref - q[1]) + K[AT.kd] * (qd2_ref - qd[1])
 
 
 class HipPDController(KernelTorque):
