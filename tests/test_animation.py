@@ -59,7 +59,7 @@ def _expected_frames(t: np.ndarray, fps: float) -> int:
 @pytest.mark.slow
 def test_gif_has_the_real_time_frames_and_reads_back(walk_file: Path, tmp_path: Path) -> None:
     data = read_walk(walk_file)
-    t = data.simulation["t"]
+    t = data.t
     out = A.animate_walk(data, tmp_path / "walk.gif", fps=10)
     assert out == tmp_path / "walk.gif"
     n = _expected_frames(t, 10)
@@ -104,9 +104,9 @@ def test_max_frames_bounds_the_gif(fall_file: Path, tmp_path: Path) -> None:
 
 def test_every_joint_is_drawn_and_the_fall_is_named(fall_file: Path) -> None:
     data = read_walk(fall_file)
-    frames = A.WalkFrames(data, A.frame_plan(data.simulation["t"], 25))
+    frames = A.WalkFrames(data, A.frame_plan(data.t, 25))
     geo = data.geometry
-    last = len(data.simulation["t"]) - 1
+    last = len(data.t) - 1
     frames.show(last, last=True)
     drawn = list(frames.stance.get_segments()) + list(frames.swing.get_segments())
     assert len(drawn) == len(geo["segments"])
@@ -143,12 +143,12 @@ def test_bad_requests_are_config_errors(walk_file: Path, tmp_path: Path, monkeyp
 
 def test_walks_without_samples_or_points_are_result_file_errors(walk_file: Path) -> None:
     data = read_walk(walk_file)
-    data.simulation["points"] = np.zeros((0, 0, 2))
+    data.points = np.zeros((0, 0, 2))
     with pytest.raises(ResultFileError, match="joint positions"):
         A.animate_walk(data, Path("unused.gif"))
     data = read_walk(walk_file)
     for key in ("t", "q", "qd", "step", "points"):
-        data.simulation[key] = data.simulation[key][:0]
+        setattr(data, key, getattr(data, key)[:0])
     with pytest.raises(ResultFileError, match="no samples"):
         A.animate_walk(data, Path("unused.gif"))
 
@@ -170,7 +170,7 @@ def test_cli_animate_writes_a_gif(walk_file: Path, tmp_path: Path) -> None:
     out = tmp_path / "cli.gif"
     result = _run(walk_file, "-o", out, "--fps", 5)
     assert result.exit_code == 0, result.output
-    n = _expected_frames(read_walk(walk_file).simulation["t"], 5)
+    n = _expected_frames(read_walk(walk_file).t, 5)
     assert f"wrote {out} ({n} frames at 5 fps, real time)" in result.output
     with Image.open(out) as im:
         assert im.n_frames == n

@@ -225,3 +225,40 @@ def test_the_quickstart_example_runs(tmp_path):
     assert (tmp_path / "quickstart_torque.png").is_file() and (tmp_path / "quickstart_sweep.h5").is_file()
     assert "<Walk quickstart: completed, feasible, 3 steps" in proc.stdout  # clipped at the Acrobot's 39 N m
     assert sorted(p.name for p in tmp_path.iterdir()) == ["quickstart_sweep.h5", "quickstart_torque.png"]
+
+
+def _same(a, b, where="data"):
+    """``a`` and ``b`` hold the same values of the same types (arrays: values, shape and dtype)."""
+    import dataclasses
+
+    if dataclasses.is_dataclass(a):
+        assert type(a) is type(b), where
+        for f in dataclasses.fields(a):
+            _same(getattr(a, f.name), getattr(b, f.name), f"{where}.{f.name}")
+    elif isinstance(a, np.ndarray):
+        assert isinstance(b, np.ndarray) and a.dtype == b.dtype and a.shape == b.shape, where
+        np.testing.assert_array_equal(a, b, err_msg=where)
+    elif isinstance(a, dict):
+        assert isinstance(b, dict) and set(a) == set(b), (where, set(a) ^ set(b))
+        for k in a:
+            _same(a[k], b[k], f"{where}[{k!r}]")
+    else:
+        assert type(a) is type(b) and (a == b or (a != a and b != b)), (where, a, b)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["acrobot_reduced_observer", "chapter5_analytical"])
+def test_a_walk_in_memory_is_its_file_as_read(name, tmp_path):
+    """WalkData made from the walk (no HDF5 round trip) equals the written file read back, field by field; the
+    bytes of an in-memory walk are made when saved and read back the same."""
+    from walkctl.io.files.walk import read_walk
+
+    experiment = ROOT / "experiments" / f"{name}.yaml"
+    written = walkctl.simulate(experiment, steps=2, output=tmp_path / "w.h5")
+    _same(written.data, read_walk(tmp_path / "w.h5"))
+    memory = walkctl.simulate(experiment, steps=2)
+    assert memory.path is None and memory.data.unsaturated is not None  # a torque limit: also walked without
+    back = read_walk(memory.save(tmp_path / "m.h5"))
+    _same(memory.data, back)
+    with pytest.raises(TypeError):
+        memory.data.simulation["t"] = memory.data.t  # type: ignore[index]  # a read-only view of the fields

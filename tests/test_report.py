@@ -400,7 +400,7 @@ def test_read_walk_mu_and_unsaturated(mu_walk: Path) -> None:
     free = data.unsaturated.arrays
     assert free["q"].shape == (len(free["t"]), 2) and free["tau"].shape[0] == len(free["t"])
     # without the 20 N m limit the walk uses more torque than the saturated one applies
-    assert np.abs(free["tau"]).max() > 20.0 >= np.abs(data.simulation["tau"]).max() - 1e-9
+    assert np.abs(free["tau"]).max() > 20.0 >= np.abs(data.tau).max() - 1e-9
     assert any(line.startswith("without sat.") for line in summary_lines(data))
 
 
@@ -540,7 +540,7 @@ def test_every_joint_angle_on_its_own_axes(mu_walk: Path) -> None:
     assert [ax.get_ylabel() for ax in axes] == ["pivot [rad]", "pivot [rad/s]", "hip [rad]", "hip [rad/s]"]
     for ax, j in zip(axes, (0, 0, 1, 1)):  # the plant line of each panel is its joint's column
         plant = next(line for line in ax.lines if line.get_label().startswith("$") and line.get_linestyle() == "-")
-        column = data.simulation["q" if ax.get_ylabel().endswith("[rad]") else "qd"][:, j]
+        column = (data.q if ax.get_ylabel().endswith("[rad]") else data.qd)[:, j]
         np.testing.assert_allclose(plant.get_ydata(), column)
 
 
@@ -548,8 +548,8 @@ def test_observer_estimates_one_axes_per_joint(mu_walk: Path) -> None:
     from walkctl.report.observer_figures import plot_estimates
 
     data = read_walk(mu_walk)
+    data.q_hat, data.qd_hat = data.q + 0.01, data.qd - 0.02
     sim = data.simulation
-    sim["q_hat"], sim["qd_hat"] = sim["q"] + 0.01, sim["qd"] - 0.02
     data.config["observer"] = {"kind": "reduced"}
     axes = _panels(plot_estimates(data))
     assert len(axes) == 4
@@ -561,7 +561,7 @@ def test_observer_estimates_one_axes_per_joint(mu_walk: Path) -> None:
 
 def _falling(data: Any) -> Any:
     """``data`` with the last samples of a fall diverging to -2.8e7 rad/s (and the torque with them)."""
-    sim = data.simulation
+    sim = data.simulation  # the arrays themselves, changed in place
     sim["qd"][-6:, 1] = -np.geomspace(10.0, 2.8e7, 6)
     sim["qd"][-6:, 0] = np.geomspace(10.0, 4e5, 6)
     sim["tau_requested"][-6:, 0] = sim["tau"][-6:, 0] = -np.geomspace(100.0, 3e6, 6)
@@ -615,7 +615,7 @@ def test_stick_figures_thin_out_long_walks(short_walk: Path, monkeypatch: pytest
     import walkctl.report.walk as W
 
     data = read_walk(short_walk)  # 3 impacts: 4 steps of samples
-    n_steps = int(data.simulation["step"].max()) + 1
+    n_steps = int(data.step.max()) + 1
     all_feet = stick_figures_figure(data).axes[0].lines[-1]
     assert len(all_feet.get_xdata()) == n_steps
     monkeypatch.setattr(W, "STICK_MAX_STEPS", 2)
@@ -755,7 +755,7 @@ def test_comparison_overlays_q_and_tau(walks: dict[str, Path], short_walk: Path)
         curves = [line for line in ax.lines if line.get_linestyle() == "-"]
         assert len(curves) == 3
         for line, w in zip(curves, walks_):
-            np.testing.assert_allclose(line.get_ydata(), w.data.simulation["q"][:, j])
+            np.testing.assert_allclose(line.get_ydata(), w.data.q[:, j])
     labels = [t.get_text() for legend in fig.legends for t in legend.get_texts()]
     assert len(labels) == 3 and "[fell]" in labels[1] and "[no_impact]" in labels[2]
     fig = plot_torques_overlay(walks_)
@@ -763,4 +763,4 @@ def test_comparison_overlays_q_and_tau(walks: dict[str, Path], short_walk: Path)
     assert ax.get_ylabel() == "hip [N m]"
     curves = [line for line in ax.lines if line.get_linestyle() == "-"]
     for line, w in zip(curves, walks_):
-        np.testing.assert_allclose(line.get_ydata(), w.data.simulation["tau"][:, 0])
+        np.testing.assert_allclose(line.get_ydata(), w.data.tau[:, 0])

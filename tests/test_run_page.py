@@ -87,13 +87,13 @@ def test_player_data_is_the_walk(falling_walk: Path, page: tuple[Path, list[Path
     d = player_data(data)
     n_points = len(d["names"])
     pts = np.array(d["points"]).reshape(len(d["t"]), n_points, 2)
-    assert 1 < len(d["t"]) <= PLAYER_FRAMES and d["t"][-1] == pytest.approx(data.simulation["t"][-1], abs=1e-6)
-    assert np.all(np.diff(d["t"]) > 0) and d["steps"] == int(data.simulation["step"].max()) + 1
+    assert 1 < len(d["t"]) <= PLAYER_FRAMES and d["t"][-1] == pytest.approx(data.t[-1], abs=1e-6)
+    assert np.all(np.diff(d["t"]) > 0) and d["steps"] == int(data.step.max()) + 1
     # world coordinates: each frame's stored points shifted by its step's stance-foot position
     feet = np.array(d["stance_feet"])
-    k = frame_plan(data.simulation["t"], PLAYER_FPS, None, PLAYER_FRAMES).indices
-    step = data.simulation["step"][k]
-    np.testing.assert_allclose(pts, data.simulation["points"][k] + feet[step][:, None, :], atol=1e-4)
+    k = frame_plan(data.t, PLAYER_FPS, None, PLAYER_FRAMES).indices
+    step = data.step[k]
+    np.testing.assert_allclose(pts, data.points[k] + feet[step][:, None, :], atol=1e-4)
     # the JSON in the page is the same and cannot end its script element early
     text = page[0].read_text(encoding="utf-8")
     raw = re.search(r'<script type="application/json" id="walk-data">(.*?)</script>', text, re.S)

@@ -15,8 +15,8 @@ For notebooks and scripts; the command line (:mod:`walkctl.cli`) does the same f
 
 :func:`simulate`, :func:`poincare`, :func:`tune` and :func:`sweep` return a :class:`Walk`, :class:`Poincare`,
 :class:`Reference` or :class:`Sweep`; :func:`load` reads any result file into the same objects. Every result holds
-the data of its result file (``.data``: :class:`~walkctl.io.results.WalkData` or
-:class:`~walkctl.io.results.SweepData`, which every figure function of :mod:`walkctl.report` takes) and, when it
+the data of its result file (``.data``: :class:`~walkctl.io.files.walk.WalkData` or
+:class:`~walkctl.io.files.sweep.SweepData`, which every figure function of :mod:`walkctl.report` takes) and, when it
 was computed in this process, the live objects (``.loaded``, ``.built``, ``.result``). ``output=None`` (the
 default) writes nothing: the result file is made in memory by the same writer as the command line's, so
 ``.save(path)`` later writes exactly that file. :func:`poincare` and :func:`sweep` compute through the command
@@ -33,7 +33,10 @@ import os
 from pathlib import Path
 from typing import Union
 
-from ..io import results
+from ..io.files.schema import file_kind
+from ..io.files.study import read_study
+from ..io.files.sweep import read_sweep
+from ..io.files.walk import read_reference, read_walk
 from ._experiment import ExperimentLike, load_experiment
 from ._poincare import Poincare, poincare
 from ._reference import Reference, tune
@@ -78,15 +81,15 @@ def load(path: str | os.PathLike[str]) -> Result:
     <Walk acrobot_multi_step: completed, 20 steps, 14.0 s, peak |tau| 91.1 N m>
     """
     path = Path(path)
-    kind = results.file_kind(path)
+    kind = file_kind(path)
     if kind == "sweep":
-        return Sweep(results.read_sweep(path), path=path)
+        return Sweep(read_sweep(path), path=path)
     if kind == "saturation_study":
-        study = results.read_study(path)
+        study = read_study(path)
         return SaturationStudy(study["columns"], study["thesis_limits"], path=path)
     if kind == "reference":
-        return Reference(results.read_reference(path), path=path)
-    data = results.read_walk(path)
+        return Reference(read_reference(path), path=path)
+    data = read_walk(path)
     if data.poincare is not None:
         return Poincare(data, path=path)
     return Walk(data, path=path)

@@ -10,8 +10,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from ..exceptions import ConfigError, ResultFileError
-from ..io import results
-from ..io.results import WalkData
+from ..io.files.layout import write_image
+from ..io.files.walk import WalkData
 from ..io.units import description_unit
 
 if TYPE_CHECKING:
@@ -57,9 +57,11 @@ class _Result:
     kind = "result"
     data: Any
 
-    def __init__(self, data: Any, *, path: str | os.PathLike[str] | None = None, image: bytes | None = None) -> None:
+    def __init__(self, data: Any, *, path: str | os.PathLike[str] | None = None,
+                 image: bytes | Callable[[], bytes] | None = None) -> None:
         self.data = data
         self.path = None if path is None else Path(path)
+        # a result computed in this process makes its file's bytes only when they are asked for (save, report)
         self._image = image
 
     @property
@@ -76,6 +78,8 @@ class _Result:
     # ----------------------------------------------------------------- files
     def image(self) -> bytes:
         """The bytes of the result file (the file :meth:`save` writes)."""
+        if callable(self._image):
+            self._image = self._image()
         if self._image is None:
             if self.path is None:
                 raise ResultFileError(f"{self!r} holds no result file to save.")
@@ -108,7 +112,7 @@ class _Result:
         target = check_output(path)
         if target.exists() and not overwrite:
             raise ConfigError(f"{target} exists; pass overwrite=True to replace it.")
-        return results.write_image(target, self.image())
+        return write_image(target, self.image())
 
     def report(self, directory: str | os.PathLike[str] | None = None, *, formats: Sequence[str] = ("png",),
                style: str | None = None) -> list[Path]:

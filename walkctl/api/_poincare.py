@@ -12,8 +12,7 @@ from typing import TYPE_CHECKING, Any, Literal
 import numpy as np
 
 from ..exceptions import ConfigError, ResultFileError
-from ..io import results
-from ..io.results import WalkData
+from ..io.files.walk import WalkData, read_image
 from ._common import _attrs, _count
 from ._experiment import ExperimentLike, _output, load_experiment
 from ._reference import Reference, _reference_file
@@ -174,5 +173,5 @@ def poincare(experiment: ExperimentLike, *, section: Literal["time", "post_impac
         run = run_poincare(loaded, section=section, workers=workers, steps=steps, reference_file=reference_file,
                            output=target, overwrite=overwrite or path is None)
         image = target.read_bytes()
-    return Poincare(results.read_image(image, str(path or loaded.config.name)), path=path, image=image,
+    return Poincare(read_image(image, str(path or loaded.config.name)), path=path, image=image,
                     loaded=loaded, built=run.built, result=run.walk, analysis=run.result)

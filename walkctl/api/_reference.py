@@ -13,9 +13,11 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..io import results
 from ..io.experiment import LoadedExperiment
-from ..io.results import MU_COMPONENT_UNITS, MU_UNITS, WalkData
+from ..io.files.dataset_units import MU_COMPONENT_UNITS, MU_UNITS
+from ..io.files.layout import layout_image, write_image, write_layout_file
+from ..io.files.reference import reference_layout
+from ..io.files.walk import WalkData
 from ._common import _attrs, _file_attrs, _optional, _Result
 from ._experiment import ExperimentLike, _output, load_experiment
 
@@ -39,8 +41,9 @@ class Reference(_Result):
     kind = "reference"
     data: WalkData
 
-    def __init__(self, data: WalkData, *, path: str | os.PathLike[str] | None = None, image: bytes | None = None,
-                 loaded: LoadedExperiment | None = None, step: ReferenceStep | None = None) -> None:
+    def __init__(self, data: WalkData, *, path: str | os.PathLike[str] | None = None,
+                 image: bytes | Callable[[], bytes] | None = None, loaded: LoadedExperiment | None = None,
+                 step: ReferenceStep | None = None) -> None:
         super().__init__(data, path=path, image=image)
         self.loaded = loaded
         self.step = step
@@ -177,7 +180,7 @@ def _reference_file(reference: str | os.PathLike[str] | Reference | None) -> Ite
             yield reference.path
         else:
             with tempfile.TemporaryDirectory(prefix="walkctl-") as tmp:
-                yield results.write_image(Path(tmp) / "reference.h5", reference.image())
+                yield write_image(Path(tmp) / "reference.h5", reference.image())
     else:
         yield Path(reference)
 
@@ -219,8 +222,10 @@ def tune(experiment: ExperimentLike, *, overrides: Sequence[str] = (),
     loaded = load_experiment(experiment, overrides)
     path = _output(loaded, output, "_reference", overwrite)
     reference = build_reference(loaded, build_robot(loaded))
-    image = results.reference_image(loaded, reference, specs_used(loaded)[:2])
+    layout = reference_layout(loaded, reference, specs_used(loaded)[:2])
     if path is not None:
-        results.write_image(path, image)
-    return Reference(results.read_image(image, str(path or loaded.config.name)), path=path, image=image,
+        write_layout_file(path, layout)
+    # the file's content as it reads, without writing and reading it back; its bytes made only if saved
+    return Reference(WalkData.from_layout(layout, str(path or loaded.config.name)), path=path,
+                     image=None if path is not None else lambda: layout_image(layout),
                      loaded=loaded, step=reference)

@@ -16,9 +16,8 @@ from typing import TYPE_CHECKING, Any, Literal
 import numpy as np
 
 from ..exceptions import ConfigError
-from ..io import results
 from ..io.experiment import LoadedExperiment
-from ..io.results import SweepData
+from ..io.files.sweep import SweepData, read_sweep, read_sweep_trajectories
 from ._common import _count, _optional, _Result, _units_of
 from ._experiment import ExperimentLike, load_experiment
 
@@ -93,7 +92,7 @@ class Sweep(_Result):
     def trajectories(self) -> dict[int, dict[str, np.ndarray]]:
         """The kept trajectories (``keep_trajectories``): run index -> ``{t, q, qd, tau, step}``."""
         if self._trajectories is None:
-            self._trajectories = results.read_sweep_trajectories(self.path) if self.path is not None else {}
+            self._trajectories = read_sweep_trajectories(self.path) if self.path is not None else {}
         return self._trajectories
 
     def _summary(self) -> str:
@@ -321,8 +320,8 @@ def sweep(study: ExperimentLike, axes: Mapping[str, Any] | Sequence[Mapping[str,
         if outcome.interrupted:
             warnings.warn(f"the sweep stopped early: {outcome.interrupted}; the result holds the runs that finished",
                           RuntimeWarning, stacklevel=2)
-        data = results.read_sweep(outcome.path)
-        trajectories = results.read_sweep_trajectories(outcome.path) if loaded_sweep.spec.keep_trajectories else None
+        data = read_sweep(outcome.path)
+        trajectories = read_sweep_trajectories(outcome.path) if loaded_sweep.spec.keep_trajectories else None
         image = outcome.path.read_bytes()
         if output is None:
             data = dataclasses.replace(data, path=Path(f"{data.name}.h5"))

@@ -11,9 +11,10 @@ from typing import TYPE_CHECKING, Any, Literal
 import numpy as np
 
 from ..analysis.feasibility import Feasibility, from_dict
-from ..io import results
 from ..io.experiment import LoadedExperiment
-from ..io.results import WalkData
+from ..io.files import dataset_units
+from ..io.files.layout import layout_image, write_layout_file
+from ..io.files.walk import WalkData, walk_layout
 from ..report.step_table import n_steps, reference_at_samples, step_columns
 from ..report.step_table import pad as _pad
 from ._common import _attrs, _count, _file_attrs, _optional, _Result, _units_of
@@ -31,7 +32,7 @@ if TYPE_CHECKING:
 
 #: the components of xi (3.29) and their units
 XI_COMPONENTS = ("p", "sigma", "sigma_dot", "sigma_ddot")
-XI_UNITS = results.XI_UNITS
+XI_UNITS = dataset_units.XI_UNITS
 
 
 class Walk(_Result):
@@ -54,7 +55,8 @@ class Walk(_Result):
     kind = "walk"
     data: WalkData
 
-    def __init__(self, data: WalkData, *, path: str | os.PathLike[str] | None = None, image: bytes | None = None,
+    def __init__(self, data: WalkData, *, path: str | os.PathLike[str] | None = None,
+                 image: bytes | Callable[[], bytes] | None = None,
                  loaded: LoadedExperiment | None = None, built: Built | None = None,
                  result: WalkResult | None = None) -> None:
         super().__init__(data, path=path, image=image)
@@ -85,7 +87,7 @@ class Walk(_Result):
     @property
     def duration(self) -> float:
         """Simulated time [s]."""
-        t = self.data.simulation["t"]
+        t = self.data.t
         return float(t[-1] - t[0]) if t.size else 0.0
 
     @property
@@ -107,7 +109,7 @@ class Walk(_Result):
     @property
     def peak_torque(self) -> float:
         """Largest applied |tau| over the walk [N m] (NaN without samples)."""
-        tau = self.data.simulation["tau"]
+        tau = self.data.tau
         return float(np.max(np.abs(tau))) if tau.size else math.nan
 
     @property
@@ -128,22 +130,22 @@ class Walk(_Result):
     @property
     def t(self) -> np.ndarray:
         """Sample times [s], shape (N,)."""
-        return self.data.simulation["t"]
+        return self.data.t
 
     @property
     def q(self) -> np.ndarray:
         """Joint angles [rad], shape (N, n)."""
-        return self.data.simulation["q"]
+        return self.data.q
 
     @property
     def qd(self) -> np.ndarray:
         """Joint rates [rad/s], shape (N, n)."""
-        return self.data.simulation["qd"]
+        return self.data.qd
 
     @property
     def tau(self) -> np.ndarray:
         """Applied torques [N m], shape (N, m)."""
-        return self.data.simulation["tau"]
+        return self.data.tau
 
     def _summary(self) -> str:
         verdict = self.feasibility
@@ -196,16 +198,16 @@ class Walk(_Result):
             df.attrs["units"] = {k: _units_of(described[k]) for k in cols}
             df.attrs["descriptions"] = {k: described[k] for k in cols}
         elif what == "samples":
-            sim = self.data.simulation
-            data: dict[str, Any] = {"step": sim["step"].astype(int), "t_step": sim["t_step"]}
+            sim = self.data  # the samples
+            data: dict[str, Any] = {"step": sim.step.astype(int), "t_step": sim.t_step}
             units = {"step": "1", "t_step": "s"}
             for j, name in enumerate(self.joint_names):
-                data[f"q_{name}"], units[f"q_{name}"] = sim["q"][:, j], "rad"
-                data[f"qd_{name}"], units[f"qd_{name}"] = sim["qd"][:, j], "rad/s"
+                data[f"q_{name}"], units[f"q_{name}"] = sim.q[:, j], "rad"
+                data[f"qd_{name}"], units[f"qd_{name}"] = sim.qd[:, j], "rad/s"
             for j, name in enumerate(self.actuated_joints):
-                data[f"tau_{name}"], units[f"tau_{name}"] = sim["tau"][:, j], "N m"
-                data[f"tau_requested_{name}"], units[f"tau_requested_{name}"] = sim["tau_requested"][:, j], "N m"
-            df = pd.DataFrame(data, index=pd.Index(sim["t"], name="time"))
+                data[f"tau_{name}"], units[f"tau_{name}"] = sim.tau[:, j], "N m"
+                data[f"tau_requested_{name}"], units[f"tau_requested_{name}"] = sim.tau_requested[:, j], "N m"
+            df = pd.DataFrame(data, index=pd.Index(sim.t, name="time"))
             df.attrs["units"] = units
         else:
             raise ValueError(f"what={what!r}: accepted are 'steps' and 'samples'.")
@@ -227,26 +229,27 @@ class Walk(_Result):
         xarray.Dataset
         """
         xr = _optional("xarray", "to_xarray()")
-        d, sim, imp = self.data, self.data.simulation, self.data.impacts
+        d, imp = self.data, self.data.impacts
         n_steps = self._n_steps()
         q_ref, qd_ref = self._reference_at_samples()
         tv = ("time",)
         tj = ("time", "joint")
         ta = ("time", "actuator")
         data_vars: dict[str, Any] = {
-            "q": (tj, sim["q"], _attrs("rad", "joint angles (q1 absolute from the vertical, the others relative)")),
-            "qd": (tj, sim["qd"], _attrs("rad/s", "joint rates")),
+            "q": (tj, d.q, _attrs("rad", "joint angles (q1 absolute from the vertical, the others relative)")),
+            "qd": (tj, d.qd, _attrs("rad/s", "joint rates")),
             "q_reference": (tj, q_ref, _attrs("rad", "reference joint angles at the controller's clock t_step")),
             "qd_reference": (tj, qd_ref, _attrs("rad/s", "reference joint rates at the controller's clock t_step")),
-            "tau": (ta, sim["tau"], _attrs("N m", "applied torques")),
-            "tau_requested": (ta, sim["tau_requested"], _attrs("N m", "torques requested by the controller")),
-            "step_index": (tv, sim["step"].astype(int), _attrs("1", "index of the step each sample belongs to")),
-            "t_step": (tv, sim["t_step"], _attrs("s", "time since the last impact (the controller's clock)")),
+            "tau": (ta, d.tau, _attrs("N m", "applied torques")),
+            "tau_requested": (ta, d.tau_requested, _attrs("N m", "torques requested by the controller")),
+            "step_index": (tv, d.step.astype(int), _attrs("1", "index of the step each sample belongs to")),
+            "t_step": (tv, d.t_step, _attrs("s", "time since the last impact (the controller's clock)")),
         }
-        n = len(sim["t"])
+        n = len(d.t)
         for name, units in (("q_hat", "rad"), ("qd_hat", "rad/s")):
-            if len(sim[name]) == n and n and sim[name].shape[1:] == sim["q"].shape[1:]:
-                data_vars[name] = (tj, sim[name], _attrs(units, f"the observer's estimate of {name[:-4]}"))
+            estimate = getattr(d, name)
+            if len(estimate) == n and n and estimate.shape[1:] == d.q.shape[1:]:
+                data_vars[name] = (tj, estimate, _attrs(units, f"the observer's estimate of {name[:-4]}"))
         cols, described = self._step_columns()
         for key, values in cols.items():
             data_vars[key] = (("step",), values, _attrs(_units_of(described[key]), described[key]))
@@ -254,14 +257,14 @@ class Walk(_Result):
                                  ("qd_minus", "rad/s", "joint rates just before the step's impact"),
                                  ("q_plus", "rad", "joint angles after the impact and the relabeling"),
                                  ("qd_plus", "rad/s", "joint rates after the impact and the relabeling")):
-            if imp[key].ndim == 2 and imp[key].shape[1] == sim["q"].shape[1]:
+            if imp[key].ndim == 2 and imp[key].shape[1] == d.q.shape[1]:
                 data_vars[key] = (("step", "joint"), _pad(imp[key], n_steps), _attrs(units, what))
         for key in ("xi_error_after_impact", "xi_error_before_impact"):
             v = d.analysis.get(key)
             if v is not None and v.ndim == 2 and v.shape[1] == 4:
                 data_vars[f"{key}_components"] = (("step", "xi"), _pad(v, n_steps),
                                                   _attrs(XI_UNITS, f"{described[key].split(',')[0]}, per component"))
-        coords = {"time": ("time", sim["t"], _attrs("s", "time")),
+        coords = {"time": ("time", d.t, _attrs("s", "time")),
                   "joint": ("joint", self.joint_names), "actuator": ("actuator", self.actuated_joints),
                   "step": ("step", np.arange(n_steps), _attrs("1", "step index (0-based)")),
                   "xi": ("xi", list(XI_COMPONENTS))}
@@ -318,8 +321,10 @@ def simulate(experiment: ExperimentLike, *, steps: int | None = None, overrides:
     with _reference_file(reference) as reference_file:
         built = build(loaded, reference_file)
     result, free, analysis = simulation_walks(loaded, built, steps=steps, unsaturated=unsaturated)
-    image = results.walk_image(loaded, built, result, analysis, specs_used(loaded), free)
+    layout = walk_layout(loaded, built, result, analysis, specs_used(loaded), free)
     if path is not None:
-        results.write_image(path, image)
-    return Walk(results.read_image(image, str(path or loaded.config.name)), path=path, image=image, loaded=loaded,
-                built=built, result=result)
+        write_layout_file(path, layout)
+    # the walk as its file reads, without writing and reading it back; the file's bytes made only if saved
+    return Walk(WalkData.from_layout(layout, str(path or loaded.config.name)), path=path,
+                image=None if path is not None else lambda: layout_image(layout), loaded=loaded, built=built,
+                result=result)

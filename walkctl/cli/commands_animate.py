@@ -27,7 +27,8 @@ def animate_file(result: Path, output: Optional[Path] = None, fps: float | None 
         If ``result`` is missing, not a walk, or has no samples or stored joint positions.
     """
     from ..exceptions import ResultFileError
-    from ..io.results import file_kind, read_walk
+    from ..io.files.schema import file_kind
+    from ..io.files.walk import read_walk
     from ..report import animation as A
     from ..report.style import check_style
 
@@ -50,7 +51,7 @@ def animate_file(result: Path, output: Optional[Path] = None, fps: float | None 
 
     data = read_walk(result)
     A.walk_scene(data)  # a walk without samples or positions is refused here, before the frames are planned
-    plan = A.frame_plan(data.simulation["t"], rate, every, frames)
+    plan = A.frame_plan(data.t, rate, every, frames)
     with progress(f"animating {out.name}", plan.n_frames, "frames") as bar:
         A.animate_walk(data, out, fps=rate, every=every, max_frames=frames, style=style,
                        on_frame=lambda done, total: bar.set(done))

@@ -201,7 +201,7 @@ def build_reference(loaded: LoadedExperiment, robot: Robot, reference_file: str 
 
 
 def _stored_xi2(loaded: LoadedExperiment, path: Path) -> float:
-    from ..io.results import read_reference_design
+    from ..io.files.reference import read_reference_design
 
     design, stored_cfg = read_reference_design(path)
     current = {s: _section(loaded, s).model_dump(mode="json") for s in ("robot", "trajectory")}

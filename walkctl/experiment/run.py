@@ -1,4 +1,4 @@
-"""Running a built experiment: tune, walk, Poincaré analysis; results through :mod:`walkctl.io.results`.
+"""Running a built experiment: tune, walk, Poincaré analysis; results through :mod:`walkctl.io.files`.
 
 Everything ``walkctl simulate``, ``tune-trajectory`` and ``poincare`` do is
 available here::
@@ -27,8 +27,10 @@ from ..analysis import feasibility as feas
 from ..analysis.hypotheses import ground_forces, hypothesis_report
 from ..analysis.tracking import tracking_errors
 from ..exceptions import ConfigError
-from ..io import results
 from ..io.experiment import LoadedExperiment
+from ..io.files.reference import write_reference_file
+from ..io.files.schema import root_attributes
+from ..io.files.walk import write_poincare_file, write_walk_file
 from ..simulation import SimulationOptions, WalkResult, simulate_walk
 from ..trajectories.reference_step import ReferenceStep
 from .build import Built, build, build_reference, build_robot, initial_state, push_events, specs_used, start_time
@@ -104,7 +106,7 @@ def check_output(loaded: LoadedExperiment, path: Path, overwrite: bool = False,
 
 def _same_configuration(path: Path, config_yaml: str) -> bool:
     """Whether ``path`` is a walkctl result file of this resolved configuration."""
-    stored = results.root_attributes(path, "config").get("config")
+    stored = root_attributes(path, "config").get("config")
     return isinstance(stored, str) and stored == config_yaml
 
 
@@ -119,7 +121,7 @@ def tune_trajectory(loaded: LoadedExperiment, output: str | Path | None = None, 
     path = output_path(loaded, output, "_reference", overwrite=overwrite)
     robot = build_robot(loaded)
     reference = build_reference(loaded, robot)
-    results.write_reference_file(path, loaded, reference, specs_used(loaded)[:2])
+    write_reference_file(path, loaded, reference, specs_used(loaded)[:2])
     return TuneRun(reference, path)
 
 
@@ -232,7 +234,7 @@ def run_simulation(loaded: LoadedExperiment, *, reference_file: str | Path | Non
     path = output_path(loaded, output, overwrite=overwrite, inputs=(reference_file,))  # before any compute
     built = build(loaded, reference_file)
     result, free, analysis = simulation_walks(loaded, built, steps=steps, unsaturated=unsaturated, on_step=on_step)
-    results.write_walk_file(path, loaded, built, result, analysis, specs_used(loaded), free)
+    write_walk_file(path, loaded, built, result, analysis, specs_used(loaded), free)
     return SimulationRun(built, result, path, analysis)
 
 
@@ -328,7 +330,7 @@ def run_poincare(loaded: LoadedExperiment, *, section: str | None = None, worker
     floor = max(1e-10, 100 * walk_opts.rtol)  # below this the distance is integration noise
     rate = convergence_rate(distances, floor=floor) if result.converged else float("nan")
     analysis = analyse_walk(built, long_walk, loaded.config.feasibility)
-    results.write_poincare_file(path, loaded, built, long_walk, analysis, specs_used(loaded),
+    write_poincare_file(path, loaded, built, long_walk, analysis, specs_used(loaded),
                                 result, sec, states, distances, rate, analytic)
     return PoincareRun(built, result, long_walk, distances, rate, path, analytic, analysis["feasibility"])
 

@@ -1,6 +1,6 @@
 """HDF5 plumbing: atomic writes (temporary file, flushed, then renamed), groups, provenance.
 
-What the files hold is defined in :mod:`walkctl.io.results`.
+What the files hold is defined in :mod:`walkctl.io.files`.
 """
 
 from __future__ import annotations
@@ -115,7 +115,7 @@ def checked_dataset(group: h5py.Group, name: str, value: Any, units: str) -> h5p
     drawn as numbers.
 
     ``units`` is required so that no dataset is written without them (the strings are defined in
-    :data:`walkctl.io.results.UNITS`).
+    :data:`walkctl.io.files.units.UNITS`).
     """
     data = np.asarray(value)
     filtered = data.ndim >= 1 and data.size > 0 and data.dtype.kind in "biufc"
@@ -137,8 +137,13 @@ def write_group(parent: h5py.Group, name: str, arrays: dict[str, Any], units: Ma
     g = parent.require_group(name)
     for key, value in arrays.items():
         if key not in units:
-            raise KeyError(f"/{g.name.strip('/')}/{key} has no units; add them to walkctl.io.results.UNITS")
+            raise KeyError(f"/{g.name.strip('/')}/{key} has no units; add them to walkctl.io.files.units.UNITS")
         checked_dataset(g, key, value, units[key])
     for key, value in (attrs or {}).items():
-        g.attrs[key] = value if isinstance(value, (str, int, float, bool, np.number)) else json.dumps(value)
+        g.attrs[key] = attribute_value(value)
     return g
+
+
+def attribute_value(value: Any) -> Any:
+    """A group attribute as :func:`write_group` stores it: a plain scalar as it is, anything else as JSON."""
+    return value if isinstance(value, (str, int, float, bool, np.number)) else json.dumps(value)

@@ -22,7 +22,7 @@ from importlib import import_module
 from typing import TYPE_CHECKING, Any
 
 from ..exceptions import ResultFileError
-from ..io.results import file_kind
+from ..io.files.schema import file_kind
 from .formats import DEFAULT_FORMATS, FORMATS, normalize_formats
 
 if TYPE_CHECKING:

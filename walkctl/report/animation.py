@@ -2,7 +2,7 @@
 
 ::
 
-    from walkctl.io.results import read_walk
+    from walkctl.io.files.walk import read_walk
     from walkctl.report.animation import animate_walk
     animate_walk(read_walk("results/acrobot_multi_step.h5"), "walk.gif")
 
@@ -38,7 +38,7 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
 from ..exceptions import ConfigError, ResultFileError
-from ..io.results import WalkData
+from ..io.files.walk import WalkData
 from ..numerics.atomic import atomic_path
 from . import figures as F
 from .style import style_context
@@ -244,9 +244,9 @@ class Scene:
 
 def walk_scene(data: WalkData) -> Scene:
     """The walk of ``data`` in world coordinates, with what a frame draws (also the HTML page's player)."""
-    sim, geo = data.simulation, data.geometry
+    geo = data.geometry
     label = data.name or "the walk"
-    t, pts, step = sim["t"], sim["points"], sim["step"]
+    t, pts, step = data.t, data.points, data.step
     if t.size == 0:
         raise ResultFileError(f"{label}: the result has no samples (/simulation/t is empty), so there is no walk "
                               f"to animate; the simulation ended before its first sample. Run it again (walkctl "
@@ -322,7 +322,7 @@ def animate_walk(data: WalkData, path: str | Path, fps: float = DEFAULT_FPS, eve
     Parameters
     ----------
     data : WalkData
-        A walk in memory (:func:`walkctl.io.results.read_walk`), with its samples and the robot geometry.
+        A walk in memory (:func:`walkctl.io.files.walk.read_walk`), with its samples and the robot geometry.
     path : str or Path
         ``*.gif`` (Pillow) or ``*.mp4`` (ffmpeg, when it is on PATH).
     fps : float

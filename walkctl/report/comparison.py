@@ -283,7 +283,7 @@ def plot_positions_overlay(walks: Sequence[WalkSummary], title: str = "") -> Fig
     rows: list[_Row] = []
     for w in walks:
         d = _walk_arrays(w)
-        rows.append((w.label, d.simulation["t"], d.simulation["q"], d.joint_names, d.impacts["t"], w.status))
+        rows.append((w.label, d.t, d.q, d.joint_names, d.impacts["t"], w.status))
     return _overlay_rows(rows, "q", "rad", title, "joint angles")
 
 
@@ -292,7 +292,7 @@ def plot_torques_overlay(walks: Sequence[WalkSummary], title: str = "") -> Figur
     rows: list[_Row] = []
     for w in walks:
         d = _walk_arrays(w)
-        rows.append((w.label, d.simulation["t"], d.simulation["tau"], d.actuated_joints, d.impacts["t"], w.status))
+        rows.append((w.label, d.t, d.tau, d.actuated_joints, d.impacts["t"], w.status))
     return _overlay_rows(rows, "", "N m", title, "applied torques (after saturation)")
 
 

@@ -33,16 +33,15 @@ def plot_estimates(data: Any) -> Figure:
     from . import figures as F
     from .walk import _title
 
-    sim = data.simulation
-    t, n = sim["t"], sim["q"].shape[1]
+    t, n = data.t, data.q.shape[1]
     names = list(data.joint_names) + [f"q{i + 1}" for i in range(len(data.joint_names), n)]
     fig = Figure(figsize=(11.0, 1.9 * n + 1.4), layout="constrained")
     axes = np.asarray(fig.subplots(n, 2, sharex=True, squeeze=False))
     clipped = 0
     for i in range(n):
         joint = names[i].replace("_", " ")
-        for col, (true, est, sym, unit) in enumerate(((sim["q"], sim["q_hat"], f"q_{{{i + 1}}}", "rad"),
-                                                      (sim["qd"], sim["qd_hat"], rf"\dot q_{{{i + 1}}}", "rad/s"))):
+        for col, (true, est, sym, unit) in enumerate(((data.q, data.q_hat, f"q_{{{i + 1}}}", "rad"),
+                                                      (data.qd, data.qd_hat, rf"\dot q_{{{i + 1}}}", "rad/s"))):
             ax = axes[i, col]
             ax.plot(t, true[:, i], color="C0", lw=1.2, label=f"${sym}$")
             ax.plot(t, est[:, i], color="C1", lw=1.0, ls="--", label=f"${sym}$ estimated")
@@ -65,8 +64,7 @@ def plot_estimation_errors(data: Any) -> Figure:
     """|e_i(t)| on a log scale, with the impacts marked."""
     from .walk import _title
 
-    sim = data.simulation
-    t, err = sim["t"], np.atleast_2d(sim["estimation_error"])
+    t, err = data.t, np.atleast_2d(data.estimation_error)
     labels = ERROR_LABELS.get(_observer_kind(data), tuple(f"e{i + 1}" for i in range(err.shape[1])))
     fig = Figure(figsize=(11.0, 4.8), layout="constrained")
     ax = fig.subplots()
@@ -111,7 +109,7 @@ def plot_laser_triangulation(data: Any) -> Figure:
 
     laser = _laser(data) or {}
     l, alpha = float(laser.get("leg_length", 1.0)), float(laser.get("mounting_angle", np.pi / 3))
-    imp, q = data.impacts, data.simulation["q"]
+    imp, q = data.impacts, data.q
     if len(imp["t"]) >= 2:  # the first whole step: from the first impact to the second
         ends, which = (float(imp["q_plus"][0][0]), float(imp["q_minus"][1][0])), "step 2"
     else:
@@ -144,7 +142,7 @@ def plot_laser_triangulation(data: Any) -> Figure:
 
 def observer_figures(data: Any) -> dict[str, Callable[[Any], Figure]]:
     """The observer figures a result file supports."""
-    if data.simulation.get("q_hat") is None or not np.size(data.simulation["q_hat"]):
+    if not np.size(data.q_hat):
         return {}
     figures: dict[str, Callable[[Any], Figure]] = {"estimates": plot_estimates,
                                                    "estimation_errors": plot_estimation_errors}

@@ -21,7 +21,8 @@ from typing import Any
 
 import numpy as np
 
-from ..io.results import WalkData, machine_of
+from ..io.files.schema import machine_of
+from ..io.files.walk import WalkData
 from ..numerics.machine import machine_rows
 from .animation import TRACE_STEPS, fixed_view, frame_plan, walk_scene
 from .page import Page
@@ -180,7 +181,7 @@ def walk_page(data: WalkData, sections: Sequence[tuple[str, Sequence[tuple[str, 
                                                               if data.walk_status != data.status else ""))
     line, css = _verdict(data)
     page.text(line, f"verdict {css}")
-    if player and data.simulation["t"].size:
+    if player and data.t.size:
         page.heading("The walk")
         page.markup(player_markup(data))
         page.text(f"Played at the walk's own pace (choose the speed); {PLAYER_FPS:g} frames per second of walk "

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..analysis.hypotheses import HYPOTHESIS_METRICS
-from ..io.results import WalkData
+from ..io.files.walk import WalkData
 
 
 def pad(values: np.ndarray, n: int) -> np.ndarray:
@@ -26,18 +26,17 @@ def pad(values: np.ndarray, n: int) -> np.ndarray:
 
 def n_steps(data: WalkData) -> int:
     """Steps of the walk: those with samples, impacts or per-step analysis (the last one may be unfinished)."""
-    sim = data.simulation
-    n = int(sim["step"].max()) + 1 if sim["step"].size else 0
+    n = int(data.step.max()) + 1 if data.step.size else 0
     return max([n, len(data.impacts["t"])] + [len(v) for v in data.analysis.values()])
 
 
 def reference_at_samples(data: WalkData) -> tuple[np.ndarray, np.ndarray]:
     """The reference's q and qd at each sample's controller clock ``t_step`` (the end values held past T)."""
-    ref, sim = data.reference, data.simulation
-    n = sim["q"].shape[1] if sim["q"].ndim == 2 else 0
+    ref = data.reference
+    n = data.q.shape[1] if data.q.ndim == 2 else 0
     if not ref["t"].size or ref["q"].shape[-1] != n:
-        return np.full(sim["q"].shape, np.nan), np.full(sim["q"].shape, np.nan)
-    tq = sim["t_step"]
+        return np.full(data.q.shape, np.nan), np.full(data.q.shape, np.nan)
+    tq = data.t_step
     q = np.column_stack([np.interp(tq, ref["t"], ref["q"][:, j]) for j in range(n)]).reshape(-1, n)
     qd = np.column_stack([np.interp(tq, ref["t"], ref["qd"][:, j]) for j in range(n)]).reshape(-1, n)
     return q, qd
@@ -45,13 +44,12 @@ def reference_at_samples(data: WalkData) -> tuple[np.ndarray, np.ndarray]:
 
 def step_columns(data: WalkData) -> tuple[dict[str, np.ndarray], dict[str, str]]:
     """Per-step columns (each of length :func:`n_steps`) and their descriptions with units."""
-    sim = data.simulation
     n = n_steps(data)
-    steps = sim["step"].astype(int) if sim["step"].size else np.zeros(0, int)
+    steps = data.step.astype(int) if data.step.size else np.zeros(0, int)
     q_ref, _ = reference_at_samples(data)
-    err = np.linalg.norm(sim["q"] - q_ref, axis=1) if sim["q"].size else np.zeros(0)
-    tau = np.abs(sim["tau"]).reshape(len(sim["t"]), -1) if sim["tau"].size else np.zeros((len(sim["t"]), 0))
-    req = np.abs(sim["tau_requested"]).reshape(len(sim["t"]), -1) if sim["tau_requested"].size else tau[:, :0]
+    err = np.linalg.norm(data.q - q_ref, axis=1) if data.q.size else np.zeros(0)
+    tau = np.abs(data.tau).reshape(len(data.t), -1) if data.tau.size else np.zeros((len(data.t), 0))
+    req = np.abs(data.tau_requested).reshape(len(data.t), -1) if data.tau_requested.size else tau[:, :0]
     rms = np.full(n, np.nan)
     peak = np.full(n, np.nan)
     peak_req = np.full(n, np.nan)

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from ..io.results import COMPLETED, PENDING, SweepAxis, SweepData, _count, _json, _strings, read_sweep  # noqa: F401,E501  (re-exported)
+from ..io.files.sweep import COMPLETED, PENDING, SweepAxis, SweepData, _count, _json, _strings, read_sweep  # noqa: F401,E501  (re-exported)
 
 #: colours of the run outcomes
 WALKED_COLOR = "#1f77b4"

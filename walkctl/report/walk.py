@@ -34,7 +34,9 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..exceptions import ConfigError
-from ..io.results import MuData, PoincareData, UnsaturatedWalk, WalkData, read_walk
+from ..io.files.poincare import PoincareData
+from ..io.files.reference import MuData
+from ..io.files.walk import UnsaturatedWalk, WalkData, read_walk
 from ..numerics.atomic import atomic_path
 from . import figures as F
 from . import mu_figures as MF
@@ -91,14 +93,14 @@ def positions_velocities_figure(data: WalkData) -> Figure:
     With an ``/unsaturated`` group the walk without saturation is overlaid
     (Figs. 5.2, 5.4, 5.10, 5.12, 5.14).
     """
-    sim, ref = data.simulation, data.reference
-    t_step = sim["t_step"]
+    ref = data.reference
+    t_step = data.t_step
     law = has_reference_law(data)
     what = "joint positions and velocities (solid: plant" + (", dotted: reference" if law else
                                                               "; a passive walker follows no reference")
     what += ", dashed: without saturation)" if data.unsaturated is not None else ")"
     return F.plot_positions_velocities(
-        sim["t"], sim["q"], sim["qd"],
+        data.t, data.q, data.qd,
         F.reference_at(ref["t"], ref["q"], t_step), F.reference_at(ref["t"], ref["qd"], t_step),
         data.impacts["t"], F.reference_defined(ref["t"], t_step),
         title=_title(data, what), joint_names=data.joint_names, reference=law, **_overlay(data, "q", "qd"))
@@ -106,9 +108,8 @@ def positions_velocities_figure(data: WalkData) -> Figure:
 
 def torque_figure(data: WalkData) -> Figure:
     """Fig. 5.8a of a walk: requested and applied torque, and the torque of the walk without saturation."""
-    sim = data.simulation
     what = "torques" + (" (dashed: without saturation)" if data.unsaturated is not None else "")
-    return F.plot_torque(sim["t"], sim["tau"], sim["tau_requested"], data.impacts["t"],
+    return F.plot_torque(data.t, data.tau, data.tau_requested, data.impacts["t"],
                          F.saturation_limit(data.saturation, data.actuated_joints), title=_title(data, what),
                          actuator_names=data.actuated_joints, **_overlay(data, "tau"))
 
@@ -129,9 +130,9 @@ def stick_figures_figure(data: WalkData) -> Figure:
     A walk of more than :data:`STICK_MAX_STEPS` steps shows that many, evenly chosen from the first to the
     last (where a fall happens); the title lists them and the gaps of the steps left out are marked.
     """
-    sim, ref = data.simulation, data.reference
+    ref = data.reference
     geo = data.geometry
-    t, pts, step = sim["t"], sim["points"], sim["step"]
+    t, pts, step = data.t, data.points, data.step
     if not has_positions(data):
         raise ValueError("the result file stores no joint positions (/simulation/points); re-run the walk with "
                          "walkctl 0.2 to draw its stick figures")
@@ -225,7 +226,7 @@ def _step_rows(data: WalkData) -> list[tuple[str, str]]:
 def summary_sections(data: WalkData) -> list[SummarySection]:
     """The summary of a walk as sections of (label, value) rows: the summary page's text and the HTML page's
     tables (:mod:`walkctl.report.run_page`)."""
-    a, d, sim = data.attrs, data.design, data.simulation
+    a, d = data.attrs, data.design
     head = [
         ("experiment", data.name or "?"),
         ("status", data.status),
@@ -233,7 +234,7 @@ def summary_sections(data: WalkData) -> list[SummarySection]:
         *([("the long walk", f"{data.walk_status}: {data.simulation_attrs.get('message', '')}")]
           if data.walk_status != data.status else []),
         ("steps completed", str(a.get("steps_completed", len(data.impacts["t"])))),
-        ("simulated time", f"{sim['t'][-1]:.4g} s" if sim["t"].size else "0 s"),
+        ("simulated time", f"{data.t[-1]:.4g} s" if data.t.size else "0 s"),
         ("saturation", F.saturation_label(data.saturation)),
         *([("without sat.", f"{data.unsaturated.status}: {data.unsaturated.message}")]
           if data.unsaturated is not None else []),
@@ -248,8 +249,8 @@ def summary_sections(data: WalkData) -> list[SummarySection]:
             ("T (step time)", f"{_fmt(d.get('step_time', '?'))} s"),
             ("xi2_0", _fmt(d.get("xi2_0", "?"))),
         ]),
-        ("torque", [("peak |tau| requested", _peak(sim["tau_requested"])),
-                    ("peak |tau| applied", _peak(sim["tau"]))]),
+        ("torque", [("peak |tau| requested", _peak(data.tau_requested)),
+                    ("peak |tau| applied", _peak(data.tau))]),
         *_feasibility_rows(data.feasibility),
         ("steps", _step_rows(data)),
         *_theorem_rows(data.controller),
@@ -309,10 +310,9 @@ def summary_lines(data: WalkData) -> list[str]:
 
 def summary_figure(data: WalkData) -> Figure:
     """One-page summary of a walk."""
-    sim = data.simulation
     return F.plot_summary(
         summary_lines(data), data.analysis["step_durations"], data.analysis["xi_error_after_impact"],
-        data.analysis["xi_error_before_impact"], sim["tau"], sim["tau_requested"], sim["step"],
+        data.analysis["xi_error_before_impact"], data.tau, data.tau_requested, data.step,
         step_time=data.step_time, tau_max=F.saturation_limit(data.saturation),
         title=_title(data, "summary"))
 
@@ -322,8 +322,7 @@ def phase_planes_figure(data: WalkData) -> Figure:
     p = data.poincare
     if p is None:
         raise ValueError("the walk has no /poincare group")
-    sim = data.simulation
-    return PF.plot_phase_planes(sim["q"], sim["qd"], p.states, p.fixed_point, step=sim["step"],
+    return PF.plot_phase_planes(data.q, data.qd, p.states, p.fixed_point, step=data.step,
                                 section_label=f"states on the {p.section_label}", section=p.section,
                                 joint_names=data.joint_names,
                                 title=_title(data, "phase planes and Poincaré fixed point"))
@@ -544,7 +543,7 @@ def walk_figures(data: WalkData) -> dict[str, Callable[[WalkData], Figure]]:
 def has_positions(data: WalkData) -> bool:
     """Whether the file stores the robot's points per sample and its geometry (not files of walkctl 0.1.0),
     which the stick figures and the animations draw."""
-    return data.simulation["points"].ndim == 3 and bool(data.geometry.get("segments"))
+    return data.points.ndim == 3 and bool(data.geometry.get("segments"))
 
 
 def report_walk(path: str | Path, out_dir: Path | None = None, formats: str | Sequence[str] = DEFAULT_FORMATS,
@@ -599,7 +598,7 @@ def report_reference(path: str | Path, out_dir: Path | None = None, formats: str
                      style: str | Path | None = None, page: bool = True) -> list[Path]:
     """Figures of a tuned reference (``walkctl tune-trajectory``): its joint positions, velocities and torque over
     one step, its stick figures, and the functions mu; and its HTML page (``page``)."""
-    from ..io.results import read_reference
+    from ..io.files.walk import read_reference
 
     path = Path(path)
     chosen = normalize_formats(formats)
@@ -630,7 +629,7 @@ def report_study(path: str | Path, out_dir: Path | None = None, formats: str | S
                  style: str | Path | None = None, page: bool = True) -> list[Path]:
     """Figure of a saturation-study file: the bar charts of :func:`walkctl.studies.saturation.plot_study`, and
     its HTML page (``page``) with the study's table."""
-    from ..io.results import read_study
+    from ..io.files.study import read_study
     from ..studies.saturation import StudyRow, plot_study, study_table
 
     path = Path(path)

@@ -244,8 +244,8 @@ def plot_study(rows: Sequence[StudyRow], path: Path, formats: Sequence[str] = ("
 
 
 def write_study(path: Path, rows: Sequence[StudyRow], loaded: Any) -> None:
-    """HDF5 ``/saturation_study`` with one dataset per column (:func:`walkctl.io.results.write_study_file`)."""
-    from ..io.results import write_study_file
+    """HDF5 ``/saturation_study`` with one dataset per column (:func:`walkctl.io.files.study.write_study_file`)."""
+    from ..io.files.study import write_study_file
 
     columns = {name: [getattr(r, name) for r in rows] for name in StudyRow.__dataclass_fields__}
     write_study_file(path, loaded, columns, THESIS_LIMITS)

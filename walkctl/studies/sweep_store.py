@@ -46,7 +46,8 @@ import numpy as np
 
 from ..analysis.metrics import METRICS
 from ..exceptions import ResultFileError
-from ..io.results import root_attributes, write_sweep_file
+from ..io.files.schema import root_attributes
+from ..io.files.sweep import write_sweep_file
 from .sweep_runner import RunRecord
 from .sweep_spec import Sweep
 
@@ -223,7 +224,7 @@ def _write_durably(path: Path, text: str) -> None:
 def write_sweep(path: Path, sweep: Sweep, runs: list[tuple[Any, ...]], records: dict[int, RunRecord],
                 trajectories: dict[int, dict[str, Any]], base_config: str, total: int | None = None,
                 fingerprint: dict[str, Any] | None = None) -> dict[str, int]:
-    """Write the sweep's HDF5 file from its records (:func:`walkctl.io.results.write_sweep_file`); returns the
+    """Write the sweep's HDF5 file from its records (:func:`walkctl.io.files.sweep.write_sweep_file`); returns the
     count of runs per status."""
     metrics = list(sweep.spec.metrics)
     n = len(runs)
