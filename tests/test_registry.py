@@ -113,3 +113,43 @@ def test_deprecated_kinds_still_build_and_warn(robot):
     q, qd = np.array([0.1, 3.0]), np.array([0.5, -1.0])
     np.testing.assert_allclose(old.mass_matrix(q), robot.mass_matrix(q), atol=1e-14)
     np.testing.assert_allclose(old.bias(q, qd), robot.bias(q, qd), atol=1e-14)
+
+
+def test_a_validated_section_is_built_without_validating_it_again(monkeypatch):
+    """make_from_config takes the config model as load_experiment validated it (an experiment's sections), make
+    validates plain keyword arguments: each section is validated once."""
+    from walkctl.controllers.saturation import ClipSaturationConfig
+    from walkctl.experiment import build_robot
+
+    from .conftest import ROOT
+
+    loaded = walkctl.load_experiment(ROOT / "experiments" / "acrobot_multi_step.yaml")
+
+    def again(*args, **kwargs):
+        raise AssertionError("a validated section was validated again")
+
+    monkeypatch.setattr(registry, "validate", again)
+    assert tuple(build_robot(loaded).joint_names) == ("pivot", "hip")
+    assert registry.make_from_config("saturation", ClipSaturationConfig(tau_max=3.0)).tau_max == 3.0
+    with pytest.raises(TypeError, match="not dict"):
+        registry.make_from_config("saturation", {"kind": "clip", "tau_max": 3.0})  # type: ignore[arg-type]
+    monkeypatch.undo()
+    assert walkctl.make("saturation/clip", tau_max=3.0).tau_max == 3.0  # plain values: validated by make
+
+
+def test_a_validated_section_takes_the_specs_context_defaults(monkeypatch):
+    monkeypatch.setattr(registry, "_specs", dict(registry._specs))
+    seen = {}
+
+    def factory(config, **context):
+        seen.update(context)
+        return config
+
+    walkctl.register("saturation", "clip_with_context", factory,
+                     config="walkctl.controllers.saturation:ClipSaturationConfig", tau_max=3.0, where="default")
+    from walkctl.controllers.saturation import ClipSaturationConfig
+
+    config = ClipSaturationConfig.model_construct(kind="clip_with_context", tau_max=5.0)
+    assert registry.make_from_config("saturation", config) is config and seen == {"where": "default"}
+    registry.make_from_config("saturation", config, where="given")
+    assert seen == {"where": "given"}

@@ -23,8 +23,10 @@ Third-party packages add plugins through the entry-point group
 and calls :func:`register`.  A plugin whose registration fails is skipped
 with a warning that names it; the others still load.
 
-The interface is :func:`register`, :func:`make`, :func:`spec` and
-:func:`list_plugins`; ``make("controller/analytical")`` takes a Gymnasium-style id.
+The interface is :func:`register`, :func:`make`, :func:`make_from_config`, :func:`spec` and
+:func:`list_plugins`; ``make("controller/analytical")`` takes a Gymnasium-style id.  A config section is
+validated once: by :func:`make` from keyword arguments, or before :func:`make_from_config` (an experiment's
+sections, validated as the experiment is loaded).
 """
 
 from __future__ import annotations
@@ -36,7 +38,7 @@ import threading
 import warnings
 from dataclasses import dataclass, field
 from importlib import metadata
-from typing import TYPE_CHECKING, Any, Callable
+from typing import TYPE_CHECKING, Any, Callable, Protocol
 
 from .exceptions import ConfigError, PluginNotFoundError
 
@@ -53,6 +55,14 @@ CAPABILITIES: dict[str, str] = {
                             "constraint (section 3.2)",
     "two_joints": "a two-joint biped (the Acrobot, the compass gait) without constrained joints",
 }
+
+
+class ConfigSection(Protocol):
+    """A validated config section (:func:`make_from_config`): an instance of a plugin's config model, whose
+    ``kind`` names the plugin."""
+
+    @property
+    def kind(self) -> str: ...
 
 
 @dataclass(frozen=True)
@@ -219,7 +229,8 @@ def make(kind: str, name: str | None = None, **params: Any) -> Any:
     Keyword arguments are the spec's defaults updated by ``params``; those that
     are fields of the plugin's config model are validated by it into the
     ``config`` the entry point receives, the others (``robot=``,
-    ``reference=``, ...) pass through as context.
+    ``reference=``, ...) pass through as context.  A config section validated
+    already (an experiment's) goes to :func:`make_from_config` instead.
 
     Raises
     ------
@@ -229,11 +240,48 @@ def make(kind: str, name: str | None = None, **params: Any) -> Any:
         If a parameter fails the config model's validation.
     """
     s, config, context = validate(kind, name, **params)
-    if s.deprecated:
-        warnings.warn(f"{s.id} is deprecated: {s.deprecated}", DeprecationWarning, stacklevel=2)
     if s.config_model() is None:
+        _warn_deprecated(s, stacklevel=3)
         return s.load()(**config)
+    return _call(s, config, context)
+
+
+def make_from_config(kind: str, config: ConfigSection, **context: Any) -> Any:
+    """Build the plugin of a validated config section: ``config`` is the plugin's config model (its ``kind``
+    field names the plugin), as :func:`walkctl.io.experiment.load_experiment` validated it, so it is not
+    validated again; ``context`` (``robot=``, ``reference=``, ...) passes through, over the spec's defaults that
+    are not config fields (as :func:`make` passes them).
+
+    Raises
+    ------
+    PluginNotFoundError
+        For an unknown plugin.
+    TypeError
+        If ``config`` is not an instance of the plugin's config model (plain values go to :func:`make`).
+    """
+    name = getattr(config, "kind", None)
+    if not isinstance(name, str):
+        raise TypeError(f"make_from_config takes a validated config model, not {type(config).__name__}; "
+                        f"registry.make validates plain keyword arguments")
+    s = spec(kind, name)
+    model = s.config_model()
+    if model is None or not isinstance(config, model):
+        raise TypeError(f"{s.id} takes a config of {'no model' if model is None else model.__name__}, not "
+                        f"{type(config).__name__}; registry.make validates plain keyword arguments")
+    defaults = {k: v for k, v in s.defaults.items() if k not in model.model_fields}
+    return _call(s, config, {**defaults, **context})
+
+
+def _call(s: PluginSpec, config: BaseModel | ConfigSection, context: dict[str, Any]) -> Any:
+    """The plugin ``s`` built on its validated ``config`` and ``context``."""
+    _warn_deprecated(s)
     return s.load()(config, **context)
+
+
+def _warn_deprecated(s: PluginSpec, stacklevel: int = 4) -> None:
+    """Say that ``s`` is deprecated, at the line that called :func:`make` or :func:`make_from_config`."""
+    if s.deprecated:
+        warnings.warn(f"{s.id} is deprecated: {s.deprecated}", DeprecationWarning, stacklevel=stacklevel)
 
 
 def list_plugins(kind: str | None = None) -> builtins.list[PluginSpec]:

@@ -116,10 +116,6 @@ def _section(loaded: LoadedExperiment, name: str) -> Any:
     return getattr(loaded.config, name)
 
 
-def _params(section: Any) -> dict[str, Any]:
-    return section.model_dump(exclude={"kind"})
-
-
 def check_compatible(loaded: LoadedExperiment, robot: Robot) -> None:
     """Every plugin's ``requires`` against the robot's capabilities; ConfigError naming the section."""
     caps = capabilities(robot)
@@ -135,8 +131,7 @@ def check_compatible(loaded: LoadedExperiment, robot: Robot) -> None:
 
 
 def build_robot(loaded: LoadedExperiment) -> Robot:
-    cfg = loaded.config.robot
-    return registry.make("robot", cfg.kind, **_params(cfg))
+    return registry.make_from_config("robot", loaded.config.robot)
 
 
 def build_plant(loaded: LoadedExperiment, robot: Robot) -> Robot:
@@ -172,7 +167,7 @@ def build_reference(loaded: LoadedExperiment, robot: Robot, reference_file: str 
                     ) -> ReferenceStep:
     """Tune the reference, or rebuild the tuned one stored in ``reference_file``."""
     cfg = loaded.config.trajectory
-    params = _params(cfg)
+    params = {}  # the tuner's context beside its section: a stored reference's xi2_0
     if reference_file is not None:
         params["xi2_0"] = _stored_xi2(loaded, Path(reference_file))
     # a stored xi2_0 comes from a file: a damaged one (1e308) overflows on its way to the error below, whose
@@ -181,7 +176,7 @@ def build_reference(loaded: LoadedExperiment, robot: Robot, reference_file: str 
         else contextlib.nullcontext()
     try:
         with quiet:
-            reference = registry.make("trajectory", cfg.kind, robot=robot, **params)
+            reference = registry.make_from_config("trajectory", cfg, robot=robot, **params)
         if reference_file is not None and abs(reference.landing_error()) > STORED_LANDING_TOLERANCE:
             raise TuningError(f"its swing foot is {reference.landing_error():.3g} m above the ground at T")
         return reference
@@ -244,8 +239,8 @@ def build(loaded: LoadedExperiment, reference_file: str | Path | None = None, ca
 
     def make_controller() -> Any:
         try:
-            controller = registry.make("controller", c.controller.kind, robot=model, reference=reference,
-                                       biped=robot, **_params(c.controller))
+            controller = registry.make_from_config("controller", c.controller, robot=model, reference=reference,
+                                                   biped=robot)
         except SingularityError as exc:  # a design that meets a singularity has no solution: not a fall (3)
             raise DesignError(f"{loaded.source}: field 'controller' ({c.controller.kind}): the design is undefined "
                               f"on this reference: {str(exc)[:300]}") from None
@@ -255,11 +250,11 @@ def build(loaded: LoadedExperiment, reference_file: str | Path | None = None, ca
         return controller
 
     controller = cache.get(loaded, "controller", make_controller, stored)
-    observer = cache.get(loaded, "observer", lambda: registry.make(
-        "observer", c.observer.kind, robot=robot, model=model, reference=reference, **_params(c.observer)), stored)
+    observer = cache.get(loaded, "observer", lambda: registry.make_from_config(
+        "observer", c.observer, robot=robot, model=model, reference=reference), stored)
     # the motors' limits are the simulated robot's (plant: overlays them too)
-    saturation = cache.get(loaded, "saturation", lambda: registry.make(
-        "saturation", c.saturation.kind, biped=plant, **_params(c.saturation)))
+    saturation = cache.get(loaded, "saturation", lambda: registry.make_from_config(
+        "saturation", c.saturation, biped=plant))
     lin = AcrobotLinearization(model) if cspec.singular_guard else None
     sim = c.simulation
     horizon, window_end = math.inf, math.nan

@@ -376,8 +376,7 @@ def load_robot_section(name_or_path: str) -> Any:
         data = read_yaml(path, "the robot or experiment file")
         if isinstance(data, dict) and "robot" in data:
             loaded = load_experiment(path)
-            section = loaded.config.robot
-            return registry.make("robot", section.kind, **section.model_dump(exclude={"kind"}))
+            return registry.make_from_config("robot", loaded.config.robot)
         if not isinstance(data, dict):
             raise ConfigError(f"{path}: a robot file must be a mapping with kind: and its fields.")
         value, _ = _resolve_section("robot", data, path, str(path))

@@ -408,8 +408,8 @@ def complete_mu(data: WalkData) -> None:
         try:
             loaded = load_experiment(data.config, source=data.attrs.get("source", "result file"))
             cfg = loaded.config.trajectory
-            reference = registry.make("trajectory", cfg.kind, robot=build_robot(loaded),
-                                      xi2_0=float(data.design["xi2_0"]), **cfg.model_dump(exclude={"kind"}))
+            reference = registry.make_from_config("trajectory", cfg, robot=build_robot(loaded),
+                                                  xi2_0=float(data.design["xi2_0"]))
         except (WalkctlError, ValueError, ArithmeticError):
             return
         t_d = np.linspace(0.0, reference.period, 141)
