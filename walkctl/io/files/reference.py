@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import h5py
 import numpy as np
@@ -21,6 +21,10 @@ from .dataset_units import UNITS
 from .layout import GroupLayout, Groups, Layout, layout_image, write_layout_file
 from .schema import _json_attr, _plain, points_of, root_attrs, verify_file
 
+if TYPE_CHECKING:
+    from ...trajectories.reference_step import ReferenceStep
+    from ..experiment import LoadedExperiment
+
 #: dataset name -> trailing shape used when the dataset is missing
 _REFERENCE = {"t": (), "q": (2,), "qd": (2,), "tau": (1,), "points": (0, 2)}
 _MU = {"mu": (3,), "mu_derivatives_t": (), "mu_derivatives": (3, 5), "polytope_box": (3,),
@@ -28,7 +32,7 @@ _MU = {"mu": (3,), "mu_derivatives_t": (), "mu_derivatives": (3, 5), "polytope_b
 
 
 # --------------------------------------------------------------------------- writing
-def reference_arrays(reference: Any, n: int = 701) -> dict[str, Any]:
+def reference_arrays(reference: ReferenceStep, n: int = 701) -> dict[str, Any]:
     """The sampled reference over [0, T] as stored in ``/reference`` (constrained joints on their constraints)."""
     t = np.linspace(0.0, reference.period, n)
     full = reference.full_state(t)
@@ -37,20 +41,20 @@ def reference_arrays(reference: Any, n: int = 701) -> dict[str, Any]:
             "tau": reference.tau(t), "mu": reference.mu(t), "points": points_of(reference.robot.robot, full[:, :dof])}
 
 
-def reference_group(loaded: Any, reference: Any) -> GroupLayout:
+def reference_group(loaded: LoadedExperiment, reference: ReferenceStep) -> GroupLayout:
     """``/reference``: the sampled step, its design and the experiment sections it was tuned for."""
     sections = {s: getattr(loaded.config, s).model_dump(mode="json") for s in ("robot", "trajectory")}
     return GroupLayout(reference_arrays(reference), UNITS["reference"],
                        {"design": reference.describe(), "experiment_sections": sections})
 
 
-def write_reference(f: h5py.File, loaded: Any, reference: Any) -> h5py.Group:
+def write_reference(f: h5py.File, loaded: LoadedExperiment, reference: ReferenceStep) -> h5py.Group:
     """Write ``/reference`` (:func:`reference_group`) into the open file ``f``."""
     g = reference_group(loaded, reference)
     return write_group(f, "reference", g.arrays, g.units, g.attrs)
 
 
-def reference_layout(loaded: Any, reference: Any, specs: list[dict[str, Any]]) -> Layout:
+def reference_layout(loaded: LoadedExperiment, reference: ReferenceStep, specs: list[dict[str, Any]]) -> Layout:
     """The ``reference`` file of ``reference``, not yet written."""
     attrs = root_attrs("reference", loaded.resolved_yaml(), list(loaded.overrides), specs, reference.robot.robot)
     attrs["status"] = "tuned"
@@ -58,12 +62,13 @@ def reference_layout(loaded: Any, reference: Any, specs: list[dict[str, Any]]) -
     return Layout(attrs, {"reference": reference_group(loaded, reference)})
 
 
-def write_reference_file(path: Path, loaded: Any, reference: Any, specs: list[dict[str, Any]]) -> None:
+def write_reference_file(path: Path, loaded: LoadedExperiment, reference: ReferenceStep,
+                         specs: list[dict[str, Any]]) -> None:
     """A ``reference`` file (``walkctl tune-trajectory``)."""
     write_layout_file(path, reference_layout(loaded, reference, specs))
 
 
-def reference_image(loaded: Any, reference: Any, specs: list[dict[str, Any]]) -> bytes:
+def reference_image(loaded: LoadedExperiment, reference: ReferenceStep, specs: list[dict[str, Any]]) -> bytes:
     """The ``reference`` file of :func:`write_reference_file`, in memory (:func:`~.layout.layout_image`)."""
     return layout_image(reference_layout(loaded, reference, specs))
 
