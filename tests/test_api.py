@@ -260,5 +260,14 @@ def test_a_walk_in_memory_is_its_file_as_read(name, tmp_path):
     assert memory.path is None and memory.data.unsaturated is not None  # a torque limit: also walked without
     back = read_walk(memory.save(tmp_path / "m.h5"))
     _same(memory.data, back)
+    from dataclasses import replace
+
+    from walkctl.experiment import specs_used
+    from walkctl.experiment.run import simulation_walks
+    from walkctl.io.files.walk import WalkData
+
+    result, free, analysis = simulation_walks(memory.loaded, memory.built, steps=2, unsaturated=True)
+    direct = WalkData.from_result(memory.loaded, memory.built, result, analysis, specs_used(memory.loaded), free)
+    _same(replace(direct, attrs={**direct.attrs, "created": memory.data.attrs["created"]}), memory.data)
     with pytest.raises(TypeError):
         memory.data.simulation["t"] = memory.data.t  # type: ignore[index]  # a read-only view of the fields
