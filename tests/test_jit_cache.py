@@ -38,3 +38,19 @@ def test_functions_outside_walkctl_keep_numbas_own_locators(tmp_path):
     namespace: dict = {}
     exec(compile(py.read_text(), str(py), "exec"), namespace)
     assert jit_cache.KernelCacheLocator.from_function(namespace["f"], str(py)) is None
+
+
+def test_imports_for_annotations_only_are_not_imports(tmp_path, monkeypatch):
+    """``if TYPE_CHECKING:`` imports never run: they stamp no kernel, cross no layer and close no circle."""
+    package = tmp_path / "walkctl"
+    (package / "sub").mkdir(parents=True)
+    for name in ("a.py", "b.py", "c.py", "sub/__init__.py"):
+        (package / name).write_text("")
+    (package / "sub" / "m.py").write_text(
+        "from typing import TYPE_CHECKING\n\nfrom .. import a\n\nif TYPE_CHECKING:\n    from .. import b\nelse:\n"
+        "    from .. import c\n\n\ndef f():\n    from .. import b\n")
+    monkeypatch.setattr(jit_cache, "PACKAGE", package)
+    found = {p.name for p in jit_cache.walkctl_imports(package / "sub" / "m.py")}
+    assert found == {"a.py", "c.py", "b.py"}  # b through the function's import, not the TYPE_CHECKING block
+    (package / "sub" / "m.py").write_text("from typing import TYPE_CHECKING\n\nif TYPE_CHECKING:\n    from .. import b\n")
+    assert jit_cache.walkctl_imports(package / "sub" / "m.py") == set()

@@ -21,7 +21,7 @@ Conditions of the theorem, checked against the reference rather than assumed
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 from pydantic import Field
@@ -32,8 +32,11 @@ from ..linearization.acrobot_xi import AcrobotLinearization
 from ..numerics.jit import entry_point
 from ..numerics.kernel_data import Slot, documented
 from ..numerics.kernel_types import CTRL, CTRL_ARGUMENTS, ControllerKernel, controller_layout
-from ..robots.base import Array
+from ..robots.base import Array, GeneralizedAcrobot
 from .law import KernelTorque, linearizing_input, tracking_errors
+
+if TYPE_CHECKING:
+    from ..trajectories.reference_step import ReferenceStep
 
 
 class AnalyticalConfig(Strict):
@@ -92,7 +95,7 @@ def hurwitz_chain(gains: tuple[float, float, float, float]) -> bool:
     return bool(np.all(roots.real < 0))
 
 
-def theorem_531_conditions(reference: Any, gains: tuple[float, float, float, float], samples: int = 801,
+def theorem_531_conditions(reference: ReferenceStep, gains: tuple[float, float, float, float], samples: int = 801,
                            t_end: float | None = None) -> Theorem531Conditions:
     """Evaluate (5.19)-(5.20) for ``reference`` on ``samples`` points of [0, T] (or [0, ``t_end``]: every
     controller time the walk can use, see ``simulation.reference_end``)."""
@@ -106,7 +109,7 @@ def theorem_531_conditions(reference: Any, gains: tuple[float, float, float, flo
         margin_520=M1 - lo * gains[0] / gains[1], samples=samples)
 
 
-def design_gains(reference: Any, normalized_poles: tuple[float, float, float], k1_margin: float
+def design_gains(reference: ReferenceStep, normalized_poles: tuple[float, float, float], k1_margin: float
                  ) -> tuple[float, float, float, float]:
     """K~ from the reference: K~2..K~4 place the roots of lambda^3 - K4 lambda^2 - K3 lambda - K2 at
     ``normalized_poles`` (scaled by Theta in the loop), and K~1 = k1_margin * K~2 * M^1 / M_2, so that
@@ -162,11 +165,13 @@ class AnalyticalController(KernelTorque):
     """
 
     @classmethod
-    def from_config(cls, config: AnalyticalConfig, *, robot: Any, reference: Any, **_: Any) -> "AnalyticalController":
+    def from_config(cls, config: AnalyticalConfig, *, robot: GeneralizedAcrobot, reference: ReferenceStep,
+                    **_: Any) -> "AnalyticalController":
         """The registry's entry point: the design on the generalized Acrobot ``robot`` for ``reference``."""
         return cls(robot, reference, config.gains, config.theta, config.normalized_poles, config.k1_margin)
 
-    def __init__(self, robot: Any, reference: Any, gains: tuple[float, float, float, float] | None, theta: float,
+    def __init__(self, robot: GeneralizedAcrobot, reference: ReferenceStep, gains: tuple[float, float, float,
+                 float] | None, theta: float,
                  normalized_poles: tuple[float, float, float], k1_margin: float):
         self.robot = robot
         self.reference = reference

@@ -25,7 +25,7 @@ Then (5.41): :math:`\\dot\\eta_5 = \\eta_6 + o(e)`, :math:`\\dot\\eta_6 = \\eta_
 from __future__ import annotations
 
 import math
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 from pydantic import Field
@@ -40,13 +40,16 @@ from ..numerics.jit import compiled, entry_point
 from ..numerics.kernel_data import Layout, Slot, documented
 from ..numerics.kernel_types import CTRL, CTRL_ARGUMENTS, ControllerKernel, controller_layout
 from ..numerics.kernels import spline_data, spline_scalar
-from ..robots.base import Array
+from ..robots.base import Array, GeneralizedAcrobot
 from ..trajectories.derivatives import state_jets
 from ..trajectories.kernels import AT as REF
 from ..trajectories.kernels import reference_terms
 from .error_dynamics import mu_summary
 from .law import KernelTorque
 from .tilde_analytical import chain_gains
+
+if TYPE_CHECKING:
+    from ..trajectories.reference_step import ReferenceStep
 
 _FACT = [1.0, 1.0, 2.0, 6.0, 24.0]
 
@@ -61,7 +64,7 @@ class ApproximateAnalyticalConfig(Strict):
     samples: int = Field(201, ge=21, le=100001, description="grid points of the tabulated reference functions")
 
 
-def reference_psi_table(reference: Any, samples: int) -> tuple[Array, Array]:
+def reference_psi_table(reference: ReferenceStep, samples: int) -> tuple[Array, Array]:
     """Grid and columns psi1^(0..3), psi2^(0..3), psi3^(0..4) along the reference."""
     robot = reference.robot
     t = np.linspace(0.0, reference.t_max, samples)
@@ -130,7 +133,8 @@ def _jdiv(a, b, out):  # noqa: ANN001, ANN202 - numba types
 
 
 @compiled
-def _eta(t, x1, x2, x3, x4, alpha, beta, tau, d11, d12, h1, h2, det, dd11, ddd11, qd2, K, R, work):  # noqa: ANN001, ANN202, E501
+def _eta(t, x1, x2, x3, x4, alpha, beta, tau, d11, d12, h1, h2, det, dd11, ddd11, qd2, K, R,  # noqa: ANN001, ANN202
+         work):  # noqa: ANN001
     """(eta5, eta6, eta7, eta8, mu) for the torque tau: ApproximateAnalyticalController.coordinates."""
     r1, xi2, xi3, xi4, w, _ = reference_terms(R, t)
     b = R[REF.w + 1]  # b of w_ref = a + b t
@@ -248,11 +252,13 @@ class ApproximateAnalyticalController(KernelTorque):
     oracle_tolerance = 1e-7
 
     @classmethod
-    def from_config(cls, config: ApproximateAnalyticalConfig, *, robot: Any, reference: Any, **_: Any) -> "ApproximateAnalyticalController":
+    def from_config(cls, config: ApproximateAnalyticalConfig, *, robot: GeneralizedAcrobot, reference: ReferenceStep,
+                    **_: Any) -> "ApproximateAnalyticalController":
         """The registry's entry point: the design on the generalized Acrobot ``robot`` for ``reference``."""
         return cls(robot, reference, config.poles, config.samples)
 
-    def __init__(self, robot: Any, reference: Any, poles: tuple[float, float, float, float], samples: int):
+    def __init__(self, robot: GeneralizedAcrobot, reference: ReferenceStep, poles: tuple[float, float, float, float],
+                 samples: int):
         self.robot = robot
         self.reference = reference
         self.lin = AcrobotLinearization(robot)

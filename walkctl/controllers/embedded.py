@@ -145,7 +145,8 @@ class ConstrainedJointController:
     def oracle_torque(self, t: float, q: Array, qd: Array) -> Array:
         """The loop in Python around the inner design's Python law (the test oracle of :meth:`torque`)."""
         n = self._n
-        qf, qdf = q.tolist() if isinstance(q, np.ndarray) else list(q), qd.tolist() if isinstance(qd, np.ndarray) else list(qd)
+        qf = q.tolist() if isinstance(q, np.ndarray) else list(q)
+        qdf = qd.tolist() if isinstance(qd, np.ndarray) else list(qd)
         q1, q2, qd1, qd2 = qf[0], qf[1], qdf[0], qdf[1]
         oracle = getattr(self.inner, "oracle_torque", self.inner.torque)  # a law without a kernel is its own
         u = float(oracle(t, np.array([q1, q2]), np.array([qd1, qd2]))[0])

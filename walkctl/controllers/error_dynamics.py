@@ -11,11 +11,14 @@ controllable iff :math:`\\mu_1\\mu_3 + \\mu_2 \\ne 0` (5.15).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..robots.base import Array
+
+if TYPE_CHECKING:
+    from ..trajectories.reference_step import ReferenceStep
 
 B = np.array([[0.0], [0.0], [0.0], [1.0]])
 
@@ -48,14 +51,14 @@ class MuSummary:
                 "min_controllability_515": self.min_controllability, "samples": self.samples}
 
 
-def mu_summary(reference: Any, samples: int = 801, t_end: float | None = None) -> MuSummary:
+def mu_summary(reference: ReferenceStep, samples: int = 801, t_end: float | None = None) -> MuSummary:
     """Bounds of mu and the margin of (5.15) on [0, ``t_end``] (default [0, T])."""
     t = np.linspace(0.0, reference.period if t_end is None else min(t_end, reference.t_max), samples)
     mu = reference.mu(t)
     return MuSummary(mu.min(axis=0), mu.max(axis=0), float(np.min(np.abs(controllability_measure(mu)))), samples)
 
 
-def error_coordinates(lin: Any, reference: Any, t: float, q: Array, qd: Array
+def error_coordinates(lin: Any, reference: ReferenceStep, t: float, q: Array, qd: Array
                       ) -> tuple[tuple[float, float, float, float], float, float, float]:
     """(e, w_ref, alpha, beta) at one instant, with e = xi(q, qd) - xi_ref(t).
 

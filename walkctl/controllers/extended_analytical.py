@@ -20,7 +20,7 @@ grid and interpolated by cubic splines during the simulation, as in the thesis.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 from pydantic import Field
@@ -34,11 +34,14 @@ from ..numerics.jit import entry_point
 from ..numerics.kernel_data import Slot, documented
 from ..numerics.kernel_types import CTRL, CTRL_ARGUMENTS, ControllerKernel, controller_layout
 from ..numerics.kernels import spline_data, spline_scalar
-from ..robots.base import Array
+from ..robots.base import Array, GeneralizedAcrobot
 from ..trajectories.derivatives import mu_bar2, mu_jets
 from .error_dynamics import error_coordinates, mu_summary
 from .law import KernelTorque, linearizing_input, tracking_errors
 from .tilde_analytical import chain_gains, memo_mu_bar2_zero
+
+if TYPE_CHECKING:
+    from ..trajectories.reference_step import ReferenceStep
 
 
 class ExtendedAnalyticalConfig(Strict):
@@ -51,7 +54,7 @@ class ExtendedAnalyticalConfig(Strict):
     samples: int = Field(201, ge=21, le=100001, description="grid points of the tabulated gain K^(t) (5.35)")
 
 
-def transformation_at(reference: Any, t: float) -> tuple[Array, Array, float, Array]:
+def transformation_at(reference: ReferenceStep, t: float) -> tuple[Array, Array, float, Array]:
     """X(t) (4, 4), K~(t) (4,), L(t) and dX/dt (4, 4) at one time."""
     mu1, mu2, mu3 = mu_jets(reference, t, 5)
     zero = Jet.constant(0.0, 5)
@@ -115,11 +118,13 @@ class ExtendedAnalyticalController(KernelTorque):
     """
 
     @classmethod
-    def from_config(cls, config: ExtendedAnalyticalConfig, *, robot: Any, reference: Any, **_: Any) -> "ExtendedAnalyticalController":
+    def from_config(cls, config: ExtendedAnalyticalConfig, *, robot: GeneralizedAcrobot, reference: ReferenceStep,
+                    **_: Any) -> "ExtendedAnalyticalController":
         """The registry's entry point: the design on the generalized Acrobot ``robot`` for ``reference``."""
         return cls(robot, reference, config.poles, config.samples)
 
-    def __init__(self, robot: Any, reference: Any, poles: tuple[float, float, float, float], samples: int):
+    def __init__(self, robot: GeneralizedAcrobot, reference: ReferenceStep, poles: tuple[float, float, float, float],
+                 samples: int):
         self.robot = robot
         self.reference = reference
         self.lin = AcrobotLinearization(robot)

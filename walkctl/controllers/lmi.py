@@ -21,7 +21,7 @@ from __future__ import annotations
 import itertools
 import warnings
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 from pydantic import Field
@@ -32,9 +32,12 @@ from ..linearization.acrobot_xi import AcrobotLinearization
 from ..numerics.jit import entry_point
 from ..numerics.kernel_data import Slot, documented
 from ..numerics.kernel_types import CTRL, CTRL_ARGUMENTS, ControllerKernel, controller_layout
-from ..robots.base import Array
+from ..robots.base import Array, GeneralizedAcrobot
 from .error_dynamics import B, controllability_measure, error_coordinates, error_matrix, mu_summary
 from .law import KernelTorque, linearizing_input, tracking_errors
+
+if TYPE_CHECKING:
+    from ..trajectories.reference_step import ReferenceStep
 
 
 class LMIConfig(Strict):
@@ -55,7 +58,7 @@ class LMIConfig(Strict):
     gain: tuple[float, float, float, float] | None = Field(None, description="use this K instead of solving")
 
 
-def polytope_vertices(reference: Any, kind: str, samples: int = 201) -> Array:
+def polytope_vertices(reference: ReferenceStep, kind: str, samples: int = 201) -> Array:
     """Vertices (m, 3) of a polytope containing mu(t), t in [0, T]."""
     return polytope_from_samples(reference.mu(np.linspace(0.0, reference.period, samples)), kind)
 
@@ -227,12 +230,14 @@ class LMIController(KernelTorque):
     """
 
     @classmethod
-    def from_config(cls, config: LMIConfig, *, robot: Any, reference: Any, **_: Any) -> "LMIController":
+    def from_config(cls, config: LMIConfig, *, robot: GeneralizedAcrobot, reference: ReferenceStep,
+                    **_: Any) -> "LMIController":
         """The registry's entry point: the design on the generalized Acrobot ``robot`` for ``reference``."""
         return cls(robot, reference, config.polytope, config.decay_rate, config.gain_bound, config.margin,
                    config.solver, config.gain)
 
-    def __init__(self, robot: Any, reference: Any, polytope: str, decay_rate: float, gain_bound: float | None,
+    def __init__(self, robot: GeneralizedAcrobot, reference: ReferenceStep, polytope: str, decay_rate: float,
+                 gain_bound: float | None,
                  margin: float, solver: str, gain: tuple[float, float, float, float] | None):
         self.robot = robot
         self.reference = reference

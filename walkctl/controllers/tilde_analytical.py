@@ -20,7 +20,7 @@ perturbation :math:`|\\tilde\\mu_1| \\le M_1`.  The theorem needs
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 from pydantic import Field
@@ -33,9 +33,12 @@ from ..numerics.jit import entry_point
 from ..numerics.kernel_data import Slot, documented
 from ..numerics.kernel_types import CTRL, CTRL_ARGUMENTS, ControllerKernel, controller_layout
 from ..numerics.kernels import spline_data, spline_scalar
-from ..robots.base import Array
+from ..robots.base import Array, GeneralizedAcrobot
 from .error_dynamics import error_coordinates, mu_summary
 from .law import KernelTorque, linearizing_input, tracking_errors
+
+if TYPE_CHECKING:
+    from ..trajectories.reference_step import ReferenceStep
 
 
 class TildeAnalyticalConfig(Strict):
@@ -79,7 +82,7 @@ class Theorem561Bounds:
                 f" -> {'holds' if self.holds else 'FAILS (mu_bar2 must stay positive)'}")
 
 
-def tilde_tables(reference: Any, samples: int = 601, t_max: float | None = None) -> tuple[Array, Array]:
+def tilde_tables(reference: ReferenceStep, samples: int = 601, t_max: float | None = None) -> tuple[Array, Array]:
     """Grid t and columns (mu3, mu_bar2, mu~1) on [0, t_max] (default the reference's), exact through the
     reference model."""
     t = np.linspace(0.0, reference.t_max if t_max is None else t_max, samples)
@@ -142,11 +145,12 @@ class TildeAnalyticalController(KernelTorque):
     """
 
     @classmethod
-    def from_config(cls, config: TildeAnalyticalConfig, *, robot: Any, reference: Any, **_: Any) -> "TildeAnalyticalController":
+    def from_config(cls, config: TildeAnalyticalConfig, *, robot: GeneralizedAcrobot, reference: ReferenceStep,
+                    **_: Any) -> "TildeAnalyticalController":
         """The registry's entry point: the design on the generalized Acrobot ``robot`` for ``reference``."""
         return cls(robot, reference, config.rate_factor, config.min_rate, config.poles, config.gains, config.theta)
 
-    def __init__(self, robot: Any, reference: Any, rate_factor: float, min_rate: float,
+    def __init__(self, robot: GeneralizedAcrobot, reference: ReferenceStep, rate_factor: float, min_rate: float,
                  poles: tuple[float, float, float, float] | None, gains: tuple[float, float, float, float] | None,
                  theta: float = 1.0):
         self.robot = robot

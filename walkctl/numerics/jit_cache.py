@@ -43,12 +43,40 @@ from .cache import cache_dir
 PACKAGE = Path(__file__).resolve().parents[1]
 
 
+def _type_checking_block(node: ast.AST) -> bool:
+    """Whether ``node`` is ``if TYPE_CHECKING:`` (or ``if typing.TYPE_CHECKING:``): imports for annotations only."""
+    if not isinstance(node, ast.If):
+        return False
+    test = node.test
+    return (isinstance(test, ast.Name) and test.id == "TYPE_CHECKING") or (
+        isinstance(test, ast.Attribute) and test.attr == "TYPE_CHECKING")
+
+
+def _runtime_nodes(tree: ast.AST) -> list[ast.AST]:
+    """Every node of ``tree`` that can run: all but the bodies of ``if TYPE_CHECKING:`` (their ``else`` runs)."""
+    out: list[ast.AST] = []
+    todo = [tree]
+    while todo:
+        node = todo.pop()
+        out.append(node)
+        if _type_checking_block(node):
+            todo.extend(node.orelse)  # type: ignore[attr-defined]
+            continue
+        todo.extend(ast.iter_child_nodes(node))
+    return out
+
+
 def walkctl_imports(path: Path) -> set[Path]:
-    """The walkctl modules (files) that ``path`` imports, at any depth of its code."""
+    """The walkctl modules (files) that ``path`` imports when it runs, at any depth of its code.
+
+    Imports under ``if TYPE_CHECKING:`` are left out: they name types for annotations and never run, so they
+    change no compiled kernel (the cache stamp) and may name an upper layer (the layering rule) or close a
+    circle (the cycle rule) without importing it.
+    """
     rel = path.relative_to(PACKAGE.parent).with_suffix("").parts
     package = list(rel[:-1])
     out: set[Path] = set()
-    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+    for node in _runtime_nodes(ast.parse(path.read_text(encoding="utf-8"))):
         names: list[str] = []
         if isinstance(node, ast.Import):
             names = [a.name for a in node.names]
