@@ -14,7 +14,7 @@ from walkctl.numerics import jets
 from walkctl.numerics.jets import Jet
 from walkctl.robots.biped_codegen import generated_paths
 
-from .conftest import load_robot
+from .conftest import ROOT, load_robot
 
 
 def _polys(n):
@@ -183,3 +183,21 @@ def test_generated_modules_use_no_powers(name):
         assert "**" not in path.read_text()
     assert "math." not in py.read_text().replace("sin=math.sin", "").replace("cos=math.cos", "").replace(
         "import math", "")
+
+
+def test_every_generated_entry_point_documents_its_arguments():
+    """The generated cfuncs carry the Parameters block of their signature (walkctl.numerics.kernel_data), and it
+    names exactly the cfunc's arguments, for every shipped robot table."""
+    import inspect
+
+    from walkctl.io.experiment import load_robot_section
+    from walkctl.numerics.kernel_data import documented_arguments, kernel_doc
+    from walkctl.robots.biped_codegen import load_model
+
+    for table in sorted((ROOT / "configs" / "robots").glob("*.yaml")):
+        robot = load_robot_section(table)
+        module = load_model(robot.topology, kernels=True)
+        for name in ("k_accel", "k_guard", "k_dyn", "k_impact", "k_push", "k_ga"):
+            kernel = getattr(module, name)
+            params = list(inspect.signature(kernel._pyfunc).parameters)
+            assert documented_arguments(kernel_doc(kernel)) == params, (table.name, name, kernel_doc(kernel))

@@ -74,10 +74,11 @@ def test_the_key_covers_the_generators_templates_and_sympy(fresh, fake_generator
     edited = tmp_path / "generator"
     edited.mkdir()
     for name in biped_codegen._GENERATOR_FILES:
-        text = (Path(biped_codegen.__file__).parent / name).read_text(encoding="utf-8")
-        if name == "biped_symbolic.py":
+        text = (biped_codegen._GENERATOR_DIR / name).read_text(encoding="utf-8")
+        if name == "robots/biped_symbolic.py":
             assert "D^-1 J_hip^T" in text
             text = text.replace("D^-1 J_hip^T", "D^-1 J_hip^T (edited)")
+        (edited / name).parent.mkdir(parents=True, exist_ok=True)
         (edited / name).write_text(text, encoding="utf-8")
     monkeypatch.setattr(biped_codegen, "_GENERATOR_DIR", edited)
     biped_codegen.generator_fingerprint.cache_clear()
@@ -86,7 +87,7 @@ def test_the_key_covers_the_generators_templates_and_sympy(fresh, fake_generator
         monkeypatch.setattr(biped_codegen, "_loaded", {})
         assert biped_codegen.load_model(topo).generation_seconds > 0  # regenerated, not the old entry
         assert len(fake_generator) == 2
-        monkeypatch.setattr(biped_codegen, "_GENERATOR_DIR", Path(biped_codegen.__file__).parent)
+        monkeypatch.setattr(biped_codegen, "_GENERATOR_DIR", Path(biped_codegen.__file__).parents[1])
         monkeypatch.setattr(biped_codegen, "_sympy_version", lambda: "0.0-another")
         biped_codegen.generator_fingerprint.cache_clear()
         assert biped_codegen.model_key(topo) != key

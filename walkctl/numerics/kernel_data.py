@@ -180,5 +180,7 @@ def documented(arguments: Sequence[Argument], **layouts: Layout) -> Any:
 
 
 def kernel_doc(kernel: Any) -> str:
-    """The docstring of a kernel: a cfunc's Python function's (numba keeps it there)."""
-    return str(getattr(getattr(kernel, "_pyfunc", kernel), "__doc__", "") or "")
+    """The docstring of a kernel, dedented: a cfunc's Python function's (numba keeps it there)."""
+    import inspect
+
+    return inspect.cleandoc(str(getattr(getattr(kernel, "_pyfunc", kernel), "__doc__", "") or ""))

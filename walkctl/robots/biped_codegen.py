@@ -79,9 +79,10 @@ def __getattr__(name: str) -> Any:
 
 
 # ------------------------------------------------------------------- the cache
-#: the generator's source files (in :data:`_GENERATOR_DIR`): the derivation, the printer and the templates
-_GENERATOR_FILES = ("biped_codegen.py", "biped_symbolic.py")
-_GENERATOR_DIR = Path(__file__).parent
+#: the generator's source files (in the package): the derivation, the printer, the templates and the writer of
+#: the entry points' docstrings
+_GENERATOR_FILES = ("robots/biped_codegen.py", "robots/biped_symbolic.py", "numerics/kernel_data.py")
+_GENERATOR_DIR = Path(__file__).parents[1]
 
 
 def _sympy_version() -> str:
@@ -96,7 +97,8 @@ def _sympy_version() -> str:
 
 @functools.lru_cache(maxsize=1)
 def generator_fingerprint() -> str:
-    """sha256 of the generator's source text (this module and :mod:`.biped_symbolic`) and of sympy's version.
+    """sha256 of the generator's source text (this module, :mod:`.biped_symbolic` and
+    :mod:`walkctl.numerics.kernel_data`) and of sympy's version.
 
     Part of every model's key: a generated module or kernel written by another version of the templates or
     of the derivation is never loaded.

@@ -16,6 +16,7 @@ from sympy.printing.str import StrPrinter
 from sympy.simplify.fu import TR8
 
 from ..numerics.cache import fingerprint
+from ..numerics.kernel_data import Argument, signature_block
 from .biped_codegen import GENERATOR_VERSION, parameter_names
 from .biped_table import BipedTopology
 
@@ -334,6 +335,42 @@ def generate_sources(topo: BipedTopology) -> tuple[str, str]:
     return "".join(py) + "\n", "".join(nb) + "\n"
 
 
+def _arg(name: str, shape: str, units: str, doc: str) -> Argument:
+    return Argument(name, shape, units, doc)
+
+
+#: the arguments of the generated entry points (:mod:`walkctl.numerics.kernel_types`), for their docstrings
+_P = _arg("p", "(4 segments + point masses + 1,)", "SI", "the parameters: (m, l, c, I) per segment, the point "
+          "masses, g (walkctl.robots.biped_codegen.parameter_names)")
+ENTRY_ARGUMENTS = {
+    "ACCEL": (_P, _arg("x", "(2 n + nz,)", "rad, rad/s", "the state (q, qd, then any observer state)"),
+              _arg("f", "(n,)", "N m", "the generalized forces of the joints"),
+              _arg("out", "(n,)", "rad/s^2", "qdd")),
+    "GUARD": (_P, _arg("q", "(n,)", "rad", "the joint angles"),
+              _arg("out", "(4,)", "m", "the swing foot's (x, y), then the hip's")),
+    "DYN": (_P, _arg("q", "(n,)", "rad", "the joint angles"), _arg("qd", "(n,)", "rad/s", "the joint rates"),
+            _arg("out", "(n (n + 1)/2 + n,)", "kg m^2, N m", "D's upper triangle row-major, then h = C qd + G")),
+    "IMPACT": (_P, _arg("q", "(n,)", "rad", "the joint angles at the impact"),
+               _arg("qd", "(n,)", "rad/s", "the joint rates just before it"),
+               _arg("out", "(n + 4,)", "rad/s, m/s, N s", "qd_e+ (the joint rates and the stance foot's velocity "
+                    "just after, before relabeling), then the impulse F_2 on the swing foot")),
+    "PUSH": (_P, _arg("q", "(n,)", "rad", "the joint angles"),
+             _arg("out", "(2 n,)", "rad/s per N s", "D^-1 J_hip^T row-major: the rate jump per unit hip "
+                  "impulse (x, y)")),
+    "GA": (_P, _arg("c", "(C,)", "-", "the model's constraints (walkctl.linearization.kernels.constraint_data)"),
+           _arg("q1", "float", "rad", "the pivot angle"), _arg("q2", "float", "rad", "the hip angle"),
+           _arg("qd1", "float", "rad/s", "the pivot rate"), _arg("qd2", "float", "rad/s", "the hip rate"),
+           _arg("out", "(10 + 3 m_c + 1,)", "SI", "the 10 embedded terms, then phi, phi', phi'' of each of the m_c "
+                "constrained joints, then d^2 d11/dq2^2")),
+}
+
+
+def _docstring(doc: str, arguments: tuple[Argument, ...]) -> list[str]:
+    """The docstring lines of a generated entry point: its summary and its :func:`signature_block`."""
+    body = [doc, "", *signature_block(arguments).splitlines()]
+    return ['    """' + body[0], *[("    " + line).rstrip() for line in body[1:]], '    """']
+
+
 def _engine_entry_points(topo: BipedTopology) -> str:
     """cfuncs of fixed signature for the compiled engine (:mod:`walkctl.numerics.kernel_types`)."""
     n = topo.n
@@ -357,7 +394,7 @@ def _engine_entry_points(topo: BipedTopology) -> str:
         "",
         "@cfunc(ACCEL, cache=True, _nrt=False)",
         "def k_accel(p, x, f, out):",
-        '    """qdd of the plant at x (q, qd, ...) under the generalized forces f (n,)."""',
+        *_docstring("qdd of the plant at x (q, qd, ...) under the generalized forces f (n,).", ENTRY_ARGUMENTS["ACCEL"]),
         f"    a = acceleration(p, {xq}, {xqd}, {fs})",
         f"    for i in range({n}):",
         "        out[i] = a[i]",
@@ -365,7 +402,7 @@ def _engine_entry_points(topo: BipedTopology) -> str:
         "",
         "@cfunc(GUARD, cache=True, _nrt=False)",
         "def k_guard(p, q, out):",
-        '    """Swing foot (x, y) and hip (x, y)."""',
+        *_docstring("Swing foot (x, y) and hip (x, y).", ENTRY_ARGUMENTS["GUARD"]),
         f"    g = guard_terms(p, {q})",
         "    for i in range(4):",
         "        out[i] = g[i]",
@@ -373,7 +410,7 @@ def _engine_entry_points(topo: BipedTopology) -> str:
         "",
         "@cfunc(DYN, cache=True, _nrt=False)",
         "def k_dyn(p, q, qd, out):",
-        '    """Upper triangle of D, then h."""',
+        *_docstring("Upper triangle of D, then h.", ENTRY_ARGUMENTS["DYN"]),
         f"    d = dynamics_terms(p, {q}, {qd})",
         f"    for i in range({up + n}):",
         "        out[i] = d[i]",
@@ -381,7 +418,7 @@ def _engine_entry_points(topo: BipedTopology) -> str:
         "",
         "@cfunc(IMPACT, cache=True)",
         "def k_impact(p, q, qd, out):",
-        '    """(2.36): qd_e+ (n + 2) then the impulse (2), with the extended model from impact_terms."""',
+        *_docstring("(2.36): qd_e+ (n + 2) then the impulse (2), with the extended model from impact_terms.", ENTRY_ARGUMENTS["IMPACT"]),
         f"    t = impact_terms(p, {q})",
         f"    n = {n}",
         "    mt = 0.0",
@@ -425,7 +462,7 @@ def _engine_entry_points(topo: BipedTopology) -> str:
         "",
         "@cfunc(PUSH, cache=True)",
         "def k_push(p, q, out):",
-        '    """D^-1 J_hip^T, n x 2 row-major: the joint-rate jump per unit hip impulse."""',
+        *_docstring("D^-1 J_hip^T, n x 2 row-major: the joint-rate jump per unit hip impulse.", ENTRY_ARGUMENTS["PUSH"]),
         f"    d = mass_matrix_terms(p, {q})",
         f"    jh = hip_jacobian_terms(p, {q})",
         f"    n = {n}",
@@ -448,7 +485,7 @@ def _engine_entry_points(topo: BipedTopology) -> str:
         "",
         "@cfunc(GA, cache=True, _nrt=False)",
         "def k_ga(p, c, q1, q2, qd1, qd2, out):",
-        '    """The generalized Acrobot at (q1, q2, qd1, qd2): embedded terms, constraint values, d11 curvature."""',
+        *_docstring("The generalized Acrobot at (q1, q2, qd1, qd2): embedded terms, constraint values, d11 curvature.", ENTRY_ARGUMENTS["GA"]),
         f"    cv = out[10:10 + {3 * m}]",
         "    constraint_values(c, q2, cv)",
         f"    e = embedded_terms(p, q1, q2, qd1, qd2{cons})",
