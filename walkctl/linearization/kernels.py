@@ -9,9 +9,8 @@ table of gamma (:func:`walkctl.numerics.kernels.gamma_eval`).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
-from ..numerics import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source)
+from ..numerics.jit import compiled
 from ..numerics.kernels import gamma_eval
 from .joint_constraints import END_BAND
 
@@ -19,7 +18,7 @@ HEADER = 5
 PER = 7
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def _quartic(c0, c1, c2, c3, c4, s, inv):
     value = (((c4 * s + c3) * s + c2) * s + c1) * s + c0
     slope = (((4.0 * c4 * s + 3.0 * c3) * s + 2.0 * c2) * s + c1) * inv
@@ -27,7 +26,7 @@ def _quartic(c0, c1, c2, c3, c4, s, inv):
     return value, slope, curvature
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def constraint_values(C, q2, out):
     """(phi_k, phi_k', phi_k'') at q2 for every constraint into out (3 m,), as JointConstraint.evaluate."""
     m = int(C[0])
@@ -61,7 +60,7 @@ def constraint_data(model) -> np.ndarray:
     return np.array(rows, dtype=float)
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def xi_alpha_beta(ga, C, q1, q2, qd1, qd2):
     """(xi1, xi2, xi3, xi4, alpha, beta, d11) from the ga kernel's output: reduced_terms_to_xi and gamma."""
     d11, d12, d22, h1, h2, s, ds1, ds2, hess = ga[0], ga[1], ga[2], ga[4], ga[5], ga[6], ga[7], ga[8], ga[9]

@@ -9,9 +9,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from . import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source: before any cache=True)
+from .jit import compiled
 
 #: header of a spline table: t0, t1, inv_h, h, last interval, columns
 SPLINE_HEADER = 6
@@ -24,7 +24,7 @@ def spline_data(spline) -> np.ndarray:
     return np.concatenate((np.array(head), c.ravel()))
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def spline_scalar(T, off, t, j):
     """Column j at t, clamped to the grid: UniformCubic.scalar."""
     t0, t1, inv_h, h, last, ncols = T[off], T[off + 1], T[off + 2], T[off + 3], int(T[off + 4]), int(T[off + 5])
@@ -50,7 +50,7 @@ def spline_size(T: np.ndarray, off: int = 0) -> int:
 GAMMA_HEADER = 6
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def gamma_eval(G, off, q2):
     """The cubic Hermite table of gamma (EmbeddedAcrobot.gamma), periodic when ``period`` > 0."""
     x0, h, last, period, increment, ns = G[off], G[off + 1], int(G[off + 2]), G[off + 3], G[off + 4], int(G[off + 5])
@@ -70,7 +70,7 @@ def gamma_eval(G, off, q2):
             + s1 * (t2 * t - t2)) + shift
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def solve_dense(A, B):
     """Solve A X = B in place by Gaussian elimination with partial pivoting: B (n, k) becomes X, A is overwritten.
 

@@ -10,9 +10,8 @@ from __future__ import annotations
 from collections import namedtuple
 
 import numpy as np
-from numba import njit
 
-from ..numerics import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source)
+from ..numerics.jit import compiled
 from ..numerics.kernel_data import Layout, Slot
 from ..numerics.kernels import spline_data, spline_scalar
 
@@ -38,7 +37,7 @@ def reference_data(reference) -> np.ndarray:
                        table=spline_data(reference._table))
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def reference_terms(R, t):
     """(xi1, xi2, xi3, xi4, w, mu3) of the reference at t: the polynomials of w_ref = a + b t and the table."""
     x0, w = AT.xi0, AT.w
