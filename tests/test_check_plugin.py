@@ -105,3 +105,10 @@ def test_the_command_exits_9_when_a_check_fails(scratch_registry):
 def test_the_api_name_is_the_checker():
     assert walkctl.check_plugin is check_plugin
     assert np.isfinite(RELATIVE_TOLERANCE)
+
+
+@pytest.mark.parametrize("name", sorted(s.name for s in registry.list_plugins("saturation")))
+def test_every_saturation_runs_its_oracle_on_every_robot(name):
+    report = check_plugin(f"saturation/{name}", states=300)
+    assert report.passed, report.summary()
+    assert sum(c.detail.startswith("300/300 requests") for c in report.checks) == 4, report.summary()

@@ -127,7 +127,12 @@ class NoSaturation:
         return cls()
 
     def apply(self, tau: Array) -> Array:
-        return tau
+        """The applied torques: :func:`motor_clip` without limits, as the compiled engine runs it."""
+        return apply_saturation(self.kernel(np.size(tau)), tau)
+
+    def oracle_apply(self, tau: Array) -> Array:
+        """The requested torques (the test oracle of :meth:`apply`)."""
+        return np.asarray(tau, dtype=float)
 
     def kernel(self, m: int) -> Array:
         """The data of :func:`motor_clip`: no limit."""

@@ -14,8 +14,9 @@ For a controller :func:`check_plugin` checks
   joint, times uniform on the step.  Agreement: ``|kernel - oracle| <= tol max(|oracle|, 1 N m)``, with the
   plugin's ``oracle_tolerance`` or :data:`RELATIVE_TOLERANCE`; both undefined (the singular set) agrees.
 
-An observer, saturation, trajectory or sensor gets the config round trip (the observers' kernels have no
-Python oracle in the single-source form yet: the walks of both engines compare them, ``tests/test_compiled.py``).
+A saturation: its ``apply`` (the law both engines run, :func:`walkctl.controllers.saturation.motor_clip`)
+against its ``oracle_apply`` at ``states`` random requests within 3x its limits, on every shipped robot.  A
+trajectory or sensor gets the config round trip.
 """
 
 from __future__ import annotations
@@ -114,7 +115,41 @@ def check_plugin(name: str, *, states: int = 1000, seed: int = 0, gaits: Mapping
         for robot, names in (gaits or SHIPPED_GAITS).items():
             for gait in names:
                 _check_controller_on(spec.name, robot, gait, report, states, seed, folder, cache)
+    elif kind == "saturation":
+        for robot in (gaits or SHIPPED_GAITS):
+            _check_saturation_on(spec, robot, report, states, seed)
     return report
+
+
+def _check_saturation_on(spec: registry.PluginSpec, robot_name: str, report: PluginCheck, states: int,
+                         seed: int) -> None:
+    """``apply`` (the law both engines run) against ``oracle_apply`` at random requests within 3x the limits."""
+    from ..io.experiment import load_robot_section
+
+    robot = load_robot_section(robot_name)
+    try:
+        saturation = registry.make(spec.kind, spec.name, biped=robot)
+    except WalkctlError as exc:
+        report.add(f"{robot_name} build", False, f"{type(exc).__name__}: {str(exc)[:300]}")
+        return
+    oracle = getattr(saturation, "oracle_apply", None)
+    if not callable(oracle):
+        report.add(f"{robot_name} law vs oracle", True, "no oracle_apply: the saturation's apply is its only law")
+        return
+    m = int(robot.n_inputs)
+    limits = np.asarray(getattr(saturation, "tau_max", np.full(m, 100.0)), dtype=float) * np.ones(m)
+    scale = 3.0 * np.where(np.isfinite(limits), limits, 100.0)
+    rng = np.random.default_rng(seed)
+    worst = 0.0
+    agree = 0
+    for _ in range(states):
+        tau = rng.uniform(-scale, scale)
+        a, b = np.asarray(saturation.apply(tau), dtype=float), np.asarray(oracle(tau), dtype=float)
+        err = float(np.max(np.abs(a - b) / np.maximum(np.abs(b), 1.0)))
+        worst = max(worst, err)
+        agree += err <= RELATIVE_TOLERANCE
+    report.add(f"{robot_name} law vs oracle", agree == states,
+               f"{agree}/{states} requests within {RELATIVE_TOLERANCE:.0e} (largest relative difference {worst:.2e})")
 
 
 def _config_round_trip(spec: registry.PluginSpec, report: PluginCheck) -> None:
