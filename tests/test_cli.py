@@ -238,9 +238,10 @@ def test_precompile_checks_the_files_first_then_compiles_the_engine(tmp_path):
 def test_first_compiled_run_says_it_compiles(monkeypatch):
     import typer
 
-    import walkctl.simulation.compiled as compiled
+    import walkctl.simulation.engines.compiled as compiled
     from walkctl.cli.main import _note_compilation
     from walkctl.io.experiment import load_experiment
+    from walkctl.simulation.driver import COMPILE_SECONDS
 
     lines = []
     monkeypatch.setattr(typer, "echo", lambda msg, err=False: lines.append((msg, err)))
@@ -249,7 +250,7 @@ def test_first_compiled_run_says_it_compiles(monkeypatch):
     assert not lines  # the scipy engine compiles nothing
     _note_compilation(load_experiment(DEFAULT_EXPERIMENT))
     assert len(lines) == 1 and lines[0][1] and "walkctl precompile" in lines[0][0]  # on stderr
-    assert f"about {compiled.COMPILE_SECONDS:.0f} s" in lines[0][0]  # the measured time
+    assert f"about {COMPILE_SECONDS:.0f} s" in lines[0][0]  # the measured time
     _note_compilation(load_experiment(DEFAULT_EXPERIMENT), compiles=False)  # a walk: engine auto weighs scipy
     assert len(lines) == 2 and "scipy engine" in lines[1][0] and "walkctl precompile" in lines[1][0]
     lines.pop()

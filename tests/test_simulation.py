@@ -133,7 +133,7 @@ def test_model_mismatch_builds_a_different_plant():
 
 def test_the_controller_clock_stops_at_clock_end(robot, reference):
     """``simulation.reference_end: hold``: past T the controller sees t = T (the state still moves)."""
-    from walkctl.simulation.hybrid import ClosedLoop
+    from walkctl.simulation.engines.scipy import ClosedLoop
 
     ctrl = make_controller(reference, gains=THESIS_GAINS, theta=10.0)
     T = reference.period
@@ -158,12 +158,13 @@ def _multi_step():
 def _auto_walk(monkeypatch, cached, steps=2, planned=0.0, compile_seconds=None):
     import dataclasses
 
-    import walkctl.simulation.compiled as compiled
+    import walkctl.simulation.driver as driver
+    import walkctl.simulation.engines.compiled as compiled
     from walkctl.experiment.run import initial_state, simulation_options, start_time
 
     monkeypatch.setattr(compiled, "engine_is_cached", lambda: cached)
     if compile_seconds is not None:
-        monkeypatch.setattr(compiled, "COMPILE_SECONDS", compile_seconds)
+        monkeypatch.setattr(driver, "COMPILE_SECONDS", compile_seconds)
     loaded, built = _multi_step()
     opts = dataclasses.replace(simulation_options(loaded, built, steps), engine="auto", planned_steps=planned)
     q0, qd0 = initial_state(loaded, built)

@@ -93,7 +93,7 @@ class ReturnMap:
     def _compiled_system(self) -> Any:
         """The closed loop for the compiled engine, built once for every evaluation of P (None: scipy)."""
         from ..exceptions import EngineError
-        from ..simulation.compiled import compiled_system
+        from ..simulation.engines.compiled import compiled_system
 
         if self.options.engine == "scipy":
             return None
@@ -155,7 +155,7 @@ class ReturnMap:
         n = self.n
         opts = SimulationOptions(**{**self.options.__dict__, "steps": steps})
         if self.system is not None:
-            from ..simulation.compiled import simulate_walk_compiled
+            from ..simulation.driver import simulate_walk_compiled
 
             if isinstance(self.section, TimeSection):
                 ph = self.section.phase

@@ -59,7 +59,7 @@ def animate_file(result: Path, output: Optional[Path] = None, fps: float | None 
 
 def register(app: typer.Typer) -> None:
     """Add ``walkctl animate`` to ``app``."""
-    from .main import handled
+    from .common import handled
 
     @app.command()
     @handled

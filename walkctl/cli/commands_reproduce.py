@@ -14,7 +14,7 @@ DEFAULT_MANIFEST = Path("experiments") / "thesis"
 
 def register(app: typer.Typer) -> None:
     from . import exit_codes
-    from .main import handled
+    from .common import handled
 
     @app.command()
     @handled

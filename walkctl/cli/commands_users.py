@@ -327,7 +327,7 @@ def select_schema(groups: dict[str, list[FieldDoc]], section: str | None) -> dic
 def register(app: typer.Typer) -> None:
     """Add ``init``, ``config show``, ``schema`` and, if ``app`` has no callback yet, ``--version`` to ``app``."""
     from . import exit_codes
-    from .main import SetOption, handled
+    from .common import SetOption, handled
 
     @app.command("init")
     @handled

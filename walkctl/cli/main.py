@@ -7,56 +7,23 @@ input print one paragraph to stderr and exit with a code of
 
 from __future__ import annotations
 
-import functools
 import math
 import shlex
 import sys
 from pathlib import Path
-from typing import Any, Callable, Optional, Sequence
+from typing import Any, Optional, Sequence
 
 import numpy as np
 import typer
 
-from ..exceptions import ConfigError, DesignError, ResultFileError, SingularityError, TuningError
+from ..exceptions import ConfigError, ResultFileError
 from ..io import yaml_input
 from ..numerics.atomic import write_text_atomic
 from . import exit_codes
+from .common import SetOption, fail, handled
 
 app = typer.Typer(add_completion=True, no_args_is_help=True, context_settings={"help_option_names": ["-h", "--help"]},
                   help="Model, tune and simulate underactuated walking robots (Anderle 2015).")
-
-SetOption = typer.Option(None, "--set", help="Override a field: section.field=value (repeatable).")
-
-
-def _fail(message: str, code: int) -> None:
-    typer.echo(f"error: {message}", err=True)
-    raise typer.Exit(code)
-
-
-def handled(fn: Callable[..., Any]) -> Callable[..., Any]:
-    """Map domain errors to exit codes with a one-paragraph message."""
-
-    @functools.wraps(fn)
-    def wrapper(*args: Any, **kwargs: Any) -> Any:
-        try:
-            return fn(*args, **kwargs)
-        except ConfigError as exc:
-            _fail(str(exc), exit_codes.CONFIG_ERROR)
-        except TuningError as exc:
-            _fail(str(exc), exit_codes.TUNING_FAILED)
-        except ResultFileError as exc:
-            _fail(str(exc), exit_codes.RESULT_FILE_ERROR)
-        except SingularityError as exc:
-            _fail(str(exc), exit_codes.FELL)
-        except DesignError as exc:
-            _fail(str(exc), exit_codes.DESIGN_FAILED)
-        except KeyboardInterrupt:  # click would print "Aborted!" and exit 1
-            # every file is written whole or not at all (numerics.atomic): what was listed as written is complete
-            _fail("interrupted (Ctrl-C); a file not listed above as written was not written or changed, and "
-                  "those listed are complete.", exit_codes.INTERRUPTED)
-
-    return wrapper
-
 
 StyleOption = typer.Option(None, "--style", help="Figure style: journal-column (3.5 in wide), journal-page (7 in), "
                            "a matplotlib style name or a style file (.mplstyle).")
@@ -87,20 +54,21 @@ def _note_compilation(loaded: Any, compiles: bool = True) -> None:
 
     ``compiles``: the command compiles whenever the engine is not cached (a Poincaré analysis); False for a walk
     on ``engine: auto``, which first weighs the scipy engine's time against compiling
-    (:func:`walkctl.simulation.compiled.auto_engine`).
+    (:func:`walkctl.simulation.driver.auto_engine`).
     """
     engine = loaded.config.simulation.engine
     if engine == "scipy":
         return
-    from ..simulation import compiled
+    from ..simulation.driver import COMPILE_SECONDS
+    from ..simulation.engines.compiled import engine_is_cached
 
-    if compiled.engine_is_cached():
+    if engine_is_cached():
         return
     from ..numerics import cache
 
-    about = (f"once, about {compiled.COMPILE_SECONDS:.0f} s of CPU, measured on a 2-core machine; `walkctl "
+    about = (f"once, about {COMPILE_SECONDS:.0f} s of CPU, measured on a 2-core machine; `walkctl "
              f"precompile` does it ahead of time") if cache.persistent() else (
-        f"for this run only, about {compiled.COMPILE_SECONDS:.0f} s of CPU: the cache is not kept, see above")
+        f"for this run only, about {COMPILE_SECONDS:.0f} s of CPU: the cache is not kept, see above")
     if compiles or engine == "compiled":
         typer.echo(f"walkctl: compiling the simulation engine for this environment ({about})", err=True)
     else:
@@ -516,7 +484,7 @@ def list_plugins(kind: Optional[str] = typer.Argument(None, help="Only this kind
     from .. import registry
 
     if kind is not None and kind not in registry.KINDS:
-        _fail(f"unknown plugin kind {kind!r}; accepted: {', '.join(registry.KINDS)}", exit_codes.CONFIG_ERROR)
+        fail(f"unknown plugin kind {kind!r}; accepted: {', '.join(registry.KINDS)}", exit_codes.CONFIG_ERROR)
     from .display import print_table
 
     rows = [(spec.kind, spec.name + (" (deprecated)" if spec.deprecated else ""), spec.describe()["entry_point"])

@@ -16,7 +16,7 @@ from typing import Sequence
 
 
 def _engine() -> tuple[str, float]:
-    from ..simulation.compiled import compile_engine
+    from ..simulation.engines.compiled import compile_engine
 
     t0 = time.perf_counter()
     compile_engine()

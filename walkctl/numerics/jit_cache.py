@@ -43,8 +43,13 @@ from .cache import cache_dir
 PACKAGE = Path(__file__).resolve().parents[1]
 
 
-def walkctl_imports(path: Path) -> set[Path]:
-    """The walkctl modules (files) that ``path`` imports, at any depth of its code."""
+def walkctl_imports(path: Path, packages: bool = True) -> set[Path]:
+    """The walkctl modules (files) that ``path`` imports, at any depth of its code.
+
+    ``packages``: a ``from package import module`` counts the package's ``__init__`` as well (which Python runs
+    first); False: the module it names only (a name that is not a module still counts the ``__init__``), as
+    the module graph of ``tests/test_layering.py`` has it.
+    """
     rel = path.relative_to(PACKAGE.parent).with_suffix("").parts
     package = list(rel[:-1])
     out: set[Path] = set()
@@ -55,15 +60,22 @@ def walkctl_imports(path: Path) -> set[Path]:
         elif isinstance(node, ast.ImportFrom):
             base = package[:len(package) - node.level + 1] if node.level else []
             mod = ".".join(base + ([node.module] if node.module else [])) if node.level else (node.module or "")
-            names = [mod] + [f"{mod}.{a.name}" for a in node.names]
+            names = [f"{mod}.{a.name}" for a in node.names]
+            if packages or not all(_module_file(name) for name in names):
+                names.insert(0, mod)
         for name in names:
-            if not name.startswith("walkctl"):
-                continue
-            target = PACKAGE.parent.joinpath(*name.split("."))
-            for candidate in (target.with_suffix(".py"), target / "__init__.py"):
-                if candidate.is_file():
-                    out.add(candidate)
+            if name.startswith("walkctl") and (found := _module_file(name)) is not None:
+                out.add(found)
     return out
+
+
+def _module_file(name: str) -> Path | None:
+    """The file of the walkctl module or package ``name`` (dotted), None if there is none."""
+    target = PACKAGE.parent.joinpath(*name.split("."))
+    for candidate in (target.with_suffix(".py"), target / "__init__.py"):
+        if candidate.is_file():
+            return candidate
+    return None
 
 
 def _imports_numba(path: Path) -> bool:
@@ -184,7 +196,7 @@ class KernelCacheLocator(caching._SourceFileBackedLocatorMixin, caching._CacheLo
 
 def index_is_intact(numba_cache: Any) -> bool:
     """Whether a numba function's cache index (``dispatcher._cache``) is there, trusted and intact (the walk
-    kernel's tells whether the engine is compiled: :func:`walkctl.simulation.compiled.engine_is_cached`)."""
+    kernel's tells whether the engine is compiled: :func:`walkctl.simulation.engines.compiled.engine_is_cached`)."""
     f = numba_cache._cache_file
     if not isinstance(f, CheckedIndexDataCacheFile):
         return os.path.exists(f._index_path)

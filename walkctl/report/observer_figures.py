@@ -31,7 +31,7 @@ def plot_estimates(data: Any) -> Figure:
     Every joint has its own axes (angle left, rate right), so a small angle is not flattened by a large one.
     """
     from . import figures as F
-    from .walk import _title
+    from .titles import walk_title
 
     sim = data.simulation
     t, n = sim["t"], sim["q"].shape[1]
@@ -57,13 +57,13 @@ def plot_estimates(data: Any) -> Figure:
     for col in range(2):
         axes[-1, col].set_xlabel("t [s]")
     what = f"true (solid) and estimated (dashed) state, {_observer_kind(data)} observer"
-    fig.suptitle(_title(data, what) + (f"\n({F.CLIPPED_NOTE})" if clipped else ""))
+    fig.suptitle(walk_title(data, what) + (f"\n({F.CLIPPED_NOTE})" if clipped else ""))
     return fig
 
 
 def plot_estimation_errors(data: Any) -> Figure:
     """|e_i(t)| on a log scale, with the impacts marked."""
-    from .walk import _title
+    from .titles import walk_title
 
     sim = data.simulation
     t, err = sim["t"], np.atleast_2d(sim["estimation_error"])
@@ -80,7 +80,7 @@ def plot_estimation_errors(data: Any) -> Figure:
     ax.set_ylabel("|estimated - true|")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize="small")
-    fig.suptitle(_title(data, "estimation errors (impacts: grey lines)"))
+    fig.suptitle(walk_title(data, "estimation errors (impacts: grey lines)"))
     return fig
 
 
@@ -107,7 +107,7 @@ def laser_spot(q1: float, l: float, alpha: float) -> tuple[float, float]:
 def plot_laser_triangulation(data: Any) -> Figure:
     """Figs. 6.1-6.2: the beam from the sensor on the stance leg to the ground, at a step's start and end."""
     from ..observers.sensors import LaserTriangulation
-    from .walk import _title
+    from .titles import walk_title
 
     laser = _laser(data) or {}
     l, alpha = float(laser.get("leg_length", 1.0)), float(laser.get("mounting_angle", np.pi / 3))
@@ -138,7 +138,7 @@ def plot_laser_triangulation(data: Any) -> Figure:
         ax.grid(alpha=0.3)
     fig.axes[0].set_ylabel("height [m]")
     fig.axes[0].legend(fontsize="small", loc="upper left")
-    fig.suptitle(_title(data, f"laser triangulation of q1 (Figs. 6.1-6.2): alpha = {alpha:.4g} rad, l = {l:.4g} m"))
+    fig.suptitle(walk_title(data, f"laser triangulation of q1 (Figs. 6.1-6.2): alpha = {alpha:.4g} rad, l = {l:.4g} m"))
     return fig
 
 

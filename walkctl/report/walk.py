@@ -42,6 +42,7 @@ from . import poincare_figures as PF
 from .formats import DEFAULT_FORMATS, FORMATS, normalize_formats
 from .run_page import file_page, page_path, walk_page
 from .style import fit_figure, png_dpi, style_context
+from .titles import reference_title, walk_title
 
 #: file formats written for every figure
 #: resolution of the PNG files [dots per inch] (a style preset sets its own, see :mod:`walkctl.report.style`)
@@ -49,18 +50,6 @@ PNG_DPI = 120
 
 
 # --------------------------------------------------------------------------- figures
-
-
-def _title(data: WalkData, what: str) -> str:
-    name = f"{data.name}: " if data.name else ""
-    status = "" if data.status == "completed" else f" [{data.status}]"
-    return f"{name}{what}\n{F.saturation_label(data.saturation)}{status}"
-
-
-def _reference_title(data: WalkData, what: str) -> str:
-    """Title of a figure of the reference alone (mu, polytopes, the tuned step): no saturation, no walk status."""
-    name = f"{data.name}: " if data.name else ""
-    return f"{name}{what}"
 
 
 def has_reference_law(data: WalkData) -> bool:
@@ -101,7 +90,7 @@ def positions_velocities_figure(data: WalkData) -> Figure:
         sim["t"], sim["q"], sim["qd"],
         F.reference_at(ref["t"], ref["q"], t_step), F.reference_at(ref["t"], ref["qd"], t_step),
         data.impacts["t"], F.reference_defined(ref["t"], t_step),
-        title=_title(data, what), joint_names=data.joint_names, reference=law, **_overlay(data, "q", "qd"))
+        title=walk_title(data, what), joint_names=data.joint_names, reference=law, **_overlay(data, "q", "qd"))
 
 
 def torque_figure(data: WalkData) -> Figure:
@@ -109,7 +98,7 @@ def torque_figure(data: WalkData) -> Figure:
     sim = data.simulation
     what = "torques" + (" (dashed: without saturation)" if data.unsaturated is not None else "")
     return F.plot_torque(sim["t"], sim["tau"], sim["tau_requested"], data.impacts["t"],
-                         F.saturation_limit(data.saturation, data.actuated_joints), title=_title(data, what),
+                         F.saturation_limit(data.saturation, data.actuated_joints), title=walk_title(data, what),
                          actuator_names=data.actuated_joints, **_overlay(data, "tau"))
 
 
@@ -146,7 +135,7 @@ def stick_figures_figure(data: WalkData) -> Figure:
     return F.plot_stick_figures(t, pts, step, geo["segments"], geo.get("swing_segments") or [False] * len(
         geo["segments"]), names.index("swing_foot"), names.index(geo["joints"][1]), t_ref=ref["t"] if law else None,
         ref_points=ref["points"] if law and ref["points"].ndim == 3 else None, slope=float(geo.get("slope", 0.0)),
-        title=_title(data, what), steps=chosen)
+        title=walk_title(data, what), steps=chosen)
 
 
 def _fmt(value: Any) -> str:
@@ -314,7 +303,7 @@ def summary_figure(data: WalkData) -> Figure:
         summary_lines(data), data.analysis["step_durations"], data.analysis["xi_error_after_impact"],
         data.analysis["xi_error_before_impact"], sim["tau"], sim["tau_requested"], sim["step"],
         step_time=data.step_time, tau_max=F.saturation_limit(data.saturation),
-        title=_title(data, "summary"))
+        title=walk_title(data, "summary"))
 
 
 def phase_planes_figure(data: WalkData) -> Figure:
@@ -326,7 +315,7 @@ def phase_planes_figure(data: WalkData) -> Figure:
     return PF.plot_phase_planes(sim["q"], sim["qd"], p.states, p.fixed_point, step=sim["step"],
                                 section_label=f"states on the {p.section_label}", section=p.section,
                                 joint_names=data.joint_names,
-                                title=_title(data, "phase planes and Poincaré fixed point"))
+                                title=walk_title(data, "phase planes and Poincaré fixed point"))
 
 
 def convergence_figure(data: WalkData) -> Figure:
@@ -336,7 +325,7 @@ def convergence_figure(data: WalkData) -> Figure:
         raise ValueError("the walk has no /poincare group")
     return PF.plot_convergence(p.k, p.distance, p.spectral_radius, p.fitted_rate, stable=p.stable,
                                converged=p.converged,
-                               title=_title(data, f"convergence to the fixed point, {p.section_label}"))
+                               title=walk_title(data, f"convergence to the fixed point, {p.section_label}"))
 
 
 def _mu_data(data: WalkData) -> MuData:
@@ -350,7 +339,7 @@ def mu_polytopes_figure(data: WalkData) -> Figure:
     """Fig. 5.1 of a walk: the curve mu(t) in its box and in its prism polytope."""
     m = _mu_data(data)
     return MF.plot_mu_polytopes(m.mu, m.box, m.prism, m.simplices,
-                                title=_reference_title(data, r"polytopes around $\mu(t)$ over one reference step"))
+                                title=reference_title(data, r"polytopes around $\mu(t)$ over one reference step"))
 
 
 def mu_figure(data: WalkData) -> Figure:
@@ -367,7 +356,7 @@ def mu_figure(data: WalkData) -> Figure:
     has_d = m.derivative_order >= 1
     return MF.plot_mu(m.t, m.mu, m.derivatives_t if has_d else None, m.derivatives if has_d else None,
                       m1_upper=m1, m2_bounds=bounds if has_d else None,
-                      title=_reference_title(data, r"the functions $\mu_1, \mu_2, \mu_3$ of the error dynamics "
+                      title=reference_title(data, r"the functions $\mu_1, \mu_2, \mu_3$ of the error dynamics "
                                                    r"over one reference step"))
 
 
@@ -375,7 +364,7 @@ def mu_derivatives_figure(data: WalkData) -> Figure:
     """Fig. 5.9 of a walk: first to fourth time derivatives of mu."""
     m = _mu_data(data)
     return MF.plot_mu_derivatives(m.derivatives_t, m.derivatives,
-                                  title=_reference_title(data, r"time derivatives of $\mu_1, \mu_2, \mu_3$ "
+                                  title=reference_title(data, r"time derivatives of $\mu_1, \mu_2, \mu_3$ "
                                                          r"(exact) over one reference step"))
 
 
@@ -611,10 +600,10 @@ def report_reference(path: str | Path, out_dir: Path | None = None, formats: str
         n = ref["q"].shape[1] if ref["q"].ndim == 2 else 2
         names = list(data.geometry.get("joints") or [f"q{j + 1}" for j in range(n)])
         fig = F.plot_positions_velocities(ref["t"], ref["q"], ref["qd"], ref["q"], ref["qd"], np.zeros(0),
-                                          title=_reference_title(data, "reference step"), joint_names=names)
+                                          title=reference_title(data, "reference step"), joint_names=names)
         written = save_figure(fig, out_dir / f"{path.stem}_reference", chosen)
         written += save_figure(F.plot_torque(ref["t"], ref["tau"], ref["tau"], np.zeros(0),
-                                             title=_reference_title(data, "reference input u of the generalized "
+                                             title=reference_title(data, "reference input u of the generalized "
                                                                           "Acrobot")),
                                out_dir / f"{path.stem}_reference_torque", chosen)
         for suffix, draw in mu_figures(data).items():

@@ -46,24 +46,13 @@ from typing import Any
 
 from ..numerics import cache
 from ..numerics.cache import fingerprint
+from .biped_format import GENERATOR_VERSION
 from .biped_table import BipedTopology
-
-#: the format of the generated modules, printed in their header.  The cache key covers the generator's source
-#: text (:func:`generator_fingerprint`), so an edit of a template or of the derivation regenerates every model
-#: without a bump; bump it to mark a change of the generated modules' interface in their header
-GENERATOR_VERSION = 5
 
 _lock = threading.Lock()
 _loaded: dict[str, tuple[ModuleType, float]] = {}
 #: the entries this process verified or generated: (paths, sources, seconds) by the cache path of the module
 _entries: dict[str, tuple[Path, Path, str, str, float]] = {}
-
-
-def parameter_names(topo: BipedTopology) -> tuple[str, ...]:
-    """Order of the flat parameter tuple: (m, l, c, I) per segment, the point masses, g."""
-    names = [f"{p}{k}" for k in range(topo.n) for p in ("m", "l", "c", "I")]
-    names += [f"mp{j}" for j in range(len(topo.point_masses))]
-    return tuple(names) + ("g",)
 
 
 _SYMBOLIC = ("BipedSymbolic", "derive", "generate_sources")

@@ -16,7 +16,7 @@ from sympy.printing.str import StrPrinter
 from sympy.simplify.fu import TR8
 
 from ..numerics.cache import fingerprint
-from .biped_codegen import GENERATOR_VERSION, parameter_names
+from .biped_format import GENERATOR_VERSION
 from .biped_table import BipedTopology
 
 
@@ -38,6 +38,13 @@ class BipedSymbolic:
     embedded_args: tuple[sp.Symbol, ...]
     embedded: tuple[sp.Expr, ...]
     d11_curvature: sp.Expr
+
+
+def parameter_names(topo: BipedTopology) -> tuple[str, ...]:
+    """Order of the flat parameter tuple: (m, l, c, I) per segment, the point masses, g."""
+    names = [f"{p}{k}" for k in range(topo.n) for p in ("m", "l", "c", "I")]
+    names += [f"mp{j}" for j in range(len(topo.point_masses))]
+    return tuple(names) + ("g",)
 
 
 def _simplify_trig(expr: sp.Expr) -> sp.Expr:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -112,3 +112,17 @@ class WalkResult:
     @property
     def steps_completed(self) -> int:
         return len(self.impacts)
+
+
+class EngineWalk(NamedTuple):
+    """What an engine's ``walk`` (:mod:`.engines`) hands the driver (:mod:`.driver`), which writes the message
+    from it and completes the result."""
+
+    #: the walk, without its ``message``
+    result: WalkResult
+    #: the step in which the walk ended
+    step: int
+    #: the controller time [s] at which it ended
+    t: float
+    #: what the engine said about the end (a failed integration, a singular law), else empty
+    detail: str

@@ -8,7 +8,7 @@ terminal event ends the piece; a ground crossing behind the stance foot is
 rejected and integrated past by 1e-7 s; samples are recorded on the grid
 ``t0 + i sample_time`` before the piece's end (a point within 1e-9 of a sample
 time of the end left to it) plus the end, as the reference engine's
-``hybrid._sample_times``, from the step whose interval holds them.  Status codes: :data:`STATUS`.  A step over its
+``engines.scipy._sample_times``, from the step whose interval holds them.  Status codes: :data:`STATUS`.  A step over its
 evaluation budget ends the walk at the accepted state before it (the
 reference engine's ``_EvaluationBudget``).
 
@@ -320,7 +320,7 @@ def _piece(t0, t_seg, y, events, k, t_offset, section_time, rec, evs, work, cnt,
             t = root
             outcome = P_FIRED
             break
-    # the reference engine's grid (hybrid._sample_times) has ceil((t - t0) / dt - 1e-9) points, a point within
+    # the reference engine's grid (engines.scipy._sample_times) has ceil((t - t0) / dt - 1e-9) points, a point within
     # 1e-9 dt of the end left to the end: drop those past it, then add the end
     n_grid = max(0, int(math.ceil((t - t0) / dt - 1e-9)))
     cnt[C_NS] = first + min(n_grid, cnt[C_NS] - first)
