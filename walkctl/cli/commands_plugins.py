@@ -10,7 +10,7 @@ import typer
 
 def register(app: typer.Typer) -> None:
     from . import exit_codes
-    from .main import handled
+    from .common import handled
 
     @app.command("check-plugin")
     @handled
