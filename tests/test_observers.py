@@ -6,13 +6,13 @@ import math
 
 import numpy as np
 import pytest
+import yaml
 from scipy.integrate import solve_ivp
 
 import walkctl
 from walkctl.io.experiment import load_experiment
 from walkctl.linearization.acrobot_xi import AcrobotLinearization
 from walkctl.observers.sensors import LaserTriangulation
-
 
 #: cases of parametrized tests that take more than 2 s (measured; marked slow by tests/conftest.py, deselected by
 #: the README's `python -m pytest`, run by `.ci/run`)
@@ -370,3 +370,112 @@ def test_four_link_observer_converges_through_impacts_with_the_robots_dynamics(e
     assert not res.success and res.steps_completed == 2, res.message
     err = np.abs(res.q_hat[:, 0] - res.q[:, 0])
     assert err[res.step == 1].max() > 0.05
+
+
+# ------------------------------------------------------------------------------- kernels against their oracles
+#: sampled, noisy, biased sensors on every measured signal, so that the latch and the held samples are compared too
+_SAMPLED = {"reduced": "{q_pivot: {kind: laser_triangulation, sample_rate: 200, noise_std: 0.002, bias: 0.01, seed: 4}, "
+                       "q_hip: {kind: encoder, sample_rate: 500, noise_std: 0.001, seed: 5}}",
+            "high_gain": "{q_hip: {kind: encoder, sample_rate: 500, noise_std: 0.001, bias: -0.01, seed: 2}, "
+                         "qd_pivot: {kind: gyroscope, sample_rate: 1000, noise_std: 0.01, seed: 3}}"}
+_GAITS = (("acrobot", "pseudo_passive"), ("four_link", "four_link_pseudo_passive"))
+_OBSERVER_CACHE: dict = {}
+
+
+def _observer_block(name: str) -> dict:
+    from .conftest import ROOT
+
+    return yaml.safe_load((ROOT / "configs" / "observers" / f"{name}.yaml").read_text())
+
+
+def _built_with_observer(robot: str, gait: str, observer: dict, fresh: bool = False):
+    """The experiment of ``robot``, ``gait`` with the analytical controller and ``observer``; None where the
+    observer refuses the robot (the reduced observer on the 4-link).  The parts are shared between calls (the
+    observer too) unless ``fresh``."""
+    from walkctl.exceptions import ConfigError
+    from walkctl.experiment.build import BuildCache, build
+
+    from .conftest import ROOT
+
+    cache = BuildCache(max_entries=0) if fresh else _OBSERVER_CACHE.setdefault("cache", BuildCache())
+    data = {"name": f"oracle-{robot}", "robot": robot, "trajectory": gait, "controller": {"kind": "analytical"},
+            "observer": observer, "saturation": "none", "simulation": {"steps": 1}}
+    try:
+        return build(load_experiment(data, source=ROOT / "experiments" / "check.yaml"), cache=cache)
+    except ConfigError as exc:
+        assert "observer.kind" in str(exc)
+        return None
+
+
+def _observer_cases():
+    for robot, gait in _GAITS:
+        for name in ("none", "reduced", "high_gain"):
+            yield pytest.param(robot, gait, name, False, id=f"{robot}-{name}")
+            if name in _SAMPLED and not (robot == "four_link" and name == "reduced"):
+                yield pytest.param(robot, gait, name, True, id=f"{robot}-{name}-sampled")
+
+
+@pytest.mark.parametrize("robot_name, gait, name, sampled", list(_observer_cases()))
+def test_observer_kernels_agree_with_their_oracles(robot_name, gait, name, sampled):
+    """Each shipped observer block (configs/observers), ideal and on sampled, noisy sensors: the cfuncs the
+    engines run (estimate, derivative, impact, latch) equal the Python laws kept as oracles at 300 random
+    states, to 1e-10 relative (walkctl.experiment.check.check_observer_kernel)."""
+    from walkctl.experiment.check import PluginCheck, check_observer_kernel
+
+    block = _observer_block(name)
+    if sampled:
+        block["sensors"] = yaml.safe_load(_SAMPLED[name])
+    built = _built_with_observer(robot_name, gait, block)
+    if built is None:  # refused at build, naming the field: section 6.1.1 is for a two-joint biped
+        assert (robot_name, name) == ("four_link", "reduced")
+        return
+    report = PluginCheck(f"observer/{name}")
+    check_observer_kernel(built.observer, built, f"{robot_name}/{gait}", report, 300, 7)
+    assert [c.name.split()[-3] for c in report.checks] == ["estimate", "derivative", "impact", "latch"]
+    assert report.passed, report.summary()
+    if sampled:  # the latch compared real samples: S holds them
+        obs = built.observer
+        held = [v for v, s in zip(obs.sensor_state, obs.kernel_sensors) if s.sample_rate]
+        assert len(held) == 2 and all(v != 0.0 for v in held)
+
+
+def test_a_perturbed_observer_oracle_is_detected():
+    """An oracle off by 1e-8 relative in one entry of z' fails the derivative's check, and only it."""
+    from walkctl.experiment.check import PluginCheck, check_observer_kernel
+
+    built = _built_with_observer("acrobot", "pseudo_passive", _observer_block("reduced"))
+    obs = built.observer
+    exact = obs.oracle_derivative
+    obs.oracle_derivative = lambda *a: exact(*a) * np.array([1.0, 1.0 + 1e-8])
+    report = PluginCheck("observer/reduced")
+    try:
+        check_observer_kernel(obs, built, "acrobot", report, 20, 0)
+    finally:
+        del obs.oracle_derivative
+    failed = [c.name for c in report.checks if not c.passed]
+    assert failed == ["acrobot observer derivative vs oracle"], report.summary()
+
+
+def test_an_observer_pickles_without_its_compiled_evaluator_and_keeps_its_samples():
+    import pickle
+
+    built = _built_with_observer("acrobot", "pseudo_passive", {**_observer_block("reduced"),
+                                                               "sensors": yaml.safe_load(_SAMPLED["reduced"])})
+    obs = built.observer
+    x = built.reference.state(0.1)
+    obs.latch(0.1, x[:2], x[2:])
+    z = obs.exact_state(x[:2], x[2:])
+    copy = pickle.loads(pickle.dumps(obs))
+    assert "_compiled_observer" not in copy.__dict__
+    np.testing.assert_array_equal(copy.sensor_state, obs.sensor_state)
+    np.testing.assert_array_equal(copy.derivative(0.1, x[:2], x[2:], z, np.array([1.0])),
+                                  obs.derivative(0.1, x[:2], x[2:], z, np.array([1.0])))
+
+
+def test_sampled_sensors_read_before_their_first_sample_are_an_error():
+    built = _built_with_observer("acrobot", "pseudo_passive", {**_observer_block("reduced"),
+                                                               "sensors": yaml.safe_load(_SAMPLED["reduced"])},
+                                 fresh=True)
+    x = built.reference.state(0.1)
+    with pytest.raises(RuntimeError, match="before their first sample"):
+        built.observer.estimate(0.1, x[:2], x[2:], np.zeros(2))

@@ -242,3 +242,71 @@ def random_states(built: Built, states: int, seed: int) -> list[tuple[float, np.
     rate = 3.0 * np.maximum(np.abs(xs[:, n:]).max(0), 1e-3)
     rng = np.random.default_rng(seed)
     return [(float(rng.uniform(0.0, period)), rng.uniform(lo, hi), rng.uniform(-rate, rate)) for _ in range(states)]
+
+
+def check_observer_kernel(observer: Any, built: Built, where: str, report: PluginCheck, states: int,
+                          seed: int) -> None:
+    """An observer's kernels against its Python oracles at ``states`` seeded random states.
+
+    At each (t, q, qd) of :func:`random_states` (t also the sensors' global time) the sensors are latched by
+    both (``latch`` and ``oracle_latch``: the held samples S against the Python sensors'), z is the observer's
+    ``exact_state`` perturbed by a seeded 10 % relative and 0.01 absolute normal error, and tau is uniform in
+    +-20 N m; ``estimate``, ``derivative`` and ``impact`` are compared with ``oracle_estimate``,
+    ``oracle_derivative`` and ``oracle_impact``: ``|kernel - oracle| <= tol max(|oracle|, 1)`` with the
+    observer's ``oracle_tolerance`` or :data:`RELATIVE_TOLERANCE`; both undefined agrees.
+    """
+    names = ("estimate", "derivative", "impact", "latch")
+    missing = [f"oracle_{m}" for m in names if not callable(getattr(observer, f"oracle_{m}", None))]
+    if missing:
+        report.add(f"{where} observer kernel vs oracle", False, f"a kernel without Python oracles ({', '.join(missing)})")
+        return
+    tol = float(getattr(observer, "oracle_tolerance", RELATIVE_TOLERANCE))
+    m = built.robot.n_inputs
+    rng = np.random.default_rng([seed, 1])
+    worst = dict.fromkeys(names, 0.0)
+    agree = dict.fromkeys(names, 0)
+    undefined = dict.fromkeys(names, 0)
+    sensors = list(getattr(observer, "kernel_sensors", []))
+    for t, q, qd in random_states(built, states, seed):
+        observer.latch(t, q, qd)
+        observer.oracle_latch(t, q, qd)
+        z0 = np.asarray(observer.exact_state(q, qd), dtype=float)
+        z = z0 * (1.0 + 0.1 * rng.standard_normal(z0.size)) + 0.01 * rng.standard_normal(z0.size)
+        tau = rng.uniform(-20.0, 20.0, m)
+        held = [s._held for s in sensors if s.sample_rate]
+        S = np.asarray(observer.__dict__.get("sensor_state", np.zeros(0)))
+        pairs = {
+            "latch": (np.array([S[i] for i, s in enumerate(sensors) if s.sample_rate]), np.array(held, dtype=float)),
+            "estimate": (_observer_call(observer.estimate, t, q, qd, z),
+                         _observer_call(observer.oracle_estimate, t, q, qd, z)),
+            "derivative": (_observer_call(observer.derivative, t, q, qd, z, tau),
+                           _observer_call(observer.oracle_derivative, t, q, qd, z, tau)),
+            "impact": (_observer_call(observer.impact, q, qd, z), _observer_call(observer.oracle_impact, q, qd, z)),
+        }
+        for name, (a, b) in pairs.items():
+            if a is None or b is None:
+                if a is None and b is None:
+                    undefined[name] += 1
+                    agree[name] += 1
+                else:
+                    worst[name] = math.inf
+                continue
+            err = float(np.max(np.abs(a - b) / np.maximum(np.abs(b), 1.0), initial=0.0))
+            worst[name] = max(worst[name], err)
+            agree[name] += err <= tol
+    for name in names:
+        report.add(f"{where} observer {name} vs oracle", agree[name] == states,
+                   f"{agree[name]}/{states} states within {tol:.0e} (largest relative difference {worst[name]:.2e}; "
+                   f"{undefined[name]} undefined in both)")
+
+
+def _observer_call(method: Callable[..., Any], *args: Any) -> np.ndarray | None:
+    """An observer's method at ``args`` as floats (an estimate's pair concatenated), or None where it is undefined
+    (raises, or is not finite)."""
+    try:
+        with np.errstate(all="ignore"):
+            out = method(*args)
+            v = np.asarray(np.concatenate(out) if isinstance(out, tuple) else out, dtype=float)
+    except (SingularityError, ZeroDivisionError, FloatingPointError, ValueError, np.linalg.LinAlgError):
+        return None
+    return v if np.all(np.isfinite(v)) else None

@@ -137,6 +137,30 @@ def run_dyn(addr, P, q, qd, out):  # noqa: ANN001, ANN201 - numba types
     call_dyn(addr, P, q, qd, out)
 
 
+@compiled
+def run_estimate(addr, ga, t, x, S, O, P, C, out, work):  # noqa: ANN001, ANN201 - numba types
+    """Call the observer's estimate at ``addr`` (signature :data:`OBS_ESTIMATE`), as the engine's loop does."""
+    call_estimate(addr, ga, t, x, S, O, P, C, out, work)
+
+
+@compiled
+def run_derivative(addr, ga, accel, t, x, tau, S, O, P, C, out, work):  # noqa: ANN001, ANN201 - numba types
+    """Call the observer's derivative at ``addr`` (signature :data:`OBS_DERIVATIVE`)."""
+    call_derivative(addr, ga, accel, t, x, tau, S, O, P, C, out, work)
+
+
+@compiled
+def run_obs_impact(addr, ga, imp, x, S, O, P, C, out, work):  # noqa: ANN001, ANN201 - numba types
+    """Call the observer's impact map at ``addr`` (signature :data:`OBS_IMPACT`)."""
+    call_obs_impact(addr, ga, imp, x, S, O, P, C, out, work)
+
+
+@compiled
+def run_latch(addr, t_global, x, S, O):  # noqa: ANN001, ANN201 - numba types
+    """Call the observer's latch at ``addr`` (signature :data:`OBS_LATCH`)."""
+    call_latch(addr, t_global, x, S, O)
+
+
 #: floats of scratch every kernel may use
 WORK = 256
 #: entries of the ga output: 10 embedded terms, 3 per constrained joint, d11''
@@ -160,6 +184,33 @@ CTRL_ARGUMENTS = (
              "singular set), or every actuator's torque for a law without a model"),
     Argument("work", f"({WORK},)", "-", "scratch the kernel may use"),
 )
+
+
+_OBS = {a.name: a for a in (
+    Argument("ga", "int64", "-", "address of the model's ga kernel (:data:`GA`), called at the estimate"),
+    Argument("accel", "int64", "-", "address of the accel kernel (:data:`ACCEL`) of the robot whose dynamics "
+             "the derivative evaluates (its parameters in O; unused unless the observer's layout names them)"),
+    Argument("imp", "int64", "-", "address of the robot's impact kernel (:data:`IMPACT`), called with P at the "
+             "estimated pre-impact state"),
+    Argument("t", "float", "s", "time since the step's impact"),
+    Argument("t_global", "float", "s", "time since the walk's start: the sensors' sample clock"),
+    Argument("x", "(2n + nz,)", "SI", "the plant state (q, qd) then the observer's state z (the latch reads "
+             "(q, qd) only)"),
+    Argument("tau", "(m,)", "N m", "the applied (saturated) actuator torques"),
+    Argument("S", "(n_sensors,)", "sensor units", "the sensors' held samples, written by the latch"),
+    Argument("O", "(O,)", "-", "the observer's data, in its declared layout"),
+    Argument("P", "(P,)", "SI", "the model robot's parameter vector"),
+    Argument("C", "(C,)", "-", "the model's constraints (walkctl.linearization.kernels.constraint_data)"),
+    Argument("out", "(2n,) or (nz,)", "SI", "the result: (q_hat, qd_hat) of the estimate, z' of the "
+             "derivative, z+ of the impact"),
+    Argument("work", f"({WORK},)", "-", "scratch the kernel may use, in the observer's declared layout"),
+)}
+#: the arguments of the observer kernels (:data:`OBS_ESTIMATE`, :data:`OBS_DERIVATIVE`, :data:`OBS_IMPACT`,
+#: :data:`OBS_LATCH`), for :func:`walkctl.numerics.kernel_data.signature_block`
+OBS_ESTIMATE_ARGUMENTS = tuple(_OBS[k] for k in ("ga", "t", "x", "S", "O", "P", "C", "out", "work"))
+OBS_DERIVATIVE_ARGUMENTS = tuple(_OBS[k] for k in ("ga", "accel", "t", "x", "tau", "S", "O", "P", "C", "out", "work"))
+OBS_IMPACT_ARGUMENTS = tuple(_OBS[k] for k in ("ga", "imp", "x", "S", "O", "P", "C", "out", "work"))
+OBS_LATCH_ARGUMENTS = tuple(_OBS[k] for k in ("t_global", "x", "S", "O"))
 
 
 def controller_layout(*slots: Any) -> Layout:

@@ -38,7 +38,25 @@ from pydantic import Field
 
 from ..fields import Strict, quantity
 from ..linearization.acrobot_xi import AcrobotLinearization
+from ..linearization.kernels import xi_alpha_beta
+from ..numerics import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source)
+from ..numerics.jit import compiled, entry_point
+from ..numerics.kernel_data import documented
+from ..numerics.kernel_types import (
+    OBS_DERIVATIVE,
+    OBS_DERIVATIVE_ARGUMENTS,
+    OBS_ESTIMATE,
+    OBS_ESTIMATE_ARGUMENTS,
+    OBS_IMPACT,
+    OBS_IMPACT_ARGUMENTS,
+    call_accel,
+    call_ga,
+)
+from ..numerics.kernels import gamma_eval
 from ..robots.base import Array
+from .compiled import KernelObserver
+from .kernels import AT, LAYOUT, W_EST, WORK_LAYOUT, impact_xi, solve2
+from .sensor_kernels import read
 from .sensors import Encoder, RateSensor, Sensor, SensorConfig, build_sensors
 
 
@@ -79,7 +97,7 @@ def high_gain_design(normalized_poles: tuple[float, ...], m: float) -> Array:
     return np.array([-c[1], -c[2] / m, -c[3] / m, -c[4] / m])
 
 
-class HighGainObserver:
+class HighGainObserver(KernelObserver):
     """Estimates eta = (gamma(q2), xi2, xi3, xi4), hence q1 (and qd2 on a two-joint biped).
 
     Parameters
@@ -159,13 +177,19 @@ class HighGainObserver:
         return e[0], e[1], e[2]
 
     @property
+    def kernel_sensors(self) -> list[Sensor]:
+        """The sensors in the order of the kernel's rows and of its state S: the angles, then the rates."""
+        return self._angle + self._rate
+
+    @property
     def error_matrix(self) -> Array:
         """The linear part of (6.23) with d11^-1 at its mean, shape (4, 4)."""
         L = self.L
         return np.array([[L[0], self.mean_inv_d11, 0, 0], [L[1], 0, 1, 0], [L[2], 0, 0, 1], [L[3], 0, 0, 0]])
 
     # ------------------------------------------------------------ helpers
-    def latch(self, t_global: float, q: Array, qd: Array) -> None:
+    def oracle_latch(self, t_global: float, q: Array, qd: Array) -> None:
+        """The Python sensors' latch (a test oracle of :func:`.sensor_kernels.latch`; no engine calls it)."""
         for s in self.sensors.values():
             s.latch(t_global, q, qd)
 
@@ -200,10 +224,13 @@ class HighGainObserver:
         _, x2, x3, x4 = self.lin.xi(q, qd)
         return np.array([self.model.gamma(float(q[1])), x2, x3, x4])
 
-    def estimate(self, t: float, q: Array, qd: Array, z: Array) -> tuple[Array, Array]:
+    # ------------------------------------------------ test oracles (the laws the kernels replaced)
+    def oracle_estimate(self, t: float, q: Array, qd: Array, z: Array) -> tuple[Array, Array]:
+        """The Python law of :func:`high_gain_estimate` (a test oracle; no engine calls it)."""
         return self._estimate(q, qd, z)
 
-    def derivative(self, t: float, q: Array, qd: Array, z: Array, tau: Array) -> Array:
+    def oracle_derivative(self, t: float, q: Array, qd: Array, z: Array, tau: Array) -> Array:
+        """The Python law of :func:`high_gain_derivative`, (6.22) (a test oracle)."""
         qh, qdh = self._estimate(q, qd, z)
         q2m, qd1m = float(qh[1]), float(qdh[0])
         _, _, _, _, alpha, beta, d11 = self.lin._xi_alpha_beta(qh[0], q2m, qdh[0], qdh[1])
@@ -239,7 +266,8 @@ class HighGainObserver:
         m1, m2 = self.model.reduced_acceleration(float(q[0]), float(q[1]), float(qd[0]), float(qd[1]), u)
         return self.lin.phi2((q[0], q[1])) @ np.array([qdd[0] - m1, qdd[1] - m2])
 
-    def impact(self, q: Array, qd: Array, z: Array) -> Array:
+    def oracle_impact(self, q: Array, qd: Array, z: Array) -> Array:
+        """The Python law of :func:`high_gain_impact` (a test oracle)."""
         qh, qdh = self._estimate(q, qd, z)
         qp, qdp = self.robot.impact_map(qh, qdh)
         return self.exact_state(qp, qdp)
@@ -251,17 +279,18 @@ class HighGainObserver:
     def kernel(self, horizon: float) -> Any:
         """The compiled observer; ``horizon`` [s] bounds the global time, for the sensors' noise tables."""
         from ..numerics.kernel_types import ObserverKernel
-        from . import kernels as k
+        from .kernels import observer_data
         from .reduced import _noise_samples
+        from .sensor_kernels import latch
 
-        sensors = self._angle + self._rate
+        sensors = self.kernel_sensors
         topo = self.robot.topology
         relabel = np.concatenate((topo.relabel_matrix.ravel(), topo.relabel_offset))
         rk = self.robot.kernel() if self.robot_dynamics else None
         robot = None if rk is None else (rk.params, self.robot.actuated)
-        data = k.observer_data(1, self.robot.n_dof, list(self.L), self.constrained, sensors, relabel,
+        data = observer_data(1, self.robot.n_dof, list(self.L), self.constrained, sensors, relabel,
                                _noise_samples(sensors, horizon), self.bounds, robot)
-        return ObserverKernel(k.high_gain_estimate, k.high_gain_derivative, k.high_gain_impact, k.latch, data,
+        return ObserverKernel(high_gain_estimate, high_gain_derivative, high_gain_impact, latch, data,
                               np.zeros(len(sensors)), self.n_states, None if rk is None else rk.accel)
 
     def describe(self) -> dict[str, Any]:
@@ -292,3 +321,116 @@ def measured_signals(robot: Any, model: Any) -> list[str]:
     if not extra:
         return [f"q_{names[1]}", f"qd_{names[0]}"]
     return [f"q_{names[1]}", *(f"q_{j}" for j in extra), f"qd_{names[0]}", f"qd_{names[1]}", *(f"qd_{j}" for j in extra)]
+
+
+# ------------------------------------------------------------------------------- kernels
+@compiled
+def _q1_from_s(ga, P, C, s, q2, work):  # noqa: ANN001, ANN201 - numba types
+    """q1 with s(q1, q2) = s: s = a sin q1 + b cos q1 at fixed q2 (:meth:`HighGainObserver._q1_from_s`)."""
+    g = work[0:W_EST]
+    call_ga(ga, P, C, 0.0, q2, 0.0, 0.0, g)
+    b = g[6]
+    call_ga(ga, P, C, 0.5 * math.pi, q2, 0.0, 0.0, g)
+    a = g[6]
+    r, phase = math.hypot(a, b), math.atan2(b, a)
+    return math.asin(max(-1.0, min(1.0, s / r))) - phase
+
+
+@compiled
+def _high_gain_estimate(ga, x, S, O, P, C, out, work):  # noqa: ANN001, ANN201 - numba types
+    """q_hat, qd_hat: the sensors' angles and rates, q1 from eta3 = s(q1, q2) (and qd2 from Phi_2 without
+    constraints)."""
+    n = int(O[AT.n])
+    constrained = O[AT.constrained] != 0.0
+    nz = 2 * n
+    q2 = read(O, S, 0, x, n)
+    if constrained:
+        rates0 = n - 1  # angles: hip and the constrained joints; then the rates of every joint
+        qd1 = read(O, S, rates0, x, n)
+    else:
+        qd1 = read(O, S, 1, x, n)
+    eta2, eta3, eta4 = x[nz + 1], x[nz + 2], x[nz + 3]
+    off = int(O[AT.bounds])
+    if off > 0:  # the estimates the model terms see, clipped (HighGainObserver.clipped)
+        eta2 = min(max(eta2, O[off]), O[off + 1])
+        eta3 = min(max(eta3, O[off + 2]), O[off + 3])
+        eta4 = min(max(eta4, O[off + 4]), O[off + 5])
+    q1 = _q1_from_s(ga, P, C, eta3, q2, work)
+    if constrained:
+        out[0] = q1
+        for i in range(n - 1):
+            out[1 + i] = read(O, S, i, x, n)
+        for i in range(n):
+            out[n + i] = read(O, S, n - 1 + i, x, n)
+        return
+    g = work[0:W_EST]
+    call_ga(ga, P, C, q1, q2, 0.0, 0.0, g)
+    _, b = solve2(g[0], g[1], g[7], g[8], eta2, eta4)
+    out[0], out[1], out[n], out[n + 1] = q1, q2, qd1, b
+
+
+@entry_point(OBS_ESTIMATE)
+@documented(OBS_ESTIMATE_ARGUMENTS, O=LAYOUT, work=WORK_LAYOUT)
+def high_gain_estimate(ga, t, x, S, O, P, C, out, work):  # noqa: ANN001, ANN201 - numba types
+    """The high-gain observer's estimate: q1 from eta3_hat, the measured angles and rates (and qd2 from
+    Phi_2(q_hat)^-1 (eta2_hat, eta4_hat) on a two-joint biped)."""
+    _high_gain_estimate(ga, x, S, O, P, C, out, work)
+
+
+@entry_point(OBS_DERIVATIVE)
+@documented(OBS_DERIVATIVE_ARGUMENTS, O=LAYOUT, work=WORK_LAYOUT)
+def high_gain_derivative(ga, accel, t, x, tau, S, O, P, C, out, work):  # noqa: ANN001, ANN201 - numba types
+    """eta_hat' of (6.22) at the estimate, with the robot's own dynamics off the constraints where O.robot is
+    set (:meth:`HighGainObserver.off_constraint_terms`)."""
+    n = int(O[AT.n])
+    est = work[W_EST:W_EST + 2 * n]
+    _high_gain_estimate(ga, x, S, O, P, C, est, work)
+    q2m, qd1m = est[1], est[n]
+    g = work[0:W_EST]
+    call_ga(ga, P, C, est[0], q2m, est[n], est[n + 1], g)
+    _, _, _, _, alpha, beta, d11 = xi_alpha_beta(g, C, est[0], q2m, est[n], est[n + 1])
+    u = tau[0]
+    m = int(C[0])
+    if O[AT.constrained] != 0.0:
+        for k in range(m):
+            u += g[11 + 3 * k] * tau[1 + k]
+    z = x[2 * n:]
+    r = gamma_eval(C, int(C[3]), q2m) - z[0]
+    L0, L1, L2, L3 = O[AT.gains], O[AT.gains + 1], O[AT.gains + 2], O[AT.gains + 3]
+    out[0] = -L0 * r + z[1] / d11 - qd1m
+    out[1] = -L1 * r + z[2]
+    out[2] = -L2 * r + z[3]
+    out[3] = -L3 * r + beta + alpha * u
+    off = int(O[AT.robot])
+    if off > 0:  # dynamics: robot (HighGainObserver.off_constraint_terms): + Phi_2 (qdd_robot - qdd_embedded)
+        d12, d22, h1, h2, ds1, ds2 = g[1], g[2], g[4], g[5], g[7], g[8]
+        det = d11 * d22 - d12 * d12
+        m1 = (-d22 * h1 - d12 * (u - h2)) / det
+        m2 = (d11 * (u - h2) + d12 * h1) / det
+        n_par = int(O[off])
+        act = off + 1 + n_par
+        xs = work[W_EST + 2 * n:W_EST + 4 * n]
+        f = work[W_EST + 4 * n:W_EST + 5 * n]
+        qdd = work[W_EST + 5 * n:W_EST + 6 * n]
+        for i in range(2 * n):
+            xs[i] = est[i]
+        for i in range(n):
+            f[i] = 0.0
+        for j in range(int(O[act])):
+            f[int(O[act + 1 + j])] = tau[j]
+        call_accel(accel, O[off + 1:act], xs, f, qdd)
+        a1, a2 = qdd[0] - m1, qdd[1] - m2
+        out[1] += d11 * a1 + d12 * a2
+        out[3] += ds1 * a1 + ds2 * a2
+
+
+@entry_point(OBS_IMPACT)
+@documented(OBS_IMPACT_ARGUMENTS, O=LAYOUT, work=WORK_LAYOUT)
+def high_gain_impact(ga, imp, x, S, O, P, C, out, work):  # noqa: ANN001, ANN201 - numba types
+    """eta+: eta of the impact map (2.36) of the estimated state."""
+    n = int(O[AT.n])
+    est = work[W_EST:W_EST + 2 * n]
+    _high_gain_estimate(ga, x, S, O, P, C, est, work)
+    _, x2, x3, x4, q2p = impact_xi(ga, imp, P, C, O, est, work, n)
+    out[0] = gamma_eval(C, int(C[3]), q2p)
+    out[1], out[2], out[3] = x2, x3, x4
