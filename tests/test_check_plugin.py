@@ -89,8 +89,8 @@ def test_the_checker_compares_to_the_stated_tolerance():
 
 
 def test_the_command_prints_the_report_and_names_an_unknown_plugin():
-    code, out = run_cli("check-plugin", "observer/reduced")
-    assert code == 0 and "observer/reduced: passes" in out, out
+    code, out = run_cli("check-plugin", "saturation/clip", "--states", "50")
+    assert code == 0 and "saturation/clip: passes" in out, out
     code, out = run_cli("check-plugin", "analytcal")
     assert code == 2 and "Did you mean 'analytical'" in out, out
 
@@ -112,3 +112,12 @@ def test_every_saturation_runs_its_oracle_on_every_robot(name):
     report = check_plugin(f"saturation/{name}", states=300)
     assert report.passed, report.summary()
     assert sum(c.detail.startswith("300/300 requests") for c in report.checks) == 4, report.summary()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(s.name for s in registry.list_plugins("observer")))
+def test_every_built_in_observer_passes_on_every_shipped_gait(name):
+    report = check_plugin(f"observer/{name}", states=300, cache=CACHE)
+    assert report.passed, report.summary()
+    compared = [c for c in report.checks if " vs oracle" in c.name]
+    assert compared and all(c.detail.startswith("300/300 states") for c in compared), report.summary()

@@ -14,7 +14,8 @@ For a controller :func:`check_plugin` checks
   joint, times uniform on the step.  Agreement: ``|kernel - oracle| <= tol max(|oracle|, 1 N m)``, with the
   plugin's ``oracle_tolerance`` or :data:`RELATIVE_TOLERANCE`; both undefined (the singular set) agrees.
 
-A saturation: its ``apply`` (the law both engines run, :func:`walkctl.controllers.saturation.motor_clip`)
+An observer: on every shipped robot and gait (with the default analytical controller), its protocol members
+and its kernels against its Python oracles (:func:`check_observer_kernel`).  A saturation: its ``apply`` (the law both engines run, :func:`walkctl.controllers.saturation.motor_clip`)
 against its ``oracle_apply`` at ``states`` random requests within 3x its limits, on every shipped robot.  A
 trajectory or sensor gets the config round trip.
 """
@@ -115,10 +116,54 @@ def check_plugin(name: str, *, states: int = 1000, seed: int = 0, gaits: Mapping
         for robot, names in (gaits or SHIPPED_GAITS).items():
             for gait in names:
                 _check_controller_on(spec.name, robot, gait, report, states, seed, folder, cache)
+    elif kind == "observer":
+        from ..io.experiment import shipped_dir
+        from .build import BuildCache
+
+        folder = shipped_dir("experiments")
+        if folder is None:
+            raise ConfigError("walkctl is installed without its experiments/ and configs/ (the robots and gaits "
+                              "a plugin is checked on); reinstall it from a wheel or a source checkout.")
+        cache = cache if cache is not None else BuildCache()
+        for robot, names in (gaits or SHIPPED_GAITS).items():
+            for gait in names:
+                _check_observer_on(spec.name, robot, gait, report, states, seed, folder, cache)
     elif kind == "saturation":
         for robot in (gaits or SHIPPED_GAITS):
             _check_saturation_on(spec, robot, report, states, seed)
     return report
+
+
+def _check_observer_on(name: str, robot: str, gait: str, report: PluginCheck, states: int, seed: int,
+                       folder: Path, cache: BuildCache) -> None:
+    """The observer ``name`` built on the robot and gait (with the default analytical controller): its protocol
+    and, with a kernel, :func:`check_observer_kernel`."""
+    from ..io.experiment import load_experiment
+    from .build import build
+
+    where = f"{robot}/{gait}"
+    data = {"name": f"check-{name}-{robot}-{gait}", "robot": robot, "trajectory": gait, "controller": "analytical",
+            "observer": {"kind": name}, "saturation": "none", "simulation": {"steps": 1}}
+    try:
+        built = build(load_experiment(data, source=folder / "check.yaml"), cache=cache)
+    except ConfigError as exc:
+        if "field 'observer" in str(exc) or "field 'controller.kind'" in str(exc):
+            report.add(f"{where} refused", True, str(exc).split(". ")[0][:160])
+            return
+        report.add(f"{where} build", False, str(exc)[:300])
+        return
+    except DesignError as exc:
+        report.add(f"{where} design", True, f"no design on this gait: {str(exc)[:160]}")
+        return
+    except WalkctlError as exc:
+        report.add(f"{where} build", False, f"{type(exc).__name__}: {str(exc)[:300]}")
+        return
+    observer = built.observer
+    members = ("initial_state", "exact_state", "derivative", "estimate", "impact", "latch", "describe")
+    missing = [m for m in members if not callable(getattr(observer, m, None))]
+    report.add(f"{where} protocol", not missing, f"missing {missing}" if missing else ", ".join(members))
+    if callable(getattr(observer, "kernel", None)) and not missing:
+        check_observer_kernel(observer, built, where, report, states, seed)
 
 
 def _check_saturation_on(spec: registry.PluginSpec, robot_name: str, report: PluginCheck, states: int,
@@ -277,3 +322,71 @@ def random_states(built: Built, states: int, seed: int) -> list[tuple[float, np.
     rate = 3.0 * np.maximum(np.abs(xs[:, n:]).max(0), 1e-3)
     rng = np.random.default_rng(seed)
     return [(float(rng.uniform(0.0, period)), rng.uniform(lo, hi), rng.uniform(-rate, rate)) for _ in range(states)]
+
+
+def check_observer_kernel(observer: Any, built: Built, where: str, report: PluginCheck, states: int,
+                          seed: int) -> None:
+    """An observer's kernels against its Python oracles at ``states`` seeded random states.
+
+    At each (t, q, qd) of :func:`random_states` (t also the sensors' global time) the sensors are latched by
+    both (``latch`` and ``oracle_latch``: the held samples S against the Python sensors'), z is the observer's
+    ``exact_state`` perturbed by a seeded 10 % relative and 0.01 absolute normal error, and tau is uniform in
+    +-20 N m; ``estimate``, ``derivative`` and ``impact`` are compared with ``oracle_estimate``,
+    ``oracle_derivative`` and ``oracle_impact``: ``|kernel - oracle| <= tol max(|oracle|, 1)`` with the
+    observer's ``oracle_tolerance`` or :data:`RELATIVE_TOLERANCE`; both undefined agrees.
+    """
+    names = ("estimate", "derivative", "impact", "latch")
+    missing = [f"oracle_{m}" for m in names if not callable(getattr(observer, f"oracle_{m}", None))]
+    if missing:
+        report.add(f"{where} observer kernel vs oracle", False, f"a kernel without Python oracles ({', '.join(missing)})")
+        return
+    tol = float(getattr(observer, "oracle_tolerance", RELATIVE_TOLERANCE))
+    m = built.robot.n_inputs
+    rng = np.random.default_rng([seed, 1])
+    worst = dict.fromkeys(names, 0.0)
+    agree = dict.fromkeys(names, 0)
+    undefined = dict.fromkeys(names, 0)
+    sensors = list(getattr(observer, "kernel_sensors", []))
+    for t, q, qd in random_states(built, states, seed):
+        observer.latch(t, q, qd)
+        observer.oracle_latch(t, q, qd)
+        z0 = np.asarray(observer.exact_state(q, qd), dtype=float)
+        z = z0 * (1.0 + 0.1 * rng.standard_normal(z0.size)) + 0.01 * rng.standard_normal(z0.size)
+        tau = rng.uniform(-20.0, 20.0, m)
+        held = [s._held for s in sensors if s.sample_rate]
+        S = np.asarray(observer.__dict__.get("sensor_state", np.zeros(0)))
+        pairs = {
+            "latch": (np.array([S[i] for i, s in enumerate(sensors) if s.sample_rate]), np.array(held, dtype=float)),
+            "estimate": (_observer_call(observer.estimate, t, q, qd, z),
+                         _observer_call(observer.oracle_estimate, t, q, qd, z)),
+            "derivative": (_observer_call(observer.derivative, t, q, qd, z, tau),
+                           _observer_call(observer.oracle_derivative, t, q, qd, z, tau)),
+            "impact": (_observer_call(observer.impact, q, qd, z), _observer_call(observer.oracle_impact, q, qd, z)),
+        }
+        for name, (a, b) in pairs.items():
+            if a is None or b is None:
+                if a is None and b is None:
+                    undefined[name] += 1
+                    agree[name] += 1
+                else:
+                    worst[name] = math.inf
+                continue
+            err = float(np.max(np.abs(a - b) / np.maximum(np.abs(b), 1.0), initial=0.0))
+            worst[name] = max(worst[name], err)
+            agree[name] += err <= tol
+    for name in names:
+        report.add(f"{where} observer {name} vs oracle", agree[name] == states,
+                   f"{agree[name]}/{states} states within {tol:.0e} (largest relative difference {worst[name]:.2e}; "
+                   f"{undefined[name]} undefined in both)")
+
+
+def _observer_call(method: Callable[..., Any], *args: Any) -> np.ndarray | None:
+    """An observer's method at ``args`` as floats (an estimate's pair concatenated), or None where it is undefined
+    (raises, or is not finite)."""
+    try:
+        with np.errstate(all="ignore"):
+            out = method(*args)
+            v = np.asarray(np.concatenate(out) if isinstance(out, tuple) else out, dtype=float)
+    except (SingularityError, ZeroDivisionError, FloatingPointError, ValueError, np.linalg.LinAlgError):
+        return None
+    return v if np.all(np.isfinite(v)) else None
