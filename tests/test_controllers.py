@@ -72,7 +72,7 @@ def test_clip_saturation():
 
 def test_the_saturation_law_is_the_joint_clip_bit_for_bit():
     """motor_clip with the identity motor map (what both engines run) against np.clip, its oracle: equal to the
-    bit (the map's zeros are skipped, its ones multiply exactly), infinities and limits included."""
+    bit (the identity map takes the clip alone), infinities and limits included."""
     from walkctl.controllers.saturation import NoSaturation
 
     rng = np.random.default_rng(5)
@@ -80,5 +80,5 @@ def test_the_saturation_law_is_the_joint_clip_bit_for_bit():
     for tau in [*rng.normal(scale=30.0, size=(200, 3)), np.array([np.inf, -np.inf, 5.0]), np.array([10.0, -40.0, 0.0])]:
         np.testing.assert_array_equal(sat.apply(tau), sat.oracle_apply(tau))
     tau = rng.normal(scale=1e4, size=2)
-    np.testing.assert_array_equal(NoSaturation().kernel(2)[1:3], [np.inf, np.inf])
+    np.testing.assert_array_equal(NoSaturation().kernel(2)[1:4], [1.0, np.inf, np.inf])  # joint-wise, no limit
     np.testing.assert_array_equal(ClipSaturation(5.0).apply(tau), np.clip(tau, -5.0, 5.0))
