@@ -81,7 +81,18 @@ def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0
                                  linearization, t_start=t_start, section_time=section_time, pushes=pushes,
                                  observer=observer, z0=z0)
 
-        engine, choice, probe = auto_engine(options, first_step)
+        def warm() -> None:
+            """Compile the laws the scipy engine calls (each compiles on its first call), so that the first
+            step's time is the walk's and not the compiler's."""
+            loop = scipy_engine.ClosedLoop(robot, controller, saturation, observer, options.controller_clock_end)
+            try:
+                with np.errstate(all="ignore"):
+                    loop(t_start, np.concatenate((np.asarray(q0, dtype=float), np.asarray(qd0, dtype=float),
+                                                  np.asarray(z0, dtype=float))))
+            except Exception:  # noqa: BLE001 - a law undefined at the first state: the walk itself reports it
+                pass
+
+        engine, choice, probe = auto_engine(options, first_step, warm)
         if engine == "scipy":
             options, deferred = replace(options, engine="scipy"), True
             if probe is not None and end_at is None and (not probe.success or options.steps == 1):
@@ -171,7 +182,8 @@ def _fall_message(kind: str, k: int, t: float, options: SimulationOptions, robot
 COMPILE_SECONDS = 54.0
 
 
-def auto_engine(options: SimulationOptions, first_step: Callable[[], WalkResult]) -> tuple[str, str, WalkResult | None]:
+def auto_engine(options: SimulationOptions, first_step: Callable[[], WalkResult],
+                warm: Callable[[], None] | None = None) -> tuple[str, str, WalkResult | None]:
     r"""Which engine ``engine: auto`` runs a walk on, why (a sentence for the result file), and the probe walk.
 
     The cost model: once compiled, the engine is in the disk cache and a walk costs it next to nothing, so
@@ -182,7 +194,9 @@ def auto_engine(options: SimulationOptions, first_step: Callable[[], WalkResult]
     probe; it adapts the estimate to the robot, the controller's and the observer's cost per evaluation and
     to how stiff the loop is: 0.15-0.2 s for the Acrobot, 2 s for the 4-link or an observer).  The scipy
     engine runs when :math:`t_1 S < ` :data:`COMPILE_SECONDS`; else the engine is compiled.  A study of many
-    walks (``planned_steps = inf``) compiles without a probe.
+    walks (``planned_steps = inf``) compiles without a probe.  ``warm()``, called before the probe is timed,
+    compiles the plugins' laws, which the scipy engine runs compiled too (their first call compiles them): the
+    probe then times the steps, not the compiler.
 
     Returns
     -------
@@ -205,6 +219,8 @@ def auto_engine(options: SimulationOptions, first_step: Callable[[], WalkResult]
     if math.isinf(planned):
         return "compiled", (f"auto: compiled, about {COMPILE_SECONDS:.0f} s {once}, for a study "
                             f"of many walks"), None
+    if warm is not None:  # the plugins' kernels compile on their first call: not a cost of the steps
+        warm()
     start = time.perf_counter()
     probe = first_step()
     per_step = time.perf_counter() - start
