@@ -15,9 +15,10 @@ For a controller :func:`check_plugin` checks
   plugin's ``oracle_tolerance`` or :data:`RELATIVE_TOLERANCE`; both undefined (the singular set) agrees.
 
 An observer: on every shipped robot and gait (with the default analytical controller), its protocol members
-and its kernels against its Python oracles (:func:`check_observer_kernel`).  A saturation: its ``apply`` (the law both engines run, :func:`walkctl.controllers.saturation.motor_clip`)
-against its ``oracle_apply`` at ``states`` random requests within 3x its limits, on every shipped robot.  A
-trajectory or sensor gets the config round trip.
+and its kernels against its Python oracles (:func:`check_observer_kernel`).  A saturation: its ``apply``
+(the law both engines run, :func:`walkctl.controllers.saturation.motor_clip`) against its ``oracle_apply``
+at ``states`` random requests within 3x its limits, on every shipped robot.  A trajectory or sensor gets the
+config round trip.
 """
 
 from __future__ import annotations
@@ -104,7 +105,8 @@ def check_plugin(name: str, *, states: int = 1000, seed: int = 0, gaits: Mapping
     spec = registry.spec(kind, short)
     report = PluginCheck(spec.id)
     _config_round_trip(spec, report)
-    if kind == "controller":
+    on_gait = {"controller": _check_controller_on, "observer": _check_observer_on}.get(kind)
+    if on_gait is not None:
         from ..io.experiment import shipped_dir
         from .build import BuildCache
 
@@ -115,20 +117,8 @@ def check_plugin(name: str, *, states: int = 1000, seed: int = 0, gaits: Mapping
         cache = cache if cache is not None else BuildCache()
         for robot, names in (gaits or SHIPPED_GAITS).items():
             for gait in names:
-                _check_controller_on(spec.name, robot, gait, report, states, seed, folder, cache)
-    elif kind == "observer":
-        from ..io.experiment import shipped_dir
-        from .build import BuildCache
-
-        folder = shipped_dir("experiments")
-        if folder is None:
-            raise ConfigError("walkctl is installed without its experiments/ and configs/ (the robots and gaits "
-                              "a plugin is checked on); reinstall it from a wheel or a source checkout.")
-        cache = cache if cache is not None else BuildCache()
-        for robot, names in (gaits or SHIPPED_GAITS).items():
-            for gait in names:
-                _check_observer_on(spec.name, robot, gait, report, states, seed, folder, cache)
-    elif kind == "saturation":
+                on_gait(spec.name, robot, gait, report, states, seed, folder, cache)
+    if kind == "saturation":
         for robot in (gaits or SHIPPED_GAITS):
             _check_saturation_on(spec, robot, report, states, seed)
     return report
@@ -138,25 +128,11 @@ def _check_observer_on(name: str, robot: str, gait: str, report: PluginCheck, st
                        folder: Path, cache: BuildCache) -> None:
     """The observer ``name`` built on the robot and gait (with the default analytical controller): its protocol
     and, with a kernel, :func:`check_observer_kernel`."""
-    from ..io.experiment import load_experiment
-    from .build import build
-
     where = f"{robot}/{gait}"
     data = {"name": f"check-{name}-{robot}-{gait}", "robot": robot, "trajectory": gait, "controller": "analytical",
             "observer": {"kind": name}, "saturation": "none", "simulation": {"steps": 1}}
-    try:
-        built = build(load_experiment(data, source=folder / "check.yaml"), cache=cache)
-    except ConfigError as exc:
-        if "field 'observer" in str(exc) or "field 'controller.kind'" in str(exc):
-            report.add(f"{where} refused", True, str(exc).split(". ")[0][:160])
-            return
-        report.add(f"{where} build", False, str(exc)[:300])
-        return
-    except DesignError as exc:
-        report.add(f"{where} design", True, f"no design on this gait: {str(exc)[:160]}")
-        return
-    except WalkctlError as exc:
-        report.add(f"{where} build", False, f"{type(exc).__name__}: {str(exc)[:300]}")
+    built = _build_on(data, where, ("field 'observer", "field 'controller.kind'"), report, folder, cache)
+    if built is None:
         return
     observer = built.observer
     members = ("initial_state", "exact_state", "derivative", "estimate", "impact", "latch", "describe")
@@ -213,27 +189,35 @@ def _config_round_trip(spec: registry.PluginSpec, report: PluginCheck) -> None:
                ("unchanged" if back == config else f"changed: {config!r} -> {back!r}"))
 
 
-def _check_controller_on(name: str, robot: str, gait: str, report: PluginCheck, states: int, seed: int,
-                         folder: Path, cache: BuildCache) -> None:
+def _build_on(data: dict[str, Any], where: str, refusals: tuple[str, ...], report: PluginCheck, folder: Path,
+              cache: BuildCache) -> Built | None:
+    """The experiment ``data`` built, or None with the reason in ``report``: a ConfigError naming one of
+    ``refusals`` is the plugin refused on this robot (as it must be), a DesignError a design the theory does not
+    give on this gait; any other error fails the check."""
     from ..io.experiment import load_experiment
     from .build import build
 
+    try:
+        return build(load_experiment(data, source=folder / "check.yaml"), cache=cache)
+    except ConfigError as exc:
+        if any(r in str(exc) for r in refusals):
+            report.add(f"{where} refused", True, str(exc).split(". ")[0][:160])
+        else:
+            report.add(f"{where} build", False, str(exc)[:300])
+    except DesignError as exc:
+        report.add(f"{where} design", True, f"no design on this gait: {str(exc)[:160]}")
+    except WalkctlError as exc:
+        report.add(f"{where} build", False, f"{type(exc).__name__}: {str(exc)[:300]}")
+    return None
+
+
+def _check_controller_on(name: str, robot: str, gait: str, report: PluginCheck, states: int, seed: int,
+                         folder: Path, cache: BuildCache) -> None:
     where = f"{robot}/{gait}"
     data = {"name": f"check-{name}-{robot}-{gait}", "robot": robot, "trajectory": gait,
             "controller": {"kind": name}, "observer": "none", "saturation": "none", "simulation": {"steps": 1}}
-    try:
-        built = build(load_experiment(data, source=folder / "check.yaml"), cache=cache)
-    except ConfigError as exc:
-        if "field 'controller.kind'" in str(exc):  # not compatible with this robot: refused, as it must be
-            report.add(f"{where} refused", True, str(exc).split(". ")[0][:160])
-            return
-        report.add(f"{where} build", False, str(exc)[:300])
-        return
-    except DesignError as exc:  # no design on this gait: a result of the theory, not of the plugin
-        report.add(f"{where} design", True, f"no design on this gait: {str(exc)[:160]}")
-        return
-    except WalkctlError as exc:
-        report.add(f"{where} build", False, f"{type(exc).__name__}: {str(exc)[:300]}")
+    built = _build_on(data, where, ("field 'controller.kind'",), report, folder, cache)
+    if built is None:
         return
     controller = built.controller
     missing = [m for m in ("torque", "describe") if not callable(getattr(controller, m, None))]
