@@ -137,7 +137,7 @@ def write_group(parent: h5py.Group, name: str, arrays: dict[str, Any], units: Ma
     g = parent.require_group(name)
     for key, value in arrays.items():
         if key not in units:
-            raise KeyError(f"/{g.name.strip('/')}/{key} has no units; add them to walkctl.io.files.units.UNITS")
+            raise KeyError(f"/{g.name.strip('/')}/{key} has no units; add them to walkctl.io.files.dataset_units.UNITS")
         checked_dataset(g, key, value, units[key])
     for key, value in (attrs or {}).items():
         g.attrs[key] = attribute_value(value)

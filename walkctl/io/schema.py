@@ -301,7 +301,7 @@ def plugin_union(kind: str) -> Any:
 
 
 @functools.lru_cache(maxsize=8)
-def _experiment_model(registry_signature: tuple[str, ...]) -> type[BaseModel]:
+def _experiment_model(registry_signature: tuple[tuple[str, type[BaseModel] | None], ...]) -> type[BaseModel]:
     fields: dict[str, Any] = {
         "name": (str, Field("experiment", description="experiment name, used in output paths")),
         "description": (str, Field("", description="free text")),
@@ -328,7 +328,9 @@ def experiment_model() -> type[BaseModel]:
     """The pydantic model of a whole experiment, for the plugins registered now."""
     from .. import registry
 
-    return _experiment_model(tuple(s.id for s in registry.list_plugins()))
+    # keyed by the config classes too: a plugin module imported again (a reloaded entry point) makes new classes
+    # under the same ids, and a model built on the old ones would hand make_from_config configs it refuses
+    return _experiment_model(tuple((s.id, s.config_model()) for s in registry.list_plugins()))
 
 
 def overlay(base: dict[str, Any], changes: dict[str, Any]) -> dict[str, Any]:
