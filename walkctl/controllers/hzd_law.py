@@ -20,29 +20,13 @@ import numpy as np
 
 from ..numerics import Array
 from ..robots.base import Robot
-from ..trajectories.bezier import bezier
 from ..trajectories.virtual_constraints import VirtualConstraints
-
-
-def decoupling(robot: Robot, constraints: VirtualConstraints, q: Array, qd: Array) -> tuple[Array, Array, Array]:
-    """(A, b, (y, dy/dt)) with d2y/dt2 = A tau + b: A = L D^-1 B, shape (p, n - 1), b shape (p,)."""
-    vc = constraints
-    q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
-    s_dot = vc.phase.rate(qd) / vc.span
-    h, dh, ddh = bezier(vc.alpha, vc.s(vc.phase(q)), 2)
-    L = vc.H0 - np.outer(dh, vc.phase.row) / vc.span
-    D = np.asarray(robot.mass_matrix(q), dtype=float)
-    B = np.asarray(robot.input_matrix(), dtype=float)
-    bias = np.asarray(robot.bias(q, qd), dtype=float)
-    LDinv = np.linalg.solve(D.T, L.T).T
-    y, y_dot = vc.H0 @ q - h, vc.H0 @ qd - dh * s_dot
-    return LDinv @ B, -LDinv @ bias - ddh * s_dot * s_dot, np.concatenate((y, y_dot))
 
 
 def hzd_torque(robot: Robot, constraints: VirtualConstraints, q: Array, qd: Array, epsilon: float = 0.1,
                kp: float = 1.0, kd: float = 2.0) -> Array:
     """The joint torques tau (n - 1,) [N m] that give d2y/dt2 = -kp y/eps^2 - kd dy/dt/eps."""
-    A, b, e = decoupling(robot, constraints, q, qd)
+    A, b, e = constraints.decoupling(robot, q, qd)
     p = A.shape[0]
     v = -kp * e[:p] / epsilon**2 - kd * e[p:] / epsilon
     return np.asarray(np.linalg.solve(A, v - b), dtype=float)

@@ -104,6 +104,24 @@ class VirtualConstraints:
         h, dh = bezier(self.alpha, self.s(self.phase(q)), 1)
         return self.H0 @ q - h, self.H0 @ qd - dh * self.phase.rate(qd) / self.span
 
+    def decoupling(self, robot: Robot, q: Array, qd: Array) -> tuple[Array, Array, Array]:
+        """(A, b, (y, dy/dt)) with d2y/dt2 = A tau + b on the full model, A shape (p, n - 1), b shape (p,).
+
+        .. math::
+            \\ddot y = L\\ddot q - h_d''(s)\\,\\dot s^2,\\quad L = H_0 - \\frac{h_d'(s)\\,c}{\\Delta\\theta},\\quad
+            \\ddot q = D^{-1}(B\\tau - h)\\ \\Rightarrow\\ A = L D^{-1} B,\\ b = -L D^{-1} h - h_d''\\dot s^2 .
+        """
+        q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
+        s_dot = self.phase.rate(qd) / self.span
+        h, dh, ddh = bezier(self.alpha, self.s(self.phase(q)), 2)
+        L = self.H0 - np.outer(dh, self.phase.row) / self.span
+        D = np.asarray(robot.mass_matrix(q), dtype=float)
+        B = np.asarray(robot.input_matrix(), dtype=float)
+        bias = np.asarray(robot.bias(q, qd), dtype=float)
+        LDinv = np.linalg.solve(D.T, L.T).T
+        y, y_dot = self.H0 @ q - h, self.H0 @ qd - dh * s_dot
+        return LDinv @ B, -LDinv @ bias - ddh * s_dot * s_dot, np.concatenate((y, y_dot))
+
     # ------------------------------------------------------------ construction
     @classmethod
     def impact_invariant(cls, robot: Robot, H0: Array, phase: PhaseVariable, free: Array,

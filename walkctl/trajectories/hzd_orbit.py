@@ -1,0 +1,117 @@
+"""The periodic orbit of an HZD gait, read off its zero dynamics without simulating.
+
+At the restricted map's fixed point zeta* (:mod:`.zero_dynamics`) the whole step is known in closed form
+along the phase: sigma(theta) = sqrt(2 (delta^2 zeta* - V_zd(theta))), theta' = sigma / I(theta),
+q = q(theta), qd = dq/dtheta theta', and the time
+
+.. math:: t(\\theta) = \\int_{\\theta^+}^{\\theta}\\frac{I(\\tau)}{\\sigma(\\tau)}\\,d\\tau .
+
+The torques are the linearizing law's on the surface (y = 0, dy/dt = 0, so v = 0):
+:math:`\\tau = -(L D^{-1} B)^{-1} b` (:meth:`.VirtualConstraints.decoupling`), and
+the accelerations are the full model's under them, so the ground force follows from Newton for the whole robot.
+This is what a gait design constrains (torque, joint rate, friction, clearance) and what a simulated walk at the
+fixed point must reproduce.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import quad
+
+from ..numerics import Array
+from ..robots.base import Robot
+from .virtual_constraints import VirtualConstraints
+from .zero_dynamics import ZeroDynamics
+
+
+@dataclass(frozen=True)
+class PeriodicOrbit:
+    """Samples of the fixed point's step, from theta+ to theta-.
+
+    Attributes
+    ----------
+    theta, t : ndarray, shape (N,)
+        Phase [rad] and time since the impact [s].
+    q, qd, qdd : ndarray, shape (N, n)
+    tau : ndarray, shape (N, n - 1)
+        Joint torques [N m].
+    force : ndarray, shape (N, 2)
+        Ground force on the stance foot, (tangential, normal) [N].
+    clearance : ndarray, shape (N,)
+        Swing-foot height [m].
+    """
+
+    theta: Array
+    t: Array
+    q: Array
+    qd: Array
+    qdd: Array
+    tau: Array
+    force: Array
+    clearance: Array
+
+    @property
+    def period(self) -> float:
+        return float(self.t[-1])
+
+    @property
+    def friction_ratio(self) -> float:
+        """The largest |T|/N over the step (inf where the foot would have to be pulled down)."""
+        tangential, normal = self.force[:, 0], self.force[:, 1]
+        return float(np.max(np.abs(tangential) / normal)) if np.all(normal > 0.0) else math.inf
+
+
+def surface_torque(robot: Robot, constraints: VirtualConstraints, q: Array, qd: Array) -> tuple[Array, Array]:
+    """(tau, qdd) that keep a state on the surface on it: d2y/dt2 = 0."""
+    A, b, _ = constraints.decoupling(robot, q, qd)
+    tau = np.asarray(np.linalg.solve(A, -b), dtype=float)
+    D = np.asarray(robot.mass_matrix(q), dtype=float)
+    qdd = np.linalg.solve(D, np.asarray(robot.input_matrix(), dtype=float) @ tau - np.asarray(robot.bias(q, qd)))
+    return tau, np.asarray(qdd, dtype=float)
+
+
+def periodic_orbit(robot: Robot, constraints: VirtualConstraints, samples: int = 201) -> PeriodicOrbit:
+    """The fixed point's step sampled at ``samples`` phases.
+
+    Raises
+    ------
+    ValueError
+        The gait has no fixed point with momentum over the whole step (:attr:`RestrictedMap.exists`).
+    """
+    zd = ZeroDynamics(robot, constraints)
+    rmap = zd.restricted_map()
+    if not rmap.exists:
+        raise ValueError(f"the gait has no periodic orbit: delta^2 = {rmap.delta2:.4g}, V_zd(theta-) = "
+                         f"{rmap.v_minus:.4g}, max V_zd = {rmap.v_max:.4g} (a fixed point needs delta^2 < 1 and "
+                         f"delta^2 zeta* > max V_zd)")
+    vc = constraints
+    zeta_plus = rmap.delta2 * rmap.zeta_star
+    sign = 1.0 if zd.inertia(vc.theta_plus) * vc.span > 0.0 else -1.0  # sigma's sign for theta to run forward
+
+    def sigma(theta: float) -> float:
+        return sign * math.sqrt(2.0 * (zeta_plus - zd.potential(theta)))
+
+    thetas = np.linspace(vc.theta_plus, vc.theta_minus, samples)
+    times = [0.0]
+    for a, b in zip(thetas[:-1], thetas[1:]):
+        dt, _ = quad(lambda th: zd.inertia(th) / sigma(th), float(a), float(b), epsabs=1e-14, epsrel=1e-11)
+        times.append(times[-1] + dt)
+    qs: list[Array] = []
+    qds: list[Array] = []
+    qdds: list[Array] = []
+    taus: list[Array] = []
+    forces: list[Array] = []
+    heights: list[float] = []
+    for th in thetas:
+        q, dq, _ = vc.surface(float(th))
+        qd = dq * sigma(float(th)) / zd.inertia(float(th))
+        tau, qdd = surface_torque(robot, vc, q, qd)
+        for store, value in ((qs, q), (qds, qd), (qdds, qdd), (taus, tau)):
+            store.append(value)
+        forces.append(np.asarray(robot.stance_reaction(q, qd, qdd), dtype=float))
+        heights.append(robot.swing_foot_height(q))
+    return PeriodicOrbit(thetas, np.array(times), np.array(qs), np.array(qds), np.array(qdds), np.array(taus),
+                         np.array(forces), np.array(heights))
