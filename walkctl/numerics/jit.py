@@ -11,6 +11,7 @@ from collections.abc import Callable
 from typing import Any, TypeVar
 
 from numba import cfunc, njit
+from numba.core.dispatcher import Dispatcher
 
 from . import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source: before any cache=True)
 
@@ -19,14 +20,19 @@ F = TypeVar("F", bound=Callable[..., Any])
 
 def compiled(function: F) -> F:
     """``numba.njit(cache=True, _nrt=False)``: a helper the kernels call (also callable from Python)."""
-    return njit(cache=True, _nrt=False)(function)  # type: ignore[call-overload]
+    return njit(cache=True, _nrt=False)(function)  # type: ignore[call-overload]  # stubs: no _nrt
 
 
 def inlined(function: F) -> F:
     """As :func:`compiled`, inlined into its callers by numba (the engine's hot path)."""
-    return njit(cache=True, _nrt=False, inline="always")(function)  # type: ignore[call-overload]
+    return njit(cache=True, _nrt=False, inline="always")(function)  # type: ignore[call-overload]  # stubs: no _nrt
+
+
+def released(function: F) -> Dispatcher[F]:
+    """As :func:`compiled`, releasing the GIL while it runs (``nogil=True``: the walk, run in parallel threads)."""
+    return njit(cache=True, _nrt=False, nogil=True)(function)  # type: ignore[call-overload]  # stubs: no _nrt
 
 
 def entry_point(signature: Any) -> Callable[[Callable[..., Any]], Any]:
     """``numba.cfunc(signature, cache=True, _nrt=False)``: a kernel the engine calls by address."""
-    return cfunc(signature, cache=True, _nrt=False)  # type: ignore[call-arg]
+    return cfunc(signature, cache=True, _nrt=False)  # type: ignore[call-arg]  # stubs: no _nrt

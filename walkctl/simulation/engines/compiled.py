@@ -245,6 +245,6 @@ def engine_is_cached() -> bool:
         from ...numerics.jit_cache import index_is_intact
         from ..kernels.walk import walk_kernel
 
-        return bool(walk_kernel.signatures) or index_is_intact(walk_kernel._cache)
+        return bool(walk_kernel.signatures) or index_is_intact(walk_kernel._cache)  # type: ignore[attr-defined]  # numba internal
     except Exception:  # noqa: BLE001  (a numba without these internals: say nothing)
         return True

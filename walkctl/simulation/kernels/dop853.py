@@ -20,10 +20,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from scipy.integrate._ivp import dop853_coefficients as _c
 
 from ...numerics import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source)
+from ...numerics.jit import compiled
 
 N_STAGES = _c.N_STAGES  # 12
 N_EXTENDED = _c.N_STAGES_EXTENDED  # 16
@@ -39,7 +39,7 @@ ERROR_EXPONENT = -1.0 / (7 + 1)
 EPS = float(np.finfo(float).eps)
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def rms_norm(x: np.ndarray) -> float:
     """scipy's ``norm``: ||x|| / sqrt(size)."""
     s = 0.0
@@ -48,7 +48,7 @@ def rms_norm(x: np.ndarray) -> float:
     return math.sqrt(s) / math.sqrt(x.size)
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def initial_step(t0: float, y0: np.ndarray, f0: np.ndarray, f1: np.ndarray, h0: float, t_bound: float,
                  rtol: float, atol: float) -> float:
     """The second half of scipy's ``select_initial_step``, given f1 = rhs(t0 + h0, y0 + h0 f0)."""
@@ -69,7 +69,7 @@ def initial_step(t0: float, y0: np.ndarray, f0: np.ndarray, f1: np.ndarray, h0: 
     return min(100 * h0, h1, interval)
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def first_trial_step(t0: float, y0: np.ndarray, f0: np.ndarray, t_bound: float, rtol: float, atol: float) -> float:
     """h0 of scipy's ``select_initial_step`` (before its trial evaluation); 0 for an empty interval."""
     interval = abs(t_bound - t0)
@@ -91,7 +91,7 @@ def first_trial_step(t0: float, y0: np.ndarray, f0: np.ndarray, t_bound: float, 
     return min(h0, interval)
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def stage_input(K: np.ndarray, s: int, y: np.ndarray, h: float, out: np.ndarray) -> None:
     """out = y + h sum_{j<s} A[s, j] K[j] (the argument of stage s; rows 13..15 are the dense-output stages)."""
     n = y.size
@@ -102,7 +102,7 @@ def stage_input(K: np.ndarray, s: int, y: np.ndarray, h: float, out: np.ndarray)
         out[i] = y[i] + acc * h
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def solution(K: np.ndarray, y: np.ndarray, h: float, out: np.ndarray) -> None:
     """out = y + h sum_{j<12} B[j] K[j]."""
     n = y.size
@@ -113,7 +113,7 @@ def solution(K: np.ndarray, y: np.ndarray, h: float, out: np.ndarray) -> None:
         out[i] = y[i] + h * acc
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def error_norm(K: np.ndarray, h: float, y: np.ndarray, y_new: np.ndarray, rtol: float, atol: float) -> float:
     """scipy's ``DOP853._estimate_error_norm`` with scale = atol + max(|y|, |y_new|) rtol."""
     n = y.size
@@ -135,7 +135,7 @@ def error_norm(K: np.ndarray, h: float, y: np.ndarray, y_new: np.ndarray, rtol: 
     return abs(h) * e5 / math.sqrt((e5 + 0.01 * e3) * n)
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def step_factor(err: float, rejected: bool) -> float:
     """The factor on |h| after a step with error norm ``err`` (accepted when err < 1)."""
     if err < 1.0:
@@ -151,7 +151,7 @@ def step_factor(err: float, rejected: bool) -> float:
     return v if v > MIN_FACTOR else MIN_FACTOR  # Python's max(MIN_FACTOR, v): NaN gives MIN_FACTOR
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def dense_coefficients(K: np.ndarray, y_old: np.ndarray, y: np.ndarray, f_new: np.ndarray, h: float,
                        F: np.ndarray) -> None:
     """F (7, n) of the dense output, from the 16 stages in K (the three extra ones included)."""
@@ -168,7 +168,7 @@ def dense_coefficients(K: np.ndarray, y_old: np.ndarray, y: np.ndarray, f_new: n
             F[3 + r, i] = h * acc
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def dense_eval(F: np.ndarray, t_old: float, h: float, y_old: np.ndarray, t: float, out: np.ndarray) -> None:
     """The dense output at t: scipy's ``Dop853DenseOutput._call_impl``."""
     x = (t - t_old) / h
@@ -187,7 +187,7 @@ def dense_eval(F: np.ndarray, t_old: float, h: float, y_old: np.ndarray, t: floa
         out[i] += y_old[i]
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def min_step(t: float) -> float:
     """scipy's smallest step at t: 10 |nextafter(t, inf) - t|."""
     return 10 * abs(np.nextafter(t, np.inf) - t)

@@ -15,11 +15,11 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
 
 from ...controllers.embedded import constrained_joint_torques
 from ...controllers.saturation import motor_clip
 from ...numerics import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source)
+from ...numerics.jit import compiled, inlined
 from ...numerics.kernel_types import (
     call_accel,
     call_ctrl,
@@ -54,7 +54,7 @@ def scratch_sizes(n: int, m: int, nz: int, ga_size: int, work: int) -> tuple[int
     return (ga_size, ga_size, work, work, max(m, 1) + 8, 2 * n, m, m, n, n, n, n * (n + 1) // 2 + n, 4, 2 * n + 4)
 
 
-@njit(cache=True, _nrt=False, inline="always")
+@inlined
 def estimate(t, x, fns, dat, iv, qh, qdh):
     """(q_hat, qd_hat) into qh, qdh: the observer's estimate, or the true state without an observer."""
     n, nz = iv[I_N], iv[I_NZ]
@@ -70,7 +70,7 @@ def estimate(t, x, fns, dat, iv, qh, qdh):
         qdh[i] = est[n + i]
 
 
-@njit(cache=True, _nrt=False, inline="always")
+@inlined
 def requested_torque(t, qh, qdh, fns, dat, iv, tau):
     """The controller's torques into tau (m,): its u through the constrained-joint loop
     (:func:`walkctl.controllers.embedded.constrained_joint_torques`) when ``wrap``."""
@@ -90,13 +90,13 @@ def requested_torque(t, qh, qdh, fns, dat, iv, tau):
     constrained_joint_torques(u[0], qh, qdh, g, dat[D_CONS], dyn, n, iv[I_CONSTRAINTS], dat[D_ACC], tau)
 
 
-@njit(cache=True, _nrt=False, inline="always")
+@inlined
 def saturate(tau_req, dat, tau):
     """The applied torques: the saturation's law (:func:`walkctl.controllers.saturation.motor_clip`)."""
     motor_clip(tau_req, dat[D_LIMITS], tau, dat[D_U])
 
 
-@njit(cache=True, _nrt=False, inline="always")
+@inlined
 def rhs(t, x, out, fns, dat, iv):
     """x' of the closed loop: plant (q, qd) then the observer's state."""
     n, m, nz = iv[I_N], iv[I_M], iv[I_NZ]
@@ -131,7 +131,7 @@ def rhs(t, x, out, fns, dat, iv):
             out[2 * n + i] = zd[i]
 
 
-@njit(cache=True, _nrt=False, inline="always")
+@inlined
 def sample_outputs(t, x, fns, dat, iv, req, tau, qh, qdh):
     """What the recorder stores at a sample: requested and applied torques and the estimates."""
     estimate(t, x, fns, dat, iv, qh, qdh)
@@ -139,7 +139,7 @@ def sample_outputs(t, x, fns, dat, iv, req, tau, qh, qdh):
     saturate(req, dat, tau)
 
 
-@njit(cache=True, _nrt=False, inline="always")
+@inlined
 def guards(t, x, fns, dat, iv, g):
     """Guard values: g[0] swing-foot height (impact), g[1] hip height above its minimum, g[2] the relative
     det(Phi_2) above its margin (the singular set of the linearization), g[3] the rate bound above the largest
@@ -168,7 +168,7 @@ def guards(t, x, fns, dat, iv, g):
     return pts[0] * c - pts[1] * s
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def apply_impact(x, fns, dat, iv, out):
     """Rigid impact (2.36) and relabeling of the plant; the observer's state through its own impact map."""
     n, nz = iv[I_N], iv[I_NZ]
@@ -188,7 +188,7 @@ def apply_impact(x, fns, dat, iv, out):
                         out[2 * n:], dat[D_OW])
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def apply_push(x, fns, dat, iv, px, py):
     """qd += D^-1 J_hip^T P: an impulse (px, py) [N s] at the hip; the observer's state does not jump."""
     n = iv[I_N]
@@ -198,14 +198,14 @@ def apply_push(x, fns, dat, iv, px, py):
         x[n + i] += basis[2 * i] * px + basis[2 * i + 1] * py
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def latch(t_global, x, fns, dat, iv):
     """Sample the observer's sensors at the global time t_global."""
     if iv[I_NZ] > 0:
         call_latch(fns[F_LATCH], t_global, x, dat[D_S], dat[D_O])
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def finite(v):
     for a in v:
         if not math.isfinite(a):

@@ -26,9 +26,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from ...numerics import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source)
+from ...numerics.jit import compiled, inlined, released
 from . import dop853 as rk
 from .loop import (
     D_OPTIONS,
@@ -78,20 +78,20 @@ def walk_buffers(capacity: int, steps: int, n: int, m: int, nz: int) -> tuple[tu
     return rec, events, work, (counters,)
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def _rhs_once(t, x, out, fns, dat, iv):
     """:func:`.loop.rhs` out of line, for the calls outside the steps (inlining every call site of the
     closed loop multiplies the compile time; only the steps' stages need it inline)."""
     rhs(t, x, out, fns, dat, iv)
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def _guards_once(t, x, fns, dat, iv, g):
     """:func:`.loop.guards` out of line (once per accepted step)."""
     return guards(t, x, fns, dat, iv, g)
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def _rk_step(t, y, f, h, K, y_new, f_new, tmp, fns, dat, iv, rtol, atol):
     """One DOP853 step of size h from (t, y) with f = rhs(t, y): y_new, f_new, the stages in K; its error norm."""
     dim = y.size
@@ -110,7 +110,7 @@ def _rk_step(t, y, f, h, K, y_new, f_new, tmp, fns, dat, iv, rtol, atol):
     return rk.error_norm(K, h, y, y_new, rtol, atol)
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def _dense(t, h, y_old, y_new, f_new, K, F, tmp, fns, dat, iv):
     """The three extra stages and the coefficients F of the dense output of the step just taken."""
     for s in range(rk.N_STAGES + 1, rk.N_EXTENDED):
@@ -119,13 +119,13 @@ def _dense(t, h, y_old, y_new, f_new, K, F, tmp, fns, dat, iv):
     rk.dense_coefficients(K, y_old, y_new, f_new, h, F)
 
 
-@njit(cache=True, _nrt=False, inline="always")
+@inlined
 def _event_value(i, t, x, fns, dat, iv, g):
     _guards_once(t, x, fns, dat, iv, g)
     return g[i]
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def _brentq(i, F, t_old, h, y_old, a, b, fns, dat, iv, tmp, g):
     """scipy's brentq (xtol = rtol = 4 eps) on guard i along the dense output."""
     xtol = 4 * rk.EPS
@@ -186,7 +186,7 @@ def _brentq(i, F, t_old, h, y_old, a, b, fns, dat, iv, tmp, g):
     return xcur
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def _record(rec, work, cnt, t_local, t_offset, x, k, fns, dat, iv):
     """One sample: time, state, torques and estimates at controller time t_local of step k."""
     ts, xs, reqs, taus, qhs, qdhs, stp, tst = rec
@@ -207,7 +207,7 @@ def _record(rec, work, cnt, t_local, t_offset, x, k, fns, dat, iv):
     cnt[C_NS] = i + 1
 
 
-@njit(cache=True, _nrt=False)
+@compiled
 def _piece(t0, t_seg, y, events, k, t_offset, section_time, rec, evs, work, cnt, fns, dat, iv):
     """A fresh DOP853 solve from (t0, y) to t_seg, as one ``solve_ivp`` call of the reference engine.
 
@@ -334,7 +334,7 @@ def _piece(t0, t_seg, y, events, k, t_offset, section_time, rec, evs, work, cnt,
     return outcome, t, fired
 
 
-@njit(cache=True, _nrt=False, inline="always")  # small: inlined, so that numba does not re-optimize
+@inlined  # small: inlined, so that numba does not re-optimize
 def _solve(t0, t1, y, events, k, t_offset, section_time, rec, evs, work, cnt, fns, dat, iv):
     """Pieces from t0 to t1 cut at the sensors' sample instants, latching the sensors between them
     (the reference engine's ``_Recorder._solve``).  Returns (outcome, t, guard that fired)."""
@@ -352,7 +352,7 @@ def _solve(t0, t1, y, events, k, t_offset, section_time, rec, evs, work, cnt, fn
         latch(t_offset + t, y, fns, dat, iv)
 
 
-@njit(cache=True, _nrt=False, inline="always")  # the whole linked module once more per call level
+@inlined  # the whole linked module once more per call level
 def _phase(t0, t_limit, y, k, t_offset, section_time, rec, evs, work, cnt, fns, dat, iv):
     """Integrate to the first accepted guard or t_limit (the reference engine's ``_Recorder.phase``).
 
@@ -386,7 +386,7 @@ def _phase(t0, t_limit, y, k, t_offset, section_time, rec, evs, work, cnt, fns, 
             return PH_FAILED, t
 
 
-@njit(cache=True, _nrt=False, nogil=True)
+@released
 def walk_kernel(fns, dat, iv, y, t_start, steps, pushes, end_at, section_time, rec, evs, work, cnt):
     """Walk ``steps`` steps from y (the state, replaced by the final one) at controller time t_start.
 
