@@ -23,14 +23,19 @@ import multiprocessing
 from collections.abc import Callable, Iterator
 from concurrent.futures import Executor, ProcessPoolExecutor, ThreadPoolExecutor
 from dataclasses import dataclass, field
-from typing import Any, Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
 from ..exceptions import WalkctlError
 from ..numerics.threads import single_threaded_blas
-from ..robots.base import Array
+from ..robots.base import Array, Robot
 from ..simulation import SimulationOptions, simulate_walk
+
+if TYPE_CHECKING:
+    from ..controllers.base import Controller, Saturation
+    from ..linearization.acrobot_xi import AcrobotLinearization
+    from ..observers.base import Observer
 
 
 class ReturnMapError(WalkctlError, RuntimeError):
@@ -74,8 +79,9 @@ class ReturnMap:
         Enables the near-singular guard.
     """
 
-    def __init__(self, robot: Any, controller: Any, saturation: Any, options: SimulationOptions,
-                 section: TimeSection | PostImpactSection, linearization: Any = None, observer: Any = None):
+    def __init__(self, robot: Robot, controller: Controller, saturation: Saturation, options: SimulationOptions,
+                 section: TimeSection | PostImpactSection, linearization: AcrobotLinearization | None = None,
+                 observer: Observer | None = None):
         self.robot = robot
         self.controller = controller
         self.saturation = saturation

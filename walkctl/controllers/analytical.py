@@ -166,7 +166,7 @@ class AnalyticalController(KernelTorque):
 
     @classmethod
     def from_config(cls, config: AnalyticalConfig, *, robot: GeneralizedAcrobot, reference: ReferenceStep,
-                    **_: Any) -> "AnalyticalController":
+                    **_: object) -> "AnalyticalController":
         """The registry's entry point: the design on the generalized Acrobot ``robot`` for ``reference``."""
         return cls(robot, reference, config.gains, config.theta, config.normalized_poles, config.k1_margin)
 

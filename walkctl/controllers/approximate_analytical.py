@@ -253,7 +253,7 @@ class ApproximateAnalyticalController(KernelTorque):
 
     @classmethod
     def from_config(cls, config: ApproximateAnalyticalConfig, *, robot: GeneralizedAcrobot, reference: ReferenceStep,
-                    **_: Any) -> "ApproximateAnalyticalController":
+                    **_: object) -> "ApproximateAnalyticalController":
         """The registry's entry point: the design on the generalized Acrobot ``robot`` for ``reference``."""
         return cls(robot, reference, config.poles, config.samples)
 

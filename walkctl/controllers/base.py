@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
-from typing import Any, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
+from ..numerics import Description
 from ..robots.base import Array
+
+if TYPE_CHECKING:
+    from ..numerics.kernel_types import ControllerKernel
 
 
 @runtime_checkable
@@ -17,7 +21,14 @@ class Controller(Protocol):
     """
 
     def torque(self, t: float, q: Array, qd: Array) -> Array: ...
-    def describe(self) -> dict[str, Any]: ...
+    def describe(self) -> Description: ...
+
+
+class KernelController(Controller, Protocol):
+    """A :class:`Controller` with the compiled engine's kernel (None: this one has none, it runs on the scipy
+    engine)."""
+
+    def kernel(self) -> ControllerKernel | None: ...
 
 
 @runtime_checkable
@@ -25,4 +36,10 @@ class Saturation(Protocol):
     """Maps requested torques to applied torques, shape (n_inputs,)."""
 
     def apply(self, tau: Array) -> Array: ...
-    def describe(self) -> dict[str, Any]: ...
+    def describe(self) -> Description: ...
+
+
+class KernelSaturation(Saturation, Protocol):
+    """A :class:`Saturation` with the compiled engine's data: its limits for ``m`` inputs."""
+
+    def kernel(self, m: int) -> Array: ...

@@ -20,7 +20,7 @@ realizes :math:`\\dot\\xi_4 = w` of (3.48) exactly.
 
 from __future__ import annotations
 
-from typing import Any, cast
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
@@ -29,6 +29,9 @@ from ..numerics.jit import compiled, inlined
 from ..numerics.kernel_types import DYN, GA, GA_BASE, address, call_dyn, call_ga
 from ..robots.base import Array, GeneralizedAcrobot, KernelRobot, Robot
 from .base import Controller
+
+if TYPE_CHECKING:
+    from ..numerics.kernel_types import ControllerKernel
 
 
 @inlined
@@ -171,7 +174,7 @@ class ConstrainedJointController:
         acc = np.array(a)
         return D[1:] @ acc + np.asarray(h[1:])
 
-    def kernel(self) -> Any:
+    def kernel(self) -> ControllerKernel | None:
         """The inner design's kernel, its output u taken through the engine's constrained-joint loop."""
         import dataclasses
 

@@ -119,7 +119,7 @@ class ExtendedAnalyticalController(KernelTorque):
 
     @classmethod
     def from_config(cls, config: ExtendedAnalyticalConfig, *, robot: GeneralizedAcrobot, reference: ReferenceStep,
-                    **_: Any) -> "ExtendedAnalyticalController":
+                    **_: object) -> "ExtendedAnalyticalController":
         """The registry's entry point: the design on the generalized Acrobot ``robot`` for ``reference``."""
         return cls(robot, reference, config.poles, config.samples)
 

@@ -231,7 +231,7 @@ class LMIController(KernelTorque):
 
     @classmethod
     def from_config(cls, config: LMIConfig, *, robot: GeneralizedAcrobot, reference: ReferenceStep,
-                    **_: Any) -> "LMIController":
+                    **_: object) -> "LMIController":
         """The registry's entry point: the design on the generalized Acrobot ``robot`` for ``reference``."""
         return cls(robot, reference, config.polytope, config.decay_rate, config.gain_bound, config.margin,
                    config.solver, config.gain)

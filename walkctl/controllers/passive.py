@@ -41,7 +41,7 @@ class PassiveController(KernelTorque):
         self.kernel_outputs = n_inputs
 
     @classmethod
-    def from_config(cls, config: PassiveConfig, *, biped: Any, **_: Any) -> "PassiveController":
+    def from_config(cls, config: PassiveConfig, *, biped: Any, **_: object) -> "PassiveController":
         """The registry's entry point: zero torque at every actuator of the full ``biped``."""
         return cls(biped.n_inputs)
 

@@ -134,7 +134,7 @@ class NoSaturation:
     """Applied torque = requested torque."""
 
     @classmethod
-    def from_config(cls, config: NoSaturationConfig, **_: Any) -> "NoSaturation":
+    def from_config(cls, config: NoSaturationConfig, **_: object) -> "NoSaturation":
         return cls()
 
     def apply(self, tau: Array) -> Array:
@@ -157,7 +157,7 @@ class ClipSaturation:
     """Symmetric clipping of each actuator to [-tau_max_i, tau_max_i] [N m]."""
 
     @classmethod
-    def from_config(cls, config: ClipSaturationConfig, *, biped: Any = None, **_: Any) -> "ClipSaturation":
+    def from_config(cls, config: ClipSaturationConfig, *, biped: Any = None, **_: object) -> "ClipSaturation":
         """The registry's entry point; a mapping by joint name needs the ``biped`` to order the actuators."""
         if not isinstance(config.tau_max, dict):
             return cls(config.tau_max)
@@ -199,7 +199,7 @@ class ActuatorSaturation(ClipSaturation):
 
     @classmethod
     def from_config(cls, config: ActuatorSaturationConfig, *, biped: Any = None,  # type: ignore[override]
-                    **_: Any) -> "ActuatorSaturation | MotorSaturation":
+                    **_: object) -> "ActuatorSaturation | MotorSaturation":
         """The registry's entry point: the limits of ``biped`` (the simulated robot, whose motors they are)."""
         m = int(biped.n_inputs)
         limits = np.asarray(getattr(biped, "torque_limit", np.full(m, np.inf)), dtype=float).reshape(m)

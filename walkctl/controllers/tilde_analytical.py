@@ -146,7 +146,7 @@ class TildeAnalyticalController(KernelTorque):
 
     @classmethod
     def from_config(cls, config: TildeAnalyticalConfig, *, robot: GeneralizedAcrobot, reference: ReferenceStep,
-                    **_: Any) -> "TildeAnalyticalController":
+                    **_: object) -> "TildeAnalyticalController":
         """The registry's entry point: the design on the generalized Acrobot ``robot`` for ``reference``."""
         return cls(robot, reference, config.rate_factor, config.min_rate, config.poles, config.gains, config.theta)
 

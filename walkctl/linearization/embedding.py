@@ -33,15 +33,17 @@ a margin.
 from __future__ import annotations
 
 import math
-from typing import Any, Callable, Sequence
+from typing import Sequence, cast
 
 import numpy as np
 
-from ..numerics import Array
+from ..numerics import Array, Description
+from ..numerics.jets import RealT, Trig
+from ..robots.base import Robot
 from .joint_constraints import JointConstraint
 
 
-def reduced_terms_to_xi(terms: tuple[Any, ...], qd1: Any, qd2: Any) -> tuple[Any, ...]:
+def reduced_terms_to_xi(terms: tuple[RealT, ...], qd1: RealT, qd2: RealT) -> tuple[RealT, ...]:
     """(xi2, xi3, xi4, alpha, beta, d11) from ``(d11, d12, d22, dd11, h1, h2, s, ds1, ds2, hess)``.
 
     .. math::
@@ -81,7 +83,7 @@ class EmbeddedAcrobot:
     n_dof = 2
     n_inputs = 1
 
-    def __init__(self, robot: Any, constraints: Sequence[JointConstraint], postures: tuple[Array, Array],
+    def __init__(self, robot: Robot, constraints: Sequence[JointConstraint], postures: tuple[Array, Array],
                  step_length: float, constraint_poles: tuple[float, float] = (-20.0, -20.0),
                  gamma_margin: float = 1.0, gamma_samples: int = 1201):
         if len(constraints) != robot.n_dof - 2:
@@ -106,9 +108,9 @@ class EmbeddedAcrobot:
         self.singularity_scale = self._d11_max * robot.gravity * robot.total_mass * robot.leg_length
 
     # ----------------------------------------------------------- constraints
-    def constraint_values(self, q2: Any) -> tuple[Any, ...]:
+    def constraint_values(self, q2: RealT) -> tuple[RealT, ...]:
         """(phi_k, phi_k', phi_k'') at q2 for every constrained joint, flattened in coordinate order."""
-        out: tuple[Any, ...] = ()
+        out: tuple[RealT, ...] = ()
         for c in self.constraints:
             out += c.evaluate(q2)
         return out
@@ -135,37 +137,37 @@ class EmbeddedAcrobot:
         return np.array(pos + vel)
 
     # ------------------------------------------------- generalized-Acrobot API
-    def terms(self, q1: Any, q2: Any, qd1: Any, qd2: Any, sin: Callable[[Any], Any] = math.sin,
-              cos: Callable[[Any], Any] = math.cos) -> tuple[Any, ...]:
+    def terms(self, q1: RealT, q2: RealT, qd1: RealT, qd2: RealT, sin: Trig = math.sin,
+              cos: Trig = math.cos) -> tuple[RealT, ...]:
         """(d11, d12, d22, dd11, h1, h2, s, ds1, ds2, hess); see :meth:`PlanarBiped.embedded_terms`.
         The last float call is memoised: a controller and the constraint loop ask for the same state
         within one right-hand side."""
         if sin is math.sin:
             # plain floats: the generated code is several times slower on numpy scalars
-            key = (float(q1), float(q2), float(qd1), float(qd2))
+            key = (float(cast(float, q1)), float(cast(float, q2)), float(cast(float, qd1)), float(cast(float, qd2)))
             if key == self._last_key:
-                return self._last_terms
+                return cast("tuple[RealT, ...]", self._last_terms)
             out = self.robot.embedded_terms(*key, *self.constraint_values(key[1]))
             self._last_key, self._last_terms = key, out
-            return out
+            return cast("tuple[RealT, ...]", out)
         return self.robot.embedded_terms(q1, q2, qd1, qd2, *self.constraint_values(q2), sin=sin, cos=cos)
 
-    def xi_alpha_beta_terms(self, q1: Any, q2: Any, qd1: Any, qd2: Any, sin: Callable[[Any], Any] = math.sin,
-                            cos: Callable[[Any], Any] = math.cos) -> tuple[Any, ...]:
+    def xi_alpha_beta_terms(self, q1: RealT, q2: RealT, qd1: RealT, qd2: RealT, sin: Trig = math.sin,
+                            cos: Trig = math.cos) -> tuple[RealT, ...]:
         """(xi2, xi3, xi4, alpha, beta, d11) of (3.29)-(3.30) / (3.40), (3.48), floats or jets."""
         return reduced_terms_to_xi(self.terms(q1, q2, qd1, qd2, sin, cos), qd1, qd2)
 
-    def reduced_acceleration(self, q1: Any, q2: Any, qd1: Any, qd2: Any, u: Any,
-                             sin: Callable[[Any], Any] = math.sin, cos: Callable[[Any], Any] = math.cos
-                             ) -> tuple[Any, Any]:
+    def reduced_acceleration(self, q1: RealT, q2: RealT, qd1: RealT, qd2: RealT, u: RealT,
+                             sin: Trig = math.sin, cos: Trig = math.cos
+                             ) -> tuple[RealT, RealT]:
         """qbar'' = Dbar^{-1} ((0, u) - hbar), floats or jets."""
         d11, d12, d22, _, h1, h2, *_ = self.terms(q1, q2, qd1, qd2, sin, cos)
         det = d11 * d22 - d12 * d12
         r1, r2 = -h1, u - h2
         return (d22 * r1 - d12 * r2) / det, (d11 * r2 - d12 * r1) / det
 
-    def mu_factor_terms(self, q1: Any, q2: Any, sin: Callable[[Any], Any] = math.sin,
-                        cos: Callable[[Any], Any] = math.cos) -> tuple[Any, Any, Any]:
+    def mu_factor_terms(self, q1: RealT, q2: RealT, sin: Trig = math.sin,
+                        cos: Trig = math.cos) -> tuple[RealT, RealT, RealT]:
         """(psi1, psi2, psi3) of (5.46): mu1 = xi2 psi1, mu2 = psi2, mu3 = xi2 psi3; floats or jets.
 
         .. math:: \\psi_1 = \\frac{\\partial\\bar d_{11}^{-1}}{\\partial q_2}\\frac{\\partial q_2}{\\partial\\xi_1},\\quad
@@ -302,7 +304,7 @@ class EmbeddedAcrobot:
         col2 = full[:2, 1] + sum(s * full[:2, 2 + i] for i, s in enumerate(slopes))
         return np.column_stack((full[:2, 0], col2))
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         return {"constraints": {name: c.describe() for name, c in zip(self.constrained_joints, self.constraints)},
                 "constraint_poles": list(self.constraint_poles),
                 "postures": [p.tolist() for p in self.full_postures], "gamma_range": list(self.gamma_range)}

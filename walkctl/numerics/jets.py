@@ -12,7 +12,7 @@ any finite difference.
 from __future__ import annotations
 
 import math
-from typing import Any, Callable, Sequence
+from typing import Any, Callable, Sequence, TypeVar, Union
 
 import numpy as np
 
@@ -145,6 +145,16 @@ class Jet:
         for _ in range(p):
             out = out * self
         return out
+
+
+#: a value the laws are written once for: a float, or a Taylor jet of it (the Jet-based oracles and the
+#: references' derivatives run the very same formula on jets; pass the jet ``sin``/``cos``)
+Real = Union[float, Jet]
+#: one :data:`Real` kind through a law: floats in, floats out; jets in, jets out
+RealT = TypeVar("RealT", float, Jet)
+#: ``sin`` or ``cos`` for a :data:`Real` (``math.sin`` for floats, :func:`sin` for jets): loose on purpose,
+#: ``math.sin`` takes any ``SupportsFloat`` and a jet is not one, so no one callable type covers both
+Trig = Callable[[Any], Any]
 
 
 def select(mask: np.ndarray, a: Any, b: Any) -> Any:

@@ -19,11 +19,14 @@ array([200.,  20.])
 from __future__ import annotations
 
 from collections import namedtuple
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
+
+#: a kernel's Python function (before ``numba.cfunc`` wraps it)
+F = TypeVar("F", bound=Callable[..., object])
 
 
 @dataclass(frozen=True)
@@ -84,7 +87,7 @@ class Layout:
         """Whether the last slot has a variable length."""
         return bool(self.slots) and self.slots[-1].size is None
 
-    def pack(self, **values: Any) -> np.ndarray:
+    def pack(self, **values: float | Sequence[float] | np.ndarray) -> np.ndarray:
         """The array from one value per slot (scalars, sequences or arrays, flattened), sizes checked.
 
         Raises
@@ -153,7 +156,7 @@ def signature_block(arguments: Sequence[Argument], layouts: Mapping[str, Layout]
     return "\n".join(lines)
 
 
-def document(function: Any, arguments: Sequence[Argument], layouts: Mapping[str, Layout] | None = None) -> Any:
+def document(function: F, arguments: Sequence[Argument], layouts: Mapping[str, Layout] | None = None) -> F:
     """``function`` with :func:`signature_block` appended to its docstring (before ``numba.cfunc`` wraps it)."""
     import inspect
 
@@ -171,15 +174,15 @@ def documented_arguments(doc: str | None) -> list[str]:
     return [line.split(" : ")[0] for line in body if line and not line[0].isspace() and " : " in line]
 
 
-def documented(arguments: Sequence[Argument], **layouts: Layout) -> Any:
+def documented(arguments: Sequence[Argument], **layouts: Layout) -> Callable[[F], F]:
     """Decorator form of :func:`document`: ``@documented(CTRL_ARGUMENTS, K=LAYOUT)`` under ``@cfunc(...)``."""
-    def wrap(function: Any) -> Any:
+    def wrap(function: F) -> F:
         return document(function, arguments, layouts)
 
     return wrap
 
 
-def kernel_doc(kernel: Any) -> str:
+def kernel_doc(kernel: object) -> str:
     """The docstring of a kernel, dedented: a cfunc's Python function's (numba keeps it there)."""
     import inspect
 

@@ -36,18 +36,27 @@ Saturation
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 from llvmlite import ir
 from numba import types
 from numba.core import cgutils
+from numba.core.ccallback import CFunc
+from numba.core.extending import _Intrinsic
+from numba.core.typing import Signature
+from numba.core.typing.context import BaseContext
 from numba.extending import intrinsic
 
 from . import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source: before any cache=True)
 from .jit import compiled
-from .kernel_data import Argument, Layout
+from .kernel_data import Argument, Layout, Slot
+
+if TYPE_CHECKING:
+    from ..robots.base import GeneralizedAcrobot
+    from ..trajectories.reference_step import ReferenceStep
 
 A = types.float64[::1]
 F8 = types.float64
@@ -66,7 +75,7 @@ OBS_IMPACT = types.void(I8, I8, A, A, A, A, A, A, A)
 OBS_LATCH = types.void(F8, A, A, A)
 
 
-def caller(signature: Any) -> Any:
+def caller(signature: Signature) -> _Intrinsic[Callable[..., object]]:
     """An intrinsic ``call(address, *args)`` that calls the cfunc at ``address`` with this signature.
 
     The address is an int64 (``cfunc.address``); the arguments are cast to the
@@ -77,12 +86,13 @@ def caller(signature: Any) -> Any:
     """
 
     @intrinsic
-    def call(typingctx: Any, addr: Any, *args: Any) -> Any:
+    def call(typingctx: BaseContext, addr: types.Type, *args: types.Type
+             ) -> tuple[Signature, Callable[..., object]] | None:
         if len(args) != len(signature.args):
             return None
         star = types.StarArgTuple.from_types(args)
 
-        def codegen(context: Any, builder: Any, sig: Any, llargs: Any) -> Any:
+        def codegen(context, builder, sig, llargs):  # noqa: ANN001, ANN202 - numba lowering types
             fnty = ir.FunctionType(context.get_value_type(signature.return_type),
                                    [context.get_value_type(t) for t in signature.args])
             ptr = builder.inttoptr(llargs[0], fnty.as_pointer())
@@ -96,12 +106,12 @@ def caller(signature: Any) -> Any:
     return call
 
 
-def address(function: Any, signature: Any, what: str) -> int:
+def address(function: CFunc, signature: Signature, what: str) -> int:
     """The address of the cfunc ``function``, after checking that it has ``signature``."""
     sig = getattr(function, "_sig", None)
     if sig != signature:
         raise TypeError(f"{what}: {function!r} is not a numba cfunc of signature {signature} (it has {sig})")
-    return int(function.address)
+    return int(cast(int, function.address))  # None only for an uncompiled cfunc
 
 
 call_accel = caller(ACCEL)
@@ -213,7 +223,7 @@ OBS_IMPACT_ARGUMENTS = tuple(_OBS[k] for k in ("ga", "imp", "x", "S", "O", "P", 
 OBS_LATCH_ARGUMENTS = tuple(_OBS[k] for k in ("t_global", "x", "S", "O"))
 
 
-def controller_layout(*slots: Any) -> Layout:
+def controller_layout(*slots: Slot) -> Layout:
     """The layout of a controller's ``K`` (:class:`~walkctl.numerics.kernel_data.Layout` of these slots)."""
     return Layout("K", slots)
 
@@ -225,11 +235,11 @@ class ControllerKernel:
     loop of the robot (``wrap``); ``reference`` and ``model`` are what it was designed on (None for a law that
     needs neither)."""
 
-    function: Any
+    function: CFunc
     data: np.ndarray
     wrap: bool = False
-    reference: Any = None
-    model: Any = None
+    reference: ReferenceStep | None = None
+    model: GeneralizedAcrobot | None = None
     #: the declared layout of ``data`` (:mod:`walkctl.numerics.kernel_data`), or None for an undeclared one
     layout: Layout | None = None
 
@@ -238,27 +248,27 @@ class ControllerKernel:
 class ObserverKernel:
     """An observer's kernels and data; ``state`` is the initial content of its sensors' state S."""
 
-    estimate: Any
-    derivative: Any
-    impact: Any
-    latch: Any
+    estimate: CFunc
+    derivative: CFunc
+    impact: CFunc
+    latch: CFunc
     data: np.ndarray
     state: np.ndarray
     n_states: int
     #: the accel cfunc of the robot whose dynamics the derivative evaluates at the estimate (its parameters
     #: are in ``data``), or None: the derivative does not call it
-    robot_accel: Any = None
+    robot_accel: CFunc | None = None
 
 
 @dataclass(frozen=True)
 class RobotKernel:
     """A robot's kernels (its generated module's cfuncs) and parameter vector."""
 
-    accel: Any
-    guard: Any
-    impact: Any
-    push: Any
-    dyn: Any
-    ga: Any
+    accel: CFunc
+    guard: CFunc
+    impact: CFunc
+    push: CFunc
+    dyn: CFunc
+    ga: CFunc
     params: np.ndarray
     relabel: np.ndarray

@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
-from typing import Any, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
+from ..numerics import Description
 from ..robots.base import Array
+
+if TYPE_CHECKING:
+    from ..numerics.kernel_types import ObserverKernel
 
 
 @runtime_checkable
@@ -34,8 +38,15 @@ class Observer(Protocol):
     def estimate(self, t: float, q: Array, qd: Array, z: Array) -> tuple[Array, Array]: ...
     def impact(self, q: Array, qd: Array, z: Array) -> Array: ...
     def latch(self, t_global: float, q: Array, qd: Array) -> None: ...
-    def describe(self) -> dict[str, Any]: ...
+    def describe(self) -> Description: ...
     def estimation_error(self, q: Array, qd: Array, z: Array, q_hat: Array | None = None) -> Array:
         """Estimated minus true, in the observer's own coordinates, at a recorded sample: ``q_hat`` is the
         estimate of q recorded with it (the measurement the observer used then)."""
         ...
+
+
+class KernelObserverProtocol(Observer, Protocol):
+    """An :class:`Observer` with the compiled engine's kernels (None: this one has none); ``horizon`` [s]
+    bounds the global time, for the sensors' noise tables."""
+
+    def kernel(self, horizon: float) -> ObserverKernel | None: ...

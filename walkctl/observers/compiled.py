@@ -12,7 +12,7 @@ The Python laws that existed before are kept as the observer's ``oracle_estimate
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -34,6 +34,9 @@ from ..numerics.kernel_types import (
 from ..robots.base import Array
 from .kernels import AT, RT, SENSOR_ROW
 
+if TYPE_CHECKING:
+    from ..numerics.kernel_types import ObserverKernel
+
 #: s of global time the sensors' noise tables cover at first (doubled whenever a latch goes past them)
 NOISE_HORIZON = 8.0
 
@@ -50,7 +53,7 @@ class CompiledObserver:
         Global time [s] the noise tables cover.
     """
 
-    def __init__(self, observer: Any, horizon: float):
+    def __init__(self, observer: KernelObserver, horizon: float):
         from ..linearization.kernels import constraint_data
 
         ok = observer.kernel(horizon)
@@ -97,7 +100,7 @@ class KernelObserver:
 
     n_states: int
 
-    def kernel(self, horizon: float) -> Any:  # pragma: no cover - every user defines it
+    def kernel(self, horizon: float) -> ObserverKernel:  # pragma: no cover - every user defines it
         raise NotImplementedError
 
     def _compiled(self, t_global: float = 0.0) -> CompiledObserver:

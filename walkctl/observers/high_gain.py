@@ -31,7 +31,7 @@ embedded one, :math:`u = \\tau_2 + \\sum_k \\phi_k'\\tau_k`.
 from __future__ import annotations
 
 import math
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal, cast
 
 import numpy as np
 from pydantic import Field
@@ -58,6 +58,12 @@ from .compiled import KernelObserver
 from .kernels import AT, LAYOUT, W_EST, WORK_LAYOUT, impact_xi, solve2
 from .sensor_kernels import read
 from .sensors import Encoder, RateSensor, Sensor, SensorConfig, build_sensors
+
+if TYPE_CHECKING:
+    from ..numerics.kernel_types import ObserverKernel
+    from ..robots.base import GeneralizedAcrobot, KernelRobot, Robot
+    from ..robots.planar_biped import PlanarBiped
+    from ..trajectories.reference_step import ReferenceStep
 
 
 class HighGainObserverConfig(Strict):
@@ -123,8 +129,8 @@ class HighGainObserver(KernelObserver):
     state_units = "rad (eta1), kg m^2/s (eta2), N m (eta3), N m/s (eta4)"
 
     @classmethod
-    def from_config(cls, config: HighGainObserverConfig, *, robot: Any, model: Any, reference: Any = None,
-                    **_: Any) -> "HighGainObserver":
+    def from_config(cls, config: HighGainObserverConfig, *, robot: Robot, model: GeneralizedAcrobot,
+                    reference: ReferenceStep | None = None, **_: object) -> "HighGainObserver":
         """The registry's entry point: L~ placed by pole placement unless given (6.24)-(6.25)."""
         if reference is not None:
             t = np.linspace(0.0, reference.period, 101)
@@ -145,7 +151,7 @@ class HighGainObserver(KernelObserver):
         obs.designed = designed
         return obs
 
-    def __init__(self, robot: Any, model: Any, theta: float, gains_normalized: Array, initial_error: float,
+    def __init__(self, robot: Robot, model: GeneralizedAcrobot, theta: float, gains_normalized: Array, initial_error: float,
                  sensors: dict[str, Sensor], mean_inv_d11: float):
         self.robot = robot
         self.model = model
@@ -276,7 +282,7 @@ class HighGainObserver(KernelObserver):
         """e = eta_hat - eta, shape (4,) (the state z is eta_hat itself: ``q_hat`` is not needed)."""
         return np.asarray(z, dtype=float) - self.exact_state(q, qd)
 
-    def kernel(self, horizon: float) -> Any:
+    def kernel(self, horizon: float) -> ObserverKernel:
         """The compiled observer; ``horizon`` [s] bounds the global time, for the sensors' noise tables."""
         from ..numerics.kernel_types import ObserverKernel
         from .kernels import observer_data
@@ -284,9 +290,9 @@ class HighGainObserver(KernelObserver):
         from .sensor_kernels import latch
 
         sensors = self.kernel_sensors
-        topo = self.robot.topology
+        topo = cast("PlanarBiped", self.robot).topology  # a robot with a segment table
         relabel = np.concatenate((topo.relabel_matrix.ravel(), topo.relabel_offset))
-        rk = self.robot.kernel() if self.robot_dynamics else None
+        rk = cast("KernelRobot", self.robot).kernel() if self.robot_dynamics else None
         robot = None if rk is None else (rk.params, self.robot.actuated)
         data = observer_data(1, self.robot.n_dof, list(self.L), self.constrained, sensors, relabel,
                                _noise_samples(sensors, horizon), self.bounds, robot)
@@ -302,7 +308,7 @@ class HighGainObserver(KernelObserver):
                 "sensors": {k: s.describe() for k, s in self.sensors.items()}}
 
 
-def estimate_bounds(observer: HighGainObserver, reference: Any, margin: float, samples: int = 201) -> Array:
+def estimate_bounds(observer: HighGainObserver, reference: ReferenceStep, margin: float, samples: int = 201) -> Array:
     """(3, 2): the range of eta2..eta4 along the reference on [0, T], widened on each side by ``margin`` times
     the larger of its span and its largest magnitude."""
     eta = np.array([observer.exact_state(x[:2], x[2:]) for x in
@@ -313,7 +319,7 @@ def estimate_bounds(observer: HighGainObserver, reference: Any, margin: float, s
     return np.column_stack((lo - margin * scale, hi + margin * scale))
 
 
-def measured_signals(robot: Any, model: Any) -> list[str]:
+def measured_signals(robot: Robot, model: GeneralizedAcrobot) -> list[str]:
     """What the high-gain observer measures: q_<hip> and qd_<pivot>; with constrained joints also their angles,
     qd_<hip> and their rates (6.1.3)."""
     names = robot.joint_names

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
@@ -23,6 +23,10 @@ from ..numerics.kernel_types import (
 from ..robots.base import Array
 from .compiled import KernelObserver
 
+if TYPE_CHECKING:
+    from ..numerics.kernel_types import ObserverKernel
+    from .sensors import Sensor
+
 
 class NoObserverConfig(Strict):
     """The controller sees the true state."""
@@ -37,11 +41,11 @@ class NoObserver(KernelObserver):
     the rest run them all the same, as every observer's do.
     """
 
-    n_states = 0
-    sample_period = None
+    n_states: int = 0
+    sample_period: float | None = None
 
     @classmethod
-    def from_config(cls, config: NoObserverConfig, **_: Any) -> "NoObserver":
+    def from_config(cls, config: NoObserverConfig, **_: object) -> "NoObserver":
         return cls()
 
     def initial_state(self, t: float, q: Array, qd: Array) -> Array:
@@ -51,7 +55,7 @@ class NoObserver(KernelObserver):
         return np.zeros(0)
 
     @property
-    def kernel_sensors(self) -> list[Any]:
+    def kernel_sensors(self) -> list[Sensor]:
         """No sensors (the order of the kernel's sensor rows and of S)."""
         return []
 
@@ -74,7 +78,7 @@ class NoObserver(KernelObserver):
     def estimation_error(self, q: Array, qd: Array, z: Array, q_hat: Array | None = None) -> Array:
         return np.zeros(0)
 
-    def kernel(self, horizon: float = 0.0) -> Any:
+    def kernel(self, horizon: float = 0.0) -> ObserverKernel:
         from ..numerics.kernel_types import ObserverKernel
 
         return ObserverKernel(none_estimate, none_derivative, none_impact, none_latch, np.zeros(1), np.zeros(1), 0)

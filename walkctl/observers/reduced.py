@@ -17,7 +17,7 @@ impact the estimated state (measured q, estimated qd) goes through the impact ma
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal, cast
 
 import numpy as np
 from pydantic import Field
@@ -44,6 +44,11 @@ from .compiled import KernelObserver
 from .kernels import AT, LAYOUT, W_EST, WORK_LAYOUT, impact_xi, solve2
 from .sensor_kernels import read
 from .sensors import Encoder, LaserTriangulation, Sensor, SensorConfig, build_sensors
+
+if TYPE_CHECKING:
+    from ..numerics.kernel_types import ObserverKernel
+    from ..robots.base import GeneralizedAcrobot, Robot
+    from ..robots.planar_biped import PlanarBiped
 
 
 class ReducedObserverConfig(Strict):
@@ -82,7 +87,8 @@ class ReducedObserver(KernelObserver):
     state_units = "kg m^2/s (xi2), N m/s (xi4)"
 
     @classmethod
-    def from_config(cls, config: ReducedObserverConfig, *, robot: Any, model: Any, **_: Any) -> "ReducedObserver":
+    def from_config(cls, config: ReducedObserverConfig, *, robot: Robot, model: GeneralizedAcrobot,
+                    **_: object) -> "ReducedObserver":
         """The registry's entry point: observe ``robot`` through its generalized Acrobot ``model``."""
         if model.constrained_joints:
             raise ConfigError(f"observer 'reduced': section 6.1.1 estimates xi2 and xi4 of a two-joint biped; this "
@@ -93,7 +99,7 @@ class ReducedObserver(KernelObserver):
         sensors = build_sensors(robot, config.sensors, defaults, "observer")
         return cls(robot, model, config.k2, config.k4, config.initial_error, sensors)
 
-    def __init__(self, robot: Any, model: Any, k2: float, k4: float, initial_error: float,
+    def __init__(self, robot: Robot, model: GeneralizedAcrobot, k2: float, k4: float, initial_error: float,
                  sensors: dict[str, Sensor]):
         self.robot = robot
         self.model = model
@@ -171,14 +177,14 @@ class ReducedObserver(KernelObserver):
         _, h2, _, h4 = self._xi_hat(self.measured_q(q, qd) if q_hat is None else np.asarray(q_hat, dtype=float), z)
         return np.array([h2 - x2, h4 - x4])
 
-    def kernel(self, horizon: float) -> Any:
+    def kernel(self, horizon: float) -> ObserverKernel:
         """The compiled observer; ``horizon`` [s] bounds the global time, for the sensors' noise tables."""
         from ..numerics.kernel_types import ObserverKernel
         from .kernels import observer_data
         from .sensor_kernels import latch
 
         sensors = self.kernel_sensors
-        topo = self.robot.topology
+        topo = cast("PlanarBiped", self.robot).topology  # a robot with a segment table
         relabel = np.concatenate((topo.relabel_matrix.ravel(), topo.relabel_offset))
         samples = _noise_samples(sensors, horizon)
         data = observer_data(0, self.robot.n_dof, [self.k2, self.k4], False, sensors, relabel, samples)

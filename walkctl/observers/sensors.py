@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Mapping
-from typing import Annotated, Any, Literal, Union
+from typing import TYPE_CHECKING, Annotated, Any, Literal, TypedDict, Union, Unpack
 
 import numpy as np
 from pydantic import Field, model_validator
@@ -27,6 +27,9 @@ from pydantic import Field, model_validator
 from ..exceptions import ConfigError
 from ..fields import Strict, quantity
 from ..robots.base import Array
+
+if TYPE_CHECKING:
+    from ..robots.base import Robot
 
 _NOISE_BLOCK = 4096
 
@@ -98,6 +101,15 @@ def signal_joint(name: str, joint_names: tuple[str, ...]) -> tuple[str, bool, in
     raise ConfigError(f"{name!r} names no joint signal of this robot; accepted: {accepted}.")
 
 
+class SensorOptions(TypedDict):
+    """The keyword arguments every :class:`Sensor` takes (a subclass passes them on)."""
+
+    bias: float
+    noise_std: float
+    sample_rate: float | None
+    seed: int
+
+
 class Sensor:
     """A scalar measurement of the plant state with bias, noise and sample-and-hold.
 
@@ -161,12 +173,12 @@ class Encoder(Sensor):
 
     kind = "encoder"
 
-    def __init__(self, joint: int, **kw: Any):
+    def __init__(self, joint: int, **kw: Unpack[SensorOptions]):
         super().__init__(**kw)
         self.joint = int(joint)
 
     @classmethod
-    def from_config(cls, config: SensorModelConfig, *, joint: int, **_: Any) -> "Encoder":
+    def from_config(cls, config: SensorModelConfig, *, joint: int, **_: object) -> "Encoder":
         """The registry's entry point: this sensor on the joint of index ``joint``."""
         return cls(joint, bias=config.bias, noise_std=config.noise_std, sample_rate=config.sample_rate,
                    seed=config.seed)
@@ -214,14 +226,14 @@ class LaserTriangulation(Sensor):
 
     kind = "laser_triangulation"
 
-    def __init__(self, leg_length: float, mounting_angle: float, **kw: Any):
+    def __init__(self, leg_length: float, mounting_angle: float, **kw: Unpack[SensorOptions]):
         super().__init__(**kw)
         if not 0 < mounting_angle < math.pi / 2:
             raise ConfigError(f"laser_triangulation: mounting_angle {mounting_angle} rad must be in (0, pi/2)")
         self.l, self.alpha = float(leg_length), float(mounting_angle)
 
     @classmethod
-    def from_config(cls, config: LaserTriangulationConfig, *, leg_length: float, **_: Any) -> "LaserTriangulation":
+    def from_config(cls, config: LaserTriangulationConfig, *, leg_length: float, **_: object) -> "LaserTriangulation":
         """The registry's entry point: the beam on a stance leg of ``leg_length`` [m]."""
         return cls(leg_length, config.mounting_angle, bias=config.bias, noise_std=config.noise_std,
                    sample_rate=config.sample_rate, seed=config.seed)
@@ -257,7 +269,7 @@ class LaserTriangulation(Sensor):
         return {**super().describe(), "leg_length": self.l, "mounting_angle": self.alpha}
 
 
-def build_sensors(robot: Any, configs: dict[str, Any], defaults: Mapping[str, Sensor], source: str) -> dict[str, Sensor]:
+def build_sensors(robot: Robot, configs: dict[str, Any], defaults: Mapping[str, Sensor], source: str) -> dict[str, Sensor]:
     """Sensors by canonical signal name: the configured ones (``{signal: SensorConfig}``) over ``defaults``.
 
     Raises

@@ -16,7 +16,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import TYPE_CHECKING, cast
+
+from ..numerics import Array
+from ..numerics.jets import RealT, Trig
+
+if TYPE_CHECKING:
+    from .base import Robot
+    from .planar_biped import PlanarBiped
 
 
 @dataclass(frozen=True)
@@ -70,7 +77,7 @@ class AcrobotParameters:
         return self.m1 + self.m2 + self.m_hip
 
     @classmethod
-    def from_robot(cls, robot: Any) -> "AcrobotParameters":
+    def from_robot(cls, robot: Robot) -> "AcrobotParameters":
         """The parameters of a two-joint :class:`~walkctl.robots.planar_biped.PlanarBiped`.
 
         Raises
@@ -78,7 +85,7 @@ class AcrobotParameters:
         ValueError
             If the robot is not a two-segment biped.
         """
-        topo = robot.topology
+        topo = cast("PlanarBiped", robot).topology  # a robot with a segment table (else AttributeError)
         if topo.n != 2:
             raise ValueError(f"the Acrobot's closed forms need a two-joint biped, not {topo.n} joints")
         a, b = topo.segments
@@ -106,7 +113,7 @@ def closed_form_gamma(theta: tuple[float, ...], q2: float) -> float:
     return 0.5 * q2 + gain * (math.atan2(k * math.sin(h), math.cos(h)) + n * math.pi)
 
 
-def closed_form_matrices(theta: tuple[float, ...], g: float, q: Any, qd: Any) -> tuple[Any, Any, Any]:
+def closed_form_matrices(theta: tuple[float, ...], g: float, q: Array, qd: Array) -> tuple[Array, Array, Array]:
     """D (2.20), C (2.21) and G (2.22) of the Acrobot, as numpy arrays."""
     import numpy as np
 
@@ -119,8 +126,8 @@ def closed_form_matrices(theta: tuple[float, ...], g: float, q: Any, qd: Any) ->
     return D, C, G
 
 
-def acrobot_acceleration(theta: tuple[float, ...], g: float, q1: Any, q2: Any, qd1: Any, qd2: Any, tau: Any,
-                         sin: Callable[[Any], Any] = math.sin, cos: Callable[[Any], Any] = math.cos) -> tuple[Any, Any]:
+def acrobot_acceleration(theta: tuple[float, ...], g: float, q1: RealT, q2: RealT, qd1: RealT, qd2: RealT, tau: RealT,
+                         sin: Trig = math.sin, cos: Trig = math.cos) -> tuple[RealT, RealT]:
     """qdd of (2.7) with D inverted in closed form.
 
     Written once for floats and for :class:`~walkctl.trajectories.jets.Jet`
@@ -139,8 +146,8 @@ def acrobot_acceleration(theta: tuple[float, ...], g: float, q1: Any, q2: Any, q
     return (t2 * r1 - d12 * r2) / det, (d11 * r2 - d12 * r1) / det
 
 
-def xi_alpha_beta_terms(theta: tuple[float, ...], g: float, q1: Any, q2: Any, qd1: Any, qd2: Any,
-                        sin: Callable[[Any], Any] = math.sin, cos: Callable[[Any], Any] = math.cos) -> tuple[Any, ...]:
+def xi_alpha_beta_terms(theta: tuple[float, ...], g: float, q1: RealT, q2: RealT, qd1: RealT, qd2: RealT,
+                        sin: Trig = math.sin, cos: Trig = math.cos) -> tuple[RealT, ...]:
     """(xi2, xi3, xi4, alpha, beta, d11) for floats or jets (pass the jet sin/cos)."""
     t1, t2, t3, t4, t5 = theta
     c2, s2 = cos(q2), sin(q2)
@@ -165,8 +172,8 @@ def xi_alpha_beta_terms(theta: tuple[float, ...], g: float, q1: Any, q2: Any, qd
     return xi2, xi3, xi4, alpha, beta, d11
 
 
-def mu_factor_terms(theta: tuple[float, ...], g: float, q1: Any, q2: Any,
-                    sin: Callable[[Any], Any] = math.sin, cos: Callable[[Any], Any] = math.cos) -> tuple[Any, Any, Any]:
+def mu_factor_terms(theta: tuple[float, ...], g: float, q1: RealT, q2: RealT,
+                    sin: Trig = math.sin, cos: Trig = math.cos) -> tuple[RealT, RealT, RealT]:
     """(psi1, psi2, psi3) of (5.46): mu1 = xi2 psi1, mu2 = psi2, mu3 = xi2 psi3; floats or jets."""
     t1, t2, t3, t4, t5 = theta
     c2, s2 = cos(q2), sin(q2)

@@ -8,7 +8,7 @@ with a :class:`DeprecationWarning` from the registry (the specs are marked depre
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import Literal
 
 from pydantic import model_validator
 
@@ -82,11 +82,11 @@ class FourLinkConfig(Strict):
             gravity=self.gravity, slope=self.slope)
 
 
-def acrobot(config: AcrobotConfig, **_: Any) -> PlanarBiped:
+def acrobot(config: AcrobotConfig, **_: object) -> PlanarBiped:
     """Registry entry point of the deprecated kind ``acrobot``."""
     return PlanarBiped(config.to_table())
 
 
-def four_link(config: FourLinkConfig, **_: Any) -> PlanarBiped:
+def four_link(config: FourLinkConfig, **_: object) -> PlanarBiped:
     """Registry entry point of the deprecated kind ``four_link``."""
     return PlanarBiped(config.to_table())

@@ -12,14 +12,19 @@ torso, which needs no code of its own.
 from __future__ import annotations
 
 import math
-from typing import Any, Callable
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any, Callable
 
 import numpy as np
 
-from ..numerics import Array
+from ..numerics import Array, Description
+from ..numerics.jets import RealT, Trig
 from .biped_codegen import load_model
 from .biped_table import BipedTopology, PlanarBipedConfig
 from .planar_tree import PlanarTree
+
+if TYPE_CHECKING:
+    from ..numerics.kernel_types import RobotKernel
 
 
 class PlanarBiped:
@@ -59,16 +64,16 @@ class PlanarBiped:
         self._gen = load_model(topo)
 
     @classmethod
-    def from_config(cls, config: PlanarBipedConfig, **_: Any) -> "PlanarBiped":
+    def from_config(cls, config: PlanarBipedConfig, **_: object) -> "PlanarBiped":
         """The registry's entry point."""
         return cls(config)
 
-    def __getstate__(self) -> dict[str, Any]:
+    def __getstate__(self) -> dict[str, object]:
         state = dict(self.__dict__)
         state.pop("_gen")  # a module: reloaded from the cache in the receiving process
         return state
 
-    def __setstate__(self, state: dict[str, Any]) -> None:
+    def __setstate__(self, state: dict[str, object]) -> None:
         self.__dict__.update(state)
         self._gen = load_model(self.topology)
 
@@ -323,8 +328,8 @@ class PlanarBiped:
         return np.column_stack([self.impact_map(q, e)[1] for e in np.eye(self.n_dof)])
 
     # --------------------------------------------------------- generalized Acrobot
-    def embedded_terms(self, q1: Any, q2: Any, qd1: Any, qd2: Any, *constraint_values: Any,
-                       sin: Callable[[Any], Any] = math.sin, cos: Callable[[Any], Any] = math.cos) -> tuple[Any, ...]:
+    def embedded_terms(self, q1: RealT, q2: RealT, qd1: RealT, qd2: RealT, *constraint_values: RealT,
+                       sin: Trig = math.sin, cos: Trig = math.cos) -> tuple[RealT, ...]:
         """(d11, d12, d22, dd11, h1, h2, s, ds1, ds2, hess) of the generalized Acrobot, floats or jets.
 
         ``constraint_values`` are ``(phi_k, phi_k', phi_k'')`` at q2 for every
@@ -333,7 +338,7 @@ class PlanarBiped:
         """
         return self._gen.embedded_terms(self.p, q1, q2, qd1, qd2, *constraint_values, sin=sin, cos=cos)
 
-    def kernel(self) -> Any:
+    def kernel(self) -> RobotKernel:
         """The compiled engine's view of the robot (:class:`walkctl.numerics.kernel_types.RobotKernel`)."""
         from ..numerics.kernel_types import RobotKernel
 
@@ -342,7 +347,7 @@ class PlanarBiped:
         return RobotKernel(km.k_accel, km.k_guard, km.k_impact, km.k_push, km.k_dyn, km.k_ga, self.p_array.copy(),
                            relabel)
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         return {"kind": "planar_biped", "joints": list(self.joint_names), "actuated": list(self.actuated_joints),
                 "points": list(self.point_names), "total_mass": self.total_mass, "leg_length": self.leg_length,
                 "relabel_matrix": self.topology.relabel_matrix.tolist(),
@@ -367,11 +372,11 @@ def _symmetric(upper: tuple[float, ...] | list[float], n: int) -> Array:
     return D
 
 
-def _samples(v: Any, n: int) -> Array:
+def _samples(v: object, n: int) -> Array:
     """Samples as a float array of shape (N, n)."""
     return np.asarray(v, dtype=float).reshape(-1, n)
 
 
-def _floats(v: Any) -> list[float]:
+def _floats(v: Array | Sequence[float]) -> list[float]:
     # plain floats: the generated scalar code is several times slower on numpy scalars
     return v.tolist() if isinstance(v, np.ndarray) else [float(x) for x in v]

@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import replace
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -24,11 +24,16 @@ from .engines import scipy as scipy_engine
 from .options import PushEvent, SimulationOptions
 from .result import WalkResult
 
+if TYPE_CHECKING:
+    from ..controllers.base import Controller, Saturation
+    from ..linearization.acrobot_xi import AcrobotLinearization
+    from ..observers.base import Observer
 
-def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0: Array, options: SimulationOptions,
-                  linearization: Any = None, *, t_start: float = 0.0, end_at: float | None = None,
-                  section_time: float | None = None, pushes: tuple[PushEvent, ...] = (), observer: Any = None,
-                  z0: Array | None = None, on_step: Callable[[int], None] | None = None) -> WalkResult:
+
+def simulate_walk(robot: Robot, controller: Controller, saturation: Saturation, q0: Array, qd0: Array,
+                  options: SimulationOptions, linearization: AcrobotLinearization | None = None, *,
+                  t_start: float = 0.0, end_at: float | None = None, section_time: float | None = None,
+                  pushes: tuple[PushEvent, ...] = (), observer: Observer | None = None, z0: Array | None = None, on_step: Callable[[int], None] | None = None) -> WalkResult:
     """Walk ``options.steps`` steps from ``(q0, qd0)``.
 
     Parameters

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-from typing import Any, Protocol, runtime_checkable
+from typing import Protocol, runtime_checkable
 
+from ..numerics import Description
 from ..robots.base import Array
 
 
@@ -27,4 +28,4 @@ class Trajectory(Protocol):
     def mu3_dot(self, t: float | Array) -> Array: ...
     def initial_state(self) -> tuple[Array, Array]: ...
     def controller_terms(self, t: float) -> tuple[float, float, float, float, float, float]: ...
-    def describe(self) -> dict[str, Any]: ...
+    def describe(self) -> Description: ...

@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, cast
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
@@ -23,6 +23,12 @@ from ...linearization.acrobot_xi import SINGULAR_MARGIN
 from ...robots.base import Array, KernelRobot, Robot
 from ..options import TOO_STIFF, PushEvent, SimulationOptions
 from ..result import EngineWalk, Impacts, WalkResult
+
+if TYPE_CHECKING:
+    from ...controllers.base import Controller, KernelController, KernelSaturation, Saturation
+    from ...linearization.acrobot_xi import AcrobotLinearization
+    from ...linearization.embedding import EmbeddedAcrobot
+    from ...observers.base import KernelObserverProtocol, Observer
 
 #: integrator methods with a compiled kernel
 COMPILED_METHODS = ("DOP853",)
@@ -51,8 +57,8 @@ class CompiledSystem:
         return tuple(a.copy() if i == D_S or i >= D_G else a for i, a in enumerate(self.dat))
 
 
-def compiled_system(robot: Robot, controller: Any, saturation: Any, observer: Any, linearization: Any,
-                    options: SimulationOptions) -> CompiledSystem | str:
+def compiled_system(robot: Robot, controller: Controller, saturation: Saturation, observer: Observer | None,
+                    linearization: AcrobotLinearization | None, options: SimulationOptions) -> CompiledSystem | str:
     """The compiled loop, or why there is none (then ``engine: auto`` uses the scipy engine)."""
     from ...numerics import kernel_types as kt
     from ...observers.none import NoObserver
@@ -66,22 +72,23 @@ def compiled_system(robot: Robot, controller: Any, saturation: Any, observer: An
         if not callable(getattr(plugin, "kernel", None)):
             return f"the {name} {type(plugin).__name__} has no kernel"
     rk = cast(KernelRobot, robot).kernel()  # checked just above
-    ck = controller.kernel()
+    ck = cast("KernelController", controller).kernel()  # kernel() checked just above
     if ck is None:
         return f"the controller {type(controller).__name__} has no kernel"
     horizon = (options.steps + 2) * options.max_step_duration
-    ok = observer.kernel(horizon)
+    ok = cast("KernelObserverProtocol", observer).kernel(horizon)
     if ok is None:
         return f"the observer {type(observer).__name__} has no kernel"
     n, m, nz = robot.n_dof, robot.n_inputs, ok.n_states
-    model = ck.model if ck.model is not None else getattr(observer, "model", None)
+    # the compiled models are embedded Acrobots (their constraints and the robot's kernel: the model's data)
+    model = cast("EmbeddedAcrobot | None", ck.model if ck.model is not None else getattr(observer, "model", None))
     if model is None and linearization is not None:
-        model = linearization.robot
+        model = cast("EmbeddedAcrobot", linearization.robot)
     if model is not None:
         from ...linearization.kernels import constraint_data
 
         C = constraint_data(model)
-        mk = model.robot.kernel()
+        mk = cast(KernelRobot, model.robot).kernel()
         P_model, ga, n_constraints = mk.params, mk.ga, len(model.constraints)
     else:  # a law without linearization and no observer: the model's data are never read
         C = np.zeros(16)
@@ -91,10 +98,10 @@ def compiled_system(robot: Robot, controller: Any, saturation: Any, observer: An
         from ...trajectories.kernels import reference_data
 
         R = reference_data(ck.reference)
-    limits = np.asarray(saturation.kernel(m), dtype=float)
+    limits = np.asarray(cast("KernelSaturation", saturation).kernel(m), dtype=float)
     period = observer.sample_period or 0.0
     sing = linearization is not None
-    scale = float(linearization.robot.singularity_scale) if sing else 1.0
+    scale = float(cast("AcrobotLinearization", linearization).robot.singularity_scale) if sing else 1.0
     opts = np.array([options.rtol, options.atol, options.step_limit, options.min_hip_height,
                      options.min_step_forward, options.sample_time, period, SINGULAR_MARGIN, scale,
                      math.sin(robot.slope), math.cos(robot.slope), 1.0 if sing else 0.0,

@@ -32,7 +32,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -42,6 +42,11 @@ from ...robots.base import Array, Robot
 from ..guards import HipTooLow, NearSingular, RateBound, SwingFootImpact
 from ..options import TOO_STIFF, PushEvent, SimulationOptions
 from ..result import EngineWalk, Impacts, WalkResult
+
+if TYPE_CHECKING:
+    from ...controllers.base import Controller, Saturation
+    from ...linearization.acrobot_xi import AcrobotLinearization
+    from ...observers.base import Observer
 
 #: integration time past a rejected ground crossing before guards are re-armed [s]
 _REARM_TIME = 1e-7
@@ -66,7 +71,7 @@ class ClosedLoop:
     (empty without an observer).  The controller sees the observer's estimate.
     """
 
-    def __init__(self, robot: Robot, controller: Any, saturation: Any, observer: Any = None,
+    def __init__(self, robot: Robot, controller: Controller, saturation: Saturation, observer: Observer | None = None,
                  clock_end: float = math.inf):
         from ...observers.none import NoObserver
 
@@ -239,10 +244,10 @@ class _Recorder:
         return _Phase("integration_failed", self.start[1], self.start[0], why)
 
 
-def walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0: Array, z0: Array,
-         options: SimulationOptions, linearization: Any = None, *, t_start: float = 0.0, end_at: float | None = None,
-         section_time: float | None = None, pushes: tuple[PushEvent, ...] = (), observer: Any = None,
-         on_step: Callable[[int], None] | None = None) -> EngineWalk:
+def walk(robot: Robot, controller: Controller, saturation: Saturation, q0: Array, qd0: Array, z0: Array,
+         options: SimulationOptions, linearization: AcrobotLinearization | None = None, *, t_start: float = 0.0,
+         end_at: float | None = None, section_time: float | None = None, pushes: tuple[PushEvent, ...] = (),
+         observer: Observer | None = None, on_step: Callable[[int], None] | None = None) -> EngineWalk:
     """The walk of :func:`walkctl.simulation.driver.simulate_walk` (its arguments) on this engine, for the
     driver to finish."""
     loop = ClosedLoop(robot, controller, saturation, observer, options.controller_clock_end)
