@@ -13,7 +13,7 @@ length and period, and the mechanical cost of transport (positive actuator work 
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -22,13 +22,16 @@ from ..simulation.result import WalkResult
 from .feasibility import motor_torques
 from .hypotheses import friction_ratio, ground_forces
 
+if TYPE_CHECKING:
+    from ..robots.base import GeneralizedAcrobot
+
 
 def _steps_mask(result: WalkResult, first: int, stop: int) -> np.ndarray:
     step = np.asarray(result.step, dtype=int)
     return (step >= first) & (step < stop)
 
 
-def orbit_metrics(plant: Robot, model: Any, result: WalkResult, last: int = 10) -> dict[str, float]:
+def orbit_metrics(plant: Robot, model: GeneralizedAcrobot, result: WalkResult, last: int = 10) -> dict[str, float]:
     """Figures of merit of the last ``last`` completed steps of ``result`` and of the transient before them.
 
     Parameters

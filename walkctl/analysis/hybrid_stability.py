@@ -17,21 +17,35 @@ The test applies to a cyclic (multi-step) reference, whose end state the impact 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any, Protocol, cast
 
 import numpy as np
 from numpy.typing import NDArray
 from scipy.linalg import expm
 
+from ..controllers.base import Controller
 from ..controllers.extended_analytical import transformation_at
 from ..linearization.acrobot_xi import AcrobotLinearization
 from ..robots.base import Array
+
+if TYPE_CHECKING:
+    from ..robots.base import GeneralizedAcrobot
+    from ..trajectories.reference_step import ReferenceStep
 
 #: what np.linalg.eigvals returns: a real array when every eigenvalue is real, else a complex one
 Eigenvalues = NDArray[np.floating[Any]] | NDArray[np.complexfloating[Any, Any]]
 
 
-def impact_jacobian_xi(robot: Any, reference: Any, h: float = 1e-6) -> Array:
+class GainedController(Controller, Protocol):
+    """A controller of the chain form (5.18), as :func:`analytic_stability` reads it: its reference, its
+    generalized Acrobot and its gains K (4,)."""
+
+    reference: ReferenceStep
+    robot: GeneralizedAcrobot
+    K: Array
+
+
+def impact_jacobian_xi(robot: GeneralizedAcrobot, reference: ReferenceStep, h: float = 1e-6) -> Array:
     """d xi+ / d xi- of impact and relabeling at the reference's end state, by central differences."""
     lin = AcrobotLinearization(robot)
     xT = reference.state(reference.period)
@@ -48,7 +62,7 @@ def impact_jacobian_xi(robot: Any, reference: Any, h: float = 1e-6) -> Array:
     return np.column_stack(cols)
 
 
-def saltation_projection(robot: Any, reference: Any) -> Array:
+def saltation_projection(robot: GeneralizedAcrobot, reference: ReferenceStep) -> Array:
     """S = I - xi' grad_xi(h) / (grad_xi(h) xi') at the reference's end (the moving impact time)."""
     lin = AcrobotLinearization(robot)
     T = reference.period
@@ -80,8 +94,9 @@ class AnalyticStability:
                 "spectral_radius": self.spectral_radius}
 
 
-def analytic_stability(controller: Any) -> AnalyticStability:
+def analytic_stability(controller: Controller) -> AnalyticStability:
     """The matrices of (7.9) and of (7.9) with the saltation projection, and their eigenvalues."""
+    controller = cast("GainedController", controller)  # the analytic test's controllers: the chain form (5.18)
     ref, robot = controller.reference, controller.robot
     T = ref.period
     X0 = transformation_at(ref, 0.0)[0]

@@ -3,11 +3,15 @@
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..simulation import WalkResult
+
+if TYPE_CHECKING:
+    from ..experiment.build import Built
+    from .feasibility import Feasibility
 
 #: metric name -> one-line description with units in its last [...] (none: a count, flag or ratio, "1" in sweep files)
 METRICS: dict[str, str] = {
@@ -37,7 +41,8 @@ def _steady_estimation_error(result: WalkResult) -> float:
     return _rms(np.linalg.norm(result.qd_hat[late] - result.qd[late], axis=1))
 
 
-def walk_metrics(built: Any, result: WalkResult, clearance: np.ndarray, feasibility: Any = None) -> dict[str, float]:
+def walk_metrics(built: Built, result: WalkResult, clearance: np.ndarray,
+                 feasibility: Feasibility | None = None) -> dict[str, float]:
     """Every metric of :data:`METRICS` except ``spectral_radius`` (``feasible`` from ``feasibility``, the walk's
     :class:`~walkctl.analysis.feasibility.Feasibility`: NaN without one)."""
     ref = built.reference

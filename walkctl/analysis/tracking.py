@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -10,8 +10,11 @@ from ..linearization.acrobot_xi import AcrobotLinearization
 from ..robots.base import Robot, over_samples
 from ..simulation import WalkResult
 
+if TYPE_CHECKING:
+    from ..trajectories.reference_step import ReferenceStep
 
-def tracking_errors(reference: Any, plant: Robot, result: WalkResult) -> dict[str, np.ndarray]:
+
+def tracking_errors(reference: ReferenceStep, plant: Robot, result: WalkResult) -> dict[str, np.ndarray]:
     """xi - xi_ref right after each impact and at the end of each step, step durations and clearance.
 
     xi is evaluated on the reference's generalized Acrobot at the plant's (q1, q2, qd1, qd2).

@@ -18,6 +18,7 @@ import numpy as np
 from ..robots.base import Array
 
 if TYPE_CHECKING:
+    from ..linearization.acrobot_xi import AcrobotLinearization
     from ..trajectories.reference_step import ReferenceStep
 
 B = np.array([[0.0], [0.0], [0.0], [1.0]])
@@ -58,7 +59,7 @@ def mu_summary(reference: ReferenceStep, samples: int = 801, t_end: float | None
     return MuSummary(mu.min(axis=0), mu.max(axis=0), float(np.min(np.abs(controllability_measure(mu)))), samples)
 
 
-def error_coordinates(lin: Any, reference: ReferenceStep, t: float, q: Array, qd: Array
+def error_coordinates(lin: AcrobotLinearization, reference: ReferenceStep, t: float, q: Array, qd: Array
                       ) -> tuple[tuple[float, float, float, float], float, float, float]:
     """(e, w_ref, alpha, beta) at one instant, with e = xi(q, qd) - xi_ref(t).
 

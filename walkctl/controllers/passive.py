@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
@@ -12,6 +12,9 @@ from ..numerics.kernel_data import Slot, documented
 from ..numerics.kernel_types import CTRL, CTRL_ARGUMENTS, ControllerKernel, controller_layout
 from ..robots.base import Array
 from .law import KernelTorque
+
+if TYPE_CHECKING:
+    from ..robots.base import Robot
 
 
 class PassiveConfig(Strict):
@@ -41,7 +44,7 @@ class PassiveController(KernelTorque):
         self.kernel_outputs = n_inputs
 
     @classmethod
-    def from_config(cls, config: PassiveConfig, *, biped: Any, **_: object) -> "PassiveController":
+    def from_config(cls, config: PassiveConfig, *, biped: Robot, **_: object) -> "PassiveController":
         """The registry's entry point: zero torque at every actuator of the full ``biped``."""
         return cls(biped.n_inputs)
 

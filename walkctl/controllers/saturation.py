@@ -10,7 +10,7 @@ function.  Its data, :data:`LAYOUT`, come from the plugin's ``kernel(m)``.
 
 from __future__ import annotations
 
-from typing import Annotated, Any, ClassVar, Literal
+from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal, cast
 
 import numpy as np
 from pydantic import Field
@@ -20,6 +20,9 @@ from ..fields import Strict, quantity
 from ..numerics.jit import compiled, inlined
 from ..numerics.kernel_data import Layout, Slot
 from ..robots.base import Array
+
+if TYPE_CHECKING:
+    from ..robots.base import Robot
 
 #: the data of :func:`motor_clip`
 LAYOUT = Layout("S", (
@@ -157,10 +160,11 @@ class ClipSaturation:
     """Symmetric clipping of each actuator to [-tau_max_i, tau_max_i] [N m]."""
 
     @classmethod
-    def from_config(cls, config: ClipSaturationConfig, *, biped: Any = None, **_: object) -> "ClipSaturation":
+    def from_config(cls, config: ClipSaturationConfig, *, biped: Robot | None = None, **_: object) -> "ClipSaturation":
         """The registry's entry point; a mapping by joint name needs the ``biped`` to order the actuators."""
         if not isinstance(config.tau_max, dict):
             return cls(config.tau_max)
+        biped = cast("Robot", biped)  # a mapping by name: the registry passes the robot
         names = [biped.joint_names[j] for j in biped.actuated]
         unknown = sorted(set(config.tau_max) - set(names))
         if unknown:
@@ -198,9 +202,10 @@ class ActuatorSaturation(ClipSaturation):
     are its actuated joints; :class:`MotorSaturation` for one whose table lists other ``motors``."""
 
     @classmethod
-    def from_config(cls, config: ActuatorSaturationConfig, *, biped: Any = None,  # type: ignore[override]
+    def from_config(cls, config: ActuatorSaturationConfig, *, biped: Robot | None = None,  # type: ignore[override]  # may return a MotorSaturation
                     **_: object) -> "ActuatorSaturation | MotorSaturation":
         """The registry's entry point: the limits of ``biped`` (the simulated robot, whose motors they are)."""
+        biped = cast("Robot", biped)  # the registry passes the simulated robot
         m = int(biped.n_inputs)
         limits = np.asarray(getattr(biped, "torque_limit", np.full(m, np.inf)), dtype=float).reshape(m)
         names = [str(n) for n in getattr(biped, "motor_names", [biped.joint_names[j] for j in biped.actuated])]

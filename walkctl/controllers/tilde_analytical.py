@@ -39,6 +39,7 @@ from .law import KernelTorque, linearizing_input, tracking_errors
 
 if TYPE_CHECKING:
     from ..trajectories.reference_step import ReferenceStep
+    from .extended_analytical import ExtendedAnalyticalController
 
 
 class TildeAnalyticalConfig(Strict):
@@ -94,7 +95,7 @@ def tilde_tables(reference: ReferenceStep, samples: int = 601, t_max: float | No
     return t, np.column_stack((mu3, mubar2, mu1 - mubar2d / mubar2))
 
 
-def memo_mu_bar2_zero(controller: Any, t_end: float) -> float | None:
+def memo_mu_bar2_zero(controller: TildeAnalyticalController | ExtendedAnalyticalController, t_end: float) -> float | None:
     """:func:`~walkctl.trajectories.derivatives.mu_bar2_zero` of the controller's reference, memoised on it
     (a sweep's builds share one controller)."""
     from ..trajectories.derivatives import mu_bar2_zero

@@ -13,11 +13,14 @@ D(q) (tested against MuJoCo in ``tests/test_mujoco.py``).
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING
 from xml.sax.saxutils import quoteattr
 
+if TYPE_CHECKING:
+    from .planar_biped import PlanarBiped
 
-def to_mjcf(robot: Any, radius: float = 0.02) -> str:
+
+def to_mjcf(robot: PlanarBiped, radius: float = 0.02) -> str:
     """The MJCF text of ``robot`` (a :class:`~walkctl.robots.planar_biped.PlanarBiped`) on its sloped ground."""
     topo = robot.topology
     children: dict[int, list[int]] = {}

@@ -16,14 +16,18 @@ For the Acrobot this is the closed form of section 4.1.1: with
 from __future__ import annotations
 
 import math
-from typing import Any, Mapping
+from typing import TYPE_CHECKING, Mapping, cast
 
 import numpy as np
 
 from ..numerics import Array
 
+if TYPE_CHECKING:
+    from .base import Robot
+    from .planar_biped import PlanarBiped
 
-def symmetric_posture(robot: Any, step_length: float, start: Mapping[str, float] | None = None,
+
+def symmetric_posture(robot: Robot, step_length: float, start: Mapping[str, float] | None = None,
                       absolute: Mapping[str, float] | None = None, *, tol: float = 1e-14,
                       max_iter: int = 60) -> tuple[Array, Array]:
     """q(0) and q(T) of a symmetric step of length D [m]; see the module docstring.
@@ -57,7 +61,7 @@ def symmetric_posture(robot: Any, step_length: float, start: Mapping[str, float]
     L = float(robot.leg_length)
     if not 0 < D < 2 * L:
         raise ValueError(f"step length {D} m must be in (0, {2 * L:g}) m for legs of {L:g} m")
-    topo = robot.topology
+    topo = cast("PlanarBiped", robot).topology  # a robot with a segment table
     A = topo.angle_map
     s = robot.slope
     along = np.array([math.cos(s), -math.sin(s)])

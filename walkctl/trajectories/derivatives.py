@@ -11,14 +11,17 @@ order 4 (Fig. 5.9).
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..numerics.jets import Jet, cos, ode_jet, sin
 
+if TYPE_CHECKING:
+    from .reference_step import ReferenceStep
 
-def state_jets(reference: Any, t0: float | np.ndarray, order: int) -> list[Jet]:
+
+def state_jets(reference: ReferenceStep, t0: float | np.ndarray, order: int) -> list[Jet]:
     """Jets of (q1, q2, qd1, qd2) of the reference at t0 (a time or an array of times), up to ``order``."""
     robot = reference.robot
     a, b = reference.w_coeffs
@@ -33,7 +36,7 @@ def state_jets(reference: Any, t0: float | np.ndarray, order: int) -> list[Jet]:
     return ode_jet(rhs, t0, list(np.moveaxis(np.asarray(reference.state(t0)), -1, 0)), order)
 
 
-def mu_jets(reference: Any, t0: float | np.ndarray, order: int = 4) -> tuple[Jet, Jet, Jet]:
+def mu_jets(reference: ReferenceStep, t0: float | np.ndarray, order: int = 4) -> tuple[Jet, Jet, Jet]:
     """Jets of mu1, mu2, mu3 at t0 (``order`` derivatives); at every time of an array t0 at once."""
     robot = reference.robot
     q1, q2, qd1, qd2 = state_jets(reference, t0, order)
@@ -42,7 +45,7 @@ def mu_jets(reference: Any, t0: float | np.ndarray, order: int = 4) -> tuple[Jet
     return xi2 * psi1, psi2, xi2 * psi3
 
 
-def mu_derivatives(reference: Any, t: float | np.ndarray, order: int = 4) -> np.ndarray:
+def mu_derivatives(reference: ReferenceStep, t: float | np.ndarray, order: int = 4) -> np.ndarray:
     """d^k mu_i / dt^k, shape ``t.shape + (3, order + 1)``: the jets of the whole grid in one pass."""
     ts = np.atleast_1d(np.asarray(t, dtype=float)).ravel()
     jets = mu_jets(reference, ts, order)
@@ -56,7 +59,7 @@ def mu_bar2(d: np.ndarray) -> np.ndarray:
     return d[..., 1, 0] + d[..., 0, 0] * d[..., 2, 0] - d[..., 2, 1]
 
 
-def continuation_singularity(reference: Any, t_end: float, samples: int = 201) -> float | None:
+def continuation_singularity(reference: ReferenceStep, t_end: float, samples: int = 201) -> float | None:
     r"""The first time in (T, ``t_end``] where :math:`\bar\mu_2 = \mu_2 + \mu_1\mu_3 - \dot\mu_3` changes
     sign along the reference's continuation, or None.
 
@@ -73,7 +76,7 @@ def continuation_singularity(reference: Any, t_end: float, samples: int = 201) -
     return float(t[flips[0] + 1]) if flips.size else None
 
 
-def mu_bar2_zero(reference: Any, t_end: float) -> float | None:
+def mu_bar2_zero(reference: ReferenceStep, t_end: float) -> float | None:
     r"""The first zero of :math:`\bar\mu_2` in (T, ``t_end``], to 1e-12 s (Brent's method), or None.
 
     Where a design divides by :math:`\bar\mu_2` (the extended (5.24) and tilde (5.57) laws), the law is

@@ -24,7 +24,7 @@ which for the 4-link's two knees is (4.28) with both sides negated.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 from pydantic import Field, model_validator
@@ -35,6 +35,11 @@ from ..linearization.embedding import EmbeddedAcrobot
 from ..linearization.joint_constraints import JointConstraint
 from ..numerics import Array
 from ..robots.postures import symmetric_posture
+
+if TYPE_CHECKING:
+    from ..robots.base import Robot
+    from ..robots.planar_biped import PlanarBiped
+    from .reference_step import ReferenceStep
 
 
 class ConstraintConfig(Strict):
@@ -91,7 +96,7 @@ class StepDesignConfig(Strict):
         return self
 
 
-def constraint_end_slopes(robot: Any, q_end: Array) -> tuple[Array, Array]:
+def constraint_end_slopes(robot: Robot, q_end: Array) -> tuple[Array, Array]:
     """(b, f): start and end slopes of every constrained joint, (4.27)-(4.28) for m joints."""
     P = robot.impact_velocity_matrix(q_end)
     if abs(P[1, 0]) < 1e-12:
@@ -104,7 +109,7 @@ def constraint_end_slopes(robot: Any, q_end: Array) -> tuple[Array, Array]:
     return b, np.linalg.solve(A, rhs)
 
 
-def embed_step(robot: Any, step_length: float, constraints: dict[str, Any], *, cyclic: bool,
+def embed_step(robot: Robot, step_length: float, constraints: dict[str, Any], *, cyclic: bool,
                constraint_poles: tuple[float, float] = (-20.0, -20.0), source: str = "trajectory") -> EmbeddedAcrobot:
     """The generalized Acrobot of one step of ``robot`` with the configured constraints.
 
@@ -137,7 +142,7 @@ def embed_step(robot: Any, step_length: float, constraints: dict[str, Any], *, c
     return EmbeddedAcrobot(robot, phis, (q0, qT), step_length, constraint_poles=constraint_poles)
 
 
-def clearance(reference: Any, samples: int = 801) -> dict[str, float]:
+def clearance(reference: ReferenceStep, samples: int = 801) -> dict[str, float]:
     """Swing-leg clearance of a reference step [m].
 
     * ``foot_clearance``: swing-foot height as it passes the stance foot (the
@@ -153,7 +158,8 @@ def clearance(reference: Any, samples: int = 801) -> dict[str, float]:
     foot = np.array([model.swing_foot_height(x) for x in q])
     forward = np.array([model.swing_foot_forward(x) for x in q])
     robot = model.robot
-    inner = [robot.topology.segments[k].joint for k in robot.topology.swing_path[1:]]
+    topology = cast("PlanarBiped", robot).topology  # a robot with a segment table
+    inner = [topology.segments[k].joint for k in topology.swing_path[1:]]
     knee = np.array([min(model.point_height(x, name) for name in inner) for x in q]) if inner else np.full(1, np.nan)
     cross = np.flatnonzero((forward[:-1] < 0) & (forward[1:] >= 0))
     if len(cross):

@@ -7,12 +7,15 @@ default), ``stance_bend`` and ``swing_bend`` are the mid-step bends b of (4.3).
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Literal
 
 from ..fields import ASSUMED, quantity
 from .gait import StepDesignConfig
 from .pseudo_passive import PseudoPassiveConfig, tune
 from .reference_step import ReferenceStep
+
+if TYPE_CHECKING:
+    from ..robots.base import Robot
 
 
 class FourLinkPseudoPassiveConfig(StepDesignConfig):
@@ -38,7 +41,7 @@ class FourLinkPseudoPassiveConfig(StepDesignConfig):
             "swing_knee": {"start": swing, "bend": self.swing_bend}})
 
 
-def four_link_pseudo_passive(config: FourLinkPseudoPassiveConfig, *, robot: Any,
+def four_link_pseudo_passive(config: FourLinkPseudoPassiveConfig, *, robot: Robot,
                              xi2_0: float | None = None) -> ReferenceStep:
     """Registry entry point of the deprecated kind."""
     return tune(config.to_generic(), robot=robot, xi2_0=xi2_0)

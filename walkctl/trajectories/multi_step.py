@@ -31,7 +31,7 @@ absorbs the jump of the constrained joints' rates.
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 from pydantic import Field
@@ -39,6 +39,9 @@ from pydantic import Field
 from .gait import StepDesignConfig
 from .reference_step import ReferenceStep
 from .tuning import Design, StepGeometry, tune_gait
+
+if TYPE_CHECKING:
+    from ..robots.base import Robot
 
 
 class MultiStepConfig(StepDesignConfig):
@@ -75,6 +78,6 @@ def design(geometry: StepGeometry) -> Design:
     return design_
 
 
-def tune(config: MultiStepConfig, *, robot: Any, xi2_0: float | None = None) -> ReferenceStep:
+def tune(config: MultiStepConfig, *, robot: Robot, xi2_0: float | None = None) -> ReferenceStep:
     """Tune xi2(0) (unless given) so that the cyclic step lands at T; see the module docstring."""
     return tune_gait(config, robot, design, cyclic=config.cyclic_constraints, xi2_0=xi2_0)

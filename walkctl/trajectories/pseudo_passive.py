@@ -16,11 +16,14 @@ lives on its generalized Acrobot, with the constraints (4.3) of zero end slope
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Literal
 
 from .gait import StepDesignConfig
 from .reference_step import ReferenceStep
 from .tuning import Design, StepGeometry, tune_gait
+
+if TYPE_CHECKING:
+    from ..robots.base import Robot
 
 
 class PseudoPassiveConfig(StepDesignConfig):
@@ -36,6 +39,6 @@ def design(geometry: StepGeometry) -> Design:
     return lambda xi2_0: (geometry.velocities(xi2_0, xi4), (0.0, 0.0))
 
 
-def tune(config: PseudoPassiveConfig, *, robot: Any, xi2_0: float | None = None) -> ReferenceStep:
+def tune(config: PseudoPassiveConfig, *, robot: Robot, xi2_0: float | None = None) -> ReferenceStep:
     """Tune xi2(0) (unless ``xi2_0`` is given, e.g. a reference reloaded from a result file) and build the step."""
     return tune_gait(config, robot, design, cyclic=False, xi2_0=xi2_0)

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 from scipy.optimize import brentq
@@ -21,6 +21,9 @@ from ..linearization.acrobot_xi import AcrobotLinearization
 from ..numerics import Array
 from .gait import StepDesignConfig, clearance, embed_step
 from .reference_step import ReferenceStep, integrate_reference
+
+if TYPE_CHECKING:
+    from ..robots.base import GeneralizedAcrobot, Robot
 
 #: a tuned step ending farther than this [rad] from the landing posture matched (xi1, xi3) on a wrong branch
 WRONG_POSTURE = 1e-6
@@ -33,7 +36,7 @@ Design = Callable[[float], tuple[Array, tuple[float, float]]]
 class StepGeometry:
     """Postures and linearized positions of a symmetric step of length D and time T on a generalized Acrobot."""
 
-    robot: Any
+    robot: GeneralizedAcrobot
     step_length: float
     step_time: float
 
@@ -58,8 +61,8 @@ class StepGeometry:
         return np.linalg.solve(self.lin.phi2(q0), np.array([xi2_0, xi4_0]))
 
 
-def tune_gait(config: StepDesignConfig, robot: Any, design: Callable[[StepGeometry], Design], *, cyclic: bool,
-              xi2_0: float | None = None) -> ReferenceStep:
+def tune_gait(config: StepDesignConfig, robot: Robot, design: Callable[[StepGeometry], Design], *,
+              cyclic: bool, xi2_0: float | None = None) -> ReferenceStep:
     """Embed the generalized Acrobot of ``robot`` for the configured step, tune xi2(0) for ``design``,
     and, with ``require_clearance``, reject a step whose swing foot scuffs."""
     kind = getattr(config, "kind", "gait")
