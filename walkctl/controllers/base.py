@@ -43,3 +43,13 @@ class KernelSaturation(Saturation, Protocol):
     """A :class:`Saturation` with the compiled engine's data: its limits for ``m`` inputs."""
 
     def kernel(self, m: int) -> Array: ...
+
+
+class DesignConditions(Protocol):
+    """The design conditions of a controller (Theorem 5.3.1 and its kin) over the controller times a walk uses:
+    whether they hold, a one-line summary, and their values for the result file."""
+
+    @property
+    def holds(self) -> bool: ...
+    def summary(self) -> str: ...
+    def as_dict(self) -> Description: ...

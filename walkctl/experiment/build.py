@@ -17,7 +17,7 @@ import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, TypeVar
+from typing import TYPE_CHECKING, Any, Callable, TypeVar
 
 import numpy as np
 
@@ -29,6 +29,10 @@ from ..linearization.acrobot_xi import AcrobotLinearization
 from ..robots.base import GeneralizedAcrobot, Robot, capabilities
 from ..simulation import PushEvent
 from ..trajectories.reference_step import ReferenceStep
+
+if TYPE_CHECKING:
+    from ..controllers.base import Controller, DesignConditions, Saturation
+    from ..observers.base import Observer
 
 #: trajectory fields that change how a reference is found, not which reference it is
 _TUNING_ONLY = {"xi2_bracket", "root_tolerance", "samples", "horizon"}
@@ -95,15 +99,15 @@ class Built:
 
     robot: Robot
     reference: ReferenceStep
-    controller: Any
-    observer: Any
-    saturation: Any
+    controller: Controller
+    observer: Observer
+    saturation: Saturation
     plant: Robot
     linearization: AcrobotLinearization | None
     #: controller time [s] from which the law is undefined (:attr:`SimulationOptions.controller_horizon`)
     controller_horizon: float = math.inf
     #: the controller's design conditions over every controller time the walk can use (None: it has none)
-    conditions_used: Any = None
+    conditions_used: DesignConditions | None = None
     #: that window's end [s]: ``hold_after`` T (hold), else the horizon, the table's end or the step limit
     window_end: float = math.nan
 
@@ -237,7 +241,7 @@ def build(loaded: LoadedExperiment, reference_file: str | Path | None = None, ca
     c = loaded.config
     cspec = registry.spec("controller", c.controller.kind)
 
-    def make_controller() -> Any:
+    def make_controller() -> Controller:
         try:
             controller = registry.make_from_config("controller", c.controller, robot=model, reference=reference,
                                                    biped=robot)

@@ -37,6 +37,7 @@ from .. import registry
 from ..exceptions import ConfigError, DesignError, SingularityError, WalkctlError
 
 if TYPE_CHECKING:
+    from ..observers.base import OracleObserver
     from .build import BuildCache, Built
 
 #: the kernel against its oracle, relative to max(|oracle|, 1 N m), unless the plugin declares its own
@@ -139,7 +140,7 @@ def _check_observer_on(name: str, robot: str, gait: str, report: PluginCheck, st
     missing = [m for m in members if not callable(getattr(observer, m, None))]
     report.add(f"{where} protocol", not missing, f"missing {missing}" if missing else ", ".join(members))
     if callable(getattr(observer, "kernel", None)) and not missing:
-        check_observer_kernel(observer, built, where, report, states, seed)
+        check_observer_kernel(cast("OracleObserver", observer), built, where, report, states, seed)
 
 
 def _check_saturation_on(spec: registry.PluginSpec, robot_name: str, report: PluginCheck, states: int,
@@ -308,7 +309,7 @@ def random_states(built: Built, states: int, seed: int) -> list[tuple[float, np.
     return [(float(rng.uniform(0.0, period)), rng.uniform(lo, hi), rng.uniform(-rate, rate)) for _ in range(states)]
 
 
-def check_observer_kernel(observer: Any, built: Built, where: str, report: PluginCheck, states: int,
+def check_observer_kernel(observer: OracleObserver, built: Built, where: str, report: PluginCheck, states: int,
                           seed: int) -> None:
     """An observer's kernels against its Python oracles at ``states`` seeded random states.
 

@@ -19,7 +19,7 @@ import os
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -34,6 +34,11 @@ from ..io.files.walk import write_poincare_file, write_walk_file
 from ..simulation import SimulationOptions, WalkResult, simulate_walk
 from ..trajectories.reference_step import ReferenceStep
 from .build import Built, build, build_reference, build_robot, initial_state, push_events, specs_used, start_time
+
+if TYPE_CHECKING:
+    from ..analysis.hybrid_stability import AnalyticStability
+    from ..analysis.poincare import PoincareResult
+    from ..controllers.base import Saturation
 
 
 def check_steps(loaded: LoadedExperiment, steps: Any, section: str, given_as: str = "--steps ") -> None:
@@ -172,7 +177,7 @@ def check_memory(loaded: LoadedExperiment, built: Built, steps: int | None = Non
             f"Accepted: a larger sample_time or fewer steps.")
 
 
-def walk(loaded: LoadedExperiment, built: Built, *, steps: int | None = None, saturation: Any = None,
+def walk(loaded: LoadedExperiment, built: Built, *, steps: int | None = None, saturation: Saturation | None = None,
          on_step: Callable[[int], None] | None = None, planned_steps: float = 0.0,
          stop_on: tuple[str, ...] | None = None) -> WalkResult:
     """The experiment's walk: its plant, initial state and start phase, pushes and fall detection.
@@ -276,14 +281,14 @@ def analyse_walk(built: Built, result: WalkResult, config: feas.FeasibilityConfi
 @dataclass
 class PoincareRun:
     built: Built
-    result: Any  # analysis.poincare.PoincareResult
+    result: PoincareResult  # analysis.poincare.PoincareResult
     walk: WalkResult
     distances: np.ndarray
     fitted_rate: float
     path: Path
-    analytic: Any = None  # analysis.hybrid_stability.AnalyticStability
+    analytic: AnalyticStability | None = None  # analysis.hybrid_stability.AnalyticStability
     #: the long walk's feasibility verdict (walkctl.analysis.feasibility.Feasibility)
-    feasibility: Any = None
+    feasibility: feas.Feasibility | None = None
 
 
 def run_poincare(loaded: LoadedExperiment, *, section: str | None = None, workers: int | None = None,

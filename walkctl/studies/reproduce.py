@@ -20,12 +20,15 @@ import time
 from concurrent.futures import FIRST_COMPLETED, Future, wait
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Literal, Sequence
+from typing import TYPE_CHECKING, Any, Callable, Literal, Sequence
 
 from pydantic import Field
 
 from ..exceptions import ConfigError, WalkctlError
 from ..fields import Strict
+
+if TYPE_CHECKING:
+    from ..io.experiment import LoadedExperiment
 
 VERDICTS = ("reproduced", "reproduced with a correction", "differs", "not comparable")
 CHANGED = "CHANGED"
@@ -184,7 +187,7 @@ def run_claim(directory: str, claim_id: str, claim_data: dict[str, Any], quick: 
                            steps, result_file, message)
 
 
-def _walk(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple[dict[str, Any], str, str]:
+def _walk(loaded: LoadedExperiment, claim: Claim, steps: int | None, stem: Path) -> tuple[dict[str, Any], str, str]:
     import numpy as np
 
     from ..experiment import run_simulation
@@ -214,7 +217,7 @@ def _walk(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple[dic
     return values, text, str(run.path)
 
 
-def _poincare(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple[dict[str, Any], str, str]:
+def _poincare(loaded: LoadedExperiment, claim: Claim, steps: int | None, stem: Path) -> tuple[dict[str, Any], str, str]:
     import numpy as np
 
     from ..experiment import run_poincare
@@ -232,7 +235,7 @@ def _poincare(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple
     return values, text, str(run.path)
 
 
-def _tune(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple[dict[str, Any], str, str]:
+def _tune(loaded: LoadedExperiment, claim: Claim, steps: int | None, stem: Path) -> tuple[dict[str, Any], str, str]:
     from ..experiment import tune_trajectory
 
     run = tune_trajectory(loaded, stem.with_name(stem.name + "_reference.h5"), overwrite=True)
@@ -244,7 +247,7 @@ def _tune(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple[dic
     return values, text, str(run.path)
 
 
-def _identity(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple[dict[str, Any], str, None]:
+def _identity(loaded: LoadedExperiment, claim: Claim, steps: int | None, stem: Path) -> tuple[dict[str, Any], str, None]:
     from .reproduce_checks import CHECKS
 
     if claim.identity not in CHECKS:
@@ -253,7 +256,7 @@ def _identity(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple
     return values, ", ".join(f"{k} = {_describe(v)}" for k, v in values.items()), None
 
 
-def _saturation(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple[dict[str, Any], str, None]:
+def _saturation(loaded: LoadedExperiment, claim: Claim, steps: int | None, stem: Path) -> tuple[dict[str, Any], str, None]:
     from .saturation import ranking, saturation_study
 
     rows = saturation_study(loaded, steps=steps or 20, workers=1)

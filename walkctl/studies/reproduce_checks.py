@@ -27,20 +27,24 @@ the invariants the test suite asserts, measured and reported with their values:
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable, cast
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from ..controllers.analytical import AnalyticalController
+    from ..io.experiment import LoadedExperiment
 
 Check = Callable[[Any], dict[str, float]]
 
 
-def _robot(loaded: Any) -> Any:
+def _robot(loaded: LoadedExperiment) -> Any:
     from ..experiment.build import build_robot
 
     return build_robot(loaded)
 
 
-def energy_zero_torque(loaded: Any) -> dict[str, float]:
+def energy_zero_torque(loaded: LoadedExperiment) -> dict[str, float]:
     from scipy.integrate import solve_ivp
 
     robot = _robot(loaded)
@@ -53,7 +57,7 @@ def energy_zero_torque(loaded: Any) -> dict[str, float]:
     return {"relative_drift": float(np.max(np.abs(energies - energies[0])) / np.max(np.abs(energies)))}
 
 
-def _landing_state(loaded: Any) -> tuple[Any, np.ndarray, np.ndarray]:
+def _landing_state(loaded: LoadedExperiment) -> tuple[Any, np.ndarray, np.ndarray]:
     from ..experiment.build import build
 
     built = build(loaded)
@@ -62,7 +66,7 @@ def _landing_state(loaded: Any) -> tuple[Any, np.ndarray, np.ndarray]:
     return built.robot, x[:n], x[n:]
 
 
-def impact_momentum(loaded: Any) -> dict[str, float]:
+def impact_momentum(loaded: LoadedExperiment) -> dict[str, float]:
     robot, q, qd = _landing_state(loaded)
     foot = robot.swing_foot_position(q)
     before = robot.tree.angular_momentum(q, qd, about=foot)
@@ -75,7 +79,7 @@ def impact_momentum(loaded: Any) -> dict[str, float]:
     return {"impact": abs(after - before) / scale, "relabeled": abs(relabeled - before) / scale}
 
 
-def relabeling(loaded: Any) -> dict[str, float]:
+def relabeling(loaded: LoadedExperiment) -> dict[str, float]:
     robot, q, qd = _landing_state(loaded)
     names = list(robot.point_names)
     old = robot.joint_positions(q)
@@ -86,7 +90,7 @@ def relabeling(loaded: Any) -> dict[str, float]:
     return {"feet_swap_error": swap}
 
 
-def cyclic_reference(loaded: Any) -> dict[str, float]:
+def cyclic_reference(loaded: LoadedExperiment) -> dict[str, float]:
     from ..experiment.build import build
 
     built = build(loaded)
@@ -99,7 +103,7 @@ def cyclic_reference(loaded: Any) -> dict[str, float]:
             "landing_height": abs(float(ref.landing_error()))}
 
 
-def involutivity(loaded: Any) -> dict[str, float]:
+def involutivity(loaded: LoadedExperiment) -> dict[str, float]:
     from ..linearization.involutivity import check_involutivity
 
     rep = check_involutivity(_robot(loaded), 20, 0)
@@ -108,21 +112,21 @@ def involutivity(loaded: Any) -> dict[str, float]:
             "alpha_error": rep.alpha_error}
 
 
-def theorem_531(loaded: Any) -> dict[str, float]:
+def theorem_531(loaded: LoadedExperiment) -> dict[str, float]:
     from ..experiment.build import build
 
-    c = build(loaded).controller.conditions
+    c = cast("AnalyticalController", build(loaded).controller).conditions
     return {"holds": float(c.holds), "M2_lower": c.M2_lower, "margin_520": c.margin_520}
 
 
-def lmi_recheck(loaded: Any) -> dict[str, float]:
+def lmi_recheck(loaded: LoadedExperiment) -> dict[str, float]:
     from ..experiment.build import build
 
     design = build(loaded).controller.describe()["design"]
     return {"worst_margin": float(design["worst_margin"]), "vertices": float(design["vertices"])}
 
 
-def analytic_test(loaded: Any) -> dict[str, float]:
+def analytic_test(loaded: LoadedExperiment) -> dict[str, float]:
     from ..analysis.hybrid_stability import analytic_stability
     from ..experiment import poincare_analysis
     from ..experiment.build import build

@@ -9,9 +9,12 @@ depend on the file (joint names of a section, a swept field, a metric) are made 
 from __future__ import annotations
 
 from collections.abc import Iterable
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..units import description_unit, path_unit
+
+if TYPE_CHECKING:
+    from ...observers.base import Observer
 
 #: the ``units`` of a dataset of strings
 TEXT = "text"
@@ -60,11 +63,11 @@ def _per_column(parts: Iterable[tuple[str, list[str]]]) -> str:
     return ", ".join(f"{units} ({', '.join(cols)})" for units, cols in parts if cols)
 
 
-def _observer_units(observer: Any) -> str:
+def _observer_units(observer: Observer) -> str:
     return str(getattr(observer, "state_units", OBSERVER_UNITS))
 
 
-def _simulation_units(observer: Any) -> dict[str, str]:
+def _simulation_units(observer: Observer) -> dict[str, str]:
     return {**UNITS["simulation"], "observer_state": _observer_units(observer),
             "estimation_error": _observer_units(observer)}
 
@@ -76,7 +79,7 @@ def _analysis_units() -> dict[str, str]:
     return {**UNITS["analysis"], **{k: description_unit(d) or "1" for k, d in HYPOTHESIS_METRICS.items()}}
 
 
-def _state_units(names: list[str], observer: Any) -> str:
+def _state_units(names: list[str], observer: Observer) -> str:
     """Per-column units of states named ``q_<joint>``, ``qd_<joint>`` and ``z<i>`` (the observer's)."""
     text = _per_column([("rad", [n for n in names if n.startswith("q_")]),
                         ("rad/s", [n for n in names if n.startswith("qd_")])])

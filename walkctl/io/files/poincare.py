@@ -7,13 +7,18 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .dataset_units import UNITS, _state_units
 from .layout import GroupLayout, Groups
 from .schema import _float_attr, _plain
+
+if TYPE_CHECKING:
+    from ...analysis.hybrid_stability import AnalyticStability
+    from ...analysis.poincare import PoincareResult, PostImpactSection, TimeSection
+    from ...experiment.build import Built
 
 
 @dataclass
@@ -74,7 +79,7 @@ def read_poincare(groups: Groups) -> PoincareData | None:
         **arrays, **conv)
 
 
-def _poincare_units(built: Any, sec: Any) -> tuple[list[str], dict[str, str], dict[str, str]]:
+def _poincare_units(built: Built, sec: TimeSection | PostImpactSection) -> tuple[list[str], dict[str, str], dict[str, str]]:
     """(section coordinates, units of ``/poincare``, units of ``/poincare/convergence``) of this robot."""
     from ...analysis.poincare import TimeSection, section_coordinates
 
@@ -88,8 +93,8 @@ def _poincare_units(built: Any, sec: Any) -> tuple[list[str], dict[str, str], di
             {**UNITS["poincare/convergence"], "states": states})
 
 
-def poincare_groups(built: Any, result: Any, sec: Any, states: np.ndarray, distances: np.ndarray, rate: float,
-                    analytic: Any = None) -> dict[str, GroupLayout]:
+def poincare_groups(built: Built, result: PoincareResult, sec: TimeSection | PostImpactSection, states: np.ndarray, distances: np.ndarray, rate: float,
+                    analytic: AnalyticStability | None = None) -> dict[str, GroupLayout]:
     """``/poincare`` and ``/poincare/convergence`` of a fixed-point search ``result`` on the section ``sec``."""
     coordinates, units, convergence_units = _poincare_units(built, sec)
     attrs = {"section": sec.name, "phase": float(getattr(sec, "phase", float("nan"))),

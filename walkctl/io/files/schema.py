@@ -27,7 +27,7 @@ import json
 import math
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import h5py
 import numpy as np
@@ -36,6 +36,10 @@ import yaml
 from ...exceptions import ResultFileError
 from .. import yaml_input
 from ..hdf5 import provenance
+
+if TYPE_CHECKING:
+    from ...robots.base import Robot
+    from ...robots.planar_biped import PlanarBiped
 
 SCHEMA_VERSION = 2
 KINDS = ("walk", "poincare", "reference", "sweep", "saturation_study")
@@ -111,15 +115,15 @@ def root_attributes(path: str | Path, *names: str) -> dict[str, Any]:
         return {}
 
 
-def robot_geometry(robot: Any) -> dict[str, Any]:
+def robot_geometry(robot: Robot) -> dict[str, Any]:
     """What the report needs of a robot: joint, actuator and point names, segment lines, leg length."""
     return {"joints": list(robot.joint_names), "actuated": [robot.joint_names[j] for j in robot.actuated],
             "points": list(robot.point_names), "segments": [list(p) for p in robot.segment_lines],
-            "swing_segments": [k in robot.topology.swing_path for k in range(robot.n_dof)],
+            "swing_segments": [k in cast("PlanarBiped", robot).topology.swing_path for k in range(robot.n_dof)],
             "leg_length": float(robot.leg_length), "slope": float(robot.slope)}
 
 
-def points_of(robot: Any, q: np.ndarray) -> np.ndarray:
+def points_of(robot: Robot, q: np.ndarray) -> np.ndarray:
     """Joint positions of every sample, shape (N, n_points, 2)."""
     from ...robots.base import over_samples
 
@@ -128,7 +132,7 @@ def points_of(robot: Any, q: np.ndarray) -> np.ndarray:
 
 
 def root_attrs(kind: str, config_yaml: str, overrides: list[str], specs: list[dict[str, Any]],
-               robot: Any | None) -> dict[str, Any]:
+               robot: Robot | None) -> dict[str, Any]:
     """The root attributes every result file starts with: provenance, ``kind``, ``schema_version``,
     ``checksums`` and (with a robot) ``robot``."""
     attrs: dict[str, Any] = dict(provenance(config_yaml, overrides, specs))
@@ -141,7 +145,7 @@ def root_attrs(kind: str, config_yaml: str, overrides: list[str], specs: list[di
 
 
 def _root(f: h5py.File, kind: str, config_yaml: str, overrides: list[str], specs: list[dict[str, Any]],
-          robot: Any | None) -> None:
+          robot: Robot | None) -> None:
     f.attrs.update(root_attrs(kind, config_yaml, overrides, specs, robot))
 
 

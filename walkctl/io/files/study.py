@@ -4,7 +4,7 @@ table in ``/saturation_study``, and the thesis's limits it is compared with."""
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import h5py
 import numpy as np
@@ -14,8 +14,11 @@ from ..hdf5 import atomic_h5, write_group
 from .dataset_units import UNITS
 from .schema import _json_attr, _plain, _root, _strings_array, verify_file
 
+if TYPE_CHECKING:
+    from ..experiment import LoadedExperiment
 
-def write_study_file(path: Path, loaded: Any, columns: dict[str, list[Any]], thesis_limits: dict[str, float]) -> None:
+
+def write_study_file(path: Path, loaded: LoadedExperiment, columns: dict[str, list[Any]], thesis_limits: dict[str, float]) -> None:
     """A ``saturation_study`` file: ``/saturation_study`` with one dataset per column of the table."""
     with atomic_h5(path) as f:
         _root(f, "saturation_study", loaded.resolved_yaml(), list(loaded.overrides), [], None)

@@ -28,6 +28,9 @@ from .reference import MuData, read_mu, read_reference_arrays, reference_group
 from .schema import _check_lengths, _json_attr, _parse_config, machine_of, points_of, root_attrs, verify_file
 
 if TYPE_CHECKING:
+    from ...analysis.hybrid_stability import AnalyticStability
+    from ...analysis.poincare import PoincareResult, PostImpactSection, TimeSection
+    from ...experiment.build import Built
     from ...simulation.result import WalkResult
     from ..experiment import LoadedExperiment
 
@@ -43,7 +46,7 @@ _UNSATURATED = {"t": (), "q": (2,), "qd": (2,), "tau": (1,), "step": (), "t_step
 
 
 # --------------------------------------------------------------------------- writing
-def _observer_arrays(built: Any, result: WalkResult) -> dict[str, np.ndarray]:
+def _observer_arrays(built: Built, result: WalkResult) -> dict[str, np.ndarray]:
     """Estimates and estimation errors (estimated minus true, in the observer's coordinates) per sample."""
     if result.z is None:
         return {}
@@ -55,7 +58,7 @@ def _observer_arrays(built: Any, result: WalkResult) -> dict[str, np.ndarray]:
                                                                                 result.q_hat)])
     return {"observer_state": result.z, "q_hat": result.q_hat, "qd_hat": result.qd_hat,
             "estimation_error": err.reshape(len(result.t), -1), "qd_error": (result.qd_hat - result.qd).reshape(-1, n)}
-def walk_groups(loaded: LoadedExperiment, built: Any, result: WalkResult,
+def walk_groups(loaded: LoadedExperiment, built: Built, result: WalkResult,
                 analysis: dict[str, Any]) -> tuple[dict[str, Any], dict[str, GroupLayout]]:
     """(root attributes of the verdict, groups) of a walk: ``/reference``, ``/simulation``,
     ``/simulation/impacts`` and ``/analysis``."""
@@ -86,7 +89,7 @@ def walk_groups(loaded: LoadedExperiment, built: Any, result: WalkResult,
     return attrs, groups
 
 
-def walk_layout(loaded: LoadedExperiment, built: Any, result: WalkResult, analysis: dict[str, Any],
+def walk_layout(loaded: LoadedExperiment, built: Built, result: WalkResult, analysis: dict[str, Any],
                 specs: list[dict[str, Any]], unsaturated: WalkResult | None = None) -> Layout:
     """The ``walk`` file of ``result`` (and, with a torque limit, of the same walk without it), not yet written."""
     attrs = root_attrs("walk", loaded.resolved_yaml(), list(loaded.overrides), specs, built.plant)
@@ -101,21 +104,21 @@ def walk_layout(loaded: LoadedExperiment, built: Any, result: WalkResult, analys
     return Layout(attrs, groups)
 
 
-def write_walk_file(path: Path, loaded: LoadedExperiment, built: Any, result: WalkResult, analysis: dict[str, Any],
+def write_walk_file(path: Path, loaded: LoadedExperiment, built: Built, result: WalkResult, analysis: dict[str, Any],
                     specs: list[dict[str, Any]], unsaturated: WalkResult | None = None) -> None:
     """A ``walk`` file (``walkctl simulate``)."""
     write_layout_file(path, walk_layout(loaded, built, result, analysis, specs, unsaturated))
 
 
-def walk_image(loaded: LoadedExperiment, built: Any, result: WalkResult, analysis: dict[str, Any],
+def walk_image(loaded: LoadedExperiment, built: Built, result: WalkResult, analysis: dict[str, Any],
                specs: list[dict[str, Any]], unsaturated: WalkResult | None = None) -> bytes:
     """The ``walk`` file of :func:`write_walk_file`, in memory (:func:`~.layout.layout_image`)."""
     return layout_image(walk_layout(loaded, built, result, analysis, specs, unsaturated))
 
 
-def poincare_layout(loaded: LoadedExperiment, built: Any, walk: WalkResult, analysis: dict[str, Any],
-                    specs: list[dict[str, Any]], result: Any, sec: Any, states: np.ndarray, distances: np.ndarray,
-                    rate: float, analytic: Any = None) -> Layout:
+def poincare_layout(loaded: LoadedExperiment, built: Built, walk: WalkResult, analysis: dict[str, Any],
+                    specs: list[dict[str, Any]], result: PoincareResult, sec: TimeSection | PostImpactSection, states: np.ndarray, distances: np.ndarray,
+                    rate: float, analytic: AnalyticStability | None = None) -> Layout:
     """The ``poincare`` file: the long walk ``walk`` plus ``/poincare`` (:func:`~.poincare.poincare_groups`)."""
     attrs = root_attrs("poincare", loaded.resolved_yaml(), list(loaded.overrides), specs, built.plant)
     attrs["status"] = ("stable" if result.stable else "unstable") if result.converged else "not_converged"
@@ -127,17 +130,17 @@ def poincare_layout(loaded: LoadedExperiment, built: Any, walk: WalkResult, anal
     return Layout(attrs, groups)
 
 
-def write_poincare_file(path: Path, loaded: LoadedExperiment, built: Any, walk: WalkResult, analysis: dict[str, Any],
-                        specs: list[dict[str, Any]], result: Any, sec: Any, states: np.ndarray,
-                        distances: np.ndarray, rate: float, analytic: Any = None) -> None:
+def write_poincare_file(path: Path, loaded: LoadedExperiment, built: Built, walk: WalkResult, analysis: dict[str, Any],
+                        specs: list[dict[str, Any]], result: PoincareResult, sec: TimeSection | PostImpactSection, states: np.ndarray,
+                        distances: np.ndarray, rate: float, analytic: AnalyticStability | None = None) -> None:
     """A ``poincare`` file (``walkctl poincare``): the long walk plus ``/poincare``."""
     write_layout_file(path, poincare_layout(loaded, built, walk, analysis, specs, result, sec, states, distances,
                                             rate, analytic))
 
 
-def poincare_image(loaded: LoadedExperiment, built: Any, walk: WalkResult, analysis: dict[str, Any],
-                   specs: list[dict[str, Any]], result: Any, sec: Any, states: np.ndarray, distances: np.ndarray,
-                   rate: float, analytic: Any = None) -> bytes:
+def poincare_image(loaded: LoadedExperiment, built: Built, walk: WalkResult, analysis: dict[str, Any],
+                   specs: list[dict[str, Any]], result: PoincareResult, sec: TimeSection | PostImpactSection, states: np.ndarray, distances: np.ndarray,
+                   rate: float, analytic: AnalyticStability | None = None) -> bytes:
     """The ``poincare`` file of :func:`write_poincare_file`, in memory (:func:`~.layout.layout_image`)."""
     return layout_image(poincare_layout(loaded, built, walk, analysis, specs, result, sec, states, distances, rate,
                                         analytic))
@@ -228,7 +231,7 @@ class WalkData:
         return _walk_data(LayoutGroups(layout, Path(name)), require_simulation=False)
 
     @classmethod
-    def from_result(cls, loaded: LoadedExperiment, built: Any, result: WalkResult, analysis: dict[str, Any],
+    def from_result(cls, loaded: LoadedExperiment, built: Built, result: WalkResult, analysis: dict[str, Any],
                     specs: list[dict[str, Any]], unsaturated: WalkResult | None = None) -> WalkData:
         """The walk ``result`` of the experiment ``loaded`` (built as ``built``), as its ``walk`` file would read
         (:func:`walk_layout`, :meth:`from_layout`)."""
