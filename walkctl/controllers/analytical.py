@@ -21,7 +21,7 @@ Conditions of the theorem, checked against the reference rather than assumed
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 from pydantic import Field
@@ -29,6 +29,7 @@ from pydantic import Field
 from ..exceptions import SingularityError
 from ..fields import Strict, quantity
 from ..linearization.acrobot_xi import AcrobotLinearization
+from ..numerics import Description
 from ..numerics.jit import entry_point
 from ..numerics.kernel_data import Slot, documented
 from ..numerics.kernel_types import CTRL, CTRL_ARGUMENTS, ControllerKernel, controller_layout
@@ -75,7 +76,7 @@ class Theorem531Conditions:
     def holds(self) -> bool:
         return self.hurwitz and self.holds_519 and self.holds_520
 
-    def as_dict(self) -> dict[str, Any]:
+    def as_dict(self) -> Description:
         return {**asdict(self), "holds_520": self.holds_520, "holds": self.holds}
 
     def summary(self) -> str:
@@ -226,6 +227,6 @@ class AnalyticalController(KernelTorque):
         return ControllerKernel(analytical_kernel, LAYOUT.pack(c1=c1, c2=c2, c3=c3, c4=c4), reference=self.reference,
                                 model=self.robot, layout=LAYOUT)
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         return {"kind": "analytical", "gains": list(self.gains), "designed": self.designed, "theta": self.theta,
                 "theorem_5_3_1": self.conditions.as_dict(), **self.mu.as_dict()}

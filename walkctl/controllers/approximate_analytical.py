@@ -25,7 +25,7 @@ Then (5.41): :math:`\\dot\\eta_5 = \\eta_6 + o(e)`, :math:`\\dot\\eta_6 = \\eta_
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 from pydantic import Field
@@ -34,6 +34,7 @@ from ..exceptions import SingularityError
 from ..fields import Strict
 from ..linearization.acrobot_xi import AcrobotLinearization
 from ..linearization.kernels import xi_alpha_beta
+from ..numerics import Description
 from ..numerics.interpolation import UniformCubic
 from ..numerics.jets import Jet, cos, sin
 from ..numerics.jit import compiled, entry_point
@@ -269,7 +270,7 @@ class ApproximateAnalyticalController(KernelTorque):
         self.mu = mu_summary(reference)
 
     # --------------------------------------------------------------- jets
-    def _reference_jets(self, t: float) -> tuple[Any, ...]:
+    def _reference_jets(self, t: float) -> tuple[Jet, Jet, Jet, Jet, Jet, Jet, float]:
         """psi1, psi2, psi3 (order 3), psi3' (order 3), xi2r, xi3r (order 3) and xi1r at t."""
         row = self._psi(t)
         inv = 1.0 / np.array(_FACT)
@@ -284,7 +285,7 @@ class ApproximateAnalyticalController(KernelTorque):
         return p1, p2, p3, p3d, xi2r, xi3r, xi1
 
     def coordinates(self, t: float, q: Array, qd: Array, tau: float,
-                    reference_jets: tuple[Any, ...] | None = None) -> tuple[Array, float]:
+                    reference_jets: tuple[Jet, Jet, Jet, Jet, Jet, Jet, float] | None = None) -> tuple[Array, float]:
         """(eta5, eta6, eta7, eta8) and mu at one instant, for a torque tau.
 
         ``reference_jets`` (from :meth:`_reference_jets`) saves their evaluation when the
@@ -323,6 +324,6 @@ class ApproximateAnalyticalController(KernelTorque):
         return ControllerKernel(approximate_analytical_kernel, LAYOUT.pack(k=self.k, psi=spline_data(self._psi)),
                                 reference=self.reference, model=self.robot, layout=LAYOUT)
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         return {"kind": "approximate_analytical", "poles": self.poles.tolist(), "gains": self.k.tolist(),
                 **self.mu.as_dict()}

@@ -20,11 +20,12 @@ realizes :math:`\\dot\\xi_4 = w` of (3.48) exactly.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, cast
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
 from ..exceptions import ConfigError, SingularityError
+from ..numerics import Description
 from ..numerics.jit import compiled, inlined
 from ..numerics.kernel_types import DYN, GA, GA_BASE, address, call_dyn, call_ga
 from ..robots.base import Array, GeneralizedAcrobot, KernelRobot, Robot
@@ -113,7 +114,7 @@ class ConstrainedJointController:
         self.kp, self.kd = p1 * p2, -(p1 + p2)
         self._n = n
 
-    def __getattr__(self, name: str) -> Any:
+    def __getattr__(self, name: str) -> object:
         if name == "inner":  # not yet set (unpickling)
             raise AttributeError(name)
         return getattr(self.inner, name)
@@ -140,7 +141,7 @@ class ConstrainedJointController:
             raise SingularityError(f"the constrained-joint loop is undefined at t = {t:.6g}, q = {q.tolist()}")
         return tau
 
-    def __getstate__(self) -> dict[str, Any]:  # the kernel addresses belong to one process
+    def __getstate__(self) -> dict[str, object]:  # the kernel addresses belong to one process
         state = dict(self.__dict__)
         state.pop("_buffers", None)
         return state
@@ -184,7 +185,7 @@ class ConstrainedJointController:
         k = inner()
         return None if k is None else dataclasses.replace(k, wrap=True, model=self.model)
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         return {**self.inner.describe(), "embedding": {"constraint_poles": list(self.model.constraint_poles),
                                                        "kp": self.kp, "kd": self.kd,
                                                        "constrained_joints": list(self.model.constrained_joints)}}

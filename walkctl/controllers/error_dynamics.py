@@ -11,10 +11,11 @@ controllable iff :math:`\\mu_1\\mu_3 + \\mu_2 \\ne 0` (5.15).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..numerics import Description
 from ..robots.base import Array
 
 if TYPE_CHECKING:
@@ -47,7 +48,7 @@ class MuSummary:
     min_controllability: float
     samples: int
 
-    def as_dict(self) -> dict[str, Any]:
+    def as_dict(self) -> Description:
         return {"mu_lower": self.lower.tolist(), "mu_upper": self.upper.tolist(),
                 "min_controllability_515": self.min_controllability, "samples": self.samples}
 

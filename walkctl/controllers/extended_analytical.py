@@ -20,7 +20,7 @@ grid and interpolated by cubic splines during the simulation, as in the thesis.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 from pydantic import Field
@@ -28,6 +28,7 @@ from pydantic import Field
 from ..exceptions import DesignError, SingularityError
 from ..fields import Strict
 from ..linearization.acrobot_xi import AcrobotLinearization
+from ..numerics import Description
 from ..numerics.interpolation import UniformCubic
 from ..numerics.jets import Jet
 from ..numerics.jit import entry_point
@@ -172,6 +173,6 @@ class ExtendedAnalyticalController(KernelTorque):
         return ControllerKernel(extended_analytical_kernel, LAYOUT.pack(gain=spline_data(self._gain)),
                                 reference=self.reference, model=self.robot, layout=LAYOUT)
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         return {"kind": "extended_analytical", "poles": self.poles.tolist(), "chain_gain": self.K.tolist(),
                 "min_abs_L": self.L_min, **self.mu.as_dict()}

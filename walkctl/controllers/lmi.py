@@ -21,7 +21,7 @@ from __future__ import annotations
 import itertools
 import warnings
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 from pydantic import Field
@@ -29,6 +29,7 @@ from pydantic import Field
 from ..exceptions import DesignError, SingularityError
 from ..fields import Strict, quantity
 from ..linearization.acrobot_xi import AcrobotLinearization
+from ..numerics import Description
 from ..numerics.jit import entry_point
 from ..numerics.kernel_data import Slot, documented
 from ..numerics.kernel_types import CTRL, CTRL_ARGUMENTS, ControllerKernel, controller_layout
@@ -134,7 +135,7 @@ class LMIDesign:
     solver: str
     status: str
 
-    def as_dict(self) -> dict[str, Any]:
+    def as_dict(self) -> Description:
         return {"gain": self.gain.tolist(), "vertices": len(self.vertices), "worst_margin": self.worst_margin,
                 "solver": self.solver, "status": self.status}
 
@@ -269,7 +270,7 @@ class LMIController(KernelTorque):
         return ControllerKernel(lmi_kernel, LAYOUT.pack(k=self._k), reference=self.reference, model=self.robot,
                                 layout=LAYOUT)
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         return {"kind": "lmi", "polytope": self.polytope, "gain": self.gain.tolist(),
                 "polytope_vertices": len(self.vertices), "polytope_volume": polytope_volume(self.vertices),
                 "design": self.design.as_dict() if self.design else "given", **self.mu.as_dict()}

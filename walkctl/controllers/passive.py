@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
 from ..fields import Strict
+from ..numerics import Description
 from ..numerics.jit import entry_point
 from ..numerics.kernel_data import Slot, documented
 from ..numerics.kernel_types import CTRL, CTRL_ARGUMENTS, ControllerKernel, controller_layout
@@ -56,5 +57,5 @@ class PassiveController(KernelTorque):
         """The law both engines run: :func:`passive_kernel`."""
         return ControllerKernel(passive_kernel, LAYOUT.pack(actuators=float(self._zero.size)), layout=LAYOUT)
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         return {"kind": "passive"}

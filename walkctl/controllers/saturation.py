@@ -10,13 +10,14 @@ function.  Its data, :data:`LAYOUT`, come from the plugin's ``kernel(m)``.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal, cast
+from typing import TYPE_CHECKING, Annotated, ClassVar, Literal, cast
 
 import numpy as np
 from pydantic import Field
 
 from ..exceptions import ConfigError
 from ..fields import Strict, quantity
+from ..numerics import Description
 from ..numerics.jit import compiled, inlined
 from ..numerics.kernel_data import Layout, Slot
 from ..robots.base import Array
@@ -152,7 +153,7 @@ class NoSaturation:
         """The data of :func:`motor_clip`: no limit."""
         return saturation_data(np.full(m, np.inf))
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         return {"kind": "none"}
 
 
@@ -191,7 +192,7 @@ class ClipSaturation:
         """The data of :func:`motor_clip`: the limit of each actuator, the identity motor map."""
         return saturation_data(np.broadcast_to(np.asarray(self.tau_max, dtype=float), (m,)))
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         limit = self.tau_max if isinstance(self.tau_max, float) else dict(zip(self.joints or [], self.tau_max.tolist()))
         return {"kind": "clip", "tau_max": limit}
 
@@ -226,7 +227,7 @@ class ActuatorSaturation(ClipSaturation):
         """Whether any actuator has a finite limit."""
         return bool(np.isfinite(np.asarray(self.tau_max, dtype=float)).any())
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         limits = np.asarray(self.tau_max, dtype=float).reshape(-1)
         return {"kind": "actuator", "tau_max": {j: (float(v) if np.isfinite(v) else None)
                                                 for j, v in zip(self.joints or [], limits)},
@@ -263,7 +264,7 @@ class MotorSaturation:
             raise ValueError(f"{m} actuators, {self.tau_max.size} motors")
         return self._data
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         return {"kind": "actuator", "tau_max": {j: (float(v) if np.isfinite(v) else None)
                                                 for j, v in zip(self.motors, self.tau_max)},
                 "motor_map": self.block.tolist(), "source": self.source}

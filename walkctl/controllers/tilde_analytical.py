@@ -20,7 +20,7 @@ perturbation :math:`|\\tilde\\mu_1| \\le M_1`.  The theorem needs
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 from pydantic import Field
@@ -28,6 +28,7 @@ from pydantic import Field
 from ..exceptions import DesignError, SingularityError
 from ..fields import Strict, quantity
 from ..linearization.acrobot_xi import AcrobotLinearization
+from ..numerics import Description
 from ..numerics.interpolation import UniformCubic
 from ..numerics.jit import entry_point
 from ..numerics.kernel_data import Slot, documented
@@ -75,7 +76,7 @@ class Theorem561Bounds:
     def holds(self) -> bool:
         return self.M2_lower > 0
 
-    def as_dict(self) -> dict[str, Any]:
+    def as_dict(self) -> Description:
         return {**asdict(self), "holds": self.holds}
 
     def summary(self) -> str:
@@ -198,7 +199,7 @@ class TildeAnalyticalController(KernelTorque):
         return ControllerKernel(tilde_analytical_kernel, LAYOUT.pack(k=self._k, mu=spline_data(self._table)),
                                 reference=self.reference, model=self.robot, layout=LAYOUT)
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         return {"kind": "tilde_analytical", "gains": self.gains.tolist(), "theta": self.theta,
                 "applied_gains": list(self._k), "poles": self.poles.tolist(),
                 "theorem_5_6_1": self.bounds.as_dict(), **self.mu.as_dict()}

@@ -26,9 +26,12 @@ Every evaluation works on floats, numpy arrays and Taylor jets.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import cast
 
 import numpy as np
+
+from ..numerics import Array, Description
+from ..numerics.jets import RealT
 
 #: the quartic holds on [-END_BAND, 1 + END_BAND] in s, continued beyond by its tangents there (phi and phi'
 #: continuous).  A reference step starts at s = 0 and lands at s = 1 by construction; the shipped 4- and
@@ -81,7 +84,7 @@ class JointConstraint:
         """(4.3): equal end values ``value``, zero end slopes, bend ``b``."""
         return cls.matching(q2_start, q2_end, start_value=value, end_value=value, bend=bend)
 
-    def evaluate(self, q2: Any) -> tuple[Any, Any, Any]:
+    def evaluate(self, q2: RealT) -> tuple[RealT, RealT, RealT]:
         """(phi, dphi/dq2, d^2 phi/dq2^2) at q2 (float, array or jet).
 
         Outside the step (s < 0 or s > 1, beyond :data:`END_BAND`) phi continues as the
@@ -92,7 +95,7 @@ class JointConstraint:
         s = (q2 - self.q2_start) * inv
         if isinstance(s, float) and -END_BAND <= s <= 1.0 + END_BAND:  # the hot path: a float inside the step
             return self._quartic(s, inv)
-        s0 = s.c[0] if hasattr(s, "c") else s
+        s0 = cast("float | Array", s.c[0] if hasattr(s, "c") else s)  # a jet: its value (a float or array)
         if isinstance(s0, np.ndarray):
             from ..numerics.jets import select
 
@@ -104,24 +107,24 @@ class JointConstraint:
             return self._quartic(s, inv)
         return self._tangent(s, inv)
 
-    def _quartic(self, s: Any, inv: float) -> tuple[Any, Any, Any]:
+    def _quartic(self, s: RealT, inv: float) -> tuple[RealT, RealT, RealT]:
         c0, c1, c2, c3, c4 = self.coefficients
         value = (((c4 * s + c3) * s + c2) * s + c1) * s + c0
         slope = (((4.0 * c4 * s + 3.0 * c3) * s + 2.0 * c2) * s + c1) * inv
         curvature = ((12.0 * c4 * s + 6.0 * c3) * s + 2.0 * c2) * (inv * inv)
         return value, slope, curvature
 
-    def _tangent(self, s: Any, inv: float) -> tuple[Any, Any, Any]:
-        s0 = s.c[0] if hasattr(s, "c") else s
+    def _tangent(self, s: RealT, inv: float) -> tuple[RealT, RealT, RealT]:
+        s0 = cast("float | Array", s.c[0] if hasattr(s, "c") else s)  # a jet: its value (a float or array)
         hi, lo = 1.0 + END_BAND, -END_BAND  # tangent where the quartic ends: phi and phi' continuous
-        end = np.where(np.asarray(s0) > 1.0, hi, lo) if isinstance(s0, np.ndarray) else (hi if s0 > 1 else lo)
-        v, d, _ = self._quartic(end, inv)
-        return v + d * (s - end) / inv, d + 0.0 * s, 0.0 * s
+        end: RealT | Array | float = np.where(np.asarray(s0) > 1.0, hi, lo) if isinstance(s0, np.ndarray) else (hi if s0 > 1 else lo)
+        v, d, _ = self._quartic(cast(RealT, end), inv)  # an array for a jet of many times: broadcast as s
+        return v + d * (s - cast(RealT, end)) / inv, d + 0.0 * s, 0.0 * s
 
-    def __call__(self, q2: Any) -> Any:
+    def __call__(self, q2: RealT) -> RealT:
         return self.evaluate(q2)[0]
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         return {"q2_start": self.q2_start, "q2_end": self.q2_end, "coefficients": list(self.coefficients)}
 
 

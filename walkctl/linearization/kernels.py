@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..numerics import Array
 from ..numerics.jit import compiled
 from ..numerics.kernels import gamma_eval
 from .joint_constraints import END_BAND
@@ -47,7 +48,7 @@ def constraint_values(C, q2, out):
         out[3 * k + 2] = dd
 
 
-def constraint_data(model) -> np.ndarray:
+def constraint_data(model) -> Array:
     """``C`` of a generalized Acrobot (:class:`~.embedding.EmbeddedAcrobot`)."""
     p1, p2 = model.constraint_poles
     m = len(model.constraints)

@@ -228,6 +228,11 @@ def controller_layout(*slots: Slot) -> Layout:
     return Layout("K", slots)
 
 
+#: the walk kernel as Python calls it (:func:`walkctl.simulation.kernels.walk.walk_kernel`: its 13 arrays and
+#: scalars, documented there) -> (status code, last step, end time)
+WalkCall = Callable[..., tuple[int, int, float]]
+
+
 # ------------------------------------------------------------------------------- what plugins return
 @dataclass(frozen=True)
 class ControllerKernel:

@@ -31,7 +31,7 @@ embedded one, :math:`u = \\tau_2 + \\sum_k \\phi_k'\\tau_k`.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any, Literal, cast
+from typing import TYPE_CHECKING, Literal, cast
 
 import numpy as np
 from pydantic import Field
@@ -39,7 +39,10 @@ from pydantic import Field
 from ..fields import Strict, quantity
 from ..linearization.acrobot_xi import AcrobotLinearization
 from ..linearization.kernels import xi_alpha_beta
-from ..numerics import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source)
+from ..numerics import (
+    Description,
+    jit_cache,  # noqa: F401  (numba's cache keyed by every kernel source)
+)
 from ..numerics.jit import compiled, entry_point
 from ..numerics.kernel_data import documented
 from ..numerics.kernel_types import (
@@ -299,7 +302,7 @@ class HighGainObserver(KernelObserver):
         return ObserverKernel(high_gain_estimate, high_gain_derivative, high_gain_impact, latch, data,
                               np.zeros(len(sensors)), self.n_states, None if rk is None else rk.accel)
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         return {"kind": "high_gain", "theta": self.theta, "normalized_poles": list(self.normalized_poles),
                 "dynamics": "robot" if self.robot_dynamics else "embedded",
                 "gains_normalized": self.gains_normalized.tolist(), "designed": self.designed,

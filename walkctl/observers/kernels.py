@@ -11,15 +11,21 @@ robot; the header holds the offsets of the parts.  The sensors' held samples liv
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..linearization.kernels import xi_alpha_beta
-from ..numerics import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source)
+from ..numerics import (
+    Array,
+    jit_cache,  # noqa: F401  (numba's cache keyed by every kernel source)
+)
 from ..numerics.jit import compiled
 from ..numerics.kernel_data import Layout, Slot
 from ..numerics.kernel_types import call_ga, call_impact
+
+if TYPE_CHECKING:
+    from .sensors import Sensor
 
 #: the observer data O
 LAYOUT = Layout("O", (
@@ -115,12 +121,12 @@ def impact_xi(ga, imp, P, C, O, est, work, n):  # noqa: ANN001, ANN201 - numba t
 
 
 # ------------------------------------------------------------------------------- data
-def sensor_rows(sensors: list[Any], noise_samples: int) -> tuple[list[float], list[np.ndarray]]:
+def sensor_rows(sensors: list[Sensor], noise_samples: int) -> tuple[list[float], list[Array]]:
     """Rows of the sensors (in the order the kernel reads them) and their noise tables."""
     from .sensors import Encoder, LaserTriangulation, RateSensor
 
     rows: list[float] = []
-    tables: list[np.ndarray] = []
+    tables: list[Array] = []
     for s in sensors:
         kind = 2 if isinstance(s, LaserTriangulation) else (1 if isinstance(s, RateSensor) else 0)
         assert isinstance(s, (Encoder, LaserTriangulation))
@@ -133,9 +139,9 @@ def sensor_rows(sensors: list[Any], noise_samples: int) -> tuple[list[float], li
     return rows, tables
 
 
-def observer_data(kind: int, n: int, gains: list[float], constrained: bool, sensors: list[Any], relabel: np.ndarray,
-                  noise_samples: int, bounds: np.ndarray | None = None,
-                  robot: tuple[np.ndarray, tuple[int, ...]] | None = None) -> np.ndarray:
+def observer_data(kind: int, n: int, gains: list[float], constrained: bool, sensors: list[Sensor], relabel: Array,
+                  noise_samples: int, bounds: Array | None = None,
+                  robot: tuple[Array, tuple[int, ...]] | None = None) -> Array:
     """The array O of an observer (:data:`LAYOUT`); the offsets of its parts are filled in here.  ``bounds``
     (3, 2), the high-gain observer's clipping of eta2..eta4, go after the noise tables (O.bounds = 0: none);
     ``robot`` (its parameter vector and actuated joints), whose accel the derivative calls, last."""

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
 from ..fields import Strict
-from ..numerics import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source)
+from ..numerics import (
+    Description,
+    jit_cache,  # noqa: F401  (numba's cache keyed by every kernel source)
+)
 from ..numerics.jit import entry_point
 from ..numerics.kernel_data import documented
 from ..numerics.kernel_types import (
@@ -83,7 +86,7 @@ class NoObserver(KernelObserver):
 
         return ObserverKernel(none_estimate, none_derivative, none_impact, none_latch, np.zeros(1), np.zeros(1), 0)
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         return {"kind": "none"}
 
 

@@ -17,7 +17,7 @@ impact the estimated state (measured q, estimated qd) goes through the impact ma
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, Literal, cast
+from typing import TYPE_CHECKING, Literal, cast
 
 import numpy as np
 from pydantic import Field
@@ -26,7 +26,10 @@ from ..exceptions import ConfigError
 from ..fields import Strict, quantity
 from ..linearization.acrobot_xi import AcrobotLinearization
 from ..linearization.kernels import xi_alpha_beta
-from ..numerics import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source)
+from ..numerics import (
+    Description,
+    jit_cache,  # noqa: F401  (numba's cache keyed by every kernel source)
+)
 from ..numerics.jit import compiled, entry_point
 from ..numerics.kernel_data import documented
 from ..numerics.kernel_types import (
@@ -191,7 +194,7 @@ class ReducedObserver(KernelObserver):
         return ObserverKernel(reduced_estimate, reduced_derivative, reduced_impact, latch, data,
                               np.zeros(len(sensors)), self.n_states)
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         return {"kind": "reduced", "k2": self.k2, "k4": self.k4, "initial_error": self.initial_error,
                 "sensors": {k: s.describe() for k, s in self.sensors.items()}}
 

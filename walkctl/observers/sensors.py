@@ -19,13 +19,14 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Annotated, Any, Literal, TypedDict, Union, Unpack
+from typing import TYPE_CHECKING, Annotated, Literal, TypedDict, Union, Unpack
 
 import numpy as np
 from pydantic import Field, model_validator
 
 from ..exceptions import ConfigError
 from ..fields import Strict, quantity
+from ..numerics import Description
 from ..robots.base import Array
 
 if TYPE_CHECKING:
@@ -163,7 +164,7 @@ class Sensor:
             raise RuntimeError(f"{self.kind} sensor read before its first sample")
         return self.to_state(self._held)
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         return {"kind": self.kind, "bias": self.bias, "noise_std": self.noise_std, "sample_rate": self.sample_rate,
                 "seed": self.seed}
 
@@ -191,7 +192,7 @@ class Encoder(Sensor):
     def signal(self, q: Array, qd: Array) -> float:
         return float(q[self.joint])
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         return {**super().describe(), "joint": self.joint}
 
 
@@ -265,11 +266,11 @@ class LaserTriangulation(Sensor):
     def to_state(self, y: float) -> float:
         return self.ground_angle(y) - math.pi / 2
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         return {**super().describe(), "leg_length": self.l, "mounting_angle": self.alpha}
 
 
-def build_sensors(robot: Robot, configs: dict[str, Any], defaults: Mapping[str, Sensor], source: str) -> dict[str, Sensor]:
+def build_sensors(robot: Robot, configs: Mapping[str, SensorConfig], defaults: Mapping[str, Sensor], source: str) -> dict[str, Sensor]:
     """Sensors by canonical signal name: the configured ones (``{signal: SensorConfig}``) over ``defaults``.
 
     Raises

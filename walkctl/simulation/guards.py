@@ -29,6 +29,19 @@ class SingularityMeasure(Protocol):
     def singularity_measure(self, q: Array) -> float: ...
 
 
+class Guard(Protocol):
+    """An event of the walk: ``guard(t, x)`` crosses zero (in ``direction``) at the event; a ``terminal``
+    one ends the integration piece, with ``status``."""
+
+    @property
+    def terminal(self) -> bool: ...
+    @property
+    def direction(self) -> float: ...
+    @property
+    def status(self) -> str: ...
+    def __call__(self, t: float, x: Array) -> float: ...
+
+
 @dataclass(frozen=True)
 class SwingFootImpact:
     """Swing-foot height reaching zero from above (2.2), guard of the impact.

@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 
+from ..numerics import Description
 from ..robots.base import Array
 
 #: statuses that end a walk early; every one keeps what was simulated
@@ -73,7 +74,7 @@ class WalkResult:
     x_final: Array | None = None
     section_states: Array | None = None
     section_steps: Array | None = None
-    info: dict[str, Any] = field(default_factory=dict)
+    info: Description = field(default_factory=dict)
     #: with an observer: its state (N, n_z) and the estimates the controller saw (N, n)
     z: Array | None = None
     q_hat: Array | None = None

@@ -15,13 +15,14 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..numerics import Array
 from ..numerics.jets import Jet, cos, ode_jet, sin
 
 if TYPE_CHECKING:
     from .reference_step import ReferenceStep
 
 
-def state_jets(reference: ReferenceStep, t0: float | np.ndarray, order: int) -> list[Jet]:
+def state_jets(reference: ReferenceStep, t0: float | Array, order: int) -> list[Jet]:
     """Jets of (q1, q2, qd1, qd2) of the reference at t0 (a time or an array of times), up to ``order``."""
     robot = reference.robot
     a, b = reference.w_coeffs
@@ -36,7 +37,7 @@ def state_jets(reference: ReferenceStep, t0: float | np.ndarray, order: int) -> 
     return ode_jet(rhs, t0, list(np.moveaxis(np.asarray(reference.state(t0)), -1, 0)), order)
 
 
-def mu_jets(reference: ReferenceStep, t0: float | np.ndarray, order: int = 4) -> tuple[Jet, Jet, Jet]:
+def mu_jets(reference: ReferenceStep, t0: float | Array, order: int = 4) -> tuple[Jet, Jet, Jet]:
     """Jets of mu1, mu2, mu3 at t0 (``order`` derivatives); at every time of an array t0 at once."""
     robot = reference.robot
     q1, q2, qd1, qd2 = state_jets(reference, t0, order)
@@ -45,7 +46,7 @@ def mu_jets(reference: ReferenceStep, t0: float | np.ndarray, order: int = 4) ->
     return xi2 * psi1, psi2, xi2 * psi3
 
 
-def mu_derivatives(reference: ReferenceStep, t: float | np.ndarray, order: int = 4) -> np.ndarray:
+def mu_derivatives(reference: ReferenceStep, t: float | Array, order: int = 4) -> Array:
     """d^k mu_i / dt^k, shape ``t.shape + (3, order + 1)``: the jets of the whole grid in one pass."""
     ts = np.atleast_1d(np.asarray(t, dtype=float)).ravel()
     jets = mu_jets(reference, ts, order)
@@ -53,7 +54,7 @@ def mu_derivatives(reference: ReferenceStep, t: float | np.ndarray, order: int =
     return np.moveaxis(out, -1, 0).reshape(np.shape(t) + (3, order + 1))
 
 
-def mu_bar2(d: np.ndarray) -> np.ndarray:
+def mu_bar2(d: Array) -> Array:
     r""":math:`\bar\mu_2 = \mu_2 + \mu_1\mu_3 - \dot\mu_3` from :func:`mu_derivatives` of order >= 1, shape
     ``d.shape[:-2]``."""
     return d[..., 1, 0] + d[..., 0, 0] * d[..., 2, 0] - d[..., 2, 1]

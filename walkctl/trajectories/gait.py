@@ -24,7 +24,8 @@ which for the 4-link's two knees is (4.28) with both sides negated.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, cast
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 from pydantic import Field, model_validator
@@ -109,7 +110,7 @@ def constraint_end_slopes(robot: Robot, q_end: Array) -> tuple[Array, Array]:
     return b, np.linalg.solve(A, rhs)
 
 
-def embed_step(robot: Robot, step_length: float, constraints: dict[str, Any], *, cyclic: bool,
+def embed_step(robot: Robot, step_length: float, constraints: Mapping[str, ConstraintConfig], *, cyclic: bool,
                constraint_poles: tuple[float, float] = (-20.0, -20.0), source: str = "trajectory") -> EmbeddedAcrobot:
     """The generalized Acrobot of one step of ``robot`` with the configured constraints.
 

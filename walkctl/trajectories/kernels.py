@@ -9,8 +9,7 @@ from __future__ import annotations
 
 from collections import namedtuple
 
-import numpy as np
-
+from ..numerics import Array
 from ..numerics.jit import compiled
 from ..numerics.kernel_data import Layout, Slot
 from ..numerics.kernels import spline_data, spline_scalar
@@ -30,7 +29,7 @@ COLUMN = namedtuple("COLUMN", "xi1 mu1 mu3 q1 q2 qd1 qd2 tau mu2")(*range(9))
 R_TABLE = AT.table
 
 
-def reference_data(reference) -> np.ndarray:
+def reference_data(reference) -> Array:
     """R of ``reference`` (a :class:`~.reference_step.ReferenceStep`), in :data:`LAYOUT`."""
     _, x2, x3, x4 = (float(v) for v in reference.xi0)
     return LAYOUT.pack(period=reference.period, t_max=reference.t_max, xi0=(x2, x3, x4), w=reference.w_coeffs,

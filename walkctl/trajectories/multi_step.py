@@ -31,7 +31,7 @@ absorbs the jump of the constrained joints' rates.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 from pydantic import Field
@@ -41,6 +41,7 @@ from .reference_step import ReferenceStep
 from .tuning import Design, StepGeometry, tune_gait
 
 if TYPE_CHECKING:
+    from ..numerics import Array
     from ..robots.base import Robot
 
 
@@ -70,7 +71,7 @@ def design(geometry: StepGeometry) -> Design:
         a, b = np.linalg.solve(A, np.array([xi2_0, delta / T]) - M @ v0)
         return float(a), float(b)
 
-    def design_(xi2_0: float) -> tuple[Any, tuple[float, float]]:
+    def design_(xi2_0: float) -> tuple[Array, tuple[float, float]]:
         a, b = coefficients(xi2_0)
         xi4_0 = (delta - a * T**2 / 2 - b * T**3 / 6) / T
         return geometry.velocities(xi2_0, xi4_0), (a, b)

@@ -10,16 +10,19 @@ tolerance, and tabulated on a uniform grid for cheap evaluation.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..exceptions import SingularityError
 from ..linearization.acrobot_xi import AcrobotLinearization, NearSingularEvent
-from ..numerics import Array
+from ..numerics import Array, Description
 from ..numerics.interpolation import UniformCubic
 from ..robots.base import GeneralizedAcrobot
+
+if TYPE_CHECKING:
+    from scipy.integrate._ivp.ivp import OdeResult
 
 _COLUMNS = ("xi1", "mu1", "mu3", "q1", "q2", "qd1", "qd2", "tau", "mu2")
 
@@ -47,7 +50,7 @@ class ReferenceStep:
 
     def __init__(self, robot: GeneralizedAcrobot, q0: Array, qd0: Array, period: float, *, w_coeffs: tuple[float, float] = (0.0, 0.0),
                  horizon: float = 1.6, samples: int = 2001, rtol: float = 1e-12, atol: float = 1e-12,
-                 meta: dict[str, Any] | None = None):
+                 meta: Description | None = None):
         self.robot = robot
         self.lin = AcrobotLinearization(robot)
         self.period = float(period)
@@ -154,14 +157,14 @@ class ReferenceStep:
         """Swing-foot height at t = T [m]; zero for a tuned step."""
         return self.robot.swing_foot_height(self.state(self.period)[:2])
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         return {**self.meta, "period": self.period, "w_coeffs": list(self.w_coeffs),
                 "q0": self._q0.tolist(), "qd0": self._qd0.tolist(), "xi0": self.xi0.tolist(),
                 "t_max": self.t_max, "landing_error": self.landing_error()}
 
 
 def integrate_reference(lin: AcrobotLinearization, q0: Array, qd0: Array, w_coeffs: tuple[float, float],
-                        t_end: float, rtol: float, atol: float) -> Any:
+                        t_end: float, rtol: float, atol: float) -> OdeResult:
     """Integrate the reference model with tau_ref = (w_ref - beta)/alpha.
 
     Stops early, at the event, where the step meets the singular set.

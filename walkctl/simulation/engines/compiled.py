@@ -13,13 +13,15 @@ for the driver to write its message.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, cast
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
 from ...linearization.acrobot_xi import SINGULAR_MARGIN
+from ...numerics import IntArray
+from ...numerics.kernel_types import WalkCall
 from ...robots.base import Array, KernelRobot, Robot
 from ..options import TOO_STIFF, PushEvent, SimulationOptions
 from ..result import EngineWalk, Impacts, WalkResult
@@ -41,15 +43,15 @@ class CompiledSystem:
     ``keep`` holds the kernels' cfunc objects, whose code the addresses point into.
     """
 
-    fns: np.ndarray
-    dat: tuple[np.ndarray, ...]
-    iv: np.ndarray
+    fns: IntArray
+    dat: tuple[Array, ...]
+    iv: IntArray
     n: int
     m: int
     nz: int
-    keep: tuple[Any, ...]
+    keep: tuple[object, ...]
 
-    def fresh_data(self) -> tuple[np.ndarray, ...]:
+    def fresh_data(self) -> tuple[Array, ...]:
         """``dat`` with its own copy of everything a walk writes (the sensors' state, the scratch arrays), so
         that walks of one system can run in parallel threads."""
         from ..kernels.loop import D_G, D_S
@@ -165,7 +167,8 @@ def walk(system: CompiledSystem, robot: Robot, q0: Array, qd0: Array, z0: Array,
     if status == "integration_failed":
         detail = (TOO_STIFF.format(limit=options.max_evaluations) if cnt[C_STIFF]
                   else "Required step size is less than spacing between numbers.")
-    ts, xs, reqs, taus, qhs, qdhs, stp, tst = (a[:ns].copy() for a in rec)
+    # WalkResult takes the step numbers (int64 here) as an Array, as the scipy engine's floats
+    ts, xs, reqs, taus, qhs, qdhs, stp, tst = cast("Iterator[Array]", (a[:ns].copy() for a in rec))
     imps = evs[0][:nimp]
     impacts = Impacts.empty(n) if nimp == 0 else Impacts(
         t=imps[:, 0].copy(), q_minus=imps[:, 1:1 + n].copy(), qd_minus=imps[:, 1 + n:1 + 2 * n].copy(),
@@ -182,7 +185,7 @@ def walk(system: CompiledSystem, robot: Robot, q0: Array, qd0: Array, z0: Array,
     return EngineWalk(result, int(k_end), float(t_end), detail)
 
 
-def _run_kernel(kernel: Callable[..., tuple[int, int, float]], args: tuple[Any, ...], cnt: np.ndarray,
+def _run_kernel(kernel: WalkCall, args: tuple[object, ...], cnt: IntArray,
                 on_step: Callable[[int], None] | None) -> tuple[int, int, float]:
     """Run the walk kernel; with ``on_step``, in a worker thread while this one reports each new impact.
 
@@ -199,7 +202,7 @@ def _run_kernel(kernel: Callable[..., tuple[int, int, float]], args: tuple[Any, 
 
     from ..kernels.walk import C_NIMP
 
-    out: list[Any] = []
+    out: list[tuple[int, int, float] | BaseException] = []
 
     def target() -> None:
         try:

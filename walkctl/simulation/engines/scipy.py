@@ -32,18 +32,21 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ...exceptions import SingularityError
 from ...linearization.acrobot_xi import SINGULAR_MARGIN
 from ...robots.base import Array, Robot
-from ..guards import HipTooLow, NearSingular, RateBound, SwingFootImpact
+from ..guards import Guard, HipTooLow, NearSingular, RateBound, SwingFootImpact
 from ..options import TOO_STIFF, PushEvent, SimulationOptions
 from ..result import EngineWalk, Impacts, WalkResult
 
 if TYPE_CHECKING:
+    from scipy.integrate import OdeSolution
+    from scipy.integrate._ivp.ivp import OdeResult
+
     from ...controllers.base import Controller, Saturation
     from ...linearization.acrobot_xi import AcrobotLinearization
     from ...observers.base import Observer
@@ -168,11 +171,11 @@ class _Phase:
 class _Recorder:
     loop: ClosedLoop
     options: SimulationOptions
-    guards: list[Any]
+    guards: list[Guard]
     impact: SwingFootImpact
     #: (t_local, dense output, step, t_offset, latch) per integrated piece; ``latch`` = (t_global, x) of
     #: the sensor sample in force when the piece starts, so the estimates can be replayed exactly
-    chunks: list[tuple[Array, Any, int, float, tuple[float, Array]]] = field(default_factory=list)
+    chunks: list[tuple[Array, OdeSolution, int, float, tuple[float, Array]]] = field(default_factory=list)
     nfev: int = 0
     latched: tuple[float, Array] = (0.0, np.zeros(0))
     #: (controller time, state) at the start of the current solve_ivp call, the last accepted state when it fails
@@ -183,7 +186,7 @@ class _Recorder:
         self.loop.latch(t_global, x)
         self.latched = (t_global, x.copy())
 
-    def _solve(self, t0: float, t1: float, x: Array, k: int, t_offset: float, events: bool) -> Any:
+    def _solve(self, t0: float, t1: float, x: Array, k: int, t_offset: float, events: bool) -> OdeResult:
         """solve_ivp from t0 to t1, cut at the sensors' sample instants (sample-and-hold)."""
         from scipy.integrate import solve_ivp  # here: a walk on the compiled engine does not import scipy.integrate
 
@@ -254,7 +257,7 @@ def walk(robot: Robot, controller: Controller, saturation: Saturation, q0: Array
     n = robot.n_dof
     obs = loop.observer
     impact = SwingFootImpact(robot, options.min_step_forward)
-    guards: list[Any] = [impact, HipTooLow(robot, options.min_hip_height)]
+    guards: list[Guard] = [impact, HipTooLow(robot, options.min_hip_height)]
     if linearization is not None:
         guards.append(NearSingular(linearization, SINGULAR_MARGIN))
     guards += [RateBound(n, options.max_joint_rate), _EvaluationBudget(loop)]

@@ -22,7 +22,10 @@ import math
 import numpy as np
 from scipy.integrate._ivp import dop853_coefficients as _c
 
-from ...numerics import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source)
+from ...numerics import (
+    Array,
+    jit_cache,  # noqa: F401  (numba's cache keyed by every kernel source)
+)
 from ...numerics.jit import compiled
 
 N_STAGES = _c.N_STAGES  # 12
@@ -40,7 +43,7 @@ EPS = float(np.finfo(float).eps)
 
 
 @compiled
-def rms_norm(x: np.ndarray) -> float:
+def rms_norm(x: Array) -> float:
     """scipy's ``norm``: ||x|| / sqrt(size)."""
     s = 0.0
     for v in x:
@@ -49,7 +52,7 @@ def rms_norm(x: np.ndarray) -> float:
 
 
 @compiled
-def initial_step(t0: float, y0: np.ndarray, f0: np.ndarray, f1: np.ndarray, h0: float, t_bound: float,
+def initial_step(t0: float, y0: Array, f0: Array, f1: Array, h0: float, t_bound: float,
                  rtol: float, atol: float) -> float:
     """The second half of scipy's ``select_initial_step``, given f1 = rhs(t0 + h0, y0 + h0 f0)."""
     interval = abs(t_bound - t0)
@@ -70,7 +73,7 @@ def initial_step(t0: float, y0: np.ndarray, f0: np.ndarray, f1: np.ndarray, h0: 
 
 
 @compiled
-def first_trial_step(t0: float, y0: np.ndarray, f0: np.ndarray, t_bound: float, rtol: float, atol: float) -> float:
+def first_trial_step(t0: float, y0: Array, f0: Array, t_bound: float, rtol: float, atol: float) -> float:
     """h0 of scipy's ``select_initial_step`` (before its trial evaluation); 0 for an empty interval."""
     interval = abs(t_bound - t0)
     if interval == 0.0:
@@ -92,7 +95,7 @@ def first_trial_step(t0: float, y0: np.ndarray, f0: np.ndarray, t_bound: float, 
 
 
 @compiled
-def stage_input(K: np.ndarray, s: int, y: np.ndarray, h: float, out: np.ndarray) -> None:
+def stage_input(K: Array, s: int, y: Array, h: float, out: Array) -> None:
     """out = y + h sum_{j<s} A[s, j] K[j] (the argument of stage s; rows 13..15 are the dense-output stages)."""
     n = y.size
     for i in range(n):
@@ -103,7 +106,7 @@ def stage_input(K: np.ndarray, s: int, y: np.ndarray, h: float, out: np.ndarray)
 
 
 @compiled
-def solution(K: np.ndarray, y: np.ndarray, h: float, out: np.ndarray) -> None:
+def solution(K: Array, y: Array, h: float, out: Array) -> None:
     """out = y + h sum_{j<12} B[j] K[j]."""
     n = y.size
     for i in range(n):
@@ -114,7 +117,7 @@ def solution(K: np.ndarray, y: np.ndarray, h: float, out: np.ndarray) -> None:
 
 
 @compiled
-def error_norm(K: np.ndarray, h: float, y: np.ndarray, y_new: np.ndarray, rtol: float, atol: float) -> float:
+def error_norm(K: Array, h: float, y: Array, y_new: Array, rtol: float, atol: float) -> float:
     """scipy's ``DOP853._estimate_error_norm`` with scale = atol + max(|y|, |y_new|) rtol."""
     n = y.size
     e5 = 0.0
@@ -152,8 +155,8 @@ def step_factor(err: float, rejected: bool) -> float:
 
 
 @compiled
-def dense_coefficients(K: np.ndarray, y_old: np.ndarray, y: np.ndarray, f_new: np.ndarray, h: float,
-                       F: np.ndarray) -> None:
+def dense_coefficients(K: Array, y_old: Array, y: Array, f_new: Array, h: float,
+                       F: Array) -> None:
     """F (7, n) of the dense output, from the 16 stages in K (the three extra ones included)."""
     n = y.size
     for i in range(n):
@@ -169,7 +172,7 @@ def dense_coefficients(K: np.ndarray, y_old: np.ndarray, y: np.ndarray, f_new: n
 
 
 @compiled
-def dense_eval(F: np.ndarray, t_old: float, h: float, y_old: np.ndarray, t: float, out: np.ndarray) -> None:
+def dense_eval(F: Array, t_old: float, h: float, y_old: Array, t: float, out: Array) -> None:
     """The dense output at t: scipy's ``Dop853DenseOutput._call_impl``."""
     x = (t - t_old) / h
     n = y_old.size

@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import math
 
-
 from ...controllers.embedded import constrained_joint_torques
 from ...controllers.saturation import motor_clip
 from ...numerics import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source)

@@ -27,7 +27,11 @@ import math
 
 import numpy as np
 
-from ...numerics import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source)
+from ...numerics import (
+    Array,
+    IntArray,
+    jit_cache,  # noqa: F401  (numba's cache keyed by every kernel source)
+)
 from ...numerics.jit import compiled, inlined, released
 from . import dop853 as rk
 from .loop import (
@@ -64,7 +68,14 @@ BRENT_ITER = 100
 C_NS, C_NIMP, C_NSEC, C_FOUND, C_NFEV, C_STEP0, C_STIFF = range(7)
 
 
-def walk_buffers(capacity: int, steps: int, n: int, m: int, nz: int) -> tuple[tuple[np.ndarray, ...], ...]:
+#: the sample buffers of :func:`walk_buffers`: t, x, tau, tau requested, q_hat, qd_hat, step, t_step
+Records = tuple[Array, Array, Array, Array, Array, Array, IntArray, Array]
+#: the impact rows, the section states and their steps
+Events = tuple[Array, Array, IntArray]
+
+
+def walk_buffers(capacity: int, steps: int, n: int, m: int, nz: int
+                 ) -> tuple[Records, Events, tuple[Array, ...], tuple[IntArray]]:
     """The arrays :func:`walk_kernel` writes: samples (``capacity`` rows), impacts, sections, scratch, counters."""
     dim = 2 * n + nz
     rec = (np.empty(capacity), np.empty((capacity, dim)), np.empty((capacity, m)), np.empty((capacity, m)),
