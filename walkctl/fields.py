@@ -32,7 +32,7 @@ def quantity(default: Any, units: str, source: str, description: str, **bounds: 
     )
 
 
-def unbounded_float(value: Any) -> tuple[str, float] | None:
+def unbounded_float(value: object) -> tuple[str, float] | None:
     """The first float in ``value`` (a float, or tuples, lists and mappings of them) that is not finite or
     not below :data:`MAX_MAGNITUDE` in magnitude, as (where it is, e.g. ``"[1]"``, the float); None if none is.
 
@@ -63,7 +63,7 @@ class Strict(BaseModel):
 
     @field_validator("*", mode="after")
     @classmethod
-    def _bounded_floats(cls, value: Any) -> Any:
+    def _bounded_floats(cls, value: object) -> Any:
         found = unbounded_float(value)
         if found is not None:
             where, bad = found

@@ -145,7 +145,7 @@ plugin_errors: dict[str, str] = {}
 def register(kind: str, name: str, entry_point: str | Callable[..., Any], *, config: str | type[BaseModel] | None = None,
              requires: tuple[str, ...] = (), singular_guard: bool = False,
              wrapper: str | Callable[..., Any] | None = None, deprecated: str | None = None,
-             override: bool = False, **defaults: Any) -> PluginSpec:
+             override: bool = False, **defaults: object) -> PluginSpec:
     """Register a plugin factory under ``(kind, name)``.
 
     Raises
@@ -205,7 +205,7 @@ def spec(kind: str, name: str | None = None) -> PluginSpec:
         ) from None
 
 
-def validate(kind: str, name: str | None = None, **params: Any) -> tuple[PluginSpec, Any, dict[str, Any]]:
+def validate(kind: str, name: str | None = None, **params: object) -> tuple[PluginSpec, Any, dict[str, Any]]:
     """(spec, validated config, pass-through context) for :func:`make`; ConfigError on a bad field."""
     s = spec(kind, name)
     merged = {**s.defaults, **params}
@@ -223,7 +223,7 @@ def validate(kind: str, name: str | None = None, **params: Any) -> tuple[PluginS
     return s, config, {k: v for k, v in merged.items() if k not in fields}
 
 
-def make(kind: str, name: str | None = None, **params: Any) -> Any:
+def make(kind: str, name: str | None = None, **params: object) -> Any:
     """Build the plugin ``(kind, name)`` or ``"kind/name"``.
 
     Keyword arguments are the spec's defaults updated by ``params``; those that
@@ -246,7 +246,7 @@ def make(kind: str, name: str | None = None, **params: Any) -> Any:
     return _call(s, config, context)
 
 
-def make_from_config(kind: str, config: ConfigSection, **context: Any) -> Any:
+def make_from_config(kind: str, config: ConfigSection, **context: object) -> Any:
     """Build the plugin of a validated config section: ``config`` is the plugin's config model (its ``kind``
     field names the plugin), as :func:`walkctl.io.experiment.load_experiment` validated it, so it is not
     validated again; ``context`` (``robot=``, ``reference=``, ...) passes through, over the spec's defaults that

@@ -35,8 +35,9 @@ The ground forces come from Newton's law for the whole robot over all samples at
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any, Literal, cast
 
 import numpy as np
 from pydantic import Field, model_validator
@@ -302,12 +303,18 @@ def judge(robot: Robot, result: WalkResult, period: float, config: FeasibilityCo
     return Feasibility(judged, ordered, clearance_judged, peaks, limits)
 
 
-def _first_over(values: np.ndarray, limits: np.ndarray, joints: list[str], units: str, what: str, first_sample: Any,
-                at: Any, condition: str) -> None:
+#: the index of the first True of a boolean row mask (None: none), as ``Feasibility`` judges a walk
+FirstSample = Callable[[np.ndarray], "int | None"]
+#: records one violation: (sample, condition, value, limit, units, joint, what)
+Record = Callable[[int, str, float, float, str, str, str], None]
+
+
+def _first_over(values: np.ndarray, limits: np.ndarray, joints: list[str], units: str, what: str, first_sample: FirstSample,
+                at: Record, condition: str) -> None:
     """The earliest sample at which any column of ``values`` exceeds its limit (with :data:`LIMIT_SLACK`); of the
     columns over their limits there, the one furthest over it."""
     over = values > limits * (1 + LIMIT_SLACK)
-    i = first_sample(over.any(axis=1))
+    i = first_sample(cast(np.ndarray, over.any(axis=1)))  # a row mask: axis 1 of a 2-d array
     if i is not None:
         with np.errstate(divide="ignore", invalid="ignore"):
             j = int(np.argmax(np.where(over[i], values[i] / limits, -np.inf)))
@@ -315,7 +322,7 @@ def _first_over(values: np.ndarray, limits: np.ndarray, joints: list[str], units
 
 
 def _ground(robot: Robot, result: WalkResult, forces: np.ndarray | None, hypotheses: dict[str, np.ndarray] | None,
-            judged: tuple[str, ...], peaks: dict[str, float], first_sample: Any, at: Any,
+            judged: tuple[str, ...], peaks: dict[str, float], first_sample: FirstSample, at: Record,
             found: list[Violation]) -> None:
     """Stance-foot forces at the samples, and the impulse and lift-off at each impact (the hypothesis report's
     per-step values where given: step k ends with impact k)."""
@@ -369,7 +376,7 @@ def _ground(robot: Robot, result: WalkResult, forces: np.ndarray | None, hypothe
 
 
 def _clearance(robot: Robot, result: WalkResult, period: float, config: FeasibilityConfig, judge_it: bool,
-               peaks: dict[str, float], first_sample: Any, at: Any) -> None:
+               peaks: dict[str, float], first_sample: FirstSample, at: Record) -> None:
     """The swing foot's height inside each step's window."""
     step = np.asarray(result.step, dtype=int)
     t_step = np.asarray(result.t_step, dtype=float)

@@ -232,7 +232,7 @@ class Evaluator:
             self._pool = process_pool(self.workers, mp_context=ctx, initializer=_init_worker, initargs=(self.rmap,))
         return self
 
-    def __exit__(self, *exc: Any) -> None:
+    def __exit__(self, *exc: object) -> None:
         if isinstance(self._pool, ProcessPoolExecutor) and exc[0] is not None:
             from ..numerics.processes import stop_pool
 

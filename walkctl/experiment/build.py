@@ -15,6 +15,7 @@ import contextlib
 import hashlib
 import json
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Callable, TypeVar
@@ -303,7 +304,7 @@ def start_time(loaded: LoadedExperiment, reference: ReferenceStep) -> float:
     return 0.0 if sim.initial_state is not None else sim.start_phase * reference.period
 
 
-def _vector(value: Any, robot: Robot, what: str, source: Path) -> np.ndarray:
+def _vector(value: Sequence[float] | Mapping[str, float], robot: Robot, what: str, source: Path) -> np.ndarray:
     names = list(robot.joint_names)
     if isinstance(value, dict):
         unknown = sorted(set(value) - set(names))

@@ -37,6 +37,7 @@ from .. import registry
 from ..exceptions import ConfigError, DesignError, SingularityError, WalkctlError
 
 if TYPE_CHECKING:
+    from ..controllers.base import KernelController
     from ..observers.base import OracleObserver
     from .build import BuildCache, Built
 
@@ -230,14 +231,14 @@ def _check_controller_on(name: str, robot: str, gait: str, report: PluginCheck, 
     report.add(f"{where} protocol", not missing and not described,
                f"missing {missing}{described}" if missing or described else "torque, describe")
     if callable(getattr(controller, "kernel", None)):
-        _check_kernel(controller, built, where, report, states, seed)
+        _check_kernel(cast("KernelController", controller), built, where, report, states, seed)
 
 
-def _check_kernel(controller: object, built: Built, where: str, report: PluginCheck, states: int,
+def _check_kernel(controller: KernelController, built: Built, where: str, report: PluginCheck, states: int,
                   seed: int) -> None:
     from ..numerics.kernel_data import documented_arguments, kernel_doc
 
-    kernel = controller.kernel()  # type: ignore[attr-defined]
+    kernel = controller.kernel()
     if kernel is None:
         report.add(f"{where} kernel", True, "none (the scipy engine runs the law)")
         return
@@ -263,7 +264,7 @@ def _check_kernel(controller: object, built: Built, where: str, report: PluginCh
     tol = float(getattr(controller, "oracle_tolerance", RELATIVE_TOLERANCE))
     worst, agree, undefined, where_worst = 0.0, 0, 0, ""
     for t, q, qd in random_states(built, states, seed):
-        a, b = _torque_or_none(controller.torque, t, q, qd), _torque_or_none(oracle, t, q, qd)  # type: ignore[attr-defined]
+        a, b = _torque_or_none(controller.torque, t, q, qd), _torque_or_none(oracle, t, q, qd)
         if a is None or b is None:
             if a is None and b is None:
                 undefined += 1
@@ -365,7 +366,7 @@ def check_observer_kernel(observer: OracleObserver, built: Built, where: str, re
                    f"{undefined[name]} undefined in both)")
 
 
-def _observer_call(method: Callable[..., Any], *args: Any) -> np.ndarray | None:
+def _observer_call(method: Callable[..., Any], *args: object) -> np.ndarray | None:
     """An observer's method at ``args`` as floats (an estimate's pair concatenated), or None where it is undefined
     (raises, or is not finite)."""
     try:

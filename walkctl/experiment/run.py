@@ -41,7 +41,7 @@ if TYPE_CHECKING:
     from ..controllers.base import Saturation
 
 
-def check_steps(loaded: LoadedExperiment, steps: Any, section: str, given_as: str = "--steps ") -> None:
+def check_steps(loaded: LoadedExperiment, steps: object, section: str, given_as: str = "--steps ") -> None:
     """A step count given apart from the config (``--steps``, ``steps=``) obeys the schema's bounds of
     ``<section>.steps``, checked before any compute; ``given_as`` names it in the message.
 

@@ -32,6 +32,8 @@ from .yaml_input import YAMLRefused, clip, loads, quote, read_yaml
 if TYPE_CHECKING:
     from pydantic_core import ErrorDetails
 
+    from ..robots.base import Robot
+
 BLOCK_DIRS = {"robot": "robots", "trajectory": "trajectories", "controller": "controllers",
               "observer": "observers", "saturation": "saturation"}
 CONFIG_PATH_ENV = "WALKCTL_CONFIG_PATH"
@@ -100,7 +102,7 @@ def _block(section: str, name: str, source: Path) -> dict[str, Any] | None:
     return None
 
 
-def _check_block_name(section: str, name: Any, origin: str) -> None:
+def _check_block_name(section: str, name: object, origin: str) -> None:
     """Refuse a block name that is a path (or no name at all), before any file is looked up."""
     if isinstance(name, str) and BLOCK_NAME.fullmatch(name):
         return
@@ -118,7 +120,7 @@ def _known_blocks(section: str, source: Path) -> list[str]:
     return sorted(names)
 
 
-def _resolve_section(section: str, value: Any, source: Path, origin: str) -> tuple[dict[str, Any], str]:
+def _resolve_section(section: str, value: object, source: Path, origin: str) -> tuple[dict[str, Any], str]:
     """A section as a plain mapping with ``kind``, and the block it came from."""
     if value is None:  # an observer left out is none; a saturation, the robot's own limits
         value = "actuator" if section == "saturation" else "none"
@@ -173,7 +175,7 @@ def _parse_override(text: str) -> tuple[list[str], Any]:
     return keys, value
 
 
-def _set_path(data: dict[str, Any], keys: list[str], value: Any, text: str) -> None:
+def _set_path(data: dict[str, Any], keys: list[str], value: object, text: str) -> None:
     """Set ``data[k1][k2]... = value``; a list of named mappings (the segments of a robot table) is entered by name."""
     node: Any = data
     for k in keys[:-1]:
@@ -282,7 +284,7 @@ def _origin(source: Path, overrides: tuple[str, ...] | list[str], loc: list[str]
 
 def _model_at(loc: list[Any]) -> type[BaseModel] | None:
     """The pydantic model that owns the last element of ``loc``."""
-    model: Any = experiment_model()
+    model: type[BaseModel] | None = experiment_model()
     for i, key in enumerate(loc[:-1]):
         if i == 0 and key in SECTIONS:
             continue
@@ -323,7 +325,7 @@ def _accepted(err: ErrorDetails, loc: list[Any]) -> str:
     return err["msg"].lower()
 
 
-def _named(data: Any, loc: list[Any]) -> list[Any]:
+def _named(data: object, loc: list[Any]) -> list[Any]:
     """``loc`` with the index of a named entry (a segment of a robot table) replaced by its name, as ``--set``
     spells it (``robot.segments.stance_leg.mass``, not ``robot.segments.0.mass``)."""
     out: list[Any] = []
@@ -340,7 +342,7 @@ def _named(data: Any, loc: list[Any]) -> list[Any]:
 
 
 def _format_validation(exc: ValidationError, source: Path, overrides: tuple[str, ...] | list[str],
-                       data: Any = None) -> str:
+                       data: object | None = None) -> str:
     errors = exc.errors()
     # a tuple whose item failed is also "too short" after validation (pydantic drops the failed item): the
     # item's error says it all, a second paragraph about the count would be false
@@ -363,7 +365,7 @@ def _format_validation(exc: ValidationError, source: Path, overrides: tuple[str,
     return " ".join(parts)
 
 
-def load_robot_section(name_or_path: str) -> Any:
+def load_robot_section(name_or_path: str) -> Robot:
     """A robot built from a block name (``configs/robots/<name>.yaml``), a robot YAML file, or an experiment file.
 
     Raises

@@ -109,7 +109,7 @@ def atomic_h5(path: str | os.PathLike[str]) -> Iterator[h5py.File]:
             yield f
 
 
-def checked_dataset(group: h5py.Group, name: str, value: Any, units: str) -> h5py.Dataset:
+def checked_dataset(group: h5py.Group, name: str, value: object, units: str) -> h5py.Dataset:
     """A dataset with its ``units`` attribute, and with HDF5's Fletcher-32 checksum where the data allow one
     (numeric, not scalar, not empty), so that bytes changed on disk are found when the file is read instead of
     drawn as numbers.
@@ -144,6 +144,6 @@ def write_group(parent: h5py.Group, name: str, arrays: dict[str, Any], units: Ma
     return g
 
 
-def attribute_value(value: Any) -> Any:
+def attribute_value(value: object) -> Any:
     """A group attribute as :func:`write_group` stores it: a plain scalar as it is, anything else as JSON."""
     return value if isinstance(value, (str, int, float, bool, np.number)) else json.dumps(value)

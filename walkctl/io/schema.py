@@ -15,12 +15,15 @@ from __future__ import annotations
 
 import functools
 import warnings
-from typing import Annotated, Any, Literal, Protocol, Union
+from typing import TYPE_CHECKING, Annotated, Any, Literal, Protocol, Union
 
 from pydantic import BaseModel, Field, create_model, model_validator
 
 from ..analysis.feasibility import FeasibilityConfig
 from ..fields import Strict, quantity
+
+if TYPE_CHECKING:
+    from ..analysis.feasibility import Feasibility
 
 SECTIONS: tuple[str, ...] = ("robot", "trajectory", "controller", "observer", "saturation")
 
@@ -42,7 +45,7 @@ class InitialError(Strict):
 
     @model_validator(mode="before")
     @classmethod
-    def _legacy_fields(cls, data: Any) -> Any:
+    def _legacy_fields(cls, data: object) -> Any:
         if not isinstance(data, dict):
             return data
         legacy = {k: data[k] for k in _LEGACY_OFFSETS if k in data}
@@ -205,7 +208,7 @@ class Expect(Strict):
     why: str = Field(description="one or two sentences: why, with the numbers that show it")
 
     def verdict(self, status: str, steps_completed: int, steps: int, full: int,
-                feasibility: Any = None) -> tuple[bool, str]:
+                feasibility: Feasibility | None = None) -> tuple[bool, str]:
         """(the walk of ``steps`` steps did what is expected of the first ``steps`` of ``full``, a sentence
         saying what was expected and what happened).
 

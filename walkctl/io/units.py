@@ -16,9 +16,12 @@ import re
 import types
 import typing
 from collections.abc import Mapping
-from typing import Any, Union
+from typing import TYPE_CHECKING, Any, Union
 
 from pydantic import BaseModel
+
+if TYPE_CHECKING:
+    from pydantic.fields import FieldInfo
 
 #: units of common sweep paths, used when the config models cannot be walked
 COMMON_UNITS: dict[str, str] = {
@@ -48,7 +51,7 @@ def _signal_unit(parts: list[str]) -> str | None:
     return None
 
 
-def _models(annotation: Any) -> list[type[BaseModel]]:
+def _models(annotation: object) -> list[type[BaseModel]]:
     """The pydantic models inside an annotation (through Annotated, Optional, Union, tuple, list, dict)."""
     if isinstance(annotation, type) and issubclass(annotation, BaseModel):
         return [annotation]
@@ -67,7 +70,7 @@ def _models(annotation: Any) -> list[type[BaseModel]]:
     return out
 
 
-def _is_container(annotation: Any) -> bool:
+def _is_container(annotation: object) -> bool:
     """Whether the annotation holds its models in a list, tuple or mapping (entries named in the path)."""
     origin = typing.get_origin(annotation)
     if origin is typing.Annotated:
@@ -77,7 +80,7 @@ def _is_container(annotation: Any) -> bool:
     return origin in (list, tuple, dict, Mapping)
 
 
-def _field_units(field: Any) -> str | None:
+def _field_units(field: FieldInfo) -> str | None:
     extra = field.json_schema_extra
     if isinstance(extra, Mapping) and isinstance(extra.get("units"), str):
         return str(extra["units"])

@@ -23,11 +23,16 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import yaml
 
 from ..exceptions import ConfigError
+
+if TYPE_CHECKING:
+    from yaml.error import Mark
+    from yaml.events import Event
+    from yaml.nodes import Node
 
 #: the largest YAML file walkctl reads: the shipped ones are at most 3 kB, and a megabyte of dense YAML
 #: takes PyYAML 2.5 s (8 s without libyaml)
@@ -47,7 +52,7 @@ def clip(text: str, limit: int = MAX_QUOTE) -> str:
     return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
-def quote(value: Any, limit: int = MAX_QUOTE) -> str:
+def quote(value: object, limit: int = MAX_QUOTE) -> str:
     """``repr(value)``, cut to ``limit`` characters."""
     return clip(repr(value), limit)
 
@@ -58,7 +63,7 @@ class YAMLRefused(yaml.YAMLError):
     ``problem`` says what is refused, ``accepted`` what would be read instead.
     """
 
-    def __init__(self, problem: str, accepted: str, mark: Any) -> None:
+    def __init__(self, problem: str, accepted: str, mark: Mark) -> None:
         super().__init__(problem)
         self.problem = problem
         self.accepted = accepted
@@ -68,7 +73,7 @@ class YAMLRefused(yaml.YAMLError):
         return f"{self.problem}{_where(self)}; accepted: {self.accepted}"
 
 
-def _too_deep(mark: Any) -> YAMLRefused:
+def _too_deep(mark: Mark) -> YAMLRefused:
     return YAMLRefused(f"mappings and lists nest deeper than {MAX_DEPTH} levels",
                        f"at most {MAX_DEPTH} levels (the shipped files nest 4)", mark)
 
@@ -112,7 +117,7 @@ class _Loader(yaml.composer.Composer, _Parser, yaml.constructor.SafeConstructor,
         self._alias_nodes = 0
         self._sizes: dict[int, int] = {}
 
-    def compose_node(self, parent: Any, index: Any) -> Any:
+    def compose_node(self, parent: Node | None, index: object) -> Node | None:
         event = self.peek_event()
         if isinstance(event, yaml.AliasEvent):
             self._count_alias(event)
@@ -133,14 +138,14 @@ class _Loader(yaml.composer.Composer, _Parser, yaml.constructor.SafeConstructor,
             if nested:
                 self._depth -= 1
 
-    def _check_tag(self, event: Any) -> None:
+    def _check_tag(self, event: Event) -> None:
         tag = getattr(event, "tag", None)
         if tag is not None and tag not in self.ALLOWED_TAGS:
             raise YAMLRefused(f"the tag {quote(_short_tag(tag))} is not allowed",
                               "plain data (mappings, lists, strings, numbers, booleans, null) with YAML's standard "
                               "tags only (!!str, !!int, !!float, ...); remove the tag", event.start_mark)
 
-    def _count_alias(self, event: Any) -> None:
+    def _count_alias(self, event: Event) -> None:
         anchor = event.anchor
         if anchor in self._open_anchors:  # PyYAML forbids a second anchor of the same name, so this is an ancestor
             raise YAMLRefused(f"the alias *{clip(anchor)} refers to a node that contains it",
@@ -154,7 +159,7 @@ class _Loader(yaml.composer.Composer, _Parser, yaml.constructor.SafeConstructor,
                               f"anchors and aliases standing for at most {MAX_ALIAS_NODES} values in all; write the "
                               f"values out", event.start_mark)
 
-    def _size(self, node: Any) -> int:
+    def _size(self, node: Node) -> int:
         """The number of nodes ``node`` stands for, aliases expanded; memoised, since aliases share nodes."""
         key = id(node)
         if key not in self._sizes:

@@ -40,7 +40,7 @@ import time
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Iterator
 
 from ..exceptions import ConfigError
 from .atomic import write_text_atomic  # noqa: F401  (re-exported: the users of the cache's module write with it)
@@ -396,7 +396,7 @@ def entry_lock(path: Path, what: str) -> Iterator[bool]:
 
 
 # ------------------------------------------------------------------------------------------- fingerprints
-def fingerprint(data: Any, length: int = 16) -> str:
+def fingerprint(data: object, length: int = 16) -> str:
     """A stable hex digest of JSON-able ``data`` (keys sorted, floats by repr)."""
     text = json.dumps(data, sort_keys=True, separators=(",", ":"), default=repr)
     return hashlib.sha256(text.encode()).hexdigest()[:length]

@@ -8,12 +8,16 @@ numba's own stubs do not know ``_nrt``; these wrappers keep that one ``type: ign
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from numba import cfunc, njit
 from numba.core.dispatcher import Dispatcher
 
 from . import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source: before any cache=True)
+
+if TYPE_CHECKING:
+    from numba.core.ccallback import CFunc
+    from numba.core.typing import Signature
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -33,6 +37,6 @@ def released(function: F) -> Dispatcher[F]:
     return njit(cache=True, _nrt=False, nogil=True)(function)  # type: ignore[call-overload]  # stubs: no _nrt
 
 
-def entry_point(signature: Any) -> Callable[[Callable[..., Any]], Any]:
+def entry_point(signature: Signature) -> Callable[[Callable[..., object]], CFunc]:
     """``numba.cfunc(signature, cache=True, _nrt=False)``: a kernel the engine calls by address."""
     return cfunc(signature, cache=True, _nrt=False)  # type: ignore[call-arg]  # stubs: no _nrt

@@ -32,8 +32,8 @@ import io
 import os
 import pickle
 import re
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
 
 from numba.core import caching, config
 
@@ -225,7 +225,7 @@ class KernelCacheLocator(caching._SourceFileBackedLocatorMixin, caching._CacheLo
         return super().from_function(py_func, py_file)
 
 
-def index_is_intact(numba_cache: Any) -> bool:
+def index_is_intact(numba_cache: caching.Cache) -> bool:
     """Whether a numba function's cache index (``dispatcher._cache``) is there, trusted and intact (the walk
     kernel's tells whether the engine is compiled: :func:`walkctl.simulation.engines.compiled.engine_is_cached`)."""
     f = numba_cache._cache_file
@@ -238,7 +238,7 @@ class CheckedIndexDataCacheFile(caching.IndexDataCacheFile):
     """numba's index and data files, each framed with its checksum (:func:`walkctl.numerics.cache.write_checked`)
     and unpickled only when trusted and intact (see the module's docstring)."""
 
-    def __init__(self, cache_path: str, filename_base: str, source_stamp: Any, top: Path) -> None:
+    def __init__(self, cache_path: str, filename_base: str, source_stamp: object, top: Path) -> None:
         super().__init__(cache_path, filename_base, source_stamp)
         self._top = top
 
@@ -267,16 +267,16 @@ class CheckedIndexDataCacheFile(caching.IndexDataCacheFile):
         f.write(self._dump((self._source_stamp, overloads)))
         cache.write_checked(Path(self._index_path), f.getvalue())
 
-    def _load_data(self, name: str) -> Any:
+    def _load_data(self, name: str) -> object:
         payload = self._read(self._data_path(name))
         if payload is None:
             raise FileNotFoundError(name)  # numba's load() takes an OSError for a missing entry: it compiles
         return pickle.loads(payload)
 
-    def _save_data(self, name: str, data: Any) -> None:
+    def _save_data(self, name: str, data: object) -> None:
         cache.write_checked(Path(self._data_path(name)), self._dump(data))
 
-    def save(self, key: Any, data: Any) -> None:
+    def save(self, key: object, data: object) -> None:
         try:
             super().save(key, data)
         except OSError as exc:
@@ -289,7 +289,7 @@ class CheckedIndexDataCacheFile(caching.IndexDataCacheFile):
 _held: dict[str, int | None] = {}
 
 
-def _cache_init(self: caching.Cache, py_func: Any, _init=caching.Cache.__init__) -> None:
+def _cache_init(self: caching.Cache, py_func: Callable[..., object], _init=caching.Cache.__init__) -> None:
     _init(self, py_func)
     locator = self._impl.locator
     if isinstance(locator, KernelCacheLocator):
@@ -298,7 +298,7 @@ def _cache_init(self: caching.Cache, py_func: Any, _init=caching.Cache.__init__)
                                                      f._source_stamp, locator._top)
 
 
-def _load_overload(self: caching.Cache, sig: Any, target_context: Any, _load=caching.Cache.load_overload) -> Any:
+def _load_overload(self: caching.Cache, sig: object, target_context: object, _load=caching.Cache.load_overload) -> object:
     data = _load(self, sig, target_context)
     if data is not None or not isinstance(self._cache_file, CheckedIndexDataCacheFile):
         return data
@@ -311,7 +311,7 @@ def _load_overload(self: caching.Cache, sig: Any, target_context: Any, _load=cac
     return data
 
 
-def _save_overload(self: caching.Cache, sig: Any, data: Any, _save=caching.Cache.save_overload) -> None:
+def _save_overload(self: caching.Cache, sig: object, data: object, _save=caching.Cache.save_overload) -> None:
     try:
         _save(self, sig, data)
     finally:

@@ -13,16 +13,17 @@ D(q) (tested against MuJoCo in ``tests/test_mujoco.py``).
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 from xml.sax.saxutils import quoteattr
 
 if TYPE_CHECKING:
+    from .base import Robot
     from .planar_biped import PlanarBiped
 
 
-def to_mjcf(robot: PlanarBiped, radius: float = 0.02) -> str:
+def to_mjcf(robot: Robot, radius: float = 0.02) -> str:
     """The MJCF text of ``robot`` (a :class:`~walkctl.robots.planar_biped.PlanarBiped`) on its sloped ground."""
-    topo = robot.topology
+    topo = cast("PlanarBiped", robot).topology  # a robot with a segment table
     children: dict[int, list[int]] = {}
     for k, s in enumerate(topo.segments):
         children.setdefault(s.parent, []).append(k)

@@ -74,7 +74,7 @@ class ClaimResult:
 
     id: str
     claim: Claim
-    value: Any
+    value: object
     text: str
     passed: bool
     verdict: str
@@ -149,7 +149,7 @@ def _bounds(judge: Judge) -> str:
     return f" (judged {' and '.join(p for p in parts if p)})" if any(parts) else ""
 
 
-def _describe(value: Any) -> str:
+def _describe(value: object) -> str:
     return f"{value:.4g}" if isinstance(value, float) else str(value)
 
 

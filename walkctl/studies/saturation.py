@@ -14,11 +14,14 @@ from collections.abc import Callable
 from concurrent.futures import as_completed
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any, Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
 from ..numerics.atomic import atomic_path
+
+if TYPE_CHECKING:
+    from ..io.experiment import LoadedExperiment
 
 #: the Chapter 5 designs compared by default: (label, controller section)
 DEFAULT_CONTROLLERS: tuple[tuple[str, dict[str, Any]], ...] = (
@@ -148,7 +151,7 @@ def study_case(base: Base, label: str, controller: dict[str, Any], reference: st
                         f"{type(exc).__name__}: {exc}")
 
 
-def saturation_study(loaded: Any, *, controllers: Sequence[tuple[str, dict[str, Any]]] = DEFAULT_CONTROLLERS,
+def saturation_study(loaded: LoadedExperiment, *, controllers: Sequence[tuple[str, dict[str, Any]]] = DEFAULT_CONTROLLERS,
                      references: Sequence[str] = DEFAULT_REFERENCES, steps: int = 20, lo: float = 0.5,
                      hi: float = 100.0, tol: float = 0.25, workers: int = 2,
                      progress: Callable[[StudyRow], None] | None = None) -> list[StudyRow]:
@@ -243,7 +246,7 @@ def plot_study(rows: Sequence[StudyRow], path: Path, formats: Sequence[str] = ("
     return out
 
 
-def write_study(path: Path, rows: Sequence[StudyRow], loaded: Any) -> None:
+def write_study(path: Path, rows: Sequence[StudyRow], loaded: LoadedExperiment) -> None:
     """HDF5 ``/saturation_study`` with one dataset per column (:func:`walkctl.io.files.study.write_study_file`)."""
     from ..io.files.study import write_study_file
 

@@ -9,7 +9,7 @@ from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterator
+from typing import TYPE_CHECKING, Any, Iterator
 
 from ..io.experiment import load_experiment
 from .sweep_execute import dask_records, local_records
@@ -24,6 +24,9 @@ from .sweep_store import (
     sweep_fingerprint,
     write_sweep,
 )
+
+if TYPE_CHECKING:
+    from types import FrameType
 
 
 @dataclass
@@ -45,7 +48,7 @@ class SweepOutcome:
 
 @contextmanager
 def _sigterm_as_interrupt() -> Iterator[None]:
-    def handler(signum: int, frame: Any) -> None:
+    def handler(signum: int, frame: FrameType | None) -> None:
         raise KeyboardInterrupt(f"signal {signum}")
 
     try:

@@ -7,13 +7,16 @@ import threading
 import time
 import traceback
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..analysis.metrics import walk_metrics
 from ..exceptions import WalkctlError
 from ..io.experiment import load_experiment
+
+if TYPE_CHECKING:
+    from ..experiment.build import BuildCache
 
 
 @dataclass(frozen=True)
@@ -50,7 +53,7 @@ class RunRecord:
 
 
 #: the build cache of a sweep's worker process (set by :func:`init_worker`; None in the main process)
-_WORKER_CACHE: Any = None
+_WORKER_CACHE: BuildCache | None = None
 
 
 def init_worker() -> None:
@@ -81,7 +84,7 @@ def run_case_on_worker(case: RunCase) -> RunRecord:
     return run_case(case, cache)
 
 
-def run_case(case: RunCase, cache: Any = None) -> RunRecord:
+def run_case(case: RunCase, cache: BuildCache | None = None) -> RunRecord:
     """Simulate one case and compute its metrics; never raises for a bad run.
 
     ``cache`` (a :class:`~walkctl.experiment.BuildCache`) shares the built parts between runs; default: the

@@ -103,7 +103,7 @@ class RandomAxis(Strict):
         return v.tolist()
 
 
-def _axis_tag(v: Any) -> str:
+def _axis_tag(v: object) -> str:
     if isinstance(v, dict):
         return "grid" if "grid" in v else "list" if "values" in v else "random"
     return "grid" if isinstance(v, GridAxis) else "list" if isinstance(v, ListAxis) else "random"

@@ -23,7 +23,7 @@ from ..hdf5 import attribute_value, write_group
 from .schema import _check_samples, _damaged, _is_sample, _plain
 
 
-def file_image(fill: Callable[..., None], *args: Any) -> bytes:
+def file_image(fill: Callable[..., None], *args: object) -> bytes:
     """The bytes of the HDF5 file that ``fill(f, *args)`` writes, made in memory (nothing touches the disk).
 
     Written to disk unchanged (:func:`write_image`), they are the file the matching ``write_*_file`` writes.

@@ -171,12 +171,12 @@ def _plain(value: Any) -> Any:
     return value
 
 
-def _damaged(path: Any, what: str) -> ResultFileError:
+def _damaged(path: object, what: str) -> ResultFileError:
     return ResultFileError(f"{path}: {what}. The file was changed or damaged after walkctl wrote it; write it "
                            f"again (the command that made it).")
 
 
-def _check_samples(path: Any, name: str, value: np.ndarray) -> None:
+def _check_samples(path: object, name: str, value: np.ndarray) -> None:
     """A per-sample dataset (:data:`FINITE`) of a sample group: finite, and a time that never runs backwards."""
     if value.dtype.kind not in "biufc":
         return
@@ -198,7 +198,7 @@ def _is_sample(name: str) -> bool:
     return leaf in FINITE and (group in _SAMPLE_GROUPS or group.startswith("runs/trajectories/"))
 
 
-def verify_file(f: h5py.File, path: Any = None, keep: Callable[[str], bool] = lambda name: True
+def verify_file(f: h5py.File, path: object | None = None, keep: Callable[[str], bool] = lambda name: True
                 ) -> dict[str, np.ndarray]:
     """Read every dataset of an open result file once, so that each checksum is verified, and check the samples.
 
@@ -255,7 +255,7 @@ def _float_attr(attrs: h5py.AttributeManager, key: str) -> float:
         return math.nan
 
 
-def _parse_config(text: Any) -> dict[str, Any]:
+def _parse_config(text: object) -> dict[str, Any]:
     """The resolved experiment YAML, or ``{}`` if it cannot be parsed."""
     try:
         data = yaml_input.loads(_plain(text) or "")

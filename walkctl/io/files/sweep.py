@@ -28,7 +28,7 @@ PENDING = "pending"
 COMPLETED = "completed"
 
 
-def _num(value: Any) -> str:
+def _num(value: object) -> str:
     return f"{value:.6g}" if isinstance(value, float) else str(value)
 
 
@@ -88,7 +88,7 @@ def _write_axes(f: h5py.File, axes: list[tuple[str, list[Any]]], base: dict[str,
 
 
 
-def _numeric(v: Any) -> float:
+def _numeric(v: object) -> float:
     return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else math.nan
 
 
@@ -234,7 +234,7 @@ def _strings(ds: h5py.Dataset) -> list[str]:
     return [str(s) for s in ds.asstr()[()]] if ds.shape else []
 
 
-def _json(value: Any, default: Any) -> Any:
+def _json(value: object, default: object) -> Any:
     try:
         out = json.loads(_plain(value))
     except (TypeError, ValueError):
