@@ -23,7 +23,7 @@ import multiprocessing
 from collections.abc import Callable, Iterator
 from concurrent.futures import Executor, ProcessPoolExecutor, ThreadPoolExecutor
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Sequence
+from typing import TYPE_CHECKING, Any, Sequence, cast
 
 import numpy as np
 
@@ -36,6 +36,8 @@ if TYPE_CHECKING:
     from ..controllers.base import Controller, Saturation
     from ..linearization.acrobot_xi import AcrobotLinearization
     from ..observers.base import Observer
+    from ..simulation.engines.compiled import CompiledSystem
+    from ..simulation.result import WalkResult
 
 
 class ReturnMapError(WalkctlError, RuntimeError):
@@ -96,7 +98,7 @@ class ReturnMap:
                              "is part of the section state")
         self.system = self._compiled_system()
 
-    def _compiled_system(self) -> Any:
+    def _compiled_system(self) -> CompiledSystem | None:
         """The closed loop for the compiled engine, built once for every evaluation of P (None: scipy)."""
         from ..exceptions import EngineError
         from ..simulation.engines.compiled import compiled_system
@@ -156,7 +158,7 @@ class ReturnMap:
         return float(q[1])
 
     # ----------------------------------------------------------------- map
-    def walk(self, x: Array, steps: int) -> Any:
+    def walk(self, x: Array, steps: int) -> WalkResult:
         """Walk ``steps`` steps from a section state and stop on the section again."""
         n = self.n
         opts = SimulationOptions(**{**self.options.__dict__, "steps": steps})
@@ -181,7 +183,7 @@ class ReturnMap:
         if not res.success:
             raise ReturnMapError(res.message)
         if isinstance(self.section, TimeSection):
-            return self.from_state(res.x_final)
+            return self.from_state(cast(Array, res.x_final))  # a walk that succeeded has its final state
         return self.from_state(np.concatenate((res.impacts.q_plus[-1], res.impacts.qd_plus[-1])))
 
 

@@ -7,7 +7,7 @@ them imports :mod:`.main` back.
 from __future__ import annotations
 
 import functools
-from typing import Any, Callable
+from typing import Callable, NoReturn, ParamSpec, TypeVar
 
 import typer
 
@@ -17,17 +17,21 @@ from . import exit_codes
 SetOption = typer.Option(None, "--set", help="Override a field: section.field=value (repeatable).")
 
 
-def fail(message: str, code: int) -> None:
+P = ParamSpec("P")
+R = TypeVar("R")
+
+
+def fail(message: str, code: int) -> NoReturn:
     """Print ``message`` on stderr and exit with ``code`` (of :mod:`.exit_codes`)."""
     typer.echo(f"error: {message}", err=True)
     raise typer.Exit(code)
 
 
-def handled(fn: Callable[..., Any]) -> Callable[..., Any]:
+def handled(fn: Callable[P, R]) -> Callable[P, R]:
     """Map domain errors to exit codes with a one-paragraph message."""
 
     @functools.wraps(fn)
-    def wrapper(*args: Any, **kwargs: Any) -> Any:
+    def wrapper(*args: P.args, **kwargs: P.kwargs) -> R:
         try:
             return fn(*args, **kwargs)
         except ConfigError as exc:

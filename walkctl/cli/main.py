@@ -11,7 +11,7 @@ import math
 import shlex
 import sys
 from pathlib import Path
-from typing import Any, Optional, Sequence
+from typing import TYPE_CHECKING, Any, Optional, Sequence
 
 import numpy as np
 import typer
@@ -21,6 +21,11 @@ from ..io import yaml_input
 from ..numerics.atomic import write_text_atomic
 from . import exit_codes
 from .common import SetOption, fail, handled
+
+if TYPE_CHECKING:
+    from ..io.experiment import LoadedExperiment
+    from ..robots.base import Robot
+    from ..simulation.result import WalkResult
 
 app = typer.Typer(add_completion=True, no_args_is_help=True, context_settings={"help_option_names": ["-h", "--help"]},
                   help="Model, tune and simulate underactuated walking robots (Anderle 2015).")
@@ -49,7 +54,7 @@ def _draw(path: Path, formats: Sequence[str] = ("png",), style: Optional[str] = 
         typer.echo(f"wrote {p}")
 
 
-def _note_compilation(loaded: Any, compiles: bool = True) -> None:
+def _note_compilation(loaded: LoadedExperiment, compiles: bool = True) -> None:
     """Tell the user why the first compiled run of an environment is slow (on stderr).
 
     ``compiles``: the command compiles whenever the engine is not cached (a Poincaré analysis); False for a walk
@@ -187,11 +192,11 @@ def simulate(
         raise typer.Exit(exit_codes.INFEASIBLE)
 
 
-def _saturation_line(robot: Any, result: Any, analysis: dict[str, Any]) -> str:
+def _saturation_line(robot: Robot, result: WalkResult, analysis: dict[str, Any]) -> str:
     """The motors' torque the controller asked for against what they gave, in one line."""
     from ..analysis.feasibility import actuator_limits, motor_torques
 
-    def peak(tau: Any) -> float:
+    def peak(tau: np.ndarray) -> float:
         u = motor_torques(robot, np.asarray(tau, dtype=float))
         return float(np.max(np.abs(u))) if u.size else float("nan")
 

@@ -11,21 +11,24 @@ Drawn when the result file has ``/simulation/q_hat`` (any observer but ``none``)
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable
 
 import numpy as np
 from matplotlib.figure import Figure
+
+if TYPE_CHECKING:
+    from ..io.files.walk import WalkData
 
 #: the observers' error coordinates, for the legend
 ERROR_LABELS = {"reduced": ("xi2 (6.11)", "xi4 (6.16)"), "high_gain": ("eta1", "eta2", "eta3", "eta4")}
 
 
-def _observer_kind(data: Any) -> str:
+def _observer_kind(data: WalkData) -> str:
     sim_obs = data.config.get("observer", {})
     return sim_obs.get("kind", "") if isinstance(sim_obs, dict) else str(sim_obs)
 
 
-def plot_estimates(data: Any) -> Figure:
+def plot_estimates(data: WalkData) -> Figure:
     """True (solid) and estimated (dashed) joint angles and rates over the walk, one row per joint.
 
     Every joint has its own axes (angle left, rate right), so a small angle is not flattened by a large one.
@@ -60,7 +63,7 @@ def plot_estimates(data: Any) -> Figure:
     return fig
 
 
-def plot_estimation_errors(data: Any) -> Figure:
+def plot_estimation_errors(data: WalkData) -> Figure:
     """|e_i(t)| on a log scale, with the impacts marked."""
     from .titles import walk_title
 
@@ -82,7 +85,7 @@ def plot_estimation_errors(data: Any) -> Figure:
     return fig
 
 
-def _laser(data: Any) -> dict[str, Any] | None:
+def _laser(data: WalkData) -> dict[str, Any] | None:
     """The description of the run's laser_triangulation sensor, if it has one."""
     sensors = data.observer.get("sensors", {}) if isinstance(data.observer, dict) else {}
     return next((d for d in sensors.values() if isinstance(d, dict) and d.get("kind") == "laser_triangulation"),
@@ -102,7 +105,7 @@ def laser_spot(q1: float, l: float, alpha: float) -> tuple[float, float]:
     return -l * np.sin(alpha) / np.sin(qt - alpha), l * np.sin(qt) / np.sin(qt - alpha)
 
 
-def plot_laser_triangulation(data: Any) -> Figure:
+def plot_laser_triangulation(data: WalkData) -> Figure:
     """Figs. 6.1-6.2: the beam from the sensor on the stance leg to the ground, at a step's start and end."""
     from ..observers.sensors import LaserTriangulation
     from .titles import walk_title
@@ -140,7 +143,7 @@ def plot_laser_triangulation(data: Any) -> Figure:
     return fig
 
 
-def observer_figures(data: Any) -> dict[str, Callable[[Any], Figure]]:
+def observer_figures(data: WalkData) -> dict[str, Callable[[Any], Figure]]:
     """The observer figures a result file supports."""
     if not np.size(data.q_hat):
         return {}

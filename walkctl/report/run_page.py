@@ -88,7 +88,7 @@ def player_data(data: WalkData) -> dict[str, Any]:
     }
 
 
-def _script_json(value: Any) -> str:
+def _script_json(value: object) -> str:
     """JSON safe inside a ``<script>`` element: ``<`` escaped so that no ``</script>`` can end it early."""
     return json.dumps(value, separators=(",", ":"), allow_nan=False).replace("<", "\\u003c")
 

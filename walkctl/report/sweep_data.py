@@ -11,7 +11,6 @@ import textwrap
 from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
@@ -49,7 +48,7 @@ TEXT_WIDTH = 92
 
 
 
-def _num(value: Any) -> str:
+def _num(value: object) -> str:
     return f"{value:.6g}" if isinstance(value, float) else str(value)
 
 

@@ -24,7 +24,6 @@ a matplotlib style or a style file (:mod:`walkctl.report.style`).
 from __future__ import annotations
 
 import math
-
 import textwrap
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -33,7 +32,6 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..exceptions import ConfigError
 from ..io.files.poincare import PoincareData
 from ..io.files.reference import MuData
 from ..io.files.walk import UnsaturatedWalk, WalkData, read_walk
@@ -41,7 +39,7 @@ from ..numerics.atomic import atomic_path
 from . import figures as F
 from . import mu_figures as MF
 from . import poincare_figures as PF
-from .formats import DEFAULT_FORMATS, FORMATS, normalize_formats
+from .formats import DEFAULT_FORMATS, normalize_formats
 from .run_page import file_page, page_path, walk_page
 from .style import fit_figure, png_dpi, style_context
 from .titles import reference_title, walk_title
@@ -139,7 +137,7 @@ def stick_figures_figure(data: WalkData) -> Figure:
         title=walk_title(data, what), steps=chosen)
 
 
-def _fmt(value: Any) -> str:
+def _fmt(value: object) -> str:
     if isinstance(value, float):
         return f"{value:.6g}"
     if isinstance(value, (list, tuple)):

@@ -28,6 +28,9 @@ from .sweep_store import (
 if TYPE_CHECKING:
     from types import FrameType
 
+    from rich.progress import Task
+    from rich.text import Text
+
 
 @dataclass
 class SweepOutcome:
@@ -210,7 +213,7 @@ def _progress(enabled: bool, total: int, done: int) -> Iterator[Any]:
     )
 
     class Rate(TextColumn):
-        def render(self, task: Any) -> Any:  # runs per second
+        def render(self, task: Task) -> Text:  # runs per second
             from rich.text import Text
 
             return Text(f"{task.speed:.2f} runs/s" if task.speed else "- runs/s")
