@@ -22,7 +22,7 @@ ASSUMED = "project default (the thesis gives no numeric parameters)"
 MAX_MAGNITUDE = 1e15
 
 
-def quantity(default: Any, units: str, source: str, description: str, **bounds: Any) -> Any:
+def quantity(default: object, units: str, source: str, description: str, **bounds: Any) -> Any:
     """A field for a physical quantity: units, bounds and source in the schema."""
     return Field(
         default,
@@ -63,7 +63,7 @@ class Strict(BaseModel):
 
     @field_validator("*", mode="after")
     @classmethod
-    def _bounded_floats(cls, value: object) -> Any:
+    def _bounded_floats(cls, value: object) -> object:
         found = unbounded_float(value)
         if found is not None:
             where, bad = found

@@ -12,9 +12,15 @@ import types
 import typing
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any, Optional
+from typing import TYPE_CHECKING, Any, Optional
 
 import typer
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable
+
+    from pydantic import BaseModel
+    from pydantic.fields import FieldInfo
 
 #: the folders ``walkctl init`` copies, shipped with walkctl (:func:`walkctl.io.experiment.shipped_dir`)
 INIT_FOLDERS = ("experiments", "configs")
@@ -158,7 +164,7 @@ class FieldDoc(typing.NamedTuple):
         return out + (["    " + self.description] if self.description else [])
 
 
-def _type_name(annotation: Any) -> str:
+def _type_name(annotation: object) -> str:
     """A type as a user writes it in YAML terms: ``float``, ``tuple[float, ...] | None``, ``"hold" | "continue"``."""
     origin, args = typing.get_origin(annotation), typing.get_args(annotation)
     if origin is typing.Annotated:
@@ -178,7 +184,7 @@ def _type_name(annotation: Any) -> str:
     return str(annotation).replace("typing.", "")
 
 
-def _limits(metadata: Any) -> list[str]:
+def _limits(metadata: Iterable[object]) -> list[str]:
     parts = []
     for m in metadata:
         for attr, sign in (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<="), ("min_length", "length >="),
@@ -189,7 +195,7 @@ def _limits(metadata: Any) -> list[str]:
     return parts
 
 
-def _element_limits(annotation: Any) -> list[str]:
+def _element_limits(annotation: object) -> list[str]:
     """The bounds of the elements of a tuple, list or mapping field (``Annotated`` items)."""
     for a in typing.get_args(annotation):
         if typing.get_origin(a) is typing.Annotated:
@@ -203,13 +209,13 @@ def _element_limits(annotation: Any) -> list[str]:
     return []
 
 
-def _bounds(info: Any) -> str:
+def _bounds(info: FieldInfo) -> str:
     own = _limits(info.metadata)
     items = _element_limits(info.annotation)
     return ", ".join(own + ([f"each element {', '.join(items)}"] if items else []))
 
 
-def _default(info: Any) -> str:
+def _default(info: FieldInfo) -> str:
     from pydantic import BaseModel
 
     if info.is_required():
@@ -226,7 +232,7 @@ def _default(info: Any) -> str:
         return repr(value)
 
 
-def _nested(annotation: Any) -> tuple[Any, str] | None:
+def _nested(annotation: object) -> tuple[Any, str] | None:
     """(model, path suffix) of a field whose values are config models: a model, an optional one, a list or tuple
     of them (``[]``, or ``.<name>`` for named entries), a mapping of them (``.<key>``)."""
     from pydantic import BaseModel
@@ -253,7 +259,7 @@ def _nested(annotation: Any) -> tuple[Any, str] | None:
     return None
 
 
-def model_fields(model: Any, prefix: str, seen: frozenset[Any] = frozenset()) -> Iterator[FieldDoc]:
+def model_fields(model: type[BaseModel], prefix: str, seen: frozenset[Any] = frozenset()) -> Iterator[FieldDoc]:
     """Every field of a pydantic model, nested models included, as :class:`FieldDoc` (paths from ``prefix``)."""
     for name, info in model.model_fields.items():
         path = f"{prefix}.{name}" if prefix else name

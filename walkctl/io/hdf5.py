@@ -144,6 +144,6 @@ def write_group(parent: h5py.Group, name: str, arrays: dict[str, Any], units: Ma
     return g
 
 
-def attribute_value(value: object) -> Any:
+def attribute_value(value: object) -> object:
     """A group attribute as :func:`write_group` stores it: a plain scalar as it is, anything else as JSON."""
     return value if isinstance(value, (str, int, float, bool, np.number)) else json.dumps(value)

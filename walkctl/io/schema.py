@@ -45,7 +45,7 @@ class InitialError(Strict):
 
     @model_validator(mode="before")
     @classmethod
-    def _legacy_fields(cls, data: object) -> Any:
+    def _legacy_fields(cls, data: object) -> object:
         if not isinstance(data, dict):
             return data
         legacy = {k: data[k] for k in _LEGACY_OFFSETS if k in data}
