@@ -258,7 +258,7 @@ class Evaluator:
         for value, message in out:
             if value is None:
                 raise ReturnMapError(message)
-        return [value for value, _ in out]  # type: ignore[misc]
+        return [value for value, _ in out]  # type: ignore[misc]  # None raised above
 
 
 def central_jacobian(ev: Evaluator, z: Array, h: float) -> Array:

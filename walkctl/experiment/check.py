@@ -281,7 +281,8 @@ def _check_kernel(controller: KernelController, built: Built, where: str, report
                f"{' at ' + where_worst if worst > tol else ''}; {undefined} undefined in both)")
 
 
-def _torque_or_none(law: Callable[[float, np.ndarray, np.ndarray], np.ndarray], t: float, q: np.ndarray, qd: np.ndarray) -> np.ndarray | None:
+def _torque_or_none(law: Callable[[float, np.ndarray, np.ndarray], np.ndarray], t: float, q: np.ndarray,
+                    qd: np.ndarray) -> np.ndarray | None:
     try:
         with np.errstate(all="ignore"):
             u = np.asarray(cast("Callable[..., Any]", law)(t, q, qd), dtype=float)

@@ -112,7 +112,7 @@ def check_output(path: str | os.PathLike[str], *, inputs: Iterable[object] = (),
 
 def check_outputs(paths: Iterable[str | os.PathLike[str]], **kwargs: object) -> list[Path]:
     """:func:`check_output` of each path (same keyword arguments); returns them as Paths."""
-    return [check_output(p, **kwargs) for p in paths]  # type: ignore[arg-type]
+    return [check_output(p, **kwargs) for p in paths]  # type: ignore[arg-type]  # check_output's own keywords
 
 
 def check_output_folder(folder: str | os.PathLike[str], *, source: object = None, what: str = "output folder",

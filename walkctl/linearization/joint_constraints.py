@@ -77,7 +77,7 @@ class JointConstraint:
         h11 = np.array([0.0, 0.0, -1.0, 1.0, 0.0])
         bump = 16.0 * np.array([0.0, 0.0, 1.0, -2.0, 1.0])
         c = start_value * h00 + m0 * h10 + end_value * h01 + m1 * h11 + bend * bump
-        return cls(float(q2_start), float(q2_end), tuple(float(x) for x in c))  # type: ignore[arg-type]
+        return cls(float(q2_start), float(q2_end), tuple(float(x) for x in c))  # type: ignore[arg-type]  # 5 of them
 
     @classmethod
     def printed(cls, q2_start: float, q2_end: float, value: float, bend: float) -> "JointConstraint":
@@ -117,7 +117,8 @@ class JointConstraint:
     def _tangent(self, s: RealT, inv: float) -> tuple[RealT, RealT, RealT]:
         s0 = cast("float | Array", s.c[0] if hasattr(s, "c") else s)  # a jet: its value (a float or array)
         hi, lo = 1.0 + END_BAND, -END_BAND  # tangent where the quartic ends: phi and phi' continuous
-        end: RealT | Array | float = np.where(np.asarray(s0) > 1.0, hi, lo) if isinstance(s0, np.ndarray) else (hi if s0 > 1 else lo)
+        end: RealT | Array | float = (np.where(np.asarray(s0) > 1.0, hi, lo) if isinstance(s0, np.ndarray)
+                                      else (hi if s0 > 1 else lo))
         v, d, _ = self._quartic(cast(RealT, end), inv)  # an array for a jet of many times: broadcast as s
         return v + d * (s - cast(RealT, end)) / inv, d + 0.0 * s, 0.0 * s
 

@@ -34,6 +34,7 @@ import pickle
 import re
 from collections.abc import Callable
 from pathlib import Path
+from typing import TypeGuard
 
 from numba.core import caching, config
 
@@ -43,7 +44,7 @@ from .cache import cache_dir
 PACKAGE = Path(__file__).resolve().parents[1]
 
 
-def _type_checking_block(node: ast.AST) -> bool:
+def _type_checking_block(node: ast.AST) -> TypeGuard[ast.If]:
     """Whether ``node`` is ``if TYPE_CHECKING:`` (or ``if typing.TYPE_CHECKING:``): imports for annotations only."""
     if not isinstance(node, ast.If):
         return False
@@ -60,7 +61,7 @@ def _runtime_nodes(tree: ast.AST) -> list[ast.AST]:
         node = todo.pop()
         out.append(node)
         if _type_checking_block(node):
-            todo.extend(node.orelse)  # type: ignore[attr-defined]
+            todo.extend(node.orelse)
             continue
         todo.extend(ast.iter_child_nodes(node))
     return out
@@ -320,10 +321,10 @@ def _save_overload(self: caching.Cache, sig: object, data: object, _save=caching
 
 
 if not getattr(caching.Cache, "_walkctl_checked", False):
-    caching.Cache.__init__ = _cache_init  # type: ignore[method-assign]
-    caching.Cache.load_overload = _load_overload  # type: ignore[method-assign]
-    caching.Cache.save_overload = _save_overload  # type: ignore[method-assign]
-    caching.Cache._walkctl_checked = True  # type: ignore[attr-defined]
+    caching.Cache.__init__ = _cache_init  # type: ignore[method-assign]  # numba's cache, patched once
+    caching.Cache.load_overload = _load_overload  # type: ignore[method-assign]  # numba's cache, patched
+    caching.Cache.save_overload = _save_overload  # type: ignore[method-assign]  # numba's cache, patched
+    caching.Cache._walkctl_checked = True  # type: ignore[attr-defined]  # walkctl's mark on numba's class
 
 #: the locator list numba's function and cfunc caches share (``CacheImpl`` since numba 0.61, ``_CacheImpl`` before)
 _LOCATORS = getattr(caching, "CacheImpl", None) or caching.__dict__["_CacheImpl"]

@@ -80,7 +80,7 @@ class Layout:
         self.fixed_size = k
         self.offsets = dict(zip(names, offsets))
         #: the offsets as a namedtuple of ints (numba folds a global namedtuple's fields into constants)
-        self.at: Any = namedtuple(f"{array}_offsets", names)(*offsets)  # type: ignore[arg-type]
+        self.at: Any = namedtuple(f"{array}_offsets", names)(*offsets)  # type: ignore[arg-type]  # run-time field names
 
     @property
     def variable(self) -> bool:

@@ -270,7 +270,8 @@ class LaserTriangulation(Sensor):
         return {**super().describe(), "leg_length": self.l, "mounting_angle": self.alpha}
 
 
-def build_sensors(robot: Robot, configs: Mapping[str, SensorConfig], defaults: Mapping[str, Sensor], source: str) -> dict[str, Sensor]:
+def build_sensors(robot: Robot, configs: Mapping[str, SensorConfig], defaults: Mapping[str, Sensor],
+                  source: str) -> dict[str, Sensor]:
     """Sensors by canonical signal name: the configured ones (``{signal: SensorConfig}``) over ``defaults``.
 
     Raises

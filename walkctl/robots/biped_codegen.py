@@ -220,6 +220,6 @@ def load_model(topo: BipedTopology, kernels: bool = False) -> ModuleType:
             seconds = 0.0
         py_path, nb_path, py_src, nb_src = entry[:4]
         module = _exec(nb_path if kernels else py_path, nb_src if kernels else py_src, name)
-        module.generation_seconds = seconds  # type: ignore[attr-defined]
+        module.generation_seconds = seconds  # type: ignore[attr-defined]  # a generated module's own
         _loaded[name] = (module, seconds)
         return module

@@ -394,8 +394,8 @@ class BipedTopology:
         values: dict[int, tuple[float, float, float, float]] = {}
         for i, r in enumerate(rows):
             if r.mirror is None:
-                inertia = r.inertia if r.inertia is not None else r.mass * r.length ** 2 / 12.0  # type: ignore[operator]
-                values[i] = (float(r.length), float(r.mass), float(r.com), float(inertia))  # type: ignore[arg-type]
+                inertia = r.inertia if r.inertia is not None else r.mass * r.length ** 2 / 12.0  # type: ignore[operator]  # no mirror: set
+                values[i] = (float(r.length), float(r.mass), float(r.com), float(inertia))  # type: ignore[arg-type]  # no mirror: set
         for i, r in enumerate(rows):
             if r.mirror is not None:
                 j = index.get(r.mirror)

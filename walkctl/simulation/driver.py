@@ -33,7 +33,8 @@ if TYPE_CHECKING:
 def simulate_walk(robot: Robot, controller: Controller, saturation: Saturation, q0: Array, qd0: Array,
                   options: SimulationOptions, linearization: AcrobotLinearization | None = None, *,
                   t_start: float = 0.0, end_at: float | None = None, section_time: float | None = None,
-                  pushes: tuple[PushEvent, ...] = (), observer: Observer | None = None, z0: Array | None = None, on_step: Callable[[int], None] | None = None) -> WalkResult:
+                  pushes: tuple[PushEvent, ...] = (), observer: Observer | None = None, z0: Array | None = None,
+                  on_step: Callable[[int], None] | None = None) -> WalkResult:
     """Walk ``options.steps`` steps from ``(q0, qd0)``.
 
     Parameters

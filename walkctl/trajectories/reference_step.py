@@ -48,7 +48,8 @@ class ReferenceStep:
         Design parameters, stored in result files.
     """
 
-    def __init__(self, robot: GeneralizedAcrobot, q0: Array, qd0: Array, period: float, *, w_coeffs: tuple[float, float] = (0.0, 0.0),
+    def __init__(self, robot: GeneralizedAcrobot, q0: Array, qd0: Array, period: float, *,
+                 w_coeffs: tuple[float, float] = (0.0, 0.0),
                  horizon: float = 1.6, samples: int = 2001, rtol: float = 1e-12, atol: float = 1e-12,
                  meta: Description | None = None):
         self.robot = robot

@@ -93,7 +93,8 @@ def _poincare_units(built: Built, sec: TimeSection | PostImpactSection) -> tuple
             {**UNITS["poincare/convergence"], "states": states})
 
 
-def poincare_groups(built: Built, result: PoincareResult, sec: TimeSection | PostImpactSection, states: np.ndarray, distances: np.ndarray, rate: float,
+def poincare_groups(built: Built, result: PoincareResult, sec: TimeSection | PostImpactSection, states: np.ndarray,
+                    distances: np.ndarray, rate: float,
                     analytic: AnalyticStability | None = None) -> dict[str, GroupLayout]:
     """``/poincare`` and ``/poincare/convergence`` of a fixed-point search ``result`` on the section ``sec``."""
     coordinates, units, convergence_units = _poincare_units(built, sec)

@@ -18,7 +18,8 @@ if TYPE_CHECKING:
     from ..experiment import LoadedExperiment
 
 
-def write_study_file(path: Path, loaded: LoadedExperiment, columns: dict[str, list[Any]], thesis_limits: dict[str, float]) -> None:
+def write_study_file(path: Path, loaded: LoadedExperiment, columns: dict[str, list[Any]],
+                     thesis_limits: dict[str, float]) -> None:
     """A ``saturation_study`` file: ``/saturation_study`` with one dataset per column of the table."""
     with atomic_h5(path) as f:
         _root(f, "saturation_study", loaded.resolved_yaml(), list(loaded.overrides), [], None)

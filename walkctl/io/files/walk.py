@@ -117,7 +117,8 @@ def walk_image(loaded: LoadedExperiment, built: Built, result: WalkResult, analy
 
 
 def poincare_layout(loaded: LoadedExperiment, built: Built, walk: WalkResult, analysis: dict[str, Any],
-                    specs: list[dict[str, Any]], result: PoincareResult, sec: TimeSection | PostImpactSection, states: np.ndarray, distances: np.ndarray,
+                    specs: list[dict[str, Any]], result: PoincareResult, sec: TimeSection | PostImpactSection,
+                    states: np.ndarray, distances: np.ndarray,
                     rate: float, analytic: AnalyticStability | None = None) -> Layout:
     """The ``poincare`` file: the long walk ``walk`` plus ``/poincare`` (:func:`~.poincare.poincare_groups`)."""
     attrs = root_attrs("poincare", loaded.resolved_yaml(), list(loaded.overrides), specs, built.plant)
@@ -131,7 +132,8 @@ def poincare_layout(loaded: LoadedExperiment, built: Built, walk: WalkResult, an
 
 
 def write_poincare_file(path: Path, loaded: LoadedExperiment, built: Built, walk: WalkResult, analysis: dict[str, Any],
-                        specs: list[dict[str, Any]], result: PoincareResult, sec: TimeSection | PostImpactSection, states: np.ndarray,
+                        specs: list[dict[str, Any]], result: PoincareResult, sec: TimeSection | PostImpactSection,
+                        states: np.ndarray,
                         distances: np.ndarray, rate: float, analytic: AnalyticStability | None = None) -> None:
     """A ``poincare`` file (``walkctl poincare``): the long walk plus ``/poincare``."""
     write_layout_file(path, poincare_layout(loaded, built, walk, analysis, specs, result, sec, states, distances,
@@ -139,7 +141,8 @@ def write_poincare_file(path: Path, loaded: LoadedExperiment, built: Built, walk
 
 
 def poincare_image(loaded: LoadedExperiment, built: Built, walk: WalkResult, analysis: dict[str, Any],
-                   specs: list[dict[str, Any]], result: PoincareResult, sec: TimeSection | PostImpactSection, states: np.ndarray, distances: np.ndarray,
+                   specs: list[dict[str, Any]], result: PoincareResult, sec: TimeSection | PostImpactSection,
+                   states: np.ndarray, distances: np.ndarray,
                    rate: float, analytic: AnalyticStability | None = None) -> bytes:
     """The ``poincare`` file of :func:`write_poincare_file`, in memory (:func:`~.layout.layout_image`)."""
     return layout_image(poincare_layout(loaded, built, walk, analysis, specs, result, sec, states, distances, rate,
