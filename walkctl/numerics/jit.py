@@ -2,7 +2,8 @@
 
 ``cache=True`` (numba's disk cache, located and stamped by :mod:`.jit_cache`) and ``_nrt=False`` (no numba
 runtime: a kernel allocates nothing, so it runs without the GIL's bookkeeping and is callable by address).
-numba's own stubs do not know ``_nrt``; these wrappers keep that one ``type: ignore`` here.
+numba's own stubs do not know ``_nrt``; these wrappers keep its ``type: ignore`` (one per decorator) here, so that
+the kernel modules need none.
 """
 
 from __future__ import annotations
@@ -11,12 +12,12 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, TypeVar
 
 from numba import cfunc, njit
-from numba.core.dispatcher import Dispatcher
 
 from . import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source: before any cache=True)
 
 if TYPE_CHECKING:
     from numba.core.ccallback import CFunc
+    from numba.core.dispatcher import Dispatcher
     from numba.core.typing import Signature
 
 F = TypeVar("F", bound=Callable[..., Any])

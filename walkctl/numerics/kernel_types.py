@@ -44,10 +44,6 @@ import numpy as np
 from llvmlite import ir
 from numba import types
 from numba.core import cgutils
-from numba.core.ccallback import CFunc
-from numba.core.extending import _Intrinsic
-from numba.core.typing import Signature
-from numba.core.typing.context import BaseContext
 from numba.extending import intrinsic
 
 from . import jit_cache  # noqa: F401  (numba's cache keyed by every kernel source: before any cache=True)
@@ -55,6 +51,11 @@ from .jit import compiled
 from .kernel_data import Argument, Layout, Slot
 
 if TYPE_CHECKING:
+    from numba.core.ccallback import CFunc
+    from numba.core.extending import _Intrinsic
+    from numba.core.typing import Signature
+    from numba.core.typing.context import BaseContext
+
     from ..robots.base import GeneralizedAcrobot
     from ..trajectories.reference_step import ReferenceStep
 
