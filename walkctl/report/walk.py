@@ -24,6 +24,7 @@ a matplotlib style or a style file (:mod:`walkctl.report.style`).
 from __future__ import annotations
 
 import math
+
 import textwrap
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -32,6 +33,7 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..exceptions import ConfigError
 from ..io.files.poincare import PoincareData
 from ..io.files.reference import MuData
 from ..io.files.walk import UnsaturatedWalk, WalkData, read_walk
@@ -39,7 +41,7 @@ from ..numerics.atomic import atomic_path
 from . import figures as F
 from . import mu_figures as MF
 from . import poincare_figures as PF
-from .formats import DEFAULT_FORMATS, normalize_formats
+from .formats import DEFAULT_FORMATS, FORMATS, normalize_formats
 from .run_page import file_page, page_path, walk_page
 from .style import fit_figure, png_dpi, style_context
 from .titles import reference_title, walk_title
