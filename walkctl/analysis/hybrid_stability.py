@@ -37,7 +37,7 @@ Eigenvalues = NDArray[np.floating[Any]] | NDArray[np.complexfloating[Any, Any]]
 
 
 class GainedController(Controller, Protocol):
-    """A controller of the chain form (5.18), as :func:`analytic_stability` reads it: its reference, its
+    """A controller of the chain form of Chapter 5, as :func:`analytic_stability` reads it: its reference, its
     generalized Acrobot and its gains K (4,)."""
 
     reference: ReferenceStep
@@ -96,7 +96,7 @@ class AnalyticStability:
 
 def analytic_stability(controller: Controller) -> AnalyticStability:
     """The matrices of (7.9) and of (7.9) with the saltation projection, and their eigenvalues."""
-    controller = cast("GainedController", controller)  # the analytic test's controllers: the chain form (5.18)
+    controller = cast("GainedController", controller)  # the analytic test's controllers: the chain form
     ref, robot = controller.reference, controller.robot
     T = ref.period
     X0 = transformation_at(ref, 0.0)[0]
