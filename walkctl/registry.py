@@ -38,12 +38,17 @@ import threading
 import warnings
 from dataclasses import dataclass, field
 from importlib import metadata
-from typing import TYPE_CHECKING, Any, Callable, Protocol
+from typing import TYPE_CHECKING, Any, Callable, Literal, Protocol, overload
 
 from .exceptions import ConfigError, PluginNotFoundError
 
 if TYPE_CHECKING:
     from pydantic import BaseModel
+
+    from .controllers.base import Controller, Saturation
+    from .observers.base import Observer
+    from .robots.base import Robot
+    from .trajectories.reference_step import ReferenceStep
 
 KINDS: tuple[str, ...] = ("robot", "trajectory", "controller", "observer", "saturation", "sensor")
 ENTRY_POINT_GROUP = "walkctl.plugins"
@@ -246,7 +251,19 @@ def make(kind: str, name: str | None = None, **params: object) -> Any:
     return _call(s, config, context)
 
 
-def make_from_config(kind: str, config: ConfigSection, **context: object) -> Any:
+@overload
+def make_from_config(kind: Literal["robot"], config: ConfigSection, **context: object) -> Robot: ...
+@overload
+def make_from_config(kind: Literal["trajectory"], config: ConfigSection, **context: object) -> ReferenceStep: ...
+@overload
+def make_from_config(kind: Literal["controller"], config: ConfigSection, **context: object) -> Controller: ...
+@overload
+def make_from_config(kind: Literal["observer"], config: ConfigSection, **context: object) -> Observer: ...
+@overload
+def make_from_config(kind: Literal["saturation"], config: ConfigSection, **context: object) -> Saturation: ...
+@overload
+def make_from_config(kind: str, config: ConfigSection, **context: object) -> object: ...
+def make_from_config(kind: str, config: ConfigSection, **context: object) -> object:
     """Build the plugin of a validated config section: ``config`` is the plugin's config model (its ``kind``
     field names the plugin), as :func:`walkctl.io.experiment.load_experiment` validated it, so it is not
     validated again; ``context`` (``robot=``, ``reference=``, ...) passes through, over the spec's defaults that
