@@ -1,6 +1,6 @@
 """Types that check the contracts (issue 22): the annotations in ``walkctl/`` that say nothing.
 
-:func:`loose_annotations` counts, with :mod:`ast` (no import, no mypy: well under a second), every
+:func:`loose_annotations` counts, with :mod:`ast` (no import, no mypy: about a second), every
 annotation in ``walkctl/`` that is
 
 - exactly ``Any`` (``Any``, ``typing.Any`` or the string ``"Any"``), or a name a module binds to it
