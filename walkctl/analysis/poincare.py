@@ -23,14 +23,21 @@ import multiprocessing
 from collections.abc import Callable, Iterator
 from concurrent.futures import Executor, ProcessPoolExecutor, ThreadPoolExecutor
 from dataclasses import dataclass, field
-from typing import Any, Sequence
+from typing import TYPE_CHECKING, Any, Sequence, cast
 
 import numpy as np
 
 from ..exceptions import WalkctlError
 from ..numerics.threads import single_threaded_blas
-from ..robots.base import Array
+from ..robots.base import Array, Robot
 from ..simulation import SimulationOptions, simulate_walk
+
+if TYPE_CHECKING:
+    from ..controllers.base import Controller, Saturation
+    from ..linearization.acrobot_xi import AcrobotLinearization
+    from ..observers.base import Observer
+    from ..simulation.engines.compiled import CompiledSystem
+    from ..simulation.result import WalkResult
 
 
 class ReturnMapError(WalkctlError, RuntimeError):
@@ -74,8 +81,9 @@ class ReturnMap:
         Enables the near-singular guard.
     """
 
-    def __init__(self, robot: Any, controller: Any, saturation: Any, options: SimulationOptions,
-                 section: TimeSection | PostImpactSection, linearization: Any = None, observer: Any = None):
+    def __init__(self, robot: Robot, controller: Controller, saturation: Saturation, options: SimulationOptions,
+                 section: TimeSection | PostImpactSection, linearization: AcrobotLinearization | None = None,
+                 observer: Observer | None = None):
         self.robot = robot
         self.controller = controller
         self.saturation = saturation
@@ -90,7 +98,7 @@ class ReturnMap:
                              "is part of the section state")
         self.system = self._compiled_system()
 
-    def _compiled_system(self) -> Any:
+    def _compiled_system(self) -> CompiledSystem | None:
         """The closed loop for the compiled engine, built once for every evaluation of P (None: scipy)."""
         from ..exceptions import EngineError
         from ..simulation.engines.compiled import compiled_system
@@ -150,7 +158,7 @@ class ReturnMap:
         return float(q[1])
 
     # ----------------------------------------------------------------- map
-    def walk(self, x: Array, steps: int) -> Any:
+    def walk(self, x: Array, steps: int) -> WalkResult:
         """Walk ``steps`` steps from a section state and stop on the section again."""
         n = self.n
         opts = SimulationOptions(**{**self.options.__dict__, "steps": steps})
@@ -175,7 +183,7 @@ class ReturnMap:
         if not res.success:
             raise ReturnMapError(res.message)
         if isinstance(self.section, TimeSection):
-            return self.from_state(res.x_final)
+            return self.from_state(cast(Array, res.x_final))  # a walk that succeeded has its final state
         return self.from_state(np.concatenate((res.impacts.q_plus[-1], res.impacts.qd_plus[-1])))
 
 
@@ -226,7 +234,7 @@ class Evaluator:
             self._pool = process_pool(self.workers, mp_context=ctx, initializer=_init_worker, initargs=(self.rmap,))
         return self
 
-    def __exit__(self, *exc: Any) -> None:
+    def __exit__(self, *exc: object) -> None:
         if isinstance(self._pool, ProcessPoolExecutor) and exc[0] is not None:
             from ..numerics.processes import stop_pool
 
@@ -250,7 +258,7 @@ class Evaluator:
         for value, message in out:
             if value is None:
                 raise ReturnMapError(message)
-        return [value for value, _ in out]  # type: ignore[misc]
+        return [value for value, _ in out]  # type: ignore[misc]  # None raised above
 
 
 def central_jacobian(ev: Evaluator, z: Array, h: float) -> Array:

@@ -11,13 +11,15 @@ controllable iff :math:`\\mu_1\\mu_3 + \\mu_2 \\ne 0` (5.15).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..numerics import Description
 from ..robots.base import Array
 
 if TYPE_CHECKING:
+    from ..linearization.acrobot_xi import AcrobotLinearization
     from ..trajectories.reference_step import ReferenceStep
 
 B = np.array([[0.0], [0.0], [0.0], [1.0]])
@@ -46,7 +48,7 @@ class MuSummary:
     min_controllability: float
     samples: int
 
-    def as_dict(self) -> dict[str, Any]:
+    def as_dict(self) -> Description:
         return {"mu_lower": self.lower.tolist(), "mu_upper": self.upper.tolist(),
                 "min_controllability_515": self.min_controllability, "samples": self.samples}
 
@@ -58,7 +60,7 @@ def mu_summary(reference: ReferenceStep, samples: int = 801, t_end: float | None
     return MuSummary(mu.min(axis=0), mu.max(axis=0), float(np.min(np.abs(controllability_measure(mu)))), samples)
 
 
-def error_coordinates(lin: Any, reference: ReferenceStep, t: float, q: Array, qd: Array
+def error_coordinates(lin: AcrobotLinearization, reference: ReferenceStep, t: float, q: Array, qd: Array
                       ) -> tuple[tuple[float, float, float, float], float, float, float]:
     """(e, w_ref, alpha, beta) at one instant, with e = xi(q, qd) - xi_ref(t).
 

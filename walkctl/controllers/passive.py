@@ -2,16 +2,20 @@
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
 from ..fields import Strict
+from ..numerics import Description
 from ..numerics.jit import entry_point
 from ..numerics.kernel_data import Slot, documented
 from ..numerics.kernel_types import CTRL, CTRL_ARGUMENTS, ControllerKernel, controller_layout
 from ..robots.base import Array
 from .law import KernelTorque
+
+if TYPE_CHECKING:
+    from ..robots.base import Robot
 
 
 class PassiveConfig(Strict):
@@ -41,7 +45,7 @@ class PassiveController(KernelTorque):
         self.kernel_outputs = n_inputs
 
     @classmethod
-    def from_config(cls, config: PassiveConfig, *, biped: Any, **_: Any) -> "PassiveController":
+    def from_config(cls, config: PassiveConfig, *, biped: Robot, **_: object) -> "PassiveController":
         """The registry's entry point: zero torque at every actuator of the full ``biped``."""
         return cls(biped.n_inputs)
 
@@ -53,5 +57,5 @@ class PassiveController(KernelTorque):
         """The law both engines run: :func:`passive_kernel`."""
         return ControllerKernel(passive_kernel, LAYOUT.pack(actuators=float(self._zero.size)), layout=LAYOUT)
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         return {"kind": "passive"}

@@ -10,16 +10,20 @@ function.  Its data, :data:`LAYOUT`, come from the plugin's ``kernel(m)``.
 
 from __future__ import annotations
 
-from typing import Annotated, Any, ClassVar, Literal
+from typing import TYPE_CHECKING, Annotated, ClassVar, Literal, cast
 
 import numpy as np
 from pydantic import Field
 
 from ..exceptions import ConfigError
 from ..fields import Strict, quantity
+from ..numerics import Description
 from ..numerics.jit import compiled, inlined
 from ..numerics.kernel_data import Layout, Slot
 from ..robots.base import Array
+
+if TYPE_CHECKING:
+    from ..robots.base import Robot
 
 #: the data of :func:`motor_clip`
 LAYOUT = Layout("S", (
@@ -134,7 +138,7 @@ class NoSaturation:
     """Applied torque = requested torque."""
 
     @classmethod
-    def from_config(cls, config: NoSaturationConfig, **_: Any) -> "NoSaturation":
+    def from_config(cls, config: NoSaturationConfig, **_: object) -> "NoSaturation":
         return cls()
 
     def apply(self, tau: Array) -> Array:
@@ -149,7 +153,7 @@ class NoSaturation:
         """The data of :func:`motor_clip`: no limit."""
         return saturation_data(np.full(m, np.inf))
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         return {"kind": "none"}
 
 
@@ -157,10 +161,11 @@ class ClipSaturation:
     """Symmetric clipping of each actuator to [-tau_max_i, tau_max_i] [N m]."""
 
     @classmethod
-    def from_config(cls, config: ClipSaturationConfig, *, biped: Any = None, **_: Any) -> "ClipSaturation":
+    def from_config(cls, config: ClipSaturationConfig, *, biped: Robot | None = None, **_: object) -> "ClipSaturation":
         """The registry's entry point; a mapping by joint name needs the ``biped`` to order the actuators."""
         if not isinstance(config.tau_max, dict):
             return cls(config.tau_max)
+        biped = cast("Robot", biped)  # a mapping by name: the registry passes the robot
         names = [biped.joint_names[j] for j in biped.actuated]
         unknown = sorted(set(config.tau_max) - set(names))
         if unknown:
@@ -187,7 +192,7 @@ class ClipSaturation:
         """The data of :func:`motor_clip`: the limit of each actuator, the identity motor map."""
         return saturation_data(np.broadcast_to(np.asarray(self.tau_max, dtype=float), (m,)))
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         limit = self.tau_max if isinstance(self.tau_max, float) else dict(zip(self.joints or [], self.tau_max.tolist()))
         return {"kind": "clip", "tau_max": limit}
 
@@ -198,9 +203,10 @@ class ActuatorSaturation(ClipSaturation):
     are its actuated joints; :class:`MotorSaturation` for one whose table lists other ``motors``."""
 
     @classmethod
-    def from_config(cls, config: ActuatorSaturationConfig, *, biped: Any = None,  # type: ignore[override]
-                    **_: Any) -> "ActuatorSaturation | MotorSaturation":
+    def from_config(cls, config: ActuatorSaturationConfig, *, biped: Robot | None = None,  # type: ignore[override]  # may return a MotorSaturation
+                    **_: object) -> "ActuatorSaturation | MotorSaturation":
         """The registry's entry point: the limits of ``biped`` (the simulated robot, whose motors they are)."""
+        biped = cast("Robot", biped)  # the registry passes the simulated robot
         m = int(biped.n_inputs)
         limits = np.asarray(getattr(biped, "torque_limit", np.full(m, np.inf)), dtype=float).reshape(m)
         names = [str(n) for n in getattr(biped, "motor_names", [biped.joint_names[j] for j in biped.actuated])]
@@ -221,7 +227,7 @@ class ActuatorSaturation(ClipSaturation):
         """Whether any actuator has a finite limit."""
         return bool(np.isfinite(np.asarray(self.tau_max, dtype=float)).any())
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         limits = np.asarray(self.tau_max, dtype=float).reshape(-1)
         return {"kind": "actuator", "tau_max": {j: (float(v) if np.isfinite(v) else None)
                                                 for j, v in zip(self.joints or [], limits)},
@@ -258,7 +264,7 @@ class MotorSaturation:
             raise ValueError(f"{m} actuators, {self.tau_max.size} motors")
         return self._data
 
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> Description:
         return {"kind": "actuator", "tau_max": {j: (float(v) if np.isfinite(v) else None)
                                                 for j, v in zip(self.motors, self.tau_max)},
                 "motor_map": self.block.tolist(), "source": self.source}

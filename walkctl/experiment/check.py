@@ -37,6 +37,8 @@ from .. import registry
 from ..exceptions import ConfigError, DesignError, SingularityError, WalkctlError
 
 if TYPE_CHECKING:
+    from ..controllers.base import KernelController
+    from ..observers.base import OracleObserver
     from .build import BuildCache, Built
 
 #: the kernel against its oracle, relative to max(|oracle|, 1 N m), unless the plugin declares its own
@@ -139,7 +141,7 @@ def _check_observer_on(name: str, robot: str, gait: str, report: PluginCheck, st
     missing = [m for m in members if not callable(getattr(observer, m, None))]
     report.add(f"{where} protocol", not missing, f"missing {missing}" if missing else ", ".join(members))
     if callable(getattr(observer, "kernel", None)) and not missing:
-        check_observer_kernel(observer, built, where, report, states, seed)
+        check_observer_kernel(cast("OracleObserver", observer), built, where, report, states, seed)
 
 
 def _check_saturation_on(spec: registry.PluginSpec, robot_name: str, report: PluginCheck, states: int,
@@ -229,14 +231,14 @@ def _check_controller_on(name: str, robot: str, gait: str, report: PluginCheck, 
     report.add(f"{where} protocol", not missing and not described,
                f"missing {missing}{described}" if missing or described else "torque, describe")
     if callable(getattr(controller, "kernel", None)):
-        _check_kernel(controller, built, where, report, states, seed)
+        _check_kernel(cast("KernelController", controller), built, where, report, states, seed)
 
 
-def _check_kernel(controller: object, built: Built, where: str, report: PluginCheck, states: int,
+def _check_kernel(controller: KernelController, built: Built, where: str, report: PluginCheck, states: int,
                   seed: int) -> None:
     from ..numerics.kernel_data import documented_arguments, kernel_doc
 
-    kernel = controller.kernel()  # type: ignore[attr-defined]
+    kernel = controller.kernel()
     if kernel is None:
         report.add(f"{where} kernel", True, "none (the scipy engine runs the law)")
         return
@@ -262,7 +264,7 @@ def _check_kernel(controller: object, built: Built, where: str, report: PluginCh
     tol = float(getattr(controller, "oracle_tolerance", RELATIVE_TOLERANCE))
     worst, agree, undefined, where_worst = 0.0, 0, 0, ""
     for t, q, qd in random_states(built, states, seed):
-        a, b = _torque_or_none(controller.torque, t, q, qd), _torque_or_none(oracle, t, q, qd)  # type: ignore[attr-defined]
+        a, b = _torque_or_none(controller.torque, t, q, qd), _torque_or_none(oracle, t, q, qd)
         if a is None or b is None:
             if a is None and b is None:
                 undefined += 1
@@ -279,7 +281,8 @@ def _check_kernel(controller: object, built: Built, where: str, report: PluginCh
                f"{' at ' + where_worst if worst > tol else ''}; {undefined} undefined in both)")
 
 
-def _torque_or_none(law: object, t: float, q: np.ndarray, qd: np.ndarray) -> np.ndarray | None:
+def _torque_or_none(law: Callable[[float, np.ndarray, np.ndarray], np.ndarray], t: float, q: np.ndarray,
+                    qd: np.ndarray) -> np.ndarray | None:
     try:
         with np.errstate(all="ignore"):
             u = np.asarray(cast("Callable[..., Any]", law)(t, q, qd), dtype=float)
@@ -308,7 +311,7 @@ def random_states(built: Built, states: int, seed: int) -> list[tuple[float, np.
     return [(float(rng.uniform(0.0, period)), rng.uniform(lo, hi), rng.uniform(-rate, rate)) for _ in range(states)]
 
 
-def check_observer_kernel(observer: Any, built: Built, where: str, report: PluginCheck, states: int,
+def check_observer_kernel(observer: OracleObserver, built: Built, where: str, report: PluginCheck, states: int,
                           seed: int) -> None:
     """An observer's kernels against its Python oracles at ``states`` seeded random states.
 
@@ -364,7 +367,7 @@ def check_observer_kernel(observer: Any, built: Built, where: str, report: Plugi
                    f"{undefined[name]} undefined in both)")
 
 
-def _observer_call(method: Callable[..., Any], *args: Any) -> np.ndarray | None:
+def _observer_call(method: Callable[..., Any], *args: object) -> np.ndarray | None:
     """An observer's method at ``args`` as floats (an estimate's pair concatenated), or None where it is undefined
     (raises, or is not finite)."""
     try:

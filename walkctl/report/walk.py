@@ -139,7 +139,7 @@ def stick_figures_figure(data: WalkData) -> Figure:
         title=walk_title(data, what), steps=chosen)
 
 
-def _fmt(value: Any) -> str:
+def _fmt(value: object) -> str:
     if isinstance(value, float):
         return f"{value:.6g}"
     if isinstance(value, (list, tuple)):

@@ -31,7 +31,7 @@ absorbs the jump of the constrained joints' rates.
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 from pydantic import Field
@@ -39,6 +39,10 @@ from pydantic import Field
 from .gait import StepDesignConfig
 from .reference_step import ReferenceStep
 from .tuning import Design, StepGeometry, tune_gait
+
+if TYPE_CHECKING:
+    from ..numerics import Array
+    from ..robots.base import Robot
 
 
 class MultiStepConfig(StepDesignConfig):
@@ -67,7 +71,7 @@ def design(geometry: StepGeometry) -> Design:
         a, b = np.linalg.solve(A, np.array([xi2_0, delta / T]) - M @ v0)
         return float(a), float(b)
 
-    def design_(xi2_0: float) -> tuple[Any, tuple[float, float]]:
+    def design_(xi2_0: float) -> tuple[Array, tuple[float, float]]:
         a, b = coefficients(xi2_0)
         xi4_0 = (delta - a * T**2 / 2 - b * T**3 / 6) / T
         return geometry.velocities(xi2_0, xi4_0), (a, b)
@@ -75,6 +79,6 @@ def design(geometry: StepGeometry) -> Design:
     return design_
 
 
-def tune(config: MultiStepConfig, *, robot: Any, xi2_0: float | None = None) -> ReferenceStep:
+def tune(config: MultiStepConfig, *, robot: Robot, xi2_0: float | None = None) -> ReferenceStep:
     """Tune xi2(0) (unless given) so that the cyclic step lands at T; see the module docstring."""
     return tune_gait(config, robot, design, cyclic=config.cyclic_constraints, xi2_0=xi2_0)

@@ -13,16 +13,24 @@ for the driver to write its message.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
-from typing import Any, cast
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
 from ...linearization.acrobot_xi import SINGULAR_MARGIN
+from ...numerics import IntArray
+from ...numerics.kernel_types import WalkCall
 from ...robots.base import Array, KernelRobot, Robot
 from ..options import TOO_STIFF, PushEvent, SimulationOptions
 from ..result import EngineWalk, Impacts, WalkResult
+
+if TYPE_CHECKING:
+    from ...controllers.base import Controller, KernelController, KernelSaturation, Saturation
+    from ...linearization.acrobot_xi import AcrobotLinearization
+    from ...linearization.embedding import EmbeddedAcrobot
+    from ...observers.base import KernelObserverProtocol, Observer
 
 #: integrator methods with a compiled kernel
 COMPILED_METHODS = ("DOP853",)
@@ -35,15 +43,15 @@ class CompiledSystem:
     ``keep`` holds the kernels' cfunc objects, whose code the addresses point into.
     """
 
-    fns: np.ndarray
-    dat: tuple[np.ndarray, ...]
-    iv: np.ndarray
+    fns: IntArray
+    dat: tuple[Array, ...]
+    iv: IntArray
     n: int
     m: int
     nz: int
-    keep: tuple[Any, ...]
+    keep: tuple[object, ...]
 
-    def fresh_data(self) -> tuple[np.ndarray, ...]:
+    def fresh_data(self) -> tuple[Array, ...]:
         """``dat`` with its own copy of everything a walk writes (the sensors' state, the scratch arrays), so
         that walks of one system can run in parallel threads."""
         from ..kernels.loop import D_G, D_S
@@ -51,8 +59,8 @@ class CompiledSystem:
         return tuple(a.copy() if i == D_S or i >= D_G else a for i, a in enumerate(self.dat))
 
 
-def compiled_system(robot: Robot, controller: Any, saturation: Any, observer: Any, linearization: Any,
-                    options: SimulationOptions) -> CompiledSystem | str:
+def compiled_system(robot: Robot, controller: Controller, saturation: Saturation, observer: Observer | None,
+                    linearization: AcrobotLinearization | None, options: SimulationOptions) -> CompiledSystem | str:
     """The compiled loop, or why there is none (then ``engine: auto`` uses the scipy engine)."""
     from ...numerics import kernel_types as kt
     from ...observers.none import NoObserver
@@ -66,22 +74,23 @@ def compiled_system(robot: Robot, controller: Any, saturation: Any, observer: An
         if not callable(getattr(plugin, "kernel", None)):
             return f"the {name} {type(plugin).__name__} has no kernel"
     rk = cast(KernelRobot, robot).kernel()  # checked just above
-    ck = controller.kernel()
+    ck = cast("KernelController", controller).kernel()  # kernel() checked just above
     if ck is None:
         return f"the controller {type(controller).__name__} has no kernel"
     horizon = (options.steps + 2) * options.max_step_duration
-    ok = observer.kernel(horizon)
+    ok = cast("KernelObserverProtocol", observer).kernel(horizon)
     if ok is None:
         return f"the observer {type(observer).__name__} has no kernel"
     n, m, nz = robot.n_dof, robot.n_inputs, ok.n_states
-    model = ck.model if ck.model is not None else getattr(observer, "model", None)
+    # the compiled models are embedded Acrobots (their constraints and the robot's kernel: the model's data)
+    model = cast("EmbeddedAcrobot | None", ck.model if ck.model is not None else getattr(observer, "model", None))
     if model is None and linearization is not None:
-        model = linearization.robot
+        model = cast("EmbeddedAcrobot", linearization.robot)
     if model is not None:
         from ...linearization.kernels import constraint_data
 
         C = constraint_data(model)
-        mk = model.robot.kernel()
+        mk = cast(KernelRobot, model.robot).kernel()
         P_model, ga, n_constraints = mk.params, mk.ga, len(model.constraints)
     else:  # a law without linearization and no observer: the model's data are never read
         C = np.zeros(16)
@@ -91,10 +100,10 @@ def compiled_system(robot: Robot, controller: Any, saturation: Any, observer: An
         from ...trajectories.kernels import reference_data
 
         R = reference_data(ck.reference)
-    limits = np.asarray(saturation.kernel(m), dtype=float)
+    limits = np.asarray(cast("KernelSaturation", saturation).kernel(m), dtype=float)
     period = observer.sample_period or 0.0
     sing = linearization is not None
-    scale = float(linearization.robot.singularity_scale) if sing else 1.0
+    scale = float(cast("AcrobotLinearization", linearization).robot.singularity_scale) if sing else 1.0
     opts = np.array([options.rtol, options.atol, options.step_limit, options.min_hip_height,
                      options.min_step_forward, options.sample_time, period, SINGULAR_MARGIN, scale,
                      math.sin(robot.slope), math.cos(robot.slope), 1.0 if sing else 0.0,
@@ -158,7 +167,8 @@ def walk(system: CompiledSystem, robot: Robot, q0: Array, qd0: Array, z0: Array,
     if status == "integration_failed":
         detail = (TOO_STIFF.format(limit=options.max_evaluations) if cnt[C_STIFF]
                   else "Required step size is less than spacing between numbers.")
-    ts, xs, reqs, taus, qhs, qdhs, stp, tst = (a[:ns].copy() for a in rec)
+    # WalkResult takes the step numbers (int64 here) as an Array, as the scipy engine's floats
+    ts, xs, reqs, taus, qhs, qdhs, stp, tst = cast("Iterator[Array]", (a[:ns].copy() for a in rec))
     imps = evs[0][:nimp]
     impacts = Impacts.empty(n) if nimp == 0 else Impacts(
         t=imps[:, 0].copy(), q_minus=imps[:, 1:1 + n].copy(), qd_minus=imps[:, 1 + n:1 + 2 * n].copy(),
@@ -175,7 +185,7 @@ def walk(system: CompiledSystem, robot: Robot, q0: Array, qd0: Array, z0: Array,
     return EngineWalk(result, int(k_end), float(t_end), detail)
 
 
-def _run_kernel(kernel: Callable[..., tuple[int, int, float]], args: tuple[Any, ...], cnt: np.ndarray,
+def _run_kernel(kernel: WalkCall, args: tuple[object, ...], cnt: IntArray,
                 on_step: Callable[[int], None] | None) -> tuple[int, int, float]:
     """Run the walk kernel; with ``on_step``, in a worker thread while this one reports each new impact.
 
@@ -192,7 +202,7 @@ def _run_kernel(kernel: Callable[..., tuple[int, int, float]], args: tuple[Any, 
 
     from ..kernels.walk import C_NIMP
 
-    out: list[Any] = []
+    out: list[tuple[int, int, float] | BaseException] = []
 
     def target() -> None:
         try:
@@ -245,6 +255,6 @@ def engine_is_cached() -> bool:
         from ...numerics.jit_cache import index_is_intact
         from ..kernels.walk import walk_kernel
 
-        return bool(walk_kernel.signatures) or index_is_intact(walk_kernel._cache)
+        return bool(walk_kernel.signatures) or index_is_intact(walk_kernel._cache)  # type: ignore[attr-defined]  # numba internal
     except Exception:  # noqa: BLE001  (a numba without these internals: say nothing)
         return True

@@ -32,16 +32,24 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ...exceptions import SingularityError
 from ...linearization.acrobot_xi import SINGULAR_MARGIN
 from ...robots.base import Array, Robot
-from ..guards import HipTooLow, NearSingular, RateBound, SwingFootImpact
+from ..guards import Guard, HipTooLow, NearSingular, RateBound, SwingFootImpact
 from ..options import TOO_STIFF, PushEvent, SimulationOptions
 from ..result import EngineWalk, Impacts, WalkResult
+
+if TYPE_CHECKING:
+    from scipy.integrate import OdeSolution
+    from scipy.integrate._ivp.ivp import OdeResult
+
+    from ...controllers.base import Controller, Saturation
+    from ...linearization.acrobot_xi import AcrobotLinearization
+    from ...observers.base import Observer
 
 #: integration time past a rejected ground crossing before guards are re-armed [s]
 _REARM_TIME = 1e-7
@@ -66,7 +74,7 @@ class ClosedLoop:
     (empty without an observer).  The controller sees the observer's estimate.
     """
 
-    def __init__(self, robot: Robot, controller: Any, saturation: Any, observer: Any = None,
+    def __init__(self, robot: Robot, controller: Controller, saturation: Saturation, observer: Observer | None = None,
                  clock_end: float = math.inf):
         from ...observers.none import NoObserver
 
@@ -163,11 +171,11 @@ class _Phase:
 class _Recorder:
     loop: ClosedLoop
     options: SimulationOptions
-    guards: list[Any]
+    guards: list[Guard]
     impact: SwingFootImpact
     #: (t_local, dense output, step, t_offset, latch) per integrated piece; ``latch`` = (t_global, x) of
     #: the sensor sample in force when the piece starts, so the estimates can be replayed exactly
-    chunks: list[tuple[Array, Any, int, float, tuple[float, Array]]] = field(default_factory=list)
+    chunks: list[tuple[Array, OdeSolution, int, float, tuple[float, Array]]] = field(default_factory=list)
     nfev: int = 0
     latched: tuple[float, Array] = (0.0, np.zeros(0))
     #: (controller time, state) at the start of the current solve_ivp call, the last accepted state when it fails
@@ -178,7 +186,7 @@ class _Recorder:
         self.loop.latch(t_global, x)
         self.latched = (t_global, x.copy())
 
-    def _solve(self, t0: float, t1: float, x: Array, k: int, t_offset: float, events: bool) -> Any:
+    def _solve(self, t0: float, t1: float, x: Array, k: int, t_offset: float, events: bool) -> OdeResult:
         """solve_ivp from t0 to t1, cut at the sensors' sample instants (sample-and-hold)."""
         from scipy.integrate import solve_ivp  # here: a walk on the compiled engine does not import scipy.integrate
 
@@ -239,17 +247,17 @@ class _Recorder:
         return _Phase("integration_failed", self.start[1], self.start[0], why)
 
 
-def walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0: Array, z0: Array,
-         options: SimulationOptions, linearization: Any = None, *, t_start: float = 0.0, end_at: float | None = None,
-         section_time: float | None = None, pushes: tuple[PushEvent, ...] = (), observer: Any = None,
-         on_step: Callable[[int], None] | None = None) -> EngineWalk:
+def walk(robot: Robot, controller: Controller, saturation: Saturation, q0: Array, qd0: Array, z0: Array,
+         options: SimulationOptions, linearization: AcrobotLinearization | None = None, *, t_start: float = 0.0,
+         end_at: float | None = None, section_time: float | None = None, pushes: tuple[PushEvent, ...] = (),
+         observer: Observer | None = None, on_step: Callable[[int], None] | None = None) -> EngineWalk:
     """The walk of :func:`walkctl.simulation.driver.simulate_walk` (its arguments) on this engine, for the
     driver to finish."""
     loop = ClosedLoop(robot, controller, saturation, observer, options.controller_clock_end)
     n = robot.n_dof
     obs = loop.observer
     impact = SwingFootImpact(robot, options.min_step_forward)
-    guards: list[Any] = [impact, HipTooLow(robot, options.min_hip_height)]
+    guards: list[Guard] = [impact, HipTooLow(robot, options.min_hip_height)]
     if linearization is not None:
         guards.append(NearSingular(linearization, SINGULAR_MARGIN))
     guards += [RateBound(n, options.max_joint_rate), _EvaluationBudget(loop)]
