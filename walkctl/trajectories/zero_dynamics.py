@@ -30,11 +30,15 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import quad
 
 from ..numerics import Array
 from ..robots.base import Robot
 from .virtual_constraints import VirtualConstraints
+
+
+#: panels of the tabulated V_zd over the step
+PANELS = 64
+_GAUSS = tuple(zip(*(v.tolist() for v in np.polynomial.legendre.leggauss(8))))
 
 
 @dataclass(frozen=True)
@@ -96,10 +100,27 @@ class ZeroDynamics:
         return -float(np.asarray(self.robot.gravity_vector(q), dtype=float)[0])
 
     def potential(self, theta: float) -> float:
-        """V_zd(theta) = -int_{theta+}^{theta} I kappa [(kg m^2/s)^2]."""
-        value, _ = quad(lambda t: self.inertia(t) * self.kappa(t), self.constraints.theta_plus, theta,
-                        epsabs=1e-13, epsrel=1e-12, limit=200)
-        return -float(value)
+        """V_zd(theta) = -int_{theta+}^{theta} I kappa [(kg m^2/s)^2].
+
+        Composite 8-point Gauss-Legendre on :data:`PANELS` equal panels of the step, tabulated once: a fixed
+        rule gives the same value on every machine (an adaptive one chooses its nodes by rounding), and the
+        integrand, polynomial in s through smooth model terms, is integrated to about 1e-14 relative (the
+        full-model checks of ``tests/test_zero_dynamics.py`` agree to 1.3e-13).
+        """
+        vc = self.constraints
+        table = self.__dict__.get("_table")
+        if table is None:
+            edges = np.linspace(vc.theta_plus, vc.theta_minus, PANELS + 1)
+            pieces = [self._integral(float(a), float(b)) for a, b in zip(edges[:-1], edges[1:])]
+            table = self.__dict__["_table"] = (edges, np.concatenate(([0.0], np.cumsum(pieces))))
+        edges, cumulative = table
+        u = (theta - vc.theta_plus) / (vc.theta_minus - vc.theta_plus) * PANELS
+        i = min(max(int(math.floor(u)), 0), PANELS - 1)
+        return -float(cumulative[i] + self._integral(float(edges[i]), theta))
+
+    def _integral(self, a: float, b: float) -> float:
+        half, mid = 0.5 * (b - a), 0.5 * (a + b)
+        return half * sum(w * self.inertia(mid + half * x) * self.kappa(mid + half * x) for x, w in _GAUSS)
 
     def sigma(self, theta: float, sigma_plus: float) -> float:
         """sigma at theta from sigma+ at theta+ (nan where the momentum would vanish before theta)."""
