@@ -180,3 +180,37 @@ def test_the_orbit_read_off_the_zero_dynamics_is_the_simulated_walk():
     simulated = np.array([hzd_torque(robot, vc, sol.y[:n, i], sol.y[n:, i]) for i in range(sol.y.shape[1])])
     np.testing.assert_allclose(simulated, orbit.tau[:-1], atol=1e-7 * np.abs(orbit.tau).max())
     np.testing.assert_allclose(sol.y[:n].T, orbit.q[:-1], atol=1e-9)
+
+
+@pytest.mark.slow
+def test_the_full_order_maps_dominant_eigenvalue_is_delta_squared():
+    """The full-order map x+ -> x+ (impact to impact, 8-D) of the 4-link down 0.06 rad under the law at
+    epsilon = 0.05: the surface's directions contract, and the dominant eigenvalue is the restricted map's
+    delta^2 (measured: 5.1e-8 apart at epsilon 0.05, 2.1e-8 at 0.02; at 0.1, slower than this gait's 0.108 s
+    step, a pair of modulus 1.076 makes it unstable, docs/hzd.md).  Central differences with h = 1e-6 on steps
+    integrated at rtol 1e-11 leave errors of order 1e-7; 1e-5 bounds them on any machine."""
+    robot = load_robot("four_link", slope=0.06)
+    vc = blend_gait(robot)
+    zd = ZeroDynamics(robot, vc)
+    rmap = zd.restricted_map()
+    n, B = robot.n_dof, robot.input_matrix()
+    q, dq, _ = vc.surface(vc.theta_plus)
+    x0 = np.concatenate((q, dq * math.sqrt(2.0 * rmap.delta2 * rmap.zeta_star) / zd.inertia(vc.theta_plus)))
+
+    def step(x):
+        def rhs(t, x):
+            tau = hzd_torque(robot, vc, x[:n], x[n:], epsilon=0.05)
+            return np.concatenate((x[n:], np.linalg.solve(robot.mass_matrix(x[:n]),
+                                                          B @ tau - robot.bias(x[:n], x[n:]))))
+
+        def end(t, x):
+            return vc.phase(x[:n]) - vc.theta_minus
+        end.terminal, end.direction = True, 1.0
+        sol = solve_ivp(rhs, (0.0, 3.0), x, method="DOP853", rtol=1e-11, atol=1e-12, events=end)
+        q_plus, qd_plus = robot.impact_map(sol.y_events[0][0][:n], sol.y_events[0][0][n:])
+        return np.concatenate((q_plus, qd_plus))
+
+    J = np.column_stack([(step(x0 + e) - step(x0 - e)) / 2e-6 for e in np.eye(2 * n) * 1e-6])
+    moduli = np.sort(np.abs(np.linalg.eigvals(J)))[::-1]
+    assert moduli[0] == pytest.approx(rmap.delta2, abs=1e-5)
+    assert moduli[1] < 0.5  # the surface's directions: 0.34 measured
