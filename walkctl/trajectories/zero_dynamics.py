@@ -35,7 +35,6 @@ from ..numerics import Array
 from ..robots.base import Robot
 from .virtual_constraints import VirtualConstraints
 
-
 #: panels of the tabulated V_zd over the step
 PANELS = 64
 _GAUSS = tuple(zip(*(v.tolist() for v in np.polynomial.legendre.leggauss(8))))
