@@ -30,6 +30,7 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Run every claim of the thesis manifest, judge it, and write a Markdown table and an HTML page
         (exit 7 if a verdict is not the manifest's, or not the --against file's)."""
+        from rich.console import Console
         from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
         from ..exceptions import ConfigError
@@ -50,15 +51,16 @@ def register(app: typer.Typer) -> None:
                                   f"reproduce).")
             committed = read_verdicts(against)
         t0 = time.perf_counter()
+        # the progress bar on standard error only: standard output carries the written files and the summary
         with Progress(TextColumn("reproduce"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-                      TextColumn("{task.description}")) as bar:
-            n = sum(1 for c in m.claims.values() if (not only or c in only) and (c.quick or not quick))
+                      TextColumn("{task.description}"), console=Console(stderr=True)) as bar:
+            n = sum(1 for i, c in m.claims.items() if (not only or i in only) and (c.quick or not quick))
             task = bar.add_task("", total=n)
             results = run_manifest(m, output, quick=quick, workers=workers, only=only or (),
                                    progress=lambda r: bar.update(task, advance=1, description=f"{r.id}: {r.verdict}"))
         seconds = time.perf_counter() - t0
         for path in write_reproduction(results, output, quick=quick, root=manifest.resolve().parents[1],
-                                       seconds=seconds):
+                                       seconds=seconds, before=committed, against=str(against or "")):
             typer.echo(f"wrote {path}")
         counts: dict[str, int] = {}
         for r in results:

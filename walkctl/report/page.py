@@ -44,6 +44,8 @@ canvas { border: 1px solid #ddd; max-width: 100%; } .player button, .player sele
 td.label { white-space: nowrap; width: 12rem; color: #333; }
 div.grid { display: grid; grid-template-columns: repeat(auto-fit, minmax(30rem, 1fr)); column-gap: 1.5rem; }
 caption { text-align: left; font-weight: 600; padding: 0.2rem 0; }
+table.fixed { table-layout: fixed; } table.fixed td, table.fixed th { overflow-wrap: anywhere; }
+tr.extension td.verdict { background: #efe6fa; }
 """
 
 
@@ -70,9 +72,11 @@ class Page:
         self.blocks.append(f"<p{cls}>{html.escape(text)}</p>")
 
     def table(self, headers: Sequence[str], rows: Sequence[Sequence[str]], row_classes: Sequence[str] = (),
-              cell_classes: Sequence[str] = (), code_columns: Sequence[int] = (), caption: str | None = None) -> None:
+              cell_classes: Sequence[str] = (), code_columns: Sequence[int] = (), caption: str | None = None,
+              widths: Sequence[float] = ()) -> None:
         """A table; ``row_classes`` per row, ``cell_classes`` per column, ``code_columns`` shown as code; no header
-        row if ``headers`` is empty."""
+        row if ``headers`` is empty; ``widths`` (percent per column) fixes the columns' widths, whatever the
+        cells hold (long words and code wrap inside them)."""
         head = "".join(f"<th>{html.escape(h)}</th>" for h in headers)
         body = []
         for i, row in enumerate(rows):
@@ -86,7 +90,10 @@ class Page:
             body.append(f"<tr{cls}>{''.join(cells)}</tr>")
         cap = f"<caption>{html.escape(caption)}</caption>" if caption else ""
         thead = f"<thead><tr>{head}</tr></thead>" if headers else ""
-        self.blocks.append(f"<table>{cap}{thead}<tbody>{''.join(body)}</tbody></table>")
+        cols = "".join(f'<col style="width: {w:g}%">' for w in widths)
+        table = '<table class="fixed">' if widths else "<table>"
+        colgroup = f"<colgroup>{cols}</colgroup>" if widths else ""
+        self.blocks.append(f"{table}{cap}{colgroup}{thead}<tbody>{''.join(body)}</tbody></table>")
 
     def preformatted(self, text: str, summary: str | None = None) -> None:
         """Text kept as written (a configuration, a log), folded under ``summary`` if given."""

@@ -27,8 +27,10 @@ from pydantic import Field
 from ..exceptions import ConfigError, WalkctlError
 from ..fields import Strict
 
-VERDICTS = ("reproduced", "reproduced with a correction", "differs", "not comparable")
+VERDICTS = ("reproduced", "reproduced with a correction", "differs", "not comparable", "extension")
 CHANGED = "CHANGED"
+#: the passage of a claim the thesis does not make: the row is walkctl's own (verdict ``extension``)
+NO_PASSAGE = "no passage: project claim"
 
 
 class Judge(Strict):
@@ -46,6 +48,10 @@ class Claim(Strict):
 
     claim: str = Field(description="the thesis's claim, in one or two sentences")
     where: str = Field(description="equation, figure or section, e.g. 'Fig. 4.7' or '(3.8)'")
+    passage: str = Field(description="the thesis's sentence(s) the row tests, quoted as printed (elisions as "
+                                     "'...'), or 'no passage: project claim' for a claim of walkctl's own")
+    page: str = Field("", description="the thesis's page(s) of the passage, as printed on the page (e.g. '45' or "
+                                      "'45-46'); empty only for a project claim")
     chapter: int = Field(ge=2, le=7)
     experiment: str = Field(description="experiment file, relative to the manifest directory")
     check: Literal["walk", "poincare", "tune", "identity", "saturation_study"]
@@ -59,10 +65,12 @@ class Claim(Strict):
                                       "spectral_radius, ... or a key of the identity's result")
     judge: Judge
     thesis: str = Field(description="what the thesis says or shows, in words and numbers")
-    verdict: Literal["reproduced", "reproduced with a correction", "differs", "not comparable"]
+    verdict: Literal["reproduced", "reproduced with a correction", "differs", "not comparable", "extension"]
     why: str = Field("", description="why the verdict (required for differs and not comparable)")
     correction: str | None = Field(None, description="the correction of docs/thesis-corrections.md it needs")
     figure: str | None = Field(None, description="a report figure of the run to show beside the claim")
+    reference_end: str = Field("", description="walks: which simulation.reference_end the thesis's own runs "
+                                              "correspond to, and why (shown where the two settings differ)")
 
 
 @dataclass
@@ -120,10 +128,22 @@ def load_manifest(directory: str | Path) -> Manifest:
             raise ConfigError(f"{path}: field 'experiment': {claim.experiment} does not exist beside the manifest.")
         if claim.verdict in ("differs", "not comparable") and not claim.why:
             raise ConfigError(f"{path}: field 'why': a claim whose verdict is {claim.verdict!r} says why.")
+        _check_passage(path, claim)
         manifest.claims[path.stem] = claim
     if not manifest.claims:
         raise ConfigError(f"{directory}: the manifest has no claims (*.yaml).")
     return manifest
+
+
+def _check_passage(path: Path, claim: Claim) -> None:
+    """A thesis claim quotes its passage and page; a project claim says so and is an ``extension``."""
+    own = claim.passage.strip() == NO_PASSAGE
+    if own != (claim.verdict == "extension"):
+        raise ConfigError(f"{path}: field 'passage': a claim with the passage {NO_PASSAGE!r} has the verdict "
+                          f"'extension', and only such a claim has it (passage {claim.passage[:60]!r}, verdict "
+                          f"{claim.verdict!r}).")
+    if not own and not claim.page.strip():
+        raise ConfigError(f"{path}: field 'page': a claim that quotes the thesis names the page of its passage.")
 
 
 def _judge(judge: Judge, value: Any) -> bool:
@@ -170,6 +190,17 @@ def run_claim(directory: str, claim_id: str, claim_data: dict[str, Any], quick: 
     try:
         loaded = load_experiment(exp, list(claim.overrides))
         values, text, result_file = _RUNNERS[claim.check](loaded, claim, steps, Path(out_dir) / claim_id)
+        if claim.check == "walk" and not quick:  # the full run walks under both reference_end settings
+            from .reproduce_walk import other_reference_end
+
+            setting = loaded.config.simulation.reference_end
+            other, outcome = other_reference_end(exp, list(claim.overrides), setting, steps,
+                                                 Path(out_dir) / f"{claim_id}_{setting}_other.h5")
+            same = outcome.split(",")[0] == str(values["outcome"])
+            text += (f"; with simulation.reference_end: {other}: {outcome}"
+                     f"{' (the same)' if same else ' (DIFFERENT from ' + setting + ')'}")
+            if not same and claim.reference_end:
+                text += f"; the thesis's runs: {claim.reference_end}"
         value = values[claim.quantity]
         passed = _judge(claim.judge, value) if not claim.judge.expect else bool(values["as_expected"])
         if claim.check == "identity":  # the judged number first, with its bound
@@ -185,33 +216,9 @@ def run_claim(directory: str, claim_id: str, claim_data: dict[str, Any], quick: 
 
 
 def _walk(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple[dict[str, Any], str, str]:
-    import numpy as np
+    from .reproduce_walk import walk_values
 
-    from ..experiment import run_simulation
-
-    run = run_simulation(loaded, output=stem.with_suffix(".h5"), steps=steps, unsaturated=False, overwrite=True)
-    res = run.result
-    full = loaded.config.simulation.steps
-    n_steps = steps or full
-    values: dict[str, Any] = {"status": res.status, "steps_completed": res.steps_completed,
-                              "peak_torque": float(np.max(np.abs(res.tau))) if res.tau.size else 0.0,
-                              "walked": float(res.success)}
-    verdict = run.analysis["feasibility"]
-    first = verdict.first
-    values["feasible"] = float(verdict.feasible)
-    outcome = ("walks" + ("" if first is None else f" infeasibly ({first.condition})")) if res.success else \
-        f"falls in step {res.steps_completed + 1} ({res.status})"
-    values["outcome"] = outcome
-    text = f"{outcome}, {n_steps} steps run, peak |tau| {values['peak_torque']:.3g} N m; {verdict.verdict()}"
-    errors = run.analysis.get("xi_error_after_impact")
-    if errors is not None and len(errors):
-        values["last_impact_error"] = float(np.linalg.norm(errors[-1]))
-    expect = loaded.config.expect
-    if expect is not None:
-        ok, sentence = expect.verdict(res.status, res.steps_completed, n_steps, full, verdict)
-        values["as_expected"] = ok
-        text += f"; {sentence}"
-    return values, text, str(run.path)
+    return walk_values(loaded, steps, stem.with_suffix(".h5"))
 
 
 def _poincare(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple[dict[str, Any], str, str]:
@@ -254,14 +261,9 @@ def _identity(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple
 
 
 def _saturation(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple[dict[str, Any], str, None]:
-    from .saturation import ranking, saturation_study
+    from .reproduce_order import judge_study
 
-    rows = saturation_study(loaded, steps=steps or 20, workers=1)
-    order = {ref: ranking(rows, ref) for ref in sorted({r.reference for r in rows})}
-    values: dict[str, Any] = {f"{c}@{ref}": lim for ref, rk in order.items() for c, lim in rk}
-    values["ordering_pseudo_passive"] = " < ".join(c for c, _ in order.get("pseudo_passive", []))
-    text = "; ".join(f"{ref}: " + ", ".join(f"{c} {lim:.2f}" for c, lim in rk) for ref, rk in order.items())
-    return values, text + " (N m)", None
+    return judge_study(loaded, steps or 20)
 
 
 _RUNNERS: dict[str, Callable[..., tuple[dict[str, Any], str, Any]]] = {
