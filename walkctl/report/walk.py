@@ -624,7 +624,9 @@ def report_study(path: str | Path, out_dir: Path | None = None, formats: str | S
     path = Path(path)
     chosen = normalize_formats(formats)
     cols = read_study(path)["columns"]
-    rows = [StudyRow(**{k: cols[k][i] for k in StudyRow.__dataclass_fields__}) for i in range(len(cols["controller"]))]
+    # a file of an older study has no walk_limit: the row's default
+    rows = [StudyRow(**{k: cols[k][i] for k in StudyRow.__dataclass_fields__ if k in cols})
+            for i in range(len(cols["controller"]))]
     out_dir = Path(out_dir) if out_dir is not None else path.parent
     with style_context(style):
         written = plot_study(rows, out_dir / f"{path.stem}_plot", chosen)

@@ -49,6 +49,8 @@ class StudyRow:
     rms_tracking_error: float
     evaluations: int
     message: str = ""
+    #: the lowest limit [N m] with which it walks the steps, stable fixed point or not (NaN: not found)
+    walk_limit: float = math.nan
 
     def as_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -142,7 +144,7 @@ def study_case(base: Base, label: str, controller: dict[str, Any], reference: st
                     lo = mid
             note = f"walks {steps} steps from {walk_only:.2f} N m; stable fixed point from {hi:.2f} N m"
         return StudyRow(label, reference, hi, True, free["peak_torque"], free["spectral_radius"],
-                        at["spectral_radius"], free["rms_tracking_error"], count, note)
+                        at["spectral_radius"], free["rms_tracking_error"], count, note, walk_only)
     except (WalkctlError, ValueError, ArithmeticError) as exc:
         return StudyRow(label, reference, math.nan, False, math.nan, math.nan, math.nan, math.nan, 0,
                         f"{type(exc).__name__}: {exc}")
@@ -198,6 +200,12 @@ def study_table(rows: Sequence[StudyRow]) -> list[str]:
                      f"{r.spectral_radius:>8.3f}{r.spectral_radius_at_limit:>10.3f}{r.rms_tracking_error:>10.4f}  "
                      f"{r.message[:60]}")
     return lines
+
+
+def ties(ranked: Sequence[tuple[str, float]], tol: float) -> list[tuple[str, str]]:
+    """The pairs of a ranking whose limits are closer than ``tol`` (the bisection's step): the study cannot
+    order them."""
+    return [(a, b) for i, (a, la) in enumerate(ranked) for b, lb in ranked[i + 1:] if abs(la - lb) < tol]
 
 
 def ranking(rows: Sequence[StudyRow], reference: str) -> list[tuple[str, float]]:
