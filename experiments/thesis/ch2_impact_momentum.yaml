@@ -1,5 +1,8 @@
 claim: The rigid impact keeps the angular momentum about the landing foot.
-where: (2.27), (2.36)
+where: (2.27), (2.36), section 2.2
+passage: 'The impact model introduced in [49] is derived here under the following hypotheses that imply that the total
+  angular momentum is conserved:'
+page: 17-21
 chapter: 2
 experiment: ../acrobot_multi_step.yaml
 check: identity

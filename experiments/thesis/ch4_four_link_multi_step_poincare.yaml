@@ -1,5 +1,7 @@
-claim: The 4-link's multi-step walk has a stable fixed point of its Poincare map.
-where: sections 4.2.2, 7.1
+claim: 'walkctl''s own: the 4-link''s multi-step walk (the nearest faithful variant) has a stable fixed point of its
+  Poincare map.'
+where: sections 4.2.2, 7.1 (no 4-link Poincare analysis)
+passage: 'no passage: project claim'
 chapter: 4
 experiment: ../four_link_multi_step.yaml
 check: poincare
@@ -8,6 +10,5 @@ quantity: spectral_radius
 judge:
   below: 1.0
 thesis: section 4.2.2 (the thesis gives no Poincare analysis of the 4-link)
-verdict: not comparable
-why: 'the thesis has no 4-link Poincare analysis; ours: spectral radius 0.754 on the 8-D section t = T/2 of the
-  nearest faithful variant'
+verdict: extension
+why: the thesis has no 4-link Poincare analysis; ours is on the 8-D section t = T/2

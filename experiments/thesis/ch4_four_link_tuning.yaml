@@ -1,5 +1,8 @@
 claim: The 4-link's pseudo-passive reference with knee constraints (4.3) tunes and lands at T.
-where: section 4.1.2
+where: section 4.1.2, (4.3)
+passage: The initial value of $\xi_2(0)$ is found numerically in a way that the swing leg finishes on the ground at the
+  end of the step.
+page: '38'
 chapter: 4
 experiment: ../four_link_pseudo_passive.yaml
 check: tune

@@ -1,5 +1,8 @@
 claim: 'The multi-step reference repeats through the impact: its state at T maps onto its state at 0.'
 where: (4.14), section 4.2.1
+passage: i.e. after the impact at the end of the step the configuration and the angular velocities after relabeling are
+  the same as at the beginning of that step and thereby the next step can repeat exactly the previous one.
+page: 40-45
 chapter: 4
 experiment: ../acrobot_multi_step.yaml
 check: identity

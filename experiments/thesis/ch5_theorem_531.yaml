@@ -1,5 +1,8 @@
 claim: The analytical design's conditions (5.19)-(5.20) hold on the multi-step reference.
-where: Theorem 5.3.1, (5.19)-(5.20)
+where: section 5.7, Fig. 5.16b, Theorem 5.3.1
+passage: Conditions and requirements given by theorems and tracking techniques presented in this chapter are fulfilled
+  by functions $\mu_{123}(t)$ depicted in Figures 5.16a, b and 5.17a, b.
+page: 76-78
 chapter: 5
 experiment: ../acrobot_multi_step.yaml
 check: identity

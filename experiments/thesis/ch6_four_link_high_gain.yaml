@@ -1,5 +1,9 @@
 claim: 'Output feedback: the 4-link walks on high-gain estimates of q1.'
 where: section 6.1.3
+passage: This observer is based on the original high gain observer for Acrobot and by virtue of embedding method it is
+  simply extended and used in an application of feedback tracking of a reference trajectory without the underactuated
+  angle q_1 measurement.
+page: 88-89
 chapter: 6
 experiment: ../four_link_high_gain_observer.yaml
 check: walk

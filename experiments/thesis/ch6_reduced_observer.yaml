@@ -1,5 +1,8 @@
 claim: 'Output feedback: the reduced observer''s estimates converge and the walk continues.'
-where: section 6.1.1, Figs. 6.3-6.4
+where: Figs. 6.3-6.4, section 6.1.1
+passage: In Figure 6.4a one can see convergence of the estimated coordinates $\hat{\xi}_2, \hat{\xi}_4$ to real coordinates
+  ξ_2, ξ_4 and time responses of errors of estimates e_2, e_4 .
+page: 81-84
 chapter: 6
 experiment: ../acrobot_reduced_observer.yaml
 check: walk

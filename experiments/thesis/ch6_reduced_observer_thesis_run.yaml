@@ -1,5 +1,10 @@
 claim: 'Output feedback: pseudo-passive reference.'
-where: section 6.1.1
+where: Figs. 6.3-6.4, section 6.1.1
+passage: In Figure 6.3b one can see a time response of observed angular velocities and ability of the feedback tracking
+  for observer gain $k_2 = 10$ and $k_4 = 10$. Initial errors of the observer, in $\tilde{\xi}_2, \tilde{\xi}_4$, are
+  approximately 50% of real values ξ_2, ξ_4 . In Figure 6.4a one can see convergence of the estimated coordinates $\hat{\xi}_2,
+  \hat{\xi}_4$ to real coordinates ξ_2, ξ_4 and time responses of errors of estimates e_2, e_4 .
+page: 81-84
 chapter: 6
 experiment: ../acrobot_reduced_observer_pseudo_passive.yaml
 check: walk

@@ -1,0 +1,111 @@
+"""``walkctl reproduce``: every claim quotes its passage, project claims are extensions in a table of their own,
+quotations are escaped, orderings tie within the bisection's step, and the progress is on standard error."""
+
+from __future__ import annotations
+
+import html
+import math
+import re
+from pathlib import Path
+
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from walkctl.cli.main import app
+from walkctl.exceptions import ConfigError
+from walkctl.report.reproduction import html_page, markdown, read_verdicts
+from walkctl.studies.reproduce import NO_PASSAGE, ClaimResult, load_manifest
+from walkctl.studies.reproduce_order import box_needs_most, ordering
+
+from .conftest import ROOT
+
+MANIFEST = ROOT / "experiments" / "thesis"
+
+
+def _manifest(tmp_path: Path, **changes: object) -> Path:
+    """A one-claim manifest: ch2_energy with ``changes``."""
+    d = tmp_path / "thesis"
+    d.mkdir()
+    data = yaml.safe_load((MANIFEST / "ch2_energy.yaml").read_text())
+    data["experiment"] = str(ROOT / "experiments" / "acrobot_multi_step.yaml")
+    data.update(changes)
+    data = {k: v for k, v in data.items() if v is not None}
+    (d / "ch2_energy.yaml").write_text(yaml.safe_dump(data, sort_keys=False))
+    return d
+
+
+def test_every_claim_quotes_a_passage_with_its_page_or_is_an_extension():
+    m = load_manifest(MANIFEST)
+    for i, c in m.claims.items():
+        if c.verdict == "extension":
+            assert c.passage == NO_PASSAGE, i
+        else:
+            assert c.passage != NO_PASSAGE and len(c.passage) > 40, i
+            assert re.fullmatch(r"\d+(-\d+)?", c.page), (i, c.page)
+    # section 7.2 analyses the multi-step reference only: its pseudo-passive spectra are walkctl's own
+    assert all(c.verdict == "extension" for i, c in m.claims.items() if i.startswith("ch7_spectrum_pseudo_passive"))
+
+
+@pytest.mark.parametrize("changes, field", [({"passage": NO_PASSAGE}, "passage"),
+                                            ({"verdict": "extension"}, "passage"),
+                                            ({"page": ""}, "page")])
+def test_a_claim_without_its_passage_or_page_is_refused(tmp_path, changes, field):
+    with pytest.raises(ConfigError, match=rf"ch2_energy\.yaml: field '{field}'"):
+        load_manifest(_manifest(tmp_path, **changes))
+
+
+def _result(claim_id: str, passage: str, verdict: str = "reproduced") -> ClaimResult:
+    m = load_manifest(MANIFEST)
+    claim = m.claims["ch2_energy"].model_copy(update={"passage": passage, "verdict": verdict,
+                                                      "page": "" if verdict == "extension" else "11"})
+    return ClaimResult(claim_id, claim, 1e-12, "relative_drift = 1e-12", True, verdict, "walkctl x", 0.1)
+
+
+def test_a_quotation_with_markup_is_escaped_in_markdown_and_html():
+    nasty = "a | b <script>alert(1)</script> `code` *x*"
+    results = [_result("quoted", nasty), _result("own", NO_PASSAGE, "extension")]
+    md = markdown(results, quick=True)
+    row = next(line for line in md.splitlines() if line.startswith("| quoted |"))
+    assert len(re.split(r"(?<!\\)\|", row)) == 8  # six cells: the quotation's | did not add a column
+    assert "<script>" not in md and "\\<script\\>" in md and "\\`code\\`" in md
+    page = html_page(results, quick=True, root=ROOT, seconds=0.0).render()
+    assert "<script>" not in page and html.escape("<script>alert(1)</script>") in page
+    assert html.escape("`code`") in page
+
+
+def test_extensions_are_a_table_of_their_own_and_read_back():
+    results = [_result("quoted", "The thesis says so, in these words."), _result("own", NO_PASSAGE, "extension")]
+    md = markdown(results, quick=True)
+    thesis, own = md.split("## Extensions")
+    assert "| quoted |" in thesis and "| own |" not in thesis and "| own |" in own
+    assert "p. 11: \u201cThe thesis says so, in these words.\u201d" in thesis
+    assert "## Changes against" not in md
+    md = markdown(results, quick=True, before={"quoted": "differs", "gone": "reproduced"}, against="old.md")
+    changes = md.split("## Changes against old.md")[1]
+    assert "Before (old.md): 2 claims: 1 differs, 1 reproduced." in changes
+    assert "quoted: differs -> reproduced" in changes and "own: new claim -> extension" in changes
+    assert "gone: reproduced -> no longer a claim" in changes
+
+
+def test_orderings_tie_within_the_bisection_step():
+    ranked = [("prism6", 8.08), ("hull", 8.08), ("analytical", 10.22), ("box", 10.66), ("extended", 10.71),
+              ("tilde", 38.0)]
+    assert ordering(ranked) == "prism6 = hull < analytical < box = extended < tilde"
+    assert box_needs_most({"lmi_box": 10.66, "extended_analytical": 10.71, "analytical": 10.22}) == \
+        "tied with extended_analytical"
+    assert box_needs_most({"lmi_box": 25.0, "analytical": 10.0, "tilde_analytical": 15.0}) == "yes"
+    assert box_needs_most({"lmi_box": 10.66, "tilde_analytical": 38.0}) == "no: tilde_analytical need more"
+    assert box_needs_most({"lmi_box": 10.0, "tilde_analytical": math.nan}).startswith("no: tilde")
+
+
+@pytest.mark.slow
+def test_reproduce_writes_progress_to_stderr_only(tmp_path):
+    res = CliRunner().invoke(app, ["reproduce", "--manifest", str(_manifest(tmp_path)), "-o", str(tmp_path / "out"),
+                                   "--workers", "1"])
+    assert res.exit_code == 0, res.output
+    lines = res.stdout.splitlines()
+    assert lines and all(line.startswith("wrote ") or re.match(r"1 claims in \d+ s: 1 reproduced$", line)
+                         for line in lines), lines
+    assert "reproduce" in res.stderr and "ch2_energy: reproduced" in res.stderr
+    assert read_verdicts(tmp_path / "out" / "reproduction.md") == {"ch2_energy": "reproduced"}
