@@ -1,4 +1,4 @@
-claim: The approximate analytical design walks the pseudo-passive reference within its torque limit.
+claim: The approximate analytical design tracks the pseudo-passive reference for one step within +-10 N m (Fig. 5.13b).
 where: Figs. 5.12-5.13, section 5.5
 passage: Finally, the animation of corresponding Acrobot walking with torque saturation in the range ± 10 Nm is shown
   in Figure 5.13b.
@@ -11,5 +11,8 @@ quantity: outcome
 judge:
   expect: true
 thesis: 'Figs. 5.11-5.12: walks with +-10 N m'
-verdict: reproduced
+verdict: not comparable
 figure: torque
+why: 'the thesis gives no robot parameters, so a limit in N m is not comparable as such (the ordering of the designs''
+  limits is judged in ch5_saturation_study); the thesis shows one step: ours, clipped at +-10 N m, walks 10 steps, feasibly;
+  step 1 lands 21 ms late (the row''s step-1 numbers)'

@@ -17,7 +17,7 @@ the invariants the test suite asserts, measured and reported with their values:
   its bracket, the error of the corrected coefficient of [g, [f, g]], and
   whether Delta_2 is (it is not: the relative degree is 3, not 4);
 * ``theorem_531``: whether (5.19)-(5.20) hold for the experiment's controller
-  (1/0), with M_2 and the margin of (5.20);
+  (1/0), each of them and the Hurwitz condition too, with M_2 and the margin of (5.20);
 * ``lmi_recheck``: the largest eigenvalue of the LMI's closed loop over the
   polytope's vertices (negative: the design holds);
 * ``analytic_test``: the spectral radius of the analytic test (7.5)-(7.10) with
@@ -112,7 +112,8 @@ def theorem_531(loaded: Any) -> dict[str, float]:
     from ..experiment.build import build
 
     c = build(loaded).controller.conditions
-    return {"holds": float(c.holds), "M2_lower": c.M2_lower, "margin_520": c.margin_520}
+    return {"holds": float(c.holds), "holds_519": float(c.holds_519), "holds_520": float(c.holds_520),
+            "hurwitz": float(c.hurwitz), "M2_lower": c.M2_lower, "margin_520": c.margin_520}
 
 
 def lmi_recheck(loaded: Any) -> dict[str, float]:

@@ -3,7 +3,7 @@
 A thesis figure usually shows one step, or two, so besides the walk's outcome and its feasibility verdict
 (:mod:`walkctl.analysis.feasibility`, under the actuator limits of the robot table) every walk gives the
 numbers of its first step: the RMS tracking error over it, the error of its impact time (its duration less
-T), its torque range, and, with an observer, the decay of the estimate error over it. ``first_failure`` is
+T), its torque range, and, with an observer, the decay of the estimate error (in xi) from t = 0 to t = T. ``first_failure`` is
 the first thing a robot could not do: the first violation of the feasibility verdict or the fall, whichever
 comes first, as condition, step (from 1) and time into the step.
 
@@ -29,7 +29,7 @@ QUANTITIES = {
     "step1_rms_error": "RMS of ||q - q_ref(t_step)|| over the first step [rad]",
     "step1_impact_time_error": "duration of the first step less T [s] (NaN without an impact)",
     "step1_torque_range": "max - min of the applied torque over the first step [N m]",
-    "estimate_decay": "estimate error |qd_hat - qd| at the end of step 1 over its value at t = 0 (observers)",
+    "estimate_decay": "estimate error |xi(q_hat, qd_hat) - xi(q, qd)| at t = T of step 1 over its value at t = 0",
 }
 
 
@@ -46,10 +46,22 @@ def _first_step(built: Any, res: Any) -> dict[str, float]:
            "step1_torque_max": float(tau.max()) if tau.size else math.nan}
     out["step1_torque_range"] = out["step1_torque_max"] - out["step1_torque_min"]
     if res.qd_hat is not None and first.any():
-        e = np.linalg.norm(res.qd_hat[first] - res.qd[first], axis=1)
-        out["estimate_error_start"], out["estimate_error_step1_end"] = float(e[0]), float(e[-1])
-        out["estimate_decay"] = float(e[-1] / e[0]) if e[0] > 0 else math.nan
+        out.update(_estimate_decay(built, res, np.flatnonzero(first)))
     return out
+
+
+def _estimate_decay(built: Any, res: Any, first: np.ndarray) -> dict[str, float]:
+    """|xi(estimate) - xi(state)| at t = 0 and at t = T of step 1 (its end if sooner), as the thesis's Figs.
+    6.4a and 6.6a show the estimates, in the linearizing coordinates xi of the reference's (generalized) Acrobot."""
+    from ..linearization.acrobot_xi import AcrobotLinearization
+
+    lin = AcrobotLinearization(built.reference.robot)
+    q_hat = res.q if res.q_hat is None else res.q_hat
+    end = first[min(int(np.searchsorted(res.t_step[first], built.reference.period)), len(first) - 1)]
+    e0, e1 = (float(np.linalg.norm(lin.xi(q_hat[i], res.qd_hat[i]) - lin.xi(res.q[i], res.qd[i])))
+              for i in (first[0], end))
+    return {"estimate_error_start": e0, "estimate_error_at_T": e1,
+            "estimate_decay": e1 / e0 if e0 > 0 else math.nan}
 
 
 def _first_failure(res: Any, feasibility: Any) -> tuple[str, float]:
@@ -90,8 +102,8 @@ def walk_values(loaded: Any, steps: int | None, out: Path) -> tuple[dict[str, An
             f"time error {values['step1_impact_time_error']:+.3g} s, tau in [{values['step1_torque_min']:.3g}, "
             f"{values['step1_torque_max']:.3g}] N m")
     if "estimate_decay" in values:
-        text += (f", estimate error {values['estimate_error_start']:.3g} -> {values['estimate_error_step1_end']:.3g}"
-                 f" rad/s")
+        text += (f", xi estimate error {values['estimate_error_start']:.3g} -> {values['estimate_error_at_T']:.3g} "
+                 f"at T (ratio {values['estimate_decay']:.3g})")
     text += f"; {verdict.verdict()}"
     expect = loaded.config.expect
     if expect is not None:
