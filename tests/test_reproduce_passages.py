@@ -109,3 +109,32 @@ def test_reproduce_writes_progress_to_stderr_only(tmp_path):
                          for line in lines), lines
     assert "reproduce" in res.stderr and "ch2_energy: reproduced" in res.stderr
     assert read_verdicts(tmp_path / "out" / "reproduction.md") == {"ch2_energy": "reproduced"}
+
+
+@pytest.mark.slow
+def test_the_page_fits_1280_px_and_no_column_is_wider_than_30_percent(tmp_path):
+    """Issue 27: every claim of the manifest, with long quotations, numbers and commands, laid out in Chromium."""
+    from .test_run_page import _browser
+
+    m = load_manifest(MANIFEST)
+    long = "walks infeasibly (torque), 20 steps run, peak |tau| 1.42e+03 N m; " * 6 + "x" * 300  # one long word too
+    results = [ClaimResult(i, c, 1.0, long, True, c.verdict, "walkctl simulate " + "a" * 200, 1.0)
+               for i, c in m.claims.items()]
+    path = html_page(results, quick=False, root=ROOT, seconds=1.0).write(tmp_path / "reproduction.html")
+    driver = _browser()
+    try:
+        driver.set_window_size(1280, 1600)
+        driver.get(path.as_uri())
+        width = driver.execute_script("return window.innerWidth;")
+        assert width <= 1280
+        assert driver.execute_script("return document.documentElement.scrollWidth;") <= 1280
+        shares = driver.execute_script(
+            "return [...document.querySelectorAll('table')].flatMap(t => { const w = t.getBoundingClientRect().width;"
+            " const r = t.rows[0]; return r ? [...r.cells].map(c => c.getBoundingClientRect().width / w) : []; });")
+        claims = driver.execute_script("return document.querySelectorAll('table.fixed').length;")
+    finally:
+        driver.quit()
+    assert claims == 2  # the thesis's claims and the extensions
+    # the two-column provenance tables aside (a label and its value), no column takes more than 30 %
+    fixed = shares[:7 * claims]
+    assert fixed and max(fixed) <= 0.30, fixed

@@ -5,6 +5,7 @@ passage: 'no passage: project claim'
 chapter: 4
 experiment: ../four_link_multi_step.yaml
 check: poincare
+quick: false
 quick_steps: 10
 quantity: spectral_radius
 judge:

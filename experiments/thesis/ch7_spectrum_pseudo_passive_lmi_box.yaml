@@ -5,6 +5,7 @@ passage: 'no passage: project claim'
 chapter: 7
 experiment: ../acrobot_pseudo_passive.yaml
 check: poincare
+quick: false
 overrides:
 - controller=lmi_box
 - saturation=none

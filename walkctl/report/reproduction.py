@@ -185,17 +185,17 @@ def html_page(results: Sequence[ClaimResult], quick: bool, root: Path, seconds: 
     page.text(f"{len(results)} claims{' (--quick: shorter walks, the claims marked quick)' if quick else ''}, "
               f"run in {seconds:.0f} s: " + ", ".join(f"{n} {v}" for v, n in counts(results).items()) + ".")
     ordered = sorted(results, key=lambda r: (r.claim.chapter, r.id))
-    for title, rows in (("The thesis's claims", [r for r in ordered if not _is_extension(r)]),
+    for title, shown in (("The thesis's claims", [r for r in ordered if not _is_extension(r)]),
                         ("Extensions: claims of walkctl's own (no passage of the thesis)",
                          [r for r in ordered if _is_extension(r)])):
-        if not rows:
+        if not shown:
             continue
         page.heading(title)
         page.table(["id", "thesis claim", "thesis passage", "thesis's numbers", "our command", "our number",
                     "verdict"],
                    [[r.id, r.claim.claim, passage(r), r.claim.thesis, r.command,
-                     r.text if not r.error else f"error: {r.error}", _verdict_text(r)] for r in rows],
-                   row_classes=[_ROW_CLASS[r.verdict] for r in rows],
+                     r.text if not r.error else f"error: {r.error}", _verdict_text(r)] for r in shown],
+                   row_classes=[_ROW_CLASS[r.verdict] for r in shown],
                    cell_classes=["", "", "", "", "", "", "verdict"], code_columns=(4,),
                    widths=(10, 12, 18, 12, 14, 20, 14))
     figures = [(r, _claim_figure(r)) for r in ordered]

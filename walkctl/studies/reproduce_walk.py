@@ -3,9 +3,9 @@
 A thesis figure usually shows one step, or two, so besides the walk's outcome and its feasibility verdict
 (:mod:`walkctl.analysis.feasibility`, under the actuator limits of the robot table) every walk gives the
 numbers of its first step: the RMS tracking error over it, the error of its impact time (its duration less
-T), its torque range, and, with an observer, the decay of the estimate error (in xi) from t = 0 to t = T. ``first_failure`` is
-the first thing a robot could not do: the first violation of the feasibility verdict or the fall, whichever
-comes first, as condition, step (from 1) and time into the step.
+T), its torque range, and, with an observer, the decay of the estimate error (in xi) from t = 0 to t = T.
+``first_failure`` is the first thing a robot could not do: the first violation of the feasibility verdict or
+the fall, whichever comes first, as condition, step (from 1) and time into the step.
 
 In the full run every walk runs under both ``simulation.reference_end`` settings (``hold``: the controller's
 clock stops at ``hold_after`` T; ``continue``: it runs on along the reference's extension); the judged walk is
