@@ -1,15 +1,19 @@
 """``walkctl reproduce``: every claim of the thesis that walkctl checks, run and judged from one manifest.
 
-The manifest is a directory of YAML files, one per claim or figure (``experiments/thesis/``). Each names the
-experiment it runs, what it runs (a walk, a Poincaré analysis, a tuning, an identity of
-:mod:`.reproduce_checks`, the saturation study), the quantity it reads off, how the quantity is judged, and
-the verdict expected when the judgement holds: ``reproduced``, ``reproduced with a correction`` (the claim
-holds once a misprint of ``docs/thesis-corrections.md`` is corrected), ``differs`` (our number is not the
-thesis's, and the entry says why), or ``not comparable`` (the thesis gives no parameters to compare with).
+The manifest is a directory of YAML files, one per claim or figure (``experiments/thesis/``). Each quotes the
+thesis's passage it tests (``where``, ``page``, ``passage``: the sentence as printed), names the experiment it
+runs, what it runs (a walk, a Poincaré analysis, a tuning, an identity of :mod:`.reproduce_checks`, the
+saturation study), the quantity it reads off, how the quantity is judged, and the verdict expected when the
+judgement holds: ``reproduced``, ``reproduced with a correction`` (the claim holds once a misprint of
+``docs/thesis-corrections.md`` is corrected), ``differs`` (our number is not the thesis's, and the entry says
+why), ``not comparable`` (an absolute number, N m, m or s, where the thesis gives no robot parameters), or
+``extension``: a claim of walkctl's own, whose passage reads ``no passage: project claim``, reported in a
+table of its own.
 
 A claim whose judgement fails gets the verdict ``CHANGED`` and the run exits with a code of its own
 (:data:`walkctl.cli.exit_codes.REPRODUCTION_CHANGED`): walkctl no longer gives the number the manifest
-documents. ``--quick`` runs every claim marked ``quick`` at its ``quick_steps``; the report says which.
+documents. ``--quick`` runs every claim marked ``quick`` at its ``quick_steps``; the report says which. The
+full run walks every walk claim under both ``simulation.reference_end`` settings (:mod:`.reproduce_walk`).
 """
 
 from __future__ import annotations
