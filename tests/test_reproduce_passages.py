@@ -138,3 +138,37 @@ def test_the_page_fits_1280_px_and_no_column_is_wider_than_30_percent(tmp_path):
     # the two-column provenance tables aside (a label and its value), no column takes more than 30 %
     fixed = shares[:7 * claims]
     assert fixed and max(fixed) <= 0.30, fixed
+
+
+@pytest.mark.slow
+def test_claims_of_one_measurement_measure_it_once(tmp_path, monkeypatch):
+    from walkctl.studies import reproduce_checks
+    from walkctl.studies.reproduce import run_manifest
+
+    calls = []
+    monkeypatch.setitem(reproduce_checks.CHECKS, "counted", lambda loaded: calls.append(1) or {"a": 1.0, "b": 2.0})
+    d = _manifest(tmp_path, identity="counted", quantity="a", judge={"equals": 1.0})
+    data = yaml.safe_load((d / "ch2_energy.yaml").read_text())
+    data.update(quantity="b", judge={"equals": 2.0})
+    (d / "second.yaml").write_text(yaml.safe_dump(data))
+    results = run_manifest(load_manifest(d), tmp_path / "out", workers=1)
+    assert [r.verdict for r in results] == ["reproduced", "reproduced"] and len(calls) == 1
+    run_manifest(load_manifest(d), tmp_path / "out", workers=1, only=["second"])
+    assert len(calls) == 2  # forgotten after its batch
+
+
+def test_the_first_failure_is_the_earlier_of_the_violation_and_the_fall():
+    from types import SimpleNamespace as NS
+
+    import numpy as np
+
+    from walkctl.studies.reproduce_walk import _first_failure
+
+    v = NS(condition="torque", step=0, time=0.1, t_step=0.1)
+    fell = NS(success=False, steps_completed=1, t=np.array([0.0, 1.2]), t_step=np.array([0.0, 0.5]), status="singular")
+    walked = NS(success=True, steps_completed=5, t=np.array([0.0, 3.0]), t_step=np.array([0.0, 0.7]), status="completed")
+    assert _first_failure(fell, NS(checked=True, first=v)) == ("torque in step 1 at 0.100 s into it", 1.0)
+    late = NS(condition="friction", step=3, time=2.0, t_step=0.3)
+    assert _first_failure(fell, NS(checked=True, first=late)) == ("fall (singular) in step 2 at 0.500 s into it", 2.0)
+    assert _first_failure(walked, NS(checked=True, first=None)) == ("none", math.inf)
+    assert _first_failure(walked, NS(checked=False, first=v)) == ("none", math.inf)

@@ -255,12 +255,20 @@ def _tune(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple[dic
     return values, text, str(run.path)
 
 
+#: identities measured in the running batch, by (experiment, identity, overrides): claims that judge two numbers
+#: of one measurement (ch3_involutivity and ch3_relative_degree) run it once (:func:`run_manifest` batches them)
+_MEASURED: dict[tuple[str, str, tuple[str, ...]], dict[str, Any]] = {}
+
+
 def _identity(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple[dict[str, Any], str, None]:
     from .reproduce_checks import CHECKS
 
     if claim.identity not in CHECKS:
         raise ConfigError(f"identity {claim.identity!r}: accepted: {', '.join(CHECKS)}.")
-    values = CHECKS[claim.identity](loaded)
+    key = _batch_key(claim)
+    if key not in _MEASURED:
+        _MEASURED[key] = CHECKS[claim.identity](loaded)
+    values = dict(_MEASURED[key])
     return values, ", ".join(f"{k} = {_describe(v)}" for k, v in values.items()), None
 
 
@@ -272,6 +280,20 @@ def _saturation(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tup
 
 _RUNNERS: dict[str, Callable[..., tuple[dict[str, Any], str, Any]]] = {
     "walk": _walk, "poincare": _poincare, "tune": _tune, "identity": _identity, "saturation_study": _saturation}
+
+
+def _batch_key(claim: Claim) -> tuple[str, str, tuple[str, ...]]:
+    return (claim.experiment, str(claim.identity), tuple(claim.overrides))
+
+
+def run_claims(directory: str, batch: Sequence[tuple[str, dict[str, Any]]], quick: bool,
+               out_dir: str) -> list[ClaimResult]:
+    """Run a batch of claims one after the other in one process (:func:`run_claim` for each); an identity is
+    measured once per batch, and forgotten after it."""
+    try:
+        return [run_claim(directory, i, data, quick, out_dir) for i, data in batch]
+    finally:
+        _MEASURED.clear()
 
 
 def _init_worker() -> None:
@@ -293,28 +315,33 @@ def run_manifest(manifest: Manifest, out_dir: str | Path, *, quick: bool = False
                           f"{', '.join(manifest.claims)}.")
     ids = [i for i, c in manifest.claims.items() if (not only or i in only) and (c.quick or not quick)]
     cost = {"saturation_study": 4, "poincare": 3, "walk": 2, "tune": 1, "identity": 1}
-    order = sorted(ids, key=lambda i: -cost[manifest.claims[i].check])
-    args = [(str(manifest.directory), i, manifest.claims[i].model_dump(mode="json"), quick, str(out_dir))
-            for i in order]
+    # the identity claims of one measurement run as one batch (the measurement once); every other claim alone
+    batches: dict[Any, list[str]] = {}
+    for i in sorted(ids, key=lambda i: -cost[manifest.claims[i].check]):
+        c = manifest.claims[i]
+        batches.setdefault(_batch_key(c) if c.check == "identity" else i, []).append(i)
+    args = [(str(manifest.directory), [(i, manifest.claims[i].model_dump(mode="json")) for i in batch], quick,
+             str(out_dir)) for batch in batches.values()]
     results: dict[str, ClaimResult] = {}
     if workers <= 1:
         for a in args:
-            results[a[1]] = run_claim(*a)
-            if progress:
-                progress(results[a[1]])
+            for r in run_claims(*a):
+                results[r.id] = r
+                if progress:
+                    progress(r)
     else:
         from ..numerics.processes import process_pool, stop_pool
 
         pool = process_pool(workers, initializer=_init_worker)
-        pending: set[Future[ClaimResult]] = {pool.submit(run_claim, *a) for a in args}
+        pending: set[Future[list[ClaimResult]]] = {pool.submit(run_claims, *a) for a in args}
         try:
             while pending:
                 done, pending = wait(pending, return_when=FIRST_COMPLETED)
                 for fut in done:
-                    r = fut.result()
-                    results[r.id] = r
-                    if progress:
-                        progress(r)
+                    for r in fut.result():
+                        results[r.id] = r
+                        if progress:
+                            progress(r)
             pool.shutdown()
         except BaseException:
             stop_pool(pool)
