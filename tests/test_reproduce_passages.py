@@ -172,3 +172,12 @@ def test_the_first_failure_is_the_earlier_of_the_violation_and_the_fall():
     assert _first_failure(fell, NS(checked=True, first=late)) == ("fall (singular) in step 2 at 0.500 s into it", 2.0)
     assert _first_failure(walked, NS(checked=True, first=None)) == ("none", math.inf)
     assert _first_failure(walked, NS(checked=False, first=v)) == ("none", math.inf)
+
+
+def test_the_long_walk_converges_from_the_step_it_stays_below_1_percent():
+    from walkctl.studies.reproduce import long_walk_convergence
+
+    c = long_walk_convergence([1.0, 0.5, 0.005, 0.02, 0.004, 0.001])
+    assert c["steps_to_1_percent"] == 4 and c["long_walk_steps"] == 5 and c["distance_end"] == 0.001
+    assert long_walk_convergence([1.0, 0.9, 0.8])["steps_to_1_percent"] == math.inf
+    assert long_walk_convergence([math.nan, 0.1])["steps_to_1_percent"] == math.inf

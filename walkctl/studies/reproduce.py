@@ -179,7 +179,7 @@ def run_claim(directory: str, claim_id: str, claim_data: dict[str, Any], quick: 
     from ..io.experiment import load_experiment
 
     claim = Claim.model_validate(claim_data)
-    steps = (claim.quick_steps or claim.steps) if quick else claim.steps
+    steps = _steps(claim, quick)
     exp = Path(os.path.normpath(Path(directory) / claim.experiment))
     shown = os.path.relpath(exp) if not os.path.relpath(exp).startswith("..") else str(exp)
     verb = {"walk": "simulate", "tune": "tune-trajectory", "saturation_study": "saturation-study"}.get(claim.check,
@@ -193,7 +193,13 @@ def run_claim(directory: str, claim_id: str, claim_data: dict[str, Any], quick: 
     result_file = None
     try:
         loaded = load_experiment(exp, list(claim.overrides))
-        values, text, result_file = _RUNNERS[claim.check](loaded, claim, steps, Path(out_dir) / claim_id)
+        key = _batch_key(claim, quick)
+        if key not in _MEASURED:
+            _MEASURED[key] = _RUNNERS[claim.check](loaded, claim, steps, Path(out_dir) / claim_id)
+        values, text, result_file = _MEASURED[key]
+        values = dict(values)
+        if claim.check not in _SHARED:
+            _MEASURED.pop(key)
         if claim.check == "walk" and not quick:  # the full run walks under both reference_end settings
             from .reproduce_walk import other_reference_end
 
@@ -236,11 +242,28 @@ def _poincare(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple
     rho = float(r.spectral_radius) if r.converged else math.nan
     values = {"spectral_radius": rho, "converged": float(r.converged), "residual": float(r.residual),
               "stable": "stable" if r.converged and rho < 1 else "unstable" if r.converged else "no fixed point",
-              "fitted_rate": float(run.fitted_rate)}
+              "fitted_rate": float(run.fitted_rate), **long_walk_convergence(run.distances)}
     eig = ", ".join(f"{abs(e):.3g}" for e in sorted(np.asarray(r.eigenvalues), key=abs, reverse=True)[:4])
     text = (f"{values['stable']}: spectral radius {rho:.4g} (|eigenvalues| {eig}), fixed-point residual "
-            f"{r.residual:.2g}") if r.converged else f"no fixed point: {r.message}"
+            f"{r.residual:.2g}; long walk of {values['long_walk_steps']:.0f} steps from the initial error: distance "
+            f"to the fixed point {values['distance_start']:.3g} -> {values['distance_end']:.3g}, below 1 % of its start "
+            f"from step {values['steps_to_1_percent']:g}") if r.converged else f"no fixed point: {r.message}"
     return values, text, str(run.path)
+
+
+def long_walk_convergence(distances: Any) -> dict[str, float]:
+    """The long walk's approach to the fixed point (its distances on the section, one per step): the first
+    and last distance, and the first step from which it stays below 1 % of the first (inf: never)."""
+    import numpy as np
+
+    d = np.asarray(distances, dtype=float)
+    if not d.size or not np.isfinite(d).all() or d[0] <= 0:
+        return {"long_walk_steps": float(max(d.size - 1, 0)), "distance_start": math.nan, "distance_end": math.nan,
+                "steps_to_1_percent": math.inf}
+    above = np.flatnonzero(d >= 0.01 * d[0])
+    first = int(above[-1]) + 1 if above.size else 0
+    return {"long_walk_steps": float(d.size - 1), "distance_start": float(d[0]), "distance_end": float(d[-1]),
+            "steps_to_1_percent": float(first) if first < d.size else math.inf}
 
 
 def _tune(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple[dict[str, Any], str, str]:
@@ -255,9 +278,11 @@ def _tune(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple[dic
     return values, text, str(run.path)
 
 
-#: identities measured in the running batch, by (experiment, identity, overrides): claims that judge two numbers
-#: of one measurement (ch3_involutivity and ch3_relative_degree) run it once (:func:`run_manifest` batches them)
-_MEASURED: dict[tuple[str, str, tuple[str, ...]], dict[str, Any]] = {}
+#: the checks whose measurement several claims judge: run once per batch (:func:`run_manifest` batches them)
+_SHARED = ("identity", "poincare")
+#: measurements of the running batch, by :func:`_batch_key` (ch3_involutivity and ch3_relative_degree judge
+#: two numbers of one; section 7.2's spectrum and convergence rows two numbers of one Poincare run)
+_MEASURED: dict[tuple[Any, ...], tuple[dict[str, Any], str, Any]] = {}
 
 
 def _identity(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple[dict[str, Any], str, None]:
@@ -265,10 +290,7 @@ def _identity(loaded: Any, claim: Claim, steps: int | None, stem: Path) -> tuple
 
     if claim.identity not in CHECKS:
         raise ConfigError(f"identity {claim.identity!r}: accepted: {', '.join(CHECKS)}.")
-    key = _batch_key(claim)
-    if key not in _MEASURED:
-        _MEASURED[key] = CHECKS[claim.identity](loaded)
-    values = dict(_MEASURED[key])
+    values = CHECKS[claim.identity](loaded)
     return values, ", ".join(f"{k} = {_describe(v)}" for k, v in values.items()), None
 
 
@@ -282,8 +304,12 @@ _RUNNERS: dict[str, Callable[..., tuple[dict[str, Any], str, Any]]] = {
     "walk": _walk, "poincare": _poincare, "tune": _tune, "identity": _identity, "saturation_study": _saturation}
 
 
-def _batch_key(claim: Claim) -> tuple[str, str, tuple[str, ...]]:
-    return (claim.experiment, str(claim.identity), tuple(claim.overrides))
+def _steps(claim: Claim, quick: bool) -> int | None:
+    return (claim.quick_steps or claim.steps) if quick else claim.steps
+
+
+def _batch_key(claim: Claim, quick: bool) -> tuple[Any, ...]:
+    return (claim.check, claim.experiment, str(claim.identity), tuple(claim.overrides), _steps(claim, quick))
 
 
 def run_claims(directory: str, batch: Sequence[tuple[str, dict[str, Any]]], quick: bool,
@@ -315,11 +341,11 @@ def run_manifest(manifest: Manifest, out_dir: str | Path, *, quick: bool = False
                           f"{', '.join(manifest.claims)}.")
     ids = [i for i, c in manifest.claims.items() if (not only or i in only) and (c.quick or not quick)]
     cost = {"saturation_study": 4, "poincare": 3, "walk": 2, "tune": 1, "identity": 1}
-    # the identity claims of one measurement run as one batch (the measurement once); every other claim alone
+    # the claims of one shared measurement run as one batch (the measurement once); every other claim alone
     batches: dict[Any, list[str]] = {}
     for i in sorted(ids, key=lambda i: -cost[manifest.claims[i].check]):
         c = manifest.claims[i]
-        batches.setdefault(_batch_key(c) if c.check == "identity" else i, []).append(i)
+        batches.setdefault(_batch_key(c, quick) if c.check in _SHARED else i, []).append(i)
     args = [(str(manifest.directory), [(i, manifest.claims[i].model_dump(mode="json")) for i in batch], quick,
              str(out_dir)) for batch in batches.values()]
     results: dict[str, ClaimResult] = {}
