@@ -18,6 +18,9 @@ the invariants the test suite asserts, measured and reported with their values:
   whether Delta_2 is (it is not: the relative degree is 3, not 4);
 * ``theorem_531``: whether (5.19)-(5.20) hold for the experiment's controller
   (1/0), each of them and the Hurwitz condition too, with M_2 and the margin of (5.20);
+* ``collocated``: Spong's collocated linearization (3.16)-(3.17) applied at random
+  states near the walking posture with random v: the largest error of q2'' = v and
+  of q1'' = J v + R, relative to |v| + |R| (``error`` the larger), from the model's accelerations;
 * ``lmi_recheck``: the largest eigenvalue of the LMI's closed loop over the
   polytope's vertices (negative: the design holds);
 * ``analytic_test``: the spectral radius of the analytic test (7.5)-(7.10) with
@@ -116,6 +119,24 @@ def theorem_531(loaded: Any) -> dict[str, float]:
             "hurwitz": float(c.hurwitz), "M2_lower": c.M2_lower, "margin_520": c.margin_520}
 
 
+def collocated(loaded: Any) -> dict[str, float]:
+    from ..linearization.collocated import collocated_linearization
+
+    robot = _robot(loaded)
+    rng = np.random.default_rng(0)
+    worst_q2 = worst_q1 = 0.0
+    for _ in range(50):
+        q = robot.topology.upright + np.array([rng.uniform(-0.4, 0.4), rng.uniform(-0.6, 0.6)])
+        qd = rng.uniform(-2.0, 2.0, 2)
+        v = float(rng.uniform(-20.0, 20.0))
+        form = collocated_linearization(robot, q, qd)
+        qdd = robot.acceleration(q, qd, np.array([form.torque(v)]))
+        scale = abs(v) + abs(form.R)
+        worst_q2 = max(worst_q2, abs(qdd[1] - v) / scale)
+        worst_q1 = max(worst_q1, abs(qdd[0] - (form.J * v + form.R)) / scale)
+    return {"error": max(worst_q1, worst_q2), "q2_error": worst_q2, "q1_error": worst_q1}
+
+
 def lmi_recheck(loaded: Any) -> dict[str, float]:
     from ..experiment.build import build
 
@@ -137,5 +158,5 @@ def analytic_test(loaded: Any) -> dict[str, float]:
 
 
 CHECKS: dict[str, Check] = {f.__name__: f for f in (energy_zero_torque, impact_momentum, relabeling,
-                                                     cyclic_reference, involutivity, theorem_531, lmi_recheck,
-                                                     analytic_test)}
+                                                     cyclic_reference, involutivity, theorem_531, collocated,
+                                                     lmi_recheck, analytic_test)}
