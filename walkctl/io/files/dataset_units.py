@@ -51,7 +51,7 @@ UNITS: dict[str, dict[str, str]] = {
     "runs/trajectories/<i>": {k: _SAMPLES[k] for k in ("t", "q", "qd", "tau", "step")},
     "saturation_study": {"controller": TEXT, "reference": TEXT, "lowest_limit": "N m", "walks_unsaturated": "1",
                          "peak_torque": "N m", "spectral_radius": "1", "spectral_radius_at_limit": "1",
-                         "rms_tracking_error": "rad", "evaluations": "1", "message": TEXT},
+                         "rms_tracking_error": "rad", "evaluations": "1", "message": TEXT, "walk_limit": "N m"},
 }
 
 
