@@ -132,12 +132,13 @@ def test_the_page_fits_1280_px_and_no_column_is_wider_than_30_percent(tmp_path):
             "return [...document.querySelectorAll('table')].flatMap(t => { const w = t.getBoundingClientRect().width;"
             " const r = t.rows[0]; return r ? [...r.cells].map(c => c.getBoundingClientRect().width / w) : []; });")
         claims = driver.execute_script("return document.querySelectorAll('table.fixed').length;")
+        assert driver.execute_script("return document.querySelectorAll('table')[2].rows[0].cells.length;") == 4
     finally:
         driver.quit()
-    assert claims == 2  # the thesis's claims and the extensions
+    assert claims == 3  # the thesis's claims, the extensions and the corrections
     # the two-column provenance tables aside (a label and its value), no column takes more than 30 %
-    fixed = shares[:7 * claims]
-    assert fixed and max(fixed) <= 0.30, fixed
+    fixed = shares[:7 * 2 + 4]
+    assert len(fixed) == 18 and max(fixed) <= 0.30, fixed
 
 
 @pytest.mark.slow

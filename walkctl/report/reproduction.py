@@ -207,7 +207,7 @@ def html_page(results: Sequence[ClaimResult], quick: bool, root: Path, seconds: 
     rows = _corrections(root)
     if rows:
         page.heading("Corrections to the thesis (docs/thesis-corrections.md), each with its test")
-        page.table(["where", "printed", "used here", "test"], rows)
+        page.table(["where", "printed", "used here", "test"], rows, widths=(16, 28, 28, 28))
     page.heading("Provenance")
     versions = package_versions()
     page.table(["", ""], [["walkctl", __version__], ["git revision", git_revision()],
