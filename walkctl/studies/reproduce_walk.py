@@ -26,6 +26,7 @@ QUANTITIES = {
     "outcome": "'walks', 'walks infeasibly (condition)' or 'falls in step k (status)'",
     "first_failure": "the first violation or the fall: 'torque in step 1 at 0.000 s', or 'none'",
     "failure_step": "step (from 1) of first_failure; inf if none",
+    "fall_t_step": "time into its step at which the walk fell [s] (NaN: it walked)",
     "step1_rms_error": "RMS of ||q - q_ref(t_step)|| over the first step [rad]",
     "step1_impact_time_error": "duration of the first step less T [s] (NaN without an impact)",
     "step1_torque_range": "max - min of the applied torque over the first step [N m]",
@@ -91,13 +92,15 @@ def walk_values(loaded: Any, steps: int | None, out: Path) -> tuple[dict[str, An
     first = verdict.first
     values["outcome"] = (("walks" + ("" if first is None else f" infeasibly ({first.condition})")) if res.success
                          else f"falls in step {res.steps_completed + 1} ({res.status})")
+    values["fall_t_step"] = math.nan if res.success or not len(res.t_step) else float(res.t_step[-1])
     values["first_failure"], values["failure_step"] = _first_failure(res, verdict)
     values.update(_first_step(run.built, res))
     errors = run.analysis.get("xi_error_after_impact")
     if errors is not None and len(errors):
         values["first_impact_error"] = float(np.linalg.norm(errors[0]))
         values["last_impact_error"] = float(np.linalg.norm(errors[-1]))
-    text = (f"{values['outcome']}, {n_steps} steps run, peak |tau| {values['peak_torque']:.3g} N m; first "
+    fell = "" if res.success else f" at {values['fall_t_step']:.3f} s into it"
+    text = (f"{values['outcome']}{fell}, {n_steps} steps run, peak |tau| {values['peak_torque']:.3g} N m; first "
             f"failure: {values['first_failure']}; step 1: RMS error {values['step1_rms_error']:.3g} rad, impact "
             f"time error {values['step1_impact_time_error']:+.3g} s, tau in [{values['step1_torque_min']:.3g}, "
             f"{values['step1_torque_max']:.3g}] N m")
