@@ -86,6 +86,9 @@ def test_extensions_are_a_table_of_their_own_and_read_back():
     assert "Before (old.md): 2 claims: 1 differs, 1 reproduced." in changes
     assert "quoted: differs -> reproduced" in changes and "own: new claim -> extension" in changes
     assert "gone: reproduced -> no longer a claim" in changes
+    md = markdown(results, quick=True, before={"quoted": "reproduced", "skipped": "differs"}, against="old.md",
+                  manifest=["quoted", "own", "skipped"])
+    assert "not run here (--quick or --only), so not compared: skipped" in md and "no longer a claim" not in md
 
 
 def test_orderings_tie_within_the_bisection_step():

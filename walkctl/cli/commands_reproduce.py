@@ -60,7 +60,8 @@ def register(app: typer.Typer) -> None:
                                    progress=lambda r: bar.update(task, advance=1, description=f"{r.id}: {r.verdict}"))
         seconds = time.perf_counter() - t0
         for path in write_reproduction(results, output, quick=quick, root=manifest.resolve().parents[1],
-                                       seconds=seconds, before=committed, against=str(against or "")):
+                                       seconds=seconds, before=committed, against=str(against or ""),
+                                       manifest=list(m.claims)):
             typer.echo(f"wrote {path}")
         counts: dict[str, int] = {}
         for r in results:

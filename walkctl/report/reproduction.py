@@ -87,9 +87,11 @@ def _md_table(results: Sequence[ClaimResult]) -> list[str]:
     return lines
 
 
-def changes(results: Sequence[ClaimResult], before: dict[str, str], against: str) -> list[str]:
+def changes(results: Sequence[ClaimResult], before: dict[str, str], against: str,
+            manifest: Sequence[str] | None = None) -> list[str]:
     """The counts per verdict in ``before`` (a committed table's) and in this run, and every claim whose verdict
-    is not the one ``before`` gives it (new claims included), with this run's reason."""
+    is not the one ``before`` gives it (new claims included), with this run's reason; a claim of ``before``
+    that this run did not run is named as not run (still in ``manifest``, the manifest's ids) or as gone."""
     after = counts(results)
     was: dict[str, int] = {}
     for v in before.values():
@@ -101,15 +103,20 @@ def changes(results: Sequence[ClaimResult], before: dict[str, str], against: str
     moved = [r for r in sorted(results, key=lambda r: (r.claim.chapter, r.id)) if before.get(r.id) != r.verdict]
     for r in moved:
         lines.append(f"- {_cell(r.id)}: {_cell(before.get(r.id, 'new claim'))} -> {_cell(_verdict_text(r))}")
-    gone = sorted(set(before) - {r.id for r in results})
+    ran = {r.id for r in results}
+    kept = set(manifest) if manifest is not None else ran
+    gone = sorted(set(before) - kept)
     lines += [f"- {_cell(i)}: {_cell(before[i])} -> no longer a claim of the manifest" for i in gone]
+    skipped = sorted((set(before) & kept) - ran)
+    if skipped:
+        lines.append(f"- not run here (--quick or --only), so not compared: {_cell(', '.join(skipped))}")
     if not moved and not gone:
         lines.append("No verdict changed.")
     return lines
 
 
 def markdown(results: Sequence[ClaimResult], quick: bool, before: dict[str, str] | None = None,
-             against: str = "") -> str:
+             against: str = "", manifest: Sequence[str] | None = None) -> str:
     """The claims as Markdown: the thesis's claims, then walkctl's own (``extension``), chapter by chapter; with
     ``before`` (a committed table's verdicts, :func:`read_verdicts`) the changes against it."""
     from .. import __version__
@@ -131,7 +138,7 @@ def markdown(results: Sequence[ClaimResult], quick: bool, before: dict[str, str]
         lines += ["", "## Extensions: claims of walkctl's own (no passage of the thesis)", "", *_md_table(own)]
     lines += ["", "Summary: " + ", ".join(f"{n} {v}" for v, n in counts(results).items()) + "."]
     if before is not None:
-        lines += changes(results, before, against)
+        lines += changes(results, before, against, manifest)
     return "\n".join(lines) + "\n"
 
 
@@ -220,11 +227,12 @@ def html_page(results: Sequence[ClaimResult], quick: bool, root: Path, seconds: 
 
 
 def write_reproduction(results: Sequence[ClaimResult], out_dir: str | Path, *, quick: bool, root: Path,
-                       seconds: float, before: dict[str, str] | None = None, against: str = "") -> list[Path]:
+                       seconds: float, before: dict[str, str] | None = None, against: str = "",
+                       manifest: Sequence[str] | None = None) -> list[Path]:
     """Write ``reproduction.md`` (with ``before``, a committed table's verdicts, the changes against
     ``against``) and ``reproduction.html`` into ``out_dir``."""
     out_dir = Path(out_dir)
     md = out_dir / "reproduction.md"
-    write_text_atomic(md, markdown(results, quick, before, against))
+    write_text_atomic(md, markdown(results, quick, before, against, manifest))
     page = html_page(results, quick, root, seconds).write(out_dir / "reproduction.html")
     return [md, page]
