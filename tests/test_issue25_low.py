@@ -96,7 +96,8 @@ def test_manifest_text_is_data_in_reproduction_md():
     from walkctl.studies.reproduce import Claim, ClaimResult
 
     evil = "<script>alert(1)</script> | [click](javascript:alert(1)) *bold* `code` &amp; ~~x~~"
-    claim = Claim(claim=evil, where="<img src=x onerror=alert(1)>", chapter=2, experiment="x.yaml",
+    claim = Claim(claim=evil, where="<img src=x onerror=alert(1)>", passage=evil, page="12", chapter=2,
+                  experiment="x.yaml",
                   check="identity", identity="energy_zero_torque", quantity="q", judge={"below": 1.0},
                   thesis="t", verdict="differs", why=evil)
     result = ClaimResult(id="ch2_x", claim=claim, value=1.0, text=evil, passed=True, verdict="differs",
