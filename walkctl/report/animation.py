@@ -51,9 +51,11 @@ FPS_RANGE = {"gif": (1.0, 50.0), "mp4": (1.0, 120.0)}
 MAX_FRAMES = 600
 #: the largest ``max_frames`` accepted
 FRAMES_LIMIT = 100_000
-#: size [in] and resolution [dpi] of a frame (576 x 324 pixels)
-FRAME_SIZE = (7.2, 4.05)
-FRAME_DPI = 80.0
+#: size [in] and resolution [dpi] of a frame (960 x 540 pixels)
+FRAME_SIZE = (9.6, 5.4)
+FRAME_DPI = 100.0
+#: the size of every text of a frame [pt]: 11 pt at 100 dpi is 15 px
+FRAME_TEXT_PT = 11.0
 #: colours of a GIF frame's palette
 GIF_COLORS = 96
 #: the swing foot's trace covers the current step and this many before it
@@ -270,17 +272,54 @@ def walk_scene(data: WalkData) -> Scene:
                   names.index(joints[1]), float(geo.get("slope", 0.0)), leg)
 
 
-def _view(scene: Scene, k: int, fixed: tuple[float, float, float, float] | None, aspect: float
-          ) -> tuple[float, float, float, float]:
-    """Axes limits of frame ``k``: the fixed view, or a window following the hip."""
+#: margin around the robot in a frame, in leg lengths
+MARGIN = 0.15
+
+
+def follow_window(scene: Scene, aspect: float) -> tuple[float, float, float]:
+    """The size of the window that follows the hip, so that it holds the whole robot at every sample.
+
+    The window is centred on the hip horizontally and stands on the ground below the hip.  Its extent comes
+    from the walk itself (every stored point of every sample, any table): the farthest any point gets from the
+    hip horizontally, the highest above and the lowest below the ground under the hip, plus :data:`MARGIN`
+    leg lengths; at least 2.8 leg lengths wide, and widened or heightened to ``aspect``.
+
+    Returns
+    -------
+    (float, float, float)
+        Width and height [m] of the window, and how far its bottom lies below the ground under the hip [m].
+    """
+    hip = scene.world[:, scene.hip][:, None, :]
+    ground = -math.tan(scene.slope) * hip[..., 0]
+    dx = np.abs(scene.world[..., 0] - hip[..., 0])
+    dy = scene.world[..., 1] - ground
+    ok = np.isfinite(dx) & np.isfinite(dy)
+    reach = float(dx[ok].max()) if ok.any() else scene.leg
+    top = float(dy[ok].max()) if ok.any() else scene.leg
+    low = float(dy[ok].min()) if ok.any() else 0.0
+    margin = MARGIN * scene.leg
+    below = max(0.0, -low) + margin + 0.1 * scene.leg  # a strip of ground under the feet
+    width = max(2.8 * scene.leg, 2.0 * (reach + margin))
+    height = max(width / aspect, below + max(top, 0.0) + margin)
+    return height * aspect, height, below
+
+
+def _view(scene: Scene, k: int, fixed: tuple[float, float, float, float] | None, aspect: float,
+          follow: tuple[float, float, float] | None = None) -> tuple[float, float, float, float]:
+    """Axes limits of frame ``k``: the fixed view, or the window of :func:`follow_window` following the hip."""
     if fixed is not None:
         return fixed
+    width, height, below = follow if follow is not None else follow_window(scene, aspect)
     hip = scene.world[k, scene.hip]
-    width = 2.8 * scene.leg
-    height = width / aspect
-    ground = -math.tan(scene.slope) * hip[0]
-    bottom = ground - 0.22 * height
+    bottom = -math.tan(scene.slope) * hip[0] - below
     return hip[0] - 0.5 * width, hip[0] + 0.5 * width, bottom, bottom + height
+
+
+def scale_bar_length(width: float) -> float:
+    """A round length [m] (1, 2 or 5 times a power of ten) near a sixth of a view ``width`` [m] wide."""
+    target = max(width, 1e-9) / 6.0
+    power = 10.0 ** math.floor(math.log10(target))
+    return max((m * power for m in (1.0, 2.0, 5.0) if m * power <= target), default=power)
 
 
 def fixed_view(scene: Scene, aspect: float) -> tuple[float, float, float, float] | None:
@@ -292,7 +331,7 @@ def fixed_view(scene: Scene, aspect: float) -> tuple[float, float, float, float]
     x0, x1 = float(p[:, 0].min()) - 0.2 * scene.leg, float(p[:, 0].max()) + 0.2 * scene.leg
     g = -math.tan(scene.slope) * np.array([x0, x1])
     y0 = min(float(p[:, 1].min()), float(g.min())) - 0.15 * scene.leg
-    y1 = max(float(p[:, 1].max()), float(g.max())) + 0.35 * scene.leg
+    y1 = max(float(p[:, 1].max()), float(g.max())) + 0.35 * scene.leg  # every point of every sample, any table
     if x1 - x0 > 4.5 * scene.leg or y1 - y0 > 3.0 * scene.leg:
         return None
     width, height = x1 - x0, y1 - y0
@@ -381,6 +420,8 @@ class WalkFrames:
         Stance feet so far, the swing foot's trace, the hip.
     clock : Text
         Time, step counter and playback speed.
+    bar, bar_label : Line2D, Text
+        The scale bar (a round length near a sixth of the view's width) and its length.
     """
 
     def __init__(self, data: WalkData, plan: FramePlan | None = None, dpi: float = FRAME_DPI,
@@ -393,6 +434,8 @@ class WalkFrames:
         self.ax = ax = fig.add_axes(box)
         self.aspect = (box[2] * size[0]) / (box[3] * size[1])
         self.fixed = fixed_view(scene, self.aspect)
+        self.follow = follow_window(scene, self.aspect)
+        text = FRAME_TEXT_PT * FRAME_DPI / dpi  # [pt]: the same size in pixels at any dpi
         self.n_steps = int(scene.step.max()) + 1 if scene.step.size else 1
 
         p = scene.world.reshape(-1, 2)
@@ -410,18 +453,21 @@ class WalkFrames:
         ax.add_collection(self.swing)
         self.hip, = ax.plot([], [], "o", markersize=6, zorder=6)
         self.clock = ax.text(0.01, 0.97, "", transform=ax.transAxes, va="top", ha="left", family="monospace",
-                             fontsize="small")
-        self.ending = ax.text(0.99, 0.97, "", transform=ax.transAxes, va="top", ha="right", fontsize="x-small",
+                             fontsize=text)
+        self.ending = ax.text(0.99, 0.97, "", transform=ax.transAxes, va="top", ha="right", fontsize=text,
                               color="tab:red")
+        self.bar, = ax.plot([], [], color="k", linewidth=3, solid_capstyle="butt", zorder=7)
+        self.bar_label = ax.text(0, 0, "", ha="center", va="bottom", fontsize=text, zorder=7)
         ax.set_aspect("equal", adjustable="datalim" if self.fixed is None else "box")
-        ax.set_xlabel("x [m]")
-        ax.set_ylabel("y [m]")
+        ax.set_xlabel("x [m]", fontsize=text)
+        ax.set_ylabel("y [m]", fontsize=text)
+        ax.tick_params(labelsize=text)
         ax.grid(True, alpha=0.25)
         for axis in (ax.xaxis, ax.yaxis):  # few ticks: the tick labels are most of a frame's drawing time
             axis.set_major_locator(MaxNLocator(5))
-        ax.legend(loc="lower right", fontsize="x-small", frameon=False)
+        ax.legend(loc="lower right", fontsize=text, frameon=False)
         status = "" if data.status == "completed" else f" [{data.status}]"
-        ax.set_title(f"{data.name or 'walk'}: {F.saturation_label(data.saturation)}{status}", fontsize="medium")
+        ax.set_title(f"{data.name or 'walk'}: {F.saturation_label(data.saturation)}{status}", fontsize=text)
         self.pace = ""
         if plan is not None and not plan.real_time:
             self.pace = f"  (every {plan.every} samples)"
@@ -449,9 +495,14 @@ class WalkFrames:
         ended = last and self.data.status != "completed"
         self.ending.set_text("\n".join(textwrap.wrap(f"{self.data.status}: {self.data.attrs.get('message', '')}",
                                                       52)[:3]) if ended else "")
-        x0, x1, y0, y1 = _view(scene, int(k), self.fixed, self.aspect)
+        x0, x1, y0, y1 = _view(scene, int(k), self.fixed, self.aspect, self.follow)
         self.ax.set_xlim(x0, x1)
         self.ax.set_ylim(y0, y1)
+        length = scale_bar_length(x1 - x0)  # the scale bar, lower left, above the ground's strip
+        bx, by = x0 + 0.04 * (x1 - x0), y0 + 0.04 * (y1 - y0)
+        self.bar.set_data([bx, bx + length], [by, by])
+        self.bar_label.set_position((bx + 0.5 * length, by + 0.01 * (y1 - y0)))
+        self.bar_label.set_text(f"{length:g} m")
 
 
 def _draw_frames(data: WalkData, plan: FramePlan, fmt: str, path: Path, dpi: float,

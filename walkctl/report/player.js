@@ -19,12 +19,22 @@
 
   const point = (k, i) => [d.points[2 * (k * nPoints + i)], d.points[2 * (k * nPoints + i) + 1]];
 
+  // the fixed view of a short walk, or the window of walkctl.report.animation.follow_window following the hip:
+  // sized from every point of every sample, so it holds the whole robot at every instant
   function view(k) {
     if (d.view) return d.view;
     const hip = point(k, d.hip);
-    const width = 2.8 * d.leg, height = width * canvas.height / canvas.width;
-    const bottom = -Math.tan(d.slope) * hip[0] - 0.22 * height;
+    const [width, height, below] = d.follow;
+    const bottom = -Math.tan(d.slope) * hip[0] - below;
     return [hip[0] - width / 2, hip[0] + width / 2, bottom, bottom + height];
+  }
+
+  // a round length (1, 2 or 5 times a power of ten) near a sixth of the view's width, as the GIF's
+  function barLength(width) {
+    const target = width / 6, power = Math.pow(10, Math.floor(Math.log10(target)));
+    let best = power;
+    for (const m of [1, 2, 5]) if (m * power <= target) best = m * power;
+    return best;
   }
 
   function draw(k) {
@@ -54,17 +64,30 @@
       const p = px(d.stance_feet[s]);
       ctx.fillRect(p[0] - 2, p[1] - 2, 4, 4);
     }
-    // the robot: stance side and swing side in two colours
+    // the robot: stance side and swing side in two colours; its bounding box [px] for the browser test
     ctx.lineWidth = 3;
+    const box = [Infinity, Infinity, -Infinity, -Infinity];
     d.segments.forEach(([i, j], n) => {
       const p = px(point(k, i)), q = px(point(k, j));
       ctx.strokeStyle = colors[d.swing[n] ? 1 : 0];
       ctx.beginPath(); ctx.moveTo(p[0], p[1]); ctx.lineTo(q[0], q[1]); ctx.stroke();
+      for (const r of [p, q]) {
+        box[0] = Math.min(box[0], r[0]); box[1] = Math.min(box[1], r[1]);
+        box[2] = Math.max(box[2], r[0]); box[3] = Math.max(box[3], r[1]);
+      }
     });
+    // the scale bar, lower left
+    const bar = barLength(x1 - x0), bx = 0.04 * canvas.width, by = 0.96 * canvas.height;
+    ctx.strokeStyle = "#000"; ctx.lineWidth = 3; ctx.lineCap = "butt"; ctx.beginPath();
+    ctx.moveTo(bx, by); ctx.lineTo(bx + bar * sx, by); ctx.stroke();
+    ctx.fillStyle = "#000"; ctx.font = "13px sans-serif"; ctx.textAlign = "center";
+    ctx.fillText(`${bar} m`, bx + bar * sx / 2, by - 6);
+    ctx.textAlign = "left";
     ctx.fillStyle = "#000"; ctx.font = "13px sans-serif";
     ctx.fillText(`t = ${d.t[k].toFixed(3)} s   step ${d.step[k] + 1} of ${d.steps}`, 10, 18);
     slider.value = String(k);
     canvas.dataset.frame = String(k);  // read by the browser test
+    canvas.dataset.bbox = box.map((v) => v.toFixed(1)).join(",");
   }
 
   function tick(now) {

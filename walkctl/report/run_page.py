@@ -24,7 +24,7 @@ import numpy as np
 from ..io.files.schema import machine_of
 from ..io.files.walk import WalkData
 from ..numerics.machine import machine_rows
-from .animation import TRACE_STEPS, fixed_view, frame_plan, walk_scene
+from .animation import TRACE_STEPS, fixed_view, follow_window, frame_plan, walk_scene
 from .page import Page
 from .step_table import step_columns
 
@@ -69,7 +69,9 @@ def player_data(data: WalkData) -> dict[str, Any]:
         ``t`` (F,) frame times [s], ``step`` (F,), ``points`` (F * P * 2,) world positions [m] rounded to
         :data:`DECIMALS`, ``names`` (P,), ``segments`` (S, 2) point indices, ``swing`` (S,) flags,
         ``swing_foot`` and ``hip`` indices, ``slope`` [rad], ``leg`` [m], ``stance_feet`` (K, 2) [m],
-        ``view`` (x0, x1, y0, y1) [m] or None (the view follows the hip), ``steps``, ``trace_steps``.
+        ``view`` (x0, x1, y0, y1) [m] or None (the view follows the hip), ``follow`` (width, height, below) [m]
+        of the window that follows the hip (:func:`walkctl.report.animation.follow_window`: it holds the whole
+        robot at every sample), ``steps``, ``trace_steps``.
     """
     scene = walk_scene(data)
     plan = frame_plan(scene.t, PLAYER_FPS, None, PLAYER_FRAMES)
@@ -83,7 +85,8 @@ def player_data(data: WalkData) -> dict[str, Any]:
         "segments": scene.segments.astype(int).tolist(), "swing": scene.swing.astype(bool).tolist(),
         "swing_foot": int(scene.swing_foot), "hip": int(scene.hip), "slope": float(scene.slope),
         "leg": float(scene.leg), "stance_feet": np.round(finite(scene.origins), DECIMALS).tolist(),
-        "view": None if view is None else [float(v) for v in view], "steps": int(scene.step.max()) + 1,
+        "view": None if view is None else [float(v) for v in view],
+        "follow": [float(v) for v in follow_window(scene, CANVAS[0] / CANVAS[1])], "steps": int(scene.step.max()) + 1,
         "trace_steps": TRACE_STEPS,
     }
 
