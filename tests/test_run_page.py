@@ -58,7 +58,11 @@ def test_page_embeds_every_figure_and_fetches_nothing(page: tuple[Path, list[Pat
     text = path.read_text(encoding="utf-8")
     pngs = [p for p in written if p.suffix == ".png"]
     assert len(pngs) >= 7
-    assert _data_uris(text) == [p.read_bytes() for p in pngs]  # every figure, in drawing order, byte for byte
+    # the robot's figure (walkctl.report.robot_sheet, drawn for the page), then every figure, in drawing order,
+    # byte for byte
+    uris = _data_uris(text)
+    assert uris[1:] == [p.read_bytes() for p in pngs] and uris[0].startswith(b"\x89PNG")
+    assert "<h2>The robot</h2>" in text and "not stated" in text and "39 N m" in text
     # nothing outside the file: no http(s) or file URL, no src/href but data URIs and in-page anchors
     assert not re.search(r"(https?|file):", text.replace("data:image/png", ""))
     assert all(ref.startswith(("data:", "#")) for ref in re.findall(r'(?:src|href)="([^"]*)"', text))
@@ -113,7 +117,8 @@ def test_every_result_kind_gets_a_page(tmp_path: Path, falling_walk: Path) -> No
     # PDF only: the page links the figures it could not embed
     pdf = report_any(falling_walk, out_dir=tmp_path / "pdf", formats=("pdf",))
     text = pdf[-1].read_text(encoding="utf-8")
-    assert not _data_uris(text) and "Figures written as PDF only" in text and "fall_torque.pdf" in text
+    # only the robot's figure, drawn for the page itself, is embedded
+    assert len(_data_uris(text)) == 1 and "Figures written as PDF only" in text and "fall_torque.pdf" in text
 
 
 @pytest.mark.slow
@@ -231,7 +236,8 @@ def test_page_in_headless_chromium(browser, page: tuple[Path, list[Path]]) -> No
     browser.get(path.as_uri())
     images = _wait(lambda: browser.execute_script(
         "const i = [...document.images]; return i.every(x => x.complete) && i.map(x => x.naturalWidth);"))
-    assert images and len(images) == sum(p.suffix == ".png" for p in written) and min(images) > 100
+    # every figure, and the robot's (walkctl.report.robot_sheet)
+    assert images and len(images) == sum(p.suffix == ".png" for p in written) + 1 and min(images) > 100
     # the player runs: the frame advances by itself, the canvas is drawn, pause stops it, the slider seeks.
     # The walk lasts 2.3 s: slowed to 0.1x (23 s), it is still playing when the checks below come, on a busy
     # machine too.

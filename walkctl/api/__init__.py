@@ -40,6 +40,7 @@ from ..io.files.walk import read_reference, read_walk
 from ._experiment import ExperimentLike, load_experiment
 from ._poincare import Poincare, poincare
 from ._reference import Reference, tune
+from ._robot import RobotLike, RobotView, show_robot
 from ._study import SaturationStudy
 from ._sweep import Sweep, sweep
 from ._walk import XI_COMPONENTS as XI_COMPONENTS  # walkctl.api's constants too, as before (not in __all__)
@@ -48,10 +49,10 @@ from ._walk import Walk, simulate
 
 # One private module per concept, each a result class and the function that makes it (their names are
 # walkctl.api's): _experiment (ExperimentLike, load_experiment), _walk (Walk, simulate), _poincare (Poincare,
-# poincare), _reference (Reference, tune), _sweep (Sweep, sweep), _study (SaturationStudy) and _common (the
-# results' base class, the tables' helpers). This module re-exports them and reads any result file back (load).
-__all__ = ["ExperimentLike", "Poincare", "Reference", "SaturationStudy", "Sweep", "Walk", "load", "load_experiment",
-           "poincare", "simulate", "sweep", "tune"]
+# poincare), _reference (Reference, tune), _robot (RobotView, show_robot), _sweep (Sweep, sweep), _study
+# (SaturationStudy) and _common (the results' base class, the tables' helpers). This module re-exports them and reads any result file back (load).
+__all__ = ["ExperimentLike", "Poincare", "Reference", "RobotLike", "RobotView", "SaturationStudy", "Sweep", "Walk",
+           "load", "load_experiment", "poincare", "show_robot", "simulate", "sweep", "tune"]
 
 
 Result = Union[Walk, Poincare, Reference, Sweep, SaturationStudy]

@@ -7,6 +7,7 @@ from .build import (
                   build_plant,
                   build_reference,
                   build_robot,
+                  initial_posture,
                   initial_state,
                   push_events,
                   specs_used,
@@ -27,6 +28,7 @@ from .run import (
 )
 
 __all__ = ["BuildCache", "Built", "PoincareRun", "SimulationRun", "TuneRun", "analyse_walk", "build", "build_plant",
-           "build_reference", "build_robot", "initial_state", "output_path", "poincare_analysis", "push_events",
+           "build_reference", "build_robot", "initial_posture", "initial_state",
+           "output_path", "poincare_analysis", "push_events",
            "run_poincare", "run_simulation", "simulation_options", "specs_used", "start_time", "tune_trajectory",
            "walk"]

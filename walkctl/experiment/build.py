@@ -322,16 +322,23 @@ def initial_state(loaded: LoadedExperiment, built: Built) -> tuple[np.ndarray, n
     relative velocity error, the common angle offset and the per-joint offsets
     (``initial_error.offsets``) are applied.
     """
+    return state_at_start(loaded, built.plant, built.reference)
+
+
+def state_at_start(loaded: LoadedExperiment, robot: Robot, reference: ReferenceStep | None
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`initial_state` from the simulated robot and the reference alone (``reference`` may be None when the
+    experiment gives ``simulation.initial_state``)."""
     from ..observers.sensors import signal_joint
 
     sim = loaded.config.simulation
     err = sim.initial_error
-    robot = built.plant
     if sim.initial_state is not None:
         q0 = _vector(sim.initial_state.q, robot, "q", loaded.source)
         qd0 = _vector(sim.initial_state.qd, robot, "qd", loaded.source)
     else:
-        x = built.reference.full_state(start_time(loaded, built.reference))
+        assert reference is not None, "an experiment without simulation.initial_state starts on its reference"
+        x = reference.full_state(start_time(loaded, reference))
         n = len(x) // 2
         q0, qd0 = x[:n].copy(), x[n:].copy()
     q = q0 + err.position
@@ -343,6 +350,21 @@ def initial_state(loaded: LoadedExperiment, built: Built) -> tuple[np.ndarray, n
             raise ConfigError(f"{loaded.source}: field 'simulation.initial_error.offsets.{key}': {exc}") from None
         (qd if rate else q)[j] += value
     return q, qd
+
+
+def initial_posture(loaded: LoadedExperiment) -> tuple[Robot, np.ndarray]:
+    """The simulated robot and the posture a walk of ``loaded`` starts in (:func:`initial_state`'s q), with only
+    the robot, the plant and the reference built (no controller design).
+
+    Raises
+    ------
+    ConfigError, TuningError
+        As :func:`build_reference`, or for a bad ``simulation.initial_state``.
+    """
+    robot = build_robot(loaded)
+    plant = build_plant(loaded, robot)
+    reference = build_reference(loaded, robot) if loaded.config.simulation.initial_state is None else None
+    return plant, state_at_start(loaded, plant, reference)[0]
 
 
 def push_events(loaded: LoadedExperiment, reference: ReferenceStep) -> tuple[PushEvent, ...]:

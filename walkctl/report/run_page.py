@@ -26,6 +26,7 @@ from ..io.files.walk import WalkData
 from ..numerics.machine import machine_rows
 from .animation import TRACE_STEPS, fixed_view, follow_window, frame_plan, walk_scene
 from .page import Page
+from .robot_sheet import add_robot_section, walk_robot_sheet
 from .step_table import step_columns
 
 #: size of the player's canvas [px] (16:9, as the GIF frames of walkctl animate)
@@ -196,6 +197,9 @@ def walk_page(data: WalkData, sections: Sequence[tuple[str, Sequence[tuple[str, 
             page.table((), rows, cell_classes=("label", ""), caption=title or "the run")
     page.markup("</div>")
     _step_table(page, data)
+    sheet = walk_robot_sheet(data)
+    if sheet is not None:
+        add_robot_section(page, sheet)
     page.heading("Figures")
     _figures(page, path.stem, written)
     _provenance(page, data.attrs)
