@@ -114,7 +114,8 @@ def test_every_joint_is_drawn_and_the_fall_is_named(fall_file: Path) -> None:
     for (a, b), seg in zip([s for s, sw in zip(geo["segments"], geo["swing_segments"]) if not sw]
                            + [s for s, sw in zip(geo["segments"], geo["swing_segments"]) if sw], drawn):
         np.testing.assert_allclose(seg, world[[a, b]])
-    assert "step 2 of 2" in frames.clock.get_text() and "t =" in frames.clock.get_text()
+    # one step count everywhere: the walk fell in its second step, after one impact
+    assert "step 2; fell in step 2 after 1 completed step" in frames.clock.get_text() and "t =" in frames.clock.get_text()
     assert frames.ending.get_text().startswith(data.status)
     assert len(frames.feet.get_xdata()) == 2  # the stance feet of both steps
     trace = np.column_stack(frames.trace.get_data())

@@ -112,7 +112,8 @@ def test_report_writes_the_figures_and_the_page(walk, tmp_path):
     written = walk.report(tmp_path / "rep", formats=("png",))
     assert written[-1] == tmp_path / "rep" / "api_dict.html" and (tmp_path / "rep" / "api_dict.h5").is_file()
     page = written[-1].read_text(encoding="utf-8")
-    assert page.count("data:image/png;base64,") == len(written) - 1 and 'id="walk-canvas"' in page
+    # every figure and the robot's (walkctl.report.robot_sheet)
+    assert page.count("data:image/png;base64,") == len(written) and 'id="walk-canvas"' in page
     with pytest.raises(ConfigError, match="overwrite"):
         walk.report(tmp_path / "rep")
 

@@ -318,7 +318,7 @@ def test_report_poincare_real(tmp_path: Path) -> None:
     assert data.poincare.states.shape[1] == 4
     assert data.poincare.fixed_point.size in (3, 4)
     title = stick_figures_figure(data).axes[0].get_title()
-    assert f"{STICK_MAX_STEPS} of 20 steps: 0, " in title and ", 19\n" in title  # the first and the last step
+    assert f"{STICK_MAX_STEPS} of 20 steps: 1, " in title and ", 20\n" in title  # the first and the last step
     written = report_walk(path, out_dir=tmp_path / "fig", formats=PNG)
     assert set(written) == _expected(path, tmp_path / "fig", FIGURES + POINCARE_FIGURES)
     for p in written:
@@ -621,11 +621,11 @@ def test_stick_figures_thin_out_long_walks(short_walk: Path, monkeypatch: pytest
     monkeypatch.setattr(W, "STICK_MAX_STEPS", 2)
     fig = stick_figures_figure(data)
     ax = fig.axes[0]
-    assert f"2 of {n_steps} steps: 0, {n_steps - 1}" in ax.get_title()
+    assert f"2 of {n_steps} steps: 1, {n_steps}" in ax.get_title()  # steps shown from 1
     feet = next(line for line in ax.lines if line.get_label() == "stance foot at each step")
     assert len(feet.get_xdata()) == 2
     texts = [t.get_text() for t in ax.texts]
-    assert f"{n_steps - 2}\nsteps" in texts and "step 0" in texts and f"step {n_steps - 1}" in texts
+    assert f"{n_steps - 2}\nsteps" in texts and "step 1" in texts and f"step {n_steps}" in texts
     np.testing.assert_array_equal(F.chosen_steps(150, 8), [0, 21, 43, 64, 85, 106, 128, 149])
     np.testing.assert_array_equal(F.chosen_steps(5, 8), np.arange(5))
 

@@ -73,14 +73,18 @@ def test_page_states_the_verdict_and_summary_as_tables(page: tuple[Path, list[Pa
     data = read_walk(falling_walk)
     assert "<title>chapter5_analytical: singular</title>" in text
     assert html.escape(str(data.attrs["message"])) in text
-    assert "expected: falls after 2 steps (singular); fell after 2 steps (singular): as expected" in text
+    # one step count everywhere: the impacts are the completed steps, the fall is in the next one
+    assert ("expected: falls in step 3 after 2 completed steps (singular); fell in step 3 after 2 completed steps "
+            "(singular): as expected") in text
+    assert str(data.attrs["message"]).startswith("fell in step 3 after 2 completed steps: ")
     cells = re.findall(r"<td[^>]*>(.*?)</td>", text)
-    assert "steps completed" in cells and cells[cells.index("steps completed") + 1] == "2"
+    assert "steps completed" in cells
+    assert cells[cells.index("steps completed") + 1] == "2 (fell in step 3 after 2 completed steps)"
     assert "(5.20) margin" in cells and "saturation" in cells
     assert "The resolved configuration" in text and html.escape("name: chapter5_analytical") in text
     # the step-by-step table: one row per step, the last one unfinished (the fall), durations as stored
-    steps = re.search(r"<summary>(\d+) steps: impact time", text)
-    assert steps and int(steps.group(1)) == 3
+    steps = re.search(r"<summary>(\d+) completed steps and step (\d+), in which the walk fell: impact time", text)
+    assert steps and (int(steps.group(1)), int(steps.group(2))) == (2, 3)
     durations = data.analysis["step_durations"]
     for k, d in enumerate(durations):
         assert f"<tr><td>{k + 1}</td><td>{data.impacts['t'][k]:.4g}</td><td>{d:.4g}</td>" in text
@@ -93,6 +97,7 @@ def test_player_data_is_the_walk(falling_walk: Path, page: tuple[Path, list[Path
     pts = np.array(d["points"]).reshape(len(d["t"]), n_points, 2)
     assert 1 < len(d["t"]) <= PLAYER_FRAMES and d["t"][-1] == pytest.approx(data.t[-1], abs=1e-6)
     assert np.all(np.diff(d["t"]) > 0) and d["steps"] == int(data.step.max()) + 1
+    assert d["fell"] == "fell in step 3 after 2 completed steps"
     # world coordinates: each frame's stored points shifted by its step's stance-foot position
     feet = np.array(d["stance_feet"])
     k = frame_plan(data.t, PLAYER_FPS, None, PLAYER_FRAMES).indices

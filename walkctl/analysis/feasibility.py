@@ -43,7 +43,7 @@ from pydantic import Field, model_validator
 
 from ..fields import Strict, quantity
 from ..robots.base import Robot, over_samples
-from ..simulation.result import WalkResult
+from ..simulation.result import WalkResult, fall_phrase
 
 #: the conditions, in the order a verdict lists them
 CONDITIONS: tuple[str, ...] = ("torque", "friction", "liftoff", "clearance", "range", "rate")
@@ -101,7 +101,7 @@ class Violation:
         who = f" {self.joint}" if self.joint else ""
         unit = f" {self.units}" if self.units else ""
         return (f"{self.condition}{who}: {self.what} {self.value:.4g}{unit} against {self.limit:.4g}{unit}, step "
-                f"{self.step} (t = {self.time:.4f} s, {self.t_step:.4f} s into the step)")
+                f"{self.step + 1} (t = {self.time:.4f} s, {self.t_step:.4f} s into the step)")
 
     def as_dict(self) -> dict[str, Any]:
         return {"condition": self.condition, "joint": self.joint, "step": self.step, "time": self.time,
@@ -422,4 +422,5 @@ def stopped(result: WalkResult, feasibility: Feasibility) -> WalkResult:
     else:
         samples = first.sample + 1
         impacts = int(np.asarray(result.step)[first.sample])
-    return result.stopped_at(samples, impacts, "infeasible", "stopped (simulation.stop_on): " + first.sentence())
+    return result.stopped_at(samples, impacts, "infeasible",
+                             f"{fall_phrase(impacts)}: stopped (simulation.stop_on): {first.sentence()}")

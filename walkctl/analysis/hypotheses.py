@@ -123,5 +123,5 @@ def violations(robot: Robot, report: dict[str, np.ndarray]) -> list[str]:
     for key, bad, text in checks:
         for k, v in enumerate(report.get(key, [])):
             if np.isfinite(v) and bad(v) or (key == "max_friction_ratio" and v == np.inf):
-                lines.append(f"step {k}: " + text.format(v=v))
+                lines.append(f"step {k + 1}: " + text.format(v=v))
     return lines

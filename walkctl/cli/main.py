@@ -19,6 +19,7 @@ import typer
 from ..exceptions import ConfigError, ResultFileError
 from ..io import yaml_input
 from ..numerics.atomic import write_text_atomic
+from ..simulation.result import count
 from . import exit_codes
 from .common import SetOption, fail, handled
 
@@ -152,7 +153,7 @@ def simulate(
     if isinstance(desc.get("design"), dict) and "worst_margin" in desc["design"]:
         typer.echo(f"LMI re-check: worst vertex eigenvalue {desc['design']['worst_margin']:.3g} "
                    f"({desc['design']['vertices']} vertices), K = {desc['gain']}")
-    typer.echo(f"{res.status}: {res.message} ({res.steps_completed} impacts, {res.nfev} RHS evaluations)")
+    typer.echo(f"{res.status}: {res.message} ({count(res.steps_completed, 'impact')}, {res.nfev} RHS evaluations)")
     typer.echo(f"engine: {res.info.get('engine', 'scipy')}"
                + (f" ({res.info['engine_choice']})" if res.info.get("engine_choice") else ""))
     verdict = run.analysis["feasibility"]
@@ -275,7 +276,7 @@ def poincare(
             typer.echo(f"analytic test (7.9), |eigenvalues|: {fmt(a.eigenvalues_79)}")
             typer.echo(f"analytic test with the moving impact time (saltation), |eigenvalues|: {fmt(a.eigenvalues)}")
             typer.echo(f"numeric Poincaré, |eigenvalues|: {fmt(r.eigenvalues)}")
-        typer.echo(f"long walk: {run.walk.status}, {run.walk.steps_completed} steps; fitted rate of "
+        typer.echo(f"long walk: {run.walk.status}, {count(run.walk.steps_completed)}; fitted rate of "
                    f"||x_k - x*|| = {run.fitted_rate:.6g}")
     if run.feasibility is not None:
         typer.echo(f"long walk's feasibility: {run.feasibility.verdict()}")
@@ -448,7 +449,7 @@ def report(
         from .display import print_table
 
         for w in files.walks:
-            typer.echo(f"{w.label}: {w.status}, {w.steps_completed} steps ({w.path})")
+            typer.echo(f"{w.label}: {w.status}, {count(w.steps_completed)} ({w.path})")
         print_table(*comparison_rows(files.walks), title="tracking error ||xi - xi_ref|| right after impact k",
                     numeric=range(len(files.walks) + 1))
         for p in files:

@@ -21,6 +21,7 @@ from pydantic import BaseModel, Field, create_model, model_validator
 
 from ..analysis.feasibility import FeasibilityConfig
 from ..fields import Strict, quantity
+from ..simulation.result import count, fall_phrase
 
 SECTIONS: tuple[str, ...] = ("robot", "trajectory", "controller", "observer", "saturation")
 
@@ -221,20 +222,21 @@ class Expect(Strict):
             # a shorter run may end before the violation: then only its condition, if it came, is judged
             ok = completed and (feasible is False or (steps < full and feasible is not None)) and (
                 self.violation is None or first is None or first.condition == self.violation)
-            want = f"walks {steps} steps infeasibly" + (f" ({self.violation})" if self.violation else "")
+            want = f"walks {count(steps)} infeasibly" + (f" ({self.violation})" if self.violation else "")
         elif walks and self.outcome == "walks":
             ok = completed and feasible is not False
-            want = f"walks {steps} steps{judged}"
+            want = f"walks {count(steps)}{judged}"
         elif walks:  # the first steps of a walk expected to fall after more: walked, feasible or not
             ok = completed
-            want = f"walks {steps} steps"
+            want = f"walks {count(steps)}"
         else:
             ok = status != "completed" and (self.steps_walked is None or steps_completed == self.steps_walked) and (
                 self.status is None or status == self.status)
-            want = "falls" + (f" after {self.steps_walked} steps" if self.steps_walked is not None else "") + (
+            n = self.steps_walked
+            want = ("falls" if n is None else f"falls in step {n + 1} after {count(n, 'completed step')}") + (
                 f" ({self.status})" if self.status else "")
-        got = f"walked {steps_completed} steps" if status == "completed" else (
-            f"fell after {steps_completed} steps ({status})")
+        got = f"walked {count(steps_completed)}" if status == "completed" else (
+            f"{fall_phrase(steps_completed)} ({status})")
         if status == "completed" and feasible is not None:
             got += " feasibly" if feasible else f" infeasibly ({first.condition if first else '?'})"
         part = "" if steps == full else f" (of the {full} steps the expectation is for)"

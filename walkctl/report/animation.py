@@ -40,6 +40,7 @@ from matplotlib.ticker import MaxNLocator
 from ..exceptions import ConfigError, ResultFileError
 from ..io.files.walk import WalkData
 from ..numerics.atomic import atomic_path
+from ..simulation.result import fall_phrase
 from . import figures as F
 from .style import style_context
 
@@ -304,6 +305,21 @@ def follow_window(scene: Scene, aspect: float) -> tuple[float, float, float]:
     return height * aspect, height, below
 
 
+def fall_note(data: WalkData) -> str:
+    """``"fell in step 3 after 2 completed steps"`` for a walk that ended early, ``""`` for a completed one: the
+    words of the summary, the player, the GIF, the step table and the messages
+    (:func:`walkctl.simulation.result.fall_phrase`)."""
+    if data.walk_status == "completed":
+        return ""
+    return fall_phrase(len(data.impacts["t"]))
+
+
+def clock_step(step: int, n_steps: int, fell: str) -> str:
+    """The step counter of a frame: ``"step 2 of 20"``, or for a walk that fell ``"step 2; fell in step 3 after 2
+    completed steps"`` (``step`` counted from 0, shown from 1)."""
+    return f"step {step + 1}; {fell}" if fell else f"step {step + 1} of {n_steps}"
+
+
 def _view(scene: Scene, k: int, fixed: tuple[float, float, float, float] | None, aspect: float,
           follow: tuple[float, float, float] | None = None) -> tuple[float, float, float, float]:
     """Axes limits of frame ``k``: the fixed view, or the window of :func:`follow_window` following the hip."""
@@ -437,6 +453,7 @@ class WalkFrames:
         self.follow = follow_window(scene, self.aspect)
         text = FRAME_TEXT_PT * FRAME_DPI / dpi  # [pt]: the same size in pixels at any dpi
         self.n_steps = int(scene.step.max()) + 1 if scene.step.size else 1
+        self.fell = fall_note(data)
 
         p = scene.world.reshape(-1, 2)
         p = p[np.isfinite(p).all(axis=1)]
@@ -491,7 +508,7 @@ class WalkFrames:
         self.feet.set_data(o[:, 0], o[:, 1])
         tr = _trace(scene, int(k))
         self.trace.set_data(tr[:, 0], tr[:, 1])
-        self.clock.set_text(f"t = {scene.t[k]:7.3f} s   step {s + 1} of {self.n_steps}{self.pace}")
+        self.clock.set_text(f"t = {scene.t[k]:7.3f} s   {clock_step(s, self.n_steps, self.fell)}{self.pace}")
         ended = last and self.data.status != "completed"
         self.ending.set_text("\n".join(textwrap.wrap(f"{self.data.status}: {self.data.attrs.get('message', '')}",
                                                       52)[:3]) if ended else "")

@@ -27,6 +27,7 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
 from ..numerics.atomic import write_text_atomic
+from ..simulation.result import count
 from . import figures as F
 from .poincare_figures import positive
 from .style import style_context
@@ -136,7 +137,7 @@ def comparison_table(walks: Sequence[WalkSummary]) -> list[str]:
     """
     lines = ["tracking error ||xi - xi_ref|| right after impact k", ""]
     for i, w in enumerate(walks, 1):
-        lines.append(f"[{i}] {w.label}: {w.status}, {w.steps_completed} steps, {w.path}")
+        lines.append(f"[{i}] {w.label}: {w.status}, {count(w.steps_completed)}, {w.path}")
     lines.append("")
     width = 11
     lines.append("     k" + "".join(f"[{i}]".rjust(width) for i in range(1, len(walks) + 1)))

@@ -669,7 +669,7 @@ def plot_stick_figures(t: np.ndarray, points: np.ndarray, step: np.ndarray, segm
                     color="0.25")
         firsts = [s for i, s in enumerate(drawn) if i == 0 or s != drawn[i - 1] + 1]
         for s in firsts:
-            ax.text(origins[s, 0] + shift[s, 0], top, f"step {s}", ha="left", va="bottom", fontsize="x-small",
+            ax.text(origins[s, 0] + shift[s, 0], top, f"step {s + 1}", ha="left", va="bottom", fontsize="x-small",
                     color="0.2")
     ax.set_xlim(xmin, xmax)
     ax.set_ylim(ymin, height)

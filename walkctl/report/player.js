@@ -84,7 +84,10 @@
     ctx.fillText(`${bar} m`, bx + bar * sx / 2, by - 6);
     ctx.textAlign = "left";
     ctx.fillStyle = "#000"; ctx.font = "13px sans-serif";
-    ctx.fillText(`t = ${d.t[k].toFixed(3)} s   step ${d.step[k] + 1} of ${d.steps}`, 10, 18);
+    // the step counter of walkctl.report.animation.clock_step: "step 2 of 20", or "step 2; fell in step 3 after 2
+    // completed steps"
+    const counter = d.fell ? `step ${d.step[k] + 1}; ${d.fell}` : `step ${d.step[k] + 1} of ${d.steps}`;
+    ctx.fillText(`t = ${d.t[k].toFixed(3)} s   ${counter}`, 10, 18);
     slider.value = String(k);
     canvas.dataset.frame = String(k);  // read by the browser test
     canvas.dataset.bbox = box.map((v) => v.toFixed(1)).join(",");

@@ -24,7 +24,8 @@ import numpy as np
 from ..io.files.schema import machine_of
 from ..io.files.walk import WalkData
 from ..numerics.machine import machine_rows
-from .animation import TRACE_STEPS, fixed_view, follow_window, frame_plan, walk_scene
+from .animation import TRACE_STEPS, fall_note, fixed_view, follow_window, frame_plan, walk_scene
+from ..simulation.result import count
 from .page import Page
 from .robot_sheet import add_robot_section, walk_robot_sheet
 from .step_table import step_columns
@@ -72,7 +73,8 @@ def player_data(data: WalkData) -> dict[str, Any]:
         ``swing_foot`` and ``hip`` indices, ``slope`` [rad], ``leg`` [m], ``stance_feet`` (K, 2) [m],
         ``view`` (x0, x1, y0, y1) [m] or None (the view follows the hip), ``follow`` (width, height, below) [m]
         of the window that follows the hip (:func:`walkctl.report.animation.follow_window`: it holds the whole
-        robot at every sample), ``steps``, ``trace_steps``.
+        robot at every sample), ``steps``, ``fell`` (:func:`walkctl.report.animation.fall_note`: "" for a
+        completed walk), ``trace_steps``.
     """
     scene = walk_scene(data)
     plan = frame_plan(scene.t, PLAYER_FPS, None, PLAYER_FRAMES)
@@ -87,7 +89,7 @@ def player_data(data: WalkData) -> dict[str, Any]:
         "swing_foot": int(scene.swing_foot), "hip": int(scene.hip), "slope": float(scene.slope),
         "leg": float(scene.leg), "stance_feet": np.round(finite(scene.origins), DECIMALS).tolist(),
         "view": None if view is None else [float(v) for v in view],
-        "follow": [float(v) for v in follow_window(scene, CANVAS[0] / CANVAS[1])], "steps": int(scene.step.max()) + 1,
+        "follow": [float(v) for v in follow_window(scene, CANVAS[0] / CANVAS[1])], "steps": int(scene.step.max()) + 1, "fell": fall_note(data),
         "trace_steps": TRACE_STEPS,
     }
 
@@ -224,7 +226,10 @@ def _step_table(page: Page, data: WalkData) -> None:
     fmt = lambda v: "-" if not np.isfinite(v) else f"{v:.4g}"  # noqa: E731
     rows = [[str(k + 1)] + [fmt(float(cols[c][k])) for c in STEP_COLUMNS] for k in keep]
     page.heading("Step by step")
-    page.markup(f"<details><summary>{n} steps: impact time, duration, errors, peak torque, clearance"
+    fell = fall_note(data)
+    what = f"{count(n - 1, 'completed step')} and step {n}, in which the walk fell" if fell and n > len(
+        data.impacts["t"]) else count(n)
+    page.markup(f"<details><summary>{what}: impact time, duration, errors, peak torque, clearance"
                 f"{' (the first and last ' + str(STEP_ROWS // 2) + ')' if n > STEP_ROWS else ''}</summary>")
     page.table(["step", *STEP_COLUMNS.values()], rows)
     page.markup("</details>")

@@ -39,6 +39,7 @@ from ..io.files.reference import MuData
 from ..io.files.walk import UnsaturatedWalk, WalkData, read_walk
 from ..numerics.atomic import atomic_path
 from . import figures as F
+from .animation import fall_note
 from . import mu_figures as MF
 from . import poincare_figures as PF
 from .formats import DEFAULT_FORMATS, FORMATS, normalize_formats
@@ -108,8 +109,9 @@ STICK_MAX_STEPS = 8
 
 
 def _step_list(steps: Sequence[int]) -> str:
-    """``"0, 21, 43, ..., 149"``: at most 8 numbers, the last always shown."""
-    s = [str(k) for k in steps]
+    """``"1, 22, 44, ..., 150"`` of the step indices 0, 21, 43, ..., 149 (steps are shown from 1): at most 8
+    numbers, the last always shown."""
+    s = [str(k + 1) for k in steps]
     return ", ".join(s) if len(s) <= 8 else ", ".join(s[:6]) + ", ..., " + s[-1]
 
 
@@ -222,7 +224,8 @@ def summary_sections(data: WalkData) -> list[SummarySection]:
         ("message", str(a.get("message", ""))),
         *([("the long walk", f"{data.walk_status}: {data.simulation_attrs.get('message', '')}")]
           if data.walk_status != data.status else []),
-        ("steps completed", str(a.get("steps_completed", len(data.impacts["t"])))),
+        ("steps completed", str(a.get("steps_completed", len(data.impacts["t"])))
+         + (f" ({fall_note(data)})" if fall_note(data) else "")),
         ("simulated time", f"{data.t[-1]:.4g} s" if data.t.size else "0 s"),
         ("saturation", F.saturation_label(data.saturation)),
         *([("without sat.", f"{data.unsaturated.status}: {data.unsaturated.message}")]
@@ -270,7 +273,7 @@ def _feasibility_rows(stored: dict[str, Any]) -> list[SummarySection]:
     first = stored.get("first") or {}
     clearance = worst("min_clearance", ".4g", " m") + ("" if stored.get("clearance_judged") else " (not judged)")
     rows = [("verdict", str(stored.get("verdict", "?"))),
-            ("first violation", f"{first.get('condition')} {first.get('joint', '')}, step {first.get('step')}, "
+            ("first violation", f"{first.get('condition')} {first.get('joint', '')}, step {int(first.get('step', -1)) + 1}, "
                                 f"t = {first.get('time', math.nan):.4f} s" if first else "none"),
             ("peak motor torque / limit", f"{worst('torque', '.4g', '')} / {bound(limits.get('torque_limit', []))} "
                                           "N m"),

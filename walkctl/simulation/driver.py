@@ -22,7 +22,7 @@ from ..robots.base import Array, Robot
 from .engines import compiled as compiled_engine
 from .engines import scipy as scipy_engine
 from .options import PushEvent, SimulationOptions
-from .result import WalkResult
+from .result import WalkResult, count, fall_phrase
 
 
 def simulate_walk(robot: Robot, controller: Any, saturation: Any, q0: Array, qd0: Array, options: SimulationOptions,
@@ -137,10 +137,10 @@ def _finish(result: WalkResult, k: int, t: float, detail: str, options: Simulati
     engine's words on a failed integration or a singular law)."""
     status = result.status
     if status == "completed":
-        result.message = f"walked {options.steps} steps" + ("" if end_at is None else
+        result.message = f"walked {count(options.steps)}" + ("" if end_at is None else
                                                               f", then on to t = {end_at:.4g} s")
     elif status == "section_missed":
-        result.message = f"step {k}: impact at t = {t:.4g} s before the section t = {end_at:.4g} s"
+        result.message = f"in step {k + 1}: impact at t = {t:.4g} s before the section t = {end_at:.4g} s"
     else:
         assert result.x_final is not None  # both engines set it
         result.message = _fall_message(status, k, t, options, robot, result.x_final, detail)
@@ -148,29 +148,34 @@ def _finish(result: WalkResult, k: int, t: float, detail: str, options: Simulati
 
 
 def _fall_message(kind: str, k: int, t: float, options: SimulationOptions, robot: Robot, x: Array, detail: str) -> str:
-    """The message of a walk that ended early as ``kind`` in step ``k`` at controller time ``t``, in state ``x``."""
+    """The message of a walk that ended early as ``kind`` after ``k`` impacts (in step k + 1, counted from 1, as
+    :func:`walkctl.simulation.result.fall_phrase` says) at controller time ``t``, in state ``x``."""
+    return f"{fall_phrase(k)}: {_fall_reason(kind, t, options, robot, x, detail)}"
+
+
+def _fall_reason(kind: str, t: float, options: SimulationOptions, robot: Robot, x: Array, detail: str) -> str:
     if kind == "fell":
-        return f"step {k}: hip below {options.min_hip_height:.3g} m at t = {t:.4g} s after the last impact"
+        return f"hip below {options.min_hip_height:.3g} m at t = {t:.4g} s after the last impact"
     if kind == "singular":
-        return (f"step {k}: the state reached the singular set of the linearization at t = {t:.4g} s after the last "
+        return (f"the state reached the singular set of the linearization at t = {t:.4g} s after the last "
                 f"impact{': ' + detail if detail else ''}")
     if kind == "contact_lost":
-        return (f"step {k}: the stance foot lifts off or slips at t = {t:.4g} s after the last impact (ground force "
+        return (f"the stance foot lifts off or slips at t = {t:.4g} s after the last impact (ground force "
                 f"leaves the friction cone, mu = {robot.friction:g}; section 2.2)")
     if kind == "diverged":
-        return (f"step {k}: a joint rate reached {options.max_joint_rate:.4g} rad/s at t = {t:.4g} s after the last "
+        return (f"a joint rate reached {options.max_joint_rate:.4g} rad/s at t = {t:.4g} s after the last "
                 f"impact: the closed loop diverges (simulation.max_joint_rate)")
     if kind == "joint_limit":
-        return f"step {k}: a joint reaches the end of its range at t = {t:.4g} s after the last impact"
+        return f"a joint reaches the end of its range at t = {t:.4g} s after the last impact"
     if kind == "controller_singular":
-        return (f"step {k}: no impact by t = {t:.4g} s after the last impact, where the control law becomes undefined: "
+        return (f"no impact by t = {t:.4g} s after the last impact, where the control law becomes undefined: "
                 f"the reference's continuation has mu_bar2 = mu2 + mu1 mu3 - mu3' = 0 there, the divisor of the "
                 f"extended (5.24) and tilde (5.57) designs (simulation.reference_end: continue; hold stops the "
                 f"controller's clock before it)")
     if kind == "no_impact":
-        return (f"step {k}: no impact within {options.max_step_duration:.3g} s "
+        return (f"no impact within {options.max_step_duration:.3g} s "
                 f"(swing-foot height {robot.swing_foot_height(x[:robot.n_dof]):.3g} m)")
-    return f"step {k}: integration failed at t = {t:.4g} s: {detail}"
+    return f"integration failed at t = {t:.4g} s: {detail}"
 
 
 #: seconds the first compiled walk of an environment spends compiling: the walk kernel and the kernels of the

@@ -14,6 +14,18 @@ FALL_STATUSES = ("fell", "no_impact", "singular", "diverged", "integration_faile
                  "joint_limit", "impact_infeasible", "controller_singular", "infeasible")
 
 
+def count(n: int, word: str = "step") -> str:
+    """``"1 step"``, ``"3 steps"``, ``"0 steps"``."""
+    return f"{n} {word}" if n == 1 else f"{n} {word}s"
+
+
+def fall_phrase(completed: int) -> str:
+    """How every walkctl text says where a walk fell: a step counts when its impact happens, so a fall after
+    ``completed`` impacts is a fall in step ``completed + 1`` (steps are numbered from 1 in every text):
+    ``"fell in step 3 after 2 completed steps"``."""
+    return f"fell in step {completed + 1} after {count(completed, 'completed step')}"
+
+
 @dataclass
 class Impacts:
     """Impact events, one row per impact."""
