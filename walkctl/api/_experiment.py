@@ -3,6 +3,7 @@ loaded one, and where a run writes its result file."""
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -54,8 +55,9 @@ def load_experiment(experiment: ExperimentLike, overrides: Sequence[str] = (), *
         if not overrides:
             return experiment
         # the overrides so far are assignments already applied: applied again they change nothing
-        return _load_experiment(experiment.config.model_dump(mode="json"), [*experiment.overrides, *overrides],
-                                source=experiment.source)
+        again = _load_experiment(experiment.config.model_dump(mode="json"), [*experiment.overrides, *overrides],
+                                 source=experiment.source)
+        return dataclasses.replace(again, file_steps=experiment.file_steps)  # the file's steps, not the dump's
     if isinstance(experiment, Mapping):
         return _load_experiment(dict(experiment), list(overrides), source=source)
     if isinstance(experiment, (str, os.PathLike)):

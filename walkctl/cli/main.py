@@ -159,10 +159,11 @@ def simulate(
     verdict = run.analysis["feasibility"]
     typer.echo(f"feasibility: {verdict.verdict()}")
     typer.echo(_saturation_line(run.built.plant, res, run.analysis))
-    expect = loaded.config.expect
-    if expect is not None:
-        full = loaded.config.simulation.steps
-        typer.echo(expect.verdict(res.status, res.steps_completed, steps or full, full, verdict)[1])
+    from ..io.experiment import expectation_line
+
+    said = expectation_line(loaded, res.status, res.steps_completed, steps or loaded.config.simulation.steps, verdict)
+    if said is not None:
+        typer.echo(said)
     clearance = run.analysis["swing_foot_clearance"]
     if np.isfinite(clearance).any():  # none: no sample away from lift-off and touch-down
         lowest = float(np.nanmin(clearance))

@@ -18,6 +18,7 @@ import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
+from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any, cast
 
 import yaml
@@ -49,9 +50,52 @@ class LoadedExperiment:
     source: Path
     overrides: tuple[str, ...] = ()
     blocks: dict[str, str] = field(default_factory=dict)
+    #: ``simulation.steps`` as the file (or mapping) gives it, before ``overrides``: the steps its ``expect:`` is
+    #: for (None: as the resolved config's)
+    file_steps: int | None = None
 
     def resolved_yaml(self) -> str:
         return yaml.safe_dump(self.config.model_dump(mode="json"), sort_keys=False)
+
+    def expect_steps(self) -> int:
+        """The steps the experiment's ``expect:`` describes: the file's ``simulation.steps``, not a ``--set``'s."""
+        return self.file_steps if self.file_steps is not None else self.config.simulation.steps
+
+
+#: the fields a ``--set`` may change with ``expect:`` still judged (on the expectation's own steps): the output
+#: options, and ``simulation.steps`` (a shorter walk is judged as the first steps of the expected one)
+EXPECT_KEEPS = (("output",), ("simulation", "steps"))
+
+
+def expect_not_judged(overrides: Sequence[str]) -> str | None:
+    """The first field a ``--set`` in ``overrides`` changed that ``expect:`` does not allow for (anything but the
+    output options and ``simulation.steps``: the run is then not the experiment the file describes), or None.
+
+    >>> expect_not_judged(["simulation.steps=5", "output.figures=false"]) is None
+    True
+    >>> expect_not_judged(["controller.theta=15"])
+    'controller.theta'
+    """
+    for text in overrides:
+        keys = [k for k in str(text).partition("=")[0].strip().split(".") if k]
+        if not any(tuple(keys[:len(keep)]) == keep for keep in EXPECT_KEEPS):
+            return ".".join(keys) or str(text)
+    return None
+
+
+def expectation_line(loaded: LoadedExperiment, status: str, steps_completed: int, steps_run: int,
+                     feasibility: Any = None) -> str | None:
+    """What ``walkctl simulate`` says of the experiment's ``expect:`` (None without one): its verdict on a walk of
+    ``steps_run`` steps, judged on the expectation's steps (:meth:`LoadedExperiment.expect_steps`), or
+    ``"expect: not judged: --set changed FIELD"`` when a ``--set`` changed the experiment itself
+    (:func:`expect_not_judged`)."""
+    expect = loaded.config.expect
+    if expect is None:
+        return None
+    changed = expect_not_judged(loaded.overrides)
+    if changed is not None:
+        return f"expect: not judged: --set changed {changed} (the expectation is for the file's experiment)"
+    return expect.verdict(status, steps_completed, steps_run, loaded.expect_steps(), feasibility)[1]
 
 
 def shipped_dir(name: str) -> Path | None:
@@ -239,7 +283,9 @@ def load_experiment(path: str | os.PathLike[str] | dict[str, Any], overrides: li
         config = cast(ExperimentConfig, experiment_model().model_validate(data))
     except ValidationError as exc:
         raise ConfigError(_format_validation(exc, source, overrides, data)) from None
-    return LoadedExperiment(config, source, tuple(overrides), blocks)
+    steps = (raw.get("simulation") or {}).get("steps") if isinstance(raw.get("simulation"), dict) else None
+    file_steps = steps if isinstance(steps, int) and not isinstance(steps, bool) else None
+    return LoadedExperiment(config, source, tuple(overrides), blocks, file_steps)
 
 
 def _check_kinds(data: dict[str, Any], source: Path, overrides: tuple[str, ...] | list[str]) -> None:

@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 
 from ..io.files.schema import machine_of
+from ..io.experiment import expect_not_judged
 from ..io.files.walk import WalkData
 from ..numerics.machine import machine_rows
 from .animation import TRACE_STEPS, fall_note, fixed_view, follow_window, frame_plan, walk_scene
@@ -141,6 +142,16 @@ def _provenance(page: Page, attrs: dict[str, Any]) -> None:
                                                 "walkctl simulate on a file holding this text")
 
 
+def _overrides(attrs: dict[str, Any]) -> list[str]:
+    """The ``--set`` overrides of a result file (the root attribute ``overrides``, JSON)."""
+    raw = attrs.get("overrides", "[]")
+    try:
+        value = json.loads(raw) if isinstance(raw, str) else list(raw)
+    except ValueError:
+        return []
+    return [str(v) for v in value] if isinstance(value, list) else []
+
+
 def _verdict(data: WalkData) -> tuple[str, str]:
     """The page's first line and its class (walks / falls).
 
@@ -165,11 +176,15 @@ def _verdict(data: WalkData) -> tuple[str, str]:
         line += f". Feasibility: {feasibility.verdict()}"
         good = good and (feasibility.feasible or not feasibility.checked)
     expect = data.config.get("expect")
-    if isinstance(expect, dict):
+    changed = expect_not_judged(_overrides(data.attrs))
+    if isinstance(expect, dict) and changed is not None:
+        line += f". expect: not judged: --set changed {changed} (the expectation is for the file's experiment)"
+    elif isinstance(expect, dict):
         steps = int(data.attrs.get("steps_completed", 0))
-        planned = int((data.config.get(section) or {}).get("steps", steps))
+        ran = int((data.config.get(section) or {}).get("steps", steps))
+        planned = int(data.attrs.get("expect_steps", ran)) if section == "simulation" else ran
         # a completed walk of fewer steps than planned was cut short by --steps: judge the steps it was asked for
-        asked = steps if data.walk_status == "completed" and steps < planned else planned
+        asked = steps if data.walk_status == "completed" and steps < planned else min(ran, planned)
         try:
             line += ". " + Expect.model_validate(expect).verdict(data.walk_status, steps, asked, planned,
                                                                   feasibility)[1]

@@ -90,7 +90,8 @@ def walk_layout(loaded: LoadedExperiment, built: Any, result: WalkResult, analys
                 specs: list[dict[str, Any]], unsaturated: WalkResult | None = None) -> Layout:
     """The ``walk`` file of ``result`` (and, with a torque limit, of the same walk without it), not yet written."""
     attrs = root_attrs("walk", loaded.resolved_yaml(), list(loaded.overrides), specs, built.plant)
-    attrs.update({"status": result.status, "message": result.message, "steps_completed": result.steps_completed})
+    attrs.update({"status": result.status, "message": result.message, "steps_completed": result.steps_completed,
+                  "expect_steps": loaded.expect_steps()})
     verdict, groups = walk_groups(loaded, built, result, analysis)
     attrs.update(verdict)
     if unsaturated is not None:
