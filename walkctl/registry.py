@@ -31,13 +31,17 @@ sections, validated as the experiment is loaded).
 
 from __future__ import annotations
 
+import ast
 import builtins
 import difflib
 import importlib
+import importlib.util
+import re
 import threading
 import warnings
 from dataclasses import dataclass, field
 from importlib import metadata
+from pathlib import Path
 from typing import TYPE_CHECKING, Any, Callable, Protocol
 
 from .exceptions import ConfigError, PluginNotFoundError
@@ -112,11 +116,46 @@ class PluginSpec:
     def load_wrapper(self) -> Callable[..., Any] | None:
         return None if self.wrapper is None else _resolve(self.wrapper)
 
+    def summary(self) -> str:
+        """One line on what the plugin is, without importing it (``walkctl list`` stays fast): the deprecation
+        note of a deprecated plugin, else the first sentence of its entry point's docstring, read from the module's
+        source (of the class, for ``Class.from_config``), or "" when there is none."""
+        if self.deprecated:
+            return f"deprecated: {self.deprecated}"
+        doc = _docstring(self.entry_point)
+        first = " ".join(doc.strip().split("\n\n")[0].split())
+        return re.split(r"\.\s+(?=[A-Z(`])", first)[0].rstrip(".")
+
     def describe(self) -> dict[str, Any]:
         """JSON-able description, stored in every result file."""
         return {"id": self.id, "entry_point": _name(self.entry_point), "defaults": dict(self.defaults),
                 "requires": builtins.list(self.requires), "singular_guard": self.singular_guard,
                 "wrapper": None if self.wrapper is None else _name(self.wrapper), "deprecated": self.deprecated}
+
+
+def _docstring(target: str | Callable[..., Any]) -> str:
+    """The docstring of an entry point: of a callable, or read with :mod:`ast` from the source of the module of a
+    ``"module:Name.attr"`` string (its class's for ``Class.from_config``), without importing it."""
+    if not isinstance(target, str):
+        owner = getattr(target, "__self__", None)
+        return (getattr(owner, "__doc__", None) if isinstance(owner, type) else None) or target.__doc__ or ""
+    module, _, attr = target.partition(":")
+    try:
+        found = importlib.util.find_spec(module)
+        source = Path(found.origin).read_text(encoding="utf-8") if found and found.origin else ""
+        tree = ast.parse(source)
+    except (ImportError, ValueError, OSError, SyntaxError):
+        return ""
+    node: Any = tree
+    for part in attr.split("."):
+        inner = next((n for n in getattr(node, "body", []) if isinstance(n, (ast.ClassDef, ast.FunctionDef))
+                      and n.name == part), None)
+        if inner is None:
+            break
+        node = inner
+        if isinstance(node, ast.ClassDef) and ast.get_docstring(node):
+            return ast.get_docstring(node) or ""  # Class.from_config: the class says what the plugin is
+    return ast.get_docstring(node) or "" if node is not tree else ""
 
 
 def _name(target: str | Callable[..., Any]) -> str:

@@ -481,17 +481,31 @@ def export_model(
 
 
 @app.command("list")
-def list_plugins(kind: Optional[str] = typer.Argument(None, help="Only this kind of plugin.")) -> None:
-    """Print the registered plugins."""
+def list_plugins(kind: Optional[str] = typer.Argument(None, help="Only this kind (robot, trajectory, controller, "
+                                                                  "observer, saturation, sensor).")) -> None:
+    """Print the config blocks an experiment can name (robot: compass_gait), then the plugin kinds."""
     from .. import registry
+    from ..io.blocks import list_blocks
 
     if kind is not None and kind not in registry.KINDS:
         fail(f"unknown plugin kind {kind!r}; accepted: {', '.join(registry.KINDS)}", exit_codes.CONFIG_ERROR)
+    from rich.markup import escape
+
     from .display import print_table
 
-    rows = [(spec.kind, spec.name + (" (deprecated)" if spec.deprecated else ""), spec.describe()["entry_point"])
-            for spec in registry.list_plugins(kind)]
-    print_table(("kind", "name", "entry point"), rows)
+    blocks = list_blocks(section=kind) if kind in (None, "robot", "trajectory", "controller", "observer",
+                                                   "saturation") else []
+    if blocks:
+        print_table(("section", "block", "description", "where"),
+                    [(b.section, b.name + (" (deprecated)" if b.deprecated else ""), escape(b.description),
+                      "shipped" if b.shipped else escape(str(b.path))) for b in blocks],
+                    title="Config blocks (robot: NAME, controller: NAME, ...), shipped and yours")
+    specs = sorted(registry.list_plugins(kind), key=lambda s: (registry.KINDS.index(s.kind), bool(s.deprecated),
+                                                                 s.name))
+    print_table(("kind", "plugin", "description", "entry point"),
+                [(s.kind, s.name + (" (deprecated)" if s.deprecated else ""), escape(s.summary()),
+                  s.describe()["entry_point"]) for s in specs],
+                title="Plugin kinds (kind: NAME in a section or a block)")
 
 
 @app.command()
