@@ -113,7 +113,12 @@ class ReferenceStep:
         return self.w_coeffs[0] + self.w_coeffs[1] * np.asarray(t, dtype=float)
 
     def tau(self, t: float | Array) -> Array:
+        """The reference input tau_ref = (w_ref - beta) / alpha at the hip [N m], shape t.shape + (1,)."""
         return self._table(t)[..., 7:8]
+
+    def tau_ref(self, t: float | Array) -> Array:
+        """Alias of :meth:`tau` (the name the thesis and walkctl's texts give the reference input)."""
+        return self.tau(t)
 
     def mu(self, t: float | Array) -> Array:
         """(mu1, mu2, mu3) of (5.5)-(5.7), shape t.shape + (3,)."""
