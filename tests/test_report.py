@@ -38,11 +38,13 @@ from walkctl.report.walk import (
 
 EXPERIMENT = Path(__file__).parents[1] / "experiments" / "acrobot_pseudo_passive.yaml"
 MULTI_STEP_EXPERIMENT = Path(__file__).parents[1] / "experiments" / "acrobot_multi_step.yaml"
-BASE_FIGURES = ("positions_velocities", "torque", "stick_figures", "summary")
+BASE_FIGURES = ("positions_velocities", "torque", "stick_figures", "summary", "phase")
 MU_FIGURES = ("mu_polytopes", "mu", "mu_derivatives")
 #: the figures of a walk written by the current ``run_simulation`` (with /reference/mu and its polytopes)
 FIGURES = BASE_FIGURES + MU_FIGURES
 POINCARE_FIGURES = ("phase_planes", "convergence")
+#: a Poincaré file draws its phase_planes, not the walk's phase portrait
+WITH_POINCARE = tuple(f for f in BASE_FIGURES + MU_FIGURES if f != "phase") + POINCARE_FIGURES
 
 
 def _walk(directory: Path, name: str, overrides: list[str], steps: int) -> Any:
@@ -293,7 +295,7 @@ def test_report_poincare_synthetic(short_walk: Path, tmp_path: Path, section: st
     assert f"|eigenvalues|  {moduli}" in text
     assert "time section t = 0 s" in text if section == "time" else "post-impact section" in text
     written = report_walk(path, out_dir=tmp_path / "fig", formats=PNG)
-    assert set(written) == _expected(path, tmp_path / "fig", FIGURES + POINCARE_FIGURES)
+    assert set(written) == _expected(path, tmp_path / "fig", WITH_POINCARE)
     for p in written:
         if p.suffix == ".png":
             _check_png(p)
@@ -320,7 +322,7 @@ def test_report_poincare_real(tmp_path: Path) -> None:
     title = stick_figures_figure(data).axes[0].get_title()
     assert f"{STICK_MAX_STEPS} of 20 steps: 1, " in title and ", 20\n" in title  # the first and the last step
     written = report_walk(path, out_dir=tmp_path / "fig", formats=PNG)
-    assert set(written) == _expected(path, tmp_path / "fig", FIGURES + POINCARE_FIGURES)
+    assert set(written) == _expected(path, tmp_path / "fig", WITH_POINCARE)
     for p in written:
         if p.suffix == ".png":
             _check_png(p)

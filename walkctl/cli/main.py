@@ -39,13 +39,14 @@ def _formats(values: Optional[list[str]]) -> tuple[str, ...]:
     return tuple(normalize_formats(values or DEFAULT_FORMATS))
 
 
-def _draw(path: Path, formats: Sequence[str] = ("png",), style: Optional[str] = None) -> None:
+def _draw(path: Path, formats: Sequence[str] = ("png",), style: Optional[str] = None,
+          poincare: Optional[Path] = None) -> None:
     """Write the report figures and the HTML page of a result file and list them."""
     from ..report import report_any
     from .display import status
 
     with status(f"drawing the figures and the page of {path.name}"):
-        written = report_any(path, formats=formats, style=style)
+        written = report_any(path, formats=formats, style=style, poincare=poincare)
     for p in written:
         typer.echo(f"wrote {p}")
 
@@ -422,6 +423,9 @@ def report(
                                            "comparison figure and table; default: <first>_comparison."),
     formats: Optional[list[str]] = FormatOption,
     style: Optional[str] = StyleOption,
+    poincare: Optional[Path] = typer.Option(None, "--poincare", help="A walkctl poincare result that judges the "
+                                            "walks' convergence (default: <stem>_poincare.h5 beside a walk, if "
+                                            "it is of the same configuration; else a fitted rate)."),
 ) -> None:
     """Draw the figures and the HTML page of result files (beside each file); several walks are also compared."""
     from ..report import report_comparison
@@ -439,8 +443,10 @@ def report(
     out = compare or results[0].with_name(results[0].stem + "_comparison")
     if len(results) > 1:
         check_output(out.with_name(out.name + ".txt"), inputs=results, what="comparison table")
+    if poincare is not None and not poincare.is_file():
+        raise ResultFileError(f"--poincare {poincare}: no such result file. Run 'walkctl poincare' first.")
     for result in results:
-        _draw(result, chosen, style)
+        _draw(result, chosen, style, poincare)
     if len(results) > 1:
         from .display import status
 

@@ -56,7 +56,7 @@ def is_sweep_file(path: str | Path) -> bool:
 
 
 def report_any(path: str | Path, out_dir: Path | None = None, formats: str | Sequence[str] = DEFAULT_FORMATS,
-               style: str | Path | None = None) -> list[Path]:
+               style: str | Path | None = None, poincare: str | Path | None = None) -> list[Path]:
     """Draw the figures of a result file: :func:`report_sweep` for a sweep, else :func:`report_walk`.
 
     Parameters
@@ -97,7 +97,7 @@ def report_any(path: str | Path, out_dir: Path | None = None, formats: str | Seq
         return report_reference(path, out_dir, chosen, style)
     if kind == "saturation_study":
         return report_study(path, out_dir, chosen, style)
-    return report_walk(path, out_dir, chosen, style)
+    return report_walk(path, out_dir, chosen, style, poincare=poincare)
 
 
 __all__ = ["DEFAULT_FORMATS", "FORMATS", "PRESETS", "animate_walk", "check_style", "is_sweep_file", "normalize_formats",

@@ -28,6 +28,7 @@ from ..numerics.machine import machine_rows
 from .animation import TRACE_STEPS, fall_note, fixed_view, follow_window, frame_plan, walk_scene
 from ..simulation.result import count
 from .page import Page
+from .phase import Convergence
 from .robot_sheet import add_robot_section, walk_robot_sheet
 from .step_table import step_columns
 
@@ -47,6 +48,7 @@ CAPTIONS = {
     "summary": "Per-step durations, errors after and before each impact, and peak torques",
     "phase_planes": "Phase planes of the walk and the fixed point of the Poincaré map (chapter 7)",
     "convergence": "Distance to the fixed point step by step, and the fitted rate (Figs. 7.1-7.5)",
+    "phase": "Phase portrait of each joint over the walk, the post-impact states marked, and whether it converges",
     "mu_polytopes": "The functions mu of the error dynamics and their polytope (Fig. 5.1)",
     "mu": "The functions mu along the reference (Figs. 5.6, 5.16-5.17)",
     "mu_derivatives": "Derivatives of mu used by the analytical designs (Fig. 5.9)",
@@ -90,7 +92,8 @@ def player_data(data: WalkData) -> dict[str, Any]:
         "swing_foot": int(scene.swing_foot), "hip": int(scene.hip), "slope": float(scene.slope),
         "leg": float(scene.leg), "stance_feet": np.round(finite(scene.origins), DECIMALS).tolist(),
         "view": None if view is None else [float(v) for v in view],
-        "follow": [float(v) for v in follow_window(scene, CANVAS[0] / CANVAS[1])], "steps": int(scene.step.max()) + 1, "fell": fall_note(data),
+        "follow": [float(v) for v in follow_window(scene, CANVAS[0] / CANVAS[1])],
+        "steps": int(scene.step.max()) + 1, "fell": fall_note(data),
         "trace_steps": TRACE_STEPS,
     }
 
@@ -194,14 +197,17 @@ def _verdict(data: WalkData) -> tuple[str, str]:
 
 
 def walk_page(data: WalkData, sections: Sequence[tuple[str, Sequence[tuple[str, str]]]], written: Sequence[Path],
-              path: Path, player: bool = True) -> Page:
+              path: Path, player: bool = True, convergence: Convergence | None = None) -> Page:
     """The page of a walk (see the module): ``sections`` are :func:`walkctl.report.walk.summary_sections`,
     ``written`` the files the report wrote for the result file ``path``; ``player``: the file stores the joint
-    positions the player draws (:func:`walkctl.report.walk.has_positions`)."""
+    positions the player draws (:func:`walkctl.report.walk.has_positions`); ``convergence``: whether the walk
+    converges (:func:`walkctl.report.phase.walk_convergence`), stated under the verdict."""
     page = Page(f"{data.name or path.stem}: {data.status}" + (f", the walk {data.walk_status}"
                                                               if data.walk_status != data.status else ""))
     line, css = _verdict(data)
     page.text(line, f"verdict {css}")
+    if convergence is not None:
+        page.text(f"Limit cycle: {convergence.text} (the phase portrait below).", "small")
     if player and data.t.size:
         page.heading("The walk")
         page.markup(player_markup(data))

@@ -40,6 +40,7 @@ from ..io.files.walk import UnsaturatedWalk, WalkData, read_walk
 from ..numerics.atomic import atomic_path
 from . import figures as F
 from .animation import fall_note
+from .phase import find_poincare, phase_figure, walk_convergence
 from . import mu_figures as MF
 from . import poincare_figures as PF
 from .formats import DEFAULT_FORMATS, FORMATS, normalize_formats
@@ -429,6 +430,7 @@ FIGURES: dict[str, Callable[[WalkData], Figure]] = {
     "torque": torque_figure,
     "stick_figures": stick_figures_figure,
     "summary": summary_figure,
+    "phase": lambda data: phase_figure(data, find_poincare(data, None)),
 }
 #: figures drawn in addition when the result file has a ``/poincare`` group
 POINCARE_FIGURES: dict[str, Callable[[WalkData], Figure]] = {
@@ -527,7 +529,8 @@ def walk_figures(data: WalkData) -> dict[str, Callable[[WalkData], Figure]]:
     """Figure suffix -> function drawing it, for every figure the data of a walk allow."""
     from .observer_figures import observer_figures
 
-    base = {k: v for k, v in FIGURES.items() if k != "stick_figures" or has_positions(data)}
+    base = {k: v for k, v in FIGURES.items() if (k != "stick_figures" or has_positions(data))
+            and (k != "phase" or data.poincare is None)}  # a Poincaré file draws its phase_planes instead
     return {**base, **(POINCARE_FIGURES if data.poincare is not None else {}), **mu_figures(data),
             **observer_figures(data)}
 
@@ -539,7 +542,8 @@ def has_positions(data: WalkData) -> bool:
 
 
 def report_walk(path: str | Path, out_dir: Path | None = None, formats: str | Sequence[str] = DEFAULT_FORMATS,
-                style: str | Path | None = None, page: bool = True) -> list[Path]:
+                style: str | Path | None = None, page: bool = True, poincare: str | Path | None = None
+                ) -> list[Path]:
     """Draw the figures of a walk, write each as PNG (and PDF: ``formats``), and the run's HTML page.
 
     Parameters
@@ -552,7 +556,8 @@ def report_walk(path: str | Path, out_dir: Path | None = None, formats: str | Se
         ``positions_velocities``, ``torque``, ``stick_figures`` and ``summary``,
         ``phase_planes`` and ``convergence`` if the file has a ``/poincare``
         group, and ``mu_polytopes``, ``mu``, ``mu_derivatives`` if it has the
-        functions mu, their polytopes and derivatives (see :func:`mu_figures`).
+        functions mu, their polytopes and derivatives (see :func:`mu_figures`);
+        ``phase`` (:mod:`walkctl.report.phase`) for a walk without ``/poincare``.
     formats : str or sequence of str
         ``png`` and/or ``pdf`` (default ``png``), or ``both``.
     style : str or Path, optional
@@ -560,6 +565,10 @@ def report_walk(path: str | Path, out_dir: Path | None = None, formats: str | Se
         (:mod:`walkctl.report.style`).
     page : bool
         Also write ``<stem>.html``, the self-contained page of the run (:mod:`walkctl.report.run_page`).
+    poincare : str or Path, optional
+        A ``walkctl poincare`` result that judges the walk's convergence (default: the file's own, or the
+        experiment's default Poincaré output beside it if its configuration is the walk's:
+        :func:`walkctl.report.phase.find_poincare`).
 
     Returns
     -------
@@ -577,12 +586,16 @@ def report_walk(path: str | Path, out_dir: Path | None = None, formats: str | Se
     chosen = normalize_formats(formats)
     with style_context(style):
         data = read_walk(path)
+        judge = find_poincare(data, path, None if poincare is None else Path(poincare))
         out_dir = Path(out_dir) if out_dir is not None else path.parent
         out_dir.mkdir(parents=True, exist_ok=True)
-        written = save_figures(data, walk_figures(data), out_dir / path.stem, chosen)
+        figures = walk_figures(data)
+        if "phase" in figures:
+            figures["phase"] = lambda d: phase_figure(d, judge)
+        written = save_figures(data, figures, out_dir / path.stem, chosen)
     if page:
-        written.append(walk_page(data, summary_sections(data), written, path, has_positions(data))
-                       .write(page_path(out_dir, path)))
+        written.append(walk_page(data, summary_sections(data), written, path, has_positions(data),
+                                 walk_convergence(data, judge)).write(page_path(out_dir, path)))
     return written
 
 
