@@ -75,6 +75,38 @@ class _Result:
     def __repr__(self) -> str:
         return f"<{type(self).__name__} {self.name}: {self._summary()}>"
 
+    #: the figure of :meth:`_repr_html_` (a notebook's view of the result), if this result draws it
+    _repr_figure = ""
+
+    def _key_numbers(self) -> list[tuple[str, str]]:
+        """(label, value) rows of :meth:`_repr_html_`."""
+        return []
+
+    def _repr_figure_name(self) -> str:
+        return self._repr_figure
+
+    def _repr_html_(self) -> str:
+        """A notebook's view: the verdict, the key numbers as a table and a small figure (no file is written)."""
+        import base64
+        import html
+
+        from ..report.page import figure_png
+
+        rows = "".join(f"<tr><th style='text-align:left'>{html.escape(k)}</th><td style='text-align:left'>"
+                       f"{html.escape(v)}</td></tr>" for k, v in self._key_numbers())
+        parts = [f"<div><p><b>{html.escape(type(self).__name__)} {html.escape(self.name)}</b>: "
+                 f"{html.escape(self._summary())}</p>", f"<table>{rows}</table>" if rows else ""]
+        chosen = self._repr_figure_name()
+        if chosen in self._figure_functions():
+            try:
+                png = figure_png(self.figure(chosen), dpi=45)
+            except (ValueError, KeyError, IndexError) as exc:  # a partial file: the table alone
+                parts.append(f"<p>(no {html.escape(chosen)} figure: {html.escape(str(exc)[:100])})</p>")
+            else:
+                parts.append(f'<img alt="{html.escape(chosen)}" '
+                             f'src="data:image/png;base64,{base64.b64encode(png).decode("ascii")}">')
+        return "".join(parts) + "</div>"
+
     # ----------------------------------------------------------------- files
     def image(self) -> bytes:
         """The bytes of the result file (the file :meth:`save` writes)."""

@@ -76,6 +76,15 @@ class Poincare(Walk):
         """Fitted rate of the long walk's distance to the fixed point per step."""
         return self.poincare.fitted_rate
 
+    _repr_figure = "convergence"
+
+    def _key_numbers(self) -> list[tuple[str, str]]:
+        p = self.poincare
+        return [("fixed point", "found" if p.converged else f"not found: {p.message[:100]}"),
+                ("spectral radius", f"{p.spectral_radius:.4g} ({'stable' if p.stable else 'unstable'})"),
+                ("section", p.section_label), ("fitted rate of the long walk", f"{p.fitted_rate:.4g}"),
+                *super()._key_numbers()[:3]]
+
     def _summary(self) -> str:
         p = self.poincare
         if not p.converged:

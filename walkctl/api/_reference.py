@@ -83,6 +83,14 @@ class Reference(_Result):
         """The reference input u of the generalized Acrobot [N m]."""
         return self.data.reference["tau"]
 
+    _repr_figure = "reference"
+
+    def _key_numbers(self) -> list[tuple[str, str]]:
+        tau = self.tau
+        return [("kind", str(self.data.design.get("kind", "?"))), ("step length", f"{self.step_length:.4g} m"),
+                ("step time", f"{self.period:.4g} s"), ("xi2(0)", f"{self.xi2_0:.6g}"),
+                ("tau_ref", f"[{tau.min():.4g}, {tau.max():.4g}] N m" if tau.size else "-")]
+
     def _summary(self) -> str:
         tau = self.tau
         span = f", tau_ref in [{tau.min():.3g}, {tau.max():.3g}] N m" if tau.size else ""

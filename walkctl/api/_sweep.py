@@ -95,6 +95,15 @@ class Sweep(_Result):
             self._trajectories = read_sweep_trajectories(self.path) if self.path is not None else {}
         return self._trajectories
 
+    def _repr_figure_name(self) -> str:
+        names = self._figure_functions()  # a picture of the runs, not the summary's text
+        return next((n for n in ("heatmaps", "curves", "monte_carlo", "basin") if n in names), "")
+
+    def _key_numbers(self) -> list[tuple[str, str]]:
+        return [("runs", f"{self.n_runs} of {self.data.n_combinations}"),
+                *((f"runs {k}", str(v)) for k, v in sorted(self.data.counts.items())),
+                *((f"axis {a.path}", _count(len(a.values), "sample" if a.random else "value")) for a in self.data.axes)]
+
     def _summary(self) -> str:
         counts = ", ".join(f"{v} {k}" for k, v in sorted(self.data.counts.items()))
         axes = ", ".join(f"{a.path} ({_count(len(a.values), 'sample' if a.random else 'value')})"

@@ -155,6 +155,18 @@ class Walk(_Result):
         return (f"{self.status}{judged}, {_count(self.steps, 'step')}, {self.duration:.1f} s, "
                 f"peak |tau| {self.peak_torque:.3g} N m")
 
+    _repr_figure = "phase"
+
+    def _key_numbers(self) -> list[tuple[str, str]]:
+        from ..report.phase import walk_convergence
+
+        verdict = self.feasibility
+        return [("status", self.status), ("message", self.message), ("steps", _count(self.steps, "step")),
+                ("duration", f"{self.duration:.4g} s"), ("peak |tau|", f"{self.peak_torque:.4g} N m"),
+                ("feasibility", "not judged" if verdict is None else verdict.verdict()),
+                ("limit cycle", walk_convergence(self.data, None if self.data.poincare is None else
+                                                 (self.data.poincare, "this result")).text)]
+
     def _figure_functions(self) -> dict[str, Callable[[Any], Figure]]:
         from ..report.observer_figures import observer_figures
         from ..report.walk import FIGURES, POINCARE_FIGURES, mu_figures
