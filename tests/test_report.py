@@ -7,6 +7,7 @@ several walks.
 from __future__ import annotations
 
 import math
+import re
 import shutil
 from pathlib import Path
 from typing import Any
@@ -337,14 +338,21 @@ def test_report_comparison(walks: dict[str, Path], short_walk: Path, tmp_path: P
     out = tmp_path / "cmp" / "comparison"
     written = report_comparison(paths, out, formats="both")
     assert list(written) == [out.with_name(f"comparison{fig}.{ext}") for fig in ("", "_positions", "_torques")
-                             for ext in ("png", "pdf")] + [out.with_name("comparison.txt")]
+                             for ext in ("png", "pdf")] + [out.with_name("comparison.txt"),
+                                                           out.with_name("comparison.html")]
     for png, pdf in zip(written[0:6:2], written[1:6:2]):
         _check_png(png)
         assert pdf.read_bytes()[:5] == b"%PDF-"
     written = files = report_comparison(paths, out, formats=("png",))
-    assert [p.suffix for p in files] == [".png"] * 3 + [".txt"]
+    assert [p.suffix for p in files] == [".png"] * 3 + [".txt", ".html"]
     table = written.table
-    assert written[-1].read_text().splitlines() == table
+    assert written[-2].read_text().splitlines() == table
+    # the page: the verdicts side by side, every figure embedded, the error table as HTML (no image of text)
+    page = written[-1].read_text()
+    assert page.count("data:image/png;base64,") == 3 and "<h2>The walks side by side</h2>" in page
+    assert "fell in step" in page and "walked 3 steps" in page and "too short to judge convergence" in page
+    cells = re.findall(r"<td>([^<]*)</td>", page)
+    assert f"{np.linalg.norm(read_walk(short_walk).analysis['xi_error_after_impact'][0]):.4e}" in cells
     assert "[1] acrobot_pseudo_passive (pseudo_passive) [short]: completed, 3 steps" in table[2]
     assert ": fell, " in table[3] and ": no_impact, 0 steps" in table[4]
     rows = [line.split() for line in table[7:]]

@@ -313,7 +313,8 @@ def report_comparison(paths: Sequence[str | Path], out: str | Path, formats: str
         Output path without suffix, e.g. ``results/comparison``; writes
         ``<out>.png``, ``<out>.pdf`` (error norms and steps), ``<out>_positions``
         and ``<out>_torques`` (:data:`OVERLAYS`, as PNG, and PDF with ``formats``) and
-        ``<out>.txt`` (its directory is created).
+        ``<out>.txt`` (its directory is created) and
+        ``<out>.html``, the comparison's page (:mod:`walkctl.report.comparison_page`).
     formats : str or sequence of str
         ``png`` and/or ``pdf`` (default ``png``), or ``both``.
     style : str or Path, optional
@@ -323,7 +324,7 @@ def report_comparison(paths: Sequence[str | Path], out: str | Path, formats: str
     -------
     ComparisonFiles
         The written files (a list of Path: the figures in the order above,
-        PNG before PDF, then the TXT) with the text table as its ``table``
+        PNG before PDF, then the TXT, then the page) with the text table as its ``table``
         attribute.
 
     Raises
@@ -348,4 +349,7 @@ def report_comparison(paths: Sequence[str | Path], out: str | Path, formats: str
     table = comparison_table(walks)
     txt = out.with_name(f"{out.name}.txt")
     write_text_atomic(txt, "\n".join(table) + "\n")
-    return ComparisonFiles([*written, txt], table, walks)
+    from .comparison_page import comparison_page
+
+    page = comparison_page(walks, out, written).write(out.with_name(f"{out.name}.html"))
+    return ComparisonFiles([*written, txt, page], table, walks)
