@@ -439,8 +439,10 @@ def plot_torque(t: np.ndarray, tau: np.ndarray, tau_requested: np.ndarray, impac
         _mark_impacts(ax, impact_times)
         series: list[tuple[np.ndarray, np.ndarray, Any]] = []
         if j < tau.shape[1]:
-            ax.plot(t, tau_requested[:, j], color="tab:orange", linewidth=1.0, label="requested" + suffix)
-            ax.plot(t, tau[:, j], color="tab:blue", linewidth=1.4, label="applied" + suffix)
+            # the requested torque dashed, drawn over the applied one, so that neither hides the other
+            ax.plot(t, tau[:, j], color="tab:blue", linewidth=1.4, zorder=2, label="applied" + suffix)
+            ax.plot(t, tau_requested[:, j], color="tab:orange", linewidth=1.1, linestyle=(0, (4, 2)), zorder=3,
+                    label="requested" + suffix)
             series += [(t, tau_requested[:, j], "tab:orange"), (t, tau[:, j], "tab:blue")]
         if free is not None and j < free.shape[1]:
             ax.plot(t_free, free[:, j], color="tab:green", **_FREE_STYLE, label=free_label)
@@ -460,7 +462,11 @@ def plot_torque(t: np.ndarray, tau: np.ndarray, tau_requested: np.ndarray, impac
             clipped += limit_axis(ax, series, () if finite_lim is None else (-finite_lim, finite_lim), "N m", x_range)
         ax.set_ylabel(f"{names[j].replace('_', ' ')} [N m]")
         ax.grid(True, alpha=0.3)
-        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
+    # one legend above the panels, in rows of three (the plots keep the width; every panel has the same lines)
+    handles, labels = axes[0].get_legend_handles_labels()
+    if handles:
+        fig.legend(handles, labels, loc="outside upper center", ncols=min(len(handles), 3), fontsize="small",
+                   frameon=False)
     axes[-1].set_xlabel("time [s]")
     if len(t):
         axes[-1].set_xlim(t[0], t[-1])

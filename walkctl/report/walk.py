@@ -99,7 +99,7 @@ def positions_velocities_figure(data: WalkData) -> Figure:
 
 def torque_figure(data: WalkData) -> Figure:
     """Fig. 5.8a of a walk: requested and applied torque, and the torque of the walk without saturation."""
-    what = "torques" + (" (dashed: without saturation)" if data.unsaturated is not None else "")
+    what = "torques" + (" (green: without saturation)" if data.unsaturated is not None else "")
     return F.plot_torque(data.t, data.tau, data.tau_requested, data.impacts["t"],
                          F.saturation_limit(data.saturation, data.actuated_joints), title=walk_title(data, what),
                          actuator_names=data.actuated_joints, **_overlay(data, "tau"))
