@@ -39,7 +39,8 @@ MULTI_STEP = ROOT / "experiments" / "acrobot_multi_step.yaml"
 GRID_FIGURES = ("heatmaps", "basin", "failures", "summary")
 MC_FIGURES = ("monte_carlo", "failures", "summary")
 CURVE_FIGURES = ("curves", "failures", "summary")
-WALK_FIGURES = ("positions_velocities", "torque", "stick_figures", "summary", "mu_polytopes", "mu", "mu_derivatives")
+WALK_FIGURES = ("positions_velocities", "torque", "stick_figures", "summary", "phase", "mu_polytopes", "mu",
+                "mu_derivatives")
 
 
 def _sweep_file(directory: Path, name: str, body: dict) -> Path:

@@ -278,7 +278,11 @@ def test_sweep_page_in_headless_chromium(browser, tmp_path: Path) -> None:
     browser.get(written[-1].as_uri())
     images = _wait(lambda: browser.execute_script(
         "const i = [...document.images]; return i.every(x => x.complete) && i.map(x => x.naturalWidth);"))
-    assert images and len(images) == sum(p.suffix == ".png" for p in written)
+    # every figure but the pages of text (the summary and the failures: HTML tables on the page instead)
+    pictures = [p for p in written if p.suffix == ".png" and not p.stem.endswith(("_summary", "_failures"))]
+    assert images and len(images) == len(pictures)
+    assert browser.execute_script("return [...document.querySelectorAll('caption')].map(c => c.textContent);")[:2] \
+        == ["runs per status", "most frequent messages per status (numbers replaced by #)"]
     assert not [e for e in browser.get_log("browser") if e["level"] in ("SEVERE", "ERROR")]
     with h5py.File(out.path) as f:
         assert f.attrs["kind"] == "sweep"

@@ -256,17 +256,23 @@ def _step_table(page: Page, data: WalkData) -> None:
     page.markup("</details>")
 
 
-def file_page(path: Path, title: str, attrs: dict[str, Any], lines: Sequence[str], written: Sequence[Path]
-              ) -> Page:
-    """The page of a reference, sweep or saturation-study file: its summary text, figures and provenance."""
+def file_page(path: Path, title: str, attrs: dict[str, Any], lines: Sequence[str], written: Sequence[Path],
+              tables: Sequence[tuple[str, Sequence[str], Sequence[Sequence[str]]]] = (),
+              text_figures: Sequence[str] = ()) -> Page:
+    """The page of a reference, sweep or saturation-study file: its summary text, ``tables`` (caption, headers,
+    rows), figures and provenance; the figures named in ``text_figures`` (pages of text, whose content the
+    summary and the tables give) are not embedded."""
     page = Page(title)
     if attrs.get("message") or attrs.get("status"):
         page.text(f"{attrs.get('status', '')}: {attrs.get('message', '')}", "verdict")
     if lines:
         page.heading("Summary")
         page.preformatted("\n".join(lines))
+    for caption, headers, rows in tables:
+        page.table(headers, rows, caption=caption)
     page.heading("Figures")
-    _figures(page, path.stem, written)
+    skip = {f"{path.stem}_{name}" for name in text_figures}
+    _figures(page, path.stem, [p for p in written if p.stem not in skip])
     _provenance(page, attrs)
     return page
 

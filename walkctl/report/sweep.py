@@ -79,6 +79,7 @@ from .sweep_data import (  # noqa: F401 - re-exported: the data helpers belong t
     _wrap,
     binned_mean,
     failure_lines,
+    failure_rows,
     message_pattern,
     metric_statistics,
     read_sweep,
@@ -713,6 +714,10 @@ def report_sweep(path: str | Path, out_dir: Path | None = None, formats: str | S
                 written.append(txt)
     if page:
         title = f"{data.name}: sweep, {data.n_runs} runs"
-        written.append(file_page(path, title, data.attrs, summary_lines(data), written)
-                       .write(page_path(out_dir, path)))
+        per_status, messages = failure_rows(list(data.status), list(data.message))
+        tables = [("runs per status", ["status", "runs", "share"], per_status),
+                  ("most frequent messages per status (numbers replaced by #)", ["status", "runs", "message"],
+                   messages)]
+        written.append(file_page(path, title, data.attrs, summary_lines(data), written, tables,
+                                 text_figures=("failures", "summary")).write(page_path(out_dir, path)))
     return written

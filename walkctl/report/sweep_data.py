@@ -120,6 +120,25 @@ def failure_lines(status: Sequence[str], message: Sequence[str], n_combinations:
     return lines
 
 
+def failure_rows(status: Sequence[str], message: Sequence[str], top: int = TOP_MESSAGES
+                 ) -> tuple[list[list[str]], list[list[str]]]:
+    """The failure table of :func:`failure_lines` as table rows, for the sweep's page: (status, runs, share) per
+    status, and (status, runs, message pattern) for the most frequent messages of each status."""
+    counts = _count(status)
+    n = max(len(status), 1)
+    per_status = [[s, str(counts[s]), f"{100 * counts[s] / n:.1f} %"] for s in _status_order(counts)]
+    messages = []
+    for s in _status_order(counts):
+        if s == PENDING:
+            continue
+        groups = Counter(message_pattern(m) for st, m in zip(status, message) if st == s)
+        messages += [[s, str(k), pattern or "(no message)"] for pattern, k in groups.most_common(top)]
+        rest = groups.most_common()[top:]
+        if rest:
+            messages.append([s, str(sum(k for _, k in rest)), f"... and {len(rest)} other message(s)"])
+    return per_status, messages
+
+
 def t_quantile(n: int, confidence: float = CONFIDENCE) -> float:
     """Student-t quantile of a two-sided ``confidence`` interval of the mean of ``n`` values (``n - 1`` dof).
 
