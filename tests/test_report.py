@@ -432,7 +432,7 @@ def test_saturation_overlay(mu_walk: Path) -> None:
     for ax in fig.axes:
         dashed = [line for line in ax.lines if line.get_linestyle() == "--"]
         assert len(dashed) == 1 and len(dashed[0].get_xdata()) == len(data.unsaturated.arrays["t"])
-    labels = [t.get_text() for t in torque_figure(data).axes[0].get_legend().get_texts()]
+    labels = [t.get_text() for t in torque_figure(data).legends[0].get_texts()]  # one legend above the panels
     assert any(t.startswith("requested") for t in labels) and any(t.startswith("applied") for t in labels)
     assert "without saturation" in labels
 
@@ -602,7 +602,7 @@ def test_a_falling_walk_keeps_readable_y_limits(mu_walk: Path) -> None:
     lo, hi = ax.get_ylim()
     bulk = max(np.abs(sim["tau"][:-6]).max(), np.abs(sim["tau_requested"][:-6]).max())
     assert -3 * bulk < lo < hi < 3 * bulk
-    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]  # one legend above the panels
     assert any(t.startswith("beyond the axis") and "N m" in t for t in labels)
     assert F.CLIPPED_NOTE in ax.get_title()
 

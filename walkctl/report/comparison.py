@@ -351,5 +351,5 @@ def report_comparison(paths: Sequence[str | Path], out: str | Path, formats: str
     write_text_atomic(txt, "\n".join(table) + "\n")
     from .comparison_page import comparison_page
 
-    page = comparison_page(walks, out, written).write(out.with_name(f"{out.name}.html"))
+    page = comparison_page(walks, out, written, comparison_rows(walks)).write(out.with_name(f"{out.name}.html"))
     return ComparisonFiles([*written, txt, page], table, walks)

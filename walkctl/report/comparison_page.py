@@ -9,16 +9,13 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import Any
 
 from ..analysis.feasibility import from_dict
 from ..simulation.result import count
 from .animation import fall_note
 from .page import Page
 from .phase import walk_convergence
-
-if TYPE_CHECKING:
-    from .comparison import WalkSummary
 
 #: captions of the comparison's figures, by their suffix after ``<out>`` ("" : the comparison itself)
 CAPTIONS = {"": "Tracking error ||xi - xi_ref|| right after each impact, and the steps each walk completed "
@@ -27,11 +24,11 @@ CAPTIONS = {"": "Tracking error ||xi - xi_ref|| right after each impact, and the
             "_torques": "The applied torque of every walk, per actuator (Figs. 4.7-4.8)"}
 
 
-def comparison_page(walks: Sequence[WalkSummary], out: Path, written: Sequence[Path]) -> Page:
+def comparison_page(walks: Sequence[Any], out: Path, written: Sequence[Path],
+                    error_table: tuple[Sequence[str], Sequence[Sequence[str]]]) -> Page:
     """The page of the comparison of ``walks`` (:class:`walkctl.report.comparison.WalkSummary`) whose figures
-    are ``written`` (the PNGs are embedded), for the output path ``out`` (no suffix)."""
-    from .comparison import comparison_rows
-
+    are ``written`` (the PNGs are embedded), for the output path ``out`` (no suffix); ``error_table``: (headers,
+    rows) of :func:`walkctl.report.comparison.comparison_rows`."""
     page = Page(f"Comparison of {len(walks)} walks")
     rows = []
     for w in walks:
@@ -49,7 +46,7 @@ def comparison_page(walks: Sequence[WalkSummary], out: Path, written: Sequence[P
         if p.suffix == ".png":
             suffix = p.stem[len(out.name):] if p.stem.startswith(out.name) else p.stem
             page.figure(p.read_bytes(), CAPTIONS.get(suffix, suffix.strip("_").replace("_", " ")))
-    headers, error_rows = comparison_rows(walks)
+    headers, error_rows = error_table
     page.heading("Tracking error right after each impact")
     page.table(headers, error_rows)
     return page

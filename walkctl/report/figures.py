@@ -463,7 +463,11 @@ def plot_torque(t: np.ndarray, tau: np.ndarray, tau_requested: np.ndarray, impac
         ax.set_ylabel(f"{names[j].replace('_', ' ')} [N m]")
         ax.grid(True, alpha=0.3)
     # one legend above the panels, in rows of three (the plots keep the width; every panel has the same lines)
-    handles, labels = axes[0].get_legend_handles_labels()
+    entries: dict[str, Any] = {}  # every panel's entries once (a panel's own: its samples beyond the axis)
+    for ax in axes:
+        for handle, label in zip(*ax.get_legend_handles_labels()):
+            entries.setdefault(label, handle)
+    handles, labels = list(entries.values()), list(entries)
     if handles:
         fig.legend(handles, labels, loc="outside upper center", ncols=min(len(handles), 3), fontsize="small",
                    frameon=False)
