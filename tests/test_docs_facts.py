@@ -36,7 +36,7 @@ def test_every_error_of_the_api_is_documented() -> None:
 def test_every_capability_is_documented() -> None:
     plugins = _text("docs/plugins.md")
     for name, meaning in registry.CAPABILITIES.items():
-        assert f"| `{name}` |" in plugins, name
+        assert f"| `{name}` |" in plugins and meaning in plugins, name
 
 
 def test_the_gains_page_states_the_designs_defaults() -> None:
