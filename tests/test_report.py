@@ -7,6 +7,7 @@ several walks.
 from __future__ import annotations
 
 import math
+import re
 import shutil
 from pathlib import Path
 from typing import Any
@@ -38,11 +39,13 @@ from walkctl.report.walk import (
 
 EXPERIMENT = Path(__file__).parents[1] / "experiments" / "acrobot_pseudo_passive.yaml"
 MULTI_STEP_EXPERIMENT = Path(__file__).parents[1] / "experiments" / "acrobot_multi_step.yaml"
-BASE_FIGURES = ("positions_velocities", "torque", "stick_figures", "summary")
+BASE_FIGURES = ("positions_velocities", "torque", "stick_figures", "summary", "phase")
 MU_FIGURES = ("mu_polytopes", "mu", "mu_derivatives")
 #: the figures of a walk written by the current ``run_simulation`` (with /reference/mu and its polytopes)
 FIGURES = BASE_FIGURES + MU_FIGURES
 POINCARE_FIGURES = ("phase_planes", "convergence")
+#: a Poincaré file draws its phase_planes, not the walk's phase portrait
+WITH_POINCARE = tuple(f for f in BASE_FIGURES + MU_FIGURES if f != "phase") + POINCARE_FIGURES
 
 
 def _walk(directory: Path, name: str, overrides: list[str], steps: int) -> Any:
@@ -293,7 +296,7 @@ def test_report_poincare_synthetic(short_walk: Path, tmp_path: Path, section: st
     assert f"|eigenvalues|  {moduli}" in text
     assert "time section t = 0 s" in text if section == "time" else "post-impact section" in text
     written = report_walk(path, out_dir=tmp_path / "fig", formats=PNG)
-    assert set(written) == _expected(path, tmp_path / "fig", FIGURES + POINCARE_FIGURES)
+    assert set(written) == _expected(path, tmp_path / "fig", WITH_POINCARE)
     for p in written:
         if p.suffix == ".png":
             _check_png(p)
@@ -318,9 +321,9 @@ def test_report_poincare_real(tmp_path: Path) -> None:
     assert data.poincare.states.shape[1] == 4
     assert data.poincare.fixed_point.size in (3, 4)
     title = stick_figures_figure(data).axes[0].get_title()
-    assert f"{STICK_MAX_STEPS} of 20 steps: 0, " in title and ", 19\n" in title  # the first and the last step
+    assert f"{STICK_MAX_STEPS} of 20 steps: 1, " in title and ", 20\n" in title  # the first and the last step
     written = report_walk(path, out_dir=tmp_path / "fig", formats=PNG)
-    assert set(written) == _expected(path, tmp_path / "fig", FIGURES + POINCARE_FIGURES)
+    assert set(written) == _expected(path, tmp_path / "fig", WITH_POINCARE)
     for p in written:
         if p.suffix == ".png":
             _check_png(p)
@@ -335,14 +338,21 @@ def test_report_comparison(walks: dict[str, Path], short_walk: Path, tmp_path: P
     out = tmp_path / "cmp" / "comparison"
     written = report_comparison(paths, out, formats="both")
     assert list(written) == [out.with_name(f"comparison{fig}.{ext}") for fig in ("", "_positions", "_torques")
-                             for ext in ("png", "pdf")] + [out.with_name("comparison.txt")]
+                             for ext in ("png", "pdf")] + [out.with_name("comparison.txt"),
+                                                           out.with_name("comparison.html")]
     for png, pdf in zip(written[0:6:2], written[1:6:2]):
         _check_png(png)
         assert pdf.read_bytes()[:5] == b"%PDF-"
     written = files = report_comparison(paths, out, formats=("png",))
-    assert [p.suffix for p in files] == [".png"] * 3 + [".txt"]
+    assert [p.suffix for p in files] == [".png"] * 3 + [".txt", ".html"]
     table = written.table
-    assert written[-1].read_text().splitlines() == table
+    assert written[-2].read_text().splitlines() == table
+    # the page: the verdicts side by side, every figure embedded, the error table as HTML (no image of text)
+    page = written[-1].read_text()
+    assert page.count("data:image/png;base64,") == 3 and "<h2>The walks side by side</h2>" in page
+    assert "fell in step" in page and "walked 3 steps" in page and "too short to judge convergence" in page
+    cells = re.findall(r"<td>([^<]*)</td>", page)
+    assert f"{np.linalg.norm(read_walk(short_walk).analysis['xi_error_after_impact'][0]):.4e}" in cells
     assert "[1] acrobot_pseudo_passive (pseudo_passive) [short]: completed, 3 steps" in table[2]
     assert ": fell, " in table[3] and ": no_impact, 0 steps" in table[4]
     rows = [line.split() for line in table[7:]]
@@ -422,7 +432,7 @@ def test_saturation_overlay(mu_walk: Path) -> None:
     for ax in fig.axes:
         dashed = [line for line in ax.lines if line.get_linestyle() == "--"]
         assert len(dashed) == 1 and len(dashed[0].get_xdata()) == len(data.unsaturated.arrays["t"])
-    labels = [t.get_text() for t in torque_figure(data).axes[0].get_legend().get_texts()]
+    labels = [t.get_text() for t in torque_figure(data).legends[0].get_texts()]  # one legend above the panels
     assert any(t.startswith("requested") for t in labels) and any(t.startswith("applied") for t in labels)
     assert "without saturation" in labels
 
@@ -592,7 +602,7 @@ def test_a_falling_walk_keeps_readable_y_limits(mu_walk: Path) -> None:
     lo, hi = ax.get_ylim()
     bulk = max(np.abs(sim["tau"][:-6]).max(), np.abs(sim["tau_requested"][:-6]).max())
     assert -3 * bulk < lo < hi < 3 * bulk
-    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]  # one legend above the panels
     assert any(t.startswith("beyond the axis") and "N m" in t for t in labels)
     assert F.CLIPPED_NOTE in ax.get_title()
 
@@ -621,11 +631,11 @@ def test_stick_figures_thin_out_long_walks(short_walk: Path, monkeypatch: pytest
     monkeypatch.setattr(W, "STICK_MAX_STEPS", 2)
     fig = stick_figures_figure(data)
     ax = fig.axes[0]
-    assert f"2 of {n_steps} steps: 0, {n_steps - 1}" in ax.get_title()
+    assert f"2 of {n_steps} steps: 1, {n_steps}" in ax.get_title()  # steps shown from 1
     feet = next(line for line in ax.lines if line.get_label() == "stance foot at each step")
     assert len(feet.get_xdata()) == 2
     texts = [t.get_text() for t in ax.texts]
-    assert f"{n_steps - 2}\nsteps" in texts and "step 0" in texts and f"step {n_steps - 1}" in texts
+    assert f"{n_steps - 2}\nsteps" in texts and "step 1" in texts and f"step {n_steps}" in texts
     np.testing.assert_array_equal(F.chosen_steps(150, 8), [0, 21, 43, 64, 85, 106, 128, 149])
     np.testing.assert_array_equal(F.chosen_steps(5, 8), np.arange(5))
 

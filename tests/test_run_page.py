@@ -58,7 +58,11 @@ def test_page_embeds_every_figure_and_fetches_nothing(page: tuple[Path, list[Pat
     text = path.read_text(encoding="utf-8")
     pngs = [p for p in written if p.suffix == ".png"]
     assert len(pngs) >= 7
-    assert _data_uris(text) == [p.read_bytes() for p in pngs]  # every figure, in drawing order, byte for byte
+    # the robot's figure (walkctl.report.robot_sheet, drawn for the page), then every figure, in drawing order,
+    # byte for byte
+    uris = _data_uris(text)
+    assert uris[1:] == [p.read_bytes() for p in pngs] and uris[0].startswith(b"\x89PNG")
+    assert "<h2>The robot</h2>" in text and "not stated" in text and "39 N m" in text
     # nothing outside the file: no http(s) or file URL, no src/href but data URIs and in-page anchors
     assert not re.search(r"(https?|file):", text.replace("data:image/png", ""))
     assert all(ref.startswith(("data:", "#")) for ref in re.findall(r'(?:src|href)="([^"]*)"', text))
@@ -69,14 +73,18 @@ def test_page_states_the_verdict_and_summary_as_tables(page: tuple[Path, list[Pa
     data = read_walk(falling_walk)
     assert "<title>chapter5_analytical: singular</title>" in text
     assert html.escape(str(data.attrs["message"])) in text
-    assert "expected: falls after 2 steps (singular); fell after 2 steps (singular): as expected" in text
+    # one step count everywhere: the impacts are the completed steps, the fall is in the next one
+    assert ("expected: falls in step 3 after 2 completed steps (singular); fell in step 3 after 2 completed steps "
+            "(singular): as expected") in text
+    assert str(data.attrs["message"]).startswith("fell in step 3 after 2 completed steps: ")
     cells = re.findall(r"<td[^>]*>(.*?)</td>", text)
-    assert "steps completed" in cells and cells[cells.index("steps completed") + 1] == "2"
+    assert "steps completed" in cells
+    assert cells[cells.index("steps completed") + 1] == "2 (fell in step 3 after 2 completed steps)"
     assert "(5.20) margin" in cells and "saturation" in cells
     assert "The resolved configuration" in text and html.escape("name: chapter5_analytical") in text
     # the step-by-step table: one row per step, the last one unfinished (the fall), durations as stored
-    steps = re.search(r"<summary>(\d+) steps: impact time", text)
-    assert steps and int(steps.group(1)) == 3
+    steps = re.search(r"<summary>(\d+) completed steps and step (\d+), in which the walk fell: impact time", text)
+    assert steps and (int(steps.group(1)), int(steps.group(2))) == (2, 3)
     durations = data.analysis["step_durations"]
     for k, d in enumerate(durations):
         assert f"<tr><td>{k + 1}</td><td>{data.impacts['t'][k]:.4g}</td><td>{d:.4g}</td>" in text
@@ -89,6 +97,7 @@ def test_player_data_is_the_walk(falling_walk: Path, page: tuple[Path, list[Path
     pts = np.array(d["points"]).reshape(len(d["t"]), n_points, 2)
     assert 1 < len(d["t"]) <= PLAYER_FRAMES and d["t"][-1] == pytest.approx(data.t[-1], abs=1e-6)
     assert np.all(np.diff(d["t"]) > 0) and d["steps"] == int(data.step.max()) + 1
+    assert d["fell"] == "fell in step 3 after 2 completed steps"
     # world coordinates: each frame's stored points shifted by its step's stance-foot position
     feet = np.array(d["stance_feet"])
     k = frame_plan(data.t, PLAYER_FPS, None, PLAYER_FRAMES).indices
@@ -113,7 +122,8 @@ def test_every_result_kind_gets_a_page(tmp_path: Path, falling_walk: Path) -> No
     # PDF only: the page links the figures it could not embed
     pdf = report_any(falling_walk, out_dir=tmp_path / "pdf", formats=("pdf",))
     text = pdf[-1].read_text(encoding="utf-8")
-    assert not _data_uris(text) and "Figures written as PDF only" in text and "fall_torque.pdf" in text
+    # only the robot's figure, drawn for the page itself, is embedded
+    assert len(_data_uris(text)) == 1 and "Figures written as PDF only" in text and "fall_torque.pdf" in text
 
 
 @pytest.mark.slow
@@ -231,7 +241,8 @@ def test_page_in_headless_chromium(browser, page: tuple[Path, list[Path]]) -> No
     browser.get(path.as_uri())
     images = _wait(lambda: browser.execute_script(
         "const i = [...document.images]; return i.every(x => x.complete) && i.map(x => x.naturalWidth);"))
-    assert images and len(images) == sum(p.suffix == ".png" for p in written) and min(images) > 100
+    # every figure, and the robot's (walkctl.report.robot_sheet)
+    assert images and len(images) == sum(p.suffix == ".png" for p in written) + 1 and min(images) > 100
     # the player runs: the frame advances by itself, the canvas is drawn, pause stops it, the slider seeks.
     # The walk lasts 2.3 s: slowed to 0.1x (23 s), it is still playing when the checks below come, on a busy
     # machine too.
@@ -267,7 +278,11 @@ def test_sweep_page_in_headless_chromium(browser, tmp_path: Path) -> None:
     browser.get(written[-1].as_uri())
     images = _wait(lambda: browser.execute_script(
         "const i = [...document.images]; return i.every(x => x.complete) && i.map(x => x.naturalWidth);"))
-    assert images and len(images) == sum(p.suffix == ".png" for p in written)
+    # every figure but the pages of text (the summary and the failures: HTML tables on the page instead)
+    pictures = [p for p in written if p.suffix == ".png" and not p.stem.endswith(("_summary", "_failures"))]
+    assert images and len(images) == len(pictures)
+    assert browser.execute_script("return [...document.querySelectorAll('caption')].map(c => c.textContent);")[:2] \
+        == ["runs per status", "most frequent messages per status (numbers replaced by #)"]
     assert not [e for e in browser.get_log("browser") if e["level"] in ("SEVERE", "ERROR")]
     with h5py.File(out.path) as f:
         assert f.attrs["kind"] == "sweep"

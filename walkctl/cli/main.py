@@ -19,6 +19,7 @@ import typer
 from ..exceptions import ConfigError, ResultFileError
 from ..io import yaml_input
 from ..numerics.atomic import write_text_atomic
+from ..simulation.result import count
 from . import exit_codes
 from .common import SetOption, fail, handled
 
@@ -43,13 +44,14 @@ def _formats(values: Optional[list[str]]) -> tuple[str, ...]:
     return tuple(normalize_formats(values or DEFAULT_FORMATS))
 
 
-def _draw(path: Path, formats: Sequence[str] = ("png",), style: Optional[str] = None) -> None:
+def _draw(path: Path, formats: Sequence[str] = ("png",), style: Optional[str] = None,
+          poincare: Optional[Path] = None) -> None:
     """Write the report figures and the HTML page of a result file and list them."""
     from ..report import report_any
     from .display import status
 
     with status(f"drawing the figures and the page of {path.name}"):
-        written = report_any(path, formats=formats, style=style)
+        written = report_any(path, formats=formats, style=style, poincare=poincare)
     for p in written:
         typer.echo(f"wrote {p}")
 
@@ -157,16 +159,17 @@ def simulate(
     if isinstance(desc.get("design"), dict) and "worst_margin" in desc["design"]:
         typer.echo(f"LMI re-check: worst vertex eigenvalue {desc['design']['worst_margin']:.3g} "
                    f"({desc['design']['vertices']} vertices), K = {desc['gain']}")
-    typer.echo(f"{res.status}: {res.message} ({res.steps_completed} impacts, {res.nfev} RHS evaluations)")
+    typer.echo(f"{res.status}: {res.message} ({count(res.steps_completed, 'impact')}, {res.nfev} RHS evaluations)")
     typer.echo(f"engine: {res.info.get('engine', 'scipy')}"
                + (f" ({res.info['engine_choice']})" if res.info.get("engine_choice") else ""))
     verdict = run.analysis["feasibility"]
     typer.echo(f"feasibility: {verdict.verdict()}")
     typer.echo(_saturation_line(run.built.plant, res, run.analysis))
-    expect = loaded.config.expect
-    if expect is not None:
-        full = loaded.config.simulation.steps
-        typer.echo(expect.verdict(res.status, res.steps_completed, steps or full, full, verdict)[1])
+    from ..io.experiment import expectation_line
+
+    said = expectation_line(loaded, res.status, res.steps_completed, steps or loaded.config.simulation.steps, verdict)
+    if said is not None:
+        typer.echo(said)
     clearance = run.analysis["swing_foot_clearance"]
     if np.isfinite(clearance).any():  # none: no sample away from lift-off and touch-down
         lowest = float(np.nanmin(clearance))
@@ -280,7 +283,7 @@ def poincare(
             typer.echo(f"analytic test (7.9), |eigenvalues|: {fmt(a.eigenvalues_79)}")
             typer.echo(f"analytic test with the moving impact time (saltation), |eigenvalues|: {fmt(a.eigenvalues)}")
             typer.echo(f"numeric Poincaré, |eigenvalues|: {fmt(r.eigenvalues)}")
-        typer.echo(f"long walk: {run.walk.status}, {run.walk.steps_completed} steps; fitted rate of "
+        typer.echo(f"long walk: {run.walk.status}, {count(run.walk.steps_completed)}; fitted rate of "
                    f"||x_k - x*|| = {run.fitted_rate:.6g}")
     if run.feasibility is not None:
         typer.echo(f"long walk's feasibility: {run.feasibility.verdict()}")
@@ -425,6 +428,9 @@ def report(
                                            "comparison figure and table; default: <first>_comparison."),
     formats: Optional[list[str]] = FormatOption,
     style: Optional[str] = StyleOption,
+    poincare: Optional[Path] = typer.Option(None, "--poincare", help="A walkctl poincare result that judges the "
+                                            "walks' convergence (default: <stem>_poincare.h5 beside a walk, if "
+                                            "it is of the same configuration; else a fitted rate)."),
 ) -> None:
     """Draw the figures and the HTML page of result files (beside each file); several walks are also compared."""
     from ..report import report_comparison
@@ -442,8 +448,10 @@ def report(
     out = compare or results[0].with_name(results[0].stem + "_comparison")
     if len(results) > 1:
         check_output(out.with_name(out.name + ".txt"), inputs=results, what="comparison table")
+    if poincare is not None and not poincare.is_file():
+        raise ResultFileError(f"--poincare {poincare}: no such result file. Run 'walkctl poincare' first.")
     for result in results:
-        _draw(result, chosen, style)
+        _draw(result, chosen, style, poincare)
     if len(results) > 1:
         from .display import status
 
@@ -453,7 +461,7 @@ def report(
         from .display import print_table
 
         for w in files.walks:
-            typer.echo(f"{w.label}: {w.status}, {w.steps_completed} steps ({w.path})")
+            typer.echo(f"{w.label}: {w.status}, {count(w.steps_completed)} ({w.path})")
         print_table(*comparison_rows(files.walks), title="tracking error ||xi - xi_ref|| right after impact k",
                     numeric=range(len(files.walks) + 1))
         for p in files:
@@ -484,17 +492,31 @@ def export_model(
 
 
 @app.command("list")
-def list_plugins(kind: Optional[str] = typer.Argument(None, help="Only this kind of plugin.")) -> None:
-    """Print the registered plugins."""
+def list_plugins(kind: Optional[str] = typer.Argument(None, help="Only this kind (robot, trajectory, controller, "
+                                                                  "observer, saturation, sensor).")) -> None:
+    """Print the config blocks an experiment can name (robot: compass_gait), then the plugin kinds."""
     from .. import registry
+    from ..io.blocks import list_blocks
 
     if kind is not None and kind not in registry.KINDS:
         fail(f"unknown plugin kind {kind!r}; accepted: {', '.join(registry.KINDS)}", exit_codes.CONFIG_ERROR)
+    from rich.markup import escape
+
     from .display import print_table
 
-    rows = [(spec.kind, spec.name + (" (deprecated)" if spec.deprecated else ""), spec.describe()["entry_point"])
-            for spec in registry.list_plugins(kind)]
-    print_table(("kind", "name", "entry point"), rows)
+    blocks = list_blocks(section=kind) if kind in (None, "robot", "trajectory", "controller", "observer",
+                                                   "saturation") else []
+    if blocks:
+        print_table(("section", "block", "description", "where"),
+                    [(b.section, b.name + (" (deprecated)" if b.deprecated else ""), escape(b.description),
+                      "shipped" if b.shipped else escape(str(b.path))) for b in blocks],
+                    title="Config blocks (robot: NAME, controller: NAME, ...), shipped and yours")
+    specs = sorted(registry.list_plugins(kind), key=lambda s: (registry.KINDS.index(s.kind), bool(s.deprecated),
+                                                                 s.name))
+    print_table(("kind", "plugin", "description", "entry point"),
+                [(s.kind, s.name + (" (deprecated)" if s.deprecated else ""), escape(s.summary()),
+                  s.describe()["entry_point"]) for s in specs],
+                title="Plugin kinds (kind: NAME in a section or a block)")
 
 
 @app.command()

@@ -27,6 +27,7 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
 from ..numerics.atomic import write_text_atomic
+from ..simulation.result import count
 from . import figures as F
 from .poincare_figures import positive
 from .style import style_context
@@ -136,7 +137,7 @@ def comparison_table(walks: Sequence[WalkSummary]) -> list[str]:
     """
     lines = ["tracking error ||xi - xi_ref|| right after impact k", ""]
     for i, w in enumerate(walks, 1):
-        lines.append(f"[{i}] {w.label}: {w.status}, {w.steps_completed} steps, {w.path}")
+        lines.append(f"[{i}] {w.label}: {w.status}, {count(w.steps_completed)}, {w.path}")
     lines.append("")
     width = 11
     lines.append("     k" + "".join(f"[{i}]".rjust(width) for i in range(1, len(walks) + 1)))
@@ -312,7 +313,8 @@ def report_comparison(paths: Sequence[str | Path], out: str | Path, formats: str
         Output path without suffix, e.g. ``results/comparison``; writes
         ``<out>.png``, ``<out>.pdf`` (error norms and steps), ``<out>_positions``
         and ``<out>_torques`` (:data:`OVERLAYS`, as PNG, and PDF with ``formats``) and
-        ``<out>.txt`` (its directory is created).
+        ``<out>.txt`` (its directory is created) and
+        ``<out>.html``, the comparison's page (:mod:`walkctl.report.comparison_page`).
     formats : str or sequence of str
         ``png`` and/or ``pdf`` (default ``png``), or ``both``.
     style : str or Path, optional
@@ -322,7 +324,7 @@ def report_comparison(paths: Sequence[str | Path], out: str | Path, formats: str
     -------
     ComparisonFiles
         The written files (a list of Path: the figures in the order above,
-        PNG before PDF, then the TXT) with the text table as its ``table``
+        PNG before PDF, then the TXT, then the page) with the text table as its ``table``
         attribute.
 
     Raises
@@ -347,4 +349,7 @@ def report_comparison(paths: Sequence[str | Path], out: str | Path, formats: str
     table = comparison_table(walks)
     txt = out.with_name(f"{out.name}.txt")
     write_text_atomic(txt, "\n".join(table) + "\n")
-    return ComparisonFiles([*written, txt], table, walks)
+    from .comparison_page import comparison_page
+
+    page = comparison_page(walks, out, written, comparison_rows(walks)).write(out.with_name(f"{out.name}.html"))
+    return ComparisonFiles([*written, txt, page], table, walks)

@@ -22,10 +22,14 @@ from typing import Any
 import numpy as np
 
 from ..io.files.schema import machine_of
+from ..io.experiment import expect_not_judged
 from ..io.files.walk import WalkData
 from ..numerics.machine import machine_rows
-from .animation import TRACE_STEPS, fixed_view, frame_plan, walk_scene
+from .animation import TRACE_STEPS, fall_note, fixed_view, follow_window, frame_plan, walk_scene
+from ..simulation.result import count
 from .page import Page
+from .phase import Convergence
+from .robot_sheet import add_robot_section, walk_robot_sheet
 from .step_table import step_columns
 
 #: size of the player's canvas [px] (16:9, as the GIF frames of walkctl animate)
@@ -44,6 +48,7 @@ CAPTIONS = {
     "summary": "Per-step durations, errors after and before each impact, and peak torques",
     "phase_planes": "Phase planes of the walk and the fixed point of the Poincaré map (chapter 7)",
     "convergence": "Distance to the fixed point step by step, and the fitted rate (Figs. 7.1-7.5)",
+    "phase": "Phase portrait of each joint over the walk, the post-impact states marked, and whether it converges",
     "mu_polytopes": "The functions mu of the error dynamics and their polytope (Fig. 5.1)",
     "mu": "The functions mu along the reference (Figs. 5.6, 5.16-5.17)",
     "mu_derivatives": "Derivatives of mu used by the analytical designs (Fig. 5.9)",
@@ -69,7 +74,10 @@ def player_data(data: WalkData) -> dict[str, Any]:
         ``t`` (F,) frame times [s], ``step`` (F,), ``points`` (F * P * 2,) world positions [m] rounded to
         :data:`DECIMALS`, ``names`` (P,), ``segments`` (S, 2) point indices, ``swing`` (S,) flags,
         ``swing_foot`` and ``hip`` indices, ``slope`` [rad], ``leg`` [m], ``stance_feet`` (K, 2) [m],
-        ``view`` (x0, x1, y0, y1) [m] or None (the view follows the hip), ``steps``, ``trace_steps``.
+        ``view`` (x0, x1, y0, y1) [m] or None (the view follows the hip), ``follow`` (width, height, below) [m]
+        of the window that follows the hip (:func:`walkctl.report.animation.follow_window`: it holds the whole
+        robot at every sample), ``steps``, ``fell`` (:func:`walkctl.report.animation.fall_note`: "" for a
+        completed walk), ``trace_steps``.
     """
     scene = walk_scene(data)
     plan = frame_plan(scene.t, PLAYER_FPS, None, PLAYER_FRAMES)
@@ -83,7 +91,9 @@ def player_data(data: WalkData) -> dict[str, Any]:
         "segments": scene.segments.astype(int).tolist(), "swing": scene.swing.astype(bool).tolist(),
         "swing_foot": int(scene.swing_foot), "hip": int(scene.hip), "slope": float(scene.slope),
         "leg": float(scene.leg), "stance_feet": np.round(finite(scene.origins), DECIMALS).tolist(),
-        "view": None if view is None else [float(v) for v in view], "steps": int(scene.step.max()) + 1,
+        "view": None if view is None else [float(v) for v in view],
+        "follow": [float(v) for v in follow_window(scene, CANVAS[0] / CANVAS[1])],
+        "steps": int(scene.step.max()) + 1, "fell": fall_note(data),
         "trace_steps": TRACE_STEPS,
     }
 
@@ -135,6 +145,16 @@ def _provenance(page: Page, attrs: dict[str, Any]) -> None:
                                                 "walkctl simulate on a file holding this text")
 
 
+def _overrides(attrs: dict[str, Any]) -> list[str]:
+    """The ``--set`` overrides of a result file (the root attribute ``overrides``, JSON)."""
+    raw = attrs.get("overrides", "[]")
+    try:
+        value = json.loads(raw) if isinstance(raw, str) else list(raw)
+    except ValueError:
+        return []
+    return [str(v) for v in value] if isinstance(value, list) else []
+
+
 def _verdict(data: WalkData) -> tuple[str, str]:
     """The page's first line and its class (walks / falls).
 
@@ -159,11 +179,15 @@ def _verdict(data: WalkData) -> tuple[str, str]:
         line += f". Feasibility: {feasibility.verdict()}"
         good = good and (feasibility.feasible or not feasibility.checked)
     expect = data.config.get("expect")
-    if isinstance(expect, dict):
+    changed = expect_not_judged(_overrides(data.attrs))
+    if isinstance(expect, dict) and changed is not None:
+        line += f". expect: not judged: --set changed {changed} (the expectation is for the file's experiment)"
+    elif isinstance(expect, dict):
         steps = int(data.attrs.get("steps_completed", 0))
-        planned = int((data.config.get(section) or {}).get("steps", steps))
+        ran = int((data.config.get(section) or {}).get("steps", steps))
+        planned = int(data.attrs.get("expect_steps", ran)) if section == "simulation" else ran
         # a completed walk of fewer steps than planned was cut short by --steps: judge the steps it was asked for
-        asked = steps if data.walk_status == "completed" and steps < planned else planned
+        asked = steps if data.walk_status == "completed" and steps < planned else min(ran, planned)
         try:
             line += ". " + Expect.model_validate(expect).verdict(data.walk_status, steps, asked, planned,
                                                                   feasibility)[1]
@@ -173,14 +197,17 @@ def _verdict(data: WalkData) -> tuple[str, str]:
 
 
 def walk_page(data: WalkData, sections: Sequence[tuple[str, Sequence[tuple[str, str]]]], written: Sequence[Path],
-              path: Path, player: bool = True) -> Page:
+              path: Path, player: bool = True, convergence: Convergence | None = None) -> Page:
     """The page of a walk (see the module): ``sections`` are :func:`walkctl.report.walk.summary_sections`,
     ``written`` the files the report wrote for the result file ``path``; ``player``: the file stores the joint
-    positions the player draws (:func:`walkctl.report.walk.has_positions`)."""
+    positions the player draws (:func:`walkctl.report.walk.has_positions`); ``convergence``: whether the walk
+    converges (:func:`walkctl.report.phase.walk_convergence`), stated under the verdict."""
     page = Page(f"{data.name or path.stem}: {data.status}" + (f", the walk {data.walk_status}"
                                                               if data.walk_status != data.status else ""))
     line, css = _verdict(data)
     page.text(line, f"verdict {css}")
+    if convergence is not None:
+        page.text(f"Limit cycle: {convergence.text} (the phase portrait below).", "small")
     if player and data.t.size:
         page.heading("The walk")
         page.markup(player_markup(data))
@@ -193,6 +220,9 @@ def walk_page(data: WalkData, sections: Sequence[tuple[str, Sequence[tuple[str, 
             page.table((), rows, cell_classes=("label", ""), caption=title or "the run")
     page.markup("</div>")
     _step_table(page, data)
+    sheet = walk_robot_sheet(data)
+    if sheet is not None:
+        add_robot_section(page, sheet)
     page.heading("Figures")
     _figures(page, path.stem, written)
     _provenance(page, data.attrs)
@@ -217,23 +247,32 @@ def _step_table(page: Page, data: WalkData) -> None:
     fmt = lambda v: "-" if not np.isfinite(v) else f"{v:.4g}"  # noqa: E731
     rows = [[str(k + 1)] + [fmt(float(cols[c][k])) for c in STEP_COLUMNS] for k in keep]
     page.heading("Step by step")
-    page.markup(f"<details><summary>{n} steps: impact time, duration, errors, peak torque, clearance"
+    fell = fall_note(data)
+    what = f"{count(n - 1, 'completed step')} and step {n}, in which the walk fell" if fell and n > len(
+        data.impacts["t"]) else count(n)
+    page.markup(f"<details><summary>{what}: impact time, duration, errors, peak torque, clearance"
                 f"{' (the first and last ' + str(STEP_ROWS // 2) + ')' if n > STEP_ROWS else ''}</summary>")
     page.table(["step", *STEP_COLUMNS.values()], rows)
     page.markup("</details>")
 
 
-def file_page(path: Path, title: str, attrs: dict[str, Any], lines: Sequence[str], written: Sequence[Path]
-              ) -> Page:
-    """The page of a reference, sweep or saturation-study file: its summary text, figures and provenance."""
+def file_page(path: Path, title: str, attrs: dict[str, Any], lines: Sequence[str], written: Sequence[Path],
+              tables: Sequence[tuple[str, Sequence[str], Sequence[Sequence[str]]]] = (),
+              text_figures: Sequence[str] = ()) -> Page:
+    """The page of a reference, sweep or saturation-study file: its summary text, ``tables`` (caption, headers,
+    rows), figures and provenance; the figures named in ``text_figures`` (pages of text, whose content the
+    summary and the tables give) are not embedded."""
     page = Page(title)
     if attrs.get("message") or attrs.get("status"):
         page.text(f"{attrs.get('status', '')}: {attrs.get('message', '')}", "verdict")
     if lines:
         page.heading("Summary")
         page.preformatted("\n".join(lines))
+    for caption, headers, rows in tables:
+        page.table(headers, rows, caption=caption)
     page.heading("Figures")
-    _figures(page, path.stem, written)
+    skip = {f"{path.stem}_{name}" for name in text_figures}
+    _figures(page, path.stem, [p for p in written if p.stem not in skip])
     _provenance(page, attrs)
     return page
 

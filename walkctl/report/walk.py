@@ -39,6 +39,8 @@ from ..io.files.reference import MuData
 from ..io.files.walk import UnsaturatedWalk, WalkData, read_walk
 from ..numerics.atomic import atomic_path
 from . import figures as F
+from .animation import fall_note
+from .phase import find_poincare, phase_figure, walk_convergence
 from . import mu_figures as MF
 from . import poincare_figures as PF
 from .formats import DEFAULT_FORMATS, FORMATS, normalize_formats
@@ -97,7 +99,7 @@ def positions_velocities_figure(data: WalkData) -> Figure:
 
 def torque_figure(data: WalkData) -> Figure:
     """Fig. 5.8a of a walk: requested and applied torque, and the torque of the walk without saturation."""
-    what = "torques" + (" (dashed: without saturation)" if data.unsaturated is not None else "")
+    what = "torques" + (" (green: without saturation)" if data.unsaturated is not None else "")
     return F.plot_torque(data.t, data.tau, data.tau_requested, data.impacts["t"],
                          F.saturation_limit(data.saturation, data.actuated_joints), title=walk_title(data, what),
                          actuator_names=data.actuated_joints, **_overlay(data, "tau"))
@@ -108,8 +110,9 @@ STICK_MAX_STEPS = 8
 
 
 def _step_list(steps: Sequence[int]) -> str:
-    """``"0, 21, 43, ..., 149"``: at most 8 numbers, the last always shown."""
-    s = [str(k) for k in steps]
+    """``"1, 22, 44, ..., 150"`` of the step indices 0, 21, 43, ..., 149 (steps are shown from 1): at most 8
+    numbers, the last always shown."""
+    s = [str(k + 1) for k in steps]
     return ", ".join(s) if len(s) <= 8 else ", ".join(s[:6]) + ", ..., " + s[-1]
 
 
@@ -222,7 +225,8 @@ def summary_sections(data: WalkData) -> list[SummarySection]:
         ("message", str(a.get("message", ""))),
         *([("the long walk", f"{data.walk_status}: {data.simulation_attrs.get('message', '')}")]
           if data.walk_status != data.status else []),
-        ("steps completed", str(a.get("steps_completed", len(data.impacts["t"])))),
+        ("steps completed", str(a.get("steps_completed", len(data.impacts["t"])))
+         + (f" ({fall_note(data)})" if fall_note(data) else "")),
         ("simulated time", f"{data.t[-1]:.4g} s" if data.t.size else "0 s"),
         ("saturation", F.saturation_label(data.saturation)),
         *([("without sat.", f"{data.unsaturated.status}: {data.unsaturated.message}")]
@@ -270,7 +274,7 @@ def _feasibility_rows(stored: dict[str, Any]) -> list[SummarySection]:
     first = stored.get("first") or {}
     clearance = worst("min_clearance", ".4g", " m") + ("" if stored.get("clearance_judged") else " (not judged)")
     rows = [("verdict", str(stored.get("verdict", "?"))),
-            ("first violation", f"{first.get('condition')} {first.get('joint', '')}, step {first.get('step')}, "
+            ("first violation", f"{first.get('condition')} {first.get('joint', '')}, step {int(first.get('step', -1)) + 1}, "
                                 f"t = {first.get('time', math.nan):.4f} s" if first else "none"),
             ("peak motor torque / limit", f"{worst('torque', '.4g', '')} / {bound(limits.get('torque_limit', []))} "
                                           "N m"),
@@ -426,6 +430,7 @@ FIGURES: dict[str, Callable[[WalkData], Figure]] = {
     "torque": torque_figure,
     "stick_figures": stick_figures_figure,
     "summary": summary_figure,
+    "phase": lambda data: phase_figure(data, find_poincare(data, None)),
 }
 #: figures drawn in addition when the result file has a ``/poincare`` group
 POINCARE_FIGURES: dict[str, Callable[[WalkData], Figure]] = {
@@ -524,7 +529,8 @@ def walk_figures(data: WalkData) -> dict[str, Callable[[WalkData], Figure]]:
     """Figure suffix -> function drawing it, for every figure the data of a walk allow."""
     from .observer_figures import observer_figures
 
-    base = {k: v for k, v in FIGURES.items() if k != "stick_figures" or has_positions(data)}
+    base = {k: v for k, v in FIGURES.items() if (k != "stick_figures" or has_positions(data))
+            and (k != "phase" or data.poincare is None)}  # a Poincaré file draws its phase_planes instead
     return {**base, **(POINCARE_FIGURES if data.poincare is not None else {}), **mu_figures(data),
             **observer_figures(data)}
 
@@ -536,7 +542,8 @@ def has_positions(data: WalkData) -> bool:
 
 
 def report_walk(path: str | Path, out_dir: Path | None = None, formats: str | Sequence[str] = DEFAULT_FORMATS,
-                style: str | Path | None = None, page: bool = True) -> list[Path]:
+                style: str | Path | None = None, page: bool = True, poincare: str | Path | None = None
+                ) -> list[Path]:
     """Draw the figures of a walk, write each as PNG (and PDF: ``formats``), and the run's HTML page.
 
     Parameters
@@ -549,7 +556,8 @@ def report_walk(path: str | Path, out_dir: Path | None = None, formats: str | Se
         ``positions_velocities``, ``torque``, ``stick_figures`` and ``summary``,
         ``phase_planes`` and ``convergence`` if the file has a ``/poincare``
         group, and ``mu_polytopes``, ``mu``, ``mu_derivatives`` if it has the
-        functions mu, their polytopes and derivatives (see :func:`mu_figures`).
+        functions mu, their polytopes and derivatives (see :func:`mu_figures`);
+        ``phase`` (:mod:`walkctl.report.phase`) for a walk without ``/poincare``.
     formats : str or sequence of str
         ``png`` and/or ``pdf`` (default ``png``), or ``both``.
     style : str or Path, optional
@@ -557,6 +565,10 @@ def report_walk(path: str | Path, out_dir: Path | None = None, formats: str | Se
         (:mod:`walkctl.report.style`).
     page : bool
         Also write ``<stem>.html``, the self-contained page of the run (:mod:`walkctl.report.run_page`).
+    poincare : str or Path, optional
+        A ``walkctl poincare`` result that judges the walk's convergence (default: the file's own, or the
+        experiment's default Poincaré output beside it if its configuration is the walk's:
+        :func:`walkctl.report.phase.find_poincare`).
 
     Returns
     -------
@@ -574,12 +586,16 @@ def report_walk(path: str | Path, out_dir: Path | None = None, formats: str | Se
     chosen = normalize_formats(formats)
     with style_context(style):
         data = read_walk(path)
+        judge = find_poincare(data, path, None if poincare is None else Path(poincare))
         out_dir = Path(out_dir) if out_dir is not None else path.parent
         out_dir.mkdir(parents=True, exist_ok=True)
-        written = save_figures(data, walk_figures(data), out_dir / path.stem, chosen)
+        figures = walk_figures(data)
+        if "phase" in figures:
+            figures["phase"] = lambda d: phase_figure(d, judge)
+        written = save_figures(data, figures, out_dir / path.stem, chosen)
     if page:
-        written.append(walk_page(data, summary_sections(data), written, path, has_positions(data))
-                       .write(page_path(out_dir, path)))
+        written.append(walk_page(data, summary_sections(data), written, path, has_positions(data),
+                                 walk_convergence(data, judge)).write(page_path(out_dir, path)))
     return written
 
 
