@@ -7,7 +7,7 @@ import html
 import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Union
+from typing import TYPE_CHECKING, Any, Union, cast
 
 import numpy as np
 
@@ -17,6 +17,9 @@ from ..report.robot_sheet import RobotSheet, robot_figure, robot_page, robot_she
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
+
+    from ..robots.base import Robot
+    from ..robots.planar_biped import PlanarBiped
 
 #: a robot: a block name (``"three_link_torso"``), a robot or experiment YAML file, a robot table or an
 #: experiment as a mapping, or a loaded experiment
@@ -95,7 +98,7 @@ def _check_suffix(path: str | os.PathLike[str]) -> Path:
     return path
 
 
-def _posture(robot: Any, q: Sequence[float] | None, what: str) -> np.ndarray | None:
+def _posture(robot: Robot, q: Sequence[float] | None, what: str) -> np.ndarray | None:
     if q is None:
         return None
     arr = np.asarray(q, dtype=float).ravel()
@@ -105,7 +108,7 @@ def _posture(robot: Any, q: Sequence[float] | None, what: str) -> np.ndarray | N
     return arr
 
 
-def _is_experiment(data: Any) -> bool:
+def _is_experiment(data: object) -> bool:
     return isinstance(data, Mapping) and "robot" in data
 
 
@@ -164,7 +167,7 @@ def show_robot(robot: RobotLike, q: Sequence[float] | None = None, *, overrides:
         name = name or loaded.config.name
         if q is None:
             built, q0 = initial_posture(loaded)
-            return _view(robot_sheet(built, q0, name=name, posture="the experiment's initial state"), output)
+            return _view(robot_sheet(cast("PlanarBiped", built), q0, name=name, posture="the experiment's initial state"), output)
         built = registry.make_from_config("robot", loaded.config.robot)
         given = "given posture"
     elif isinstance(data, Mapping):
@@ -177,7 +180,7 @@ def show_robot(robot: RobotLike, q: Sequence[float] | None = None, *, overrides:
     else:
         built, given = load_robot_section(str(robot)), "given posture"
     arr = _posture(built, q, f"show_robot({name!r})")
-    return _view(robot_sheet(built, arr, name=name, posture=given if arr is not None else ""), output)
+    return _view(robot_sheet(cast("PlanarBiped", built), arr, name=name, posture=given if arr is not None else ""), output)
 
 
 def _view(sheet: RobotSheet, output: str | os.PathLike[str] | None) -> RobotView:

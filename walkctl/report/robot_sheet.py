@@ -25,13 +25,18 @@ from __future__ import annotations
 import math
 import textwrap
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 from matplotlib.figure import Figure
 
 from ..numerics import Array
 from ..robots.postures import symmetric_posture
+
+if TYPE_CHECKING:
+    from ..io.files.walk import WalkData
+    from ..robots.planar_biped import PlanarBiped
+    from .page import Page
 
 #: the posture drawn when none is given: the start of a symmetric step this many leg lengths long
 DEFAULT_STEP = 0.4
@@ -73,7 +78,7 @@ class RobotSheet:
     """
 
     name: str
-    robot: Any
+    robot: PlanarBiped
     q: Array
     posture: str
     segments: list[dict[str, Any]]
@@ -88,14 +93,14 @@ class RobotSheet:
     source: str
 
 
-def default_posture(robot: Any) -> tuple[Array, str]:
+def default_posture(robot: PlanarBiped) -> tuple[Array, str]:
     """The start of a symmetric step of :data:`DEFAULT_STEP` leg lengths, every other joint at 0."""
     length = DEFAULT_STEP * robot.leg_length
     q0, _ = symmetric_posture(robot, length)
     return q0, f"the start of a symmetric step of {length:.3g} m (other joints at 0)"
 
 
-def leg_inertia_about_hip(robot: Any) -> float:
+def leg_inertia_about_hip(robot: PlanarBiped) -> float:
     """The swing leg's rotational inertia about the hip, its segments end to end [kg m^2]:
     sum of I_c + m d^2 over the segments from the hip to the swing foot, and m d^2 of the point masses on them
     (d measured from the hip)."""
@@ -113,7 +118,7 @@ def leg_inertia_about_hip(robot: Any) -> float:
     return float(total)
 
 
-def _convention(robot: Any, j: int) -> str:
+def _convention(robot: PlanarBiped, j: int) -> str:
     seg = next(s for s in robot.topology.segments if s.coordinate == j)
     if seg.parent < 0:
         return f"{seg.name} from the vertical, clockwise positive (0: upright)"
@@ -121,7 +126,7 @@ def _convention(robot: Any, j: int) -> str:
     return f"{seg.name} relative to {parent}, clockwise positive (0: in line with it)"
 
 
-def robot_sheet(robot: Any, q: Array | None = None, *, name: str = "", posture: str = "") -> RobotSheet:
+def robot_sheet(robot: PlanarBiped, q: Array | None = None, *, name: str = "", posture: str = "") -> RobotSheet:
     """Collect the sheet of ``robot`` at ``q`` (default :func:`default_posture`).
 
     Parameters
@@ -147,7 +152,7 @@ def robot_sheet(robot: Any, q: Array | None = None, *, name: str = "", posture: 
                  "absolute": float(absolute[k])} for k, s in enumerate(topo.segments)]
     ranges = {s.coordinate: s.range for s in topo.segments}
     joints = [{"symbol": f"q{j + 1}", "name": robot.joint_names[j], "angle": float(q[j]),
-               "convention": _convention(robot, j), "range": list(ranges[j]) if ranges.get(j) else None,
+               "convention": _convention(robot, j), "range": list(r) if (r := ranges.get(j)) else None,
                "actuated": j in robot.actuated} for j in range(robot.n_dof)]
     motors = []
     for m, motor in enumerate(robot.motor_names):
@@ -280,7 +285,7 @@ def robot_figure(sheet: RobotSheet, height: float = 6.0) -> Figure:
     return fig
 
 
-def add_robot_section(page: Any, sheet: RobotSheet, heading: str = "The robot") -> None:
+def add_robot_section(page: Page, sheet: RobotSheet, heading: str = "The robot") -> None:
     """The sheet on a :class:`walkctl.report.page.Page`: the figure and every table."""
     from .page import figure_png
 
@@ -292,7 +297,7 @@ def add_robot_section(page: Any, sheet: RobotSheet, heading: str = "The robot") 
     page.markup("</div>")
 
 
-def robot_page(sheet: RobotSheet) -> Any:
+def robot_page(sheet: RobotSheet) -> Page:
     """The page of ``walkctl show-robot``: the robot's figure and tables (a :class:`walkctl.report.page.Page`)."""
     from .page import Page
 
@@ -303,7 +308,7 @@ def robot_page(sheet: RobotSheet) -> Any:
     return page
 
 
-def walk_robot_sheet(data: Any) -> RobotSheet | None:
+def walk_robot_sheet(data: WalkData) -> RobotSheet | None:
     """The sheet of the robot a result file walked (its simulated plant), at the walk's first sample; None for a
     file whose configuration does not build (an older walkctl's, a plugin not installed here)."""
     from ..exceptions import WalkctlError
@@ -318,7 +323,7 @@ def walk_robot_sheet(data: Any) -> RobotSheet | None:
         q = np.asarray(data.q[0], dtype=float)
         if q.shape != (plant.n_dof,):
             return None
-        return robot_sheet(plant, q, name=f"{data.name or 'the walk'}: the robot",
+        return robot_sheet(cast("PlanarBiped", plant), q, name=f"{data.name or 'the walk'}: the robot",
                            posture="the walk's first sample")
     except (WalkctlError, ValueError, ArithmeticError, AttributeError):
         return None
