@@ -167,7 +167,8 @@ def show_robot(robot: RobotLike, q: Sequence[float] | None = None, *, overrides:
         name = name or loaded.config.name
         if q is None:
             built, q0 = initial_posture(loaded)
-            return _view(robot_sheet(cast("PlanarBiped", built), q0, name=name, posture="the experiment's initial state"), output)
+            sheet = robot_sheet(cast("PlanarBiped", built), q0, name=name, posture="the experiment's initial state")
+            return _view(sheet, output)
         built = registry.make_from_config("robot", loaded.config.robot)
         given = "given posture"
     elif isinstance(data, Mapping):
