@@ -139,9 +139,10 @@ def plot_phase_planes(q: np.ndarray, qd: np.ndarray, section_states: np.ndarray,
     raw = np.asarray(section_states, dtype=float)
     states = raw.reshape(len(raw), -1)[:, :2 * n] if raw.size else np.zeros((0, 2 * n))
     fp = fixed_point_state(fixed_point, n, section)
-    steps = None if step is None else np.asarray(step)
+    # steps as the texts count them, from 1 (the stored indices are 0-based)
+    steps = None if step is None else np.asarray(step) + 1
     n_steps = int(steps.max()) if steps is not None and steps.size else 0
-    norm = Normalize(0, max(n_steps, 1))
+    norm = Normalize(1, max(n_steps, 2))
     names = joint_names or [f"q{j + 1}" for j in range(n)]
 
     cols = min(n, 3)
