@@ -125,8 +125,7 @@ def test_the_full_robot_moves_by_its_zero_dynamics_and_the_restricted_map(name):
     rmap = zd.restricted_map()
     zeta_minus = 3.0 * (abs(rmap.v_max) + abs(rmap.v_minus)) + 40.0  # enough momentum for two steps
     sigma_plus = math.sqrt(2.0 * rmap.delta2 * zeta_minus)
-    q, dq, _ = vc.surface(vc.theta_plus)
-    qd = dq * sigma_plus / zd.inertia(vc.theta_plus)
+    q, qd = zd.state(vc.theta_plus, sigma_plus)
     predicted = zeta_minus
     for _ in range(2):
         predicted = rmap(predicted)
@@ -151,8 +150,7 @@ def test_the_restricted_maps_fixed_point_is_a_periodic_walk_of_the_full_robot():
     rmap = zd.restricted_map()
     assert rmap.exists and rmap.stable and 0.0 < rmap.delta2 < 1.0
     assert rmap(rmap.zeta_star) == pytest.approx(rmap.zeta_star, rel=1e-12)
-    q, dq, _ = vc.surface(vc.theta_plus)
-    qd = dq * math.sqrt(2.0 * rmap.delta2 * rmap.zeta_star) / zd.inertia(vc.theta_plus)
+    q, qd = zd.state(vc.theta_plus, math.sqrt(2.0 * rmap.delta2 * rmap.zeta_star))
     q_minus, qd_minus, _ = _walk_step(robot, vc, q, qd)
     q_plus, qd_plus = robot.impact_map(q_minus, qd_minus)
     np.testing.assert_allclose(np.concatenate((q_plus, qd_plus)), np.concatenate((q, qd)), rtol=1e-9, atol=1e-9)
@@ -162,7 +160,8 @@ def test_the_restricted_maps_fixed_point_is_a_periodic_walk_of_the_full_robot():
 @pytest.mark.slow
 def test_the_orbit_read_off_the_zero_dynamics_is_the_simulated_walk():
     """periodic_orbit (quadrature along the phase, no simulation) against the full model walked from zeta*: the
-    step's duration, and the torques of the law at the simulated states.  Measured: 4e-12 s and 1e-10 N m."""
+    step's duration, and the torques of the law at the simulated states.  Measured: 3.6e-14 s and 2.4e-11 of the
+    peak torque; the bounds (1e-9 s, 1e-7) leave room for another CPU's rounding in the integrator."""
     from walkctl.trajectories.hzd_orbit import periodic_orbit
 
     robot = load_robot("four_link", slope=0.06)
@@ -194,8 +193,7 @@ def test_the_full_order_maps_dominant_eigenvalue_is_delta_squared():
     zd = ZeroDynamics(robot, vc)
     rmap = zd.restricted_map()
     n, B = robot.n_dof, robot.input_matrix()
-    q, dq, _ = vc.surface(vc.theta_plus)
-    x0 = np.concatenate((q, dq * math.sqrt(2.0 * rmap.delta2 * rmap.zeta_star) / zd.inertia(vc.theta_plus)))
+    x0 = np.concatenate(zd.state(vc.theta_plus, math.sqrt(2.0 * rmap.delta2 * rmap.zeta_star)))
 
     def step(x):
         def rhs(t, x):

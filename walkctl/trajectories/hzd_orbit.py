@@ -4,7 +4,9 @@ At the restricted map's fixed point zeta* (:mod:`.zero_dynamics`) the whole step
 along the phase: sigma(theta) = sqrt(2 (delta^2 zeta* - V_zd(theta))), theta' = sigma / I(theta),
 q = q(theta), qd = dq/dtheta theta', and the time
 
-.. math:: t(\\theta) = \\int_{\\theta^+}^{\\theta}\\frac{I(\\tau)}{\\sigma(\\tau)}\\,d\\tau .
+.. math:: t(\\theta) = \\int_{\\theta^+}^{\\theta}\\frac{I(\\tau)}{\\sigma(\\tau)}\\,d\\tau
+
+(8-point Gauss-Legendre between consecutive samples).
 
 The torques are the linearizing law's on the surface (y = 0, dy/dt = 0, so v = 0):
 :math:`\\tau = -(L D^{-1} B)^{-1} b` (:meth:`.VirtualConstraints.decoupling`), and
@@ -19,12 +21,11 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import quad
 
 from ..numerics import Array
 from ..robots.base import Robot
 from .virtual_constraints import VirtualConstraints
-from .zero_dynamics import ZeroDynamics
+from .zero_dynamics import ZeroDynamics, gauss_legendre
 
 
 @dataclass(frozen=True)
@@ -88,17 +89,13 @@ def periodic_orbit(robot: Robot, constraints: VirtualConstraints, samples: int =
                          f"{rmap.v_minus:.4g}, max V_zd = {rmap.v_max:.4g} (a fixed point needs delta^2 < 1 and "
                          f"delta^2 zeta* > max V_zd)")
     vc = constraints
-    zeta_plus = rmap.delta2 * rmap.zeta_star
-    sign = 1.0 if zd.inertia(vc.theta_plus) * vc.span > 0.0 else -1.0  # sigma's sign for theta to run forward
-
-    def sigma(theta: float) -> float:
-        return sign * math.sqrt(2.0 * (zeta_plus - zd.potential(theta)))
-
+    # sigma's sign: the one that runs theta from theta+ to theta-
+    sigma_plus = math.copysign(math.sqrt(2.0 * rmap.delta2 * rmap.zeta_star), zd.inertia(vc.theta_plus) * vc.span)
     thetas = np.linspace(vc.theta_plus, vc.theta_minus, samples)
     times = [0.0]
     for a, b in zip(thetas[:-1], thetas[1:]):
-        dt, _ = quad(lambda th: zd.inertia(th) / sigma(th), float(a), float(b), epsabs=1e-14, epsrel=1e-11)
-        times.append(times[-1] + dt)
+        times.append(times[-1] + gauss_legendre(lambda th: zd.inertia(th) / zd.sigma(th, sigma_plus), float(a),
+                                                float(b)))
     qs: list[Array] = []
     qds: list[Array] = []
     qdds: list[Array] = []
@@ -106,8 +103,7 @@ def periodic_orbit(robot: Robot, constraints: VirtualConstraints, samples: int =
     forces: list[Array] = []
     heights: list[float] = []
     for th in thetas:
-        q, dq, _ = vc.surface(float(th))
-        qd = dq * sigma(float(th)) / zd.inertia(float(th))
+        q, qd = zd.state(float(th), zd.sigma(float(th), sigma_plus))
         tau, qdd = surface_torque(robot, vc, q, qd)
         for store, value in ((qs, q), (qds, qd), (qdds, qdd), (taus, tau)):
             store.append(value)

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
@@ -118,8 +119,12 @@ class ZeroDynamics:
         return -float(cumulative[i] + self._integral(float(edges[i]), theta))
 
     def _integral(self, a: float, b: float) -> float:
-        half, mid = 0.5 * (b - a), 0.5 * (a + b)
-        return half * sum(w * self.inertia(mid + half * x) * self.kappa(mid + half * x) for x, w in _GAUSS)
+        return gauss_legendre(lambda t: self.inertia(t) * self.kappa(t), a, b)
+
+    def state(self, theta: float, sigma: float) -> tuple[Array, Array]:
+        """(q, qd) on the surface at phase theta with momentum sigma: qd = dq/dtheta * sigma / I(theta)."""
+        q, dq, _ = self.constraints.surface(theta)
+        return q, dq * sigma / float(np.asarray(self.robot.mass_matrix(q), dtype=float)[0] @ dq)
 
     def sigma(self, theta: float, sigma_plus: float) -> float:
         """sigma at theta from sigma+ at theta+ (nan where the momentum would vanish before theta)."""
@@ -145,8 +150,9 @@ class ZeroDynamics:
         return RestrictedMap(d2, float(v_minus), float(max(values)), float(zeta))
 
 
-def on_surface_state(constraints: VirtualConstraints, theta: float, sigma: float, robot: Robot) -> tuple[Array, Array]:
-    """(q, qd) on the surface at phase theta with momentum sigma: qd = dq/dtheta * sigma / I(theta)."""
-    q, dq, _ = constraints.surface(theta)
-    inertia = float(np.asarray(robot.mass_matrix(q), dtype=float)[0] @ dq)
-    return q, dq * sigma / inertia
+
+def gauss_legendre(f: Callable[[float], float], a: float, b: float) -> float:
+    """The 8-point Gauss-Legendre rule for the integral of ``f`` over [a, b]: fixed nodes, the same on every
+    machine."""
+    half, mid = 0.5 * (b - a), 0.5 * (a + b)
+    return half * sum(w * f(mid + half * x) for x, w in _GAUSS)
