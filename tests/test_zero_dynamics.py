@@ -17,6 +17,7 @@ from walkctl.controllers.hzd_law import hzd_torque
 from walkctl.linearization.phase import PhaseVariable, virtual_leg_angle, virtual_leg_phase
 from walkctl.robots.postures import symmetric_posture
 from walkctl.trajectories.bezier import bezier
+from walkctl.trajectories.hzd_gait import blend_constraints
 from walkctl.trajectories.virtual_constraints import VirtualConstraints
 from walkctl.trajectories.zero_dynamics import ZeroDynamics
 
@@ -24,16 +25,8 @@ from .conftest import ROBOT_BLOCKS, load_robot
 
 
 def blend_gait(robot, step_length=0.3, degree=5, knee_bend=0.5):
-    """Outputs: every actuated joint; alpha_2..alpha_M on the straight line between the end postures, the swing
-    knee (the 4th joint, where there is one) bent by ``knee_bend`` at mid-step; alpha_0, alpha_1 by invariance."""
-    q0, qT = symmetric_posture(robot, step_length)
-    phase = virtual_leg_phase(robot, 0.5 * (q0 + qT))
-    H0 = np.eye(robot.n_dof)[1:]
-    ks = np.arange(2, degree + 1)
-    free = np.array([H0 @ (q0 + k / degree * (qT - q0)) for k in ks]).T
-    if robot.n_dof >= 4:
-        free[2] += knee_bend * np.sin(np.pi * ks / degree)
-    return VirtualConstraints.impact_invariant(robot, H0, phase, free, phase(qT))
+    """The blend between the symmetric step's end postures (:func:`walkctl.trajectories.hzd_gait.blend_constraints`)."""
+    return blend_constraints(robot, step_length, degree, knee_bend)
 
 
 @pytest.mark.parametrize("name", ["four_link", "five_link"])

@@ -52,10 +52,18 @@ if TYPE_CHECKING:
     from .controllers.base import Controller, Saturation
     from .observers.base import Observer
     from .robots.base import Robot
+    from .trajectories.hzd_gait import HZDGait
     from .trajectories.reference_step import ReferenceStep
 
 KINDS: tuple[str, ...] = ("robot", "trajectory", "controller", "observer", "saturation", "sensor")
 ENTRY_POINT_GROUP = "walkctl.plugins"
+
+#: the kinds of gait (:attr:`PluginSpec.family`): a trajectory of one is tracked only by a controller of the same
+FAMILIES: dict[str, str] = {
+    "reference": "a reference step of the generalized Acrobot in time (chapters 4-5): the thesis's method",
+    "hzd": "virtual constraints of a phase variable, impact invariant (hybrid zero dynamics)",
+    "any": "works with every gait",
+}
 
 #: robot capabilities a plugin may require (see :func:`walkctl.robots.capabilities`)
 CAPABILITIES: dict[str, str] = {
@@ -96,6 +104,9 @@ class PluginSpec:
         Controllers: ``wrapper(robot, model, inner)`` for robots with constrained joints.
     deprecated : str or None
         Why and what to use instead; a :class:`DeprecationWarning` says it on :func:`make`.
+    family : str
+        The kind of gait: what a trajectory makes, what a controller tracks and an observer is designed on
+        (:data:`FAMILIES`); ``"any"`` for a plugin that works with every gait (zero torque, no observer).
     """
 
     kind: str
@@ -107,6 +118,7 @@ class PluginSpec:
     singular_guard: bool = False
     wrapper: str | Callable[..., Any] | None = None
     deprecated: str | None = None
+    family: str = "reference"
 
     @property
     def id(self) -> str:
@@ -135,7 +147,8 @@ class PluginSpec:
         """JSON-able description, stored in every result file."""
         return {"id": self.id, "entry_point": _name(self.entry_point), "defaults": dict(self.defaults),
                 "requires": builtins.list(self.requires), "singular_guard": self.singular_guard,
-                "wrapper": None if self.wrapper is None else _name(self.wrapper), "deprecated": self.deprecated}
+                "wrapper": None if self.wrapper is None else _name(self.wrapper), "deprecated": self.deprecated,
+                "family": self.family}
 
 
 def _docstring(target: str | Callable[..., Any]) -> str:
@@ -189,7 +202,7 @@ plugin_errors: dict[str, str] = {}
 def register(kind: str, name: str, entry_point: str | Callable[..., Any], *, config: str | type[BaseModel] | None = None,
              requires: tuple[str, ...] = (), singular_guard: bool = False,
              wrapper: str | Callable[..., Any] | None = None, deprecated: str | None = None,
-             override: bool = False, **defaults: object) -> PluginSpec:
+             family: str = "reference", override: bool = False, **defaults: object) -> PluginSpec:
     """Register a plugin factory under ``(kind, name)``.
 
     Raises
@@ -202,8 +215,10 @@ def register(kind: str, name: str, entry_point: str | Callable[..., Any], *, con
     unknown = [c for c in requires if c not in CAPABILITIES]
     if unknown:
         raise ValueError(f"unknown capabilities {unknown}; known: {', '.join(CAPABILITIES)}")
+    if family not in FAMILIES:
+        raise ValueError(f"unknown gait family {family!r}; known: {', '.join(FAMILIES)}")
     spec = PluginSpec(kind, name, entry_point, dict(defaults), config, tuple(requires), singular_guard, wrapper,
-                      deprecated)
+                      deprecated, family)
     with _lock:
         if (kind, name) in _specs and not override and _specs[(kind, name)] != spec:
             raise ValueError(f"{kind} plugin {name!r} is already registered")
@@ -293,7 +308,8 @@ def make(kind: str, name: str | None = None, **params: object) -> Any:
 @overload
 def make_from_config(kind: Literal["robot"], config: ConfigSection, **context: object) -> Robot: ...
 @overload
-def make_from_config(kind: Literal["trajectory"], config: ConfigSection, **context: object) -> ReferenceStep: ...
+def make_from_config(kind: Literal["trajectory"], config: ConfigSection, **context: object
+                     ) -> ReferenceStep | HZDGait: ...
 @overload
 def make_from_config(kind: Literal["controller"], config: ConfigSection, **context: object) -> Controller: ...
 @overload
@@ -375,9 +391,14 @@ def _register_builtins() -> None:
         module, cls = entry.split(":")
         r("controller", name, f"walkctl.controllers.{module}:{cls}.from_config", requires=ga, singular_guard=True,
           wrapper=wrap, config=f"walkctl.controllers.{module}:{cls.replace('Controller', 'Config')}")
+    r("trajectory", "hzd", "walkctl.trajectories.hzd_gait:tune", config="walkctl.trajectories.hzd_gait:HZDGaitConfig",
+      requires=ga, family="hzd")
+    r("controller", "hzd", "walkctl.controllers.hzd:HZDController.from_config", config="walkctl.controllers.hzd:HZDConfig",
+      requires=ga, family="hzd")
     r("controller", "passive", "walkctl.controllers.passive:PassiveController.from_config",
-      config="walkctl.controllers.passive:PassiveConfig")
-    r("observer", "none", "walkctl.observers.none:NoObserver.from_config", config="walkctl.observers.none:NoObserverConfig")
+      config="walkctl.controllers.passive:PassiveConfig", family="any")
+    r("observer", "none", "walkctl.observers.none:NoObserver.from_config", config="walkctl.observers.none:NoObserverConfig",
+      family="any")
     r("observer", "reduced", "walkctl.observers.reduced:ReducedObserver.from_config", requires=("two_joints",),
       config="walkctl.observers.reduced:ReducedObserverConfig")
     r("observer", "high_gain", "walkctl.observers.high_gain:HighGainObserver.from_config", requires=ga,

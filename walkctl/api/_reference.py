@@ -225,11 +225,12 @@ def tune(experiment: ExperimentLike, *, overrides: Sequence[str] = (),
     >>> walkctl.simulate("experiments/acrobot_multi_step.yaml", reference=ref, steps=3).status
     'completed'
     """
-    from ..experiment import build_reference, build_robot, specs_used
+    from ..experiment import build_robot, specs_used
+    from ..experiment.build import reference_step
 
     loaded = load_experiment(experiment, overrides)
     path = _output(loaded, output, "_reference", overwrite)
-    reference = build_reference(loaded, build_robot(loaded))
+    reference = reference_step(loaded, build_robot(loaded))
     layout = reference_layout(loaded, reference, specs_used(loaded)[:2])
     if path is not None:
         write_layout_file(path, layout)

@@ -19,7 +19,7 @@ import numpy as np
 from ..exceptions import SingularityError
 from ..linearization.kernels import xi_alpha_beta
 from ..numerics.jit import compiled
-from ..numerics.kernel_types import CTRL, GA, GA_BASE, WORK, ControllerKernel, address, run_ctrl, run_ga
+from ..numerics.kernel_types import CTRL, DYN, GA, GA_BASE, WORK, ControllerKernel, address, run_ctrl, run_dyn, run_ga
 from ..trajectories.kernels import reference_terms
 
 if TYPE_CHECKING:
@@ -61,7 +61,14 @@ class CompiledLaw:
         self.K = np.ascontiguousarray(kernel.data, dtype=float)
         self.R = reference_data(kernel.reference) if kernel.reference is not None else np.zeros(16)
         model: GeneralizedAcrobot | None = kernel.model
-        if model is not None:
+        self.dyn = 0
+        if kernel.dynamics is not None:  # a law of the whole robot: g is the robot's dyn output (D, then h)
+            rk = kernel.dynamics.kernel()
+            n = kernel.dynamics.n_dof
+            self.C, self.P, self.ga = np.zeros(16), np.ascontiguousarray(rk.params, dtype=float), 0
+            self.dyn = address(rk.dyn, DYN, "the robot's dyn")
+            size = n * (n + 1) // 2 + n
+        elif model is not None:
             mk = cast("KernelRobot", model.robot).kernel()
             self.C = constraint_data(model)
             self.P = np.ascontiguousarray(mk.params, dtype=float)
@@ -86,6 +93,8 @@ class CompiledLaw:
         g, out, work = np.zeros(self.g_size), np.zeros(max(self.m, 1) + 8), np.zeros(WORK)
         if self.ga:
             run_ga(self.ga, self.P, self.C, q[0], q[1], qd[0], qd[1], g)
+        elif self.dyn:
+            run_dyn(self.dyn, self.P, q, qd, g)
         run_ctrl(self.addr, float(t), q, qd, g, self.C, self.R, self.K, out, work)
         u = out[:self.m]
         if not np.all(np.isfinite(u)):

@@ -29,6 +29,8 @@ from ..io.schema import SECTIONS, overlay
 from ..linearization.acrobot_xi import AcrobotLinearization
 from ..robots.base import GeneralizedAcrobot, Robot, capabilities
 from ..simulation import PushEvent
+from ..trajectories.base import Gait
+from ..trajectories.hzd_gait import HZDGait
 from ..trajectories.reference_step import ReferenceStep
 
 if TYPE_CHECKING:
@@ -99,7 +101,7 @@ class Built:
     """
 
     robot: Robot
-    reference: ReferenceStep
+    reference: ReferenceStep | HZDGait
     controller: Controller
     observer: Observer
     saturation: Saturation
@@ -113,7 +115,8 @@ class Built:
     window_end: float = math.nan
 
     @property
-    def model(self) -> GeneralizedAcrobot:
+    def model(self) -> GeneralizedAcrobot | Robot:
+        """The reference's generalized Acrobot, or for an HZD gait the model robot itself."""
         return self.reference.robot
 
 
@@ -122,7 +125,18 @@ def _section(loaded: LoadedExperiment, name: str) -> Any:
 
 
 def check_compatible(loaded: LoadedExperiment, robot: Robot) -> None:
-    """Every plugin's ``requires`` against the robot's capabilities; ConfigError naming the section."""
+    """Every plugin's ``requires`` against the robot's capabilities, and the controller's and the observer's gait
+    family against the trajectory's (:data:`walkctl.registry.FAMILIES`); ConfigError naming the section."""
+    trajectory = registry.spec("trajectory", _section(loaded, "trajectory").kind)
+    for section in ("controller", "observer"):
+        kind = _section(loaded, section).kind
+        spec = registry.spec(section, kind)
+        if spec.family not in ("any", trajectory.family):
+            fits = sorted(s.name for s in registry.list_plugins(section) if s.family in ("any", trajectory.family))
+            raise ConfigError(
+                f"{loaded.source}: field '{section}.kind': {kind!r} works on {registry.FAMILIES[spec.family]}, and "
+                f"the trajectory {trajectory.name!r} is {registry.FAMILIES[trajectory.family]}. Accepted with this "
+                f"trajectory: {', '.join(fits) or 'none'}.")
     caps = capabilities(robot)
     for section in ("trajectory", "controller", "observer"):
         kind = _section(loaded, section).kind
@@ -168,8 +182,21 @@ def build_plant(loaded: LoadedExperiment, robot: Robot) -> Robot:
 STORED_LANDING_TOLERANCE = 1e-7
 
 
+def reference_step(loaded: LoadedExperiment, robot: Robot) -> ReferenceStep:
+    """The experiment's reference step (``walkctl tune-trajectory``); ConfigError for a gait of another family
+    (an HZD gait is designed, not tuned: ``walkctl optimize-gait``)."""
+    kind = loaded.config.trajectory.kind
+    family = registry.spec("trajectory", kind).family
+    reference = build_reference(loaded, robot) if family == "reference" else None
+    if not isinstance(reference, ReferenceStep):  # checked before the gait is built
+        raise ConfigError(f"{loaded.source}: field 'trajectory.kind': {kind!r} is {registry.FAMILIES[family]}, not "
+                          f"a reference step to tune; its gait is designed by walkctl optimize-gait and checked when "
+                          f"an experiment is built (walkctl simulate, walkctl poincare).")
+    return reference
+
+
 def build_reference(loaded: LoadedExperiment, robot: Robot, reference_file: str | Path | None = None
-                    ) -> ReferenceStep:
+                    ) -> ReferenceStep | HZDGait:
     """Tune the reference, or rebuild the tuned one stored in ``reference_file``."""
     cfg = loaded.config.trajectory
     params = {}  # the tuner's context beside its section: a stored reference's xi2_0
@@ -250,8 +277,8 @@ def build(loaded: LoadedExperiment, reference_file: str | Path | None = None, ca
             raise DesignError(f"{loaded.source}: field 'controller' ({c.controller.kind}): the design is undefined "
                               f"on this reference: {str(exc)[:300]}") from None
         wrapper = cspec.load_wrapper()
-        if model.constrained_joints and wrapper is not None:
-            controller = wrapper(robot, model, controller)
+        if wrapper is not None and isinstance(reference, ReferenceStep) and reference.robot.constrained_joints:
+            controller = wrapper(robot, reference.robot, controller)
         return controller
 
     controller = cache.get(loaded, "controller", make_controller, stored)
@@ -260,10 +287,12 @@ def build(loaded: LoadedExperiment, reference_file: str | Path | None = None, ca
     # the motors' limits are the simulated robot's (plant: overlays them too)
     saturation = cache.get(loaded, "saturation", lambda: registry.make_from_config(
         "saturation", c.saturation, biped=plant))
-    lin = AcrobotLinearization(model) if cspec.singular_guard else None
+    # the order-3 linearization's singular set ends a walk of a Chapter 5 design (a reference step's family)
+    lin = AcrobotLinearization(reference.robot) if cspec.singular_guard and isinstance(reference, ReferenceStep) \
+        else None
     sim = c.simulation
     horizon, window_end = math.inf, math.nan
-    if lin is not None:
+    if lin is not None and isinstance(reference, ReferenceStep):
         if sim.reference_end == "hold":
             if sim.hold_after > 1.0:
                 _check_controller_times(loaded, reference, sim.hold_after)
@@ -298,7 +327,7 @@ def specs_used(loaded: LoadedExperiment) -> list[dict[str, Any]]:
     return [registry.spec(s, _section(loaded, s).kind).describe() for s in SECTIONS]
 
 
-def start_time(loaded: LoadedExperiment, reference: ReferenceStep) -> float:
+def start_time(loaded: LoadedExperiment, reference: Gait) -> float:
     """Controller time of the initial state: ``start_phase * T`` (0 with an explicit initial state)."""
     sim = loaded.config.simulation
     return 0.0 if sim.initial_state is not None else sim.start_phase * reference.period
@@ -330,7 +359,7 @@ def initial_state(loaded: LoadedExperiment, built: Built) -> tuple[np.ndarray, n
     return state_at_start(loaded, built.plant, built.reference)
 
 
-def state_at_start(loaded: LoadedExperiment, robot: Robot, reference: ReferenceStep | None
+def state_at_start(loaded: LoadedExperiment, robot: Robot, reference: Gait | None
                    ) -> tuple[np.ndarray, np.ndarray]:
     """:func:`initial_state` from the simulated robot and the reference alone (``reference`` may be None when the
     experiment gives ``simulation.initial_state``)."""
@@ -372,5 +401,5 @@ def initial_posture(loaded: LoadedExperiment) -> tuple[Robot, np.ndarray]:
     return plant, state_at_start(loaded, plant, reference)[0]
 
 
-def push_events(loaded: LoadedExperiment, reference: ReferenceStep) -> tuple[PushEvent, ...]:
+def push_events(loaded: LoadedExperiment, reference: Gait) -> tuple[PushEvent, ...]:
     return tuple(PushEvent(p.step, p.phase * reference.period, p.impulse) for p in loaded.config.simulation.pushes)

@@ -296,10 +296,7 @@ def random_states(built: Built, states: int, seed: int) -> list[tuple[float, np.
     robot, reference = built.robot, built.reference
     period = float(reference.period)
     grid = np.linspace(0.0, period, 201)
-    xs = np.array([reference.state(float(t)) for t in grid])
-    model = reference.robot
-    if xs.shape[1] != 2 * robot.n_dof:
-        xs = np.array([model.lift_state(x) for x in xs])
+    xs = np.asarray(reference.full_state(grid), dtype=float)  # the whole robot's state on the gait
     n = robot.n_dof
     ranges = list(getattr(getattr(robot, "topology", None), "ranges", [None] * n))
     lo, hi = xs[:, :n].min(0) - ANGLE_MARGIN, xs[:, :n].max(0) + ANGLE_MARGIN

@@ -25,7 +25,7 @@ import numpy as np
 
 from ..analysis import feasibility as feas
 from ..analysis.hypotheses import ground_forces, hypothesis_report
-from ..analysis.tracking import tracking_errors
+from ..analysis.tracking import gait_errors
 from ..exceptions import ConfigError
 from ..io.experiment import LoadedExperiment
 from ..io.files.reference import write_reference_file
@@ -33,7 +33,16 @@ from ..io.files.schema import root_attributes
 from ..io.files.walk import write_poincare_file, write_walk_file
 from ..simulation import SimulationOptions, WalkResult, simulate_walk
 from ..trajectories.reference_step import ReferenceStep
-from .build import Built, build, build_reference, build_robot, initial_state, push_events, specs_used, start_time
+from .build import (
+    Built,
+    build,
+    build_robot,
+    initial_state,
+    push_events,
+    reference_step,
+    specs_used,
+    start_time,
+)
 
 if TYPE_CHECKING:
     from ..analysis.hybrid_stability import AnalyticStability
@@ -125,7 +134,7 @@ def tune_trajectory(loaded: LoadedExperiment, output: str | Path | None = None, 
     """Tune the experiment's reference and write it to HDF5 (``/reference``)."""
     path = output_path(loaded, output, "_reference", overwrite=overwrite)
     robot = build_robot(loaded)
-    reference = build_reference(loaded, robot)
+    reference = reference_step(loaded, robot)
     write_reference_file(path, loaded, reference, specs_used(loaded)[:2])
     return TuneRun(reference, path)
 
@@ -272,7 +281,7 @@ def analyse_walk(built: Built, result: WalkResult, config: feas.FeasibilityConfi
     step, and the feasibility verdict under ``"feasibility"`` (:func:`walkctl.analysis.feasibility.judge`)."""
     forces = ground_forces(built.plant, result)  # once, for the hypotheses and the verdict
     hypotheses = hypothesis_report(built.plant, result, forces)
-    return {**tracking_errors(built.reference, built.plant, result), **hypotheses,
+    return {**gait_errors(built.reference, built.plant, result), **hypotheses,
             "saturated_fraction": feas.saturated_fraction(built.plant, result),
             "feasibility": feas.judge(built.plant, result, built.reference.period, config,
                                       hypotheses=hypotheses, forces=forces)}

@@ -37,6 +37,8 @@ if TYPE_CHECKING:
 
 BLOCK_DIRS = {"robot": "robots", "trajectory": "trajectories", "controller": "controllers",
               "observer": "observers", "saturation": "saturation"}
+#: fields of a section that name a block of their own folder: (section, field) -> folder (a gait of ``kind: hzd``)
+NESTED_BLOCKS = {("trajectory", "gait"): "gaits"}
 CONFIG_PATH_ENV = "WALKCTL_CONFIG_PATH"
 #: a block is named, not given as a path: ``robot: ../../x`` must not read files from anywhere
 BLOCK_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]{0,99}")
@@ -134,9 +136,9 @@ def config_dirs(source: Path) -> list[Path]:
     return list(dict.fromkeys(dirs))
 
 
-def _block(section: str, name: str, source: Path) -> dict[str, Any] | None:
+def _block(section: str, name: str, source: Path, folder: str | None = None) -> dict[str, Any] | None:
     for d in config_dirs(source):
-        path = d / BLOCK_DIRS[section] / f"{name}.yaml"
+        path = d / (folder or BLOCK_DIRS[section]) / f"{name}.yaml"
         if path.is_file():
             data = read_yaml(path, f"the {section} block {name!r}")
             if not isinstance(data, dict):
@@ -174,7 +176,7 @@ def _resolve_section(section: str, value: object, source: Path, origin: str) -> 
         raise ConfigError(f"{origin}: field '{section}' must be a block name or a mapping with 'kind:', "
                           f"got {type(value).__name__} {quote(value)}.")
     _check_keys(section, value, origin)
-    value = dict(value)
+    value = _nested_blocks(section, dict(value), source, origin)
     name = value.pop("use", None)
     if name is None:
         return value, ""
@@ -192,7 +194,29 @@ def _resolve_section(section: str, value: object, source: Path, origin: str) -> 
             f"{', '.join(_known_blocks(section, source)) or '(none found)'} in {BLOCK_DIRS[section]}/ of "
             f"{', '.join(map(str, config_dirs(source))) or 'no configs directory'}, or a mapping with kind: "
             f"one of {', '.join(kinds)}.")
-    return {**block, **value}, str(name)
+    return _nested_blocks(section, {**block, **value}, source, origin), str(name)
+
+
+def _nested_blocks(section: str, value: dict[str, Any], source: Path, origin: str) -> dict[str, Any]:
+    """``value`` with each field of :data:`NESTED_BLOCKS` that names a block replaced by the block's mapping."""
+    for (sec, key), folder in NESTED_BLOCKS.items():
+        name = value.get(key)
+        if sec != section or not isinstance(name, str):
+            continue
+        where = f"{section}.{key}"
+        if not BLOCK_NAME.fullmatch(name):
+            raise ConfigError(f"{origin}: field '{where}': {quote(name)} is not a block name. Accepted: the name of a "
+                              f"file in {folder}/ of a configs directory, without '.yaml', or the mapping itself.")
+        block = _block(section, name, source, folder)
+        if block is None:
+            known = sorted({p.stem for d in config_dirs(source) for p in (d / folder).glob("*.yaml")})
+            close = difflib.get_close_matches(name, known, n=1)
+            hint = f" Did you mean {close[0]!r}?" if close else ""
+            raise ConfigError(f"{origin}: field '{where}': no block named {name!r} in {folder}/.{hint} Accepted: "
+                              f"{', '.join(known) or '(none found)'} in {folder}/ of "
+                              f"{', '.join(map(str, config_dirs(source))) or 'no configs directory'}.")
+        value = {**value, key: block}
+    return value
 
 
 def _check_keys(section: str, value: dict[Any, Any], origin: str) -> None:

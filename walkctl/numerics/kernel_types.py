@@ -56,7 +56,7 @@ if TYPE_CHECKING:
     from numba.core.typing import Signature
     from numba.core.typing.context import BaseContext
 
-    from ..robots.base import GeneralizedAcrobot
+    from ..robots.base import GeneralizedAcrobot, KernelRobot
     from ..trajectories.reference_step import ReferenceStep
 
 A = types.float64[::1]
@@ -186,7 +186,9 @@ CTRL_ARGUMENTS = (
     Argument("qd", "(n,)", "rad/s", "joint rates, or their estimates"),
     Argument("g", f"({GA_BASE} + 3 m_c + 1,)", "SI", "the model's ga output at (q, qd): d11, d12, d22, dd11/dq2, "
              "h1, h2, s = xi3, ds/dq1, ds/dq2, the Hessian term, then phi, phi', phi'' of each of the m_c "
-             "constrained joints, then d^2 d11/dq2^2 (computed once by the engine; unused without a model)"),
+             "constrained joints, then d^2 d11/dq2^2 (computed once by the engine; unused without a model); for a "
+             "kernel with ``dynamics`` (a law of the whole robot), that robot's dyn output at (q, qd) instead: D's "
+             "upper triangle row-major, then h"),
     Argument("C", "(C,)", "-", "the model's constraints (walkctl.linearization.kernels.constraint_data)"),
     Argument("R", "(R,)", "-", "the reference table (walkctl.trajectories.kernels.reference_data: period, "
              "t_max, xi2..xi4 at 0, w_ref = a + b t, then the spline table of its columns)"),
@@ -248,6 +250,9 @@ class ControllerKernel:
     model: GeneralizedAcrobot | None = None
     #: the declared layout of ``data`` (:mod:`walkctl.numerics.kernel_data`), or None for an undeclared one
     layout: Layout | None = None
+    #: the robot whose dynamics a law of the whole robot reads: its ``dyn`` output at (q, qd) (D's upper triangle,
+    #: then h) arrives in the kernel's ``g``, with its parameters (an HZD law); None: ``g`` is the model's ``ga``
+    dynamics: KernelRobot | None = None
 
 
 @dataclass(frozen=True)

@@ -723,8 +723,8 @@ def _plot_step_durations(ax: Axes, durations: np.ndarray, step_time: float | Non
         _step_axis(ax, len(durations))
 
 
-def _plot_error_norms(ax: Axes, after: np.ndarray, before: np.ndarray) -> None:
-    ax.set_title(r"tracking error $\|\xi - \xi_{ref}\|$ per step", fontsize="medium")
+def _plot_error_norms(ax: Axes, after: np.ndarray, before: np.ndarray, symbol: str = r"\xi - \xi_{ref}") -> None:
+    ax.set_title(rf"tracking error $\|{symbol}\|$ per step", fontsize="medium")
     if _bar_or_note(ax, after):
         n_after = np.linalg.norm(np.asarray(after).reshape(len(after), -1), axis=1)
         ax.semilogy(np.arange(len(n_after)), n_after, "o-", color="tab:red", label="after impact")
@@ -782,7 +782,8 @@ def _plot_peak_torque(ax: Axes, tau: np.ndarray, tau_requested: np.ndarray, step
 
 def plot_summary(lines: Sequence[str], step_durations: np.ndarray, xi_error_after: np.ndarray,
                  xi_error_before: np.ndarray, tau: np.ndarray, tau_requested: np.ndarray, step: np.ndarray,
-                 step_time: float | None = None, tau_max: float | Sequence[float] | None = None, title: str = ""
+                 step_time: float | None = None, tau_max: float | Sequence[float] | None = None, title: str = "",
+                 error_symbol: str = r"\xi - \xi_{ref}"
                  ) -> Figure:
     """One-page summary: a text block and three small per-step plots.
 
@@ -820,7 +821,7 @@ def plot_summary(lines: Sequence[str], step_durations: np.ndarray, xi_error_afte
                  transform=ax_text.transAxes)
     ax_d, ax_e, ax_t = right.subplots(3, 1)
     _plot_step_durations(ax_d, np.asarray(step_durations), step_time)
-    _plot_error_norms(ax_e, np.asarray(xi_error_after), np.asarray(xi_error_before))
+    _plot_error_norms(ax_e, np.asarray(xi_error_after), np.asarray(xi_error_before), error_symbol)
     _plot_peak_torque(ax_t, tau, tau_requested, step, tau_max)
     fig.suptitle(title)
     return mark_page(fig)

@@ -203,15 +203,27 @@ def _poincare_rows(p: PoincareData | None) -> list[SummarySection]:
     ])]
 
 
+def gait_error_arrays(data: WalkData) -> tuple[np.ndarray, np.ndarray, str]:
+    """(after impact, before impact, its symbol) of the walk's gait errors: xi - xi_ref of a reference step, or
+    (y, dy/dt) of an HZD gait's outputs."""
+    a = data.analysis
+    after = np.asarray(a.get("output_error_after_impact", np.zeros((0, 0))), dtype=float)
+    if after.size:
+        return after, np.asarray(a["output_error_before_impact"], dtype=float), r"(y, \dot y)"
+    return (np.asarray(a["xi_error_after_impact"], dtype=float), np.asarray(a["xi_error_before_impact"], dtype=float),
+            r"\xi - \xi_{ref}")
+
+
 def _step_rows(data: WalkData) -> list[tuple[str, str]]:
     durations = data.analysis["step_durations"]
-    err = data.analysis["xi_error_after_impact"]
+    err, _, symbol = gait_error_arrays(data)
     if not durations.size:
         return [("impacts", "no impact")]
     rows = [("durations [s]", f"{durations.min():.4g} .. {durations.max():.4g} (last {durations[-1]:.4g})")]
     norms = np.linalg.norm(err.reshape(len(err), -1), axis=1) if err.size else np.zeros(0)
     if norms.size:
-        rows.append(("||xi err|| after impact", f"first {norms[0]:.3g}, last {norms[-1]:.3g}"))
+        label = "||(y, dy/dt)||" if "y" in symbol else "||xi err||"
+        rows.append((f"{label} after impact", f"first {norms[0]:.3g}, last {norms[-1]:.3g}"))
     return rows
 
 
@@ -240,7 +252,8 @@ def summary_sections(data: WalkData) -> list[SummarySection]:
             ("kind", str(d.get("kind", "?"))),
             ("D (step len.)", f"{_fmt(d.get('step_length', '?'))} m"),
             ("T (step time)", f"{_fmt(d.get('step_time', '?'))} s"),
-            ("xi2_0", _fmt(d.get("xi2_0", "?"))),
+            *([("delta^2", _fmt(d["delta2"])), ("zeta*", f"{_fmt(d.get('zeta_star', '?'))} (kg m^2/s)^2")]
+              if "delta2" in d else [("xi2_0", _fmt(d.get("xi2_0", "?")))]),
         ]),
         ("torque", [("peak |tau| requested", _peak(data.tau_requested)),
                     ("peak |tau| applied", _peak(data.tau))]),
@@ -303,11 +316,11 @@ def summary_lines(data: WalkData) -> list[str]:
 
 def summary_figure(data: WalkData) -> Figure:
     """One-page summary of a walk."""
+    after, before, symbol = gait_error_arrays(data)
     return F.plot_summary(
-        summary_lines(data), data.analysis["step_durations"], data.analysis["xi_error_after_impact"],
-        data.analysis["xi_error_before_impact"], data.tau, data.tau_requested, data.step,
+        summary_lines(data), data.analysis["step_durations"], after, before, data.tau, data.tau_requested, data.step,
         step_time=data.step_time, tau_max=F.saturation_limit(data.saturation),
-        title=walk_title(data, "summary"))
+        title=walk_title(data, "summary"), error_symbol=symbol)
 
 
 def phase_planes_figure(data: WalkData) -> Figure:
@@ -397,6 +410,7 @@ def complete_mu(data: WalkData) -> None:
         from ..exceptions import WalkctlError
         from ..experiment import build_robot
         from ..io.experiment import load_experiment
+        from ..trajectories.reference_step import ReferenceStep
 
         try:
             loaded = load_experiment(data.config, source=data.attrs.get("source", "result file"))
@@ -404,6 +418,8 @@ def complete_mu(data: WalkData) -> None:
             reference = registry.make_from_config("trajectory", cfg, robot=build_robot(loaded),
                                                   xi2_0=float(data.design["xi2_0"]))
         except (WalkctlError, ValueError, ArithmeticError):
+            return
+        if not isinstance(reference, ReferenceStep):  # an HZD gait has no mu
             return
         t_d = np.linspace(0.0, reference.period, 141)
         m.derivatives_t, m.derivatives = t_d, reference.mu_derivatives(t_d, 4)

@@ -63,8 +63,12 @@ def _estimate_decay(built: Built, res: WalkResult, first: IntArray) -> dict[str,
     """|xi(estimate) - xi(state)| at t = 0 and at t = T of step 1 (its end if sooner), as the thesis's Figs.
     6.4a and 6.6a show the estimates, in the linearizing coordinates xi of the reference's (generalized) Acrobot."""
     from ..linearization.acrobot_xi import AcrobotLinearization
+    from ..trajectories.reference_step import ReferenceStep
 
-    lin = AcrobotLinearization(built.reference.robot)
+    reference = built.reference
+    if not isinstance(reference, ReferenceStep):  # an HZD gait has no embedded Acrobot's xi
+        return {}
+    lin = AcrobotLinearization(reference.robot)
     q_hat = res.q if res.q_hat is None else res.q_hat
     qd_hat = res.qd if res.qd_hat is None else res.qd_hat  # called only with estimates
     end = first[min(int(np.searchsorted(res.t_step[first], built.reference.period)), len(first) - 1)]

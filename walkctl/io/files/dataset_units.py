@@ -20,6 +20,8 @@ if TYPE_CHECKING:
 TEXT = "text"
 #: xi of (3.29): p, the angular momentum sigma about the stance foot and its first two time derivatives
 XI_UNITS = "rad (xi1 = p), kg m^2/s (xi2 = sigma), N m (xi3), N m/s (xi4)"
+#: an HZD gait's outputs y = H0 q - h_d(s) (p columns), then their rates (p columns)
+OUTPUT_UNITS = "rad (y), rad/s (dy/dt)"
 #: the coefficients of the error dynamics (5.4), e1' = mu1 e1 + mu2 e2 + mu3 e3, e in the units of xi: one per mu_i
 MU_COMPONENT_UNITS = ("1/s", "1/(kg m^2)", "1/(N m s)")
 MU_UNITS = ", ".join(f"{u} (mu{i + 1})" for i, u in enumerate(MU_COMPONENT_UNITS))
@@ -33,12 +35,13 @@ _STATES = {"q_minus": "rad", "qd_minus": "rad/s", "q_plus": "rad", "qd_plus": "r
 
 #: group -> dataset -> ``units`` attribute; the entries in general terms are replaced by the file's own strings
 UNITS: dict[str, dict[str, str]] = {
-    "reference": {**_SAMPLES, "xi": XI_UNITS, "w": "N m/s^2", "mu": MU_UNITS},
+    "reference": {**_SAMPLES, "xi": XI_UNITS, "w": "N m/s^2", "mu": MU_UNITS, "theta": "rad"},
     "simulation": {**_SAMPLES, "tau_requested": "N m", "q_hat": "rad", "qd_hat": "rad/s", "qd_error": "rad/s",
                    "observer_state": OBSERVER_UNITS, "estimation_error": OBSERVER_UNITS},
     "simulation/impacts": {"t": "s", **_STATES},
     # the hypotheses' metrics take the units of their descriptions (:func:`_analysis_units`)
     "analysis": {"xi_error_after_impact": XI_UNITS, "xi_error_before_impact": XI_UNITS, "step_durations": "s",
+                 "output_error_after_impact": OUTPUT_UNITS, "output_error_before_impact": OUTPUT_UNITS,
                  "swing_foot_clearance": "m", "saturated_fraction": "1"},
     "unsaturated": {**_SAMPLES, "impact_t": "s"},
     "poincare": {"fixed_point": SECTION_UNITS, "iterates": SECTION_UNITS,

@@ -22,6 +22,7 @@ from .layout import GroupLayout, Groups, Layout, layout_image, write_layout_file
 from .schema import _json_attr, _plain, points_of, root_attrs, verify_file
 
 if TYPE_CHECKING:
+    from ...trajectories.hzd_gait import HZDGait
     from ...trajectories.reference_step import ReferenceStep
     from ..experiment import LoadedExperiment
 
@@ -32,8 +33,15 @@ _MU = {"mu": (3,), "mu_derivatives_t": (), "mu_derivatives": (3, 5), "polytope_b
 
 
 # --------------------------------------------------------------------------- writing
-def reference_arrays(reference: ReferenceStep, n: int = 701) -> dict[str, Any]:
-    """The sampled reference over [0, T] as stored in ``/reference`` (constrained joints on their constraints)."""
+def reference_arrays(reference: ReferenceStep | HZDGait, n: int = 701) -> dict[str, Any]:
+    """The sampled reference over [0, T] as stored in ``/reference`` (constrained joints on their constraints);
+    for an HZD gait, its periodic orbit: t, the phase theta, q, qd, the law's torques on it and the points."""
+    from ...trajectories.hzd_gait import HZDGait
+
+    if isinstance(reference, HZDGait):
+        o = reference.orbit
+        return {"t": o.t, "theta": o.theta, "q": o.q, "qd": o.qd, "tau": o.tau,
+                "points": points_of(reference.robot, o.q)}
     t = np.linspace(0.0, reference.period, n)
     full = reference.full_state(t)
     dof = full.shape[-1] // 2
@@ -41,7 +49,7 @@ def reference_arrays(reference: ReferenceStep, n: int = 701) -> dict[str, Any]:
             "tau": reference.tau(t), "mu": reference.mu(t), "points": points_of(reference.robot.robot, full[:, :dof])}
 
 
-def reference_group(loaded: LoadedExperiment, reference: ReferenceStep) -> GroupLayout:
+def reference_group(loaded: LoadedExperiment, reference: ReferenceStep | HZDGait) -> GroupLayout:
     """``/reference``: the sampled step, its design and the experiment sections it was tuned for."""
     sections = {s: getattr(loaded.config, s).model_dump(mode="json") for s in ("robot", "trajectory")}
     return GroupLayout(reference_arrays(reference), UNITS["reference"],

@@ -39,6 +39,7 @@ _SIMULATION = {"t": (), "q": (2,), "qd": (2,), "tau": (1,), "tau_requested": (1,
                "q_hat": (2,), "qd_hat": (2,), "estimation_error": (2,), "points": (0, 2)}
 _IMPACTS = {"t": (), "q_minus": (2,), "qd_minus": (2,), "q_plus": (2,), "qd_plus": (2,)}
 _ANALYSIS = {"xi_error_after_impact": (4,), "xi_error_before_impact": (4,), "step_durations": (),
+             "output_error_after_impact": (0,), "output_error_before_impact": (0,),
              "swing_foot_clearance": (), "saturated_fraction": (),
              **{k: () for k in ("min_normal_force", "max_friction_ratio", "impact_normal_impulse",
                                 "impact_friction_ratio", "liftoff_velocity", "max_range_violation")}}

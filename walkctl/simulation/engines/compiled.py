@@ -86,7 +86,13 @@ def compiled_system(robot: Robot, controller: Controller, saturation: Saturation
     model = cast("EmbeddedAcrobot | None", ck.model if ck.model is not None else getattr(observer, "model", None))
     if model is None and linearization is not None:
         model = cast("EmbeddedAcrobot", linearization.robot)
-    if model is not None:
+    if ck.dynamics is not None:  # a law of the whole robot: the model's data are the model robot's D and h
+        if model is not None:
+            return (f"the controller {type(controller).__name__} reads the whole robot's dynamics, and the observer "
+                    f"{type(observer).__name__} a generalized Acrobot's: the compiled loop holds one model")
+        mk = ck.dynamics.kernel()
+        C, P_model, ga, n_constraints = np.zeros(16), mk.params, rk.ga, 0
+    elif model is not None:
         from ...linearization.kernels import constraint_data
 
         C = constraint_data(model)
@@ -112,7 +118,8 @@ def compiled_system(robot: Robot, controller: Controller, saturation: Saturation
     assert opts.size == loop.OPT
     kernels = ((rk.accel, kt.ACCEL, "the robot's accel"), (rk.guard, kt.GUARD, "the robot's guard"),
                (rk.impact, kt.IMPACT, "the robot's impact"), (rk.push, kt.PUSH, "the robot's push"),
-               (mk.dyn if model is not None else rk.dyn, kt.DYN, "the model's dyn"), (ga, kt.GA, "the model's ga"),
+               (mk.dyn if model is not None or ck.dynamics is not None else rk.dyn, kt.DYN, "the model's dyn"),
+               (ga, kt.GA, "the model's ga"),
                (ck.function, kt.CTRL, f"the controller {type(controller).__name__}"),
                (ok.estimate, kt.OBS_ESTIMATE, "the observer's estimate"),
                (ok.derivative, kt.OBS_DERIVATIVE, "the observer's derivative"),
@@ -124,8 +131,8 @@ def compiled_system(robot: Robot, controller: Controller, saturation: Saturation
     scratch = tuple(np.zeros(size) for size in loop.scratch_sizes(n, m, nz, ga_size, kt.WORK))
     dat = tuple(np.ascontiguousarray(a, dtype=float) for a in data) + scratch
     assert len(dat) == loop.D_SOL + 1
-    iv = np.array([n, m, nz, 1 if ck.wrap else 0, n_constraints, 1 if model is not None else 0, *robot.actuated],
-                  dtype=np.int64)
+    wrap = loop.WRAP_DYNAMICS if ck.dynamics is not None else loop.WRAP_CONSTRAINED if ck.wrap else loop.WRAP_NONE
+    iv = np.array([n, m, nz, wrap, n_constraints, 1 if model is not None else 0, *robot.actuated], dtype=np.int64)
     return CompiledSystem(fns, dat, iv, n, m, nz, tuple(k for k, _, _ in kernels))
 
 

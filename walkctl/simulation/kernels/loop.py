@@ -8,7 +8,8 @@ The system is passed around as three values:
   model's constraints ``C`` (:mod:`walkctl.linearization.kernels`), the reference ``R``, the controller's ``K``,
   the observer's ``O`` and sensor state ``S``, the torque limits, the plant's relabeling (``R`` row-major, then
   ``c``), the walk's numbers (``O_*``), then scratch arrays, one per use, so that no hot path slices an array;
-* ``iv``: int64 ``[n, m, nz, wrap, constraints, needs ga, then the coordinate each actuator drives]``.
+* ``iv``: int64 ``[n, m, nz, wrap, constraints, needs ga, then the coordinate each actuator drives]``; ``wrap``
+  is one of ``WRAP_NONE``, ``WRAP_CONSTRAINED``, ``WRAP_DYNAMICS``.
 """
 
 from __future__ import annotations
@@ -46,6 +47,9 @@ N_DATA = D_G
 OPT = 15
 # indices into iv
 I_N, I_M, I_NZ, I_WRAP, I_CONSTRAINTS, I_NEEDS_GA, I_ACTUATED = range(7)
+# iv[I_WRAP]: the controller's out is every torque (reading the model's ga); its u goes through the
+# constrained-joint loop; or every torque, reading the model robot's dyn (D, h) in g
+WRAP_NONE, WRAP_CONSTRAINED, WRAP_DYNAMICS = 0, 1, 2
 
 
 def scratch_sizes(n: int, m: int, nz: int, ga_size: int, work: int) -> tuple[int, ...]:
@@ -75,12 +79,15 @@ def requested_torque(t, qh, qdh, fns, dat, iv, tau):
     (:func:`walkctl.controllers.embedded.constrained_joint_torques`) when ``wrap``."""
     n, m, wrap = iv[I_N], iv[I_M], iv[I_WRAP]
     g = dat[D_G]
-    if iv[I_NEEDS_GA] != 0:
+    if wrap == WRAP_DYNAMICS:  # a law of the whole robot reads the model robot's D and h
+        g = dat[D_DYN]
+        call_dyn(fns[F_DYN], dat[D_MODEL], qh, qdh, g)
+    elif iv[I_NEEDS_GA] != 0:
         call_ga(fns[F_GA], dat[D_MODEL], dat[D_CONS], qh[0], qh[1], qdh[0], qdh[1], g)
     u = dat[D_U]
     tc = min(t, dat[D_OPTIONS][O_CLOCK_END])  # the controller's clock stops at hold_after T (reference_end: hold)
     call_ctrl(fns[F_CTRL], tc, qh, qdh, g, dat[D_CONS], dat[D_REF], dat[D_K], u, dat[D_CW])
-    if wrap == 0:
+    if wrap != WRAP_CONSTRAINED:
         for j in range(m):
             tau[j] = u[j]
         return
