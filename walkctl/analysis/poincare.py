@@ -144,18 +144,38 @@ class ReturnMap:
         return np.concatenate(([x[0]], x[2:n], x[n:2 * n]))
 
     def ground_q2(self, q: Array) -> float:
-        """q2 with the swing foot on the ground behind the stance foot, the other joints as in ``q``
-        (Newton from the straight-legged guess)."""
+        """q2 with the swing foot on the ground behind the stance foot, the other joints as in ``q``.
+
+        The root of the swing foot's height in q2 nearest the straight-legged guess pi + 2 (slope - q1) among those
+        with the foot behind the stance foot by at least the walk's ``min_step_forward`` (the distance an impact
+        must have), bracketed on a grid of +-1.5 rad and solved by Brent's method.  With bent knees the height has
+        a second root near the guess where the feet meet (the post-impact state of an HZD gait on the 4-link,
+        knees bent 0.2 rad, is 0.19 rad from it): Newton's method from the guess found that one.
+        """
+        from scipy.optimize import brentq
+
+        behind = max(float(self.options.min_step_forward), 1e-6)
+
         q = np.array(q, dtype=float)
-        q[1] = math.pi + 2.0 * (self.robot.slope - q[0])
-        for _ in range(30):
-            h = self.robot.swing_foot_height(q)
-            dh = float(self.robot.swing_foot_height_gradient(q)[1])
-            step = h / dh
-            q[1] -= step
-            if abs(step) < 1e-15:
-                break
-        return float(q[1])
+        guess = math.pi + 2.0 * (self.robot.slope - q[0])
+
+        def height(q2: float) -> float:
+            q[1] = q2
+            return float(self.robot.swing_foot_height(q))
+
+        grid = np.linspace(guess - 1.5, guess + 1.5, 301)
+        values = [height(float(v)) for v in grid]
+        roots = []
+        for a, b, ha, hb in zip(grid[:-1], grid[1:], values[:-1], values[1:]):
+            if ha == 0.0 or ha * hb < 0.0:
+                r = float(a) if ha == 0.0 else float(brentq(height, float(a), float(b), xtol=1e-15, rtol=1e-15))
+                q[1] = r
+                if self.robot.swing_foot_forward(q) < -behind:
+                    roots.append(r)
+        if not roots:
+            raise WalkctlError(f"no posture with the swing foot on the ground behind the stance foot for q = "
+                               f"{np.round(q, 6).tolist()} (q2 within 1.5 rad of {guess:.4f})")
+        return min(roots, key=lambda r: abs(r - guess))
 
     # ----------------------------------------------------------------- map
     def walk(self, x: Array, steps: int) -> WalkResult:

@@ -283,6 +283,8 @@ def poincare(
             typer.echo(f"analytic test (7.9), |eigenvalues|: {fmt(a.eigenvalues_79)}")
             typer.echo(f"analytic test with the moving impact time (saltation), |eigenvalues|: {fmt(a.eigenvalues)}")
             typer.echo(f"numeric Poincaré, |eigenvalues|: {fmt(r.eigenvalues)}")
+        if run.restricted is not None:
+            typer.echo(run.restricted.summary())
         typer.echo(f"long walk: {run.walk.status}, {count(run.walk.steps_completed)}; fitted rate of "
                    f"||x_k - x*|| = {run.fitted_rate:.6g}")
     if run.feasibility is not None:

@@ -25,6 +25,7 @@ import numpy as np
 
 from ..analysis import feasibility as feas
 from ..analysis.hypotheses import ground_forces, hypothesis_report
+from ..analysis.hzd_stability import RestrictedCheck, restricted_check
 from ..analysis.tracking import gait_errors
 from ..exceptions import ConfigError
 from ..io.experiment import LoadedExperiment
@@ -32,6 +33,7 @@ from ..io.files.reference import write_reference_file
 from ..io.files.schema import root_attributes
 from ..io.files.walk import write_poincare_file, write_walk_file
 from ..simulation import SimulationOptions, WalkResult, simulate_walk
+from ..trajectories.hzd_gait import HZDGait
 from ..trajectories.reference_step import ReferenceStep
 from .build import (
     Built,
@@ -298,6 +300,8 @@ class PoincareRun:
     analytic: AnalyticStability | None = None  # analysis.hybrid_stability.AnalyticStability
     #: the long walk's feasibility verdict (walkctl.analysis.feasibility.Feasibility)
     feasibility: feas.Feasibility | None = None
+    #: an HZD gait's restricted Poincaré map beside the full map (walkctl.analysis.hzd_stability.RestrictedCheck)
+    restricted: RestrictedCheck | None = None
 
 
 def run_poincare(loaded: LoadedExperiment, *, section: str | None = None, workers: int | None = None,
@@ -325,6 +329,10 @@ def run_poincare(loaded: LoadedExperiment, *, section: str | None = None, worker
     check_memory(loaded, built, n_steps)  # the long walk's, before the fixed point's search
     result, rmap, sec, opts = poincare_analysis(loaded, built, section=section, workers=workers,
                                                 on_evaluation=on_evaluation)
+    restricted = None
+    if isinstance(built.reference, HZDGait) and result.converged:  # the one-dimensional test beside the full map
+        restricted = restricted_check(built.reference, rmap.to_state(result.fixed_point), result.eigenvalues)
+        result.extra["restricted_map"] = restricted.as_dict()
     q0, qd0 = initial_state(loaded, built)
     walk_opts = replace(simulation_options(loaded, built), steps=n_steps)  # simulation tolerances
     if isinstance(sec, TimeSection):
@@ -346,7 +354,7 @@ def run_poincare(loaded: LoadedExperiment, *, section: str | None = None, worker
     analysis = analyse_walk(built, long_walk, loaded.config.feasibility)
     write_poincare_file(path, loaded, built, long_walk, analysis, specs_used(loaded),
                                 result, sec, states, distances, rate, analytic)
-    return PoincareRun(built, result, long_walk, distances, rate, path, analytic, analysis["feasibility"])
+    return PoincareRun(built, result, long_walk, distances, rate, path, analytic, analysis["feasibility"], restricted)
 
 
 def poincare_analysis(loaded: LoadedExperiment, built: Built, *, section: str | None = None,
@@ -374,6 +382,8 @@ def poincare_analysis(loaded: LoadedExperiment, built: Built, *, section: str | 
         x_ref = built.reference.full_state(sec.phase)
         n = len(x_ref) // 2
         guess = np.concatenate((x_ref, built.observer.exact_state(x_ref[:n], x_ref[n:])))
+    elif isinstance(built.reference, HZDGait):  # the gait's orbit just after the impact
+        guess = rmap.from_state(built.reference.full_state(0.0))
     else:
         q0, qd0 = initial_state(loaded, built)
         guess = rmap.from_state(np.concatenate((q0, qd0)))

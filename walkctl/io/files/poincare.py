@@ -106,6 +106,8 @@ def poincare_groups(built: Built, result: PoincareResult, sec: TimeSection | Pos
     if analytic is not None:
         attrs["analytic_test"] = {"eigenvalues_79": [abs(e) for e in analytic.eigenvalues_79],
                                   "eigenvalues_saltation": [abs(e) for e in analytic.eigenvalues]}
+    if "restricted_map" in result.extra:  # an HZD gait's one-dimensional test (walkctl.analysis.hzd_stability)
+        attrs["restricted_map"] = result.extra["restricted_map"]
     return {"poincare": GroupLayout({
         "fixed_point": result.fixed_point, "jacobian": result.jacobian,
         "jacobian_small_step": result.jacobian_small_step, "eigenvalues": result.eigenvalues.astype(complex),
