@@ -38,6 +38,8 @@ class GaitNLP:
     names: tuple[str, ...]
     #: x -> (delta^2, V_zd at the nodes): to place the start's sigma- above the potential's hump
     potential: Callable[[Array], tuple[float, Array]]
+    #: x -> (alpha (p, M + 1), theta+, theta-) as the NLP has them
+    constraints: Callable[[Array], tuple[Array, float, float]]
 
 
 def chebyshev_nodes(N: int) -> tuple[Array, Array]:
@@ -99,9 +101,10 @@ def build_nlp(ca: ModuleType, model: CasadiModel, robot: PlanarBiped, problem: "
     D_plus, _, _ = model.dynamics(q_p, qd_plus)
     delta = (D_plus[0, :] @ qd_plus) / Is[-1]
     d2 = delta * delta
-    zeta_m = 0.5 * sigma_m * sigma_m
+    lifted = problem.fixed_point == "lifted"
+    zeta_m = 0.5 * sigma_m * sigma_m if lifted else -V[-1] / (1.0 - d2)
     sigma2 = 2.0 * (d2 * zeta_m - V)
-    thd = ca.sqrt(ca.fmax(sigma2, 1e-6 * zeta_m)) / Icol
+    thd = ca.sqrt(ca.fmax(sigma2, 1e-6 * ca.fabs(zeta_m) + 1e-12)) / Icol
     weights = ca.DM(Q[-1])
     names: list[str] = []
     g_list: list[object] = []
@@ -115,7 +118,7 @@ def build_nlp(ca: ModuleType, model: CasadiModel, robot: PlanarBiped, problem: "
         lb.extend([lo] * size)
         ub.extend([hi] * size)
 
-    u_sq, power = [], []
+    u_sq, power, ratios = [], [], []
     W = m * g
     _, height_m, length, _ = model.kinematics(q_m)
     for k in range(N):
@@ -127,6 +130,7 @@ def build_nlp(ca: ModuleType, model: CasadiModel, robot: PlanarBiped, problem: "
         u = ca.DM(Ma_invT) @ tau
         w = ca.DM(Mmap) @ qd
         F = model.reaction(qs[k], qd, qdd)
+        ratios.append(ca.fabs(F[0]) / F[1])
         u_sq.append(ca.sumsqr(u) / th)
         power.append(ca.sum1(ca.sqrt((u * w) ** 2 + 1e-4) - 1e-2) / th)
         add("torque", u / ca.DM(np.where(np.isfinite(torque_lim), torque_lim, 1e30)), -1.0, 1.0)
@@ -135,7 +139,7 @@ def build_nlp(ca: ModuleType, model: CasadiModel, robot: PlanarBiped, problem: "
         add("friction", ca.vertcat(F[0] - mu * F[1], -F[0] - mu * F[1]) / W, -np.inf, 0.0)
         for j, r in enumerate(robot.topology.ranges):
             if r is not None:
-                add("range", qs[k][j], r[0], r[1])
+                add("range", qs[k][j], r[0] + problem.range_margin, r[1] - problem.range_margin)
         if problem.clearance is not None and 0 < k < N - 1:
             add("foot_height", model.kinematics(qs[k])[1], 0.0, np.inf)
     step_time = span * ca.dot(weights, 1.0 / thd)
@@ -148,7 +152,8 @@ def build_nlp(ca: ModuleType, model: CasadiModel, robot: PlanarBiped, problem: "
     add("landing_height", height_m, 0.0, 0.0)
     add("step_length", length, 0.05 * robot.leg_length, 2.0 * robot.leg_length)
     add("span", span, 0.05, np.pi)
-    add("fixed_point", (zeta_m * (1.0 - d2) + V[-1]) / (W * robot.leg_length), 0.0, 0.0)
+    if lifted:
+        add("fixed_point", (zeta_m * (1.0 - d2) + V[-1]) / (W * robot.leg_length), 0.0, 0.0)
     add("delta", delta, 0.05, np.sqrt(problem.delta2_max))
     add("momentum", sigma2 / (2.0 * zeta_m), problem.momentum_margin, np.inf)
     add("inertia", Icol / (m * robot.leg_length ** 2), 1e-3, np.inf)
@@ -167,17 +172,19 @@ def build_nlp(ca: ModuleType, model: CasadiModel, robot: PlanarBiped, problem: "
     opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.tol": problem.tol,
             "ipopt.max_iter": problem.max_iter, "ipopt.sb": "yes"}
     solver = ca.nlpsol("gait", "ipopt", {"x": X, "f": J / J_ref, "g": gvec}, opts)
-    peaks = ca.Function("report", [X], [J, step_time, length, d2, zeta_m, ca.mmin(sigma2), gvec])
+    peaks = ca.Function("report", [X], [J, step_time, length, d2, zeta_m, ca.mmin(sigma2), ca.mmax(ca.vertcat(*ratios)), gvec])
     lbx = np.full(X.numel(), -np.inf)
     ubx = np.full(X.numel(), np.inf)
     lbx[-1] = 1e-3
+    if not lifted:
+        lbx[-1] = ubx[-1] = 1.0  # unused
     lbg_arr, ubg_arr = np.array(lb), np.array(ub)
     name_arr = np.array(names)
 
     def report(x: Array) -> dict[str, float]:
-        J_, T_, L_, d2_, z_, s2_, gv = (np.asarray(v, dtype=float).ravel() for v in peaks(x))
+        J_, T_, L_, d2_, z_, s2_, fr_, gv = (np.asarray(v, dtype=float).ravel() for v in peaks(x))
         out = {"objective": float(J_[0]), "step_time": float(T_[0]), "step_length": float(L_[0]),
-               "delta2": float(d2_[0]), "zeta_star": float(z_[0]), "min_sigma2": float(s2_[0])}
+               "delta2": float(d2_[0]), "zeta_star": float(z_[0]), "min_sigma2": float(s2_[0]), "friction_ratio": float(fr_[0])}
         for key in ("torque", "rate"):
             out[f"peak_{key}_fraction"] = float(np.max(np.abs(gv[name_arr == key])))
         out["min_normal_force_fraction"] = float(np.min(gv[name_arr == "normal_force"]))
@@ -189,9 +196,14 @@ def build_nlp(ca: ModuleType, model: CasadiModel, robot: PlanarBiped, problem: "
         return out
 
     zd = ca.Function("zd", [X], [d2, V])
+    surface = ca.Function("surface", [X], [alpha, theta_p, theta_m])
+
+    def constraints(x: Array) -> tuple[Array, float, float]:
+        a_, tp_, tm_ = surface(x)
+        return np.asarray(a_, dtype=float), float(tp_), float(tm_)
 
     def potential(x: Array) -> tuple[float, Array]:
         d2_, V_ = zd(x)
         return float(d2_), np.asarray(V_, dtype=float).ravel()
 
-    return GaitNLP(solver, lbg_arr, ubg_arr, lbx, ubx, report, tuple(names), potential)
+    return GaitNLP(solver, lbg_arr, ubg_arr, lbx, ubx, report, tuple(names), potential, constraints)

@@ -86,6 +86,8 @@ class GaitProblem:
         N, odd, Chebyshev-Gauss-Lobatto phases.
     objective : str
         ``torque_squared`` or ``cost_of_transport``.
+    range_margin : float
+        The joint ranges are narrowed by this much at the nodes [rad], so that they hold between them too.
     normal_force_min : float
         Least normal force, as a fraction of the weight m g [1].
     momentum_margin : float
@@ -94,6 +96,9 @@ class GaitProblem:
         Upper bound of delta^2 [1] (the fixed point's contraction per step).
     seed, perturbation : int or None, float
         A start perturbed by ``perturbation`` rad (normal, seeded) from the default initial guess.
+    fixed_point : str
+        ``lifted`` (sigma- a variable, the fixed-point equation a constraint) or ``closed_form``
+        (zeta* = -V_zd(theta-)/(1 - delta^2), sigma- fixed); see the module docstring.
     tol, max_iter : float, int
         IPOPT's tolerance and iteration limit.
     """
@@ -108,11 +113,13 @@ class GaitProblem:
     clearance: float | None = 0.10
     samples: int = 31
     objective: str = "torque_squared"
+    range_margin: float = 0.002
     normal_force_min: float = 0.05
     momentum_margin: float = 0.05
     delta2_max: float = 0.99
     seed: int | None = None
-    perturbation: float = 0.05
+    perturbation: float = 0.1
+    fixed_point: str = "lifted"
     tol: float = 1e-8
     max_iter: int = 500
 
@@ -121,6 +128,8 @@ class GaitProblem:
             raise ValueError("give exactly one of speed and step_length")
         if self.objective not in OBJECTIVES:
             raise ValueError(f"objective {self.objective!r}: one of {', '.join(OBJECTIVES)}")
+        if self.fixed_point not in ("lifted", "closed_form"):
+            raise ValueError(f"fixed_point {self.fixed_point!r}: lifted or closed_form")
         if self.samples < 5 or self.samples % 2 == 0:
             raise ValueError("samples must be odd and at least 5 (s = 1/2 is a node)")
         if self.degree < 3:
@@ -260,7 +269,7 @@ def optimize_gait(robot: PlanarBiped, problem: GaitProblem | None = None, initia
         # delta^2 zeta- - max V_zd is the guessed zeta- again
         d2, V = nlp.potential(x0)
         zeta = 0.5 * sigma0 * sigma0
-        x0[-1] = math.sqrt(2.0 * max(zeta, (float(np.max(V)) + zeta) / max(d2, 0.05)))
+        x0[-1] = 1.0 if problem.fixed_point == "closed_form" else math.sqrt(2.0 * max(zeta, (float(np.max(V)) + zeta) / max(d2, 0.05)))
     else:
         x0 = np.asarray(initial, dtype=float)
     t0 = time.perf_counter()
@@ -271,7 +280,12 @@ def optimize_gait(robot: PlanarBiped, problem: GaitProblem | None = None, initia
     rep = nlp.report(x)
     p = robot.n_inputs
     free = x[:-2].reshape((p, problem.degree - 1), order="F")
-    vc = VirtualConstraints.impact_invariant(robot, gait_outputs(robot), phase, free, float(x[-2]), search=0.05)
+    alpha, theta_p, theta_m = nlp.constraints(x)
+    try:  # walkctl's own construction from the free coefficients: what every downstream use will rebuild
+        vc = VirtualConstraints.impact_invariant(robot, gait_outputs(robot), phase, free, theta_m, search=0.05)
+    except ValueError:  # a failed solve can end where the foot does not land: keep the NLP's coefficients
+        vc = VirtualConstraints(gait_outputs(robot), phase, alpha, theta_p, theta_m)
+    rep["alpha_difference"] = float(np.max(np.abs(vc.alpha - alpha)))
     settings = {k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(problem).items()}
     return GaitSolution(vc, rep["objective"], rep["step_time"], rep["step_length"],
                         rep["step_length"] / rep["step_time"], rep["delta2"], rep["zeta_star"],
