@@ -25,6 +25,7 @@ import importlib
 import time
 from dataclasses import dataclass
 from types import ModuleType
+from typing import TYPE_CHECKING
 
 import numpy as np
 import sympy as sp
@@ -32,6 +33,10 @@ import sympy as sp
 from ..numerics import Array
 from ..robots.biped_symbolic import derive
 from ..robots.planar_biped import PlanarBiped
+
+if TYPE_CHECKING:  # CasADi has no type information: its names are unchecked types
+    from casadi import SX
+    from casadi import Function as CasadiFunction
 
 EXTRA_HINT = "pip install 'walkctl[opt]'"
 
@@ -67,17 +72,17 @@ class CasadiModel:
     """
 
     n: int
-    dynamics: object
-    kinematics: object
-    impact: object
-    reaction: object
+    dynamics: "CasadiFunction"
+    kinematics: "CasadiFunction"
+    impact: "CasadiFunction"
+    reaction: "CasadiFunction"
     relabel_matrix: Array
     relabel_offset: Array
     timings: dict[str, float]
 
 
 def _to_sx(ca: ModuleType, exprs: list[sp.Expr], args: tuple[tuple[sp.Symbol, ...], ...],
-           values: tuple[object, ...]) -> object:
+           values: tuple[object, ...]) -> "SX":
     fn = sp.lambdify(args, exprs, modules=[{"sin": ca.sin, "cos": ca.cos}], cse=True)
     return ca.vertcat(*[ca.SX(v) if isinstance(v, (int, float)) else v for v in fn(*values)])
 

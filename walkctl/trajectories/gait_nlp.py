@@ -22,6 +22,9 @@ from .bezier import bezier
 from .casadi_model import CasadiModel
 
 if TYPE_CHECKING:
+    from casadi import SX
+    from casadi import Function as CasadiFunction
+
     from .gait_optimization import GaitProblem
 
 
@@ -29,7 +32,7 @@ if TYPE_CHECKING:
 class GaitNLP:
     """An IPOPT solver of the gait NLP, its bounds, and ``report(x)`` -> the NLP's quantities at x."""
 
-    solver: Callable[..., dict[str, object]]
+    solver: "CasadiFunction"
     lbg: Array
     ubg: Array
     lbx: Array
@@ -58,7 +61,7 @@ def chebyshev_nodes(N: int) -> tuple[Array, Array]:
 def build_nlp(ca: ModuleType, model: CasadiModel, robot: PlanarBiped, problem: "GaitProblem",
               phase: PhaseVariable, H0: Array) -> GaitNLP:
     """The NLP of :mod:`.gait_optimization` for ``robot`` (see there)."""
-    n, p, M, N = robot.n_dof, robot.n_inputs, problem.degree, problem.samples
+    p, M, N = robot.n_inputs, problem.degree, problem.samples
     m, g = float(robot.total_mass), float(robot.gravity)
     torque_lim, rate_lim = actuator_limits(robot)
     if problem.torque_limit is not None:
@@ -85,7 +88,14 @@ def build_nlp(ca: ModuleType, model: CasadiModel, robot: PlanarBiped, problem: "
     alpha = ca.horzcat(a0, a1, free)
     s_nodes, Q = chebyshev_nodes(N)
     basis = [bezier(np.eye(M + 1), float(s), 2) for s in s_nodes]  # rows: each coefficient's weight
-    qs, dqs, ddqs, Is, kappas, Ds, hCs, Gs = [], [], [], [], [], [], [], []
+    qs: list[SX] = []
+    dqs: list[SX] = []
+    ddqs: list[SX] = []
+    Is: list[SX] = []
+    kappas: list[SX] = []
+    Ds: list[SX] = []
+    hCs: list[SX] = []
+    Gs: list[SX] = []
     for k, s in enumerate(s_nodes):
         b0, b1, b2 = (ca.DM(v) for v in basis[k])
         q = H_inv @ ca.vertcat(alpha @ b0, theta_p + s * span)
@@ -107,18 +117,20 @@ def build_nlp(ca: ModuleType, model: CasadiModel, robot: PlanarBiped, problem: "
     thd = ca.sqrt(ca.fmax(sigma2, 1e-6 * ca.fabs(zeta_m) + 1e-12)) / Icol
     weights = ca.DM(Q[-1])
     names: list[str] = []
-    g_list: list[object] = []
+    g_list: list[SX] = []
     lb: list[float] = []
     ub: list[float] = []
 
-    def add(name: str, expr: object, lo: float, hi: float) -> None:
+    def add(name: str, expr: "SX", lo: float, hi: float) -> None:
         size = int(ca.SX(expr).numel())
         names.extend([name] * size)
         g_list.append(ca.vec(expr))
         lb.extend([lo] * size)
         ub.extend([hi] * size)
 
-    u_sq, power, ratios = [], [], []
+    u_sq: list[SX] = []
+    power: list[SX] = []
+    ratios: list[SX] = []
     W = m * g
     _, height_m, length, _ = model.kinematics(q_m)
     for k in range(N):
@@ -172,7 +184,8 @@ def build_nlp(ca: ModuleType, model: CasadiModel, robot: PlanarBiped, problem: "
     opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.tol": problem.tol,
             "ipopt.max_iter": problem.max_iter, "ipopt.sb": "yes"}
     solver = ca.nlpsol("gait", "ipopt", {"x": X, "f": J / J_ref, "g": gvec}, opts)
-    peaks = ca.Function("report", [X], [J, step_time, length, d2, zeta_m, ca.mmin(sigma2), ca.mmax(ca.vertcat(*ratios)), gvec])
+    peaks = ca.Function("report", [X], [J, step_time, length, d2, zeta_m, ca.mmin(sigma2),
+                                        ca.mmax(ca.vertcat(*ratios)), gvec])
     lbx = np.full(X.numel(), -np.inf)
     ubx = np.full(X.numel(), np.inf)
     lbx[-1] = 1e-3
@@ -184,7 +197,8 @@ def build_nlp(ca: ModuleType, model: CasadiModel, robot: PlanarBiped, problem: "
     def report(x: Array) -> dict[str, float]:
         J_, T_, L_, d2_, z_, s2_, fr_, gv = (np.asarray(v, dtype=float).ravel() for v in peaks(x))
         out = {"objective": float(J_[0]), "step_time": float(T_[0]), "step_length": float(L_[0]),
-               "delta2": float(d2_[0]), "zeta_star": float(z_[0]), "min_sigma2": float(s2_[0]), "friction_ratio": float(fr_[0])}
+               "delta2": float(d2_[0]), "zeta_star": float(z_[0]), "min_sigma2": float(s2_[0]),
+               "friction_ratio": float(fr_[0])}
         for key in ("torque", "rate"):
             out[f"peak_{key}_fraction"] = float(np.max(np.abs(gv[name_arr == key])))
         out["min_normal_force_fraction"] = float(np.min(gv[name_arr == "normal_force"]))

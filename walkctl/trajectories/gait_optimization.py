@@ -42,7 +42,6 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import asdict, dataclass, field
-from types import ModuleType
 
 import numpy as np
 
@@ -51,7 +50,6 @@ from ..linearization.phase import PhaseVariable, virtual_leg_phase
 from ..numerics import Array
 from ..robots.planar_biped import PlanarBiped
 from ..robots.postures import symmetric_posture
-from .bezier import bezier
 from .casadi_model import CasadiModel, casadi_model, require_casadi
 from .gait_nlp import GaitNLP, build_nlp
 from .hzd_orbit import periodic_orbit
@@ -210,8 +208,8 @@ def initial_guess(robot: PlanarBiped, problem: GaitProblem) -> tuple[PhaseVariab
     ``perturbation`` rad to the coefficients and a relative one to sigma-.
     """
     T0 = 0.5 * (problem.step_time[0] + problem.step_time[1])
-    L0 = problem.step_length if problem.speed is None else problem.speed * T0
-    L0 = min(float(L0), 0.8 * robot.leg_length)
+    L0 = float(problem.step_length or 0.0) if problem.speed is None else problem.speed * T0
+    L0 = min(L0, 0.8 * robot.leg_length)
     q0, qT = symmetric_posture(robot, L0)
     phase = virtual_leg_phase(robot, 0.5 * (q0 + qT))
     H0 = gait_outputs(robot)
@@ -269,7 +267,8 @@ def optimize_gait(robot: PlanarBiped, problem: GaitProblem | None = None, initia
         # delta^2 zeta- - max V_zd is the guessed zeta- again
         d2, V = nlp.potential(x0)
         zeta = 0.5 * sigma0 * sigma0
-        x0[-1] = 1.0 if problem.fixed_point == "closed_form" else math.sqrt(2.0 * max(zeta, (float(np.max(V)) + zeta) / max(d2, 0.05)))
+        lifted = math.sqrt(2.0 * max(zeta, (float(np.max(V)) + zeta) / max(d2, 0.05)))
+        x0[-1] = lifted if problem.fixed_point == "lifted" else 1.0
     else:
         x0 = np.asarray(initial, dtype=float)
     t0 = time.perf_counter()
@@ -327,5 +326,5 @@ def _trapezoid(y: Array, t: Array) -> float:
     return float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(t)))
 
 
-__all__ = ["GaitProblem", "GaitSolution", "GaitNLP", "optimize_gait", "initial_guess", "verify", "gait_outputs",
-           "bezier", "ModuleType"]
+__all__ = ["GaitProblem", "GaitSolution", "GaitNLP", "CasadiModel", "casadi_model", "optimize_gait", "initial_guess",
+           "verify", "gait_outputs"]
