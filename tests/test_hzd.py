@@ -15,7 +15,7 @@ from walkctl.trajectories.hzd_gait import GaitBlock, blend_constraints, constrai
 
 from .conftest import ROBOT_BLOCKS, ROOT, load_robot, run_cli
 
-EXPERIMENT = ROOT / "experiments" / "four_link_hzd_blend_slope.yaml"
+EXPERIMENT = ROOT / "experiments" / "four_link_hzd.yaml"
 
 
 @pytest.mark.parametrize("name", ROBOT_BLOCKS)
@@ -74,8 +74,8 @@ def test_coefficients_that_are_not_impact_invariant_are_refused():
 
 def test_a_missing_gait_block_names_the_folder_and_the_close_name(tmp_path):
     data = yaml.safe_load(EXPERIMENT.read_text())
-    data["trajectory"]["gait"] = "four_link_blend_slope06"
-    with pytest.raises(ConfigError, match="gaits/.*Did you mean 'four_link_blend_slope006'"):
+    data["trajectory"]["gait"] = "four_link_5"
+    with pytest.raises(ConfigError, match="gaits/.*Did you mean .four_link_05."):
         load_experiment(data, source=EXPERIMENT)
 
 

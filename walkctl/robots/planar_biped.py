@@ -223,6 +223,16 @@ class PlanarBiped:
         D[:, j, i] = upper
         return D
 
+    def mass_matrix_batch(self, q: Array) -> Array:
+        """:meth:`mass_matrix` of every sample, shape (N, n, n)."""
+        q = _samples(q, self.n_dof)
+        return self._upper_to_full(self._terms(self._gen.mass_matrix_terms, *q.T))
+
+    def gravity_vector_batch(self, q: Array) -> Array:
+        """:meth:`gravity_vector` of every sample, shape (N, n)."""
+        q = _samples(q, self.n_dof)
+        return self._terms(self._gen.gravity_terms, *q.T)
+
     def acceleration_batch(self, q: Array, qd: Array, tau: Array) -> Array:
         """qdd from (2.7) of every sample, shape (N, n), for ``q``, ``qd`` (N, n) and ``tau`` (N, n_inputs).
 

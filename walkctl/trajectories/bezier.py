@@ -19,15 +19,17 @@ import numpy as np
 from ..numerics import Array
 
 
-def bernstein(degree: int, s: float) -> Array:
-    """The Bernstein basis b_{k,degree}(s), k = 0..degree, shape (degree + 1,)."""
-    k = np.arange(degree + 1)
-    binom = np.array([comb(degree, int(i)) for i in k], dtype=float)
-    return binom * s ** k * (1.0 - s) ** (degree - k)
+def bernstein(degree: int, s: float | Array) -> Array:
+    """The Bernstein basis b_{k,degree}(s), k = 0..degree: shape (degree + 1,) for a scalar s, (degree + 1, N) for
+    N phases."""
+    k = np.arange(degree + 1).reshape((-1,) + (1,) * np.ndim(s))
+    binom = np.array([comb(degree, int(i)) for i in k.ravel()], dtype=float).reshape(k.shape)
+    return np.asarray(binom * np.power(s, k) * np.power(1.0 - np.asarray(s, dtype=float), degree - k), dtype=float)
 
 
-def bezier(alpha: Array, s: float, order: int = 2) -> tuple[Array, ...]:
-    """(h, h', ..., h^(order)) at s for coefficients ``alpha`` of shape (p, M + 1); each of shape (p,).
+def bezier(alpha: Array, s: float | Array, order: int = 2) -> tuple[Array, ...]:
+    """(h, h', ..., h^(order)) at s for coefficients ``alpha`` of shape (p, M + 1); each of shape (p,), or (p, N)
+    for N phases.
 
     Derivatives are with respect to s.  Degree M >= order is required.
     """

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Literal
+from typing import Callable, Literal
 
 import numpy as np
 from pydantic import Field
@@ -125,15 +125,56 @@ class HZDGait:
                              self.zero_dynamics.inertia(vc.theta_plus) * vc.span)
 
     def full_state(self, t: float | Array) -> Array:
-        """(q, qd) on the orbit at time t since the impact (clipped to [0, period]), shape ``t.shape + (2 n,)``."""
-        zd = self.zero_dynamics
-        sigma_plus = self._sigma_plus()
+        """(q, qd) on the orbit at time t since the impact (clipped to [0, period]), shape ``t.shape + (2 n,)``.
+
+        The phase at t inverts the orbit's t(theta), a cubic Hermite interpolant of its samples with the exact
+        slope dt/dtheta = I/sigma (fourth order: within 1e-12 s of :meth:`phase_at`'s quadrature on the shipped
+        gaits, tested), by Newton's method; the state is then exactly on the surface with the orbit's momentum
+        sigma(theta) = sqrt(2 (delta^2 zeta* - V_zd(theta))), V_zd interpolated the same way (dV/dtheta = -I kappa).
+        A walk's every sample costs one evaluation of D, not a quadrature.
+        """
+        theta_of_t, sigma_of_theta = self._interpolants()
         times = np.asarray(t, dtype=float)
-        out = []
-        for tk in times.ravel():
-            theta = self.phase_at(float(tk))
-            out.append(np.concatenate(zd.state(theta, zd.sigma(theta, sigma_plus))))
-        return np.array(out).reshape(times.shape + (2 * self.robot.n_dof,))
+        theta = theta_of_t(np.clip(times.ravel(), 0.0, self.period))
+        q, dq, _ = self.constraints.surface_batch(theta)
+        inertia = np.asarray(self.zero_dynamics.inertia_batch(theta), dtype=float)
+        qd = dq * (sigma_of_theta(theta) / inertia)[:, None]
+        return np.hstack((q, qd)).reshape(times.shape + (2 * self.robot.n_dof,))
+
+    def _interpolants(self) -> tuple[Callable[[Array], Array], Callable[[Array], Array]]:
+        cached = self.__dict__.get("_interp")
+        if cached is not None:
+            return cached  # type: ignore[no-any-return]
+        from scipy.interpolate import CubicHermiteSpline
+
+        o, zd = self.orbit, self.zero_dynamics
+        inertia = zd.inertia_batch(o.theta)
+        sigma = np.array([float(np.asarray(self.robot.mass_matrix(q))[0] @ qd) for q, qd in zip(o.q, o.qd)])
+        t_of_theta = CubicHermiteSpline(o.theta, o.t, inertia / sigma) if o.theta[-1] > o.theta[0] else \
+            CubicHermiteSpline(o.theta[::-1], o.t[::-1], (inertia / sigma)[::-1])
+        v = np.asarray(zd.potential_batch(o.theta), dtype=float)
+        dv = -np.asarray(zd.integrand(o.theta), dtype=float)
+        v_of_theta = CubicHermiteSpline(*((o.theta, v, dv) if o.theta[-1] > o.theta[0] else
+                                          (o.theta[::-1], v[::-1], dv[::-1])))
+        top = 0.5 * sigma[0] * sigma[0]  # delta^2 zeta*: zeta just after the impact
+        sign = math.copysign(1.0, float(sigma[0]))
+
+        def theta_of_t(t: Array) -> Array:
+            theta = np.interp(t, o.t, o.theta)
+            for _ in range(4):  # Newton on t(theta) = t; the linear guess is within 1e-6 rad
+                theta = theta - (t_of_theta(theta) - t) / t_of_theta(theta, 1)
+            return np.asarray(theta, dtype=float)
+
+        def sigma_of_theta(theta: Array) -> Array:
+            return np.asarray(sign * np.sqrt(np.maximum(2.0 * (top - v_of_theta(theta)), 0.0)), dtype=float)
+
+        self.__dict__["_interp"] = (theta_of_t, sigma_of_theta)
+        return theta_of_t, sigma_of_theta
+
+    def __getstate__(self) -> dict[str, object]:
+        state = dict(self.__dict__)
+        state.pop("_interp", None)  # closures: rebuilt on the first use after unpickling
+        return state
 
     def landing_error(self) -> float:
         """The swing foot's height at theta- [m]."""

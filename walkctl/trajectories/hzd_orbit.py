@@ -25,7 +25,7 @@ import numpy as np
 from ..numerics import Array
 from ..robots.base import Robot
 from .virtual_constraints import VirtualConstraints
-from .zero_dynamics import ZeroDynamics, gauss_legendre
+from .zero_dynamics import GAUSS_NODES, GAUSS_WEIGHTS, ZeroDynamics
 
 
 @dataclass(frozen=True)
@@ -92,22 +92,32 @@ def periodic_orbit(robot: Robot, constraints: VirtualConstraints, samples: int =
     # sigma's sign: the one that runs theta from theta+ to theta-
     sigma_plus = math.copysign(math.sqrt(2.0 * rmap.delta2 * rmap.zeta_star), zd.inertia(vc.theta_plus) * vc.span)
     thetas = np.linspace(vc.theta_plus, vc.theta_minus, samples)
-    times = [0.0]
-    for a, b in zip(thetas[:-1], thetas[1:]):
-        times.append(times[-1] + gauss_legendre(lambda th: zd.inertia(th) / zd.sigma(th, sigma_plus), float(a),
-                                                float(b)))
+    # the time between samples by the 8-point Gauss-Legendre rule of gauss_legendre, every node in one pass
+    a, b = thetas[:-1], thetas[1:]
+    half, mid = 0.5 * (b - a), 0.5 * (a + b)
+    nodes = (mid[:, None] + half[:, None] * np.array(GAUSS_NODES)[None, :]).ravel()
+    rate = (zd.inertia_batch(nodes) / _sigma(zd, nodes, sigma_plus)).reshape(len(a), -1)
+    times = np.concatenate(([0.0], np.cumsum(half * (rate @ np.array(GAUSS_WEIGHTS)))))
+    q_all, dq_all, _ = vc.surface_batch(thetas)
+    rates = _sigma(zd, thetas, sigma_plus) / zd.inertia_batch(thetas)
     qs: list[Array] = []
     qds: list[Array] = []
     qdds: list[Array] = []
     taus: list[Array] = []
     forces: list[Array] = []
     heights: list[float] = []
-    for th in thetas:
-        q, qd = zd.state(float(th), zd.sigma(float(th), sigma_plus))
+    for q, dq, theta_dot in zip(q_all, dq_all, rates):
+        qd = dq * theta_dot
         tau, qdd = surface_torque(robot, vc, q, qd)
         for store, value in ((qs, q), (qds, qd), (qdds, qdd), (taus, tau)):
             store.append(value)
         forces.append(np.asarray(robot.stance_reaction(q, qd, qdd), dtype=float))
         heights.append(robot.swing_foot_height(q))
-    return PeriodicOrbit(thetas, np.array(times), np.array(qs), np.array(qds), np.array(qdds), np.array(taus),
+    return PeriodicOrbit(thetas, times, np.array(qs), np.array(qds), np.array(qdds), np.array(taus),
                          np.array(forces), np.array(heights))
+
+
+def _sigma(zd: ZeroDynamics, theta: Array, sigma_plus: float) -> Array:
+    """sigma at N phases from sigma+ (:meth:`.ZeroDynamics.sigma`, vectorized; nan where the momentum vanishes)."""
+    zeta = 0.5 * sigma_plus * sigma_plus - zd.potential_batch(theta)
+    return np.where(zeta > 0.0, math.copysign(1.0, sigma_plus) * np.sqrt(np.maximum(2.0 * zeta, 0.0)), np.nan)

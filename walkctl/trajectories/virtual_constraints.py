@@ -98,6 +98,15 @@ class VirtualConstraints:
         return (self.H_inv @ np.append(h, theta), self.H_inv @ np.append(dh / d, 1.0),
                 self.H_inv @ np.append(ddh / (d * d), 0.0))
 
+    def surface_batch(self, theta: Array) -> tuple[Array, Array, Array]:
+        """:meth:`surface` at N phases: (q, dq/dtheta, d2q/dtheta2), each shape (N, n)."""
+        theta = np.asarray(theta, dtype=float).ravel()
+        h, dh, ddh = bezier(self.alpha, (theta - self.theta_plus) / self.span, 2)
+        d = self.span
+        ones, zeros = np.ones((1, theta.size)), np.zeros((1, theta.size))
+        return ((self.H_inv @ np.vstack((h, theta[None, :]))).T, (self.H_inv @ np.vstack((dh / d, ones))).T,
+                (self.H_inv @ np.vstack((ddh / (d * d), zeros))).T)
+
     def outputs(self, q: Array, qd: Array) -> tuple[Array, Array]:
         """(y, dy/dt), each shape (p,): the distance of the state from the surface."""
         q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)

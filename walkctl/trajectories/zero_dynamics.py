@@ -33,12 +33,14 @@ from typing import Callable
 import numpy as np
 
 from ..numerics import Array
-from ..robots.base import Robot
+from ..robots.base import Robot, over_samples
 from .virtual_constraints import VirtualConstraints
 
 #: panels of the tabulated V_zd over the step
 PANELS = 64
 _GAUSS = tuple(zip(*(v.tolist() for v in np.polynomial.legendre.leggauss(8))))
+#: the 8-point Gauss-Legendre rule on [-1, 1]: its nodes and weights
+GAUSS_NODES, GAUSS_WEIGHTS = (tuple(float(v) for v in a) for a in np.polynomial.legendre.leggauss(8))
 
 
 @dataclass(frozen=True)
@@ -99,6 +101,46 @@ class ZeroDynamics:
         q, _, _ = self.constraints.surface(theta)
         return -float(np.asarray(self.robot.gravity_vector(q), dtype=float)[0])
 
+    def integrand(self, theta: Array) -> Array:
+        """I(theta) kappa(theta) at N phases, shape (N,), in one pass of the model over the samples."""
+        q, dq, _ = self.constraints.surface_batch(theta)
+        D = over_samples(self.robot, "mass_matrix", q).reshape(len(q), q.shape[1], q.shape[1])
+        G = over_samples(self.robot, "gravity_vector", q).reshape(len(q), q.shape[1])
+        return np.asarray(-np.einsum("ki,ki->k", D[:, 0, :], dq) * G[:, 0], dtype=float)
+
+    def inertia_batch(self, theta: Array) -> Array:
+        """I(theta) at N phases, shape (N,)."""
+        q, dq, _ = self.constraints.surface_batch(theta)
+        D = over_samples(self.robot, "mass_matrix", q).reshape(len(q), q.shape[1], q.shape[1])
+        return np.asarray(np.einsum("ki,ki->k", D[:, 0, :], dq), dtype=float)
+
+    def potential_batch(self, theta: Array) -> Array:
+        """V_zd at N phases, shape (N,): :meth:`potential`'s rule, every node evaluated in one pass."""
+        vc = self.constraints
+        edges, cumulative = self._tabulated()
+        theta = np.asarray(theta, dtype=float).ravel()
+        u = (theta - vc.theta_plus) / (vc.theta_minus - vc.theta_plus) * PANELS
+        i = np.clip(np.floor(u).astype(int), 0, PANELS - 1)
+        a = edges[i]
+        half, mid = 0.5 * (theta - a), 0.5 * (theta + a)
+        nodes, weights = np.array(GAUSS_NODES), np.array(GAUSS_WEIGHTS)
+        values = self.integrand((mid[:, None] + half[:, None] * nodes[None, :]).ravel()).reshape(len(theta), -1)
+        return np.asarray(-(cumulative[i] + half * (values @ weights)), dtype=float)
+
+    def _tabulated(self) -> tuple[Array, Array]:
+        """The panels' edges and the integral of I kappa from theta+ to each edge (computed once)."""
+        table = self.__dict__.get("_table")
+        if table is None:
+            vc = self.constraints
+            edges = np.linspace(vc.theta_plus, vc.theta_minus, PANELS + 1)
+            a, b = edges[:-1], edges[1:]
+            half, mid = 0.5 * (b - a), 0.5 * (a + b)
+            nodes, weights = np.array(GAUSS_NODES), np.array(GAUSS_WEIGHTS)
+            values = self.integrand((mid[:, None] + half[:, None] * nodes[None, :]).ravel()).reshape(PANELS, -1)
+            pieces = half * (values @ weights)
+            table = self.__dict__["_table"] = (edges, np.concatenate(([0.0], np.cumsum(pieces))))
+        return table
+
     def potential(self, theta: float) -> float:
         """V_zd(theta) = -int_{theta+}^{theta} I kappa [(kg m^2/s)^2].
 
@@ -107,19 +149,7 @@ class ZeroDynamics:
         integrand, polynomial in s through smooth model terms, is integrated to about 1e-14 relative (the
         full-model checks of ``tests/test_zero_dynamics.py`` agree to 1.3e-13).
         """
-        vc = self.constraints
-        table = self.__dict__.get("_table")
-        if table is None:
-            edges = np.linspace(vc.theta_plus, vc.theta_minus, PANELS + 1)
-            pieces = [self._integral(float(a), float(b)) for a, b in zip(edges[:-1], edges[1:])]
-            table = self.__dict__["_table"] = (edges, np.concatenate(([0.0], np.cumsum(pieces))))
-        edges, cumulative = table
-        u = (theta - vc.theta_plus) / (vc.theta_minus - vc.theta_plus) * PANELS
-        i = min(max(int(math.floor(u)), 0), PANELS - 1)
-        return -float(cumulative[i] + self._integral(float(edges[i]), theta))
-
-    def _integral(self, a: float, b: float) -> float:
-        return gauss_legendre(lambda t: self.inertia(t) * self.kappa(t), a, b)
+        return float(self.potential_batch(np.array([theta]))[0])
 
     def state(self, theta: float, sigma: float) -> tuple[Array, Array]:
         """(q, qd) on the surface at phase theta with momentum sigma: qd = dq/dtheta * sigma / I(theta)."""
@@ -142,8 +172,7 @@ class ZeroDynamics:
     def restricted_map(self, samples: int = 101) -> RestrictedMap:
         """The map on theta = theta-, its fixed point, and the largest V_zd over ``samples`` phases."""
         vc = self.constraints
-        thetas = np.linspace(vc.theta_plus, vc.theta_minus, samples)
-        values = [self.potential(float(t)) for t in thetas]
+        values = self.potential_batch(np.linspace(vc.theta_plus, vc.theta_minus, samples))
         d2 = self.delta() ** 2
         v_minus = values[-1]
         zeta = -v_minus / (1.0 - d2) if d2 < 1.0 else math.nan

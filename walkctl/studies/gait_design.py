@@ -1,0 +1,190 @@
+"""``walkctl optimize-gait``: design an HZD gait for a robot, re-verify it with walkctl's own numerics, write its
+block ``configs/gaits/<name>.yaml`` and walk it.
+
+The optimizer (:mod:`walkctl.trajectories.gait_optimization`, CasADi and IPOPT) proposes the coefficients; its
+numbers are never the verdict.  The gait is kept only when walkctl itself confirms it
+(:func:`~walkctl.trajectories.gait_optimization.verify`: the zero dynamics' fixed point, the orbit's torques,
+rates, friction ratio, clearance and speed by :mod:`walkctl.trajectories.hzd_orbit`), and it is then walked
+``verify_steps`` steps by the ``hzd`` controller from a 5 % velocity error on the compiled engine, judged by the
+feasibility verdict (:mod:`walkctl.analysis.feasibility`), as ``walkctl simulate`` would.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import yaml
+
+from .. import __version__
+from ..exceptions import ConfigError, DesignError
+from ..io.experiment import load_experiment, load_robot_section
+from ..io.yaml_input import read_yaml
+from ..numerics.atomic import write_text_atomic
+from ..trajectories.hzd_gait import GaitBlock, gait_block
+
+if TYPE_CHECKING:
+    from ..analysis.feasibility import Feasibility
+    from ..robots.planar_biped import PlanarBiped
+    from ..simulation import WalkResult
+    from ..trajectories.gait_optimization import GaitProblem, GaitSolution
+
+#: [rad] / relative: walkctl's re-verification must confirm the optimizer's limits to this
+VERIFY_SLACK = 1e-6
+
+
+@dataclass
+class GaitDesign:
+    """What ``walkctl optimize-gait`` found and checked.
+
+    Attributes
+    ----------
+    solution : GaitSolution
+        The optimizer's result.
+    verification : dict
+        walkctl's own numbers of the gait (:func:`~walkctl.trajectories.gait_optimization.verify`).
+    violations : list of str
+        Limits walkctl's numbers do not confirm (empty: confirmed).
+    block : GaitBlock
+        The gait block (written to ``path`` when confirmed).
+    walk, feasibility
+        The ``verify_steps``-step walk and its verdict (None when the gait was not confirmed).
+    """
+
+    robot_name: str
+    solution: GaitSolution
+    verification: dict[str, float]
+    violations: list[str]
+    block: GaitBlock
+    path: Path | None
+    walk: WalkResult | None = None
+    feasibility: Feasibility | None = None
+    timings: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def confirmed(self) -> bool:
+        return self.solution.success and not self.violations
+
+
+def robot_section(source: str) -> tuple[PlanarBiped, str, object]:
+    """(robot, its name for the block, the experiment's robot section) of a block name, robot file or experiment."""
+    from typing import cast
+
+    from ..robots.planar_biped import PlanarBiped
+
+    path = Path(source)
+    robot = load_robot_section(source)
+    if not isinstance(robot, PlanarBiped):
+        raise ConfigError(f"{source}: optimize-gait designs gaits for table robots (kind: planar_biped), not "
+                          f"{type(robot).__name__}.")
+    if path.suffix in (".yaml", ".yml") and path.is_file():
+        data = read_yaml(path, "the robot or experiment file")
+        if isinstance(data, dict) and "robot" in data:
+            section = load_experiment(path).config.robot.model_dump(mode="json")
+            name = data["robot"] if isinstance(data["robot"], str) else path.stem
+            return cast("PlanarBiped", robot), str(name), section
+        return robot, path.stem, dict(cast("dict[str, object]", data))
+    return robot, source, source
+
+
+def _violations(problem: GaitProblem, robot: PlanarBiped, check: dict[str, float]) -> list[str]:
+    """The limits of ``problem`` that walkctl's own numbers of the gait break."""
+    torque = problem.torque_limit if problem.torque_limit is not None else float(max(robot.torque_limit))
+    rate = problem.rate_limit if problem.rate_limit is not None else float(max(robot.rate_limit))
+    mu = problem.friction if problem.friction is not None else robot.friction
+    out = []
+    if not check.get("exists") or not check.get("stable"):
+        out.append(f"no stable fixed point of the zero dynamics (delta^2 = {check.get('delta2', float('nan')):.4g})")
+    for key, limit, what in (("peak_torque", torque, "N m"), ("peak_rate", rate, "rad/s"),
+                             ("friction_ratio", mu, "(friction ratio)")):
+        if check[key] > limit * (1.0 + VERIFY_SLACK):
+            out.append(f"{key} {check[key]:.6g} {what} above {limit:g}")
+    if problem.clearance is not None and check["clearance"] < problem.clearance - VERIFY_SLACK:
+        out.append(f"clearance {check['clearance']:.4g} m below {problem.clearance:g} m")
+    if check["min_normal_force"] <= 0.0:
+        out.append(f"normal force {check['min_normal_force']:.4g} N: the foot would be pulled down")
+    return out
+
+
+def design_gait(source: str, problem: GaitProblem, name: str, output: Path, *, verify_steps: int = 100,
+                log: bool = False) -> GaitDesign:
+    """Optimize, re-verify, write and walk a gait (module docstring).
+
+    Parameters
+    ----------
+    source : str
+        A robot block name, a robot YAML file or an experiment file (its robot section).
+    problem : GaitProblem
+    name : str
+        The gait's name: the block ``output`` is written as ``<name>.yaml`` into.
+    output : Path
+        The gait file to write (checked writable before any compute by the caller).
+    verify_steps : int
+        Steps of the confirming walk (0: none).
+    log : bool
+        IPOPT's iteration log on standard output.
+
+    Raises
+    ------
+    ImportError
+        CasADi is missing (``pip install 'walkctl[opt]'``).
+    DesignError
+        IPOPT fails, or walkctl does not confirm the gait (nothing is written then).
+    """
+    from ..trajectories.gait_optimization import optimize_gait, verify
+
+    t0 = time.perf_counter()
+    robot, robot_name, section = robot_section(source)
+    solution = optimize_gait(robot, problem)
+    check = verify(robot, solution)
+    bad = _violations(problem, robot, check)
+    design = {"walkctl": __version__, "objective": problem.objective, "settings": solution.settings,
+              "ipopt": {"status": solution.status, "iterations": solution.iterations,
+                        "objective": solution.objective},
+              "optimizer": {k: float(v) for k, v in solution.values.items()},
+              "verified": {k: float(v) for k, v in check.items()}}
+    block = gait_block(robot, robot_name, solution.constraints,
+                       f"{name}: {problem.objective} per distance at "
+                       + (f"{problem.speed:g} m/s" if problem.speed is not None else f"L = {problem.step_length:g} m")
+                       + f", designed by walkctl optimize-gait on {robot_name}", json.loads(json.dumps(design)))
+    result = GaitDesign(robot_name, solution, check, bad, block, None,
+                        timings={**solution.timings, "verification": 0.0})
+    if not solution.success:
+        raise DesignError(f"{source}: IPOPT did not find a gait ({solution.status}, {solution.iterations} "
+                          f"iterations, objective {solution.objective:.4g}); nothing was written. Relax the "
+                          f"limits (speed, step time, clearance) or change the degree.")
+    if bad:
+        raise DesignError(f"{source}: the optimizer's gait is not confirmed by walkctl's own zero dynamics: "
+                          f"{'; '.join(bad)}; nothing was written.")
+    text = (f"# {block.description}\n# Written by walkctl {__version__} (walkctl optimize-gait); every digit is "
+            f"kept so that the impact-invariance check on loading holds.\n"
+            + yaml.safe_dump(block.model_dump(mode="json"), sort_keys=False, width=110))
+    output.parent.mkdir(parents=True, exist_ok=True)
+    write_text_atomic(output, text)
+    result.path = output
+    t1 = time.perf_counter()
+    if verify_steps > 0:
+        result.walk, result.feasibility = confirming_walk(section, block, name, verify_steps)
+    result.timings["verification"] = time.perf_counter() - t1
+    result.timings["total"] = time.perf_counter() - t0
+    return result
+
+
+def confirming_walk(robot: object, block: GaitBlock, name: str, steps: int) -> tuple[WalkResult, Feasibility]:
+    """``steps`` steps of the gait under the ``hzd`` controller (epsilon 0.1) from a 5 % velocity error, within the
+    robot's actuator limits, and the feasibility verdict."""
+    from ..analysis import feasibility as feas
+    from ..experiment import build
+    from ..experiment.run import walk
+
+    loaded = load_experiment({
+        "name": f"{name}_check", "description": f"the confirming walk of the gait {name}", "robot": robot,
+        "trajectory": {"kind": "hzd", "gait": block.model_dump(mode="json")}, "controller": {"kind": "hzd"},
+        "observer": "none", "saturation": "actuator",
+        "simulation": {"steps": steps, "max_step_time": 1.5, "initial_error": {"velocity": 0.05, "position": 0.0}}})
+    built = build(loaded)
+    result = walk(loaded, built, planned_steps=float(steps))
+    return result, feas.judge(built.plant, result, built.reference.period, loaded.config.feasibility)
