@@ -132,6 +132,7 @@ def build_nlp(ca: ModuleType, model: CasadiModel, robot: PlanarBiped, problem: "
     power: list[SX] = []
     ratios: list[SX] = []
     W = m * g
+    eps = problem.power_smoothing * W * np.sqrt(g * robot.leg_length)  # [W], the |u w| smoothing
     _, height_m, length, _ = model.kinematics(q_m)
     for k in range(N):
         th = thd[k]
@@ -144,7 +145,7 @@ def build_nlp(ca: ModuleType, model: CasadiModel, robot: PlanarBiped, problem: "
         F = model.reaction(qs[k], qd, qdd)
         ratios.append(ca.fabs(F[0]) / F[1])
         u_sq.append(ca.sumsqr(u) / th)
-        power.append(ca.sum1(ca.sqrt((u * w) ** 2 + 1e-4) - 1e-2) / th)
+        power.append(ca.sum1(ca.sqrt((u * w) ** 2 + eps * eps) - eps) / th)
         add("torque", u / ca.DM(np.where(np.isfinite(torque_lim), torque_lim, 1e30)), -1.0, 1.0)
         add("rate", w / ca.DM(np.where(np.isfinite(rate_lim), rate_lim, 1e30)), -1.0, 1.0)
         add("normal_force", F[1] / W, problem.normal_force_min, np.inf)

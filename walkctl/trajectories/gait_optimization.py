@@ -84,6 +84,8 @@ class GaitProblem:
         N, odd, Chebyshev-Gauss-Lobatto phases.
     objective : str
         ``torque_squared`` or ``cost_of_transport``.
+    power_smoothing : float
+        eps of |x| ~ sqrt(x^2 + eps^2) - eps in the cost of transport, in units of m g sqrt(g l) [1].
     range_margin : float
         The joint ranges are narrowed by this much at the nodes [rad], so that they hold between them too.
     normal_force_min : float
@@ -112,6 +114,7 @@ class GaitProblem:
     samples: int = 31
     objective: str = "torque_squared"
     range_margin: float = 0.002
+    power_smoothing: float = 1e-3
     normal_force_min: float = 0.05
     momentum_margin: float = 0.05
     delta2_max: float = 0.99
@@ -298,7 +301,7 @@ def verify(robot: PlanarBiped, solution: GaitSolution, samples: int = 401) -> di
     Returns delta^2, zeta*, the existence/stability flags (1/0), the period, step length and speed, the largest
     motor torque and rate, the friction ratio, the least normal force, the clearance at s = 1/2, the least swing
     foot height inside the step (5 % to 95 % of the phase), the least margin to a joint range, and the largest
-    |alpha_0, alpha_1| difference between walkctl's construction and the NLP's.
+    both objectives (trapezoid rule on the samples; the cost of transport with the exact |u w|).
     """
     vc = solution.constraints
     rmap = ZeroDynamics(robot, vc).restricted_map()
@@ -319,7 +322,9 @@ def verify(robot: PlanarBiped, solution: GaitSolution, samples: int = 401) -> di
             "clearance": robot.swing_foot_height(vc.surface(vc.theta_plus + 0.5 * vc.span)[0]),
             "min_height_inside": float(np.min(orbit.clearance[inside])),
             "range_margin": float(min(margins)) if margins else math.inf,
-            "objective_torque_squared": float(_trapezoid(np.sum(u * u, axis=1), orbit.t) / length)}
+            "objective_torque_squared": float(_trapezoid(np.sum(u * u, axis=1), orbit.t) / length),
+            "objective_cost_of_transport": float(_trapezoid(np.sum(np.abs(u * rates), axis=1), orbit.t)
+                                                 / (robot.total_mass * robot.gravity * length))}
 
 
 def _trapezoid(y: Array, t: Array) -> float:
