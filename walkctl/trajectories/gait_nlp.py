@@ -43,6 +43,10 @@ class GaitNLP:
     potential: Callable[[Array], tuple[float, Array]]
     #: x -> (alpha (p, M + 1), theta+, theta-) as the NLP has them
     constraints: Callable[[Array], tuple[Array, float, float]]
+    #: the number of gait variables [alpha_2..alpha_M, theta-, sigma-] at the start of x (then the slacks)
+    n_core: int
+    #: the full x from its gait variables
+    start: Callable[[Array], Array]
 
 
 def chebyshev_nodes(N: int) -> tuple[Array, Array]:
@@ -74,9 +78,13 @@ def build_nlp(ca: ModuleType, model: CasadiModel, robot: PlanarBiped, problem: "
     c = ca.DM(phase.row).T
     H_inv = ca.DM(np.linalg.inv(np.vstack((H0, phase.row))))
     H0dm = ca.DM(H0)
-    X = ca.SX.sym("x", p * (M - 1) + 2)
+    cot = problem.objective == "cost_of_transport"
+    n_core = p * (M - 1) + 2
+    X = ca.SX.sym("x", n_core + (2 * p * N if cot else 0))
     free = ca.reshape(X[:p * (M - 1)], p, M - 1)
-    theta_m, sigma_m = X[-2], X[-1]
+    theta_m, sigma_m = X[n_core - 2], X[n_core - 1]
+    # the cost of transport's |u_i w_i| as P+ + P- with u_i w_i = P+ - P-, P+, P- >= 0 (exact at the optimum)
+    slack = ca.reshape(X[n_core:], p, 2 * N) if cot else None
     q_m = H_inv @ ca.vertcat(free[:, -1], theta_m)
     q_p = ca.DM(model.relabel_matrix) @ q_m + ca.DM(model.relabel_offset)
     theta_p = c @ q_p
@@ -132,7 +140,8 @@ def build_nlp(ca: ModuleType, model: CasadiModel, robot: PlanarBiped, problem: "
     power: list[SX] = []
     ratios: list[SX] = []
     W = m * g
-    eps = problem.power_smoothing * W * np.sqrt(g * robot.leg_length)  # [W], the |u w| smoothing
+    P_ref = W * np.sqrt(g * robot.leg_length)
+    powers: list[SX] = []
     _, height_m, length, _ = model.kinematics(q_m)
     for k in range(N):
         th = thd[k]
@@ -145,7 +154,10 @@ def build_nlp(ca: ModuleType, model: CasadiModel, robot: PlanarBiped, problem: "
         F = model.reaction(qs[k], qd, qdd)
         ratios.append(ca.fabs(F[0]) / F[1])
         u_sq.append(ca.sumsqr(u) / th)
-        power.append(ca.sum1(ca.sqrt((u * w) ** 2 + eps * eps) - eps) / th)
+        powers.append(u * w)
+        if slack is not None:
+            add("power", (u * w - slack[:, k] + slack[:, N + k]) / P_ref, 0.0, 0.0)
+            power.append(ca.sum1(slack[:, k] + slack[:, N + k]) / th)
         add("torque", u / ca.DM(np.where(np.isfinite(torque_lim), torque_lim, 1e30)), -1.0, 1.0)
         add("rate", w / ca.DM(np.where(np.isfinite(rate_lim), rate_lim, 1e30)), -1.0, 1.0)
         add("normal_force", F[1] / W, problem.normal_force_min, np.inf)
@@ -189,9 +201,10 @@ def build_nlp(ca: ModuleType, model: CasadiModel, robot: PlanarBiped, problem: "
                                         ca.mmax(ca.vertcat(*ratios)), gvec])
     lbx = np.full(X.numel(), -np.inf)
     ubx = np.full(X.numel(), np.inf)
-    lbx[-1] = 1e-3
+    lbx[n_core - 1] = 1e-3
+    lbx[n_core:] = 0.0
     if not lifted:
-        lbx[-1] = ubx[-1] = 1.0  # unused
+        lbx[n_core - 1] = ubx[n_core - 1] = 1.0  # unused
     lbg_arr, ubg_arr = np.array(lb), np.array(ub)
     name_arr = np.array(names)
 
@@ -212,13 +225,22 @@ def build_nlp(ca: ModuleType, model: CasadiModel, robot: PlanarBiped, problem: "
 
     zd = ca.Function("zd", [X], [d2, V])
     surface = ca.Function("surface", [X], [alpha, theta_p, theta_m])
+    power_fn = ca.Function("power", [X], [ca.vertcat(*powers)])
+
+    def start(core: Array) -> Array:
+        """The full decision vector from its first n_core entries: P+, P- from u w there."""
+        x = np.concatenate((core, np.zeros(X.numel() - n_core)))
+        if cot:
+            uw = np.asarray(power_fn(x), dtype=float).reshape((N, p)).T
+            x[n_core:] = np.concatenate((np.maximum(uw, 0.0), np.maximum(-uw, 0.0)), axis=1).ravel(order="F")
+        return x
 
     def constraints(x: Array) -> tuple[Array, float, float]:
         a_, tp_, tm_ = surface(x)
         return np.asarray(a_, dtype=float), float(tp_), float(tm_)
 
     def potential(x: Array) -> tuple[float, Array]:
-        d2_, V_ = zd(x)
+        d2_, V_ = zd(start(x[:n_core]))
         return float(d2_), np.asarray(V_, dtype=float).ravel()
 
-    return GaitNLP(solver, lbg_arr, ubg_arr, lbx, ubx, report, tuple(names), potential, constraints)
+    return GaitNLP(solver, lbg_arr, ubg_arr, lbx, ubx, report, tuple(names), potential, constraints, n_core, start)

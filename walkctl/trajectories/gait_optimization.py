@@ -24,7 +24,9 @@ one is smooth everywhere; measured below).  In CasADi (:mod:`.casadi_model`, exa
   :math:`u = M_a^{-T}\\tau` and rates :math:`M\\dot q`, the ground force from Newton for the whole robot;
 - step time :math:`T = \\Delta\\theta\\int_0^1 ds/\\dot\\theta`, step length L the landing foot's distance, and
   the cost :math:`J = \\frac{1}{L}\\int_0^T |u|^2 dt` (``torque_squared``) or the cost of transport
-  :math:`\\frac{1}{m g L}\\int_0^T\\sum_i|u_i\\omega_i|\\,dt` (``cost_of_transport``, |x| smoothed).
+  :math:`\\frac{1}{m g L}\\int_0^T\\sum_i|u_i\\omega_i|\\,dt` (``cost_of_transport``; the
+  power :math:`u_i\\omega_i = P^+ - P^-` with slack variables :math:`P^\\pm \\ge 0` at every node, the cost their sum,
+  which is exact at the optimum; a smoothed |x| did not converge at small smoothing, measured).
 
 Constraints: the landing foot's height 0 at :math:`q^-` and ahead; :math:`L/T` = speed (or L given); T in range;
 :math:`|u|`, :math:`|M\\dot q|` within the table's limits, joint ranges, normal force above a margin and
@@ -84,8 +86,6 @@ class GaitProblem:
         N, odd, Chebyshev-Gauss-Lobatto phases.
     objective : str
         ``torque_squared`` or ``cost_of_transport``.
-    power_smoothing : float
-        eps of |x| ~ sqrt(x^2 + eps^2) - eps in the cost of transport, in units of m g sqrt(g l) [1].
     range_margin : float
         The joint ranges are narrowed by this much at the nodes [rad], so that they hold between them too.
     normal_force_min : float
@@ -114,7 +114,6 @@ class GaitProblem:
     samples: int = 31
     objective: str = "torque_squared"
     range_margin: float = 0.002
-    power_smoothing: float = 1e-3
     normal_force_min: float = 0.05
     momentum_margin: float = 0.05
     delta2_max: float = 0.99
@@ -163,7 +162,8 @@ class GaitSolution:
     settings : dict
         The problem, as a dict.
     x : ndarray
-        The decision vector [alpha_2..alpha_M (column-major), theta-, sigma-].
+        The decision vector [alpha_2..alpha_M (column-major), theta-, sigma-] (then, for the cost of transport,
+        the power slacks P+, P-).
     """
 
     constraints: VirtualConstraints
@@ -272,8 +272,10 @@ def optimize_gait(robot: PlanarBiped, problem: GaitProblem | None = None, initia
         zeta = 0.5 * sigma0 * sigma0
         lifted = math.sqrt(2.0 * max(zeta, (float(np.max(V)) + zeta) / max(d2, 0.05)))
         x0[-1] = lifted if problem.fixed_point == "lifted" else 1.0
+        x0 = nlp.start(x0)
     else:
         x0 = np.asarray(initial, dtype=float)
+        x0 = nlp.start(x0[:nlp.n_core]) if x0.size != len(nlp.lbx) else x0
     t0 = time.perf_counter()
     sol = nlp.solver(x0=x0, lbg=nlp.lbg, ubg=nlp.ubg, lbx=nlp.lbx, ubx=nlp.ubx)
     timings["ipopt"] = time.perf_counter() - t0
@@ -281,7 +283,7 @@ def optimize_gait(robot: PlanarBiped, problem: GaitProblem | None = None, initia
     x = np.asarray(sol["x"], dtype=float).ravel()
     rep = nlp.report(x)
     p = robot.n_inputs
-    free = x[:-2].reshape((p, problem.degree - 1), order="F")
+    free = x[:nlp.n_core - 2].reshape((p, problem.degree - 1), order="F")
     alpha, theta_p, theta_m = nlp.constraints(x)
     try:  # walkctl's own construction from the free coefficients: what every downstream use will rebuild
         vc = VirtualConstraints.impact_invariant(robot, gait_outputs(robot), phase, free, theta_m, search=0.05)
