@@ -6,7 +6,7 @@ so no ODE is transcribed.  Decision variables: the free coefficients :math:`\\al
 the end phase :math:`\\theta^-` and the fixed point's pre-impact momentum :math:`\\sigma^-` (a variable, with the
 fixed-point equation as a constraint, instead of :math:`\\zeta^* = -V_{zd}(\\theta^-)/(1 - \\delta^2)`: the
 closed form is singular where :math:`\\delta^2 \\to 1` and undefined at the infeasible default start, the lifted
-one is smooth everywhere; measured below).  In CasADi (:mod:`.casadi_model`, exact derivatives):
+one is smooth everywhere; measured in ``docs/gait-optimization.md``).  In CasADi (:mod:`.casadi_model`, exact derivatives):
 
 - :math:`q^- = H^{-1}[\\alpha_M; \\theta^-]`, :math:`q^+ = R q^- + r`, :math:`\\theta^+ = c\\,q^+`,
   :math:`\\omega^- = H^{-1}[M(\\alpha_M - \\alpha_{M-1})/\\Delta\\theta; 1]`,
