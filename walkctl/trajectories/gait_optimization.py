@@ -6,7 +6,7 @@ so no ODE is transcribed.  Decision variables: the free coefficients :math:`\\al
 the end phase :math:`\\theta^-` and the fixed point's pre-impact momentum :math:`\\sigma^-` (a variable, with the
 fixed-point equation as a constraint, instead of :math:`\\zeta^* = -V_{zd}(\\theta^-)/(1 - \\delta^2)`: the
 closed form is singular where :math:`\\delta^2 \\to 1` and undefined at the infeasible default start, the lifted
-one is smooth everywhere; measured below).  In CasADi (:mod:`.casadi_model`, exact derivatives):
+one is smooth everywhere; measured in ``docs/gait-optimization.md``).  In CasADi (:mod:`.casadi_model`, exact derivatives):
 
 - :math:`q^- = H^{-1}[\\alpha_M; \\theta^-]`, :math:`q^+ = R q^- + r`, :math:`\\theta^+ = c\\,q^+`,
   :math:`\\omega^- = H^{-1}[M(\\alpha_M - \\alpha_{M-1})/\\Delta\\theta; 1]`,
@@ -24,7 +24,9 @@ one is smooth everywhere; measured below).  In CasADi (:mod:`.casadi_model`, exa
   :math:`u = M_a^{-T}\\tau` and rates :math:`M\\dot q`, the ground force from Newton for the whole robot;
 - step time :math:`T = \\Delta\\theta\\int_0^1 ds/\\dot\\theta`, step length L the landing foot's distance, and
   the cost :math:`J = \\frac{1}{L}\\int_0^T |u|^2 dt` (``torque_squared``) or the cost of transport
-  :math:`\\frac{1}{m g L}\\int_0^T\\sum_i|u_i\\omega_i|\\,dt` (``cost_of_transport``, |x| smoothed).
+  :math:`\\frac{1}{m g L}\\int_0^T\\sum_i|u_i\\omega_i|\\,dt` (``cost_of_transport``; the
+  power :math:`u_i\\omega_i = P^+ - P^-` with slack variables :math:`P^\\pm \\ge 0` at every node, the cost their sum,
+  which is exact at the optimum; a smoothed |x| did not converge at small smoothing, measured).
 
 Constraints: the landing foot's height 0 at :math:`q^-` and ahead; :math:`L/T` = speed (or L given); T in range;
 :math:`|u|`, :math:`|M\\dot q|` within the table's limits, joint ranges, normal force above a margin and
@@ -160,7 +162,8 @@ class GaitSolution:
     settings : dict
         The problem, as a dict.
     x : ndarray
-        The decision vector [alpha_2..alpha_M (column-major), theta-, sigma-].
+        The decision vector [alpha_2..alpha_M (column-major), theta-, sigma-] (then, for the cost of transport,
+        the power slacks P+, P-).
     """
 
     constraints: VirtualConstraints
@@ -269,8 +272,10 @@ def optimize_gait(robot: PlanarBiped, problem: GaitProblem | None = None, initia
         zeta = 0.5 * sigma0 * sigma0
         lifted = math.sqrt(2.0 * max(zeta, (float(np.max(V)) + zeta) / max(d2, 0.05)))
         x0[-1] = lifted if problem.fixed_point == "lifted" else 1.0
+        x0 = nlp.start(x0)
     else:
         x0 = np.asarray(initial, dtype=float)
+        x0 = nlp.start(x0[:nlp.n_core]) if x0.size != len(nlp.lbx) else x0
     t0 = time.perf_counter()
     sol = nlp.solver(x0=x0, lbg=nlp.lbg, ubg=nlp.ubg, lbx=nlp.lbx, ubx=nlp.ubx)
     timings["ipopt"] = time.perf_counter() - t0
@@ -278,7 +283,7 @@ def optimize_gait(robot: PlanarBiped, problem: GaitProblem | None = None, initia
     x = np.asarray(sol["x"], dtype=float).ravel()
     rep = nlp.report(x)
     p = robot.n_inputs
-    free = x[:-2].reshape((p, problem.degree - 1), order="F")
+    free = x[:nlp.n_core - 2].reshape((p, problem.degree - 1), order="F")
     alpha, theta_p, theta_m = nlp.constraints(x)
     try:  # walkctl's own construction from the free coefficients: what every downstream use will rebuild
         vc = VirtualConstraints.impact_invariant(robot, gait_outputs(robot), phase, free, theta_m, search=0.05)
@@ -298,7 +303,7 @@ def verify(robot: PlanarBiped, solution: GaitSolution, samples: int = 401) -> di
     Returns delta^2, zeta*, the existence/stability flags (1/0), the period, step length and speed, the largest
     motor torque and rate, the friction ratio, the least normal force, the clearance at s = 1/2, the least swing
     foot height inside the step (5 % to 95 % of the phase), the least margin to a joint range, and the largest
-    |alpha_0, alpha_1| difference between walkctl's construction and the NLP's.
+    both objectives (trapezoid rule on the samples; the cost of transport with the exact |u w|).
     """
     vc = solution.constraints
     rmap = ZeroDynamics(robot, vc).restricted_map()
@@ -319,7 +324,9 @@ def verify(robot: PlanarBiped, solution: GaitSolution, samples: int = 401) -> di
             "clearance": robot.swing_foot_height(vc.surface(vc.theta_plus + 0.5 * vc.span)[0]),
             "min_height_inside": float(np.min(orbit.clearance[inside])),
             "range_margin": float(min(margins)) if margins else math.inf,
-            "objective_torque_squared": float(_trapezoid(np.sum(u * u, axis=1), orbit.t) / length)}
+            "objective_torque_squared": float(_trapezoid(np.sum(u * u, axis=1), orbit.t) / length),
+            "objective_cost_of_transport": float(_trapezoid(np.sum(np.abs(u * rates), axis=1), orbit.t)
+                                                 / (robot.total_mass * robot.gravity * length))}
 
 
 def _trapezoid(y: Array, t: Array) -> float:
