@@ -42,9 +42,10 @@ SLOW_CASES = frozenset({
 })
 
 
-#: every robot table with the gaits shipped for it
+#: every robot table with the gaits shipped for it: trajectory blocks, and HZD gaits (configs/gaits/) by name
 GAITS = {"acrobot": ["pseudo_passive", "multi_step"], "compass_gait": ["pseudo_passive", "multi_step"],
-         "four_link": ["four_link_pseudo_passive"], "five_link": ["five_link_pseudo_passive"]}
+         "four_link": ["four_link_pseudo_passive", "hzd:four_link_05"],
+         "five_link": ["five_link_pseudo_passive", "hzd:rabbit_075"], "three_link_torso": ["hzd:three_link_torso_05"]}
 CONTROLLERS = sorted(p.stem for p in (ROOT / "configs" / "controllers").glob("*.yaml"))
 OBSERVERS = sorted(p.stem for p in (ROOT / "configs" / "observers").glob("*.yaml"))
 CASES = [(robot, gait, controller, observer) for robot, gaits in GAITS.items() for gait in gaits
@@ -64,7 +65,8 @@ def test_every_registered_plugin_is_in_the_cross_product():
 
 
 def _load(robot: str, gait: str, controller: str, observer: str):
-    data = {"name": f"{robot}-{gait}-{controller}-{observer}", "robot": robot, "trajectory": gait,
+    trajectory = {"kind": "hzd", "gait": gait[4:]} if gait.startswith("hzd:") else gait
+    data = {"name": f"{robot}-{gait}-{controller}-{observer}", "robot": robot, "trajectory": trajectory,
             "controller": controller, "observer": observer, "saturation": "none",
             "simulation": {"steps": 1, "initial_error": {"velocity": 0.01, "position": 0.0},
                            "max_evaluations": 100_000}}  # one step needs 1e3-2e4; a blow-up stops at 1e5

@@ -8,9 +8,10 @@ recorded experiment (``tests/data/scipy_engine_20_steps.json``, with its replaye
 record's rtol 1e-12 and prints the largest difference of the impact times and the end time from the
 record, and of the final state relative to its size:
 
-    python tests/data/measure_cpu_spread.py [--write] [SETTING ...]     # e.g. OPENBLAS_CORETYPE=Haswell
+    python tests/data/measure_cpu_spread.py [--write] [--only NAME,...] [SETTING ...]   # e.g. OPENBLAS_CORETYPE=Haswell
 
-``--write`` stores the largest difference per experiment in the record as ``cpu_spread``.
+``--write`` stores the largest difference per experiment in the record as ``cpu_spread``; with ``--only`` just
+those experiments are walked and their entries replaced, the others kept.
 
 Kernels a CPU cannot run (SkylakeX without AVX-512) fall back inside OpenBLAS; the settings that took are
 printed from threadpoolctl.
@@ -45,8 +46,11 @@ def walks() -> None:
     from walkctl.simulation import simulate_walk
 
     record = json.loads(RECORD.read_text())
+    only = [n for n in os.environ.get("WALKCTL_SPREAD_ONLY", "").split(",") if n]
     out: dict = {"blas": sorted({str(i.get("architecture")) for i in threadpool_info() if i.get("user_api") == "blas"})}
     for name, rec in sorted(record["walks"].items()):
+        if only and name not in only:
+            continue
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", DeprecationWarning)
             loaded = load_experiment(ROOT / "experiments" / f"{name}.yaml", rec.get("overrides", []))
@@ -75,11 +79,16 @@ def main() -> None:
     (``cpu_spread``), which ``tests/test_compiled.py`` derives its tolerances from."""
     args = sys.argv[1:]
     write = "--write" in args
+    only = ""
+    if "--only" in args:
+        i = args.index("--only")
+        only = args[i + 1]
+        del args[i:i + 2]
     settings = [a for a in args if a != "--write"] or SETTINGS
     worst: dict[str, float] = {}
     per_walk: dict[str, dict[str, float]] = {}
     for setting in settings:
-        env = dict(os.environ)
+        env = dict(os.environ, WALKCTL_SPREAD_ONLY=only)
         if setting:
             key, value = setting.split("=", 1)
             env[key] = value
@@ -101,9 +110,10 @@ def main() -> None:
     print("largest over every setting:", ", ".join(f"{k} {v:.2g}" for k, v in worst.items()))
     if write:
         record = json.loads(RECORD.read_text())
+        kept = record.get("cpu_spread", {}).get("walks", {}) if only else {}
         record["cpu_spread"] = {"how": "tests/data/measure_cpu_spread.py --write: the largest difference from the "
                                        "record over the settings, at the record's rtol 1e-12",
-                                "settings": [s or "machine defaults" for s in settings], "walks": per_walk}
+                                "settings": [s or "machine defaults" for s in settings], "walks": {**kept, **per_walk}}
         RECORD.write_text(json.dumps(record, indent=1) + "\n")
 
 

@@ -44,6 +44,7 @@ from pydantic import Field, model_validator
 
 from ..fields import Strict, quantity
 from ..robots.base import Robot, over_samples
+from ..robots.motors import actuator_limits, motor_map, motor_torques  # noqa: F401  (this module's API since 0.2)
 from ..simulation.result import WalkResult, fall_phrase
 
 #: the conditions, in the order a verdict lists them
@@ -172,42 +173,6 @@ def _json_float(v: float) -> float | None:
 def not_judged() -> Feasibility:
     """The verdict of a walk judged with ``feasibility.check: false``."""
     return Feasibility((), (), False, checked=False)
-
-
-def actuator_limits(robot: Robot) -> tuple[np.ndarray, np.ndarray]:
-    """(peak torque per motor [N m], largest rate per motor [rad/s]), each of shape (m,); inf where the robot
-    states none (a robot without ``torque_limit``/``rate_limit`` attributes is unlimited)."""
-    m = robot.n_inputs
-    torque = np.asarray(getattr(robot, "torque_limit", np.full(m, np.inf)), dtype=float)
-    rate = np.asarray(getattr(robot, "rate_limit", np.full(m, np.inf)), dtype=float)
-    return torque.reshape(m), rate.reshape(m)
-
-
-def motor_map(robot: Robot) -> tuple[np.ndarray, tuple[str, ...]]:
-    """(M, names): the motors' angles are ``M @ q``, shape (m, n); without a table's motors, one per actuated
-    joint (rows of the identity) named after it."""
-    names = tuple(getattr(robot, "joint_names", [f"q{j + 1}" for j in range(robot.n_dof)]))
-    rows = getattr(robot, "motor_map", None)
-    if rows is None:
-        rows = np.zeros((robot.n_inputs, robot.n_dof))
-        for i, j in enumerate(robot.actuated):
-            rows[i, j] = 1.0
-        return rows, tuple(names[j] for j in robot.actuated)
-    return np.asarray(rows, dtype=float), tuple(robot.motor_names)  # type: ignore[attr-defined]  # a table's
-
-
-def motor_torques(robot: Robot, tau: np.ndarray) -> np.ndarray:
-    """The motors' torques u [N m] behind generalized torques ``tau`` of the actuated joints, shape (..., m).
-
-    By virtual work :math:`\\tau = M_a^T u`, with :math:`M_a` the motor map's block on the actuated joints
-    (:func:`motor_map`), so :math:`u = M_a^{-T} \\tau`; the identity for a robot whose motors are its joints.
-    """
-    rows, _ = motor_map(robot)
-    block = rows[:, list(robot.actuated)]
-    tau = np.asarray(tau, dtype=float)
-    if np.array_equal(block, np.eye(len(block))):
-        return tau
-    return np.linalg.solve(block.T, tau.reshape(-1, len(block)).T).T.reshape(tau.shape)
 
 
 def swing_leg_shortens(robot: Robot) -> bool:

@@ -61,6 +61,7 @@ def register(app: typer.Typer) -> None:
         steps: int = typer.Option(100, help="Steps of the confirming walk (hzd controller, 5 % velocity error, "
                                   "the robot's actuator limits); 0: none."),
         overwrite: bool = typer.Option(False, "--overwrite", help="Replace an existing gait file."),
+        quiet: bool = typer.Option(False, "--quiet", "-q", help="Without IPOPT's iteration table."),
     ) -> None:
         """Design an impact-invariant HZD gait (CasADi + IPOPT, the extra walkctl[opt]), re-verify it with walkctl's
         own zero dynamics, write it as a gait block, and walk it."""
@@ -88,7 +89,7 @@ def register(app: typer.Typer) -> None:
                                   samples=samples, objective=objective)
         except ValueError as exc:
             raise ConfigError(f"optimize-gait: {exc}.") from None
-        d = design_gait(robot, problem, path.stem, path, verify_steps=steps)
+        d = design_gait(robot, problem, path.stem, path, verify_steps=steps, log=not quiet)
         s, v = d.solution, d.verification
         typer.echo(f"IPOPT: {s.status} after {s.iterations} iterations, objective {s.objective:.6g}")
         typer.echo("times: " + ", ".join(f"{k} {t:.2f} s" for k, t in d.timings.items()))

@@ -138,7 +138,7 @@ def design_gait(source: str, problem: GaitProblem, name: str, output: Path, *, v
 
     t0 = time.perf_counter()
     robot, robot_name, section = robot_section(source)
-    solution = optimize_gait(robot, problem)
+    solution = optimize_gait(robot, problem, log=log)
     check = verify(robot, solution)
     bad = _violations(problem, robot, check)
     design = {"walkctl": __version__, "objective": problem.objective, "settings": solution.settings,

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..analysis.feasibility import actuator_limits
+from ..robots.motors import actuator_limits
 from ..linearization.phase import PhaseVariable
 from ..numerics import Array
 from ..robots.planar_biped import PlanarBiped
@@ -62,9 +62,14 @@ def chebyshev_nodes(N: int) -> tuple[Array, Array]:
     return 0.5 * (x + 1.0), Q
 
 
+#: IPOPT's print level of the iteration table without the per-iteration details
+LOG_LEVEL = 5
+
+
 def build_nlp(ca: ModuleType, model: CasadiModel, robot: PlanarBiped, problem: "GaitProblem",
-              phase: PhaseVariable, H0: Array) -> GaitNLP:
-    """The NLP of :mod:`.gait_optimization` for ``robot`` (see there)."""
+              phase: PhaseVariable, H0: Array, log: bool = False) -> GaitNLP:
+    """The NLP of :mod:`.gait_optimization` for ``robot`` (see there); ``log``: IPOPT's iteration table (iteration,
+    objective, constraint and dual infeasibility) on standard output."""
     p, M, N = robot.n_inputs, problem.degree, problem.samples
     m, g = float(robot.total_mass), float(robot.gravity)
     torque_lim, rate_lim = actuator_limits(robot)
@@ -194,7 +199,7 @@ def build_nlp(ca: ModuleType, model: CasadiModel, robot: PlanarBiped, problem: "
     if problem.clearance is not None:
         add("clearance", model.kinematics(qs[(N - 1) // 2])[1], problem.clearance, np.inf)
     gvec = ca.vertcat(*g_list)
-    opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.tol": problem.tol,
+    opts = {"ipopt.print_level": LOG_LEVEL if log else 0, "print_time": False, "ipopt.tol": problem.tol,
             "ipopt.max_iter": problem.max_iter, "ipopt.sb": "yes"}
     solver = ca.nlpsol("gait", "ipopt", {"x": X, "f": J / J_ref, "g": gvec}, opts)
     peaks = ca.Function("report", [X], [J, step_time, length, d2, zeta_m, ca.mmin(sigma2),

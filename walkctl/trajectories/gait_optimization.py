@@ -47,7 +47,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from ..analysis.feasibility import motor_torques
+from ..robots.motors import motor_torques
 from ..linearization.phase import PhaseVariable, virtual_leg_phase
 from ..numerics import Array
 from ..robots.planar_biped import PlanarBiped
@@ -233,7 +233,7 @@ def initial_guess(robot: PlanarBiped, problem: GaitProblem) -> tuple[PhaseVariab
 
 
 def optimize_gait(robot: PlanarBiped, problem: GaitProblem | None = None, initial: Array | None = None,
-                  model: CasadiModel | None = None) -> GaitSolution:
+                  model: CasadiModel | None = None, log: bool = False) -> GaitSolution:
     """Solve the gait NLP of the module docstring with IPOPT.
 
     Parameters
@@ -246,6 +246,8 @@ def optimize_gait(robot: PlanarBiped, problem: GaitProblem | None = None, initia
         :func:`initial_guess`.
     model : CasadiModel, optional
         A converted model to reuse (its timings are then reported as 0).
+    log : bool
+        IPOPT's iteration table on standard output (iteration, objective, constraint violation).
 
     Raises
     ------
@@ -262,7 +264,7 @@ def optimize_gait(robot: PlanarBiped, problem: GaitProblem | None = None, initia
         timings.update(model=0.0, conversion=0.0)
     phase, free0, theta0, sigma0 = initial_guess(robot, problem)
     t0 = time.perf_counter()
-    nlp = build_nlp(ca, model, robot, problem, phase, gait_outputs(robot))
+    nlp = build_nlp(ca, model, robot, problem, phase, gait_outputs(robot), log)
     timings["nlp_build"] = time.perf_counter() - t0
     if initial is None:
         x0 = np.concatenate((free0.ravel(order="F"), [theta0, sigma0]))

@@ -144,7 +144,7 @@ class HZDGait:
     def _interpolants(self) -> tuple[Callable[[Array], Array], Callable[[Array], Array]]:
         cached = self.__dict__.get("_interp")
         if cached is not None:
-            return cached  # type: ignore[no-any-return]
+            return cached
         from scipy.interpolate import CubicHermiteSpline
 
         o, zd = self.orbit, self.zero_dynamics
