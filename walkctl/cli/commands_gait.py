@@ -75,8 +75,8 @@ def register(app: typer.Typer) -> None:
 
             friction = float(load_robot_section(robot).friction) * (1.0 - friction_margin)
         try:
-            from ..trajectories.gait_optimization import GaitProblem
             from ..trajectories.casadi_model import require_casadi
+            from ..trajectories.gait_optimization import GaitProblem
 
             require_casadi()
         except ImportError as exc:

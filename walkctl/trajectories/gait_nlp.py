@@ -14,9 +14,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..robots.motors import actuator_limits
 from ..linearization.phase import PhaseVariable
 from ..numerics import Array
+from ..robots.motors import actuator_limits
 from ..robots.planar_biped import PlanarBiped
 from .bezier import bezier
 from .casadi_model import CasadiModel

@@ -47,9 +47,9 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from ..robots.motors import motor_torques
 from ..linearization.phase import PhaseVariable, virtual_leg_phase
 from ..numerics import Array
+from ..robots.motors import motor_torques
 from ..robots.planar_biped import PlanarBiped
 from ..robots.postures import symmetric_posture
 from .casadi_model import CasadiModel, casadi_model, require_casadi
