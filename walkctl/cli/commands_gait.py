@@ -20,7 +20,8 @@ def gait_path(name: str, overwrite: bool) -> Path:
     from ..io.outputs import check_output
 
     path = Path(name) if name.endswith((".yaml", ".yml")) else Path("configs") / "gaits" / f"{name}.yaml"
-    if not BLOCK_NAME.fullmatch(path.stem):
+    named = not name.endswith((".yaml", ".yml"))  # a name, not a path: no folders in it
+    if not BLOCK_NAME.fullmatch(path.stem) or (named and not BLOCK_NAME.fullmatch(name)):
         raise ConfigError(f"--output {name!r}: a gait's name is a block name (letters, digits, '_', '-' and '.', not "
                           f"starting with '.', at most 100 characters), e.g. rabbit_075.")
     if path.exists() and not overwrite:

@@ -382,9 +382,7 @@ def poincare_analysis(loaded: LoadedExperiment, built: Built, *, section: str | 
         x_ref = built.reference.full_state(sec.phase)
         n = len(x_ref) // 2
         guess = np.concatenate((x_ref, built.observer.exact_state(x_ref[:n], x_ref[n:])))
-    elif isinstance(built.reference, HZDGait):  # the gait's orbit just after the impact
-        guess = rmap.from_state(built.reference.full_state(0.0))
-    else:
+    else:  # the walk's initial state (an HZD gait's with its error: the search does not start on the orbit)
         q0, qd0 = initial_state(loaded, built)
         guess = rmap.from_state(np.concatenate((q0, qd0)))
     with Evaluator(rmap, workers or cfg.workers, on_evaluation) as ev:

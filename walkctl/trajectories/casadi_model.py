@@ -47,7 +47,7 @@ def require_casadi() -> ModuleType:
         return importlib.import_module("casadi")
     except ImportError as exc:  # pragma: no cover - exercised with a monkeypatched import in the tests
         raise ImportError(f"the gait optimizer needs CasADi (with its bundled IPOPT): {EXTRA_HINT} "
-                          f"(or pip install 'casadi>=3.6')") from exc
+                          f"(or pip install 'casadi>=3.7'; 3.6.0's wheel lacks the IPOPT plugin)") from exc
 
 
 @dataclass(frozen=True)

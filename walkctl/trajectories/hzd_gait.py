@@ -128,10 +128,11 @@ class HZDGait:
         """(q, qd) on the orbit at time t since the impact (clipped to [0, period]), shape ``t.shape + (2 n,)``.
 
         The phase at t inverts the orbit's t(theta), a cubic Hermite interpolant of its samples with the exact
-        slope dt/dtheta = I/sigma (fourth order: within 1e-12 s of :meth:`phase_at`'s quadrature on the shipped
-        gaits, tested), by Newton's method; the state is then exactly on the surface with the orbit's momentum
-        sigma(theta) = sqrt(2 (delta^2 zeta* - V_zd(theta))), V_zd interpolated the same way (dV/dtheta = -I kappa).
-        A walk's every sample costs one evaluation of D, not a quadrature.
+        slope dt/dtheta = I/sigma (fourth order), by Newton's method; the state is then on the surface with the
+        orbit's momentum sigma(theta) = sqrt(2 (delta^2 zeta* - V_zd(theta))), V_zd interpolated the same way
+        (dV/dtheta = -I kappa).  A walk's every sample costs one evaluation of D, not a quadrature; the states are
+        within 1e-9 of :meth:`phase_at`'s quadrature (measured 7.8e-10 rad/s on rabbit_075, tested), and exact
+        at t = 0 (the walk's start).
         """
         theta_of_t, sigma_of_theta = self._interpolants()
         times = np.asarray(t, dtype=float)
