@@ -9,9 +9,8 @@ For outputs :math:`y = H_0 q - h_d(s)` with :math:`s = (c q - \\theta^+)/\\Delta
 so :math:`\\tau = (L D^{-1} B)^{-1}\\,(v + L D^{-1} h + h_d''\\dot s^2)` gives :math:`\\ddot y = v`, with the PD of
 time scale epsilon :math:`v = -k_p y/\\epsilon^2 - k_d\\dot y/\\epsilon`.  On the surface (y = 0, dy/dt = 0) the
 law keeps the robot on it exactly, and the robot moves by its zero dynamics
-(:mod:`walkctl.trajectories.zero_dynamics`).  This is the law's reference form, the oracle its compiled kernel
-will be tested against; the registered ``hzd`` controller and its kernel are still to come (issue "Hybrid zero
-dynamics").
+(:mod:`walkctl.trajectories.zero_dynamics`).  This is the law's reference form: the test oracle of the registered
+``hzd`` controller's kernel (:func:`walkctl.controllers.hzd.hzd_kernel`), which both engines run.
 """
 
 from __future__ import annotations
