@@ -21,6 +21,7 @@ from walkctl.analysis.metrics import METRICS, walk_metrics
 from walkctl.analysis.tracking import swing_foot_clearance
 from walkctl.exceptions import ConfigError, DesignError
 from walkctl.experiment import BuildCache, build, walk
+from walkctl.experiment.check import trajectory_section
 from walkctl.io.experiment import load_experiment
 
 from .conftest import ROOT
@@ -65,8 +66,7 @@ def test_every_registered_plugin_is_in_the_cross_product():
 
 
 def _load(robot: str, gait: str, controller: str, observer: str):
-    trajectory = {"kind": "hzd", "gait": gait[4:]} if gait.startswith("hzd:") else gait
-    data = {"name": f"{robot}-{gait}-{controller}-{observer}", "robot": robot, "trajectory": trajectory,
+    data = {"name": f"{robot}-{gait}-{controller}-{observer}", "robot": robot, "trajectory": trajectory_section(gait),
             "controller": controller, "observer": observer, "saturation": "none",
             "simulation": {"steps": 1, "initial_error": {"velocity": 0.01, "position": 0.0},
                            "max_evaluations": 100_000}}  # one step needs 1e3-2e4; a blow-up stops at 1e5

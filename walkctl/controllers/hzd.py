@@ -237,6 +237,15 @@ class HZDController(KernelTorque):
         """The law in Python (:func:`~walkctl.controllers.hzd_law.hzd_torque`), the test oracle of the kernel."""
         return hzd_torque(self.robot, self.constraints, q, qd, self.epsilon, self.kp, self.kd)
 
+    def oracle_tolerance(self, t: float, q: Array, qd: Array) -> float:
+        """How far the kernel and its oracle may differ at (q, qd), relative to the torque (``walkctl
+        check-plugin``): both solve with D and then with A = L D^-1 B, each rounding its own way, so they differ by
+        about eps cond(A) cond(D) (measured at most 1.34 times that over 1000 random states of the 4-link's gait,
+        differences up to 2.4e-9 where A is nearly singular); 100 times it covers any CPU's rounding."""
+        A, _, _ = self.constraints.decoupling(self.robot, q, qd)
+        cond = float(np.linalg.cond(A) * np.linalg.cond(np.asarray(self.robot.mass_matrix(q), dtype=float)))
+        return 100.0 * float(np.finfo(float).eps) * cond
+
     def data(self) -> Array:
         """K of :func:`hzd_kernel`."""
         vc = self.constraints

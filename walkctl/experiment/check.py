@@ -45,9 +45,18 @@ if TYPE_CHECKING:
 RELATIVE_TOLERANCE = 1e-10
 #: rad added on both sides of the reference's span of a joint without a range in its table
 ANGLE_MARGIN = 0.3
-#: the shipped robot tables with the gaits shipped for them (``configs/``)
+#: the shipped robot tables with the gaits shipped for them (``configs/``): trajectory blocks, and HZD gaits of
+#: ``configs/gaits/`` as ``hzd:<name>`` (:func:`trajectory_section`)
 SHIPPED_GAITS = {"acrobot": ("pseudo_passive", "multi_step"), "compass_gait": ("pseudo_passive", "multi_step"),
-                 "four_link": ("four_link_pseudo_passive",), "five_link": ("five_link_pseudo_passive",)}
+                 "four_link": ("four_link_pseudo_passive", "hzd:four_link_05"),
+                 "five_link": ("five_link_pseudo_passive", "hzd:rabbit_075"),
+                 "three_link_torso": ("hzd:three_link_torso_05",)}
+
+
+def trajectory_section(gait: str) -> str | dict[str, str]:
+    """The experiment's trajectory section of a :data:`SHIPPED_GAITS` entry: a block name, or for ``hzd:<name>``
+    the HZD gait ``{kind: hzd, gait: <name>}``."""
+    return {"kind": "hzd", "gait": gait[4:]} if gait.startswith("hzd:") else gait
 
 
 @dataclass(frozen=True)
@@ -131,7 +140,8 @@ def _check_observer_on(name: str, robot: str, gait: str, report: PluginCheck, st
     """The observer ``name`` built on the robot and gait (with the default analytical controller): its protocol
     and, with a kernel, :func:`check_observer_kernel`."""
     where = f"{robot}/{gait}"
-    data = {"name": f"check-{name}-{robot}-{gait}", "robot": robot, "trajectory": gait, "controller": "analytical",
+    data = {"name": f"check-{name}-{robot}-{gait}", "robot": robot, "trajectory": trajectory_section(gait),
+            "controller": "analytical" if not gait.startswith("hzd:") else "hzd",
             "observer": {"kind": name}, "saturation": "none", "simulation": {"steps": 1}}
     built = _build_on(data, where, ("field 'observer", "field 'controller.kind'"), report, folder, cache)
     if built is None:
@@ -216,7 +226,7 @@ def _build_on(data: dict[str, Any], where: str, refusals: tuple[str, ...], repor
 def _check_controller_on(name: str, robot: str, gait: str, report: PluginCheck, states: int, seed: int,
                          folder: Path, cache: BuildCache) -> None:
     where = f"{robot}/{gait}"
-    data = {"name": f"check-{name}-{robot}-{gait}", "robot": robot, "trajectory": gait,
+    data = {"name": f"check-{name}-{robot}-{gait}", "robot": robot, "trajectory": trajectory_section(gait),
             "controller": {"kind": name}, "observer": "none", "saturation": "none", "simulation": {"steps": 1}}
     built = _build_on(data, where, ("field 'controller.kind'",), report, folder, cache)
     if built is None:
@@ -261,9 +271,13 @@ def _check_kernel(controller: KernelController, built: Built, where: str, report
     if not callable(oracle):
         report.add(f"{where} kernel vs oracle", False, "a kernel without a Python oracle (oracle_torque)")
         return
-    tol = float(getattr(controller, "oracle_tolerance", RELATIVE_TOLERANCE))
+    # a number, or a function of the state for a law whose rounding grows with a condition number it can state
+    declared = getattr(controller, "oracle_tolerance", RELATIVE_TOLERANCE)
+    tol = RELATIVE_TOLERANCE if callable(declared) else float(declared)
     worst, agree, undefined, where_worst = 0.0, 0, 0, ""
     for t, q, qd in random_states(built, states, seed):
+        if callable(declared):
+            tol = max(RELATIVE_TOLERANCE, float(declared(t, q, qd)))
         a, b = _torque_or_none(controller.torque, t, q, qd), _torque_or_none(oracle, t, q, qd)
         if a is None or b is None:
             if a is None and b is None:
@@ -276,8 +290,9 @@ def _check_kernel(controller: KernelController, built: Built, where: str, report
         if err > worst:
             worst, where_worst = err, f"t = {t:.4g}, q = {np.round(q, 4).tolist()}"
         agree += err <= tol
+    within = "the law's stated tolerance (at least 1e-10)" if callable(declared) else f"{tol:.0e}"
     report.add(f"{where} kernel vs oracle", agree == states,
-               f"{agree}/{states} states within {tol:.0e} (largest relative difference {worst:.2e}"
+               f"{agree}/{states} states within {within} (largest relative difference {worst:.2e}"
                f"{' at ' + where_worst if worst > tol else ''}; {undefined} undefined in both)")
 
 
