@@ -13,7 +13,7 @@ import walkctl
 from walkctl import registry
 from walkctl.controllers.analytical import AnalyticalConfig, AnalyticalController
 from walkctl.experiment import BuildCache
-from walkctl.experiment.check import RELATIVE_TOLERANCE, check_plugin
+from walkctl.experiment.check import RELATIVE_TOLERANCE, SHIPPED_GAITS, check_plugin
 
 from .conftest import run_cli
 
@@ -111,7 +111,7 @@ def test_the_api_name_is_the_checker():
 def test_every_saturation_runs_its_oracle_on_every_robot(name):
     report = check_plugin(f"saturation/{name}", states=300)
     assert report.passed, report.summary()
-    assert sum(c.detail.startswith("300/300 requests") for c in report.checks) == 4, report.summary()
+    assert sum(c.detail.startswith("300/300 requests") for c in report.checks) == len(SHIPPED_GAITS), report.summary()
 
 
 @pytest.mark.slow
