@@ -42,6 +42,8 @@ RUNS = {
     "walk": ("simulate", EXPERIMENTS / "chapter5_analytical.yaml", "--steps", "2", "--no-figures"),  # /unsaturated
     "observer": ("simulate", EXPERIMENTS / "acrobot_reduced_observer.yaml", "--steps", "2", "--no-figures"),
     "poincare": ("poincare", EXPERIMENTS / "compass_gait_passive.yaml", "--steps", "2", "--no-figures"),
+    # an HZD gait's walk and Poincare file: /reference/theta, /analysis/output_error_*, the restricted_map attribute
+    "hzd_poincare": ("poincare", EXPERIMENTS / "four_link_hzd.yaml", "--steps", "2", "--no-figures"),
     "reference": ("tune-trajectory", EXPERIMENTS / "acrobot_pseudo_passive.yaml"),
     "sweep": ("sweep", "{sweep}", "--limit", "2", "--workers", "1", "--no-figures"),
     "study": ("saturation-study", EXPERIMENTS / "acrobot_multi_step.yaml", "--controller", "analytical",
