@@ -93,3 +93,22 @@ def test_optimize_gait_writes_a_gait_that_walks(tmp_path, monkeypatch):
                               "controller": "hzd", "saturation": "actuator"}, source=tmp_path / "x.yaml")
     gait = build(loaded).reference
     assert abs(gait.describe()["step_length"] / gait.period - 0.5) < 1e-6
+
+
+@pytest.mark.parametrize("option", [("--speed", "0"), ("--speed", "-0.5"), ("--torque-limit", "0")])
+def test_optimize_gait_refuses_a_non_positive_request(tmp_path, monkeypatch, option):
+    monkeypatch.chdir(tmp_path)
+    code, out = run_cli("optimize-gait", "four_link", "-o", "g", *option)
+    assert code == 2 and "positive" in out, out
+
+
+@pytest.mark.slow
+def test_an_impossible_gait_is_a_design_error(tmp_path, monkeypatch):
+    """Limits no gait meets: exit 6 naming why, and nothing written."""
+    pytest.importorskip("casadi")
+    monkeypatch.chdir(tmp_path)
+    code, out = run_cli("optimize-gait", "four_link", "-o", "g", "--torque-limit", "0.001", "--steps", "0",
+                        "--quiet")
+    assert code == 6, out
+    assert "nothing was written" in out
+    assert not (tmp_path / "configs").exists()

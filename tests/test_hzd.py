@@ -9,7 +9,7 @@ import pytest
 import yaml
 
 from walkctl.controllers.hzd import HZDController
-from walkctl.exceptions import ConfigError, TuningError
+from walkctl.exceptions import ConfigError
 from walkctl.io.experiment import load_experiment
 from walkctl.trajectories.hzd_gait import GaitBlock, blend_constraints, constraints_of, gait_block
 
@@ -56,9 +56,9 @@ def _block(robot_name: str, **changes) -> GaitBlock:
 
 def test_a_gait_is_refused_on_another_robot():
     block = _block("five_link")
-    with pytest.raises(TuningError, match="designed on another robot"):
+    with pytest.raises(ConfigError, match="designed on another robot"):
         constraints_of(block, load_robot("five_link", slope=0.02))  # the slope is part of the model
-    with pytest.raises(TuningError, match="designed on another robot"):
+    with pytest.raises(ConfigError, match="designed on another robot"):
         constraints_of(block, load_robot("four_link"))
 
 
@@ -68,7 +68,7 @@ def test_coefficients_that_are_not_impact_invariant_are_refused():
     assert np.allclose(constraints_of(block, robot).alpha, block.alpha, atol=1e-15)
     alpha = [list(row) for row in block.alpha]
     alpha[1][1] += 1e-6  # alpha_1 of an output: its post-impact slope
-    with pytest.raises(TuningError, match="impact-invariant"):
+    with pytest.raises(ConfigError, match="impact-invariant"):
         constraints_of(block.model_copy(update={"alpha": alpha}), robot)
 
 
@@ -102,3 +102,49 @@ def test_an_hzd_gait_is_not_tuned():
     code, out = run_cli("tune-trajectory", EXPERIMENT)
     assert code == 2, out
     assert "optimize-gait" in out
+
+
+def _experiment_with_gait(tmp_path, **changes):
+    """An experiment in tmp_path whose gait block (configs/gaits/bad.yaml) is four_link_05 with ``changes``."""
+    block = yaml.safe_load((ROOT / "configs" / "gaits" / "four_link_05.yaml").read_text())
+    block.update(changes)
+    (tmp_path / "configs" / "gaits").mkdir(parents=True)
+    (tmp_path / "configs" / "gaits" / "bad.yaml").write_text(yaml.safe_dump(block))
+    data = yaml.safe_load(EXPERIMENT.read_text())
+    data["trajectory"]["gait"] = "bad"
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+@pytest.mark.parametrize("changes, field", [
+    ({"alpha": [[0.0] * 6, [0.0] * 5, [0.0] * 6]}, "alpha"),  # ragged
+    ({"phase": [1.0, 0.0, 0.5]}, "phase"),  # a joint short
+    ({"phase": [0.0, 1.0, 0.0, 0.0]}, "phase"),  # the phase is an output: H singular
+    ({"alpha": None}, "alpha"),  # missing
+])
+def test_a_bad_gait_block_is_one_paragraph_naming_its_field(tmp_path, changes, field):
+    """Exit 2 and a message naming the field (and, past the schema, the gait file), never a traceback."""
+    if changes.get("alpha", 0) is None:
+        changes = {}
+        block = yaml.safe_load((ROOT / "configs" / "gaits" / "four_link_05.yaml").read_text())
+        del block["alpha"]
+        (tmp_path / "configs" / "gaits").mkdir(parents=True)
+        (tmp_path / "configs" / "gaits" / "bad.yaml").write_text(yaml.safe_dump(block))
+        data = yaml.safe_load(EXPERIMENT.read_text())
+        data["trajectory"]["gait"] = "bad"
+        path = tmp_path / "bad.yaml"
+        path.write_text(yaml.safe_dump(data))
+    else:
+        path = _experiment_with_gait(tmp_path, **changes)
+    code, out = run_cli("simulate", path, "--steps", "1", "--no-figures", "-o", tmp_path / "x.h5")
+    assert code == 2, out
+    assert field in out and len(out) < 1500, out
+    assert not (tmp_path / "x.h5").exists()
+
+
+def test_another_robots_gait_names_the_gait_file(tmp_path):
+    block = yaml.safe_load((ROOT / "configs" / "gaits" / "rabbit_075.yaml").read_text())
+    path = _experiment_with_gait(tmp_path, **{k: block[k] for k in ("fingerprint", "robot")})
+    code, out = run_cli("simulate", path, "--steps", "1", "--no-figures", "-o", tmp_path / "x.h5")
+    assert code == 2 and "bad.yaml" in out and "designed on another robot" in out, out

@@ -90,7 +90,7 @@ def restricted_check(gait: HZDGait, state: Array, eigenvalues: Array) -> Restric
     n = robot.n_dof
     q, qd = np.asarray(state[:n], dtype=float), np.asarray(state[n:2 * n], dtype=float)
     zd = gait.zero_dynamics
-    sigma_plus = math.copysign(math.sqrt(2.0 * rmap.delta2 * rmap.zeta_star), zd.inertia(vc.theta_plus) * vc.span)
+    sigma_plus = zd.fixed_point_sigma_plus(rmap)
     theta = min(max(vc.phase(q), min(vc.theta_plus, vc.theta_minus)), max(vc.theta_plus, vc.theta_minus))
     sigma_r = zd.sigma(theta, sigma_plus)
     sigma_f = float(np.asarray(robot.mass_matrix(q), dtype=float)[0] @ qd)

@@ -146,11 +146,12 @@ class ReturnMap:
     def ground_q2(self, q: Array) -> float:
         """q2 with the swing foot on the ground behind the stance foot, the other joints as in ``q``.
 
-        The root of the swing foot's height in q2 nearest the straight-legged guess pi + 2 (slope - q1) among those
-        with the foot behind the stance foot by at least the walk's ``min_step_forward`` (the distance an impact
-        must have), bracketed on a grid of +-1.5 rad and solved by Brent's method.  With bent knees the height has
-        a second root near the guess where the feet meet (the post-impact state of an HZD gait on the 4-link,
-        knees bent 0.2 rad, is 0.19 rad from it): Newton's method from the guess found that one.
+        Of the roots of the swing foot's height in q2 within 1.5 rad of the straight-legged guess pi + 2 (slope - q1)
+        (bracketed on a grid and solved by Brent's method), those with the foot behind the stance foot by at least
+        the walk's ``min_step_forward`` (the distance an impact must have), the one farthest behind.  With bent
+        knees the height has a second root near the guess where the feet meet, 1.4 mm behind (the post-impact
+        state of the 4-link's HZD gait, knees bent 0.2 rad, is 0.19 rad from it): Newton's method from the guess
+        found that one.
         """
         from scipy.optimize import brentq
 
@@ -175,7 +176,12 @@ class ReturnMap:
         if not roots:
             raise WalkctlError(f"no posture with the swing foot on the ground behind the stance foot for q = "
                                f"{np.round(q, 6).tolist()} (q2 within 1.5 rad of {guess:.4f})")
-        return min(roots, key=lambda r: abs(r - guess))
+        # the foot farthest behind: the feet-together root of bent knees lies just behind the stance foot
+        def behind_by(r: float) -> float:
+            q[1] = r
+            return -float(self.robot.swing_foot_forward(q))
+
+        return max(roots, key=behind_by)
 
     # ----------------------------------------------------------------- map
     def walk(self, x: Array, steps: int) -> WalkResult:

@@ -28,11 +28,10 @@ import numpy as np
 
 from ..exceptions import ConfigError
 from ..fields import Strict, quantity
-from ..numerics import Description
+from ..numerics import Array, Description
 from ..numerics.jit import entry_point, inlined
 from ..numerics.kernel_data import Slot, documented
 from ..numerics.kernel_types import CTRL, CTRL_ARGUMENTS, WORK, ControllerKernel, controller_layout
-from ..robots.base import Array
 from .hzd_law import hzd_torque
 from .law import KernelTorque
 
@@ -216,6 +215,9 @@ class HZDController(KernelTorque):
     def __init__(self, robot: Robot, constraints: VirtualConstraints, epsilon: float = 0.1, kp: float = 1.0,
                  kd: float = 2.0):
         n = robot.n_dof
+        if not callable(getattr(robot, "kernel", None)):
+            raise ConfigError(f"the hzd controller runs its compiled law on both engines and needs a robot with the "
+                              f"engine's kernels (a table robot, kind: planar_biped); {type(robot).__name__} has none")
         if tuple(robot.actuated) != tuple(range(1, n)):
             raise ConfigError(f"the hzd controller drives every joint but the pivot; the robot's actuated joints "
                               f"are {', '.join(robot.joint_names[j] for j in robot.actuated) or 'none'}")
@@ -244,7 +246,8 @@ class HZDController(KernelTorque):
         differences up to 2.4e-9 where A is nearly singular); 100 times it covers any CPU's rounding."""
         A, _, _ = self.constraints.decoupling(self.robot, q, qd)
         cond = float(np.linalg.cond(A) * np.linalg.cond(np.asarray(self.robot.mass_matrix(q), dtype=float)))
-        return 100.0 * float(np.finfo(float).eps) * cond
+        # where A is singular the law is undefined: no tolerance then (both must say so, or it is a difference)
+        return 100.0 * float(np.finfo(float).eps) * cond if np.isfinite(cond) else 0.0
 
     def data(self) -> Array:
         """K of :func:`hzd_kernel`."""

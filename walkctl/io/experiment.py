@@ -148,6 +148,11 @@ def _block(section: str, name: str, source: Path, folder: str | None = None) -> 
     return None
 
 
+def _block_path(name: str, source: Path, folder: str) -> Path | None:
+    """The file :func:`_block` reads for ``name`` in ``folder``, or None."""
+    return next((p for d in config_dirs(source) if (p := d / folder / f"{name}.yaml").is_file()), None)
+
+
 def _check_block_name(section: str, name: object, origin: str) -> None:
     """Refuse a block name that is a path (or no name at all), before any file is looked up."""
     if isinstance(name, str) and BLOCK_NAME.fullmatch(name):
@@ -207,7 +212,9 @@ def _nested_blocks(section: str, value: dict[str, Any], source: Path, origin: st
         if not BLOCK_NAME.fullmatch(name):
             raise ConfigError(f"{origin}: field '{where}': {quote(name)} is not a block name. Accepted: the name of a "
                               f"file in {folder}/ of a configs directory, without '.yaml', or the mapping itself.")
-        block = _block(section, name, source, folder)
+        block, found = _block(section, name, source, folder), _block_path(name, source, folder)
+        if block is not None and "source" not in block and found is not None:
+            block = {**block, "source": str(found)}  # named by the block's own errors (e.g. a gait's)
         if block is None:
             known = sorted({p.stem for d in config_dirs(source) for p in (d / folder).glob("*.yaml")})
             close = difflib.get_close_matches(name, known, n=1)

@@ -49,6 +49,8 @@ CAPTIONS = {
     "phase_planes": "Phase planes of the walk and the fixed point of the Poincaré map (chapter 7)",
     "convergence": "Distance to the fixed point step by step, and the fitted rate (Figs. 7.1-7.5)",
     "phase": "Phase portrait of each joint over the walk, the post-impact states marked, and whether it converges",
+    "zero_dynamics": "Zero-dynamics phase portrait of an HZD gait: the phase against its rate, the gait's periodic "
+                     "orbit, the post-impact state of every step and the fixed point",
     "mu_polytopes": "The functions mu of the error dynamics and their polytope (Fig. 5.1)",
     "mu": "The functions mu along the reference (Figs. 5.6, 5.16-5.17)",
     "mu_derivatives": "Derivatives of mu used by the analytical designs (Fig. 5.9)",

@@ -543,12 +543,13 @@ def save_figures(data: WalkData, figures: dict[str, Callable[[WalkData], Figure]
 
 def walk_figures(data: WalkData) -> dict[str, Callable[[WalkData], Figure]]:
     """Figure suffix -> function drawing it, for every figure the data of a walk allow."""
+    from .hzd_figures import hzd_figures
     from .observer_figures import observer_figures
 
     base = {k: v for k, v in FIGURES.items() if (k != "stick_figures" or has_positions(data))
             and (k != "phase" or data.poincare is None)}  # a Poincaré file draws its phase_planes instead
     return {**base, **(POINCARE_FIGURES if data.poincare is not None else {}), **mu_figures(data),
-            **observer_figures(data)}
+            **observer_figures(data), **hzd_figures(data)}
 
 
 def has_positions(data: WalkData) -> bool:

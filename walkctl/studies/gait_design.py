@@ -139,7 +139,15 @@ def design_gait(source: str, problem: GaitProblem, name: str, output: Path, *, v
     t0 = time.perf_counter()
     robot, robot_name, section = robot_section(source)
     solution = optimize_gait(robot, problem, log=log)
-    check = verify(robot, solution)
+    if not solution.success:
+        raise DesignError(f"{source}: IPOPT did not find a gait ({solution.status}, {solution.iterations} "
+                          f"iterations, objective {solution.objective:.4g}); nothing was written. Relax the "
+                          f"limits (speed, step time, clearance) or change the degree.")
+    try:
+        check = verify(robot, solution)
+    except ValueError as exc:  # no periodic orbit by walkctl's own zero dynamics
+        raise DesignError(f"{source}: IPOPT reports a gait, but walkctl's zero dynamics do not confirm it: "
+                          f"{str(exc)[:300]}; nothing was written.") from None
     bad = _violations(problem, robot, check)
     design = {"walkctl": __version__, "objective": problem.objective, "settings": solution.settings,
               "ipopt": {"status": solution.status, "iterations": solution.iterations,
@@ -152,16 +160,12 @@ def design_gait(source: str, problem: GaitProblem, name: str, output: Path, *, v
                        + f", designed by walkctl optimize-gait on {robot_name}", json.loads(json.dumps(design)))
     result = GaitDesign(robot_name, solution, check, bad, block, None,
                         timings={**solution.timings, "verification": 0.0})
-    if not solution.success:
-        raise DesignError(f"{source}: IPOPT did not find a gait ({solution.status}, {solution.iterations} "
-                          f"iterations, objective {solution.objective:.4g}); nothing was written. Relax the "
-                          f"limits (speed, step time, clearance) or change the degree.")
     if bad:
         raise DesignError(f"{source}: the optimizer's gait is not confirmed by walkctl's own zero dynamics: "
                           f"{'; '.join(bad)}; nothing was written.")
     text = (f"# {block.description}\n# Written by walkctl {__version__} (walkctl optimize-gait); every digit is "
             f"kept so that the impact-invariance check on loading holds.\n"
-            + yaml.safe_dump(block.model_dump(mode="json"), sort_keys=False, width=110))
+            + yaml.safe_dump(block.model_dump(mode="json", exclude={"source"}), sort_keys=False, width=110))
     output.parent.mkdir(parents=True, exist_ok=True)
     write_text_atomic(output, text)
     result.path = output

@@ -126,6 +126,12 @@ class GaitProblem:
     def __post_init__(self) -> None:
         if (self.speed is None) == (self.step_length is None):
             raise ValueError("give exactly one of speed and step_length")
+        for name in ("speed", "step_length", "torque_limit", "rate_limit", "friction"):
+            value = getattr(self, name)
+            if value is not None and not (math.isfinite(value) and value > 0.0):
+                raise ValueError(f"{name} must be a positive number, got {value}")
+        if self.clearance is not None and not math.isfinite(self.clearance):
+            raise ValueError(f"clearance must be a number of metres or None, got {self.clearance}")
         if self.objective not in OBJECTIVES:
             raise ValueError(f"objective {self.objective!r}: one of {', '.join(OBJECTIVES)}")
         if self.fixed_point not in ("lifted", "closed_form"):

@@ -19,13 +19,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Callable, Literal
 
 import numpy as np
-from pydantic import Field
+from pydantic import Field, model_validator
 from scipy.optimize import brentq
 
-from ..exceptions import TuningError
+from ..exceptions import ConfigError, TuningError
 from ..fields import Strict
 from ..linearization.phase import PhaseVariable, virtual_leg_phase
 from ..numerics import Array, Description
@@ -58,6 +59,17 @@ class GaitBlock(Strict):
     description: str = ""
     design: dict[str, object] = Field(default_factory=dict, description="how the gait was made (the optimizer's "
                                       "settings and results, or the construction), recorded, not used")
+    source: str = Field("", description="the file the block was read from (set by the experiment loader; empty for "
+                                        "a gait given as a mapping), named by its errors")
+
+    @model_validator(mode="after")
+    def _rectangular(self) -> "GaitBlock":
+        for name in ("outputs", "alpha"):
+            rows = getattr(self, name)
+            if not rows or any(len(r) != len(rows[0]) for r in rows):
+                raise ValueError(f"{name} must be a non-empty table of rows of equal length; got rows of "
+                                 f"{[len(r) for r in rows]} values")
+        return self
 
 
 class HZDGaitConfig(Strict):
@@ -120,9 +132,7 @@ class HZDGait:
         return float(brentq(time, float(o.theta[i]), float(o.theta[i + 1]), xtol=1e-14, rtol=1e-14))
 
     def _sigma_plus(self) -> float:
-        vc = self.constraints
-        return math.copysign(math.sqrt(2.0 * self.rmap.delta2 * self.rmap.zeta_star),
-                             self.zero_dynamics.inertia(vc.theta_plus) * vc.span)
+        return self.zero_dynamics.fixed_point_sigma_plus(self.rmap)
 
     def full_state(self, t: float | Array) -> Array:
         """(q, qd) on the orbit at time t since the impact (clipped to [0, period]), shape ``t.shape + (2 n,)``.
@@ -200,32 +210,37 @@ def constraints_of(block: GaitBlock, robot: Robot, origin: str = "the gait") -> 
 
     Raises
     ------
-    TuningError
-        Another robot's gait, shapes that do not fit the robot, or coefficients that are not impact invariant.
+    ConfigError
+        Another robot's gait, shapes that do not fit the robot, or coefficients that are not impact invariant,
+        naming the block's file (``source``) and field.
     """
     n = robot.n_dof
+    origin = block.source or origin
     here = robot_fingerprint(robot)
     if block.fingerprint != here:
-        raise TuningError(f"{origin} was designed on another robot (fingerprint {block.fingerprint}, this robot's "
-                          f"{here}; it names the robot block {block.robot!r}). A gait is valid only on the model "
-                          f"robot it was designed on; design one for this robot (walkctl optimize-gait).")
+        raise ConfigError(f"{origin}: field 'fingerprint': the gait was designed on another robot (fingerprint "
+                          f"{block.fingerprint}, this robot's {here}; it names the robot block {block.robot!r}). A gait "
+                          f"is valid only on the model robot it was designed on; design one for this robot "
+                          f"(walkctl optimize-gait).")
     H0, alpha = np.asarray(block.outputs, dtype=float), np.asarray(block.alpha, dtype=float)
-    if len(block.phase) != n or H0.shape != (n - 1, n) or alpha.ndim != 2 or alpha.shape[0] != n - 1 \
-            or alpha.shape[1] < 4:
-        raise TuningError(f"{origin}: phase must have {n} entries, outputs {n - 1} rows of {n}, and alpha {n - 1} rows "
-                          f"of at least 4 coefficients (degree 3 or more); got {len(block.phase)}, "
-                          f"{list(H0.shape)}, {list(alpha.shape)}.")
+    for field_name, ok, want, got in (
+            ("phase", len(block.phase) == n, f"{n} entries (one per joint)", f"{len(block.phase)}"),
+            ("outputs", H0.shape == (n - 1, n), f"{n - 1} rows of {n}", f"{list(H0.shape)}"),
+            ("alpha", alpha.shape[0] == n - 1 and alpha.shape[1] >= 4,
+             f"{n - 1} rows of at least 4 coefficients (degree 3 or more)", f"{list(alpha.shape)}")):
+        if not ok:
+            raise ConfigError(f"{origin}: field '{field_name}' must have {want} on this robot; got {got}.")
     phase = PhaseVariable(tuple(block.phase), block.phase_source)
     try:
         vc = VirtualConstraints.impact_invariant(robot, H0, phase, alpha[:, 2:], block.theta_minus, search=0.05)
     except ValueError as exc:
-        raise TuningError(f"{origin}: {exc}") from None
+        raise ConfigError(f"{origin}: fields 'phase', 'outputs', 'alpha': {exc}.") from None
     gap = max(float(np.max(np.abs(vc.alpha - alpha))), abs(vc.theta_minus - block.theta_minus),
               abs(vc.theta_plus - block.theta_plus))
     if gap > INVARIANCE_TOLERANCE:
-        raise TuningError(f"{origin}: alpha_0, alpha_1 and theta+- differ by {gap:.3g} from the impact-invariant "
-                          f"ones of alpha_2..alpha_M on this robot (accepted: {INVARIANCE_TOLERANCE:g}); the file was "
-                          f"changed, or written for another model.")
+        raise ConfigError(f"{origin}: fields 'alpha', 'theta_plus', 'theta_minus': alpha_0, alpha_1 and theta+- "
+                          f"differ by {gap:.3g} from the impact-invariant ones of alpha_2..alpha_M on this robot "
+                          f"(accepted: {INVARIANCE_TOLERANCE:g}); the file was changed, or written for another model.")
     return vc
 
 
@@ -247,8 +262,8 @@ def tune(config: HZDGaitConfig, *, robot: Robot, **_: object) -> HZDGait:
     or zero dynamics without a fixed point (module docstring).
     """
     block = config.gait
-    vc = constraints_of(block, robot, f"the gait {block.robot!r}")
-    return gait(robot, vc, block.description or block.robot, block.design)
+    vc = constraints_of(block, robot, "the gait (trajectory.gait)")
+    return gait(robot, vc, Path(block.source).stem if block.source else block.description, block.design)
 
 
 def gait_block(robot: Robot, robot_name: str, vc: VirtualConstraints, description: str = "",

@@ -90,7 +90,7 @@ def periodic_orbit(robot: Robot, constraints: VirtualConstraints, samples: int =
                          f"delta^2 zeta* > max V_zd)")
     vc = constraints
     # sigma's sign: the one that runs theta from theta+ to theta-
-    sigma_plus = math.copysign(math.sqrt(2.0 * rmap.delta2 * rmap.zeta_star), zd.inertia(vc.theta_plus) * vc.span)
+    sigma_plus = zd.fixed_point_sigma_plus(rmap)
     thetas = np.linspace(vc.theta_plus, vc.theta_minus, samples)
     # the time between samples by the 8-point Gauss-Legendre rule of gauss_legendre, every node in one pass
     a, b = thetas[:-1], thetas[1:]

@@ -31,6 +31,7 @@ Every pre-impact velocity along the ray then lands on the surface: :math:`y(q^+)
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -158,7 +159,12 @@ class VirtualConstraints:
         H0 = np.asarray(H0, dtype=float)
         p, n = H0.shape
         M = free.shape[1] + 1
-        H_inv = np.linalg.inv(np.vstack((H0, phase.row)))
+        H = np.vstack((H0, phase.row))
+        cond = np.linalg.cond(H) if H.shape[0] == H.shape[1] else math.inf
+        if not np.isfinite(cond) or cond > 1e10:
+            raise ValueError(f"H = [H0; c] is singular or not square (condition number {cond:.3g}): the phase c q "
+                             f"must not be a combination of the outputs H0 q")
+        H_inv = np.linalg.inv(H)
         a_M = free[:, -1]
 
         def posture(theta: float) -> Array:

@@ -38,7 +38,6 @@ from .virtual_constraints import VirtualConstraints
 
 #: panels of the tabulated V_zd over the step
 PANELS = 64
-_GAUSS = tuple(zip(*(v.tolist() for v in np.polynomial.legendre.leggauss(8))))
 #: the 8-point Gauss-Legendre rule on [-1, 1]: its nodes and weights
 GAUSS_NODES, GAUSS_WEIGHTS = (tuple(float(v) for v in a) for a in np.polynomial.legendre.leggauss(8))
 
@@ -169,6 +168,12 @@ class ZeroDynamics:
         v_plus = np.asarray(self.robot.impact_velocity_matrix(q_minus), dtype=float) @ omega
         return float(np.asarray(self.robot.mass_matrix(q_plus), dtype=float)[0] @ v_plus) / self.inertia(vc.theta_minus)
 
+    def fixed_point_sigma_plus(self, rmap: RestrictedMap) -> float:
+        """sigma+ of the fixed point: sqrt(2 delta^2 zeta*), signed so that theta runs from theta+ to theta-
+        (sigma = I theta' with theta' of the sign of theta- - theta+)."""
+        vc = self.constraints
+        return math.copysign(math.sqrt(2.0 * rmap.delta2 * rmap.zeta_star), self.inertia(vc.theta_plus) * vc.span)
+
     def restricted_map(self, samples: int = 101) -> RestrictedMap:
         """The map on theta = theta-, its fixed point, and the largest V_zd over ``samples`` phases."""
         vc = self.constraints
@@ -184,4 +189,4 @@ def gauss_legendre(f: Callable[[float], float], a: float, b: float) -> float:
     """The 8-point Gauss-Legendre rule for the integral of ``f`` over [a, b]: fixed nodes, the same on every
     machine."""
     half, mid = 0.5 * (b - a), 0.5 * (a + b)
-    return half * sum(w * f(mid + half * x) for x, w in _GAUSS)
+    return half * sum(w * f(mid + half * x) for x, w in zip(GAUSS_NODES, GAUSS_WEIGHTS))

@@ -27,7 +27,7 @@ if TYPE_CHECKING:
     from ..experiment import LoadedExperiment
 
 #: dataset name -> trailing shape used when the dataset is missing
-_REFERENCE = {"t": (), "q": (2,), "qd": (2,), "tau": (1,), "points": (0, 2)}
+_REFERENCE = {"t": (), "q": (2,), "qd": (2,), "tau": (1,), "points": (0, 2), "theta": ()}
 _MU = {"mu": (3,), "mu_derivatives_t": (), "mu_derivatives": (3, 5), "polytope_box": (3,),
        "polytope_prism": (3,), "polytope_prism_simplices": (3,)}
 
