@@ -10,7 +10,9 @@ Prints a markdown report: the machine and its load, then
   spectral radius of the Poincaré map, the walk under +-20 % mass mismatch of every segment (``plant:``), and the
   largest push at the hip (horizontal impulse at mid-step of step 5) that still walks 30 steps, feasibly;
 * for each HZD gait, the full-order map's eigenvalue nearest delta^2 at epsilon = 0.1, 0.05 and 0.02 s, and the
-  largest epsilon on a grid for which the 100-step walk from a 5 % velocity error stays feasible.
+  largest epsilon of a grid up to which every 100-step walk from a 5 % velocity error stays feasible;
+* the 100-step walks of the HZD experiments on both engines: wall times and the largest difference of the
+  impact times.
 
     python benchmarks/bench_hzd.py            # about 10 minutes on a quiet 2-core machine
 """
@@ -68,6 +70,20 @@ def walk_numbers(name: str, *overrides: str, steps: int = 100) -> dict[str, obje
     return {"status": res.status, "steps": res.steps_completed, "feasible": verdict.feasible,
             "peak": float(abs(res.tau).max()) if res.tau.size else 0.0, "cot": metrics.get("cost_of_transport"),
             "verdict": verdict.verdict()}
+
+
+def engine_walk(name: str, engine: str) -> tuple[object, float]:
+    """The experiment's 100-step walk on ``engine`` (after one warm-up walk) and its wall time."""
+    from walkctl.experiment import build
+    from walkctl.experiment.run import walk
+    from walkctl.io.experiment import load_experiment
+
+    loaded = load_experiment(ROOT / "experiments" / f"{name}.yaml", [f"simulation.engine={engine}"])
+    built = build(loaded)
+    walk(loaded, built, steps=2)
+    t0 = time.perf_counter()
+    res = walk(loaded, built, steps=100)
+    return res, time.perf_counter() - t0
 
 
 def spectral(name: str, *overrides: str) -> tuple[float, object]:
@@ -136,11 +152,23 @@ def main() -> None:
             d2 = check.delta2
             cells.append(f"{abs(check.nearest):.6g} ({check.eigenvalue_gap:.1e} off)")
         largest = 0.0
-        for eps in EPSILON_GRID:
+        for eps in EPSILON_GRID:  # the grid's values up to the first that fails are all feasible
             r = walk_numbers(name, f"controller.epsilon={eps}")
-            if r["status"] == "completed" and r["feasible"]:
-                largest = eps
+            if r["status"] != "completed" or not r["feasible"]:
+                break
+            largest = eps
         print(f"| {name} | {d2:.6g} | {' | '.join(cells)} | {largest:g} (grid {', '.join(map(str, EPSILON_GRID))}) |")
+    print("\n### The two engines on the same 100-step walks (5 % velocity error)\n")
+    print("| experiment | compiled [s] | scipy [s] | largest difference of the impact times [s] |\n"
+          "| --- | --- | --- | --- |")
+    for name in ("five_link_hzd", "four_link_hzd", "three_link_torso_hzd"):
+        times, impacts = {}, {}
+        for engine in ("compiled", "scipy"):
+            res, wall = engine_walk(name, engine)
+            times[engine], impacts[engine] = wall, res.impacts.t
+        same = len(impacts["compiled"]) == len(impacts["scipy"])
+        gap = float(abs(impacts["compiled"] - impacts["scipy"]).max()) if same else float("nan")
+        print(f"| {name} | {times['compiled']:.2f} | {times['scipy']:.2f} | {gap:.2g} |")
     print(f"\n{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}; " + re.sub(r"\s+", " ", machine()[1]))
 
 

@@ -60,7 +60,9 @@ def register(app: typer.Typer) -> None:
                                               "to the last digit: a 5 % velocity error then slips)."),
         samples: int = typer.Option(31, help="Phases at which the limits are imposed (odd)."),
         steps: int = typer.Option(100, help="Steps of the confirming walk (hzd controller, 5 % velocity error, "
-                                  "the robot's actuator limits); 0: none."),
+                                  "the robot's actuator limits); 0: none. The gait is written before it, once "
+                                  "walkctl's zero dynamics confirm it: a walk that falls (exit 3) or is infeasible "
+                                  "(exit 8) keeps the file."),
         overwrite: bool = typer.Option(False, "--overwrite", help="Replace an existing gait file."),
         quiet: bool = typer.Option(False, "--quiet", "-q", help="Without IPOPT's iteration table."),
     ) -> None:

@@ -31,7 +31,8 @@ one is smooth everywhere; measured in ``docs/gait-optimization.md``).  In CasADi
 Constraints: the landing foot's height 0 at :math:`q^-` and ahead; :math:`L/T` = speed (or L given); T in range;
 :math:`|u|`, :math:`|M\\dot q|` within the table's limits, joint ranges, normal force above a margin and
 :math:`|F_T| \\le \\mu F_N` at every node, the impact's impulse in the cone and the old stance foot lifting;
-swing foot above the ground inside the step and ``clearance`` at s = 1/2; :math:`\\delta^2 \\le` ``delta2_max``
+swing foot above the ground inside the step and ``clearance`` at s = 1/2 (both dropped with ``clearance=None``,
+for a biped without knees, whose foot must pass the ground); :math:`\\delta^2 \\le` ``delta2_max``
 (stability), :math:`\\sigma^2(\\theta) \\ge` ``momentum_margin`` :math:`\\cdot 2\\zeta^-` everywhere (the momentum
 never vanishes: :math:`\\delta^2\\zeta^* > \\max V_{zd}`), I > 0 (the phase is monotone).
 
