@@ -21,12 +21,13 @@ def test_every_shipped_block_is_listed_with_a_description() -> None:
     shipped = {(b.section, b.name) for b in blocks if b.shipped}
     on_disk = {(section, p.stem) for section, folder in (("robot", "robots"), ("trajectory", "trajectories"),
                                                          ("controller", "controllers"), ("observer", "observers"),
-                                                         ("saturation", "saturation"))
+                                                         ("saturation", "saturation"), ("trajectory.gait", "gaits"))
                for p in (ROOT / "configs" / folder).glob("*.yaml")}
     assert shipped == on_disk
     by = {(b.section, b.name): b for b in blocks}
     assert by[("robot", "three_link_torso")].description.startswith("three-link biped with a torso")
     assert by[("robot", "five_link")].description.startswith("RABBIT five-link biped with a torso (Westervelt et al")
+    assert by[("trajectory.gait", "rabbit_075")].kind == "gait"  # an HZD gait, named by trajectory.gait
     # a block without words of its own gets its plugin's
     assert by[("controller", "passive")].description == "passive: Requests zero torque at every actuator"
     assert all(b.description and "\n" not in b.description for b in blocks)

@@ -19,7 +19,7 @@ import yaml
 
 from .. import registry
 from ..exceptions import ConfigError
-from .experiment import BLOCK_DIRS, config_dirs, shipped_dir
+from .experiment import BLOCK_DIRS, NESTED_BLOCKS, config_dirs, shipped_dir
 from .yaml_input import YAMLRefused, loads
 
 #: at most this many characters of a description
@@ -95,8 +95,10 @@ def list_blocks(source: Path | None = None, section: str | None = None) -> list[
     shipped = shipped_dir("configs")
     seen: set[tuple[str, str]] = set()
     out: list[BlockInfo] = []
-    for sec, folder in BLOCK_DIRS.items():
-        if section is not None and sec != section:
+    # then the blocks a section's field names (an HZD gait: trajectory: {kind: hzd, gait: NAME})
+    nested = [(f"{sec}.{key}", folder) for (sec, key), folder in NESTED_BLOCKS.items()]
+    for sec, folder in [*BLOCK_DIRS.items(), *nested]:
+        if section is not None and sec.partition(".")[0] != section:
             continue
         found: list[BlockInfo] = []
         for d in config_dirs(source or Path.cwd() / "experiment.yaml"):
@@ -105,6 +107,8 @@ def list_blocks(source: Path | None = None, section: str | None = None) -> list[
                     continue
                 seen.add((sec, path.stem))
                 kind, description, deprecated = describe_block(path)
+                if "." in sec and kind == "?" and not description.startswith("unreadable"):
+                    kind = sec.rpartition(".")[2]  # a gait block has no kind: of its own
                 if description == f"kind: {kind}":  # no words of its own: its plugin's
                     description = f"{kind}: {_plugin_summary(sec, kind)}".rstrip(": ")
                 is_shipped = shipped is not None and path.resolve().is_relative_to(shipped.resolve())
