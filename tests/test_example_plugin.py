@@ -68,4 +68,4 @@ def test_the_example_plugin_passes_check_plugin(hip_pd):
     report = walkctl.check_plugin("hip_pd", states=200)
     assert report.passed, report.summary()
     refused = [c for c in report.checks if c.name.endswith("refused")]
-    assert {c.name.split("/")[0] for c in refused} == {"four_link", "five_link"}, report.summary()
+    assert {c.name.split("/")[0] for c in refused} == {"four_link", "five_link", "three_link_torso"}, report.summary()
