@@ -8,7 +8,8 @@ Prints a markdown report: the machine and its load, then
 * per robot, the thesis's method (its shipped experiment) and HZD (``experiments/<robot>_hzd.yaml``) on the
   same numbers: peak torque, the cost of transport (positive mechanical work per weight and distance), the
   spectral radius of the Poincaré map, the walk under +-20 % mass mismatch of every segment (``plant:``), and the
-  largest push at the hip (horizontal impulse at mid-step of step 5) that still walks 30 steps, feasibly;
+  largest push at the hip (horizontal impulse at mid-step of step 5) that still walks 30 steps, feasibly, and
+  the largest initial velocity error of a grid up to which 30 steps walk feasibly (a cut of the basin);
 * for each HZD gait, the full-order map's eigenvalue nearest delta^2 at epsilon = 0.1, 0.05 and 0.02 s, and the
   largest epsilon of a grid up to which every 100-step walk from a 5 % velocity error stays feasible;
 * the 100-step walks of the HZD experiments on both engines: wall times and the largest difference of the
@@ -39,6 +40,7 @@ PAIRS = (("five_link", "five_link_pseudo_passive", "five_link_hzd"),
 EPSILONS = (0.1, 0.05, 0.02)
 EPSILON_GRID = (0.05, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.7, 1.0)
 PUSHES = (0.0, 2.0, 5.0, 10.0, 20.0, 40.0, 80.0)  # N s
+ERRORS = (0.05, 0.1, 0.2, 0.3, 0.5)  # relative velocity errors of the initial state
 
 
 def optimize(robot: str, speed: str, extra: list[str]) -> tuple[float, str]:
@@ -117,6 +119,18 @@ def largest_push(name: str) -> float:
     return best
 
 
+def largest_error(name: str) -> float:
+    """The largest initial velocity error of :data:`ERRORS` up to which every 30-step walk is feasible (a
+    one-dimensional cut of the basin of attraction)."""
+    best = 0.0
+    for e in ERRORS:
+        r = walk_numbers(name, f"simulation.initial_error.velocity={e}", steps=30)
+        if r["status"] != "completed" or not r["feasible"]:
+            break
+        best = e
+    return best
+
+
 def main() -> None:
     argparse.ArgumentParser(description=__doc__.split("\n\n")[0]).parse_args()
     warnings.simplefilter("ignore")
@@ -129,7 +143,8 @@ def main() -> None:
         print(f"| {robot} | {speed} | {wall:.1f} | {parts} |")
     print("\n### The thesis's method against HZD on the same robot\n")
     print("| robot | method (experiment) | peak torque [N m] | cost of transport | spectral radius | -20 % mass | "
-          "+20 % mass | largest push walked [N s] |\n| --- | --- | --- | --- | --- | --- | --- | --- |")
+          "+20 % mass | largest push walked [N s] | largest velocity error walked |\n"
+          "| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for robot, thesis, hzd in PAIRS:
         for name in (thesis, hzd):
             base = walk_numbers(name, steps=20)
@@ -138,7 +153,7 @@ def main() -> None:
             heavy = walk_numbers(name, *mass_overrides(robot, 1.2), steps=30)
             fmt = lambda r: f"{r['status']}, {'feasible' if r['feasible'] else 'infeasible'}"  # noqa: E731
             print(f"| {robot} | {name} | {base['peak']:.4g} | {float(base['cot']):.3g} | {rho:.4g} | {fmt(light)} | "
-                  f"{fmt(heavy)} | {largest_push(name):g} |")
+                  f"{fmt(heavy)} | {largest_push(name):g} | {largest_error(name):g} |")
     print("\n### HZD: the full map's eigenvalue nearest delta^2, and the largest feasible epsilon\n")
     print("| experiment | delta^2 | eps = 0.1 | eps = 0.05 | eps = 0.02 | largest feasible epsilon [s] |\n"
           "| --- | --- | --- | --- | --- | --- |")
