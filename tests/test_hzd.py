@@ -104,10 +104,13 @@ def test_an_hzd_gait_is_not_tuned():
     assert "optimize-gait" in out
 
 
-def _experiment_with_gait(tmp_path, **changes):
-    """An experiment in tmp_path whose gait block (configs/gaits/bad.yaml) is four_link_05 with ``changes``."""
+def _experiment_with_gait(tmp_path, drop=(), **changes):
+    """An experiment in tmp_path whose gait block (configs/gaits/bad.yaml) is four_link_05 with ``changes`` and
+    without the fields ``drop``."""
     block = yaml.safe_load((ROOT / "configs" / "gaits" / "four_link_05.yaml").read_text())
     block.update(changes)
+    for key in drop:
+        del block[key]
     (tmp_path / "configs" / "gaits").mkdir(parents=True)
     (tmp_path / "configs" / "gaits" / "bad.yaml").write_text(yaml.safe_dump(block))
     data = yaml.safe_load(EXPERIMENT.read_text())
@@ -121,22 +124,11 @@ def _experiment_with_gait(tmp_path, **changes):
     ({"alpha": [[0.0] * 6, [0.0] * 5, [0.0] * 6]}, "alpha"),  # ragged
     ({"phase": [1.0, 0.0, 0.5]}, "phase"),  # a joint short
     ({"phase": [0.0, 1.0, 0.0, 0.0]}, "phase"),  # the phase is an output: H singular
-    ({"alpha": None}, "alpha"),  # missing
+    ({"drop": ("alpha",)}, "alpha"),  # missing
 ])
 def test_a_bad_gait_block_is_one_paragraph_naming_its_field(tmp_path, changes, field):
     """Exit 2 and a message naming the field (and, past the schema, the gait file), never a traceback."""
-    if changes.get("alpha", 0) is None:
-        changes = {}
-        block = yaml.safe_load((ROOT / "configs" / "gaits" / "four_link_05.yaml").read_text())
-        del block["alpha"]
-        (tmp_path / "configs" / "gaits").mkdir(parents=True)
-        (tmp_path / "configs" / "gaits" / "bad.yaml").write_text(yaml.safe_dump(block))
-        data = yaml.safe_load(EXPERIMENT.read_text())
-        data["trajectory"]["gait"] = "bad"
-        path = tmp_path / "bad.yaml"
-        path.write_text(yaml.safe_dump(data))
-    else:
-        path = _experiment_with_gait(tmp_path, **changes)
+    path = _experiment_with_gait(tmp_path, **changes)
     code, out = run_cli("simulate", path, "--steps", "1", "--no-figures", "-o", tmp_path / "x.h5")
     assert code == 2, out
     assert field in out and len(out) < 1500, out
