@@ -160,7 +160,7 @@ class HZDGait:
 
         o, zd = self.orbit, self.zero_dynamics
         inertia = zd.inertia_batch(o.theta)
-        sigma = np.array([float(np.asarray(self.robot.mass_matrix(q))[0] @ qd) for q, qd in zip(o.q, o.qd)])
+        sigma = o.sigma
         t_of_theta = CubicHermiteSpline(o.theta, o.t, inertia / sigma) if o.theta[-1] > o.theta[0] else \
             CubicHermiteSpline(o.theta[::-1], o.t[::-1], (inertia / sigma)[::-1])
         v = np.asarray(zd.potential_batch(o.theta), dtype=float)
@@ -252,7 +252,7 @@ def gait(robot: Robot, vc: VirtualConstraints, name: str = "", design: Descripti
         raise TuningError(f"the gait {name!r} has no periodic orbit on this robot: delta^2 = {rmap.delta2:.4g}, "
                           f"V_zd(theta-) = {rmap.v_minus:.4g} (kg m^2/s)^2, max V_zd = {rmap.v_max:.4g}; a fixed point "
                           f"needs delta^2 < 1 and delta^2 zeta* > max V_zd (docs/hzd.md)")
-    return HZDGait(robot, vc, rmap, periodic_orbit(robot, vc), name, design)
+    return HZDGait(robot, vc, rmap, periodic_orbit(robot, vc, zero_dynamics=zd, restricted=rmap), name, design)
 
 
 def tune(config: HZDGaitConfig, *, robot: Robot, **_: object) -> HZDGait:

@@ -25,7 +25,7 @@ import numpy as np
 from ..numerics import Array
 from ..robots.base import Robot
 from .virtual_constraints import VirtualConstraints
-from .zero_dynamics import GAUSS_NODES, GAUSS_WEIGHTS, ZeroDynamics
+from .zero_dynamics import GAUSS_NODES, GAUSS_WEIGHTS, RestrictedMap, ZeroDynamics
 
 
 @dataclass(frozen=True)
@@ -43,6 +43,8 @@ class PeriodicOrbit:
         Ground force on the stance foot, (tangential, normal) [N].
     clearance : ndarray, shape (N,)
         Swing-foot height [m].
+    sigma : ndarray, shape (N,)
+        The momentum about the stance foot, sqrt(2 (delta^2 zeta* - V_zd(theta))) signed [kg m^2/s].
     """
 
     theta: Array
@@ -53,6 +55,7 @@ class PeriodicOrbit:
     tau: Array
     force: Array
     clearance: Array
+    sigma: Array
 
     @property
     def period(self) -> float:
@@ -74,16 +77,20 @@ def surface_torque(robot: Robot, constraints: VirtualConstraints, q: Array, qd: 
     return tau, np.asarray(qdd, dtype=float)
 
 
-def periodic_orbit(robot: Robot, constraints: VirtualConstraints, samples: int = 201) -> PeriodicOrbit:
+def periodic_orbit(robot: Robot, constraints: VirtualConstraints, samples: int = 201, *,
+                   zero_dynamics: ZeroDynamics | None = None, restricted: RestrictedMap | None = None) -> PeriodicOrbit:
     """The fixed point's step sampled at ``samples`` phases.
+
+    ``zero_dynamics`` and ``restricted`` (its :meth:`~.ZeroDynamics.restricted_map`) are reused when the caller
+    has them already (a gait checks its fixed point first).
 
     Raises
     ------
     ValueError
         The gait has no fixed point with momentum over the whole step (:attr:`RestrictedMap.exists`).
     """
-    zd = ZeroDynamics(robot, constraints)
-    rmap = zd.restricted_map()
+    zd = zero_dynamics if zero_dynamics is not None else ZeroDynamics(robot, constraints)
+    rmap = restricted if restricted is not None else zd.restricted_map()
     if not rmap.exists:
         raise ValueError(f"the gait has no periodic orbit: delta^2 = {rmap.delta2:.4g}, V_zd(theta-) = "
                          f"{rmap.v_minus:.4g}, max V_zd = {rmap.v_max:.4g} (a fixed point needs delta^2 < 1 and "
@@ -99,7 +106,8 @@ def periodic_orbit(robot: Robot, constraints: VirtualConstraints, samples: int =
     rate = (zd.inertia_batch(nodes) / _sigma(zd, nodes, sigma_plus)).reshape(len(a), -1)
     times = np.concatenate(([0.0], np.cumsum(half * (rate @ np.array(GAUSS_WEIGHTS)))))
     q_all, dq_all, _ = vc.surface_batch(thetas)
-    rates = _sigma(zd, thetas, sigma_plus) / zd.inertia_batch(thetas)
+    sigmas = _sigma(zd, thetas, sigma_plus)
+    rates = sigmas / zd.inertia_batch(thetas)
     qs: list[Array] = []
     qds: list[Array] = []
     qdds: list[Array] = []
@@ -114,7 +122,7 @@ def periodic_orbit(robot: Robot, constraints: VirtualConstraints, samples: int =
         forces.append(np.asarray(robot.stance_reaction(q, qd, qdd), dtype=float))
         heights.append(robot.swing_foot_height(q))
     return PeriodicOrbit(thetas, times, np.array(qs), np.array(qds), np.array(qdds), np.array(taus),
-                         np.array(forces), np.array(heights))
+                         np.array(forces), np.array(heights), sigmas)
 
 
 def _sigma(zd: ZeroDynamics, theta: Array, sigma_plus: float) -> Array:
