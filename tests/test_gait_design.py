@@ -63,7 +63,8 @@ def test_optimize_gait_refuses_before_computing(tmp_path, monkeypatch):
 
 
 def test_a_missing_optimizer_names_the_extra(tmp_path, monkeypatch):
-    from walkctl.trajectories import casadi_model
+    from walkctl.trajectories import casadi_model, gait_optimization  # noqa: F401 - imported before the patch,
+    # so that its own name for require_casadi stays the real one for the tests after this one
 
     def missing() -> None:
         raise ImportError("the gait optimizer needs CasADi (with its bundled IPOPT): pip install 'walkctl[opt]'")
