@@ -136,7 +136,9 @@ def config_dirs(source: Path) -> list[Path]:
     return list(dict.fromkeys(dirs))
 
 
-def _block(section: str, name: str, source: Path, folder: str | None = None) -> dict[str, Any] | None:
+def _block(section: str, name: str, source: Path, folder: str | None = None) -> tuple[dict[str, Any], Path] | None:
+    """The block ``name`` of the section's folder (or ``folder``) in the first configs directory that has it, and
+    its file; None when none has it."""
     for d in config_dirs(source):
         path = d / (folder or BLOCK_DIRS[section]) / f"{name}.yaml"
         if path.is_file():
@@ -144,13 +146,8 @@ def _block(section: str, name: str, source: Path, folder: str | None = None) -> 
             if not isinstance(data, dict):
                 raise ConfigError(f"{path}: a config block must be a mapping of fields, got {type(data).__name__}.")
             _check_keys(section, data, str(path))
-            return data
+            return data, path
     return None
-
-
-def _block_path(name: str, source: Path, folder: str) -> Path | None:
-    """The file :func:`_block` reads for ``name`` in ``folder``, or None."""
-    return next((p for d in config_dirs(source) if (p := d / folder / f"{name}.yaml").is_file()), None)
 
 
 def _check_block_name(section: str, name: object, origin: str) -> None:
@@ -164,10 +161,10 @@ def _check_block_name(section: str, name: object, origin: str) -> None:
         f"another directory, add that configs directory to ${CONFIG_PATH_ENV}.")
 
 
-def _known_blocks(section: str, source: Path) -> list[str]:
+def _known_blocks(section: str, source: Path, folder: str | None = None) -> list[str]:
     names: set[str] = set()
     for d in config_dirs(source):
-        names.update(p.stem for p in (d / BLOCK_DIRS[section]).glob("*.yaml"))
+        names.update(p.stem for p in (d / (folder or BLOCK_DIRS[section])).glob("*.yaml"))
     return sorted(names)
 
 
@@ -186,8 +183,8 @@ def _resolve_section(section: str, value: object, source: Path, origin: str) -> 
     if name is None:
         return value, ""
     _check_block_name(section, name, origin)
-    block = _block(section, str(name), source)
-    if block is None:
+    found = _block(section, str(name), source)
+    if found is None:
         kinds = [s.name for s in registry.list(section)]
         if name in kinds:
             return {"kind": name, **value}, ""
@@ -199,7 +196,7 @@ def _resolve_section(section: str, value: object, source: Path, origin: str) -> 
             f"{', '.join(_known_blocks(section, source)) or '(none found)'} in {BLOCK_DIRS[section]}/ of "
             f"{', '.join(map(str, config_dirs(source))) or 'no configs directory'}, or a mapping with kind: "
             f"one of {', '.join(kinds)}.")
-    return _nested_blocks(section, {**block, **value}, source, origin), str(name)
+    return _nested_blocks(section, {**found[0], **value}, source, origin), str(name)
 
 
 def _nested_blocks(section: str, value: dict[str, Any], source: Path, origin: str) -> dict[str, Any]:
@@ -212,17 +209,16 @@ def _nested_blocks(section: str, value: dict[str, Any], source: Path, origin: st
         if not BLOCK_NAME.fullmatch(name):
             raise ConfigError(f"{origin}: field '{where}': {quote(name)} is not a block name. Accepted: the name of a "
                               f"file in {folder}/ of a configs directory, without '.yaml', or the mapping itself.")
-        block, found = _block(section, name, source, folder), _block_path(name, source, folder)
-        if block is not None and "source" not in block and found is not None:
-            block = {**block, "source": str(found)}  # named by the block's own errors (e.g. a gait's)
-        if block is None:
-            known = sorted({p.stem for d in config_dirs(source) for p in (d / folder).glob("*.yaml")})
+        found = _block(section, name, source, folder)
+        if found is None:
+            known = _known_blocks(section, source, folder)
             close = difflib.get_close_matches(name, known, n=1)
             hint = f" Did you mean {close[0]!r}?" if close else ""
             raise ConfigError(f"{origin}: field '{where}': no block named {name!r} in {folder}/.{hint} Accepted: "
                               f"{', '.join(known) or '(none found)'} in {folder}/ of "
                               f"{', '.join(map(str, config_dirs(source))) or 'no configs directory'}.")
-        value = {**value, key: block}
+        block, path = found
+        value = {**value, key: {"source": str(path), **block}}  # named by the block's own errors (a gait's)
     return value
 
 
