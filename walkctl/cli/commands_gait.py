@@ -73,10 +73,6 @@ def register(app: typer.Typer) -> None:
         from . import exit_codes
 
         path = gait_path(output, overwrite)
-        if friction is None:
-            from ..io.experiment import load_robot_section
-
-            friction = float(load_robot_section(robot).friction) * (1.0 - friction_margin)
         try:
             from ..trajectories.casadi_model import require_casadi
             from ..trajectories.gait_optimization import GaitProblem
@@ -92,7 +88,8 @@ def register(app: typer.Typer) -> None:
                                   samples=samples, objective=objective)
         except ValueError as exc:
             raise ConfigError(f"optimize-gait: {exc}.") from None
-        d = design_gait(robot, problem, path.stem, path, verify_steps=steps, log=not quiet)
+        d = design_gait(robot, problem, path.stem, path, verify_steps=steps, log=not quiet,
+                        friction_margin=friction_margin)
         s, v = d.solution, d.verification
         typer.echo(f"IPOPT: {s.status} after {s.iterations} iterations, objective {s.objective:.6g}")
         typer.echo("times: " + ", ".join(f"{k} {t:.2f} s" for k, t in d.timings.items()))

@@ -11,6 +11,7 @@ feasibility verdict (:mod:`walkctl.analysis.feasibility`), as ``walkctl simulate
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import time
 from dataclasses import dataclass, field
@@ -73,21 +74,24 @@ def robot_section(source: str) -> tuple[PlanarBiped, str, object]:
     """(robot, its name for the block, the experiment's robot section) of a block name, robot file or experiment."""
     from typing import cast
 
+    from .. import registry
     from ..robots.planar_biped import PlanarBiped
 
     path = Path(source)
-    robot = load_robot_section(source)
+    data = read_yaml(path, "the robot or experiment file") if path.suffix in (".yaml", ".yml") and path.is_file() \
+        else None
+    if isinstance(data, dict) and "robot" in data:  # an experiment: its robot section, loaded once
+        config = load_experiment(path).config.robot
+        robot: object = registry.make_from_config("robot", config)
+        name: str = data["robot"] if isinstance(data["robot"], str) else path.stem
+        section: object = config.model_dump(mode="json")
+    else:
+        robot = load_robot_section(source)
+        name, section = (path.stem, dict(cast("dict[str, object]", data))) if data is not None else (source, source)
     if not isinstance(robot, PlanarBiped):
         raise ConfigError(f"{source}: optimize-gait designs gaits for table robots (kind: planar_biped), not "
                           f"{type(robot).__name__}.")
-    if path.suffix in (".yaml", ".yml") and path.is_file():
-        data = read_yaml(path, "the robot or experiment file")
-        if isinstance(data, dict) and "robot" in data:
-            section = load_experiment(path).config.robot.model_dump(mode="json")
-            name = data["robot"] if isinstance(data["robot"], str) else path.stem
-            return cast("PlanarBiped", robot), str(name), section
-        return robot, path.stem, dict(cast("dict[str, object]", data))
-    return robot, source, source
+    return robot, str(name), section
 
 
 def _violations(problem: GaitProblem, robot: PlanarBiped, check: dict[str, float]) -> list[str]:
@@ -110,7 +114,7 @@ def _violations(problem: GaitProblem, robot: PlanarBiped, check: dict[str, float
 
 
 def design_gait(source: str, problem: GaitProblem, name: str, output: Path, *, verify_steps: int = 100,
-                log: bool = False) -> GaitDesign:
+                log: bool = False, friction_margin: float = 0.0) -> GaitDesign:
     """Optimize, re-verify, write and walk a gait (module docstring).
 
     Parameters
@@ -126,6 +130,9 @@ def design_gait(source: str, problem: GaitProblem, name: str, output: Path, *, v
         Steps of the confirming walk (0: none).
     log : bool
         IPOPT's iteration log on standard output.
+    friction_margin : float
+        When ``problem.friction`` is None, the gait may use the robot's friction coefficient times
+        1 - friction_margin (the share of the cone kept for the walk's errors).
 
     Raises
     ------
@@ -138,6 +145,8 @@ def design_gait(source: str, problem: GaitProblem, name: str, output: Path, *, v
 
     t0 = time.perf_counter()
     robot, robot_name, section = robot_section(source)
+    if problem.friction is None and friction_margin > 0.0:
+        problem = dataclasses.replace(problem, friction=float(robot.friction) * (1.0 - friction_margin))
     solution = optimize_gait(robot, problem, log=log)
     if not solution.success:
         raise DesignError(f"{source}: IPOPT did not find a gait ({solution.status}, {solution.iterations} "
