@@ -25,7 +25,7 @@ import numpy as np
 from ..numerics import Array
 from ..robots.base import Robot
 from .virtual_constraints import VirtualConstraints
-from .zero_dynamics import GAUSS_NODES, GAUSS_WEIGHTS, RestrictedMap, ZeroDynamics
+from .zero_dynamics import RestrictedMap, ZeroDynamics, gauss_legendre_batch
 
 
 @dataclass(frozen=True)
@@ -99,12 +99,10 @@ def periodic_orbit(robot: Robot, constraints: VirtualConstraints, samples: int =
     # sigma's sign: the one that runs theta from theta+ to theta-
     sigma_plus = zd.fixed_point_sigma_plus(rmap)
     thetas = np.linspace(vc.theta_plus, vc.theta_minus, samples)
-    # the time between samples by the 8-point Gauss-Legendre rule of gauss_legendre, every node in one pass
-    a, b = thetas[:-1], thetas[1:]
-    half, mid = 0.5 * (b - a), 0.5 * (a + b)
-    nodes = (mid[:, None] + half[:, None] * np.array(GAUSS_NODES)[None, :]).ravel()
-    rate = (zd.inertia_batch(nodes) / _sigma(zd, nodes, sigma_plus)).reshape(len(a), -1)
-    times = np.concatenate(([0.0], np.cumsum(half * (rate @ np.array(GAUSS_WEIGHTS)))))
+    # the time between samples, dt = I/sigma dtheta, by the 8-point Gauss-Legendre rule, every node in one pass
+    steps = gauss_legendre_batch(lambda th: zd.inertia_batch(th) / _sigma(zd, th, sigma_plus), thetas[:-1],
+                                 thetas[1:])
+    times = np.concatenate(([0.0], np.cumsum(steps)))
     q_all, dq_all, _ = vc.surface_batch(thetas)
     sigmas = _sigma(zd, thetas, sigma_plus)
     rates = sigmas / zd.inertia_batch(thetas)

@@ -103,13 +103,16 @@ class ZeroDynamics:
     def integrand(self, theta: Array) -> Array:
         """I(theta) kappa(theta) at N phases, shape (N,), in one pass of the model over the samples."""
         q, dq, _ = self.constraints.surface_batch(theta)
-        D = over_samples(self.robot, "mass_matrix", q).reshape(len(q), q.shape[1], q.shape[1])
         G = over_samples(self.robot, "gravity_vector", q).reshape(len(q), q.shape[1])
-        return np.asarray(-np.einsum("ki,ki->k", D[:, 0, :], dq) * G[:, 0], dtype=float)
+        return np.asarray(-self._inertia(q, dq) * G[:, 0], dtype=float)
 
     def inertia_batch(self, theta: Array) -> Array:
         """I(theta) at N phases, shape (N,)."""
         q, dq, _ = self.constraints.surface_batch(theta)
+        return self._inertia(q, dq)
+
+    def _inertia(self, q: Array, dq: Array) -> Array:
+        """D_1.(q) dq/dtheta of N surface points (q, dq), each shape (N, n)."""
         D = over_samples(self.robot, "mass_matrix", q).reshape(len(q), q.shape[1], q.shape[1])
         return np.asarray(np.einsum("ki,ki->k", D[:, 0, :], dq), dtype=float)
 
@@ -120,11 +123,7 @@ class ZeroDynamics:
         theta = np.asarray(theta, dtype=float).ravel()
         u = (theta - vc.theta_plus) / (vc.theta_minus - vc.theta_plus) * PANELS
         i = np.clip(np.floor(u).astype(int), 0, PANELS - 1)
-        a = edges[i]
-        half, mid = 0.5 * (theta - a), 0.5 * (theta + a)
-        nodes, weights = np.array(GAUSS_NODES), np.array(GAUSS_WEIGHTS)
-        values = self.integrand((mid[:, None] + half[:, None] * nodes[None, :]).ravel()).reshape(len(theta), -1)
-        return np.asarray(-(cumulative[i] + half * (values @ weights)), dtype=float)
+        return np.asarray(-(cumulative[i] + gauss_legendre_batch(self.integrand, edges[i], theta)), dtype=float)
 
     def _tabulated(self) -> tuple[Array, Array]:
         """The panels' edges and the integral of I kappa from theta+ to each edge (computed once)."""
@@ -132,11 +131,7 @@ class ZeroDynamics:
         if table is None:
             vc = self.constraints
             edges = np.linspace(vc.theta_plus, vc.theta_minus, PANELS + 1)
-            a, b = edges[:-1], edges[1:]
-            half, mid = 0.5 * (b - a), 0.5 * (a + b)
-            nodes, weights = np.array(GAUSS_NODES), np.array(GAUSS_WEIGHTS)
-            values = self.integrand((mid[:, None] + half[:, None] * nodes[None, :]).ravel()).reshape(PANELS, -1)
-            pieces = half * (values @ weights)
+            pieces = gauss_legendre_batch(self.integrand, edges[:-1], edges[1:])
             table = self.__dict__["_table"] = (edges, np.concatenate(([0.0], np.cumsum(pieces))))
         return table
 
@@ -190,3 +185,12 @@ def gauss_legendre(f: Callable[[float], float], a: float, b: float) -> float:
     machine."""
     half, mid = 0.5 * (b - a), 0.5 * (a + b)
     return half * sum(w * f(mid + half * x) for x, w in zip(GAUSS_NODES, GAUSS_WEIGHTS))
+
+
+def gauss_legendre_batch(f: Callable[[Array], Array], a: Array, b: Array) -> Array:
+    """:func:`gauss_legendre` over the intervals [a_k, b_k] at once, shape (K,): ``f`` takes the 8 K nodes as one
+    array and returns its values there."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    half, mid = 0.5 * (b - a), 0.5 * (a + b)
+    values = np.asarray(f((mid[:, None] + half[:, None] * np.array(GAUSS_NODES)[None, :]).ravel()), dtype=float)
+    return np.asarray(half * (values.reshape(len(a), -1) @ np.array(GAUSS_WEIGHTS)), dtype=float)
