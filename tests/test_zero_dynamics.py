@@ -205,3 +205,30 @@ def test_the_full_order_maps_dominant_eigenvalue_is_delta_squared():
     moduli = np.sort(np.abs(np.linalg.eigvals(J)))[::-1]
     assert moduli[0] == pytest.approx(rmap.delta2, abs=1e-5)
     assert moduli[1] < 0.5  # the surface's directions: 0.34 measured
+
+
+@pytest.mark.parametrize("name", ["four_link", "five_link"])
+def test_the_batched_zero_dynamics_are_the_scalar_ones(name):
+    """V_zd and the orbit's time over all quadrature nodes at once (potential_batch, gauss_legendre_batch) against
+    the scalar path they replaced: one model call per node (inertia, kappa) through the scalar gauss_legendre
+    rule, panel by panel.  Same nodes and weights, so they differ only in the order of the rounding: measured
+    1.7e-16 relative in V_zd and 0 in the step time (four_link, five_link); 1e-12 leaves room for any CPU's."""
+    from walkctl.trajectories.hzd_orbit import periodic_orbit
+    from walkctl.trajectories.zero_dynamics import PANELS, gauss_legendre
+
+    robot = load_robot(name, slope=0.06)
+    vc = blend_gait(robot)
+    zd = ZeroDynamics(robot, vc)
+    edges = np.linspace(vc.theta_plus, vc.theta_minus, PANELS + 1)
+    pieces = [gauss_legendre(lambda t: zd.inertia(t) * zd.kappa(t), float(a), float(b))
+              for a, b in zip(edges[:-1], edges[1:])]
+    scalar = -np.concatenate(([0.0], np.cumsum(pieces)))
+    batch = zd.potential_batch(edges)
+    assert np.abs(batch - scalar).max() <= 1e-12 * max(1.0, np.abs(scalar).max())
+    rmap = zd.restricted_map()
+    if rmap.exists:
+        orbit = periodic_orbit(robot, vc, samples=21)
+        sigma_plus = zd.fixed_point_sigma_plus(rmap)
+        period = sum(gauss_legendre(lambda t: zd.inertia(t) / zd.sigma(t, sigma_plus), float(a), float(b))
+                     for a, b in zip(orbit.theta[:-1], orbit.theta[1:]))
+        assert abs(orbit.period - period) <= 1e-12 * period
