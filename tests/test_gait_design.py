@@ -59,7 +59,10 @@ def test_optimize_gait_refuses_before_computing(tmp_path, monkeypatch):
     code, out = run_cli("optimize-gait", "four_link", "-o", "fine", "--speed", "0.5", "--step-length", "0.3",
                         "--samples", "4")
     assert code == 2 and "samples" in out, out
+    code, out = run_cli("optimize-gait", "four_link", "-o", "fine", "--page", "page.txt")
+    assert code == 2 and ".html" in out, out
     assert (tmp_path / "configs" / "gaits" / "taken.yaml").read_text() == "robot: x\n"
+    assert not (tmp_path / "configs" / "gaits" / "fine.yaml").exists()
 
 
 def test_a_missing_optimizer_names_the_extra(tmp_path, monkeypatch):
@@ -79,13 +82,18 @@ def test_a_missing_optimizer_names_the_extra(tmp_path, monkeypatch):
 @pytest.mark.slow
 def test_optimize_gait_writes_a_gait_that_walks(tmp_path, monkeypatch):
     """The whole command on the 4-link at 0.5 m/s: IPOPT converges, walkctl confirms the limits, the block is
-    written, reloads (fingerprint and impact invariance re-checked) and walks 20 confirming steps feasibly; the
-    block records the settings and walkctl's own numbers."""
+    written, reloads (fingerprint and impact invariance re-checked) and walks 20 confirming steps feasibly on both
+    engines, which agree; the block records the settings and walkctl's own numbers; the page shows the gait and
+    both walks."""
     pytest.importorskip("casadi")
     monkeypatch.chdir(tmp_path)
     code, out = run_cli("optimize-gait", "four_link", "-o", "mine", "--speed", "0.5", "--steps", "20", "--quiet")
     assert code == 0, out
-    assert "confirming walk: completed, 20 steps; feasibility: feasible" in out
+    for engine in ("compiled", "scipy"):
+        assert f"confirming walk ({engine} engine): completed, 20 steps; feasibility: feasible" in out, out
+    assert "the engines' impact times agree within" in out
+    page = (tmp_path / "mine_gait.html").read_text()
+    assert page.count("<img") == 4 + 2 and "the confirming walk on the scipy engine" in page
     path = tmp_path / "configs" / "gaits" / "mine.yaml"
     block = yaml.safe_load(path.read_text())
     assert block["robot"] == "four_link" and block["design"]["settings"]["speed"] == 0.5

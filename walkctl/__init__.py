@@ -21,8 +21,8 @@ from .registry import list_plugins, make, register, spec
 __version__ = "0.2.0.dev0"
 
 #: the names of the Python API, defined in :mod:`walkctl.api` and imported on first use
-_API = ("load_experiment", "simulate", "poincare", "tune", "sweep", "load", "show_robot", "Walk", "Poincare", "Reference",
-        "Sweep", "SaturationStudy", "RobotView")
+_API = ("load_experiment", "simulate", "poincare", "tune", "sweep", "load", "show_robot", "show_gait", "Walk", "Poincare",
+        "Reference", "Sweep", "SaturationStudy", "RobotView", "GaitView")
 #: names defined elsewhere, imported on first use too: the plugin checker (``walkctl check-plugin``)
 _LAZY = {"check_plugin": "walkctl.experiment.check", "PluginCheck": "walkctl.experiment.check"}
 __all__ = ["__version__", "list_plugins", "make", "register", "spec", *_API, *_LAZY]

@@ -38,6 +38,7 @@ from ..io.files.study import read_study
 from ..io.files.sweep import read_sweep
 from ..io.files.walk import read_reference, read_walk
 from ._experiment import ExperimentLike, load_experiment
+from ._gait import GaitView, show_gait
 from ._poincare import Poincare, poincare
 from ._reference import Reference, tune
 from ._robot import RobotLike, RobotView, show_robot
@@ -49,10 +50,11 @@ from ._walk import Walk, simulate
 
 # One private module per concept, each a result class and the function that makes it (their names are
 # walkctl.api's): _experiment (ExperimentLike, load_experiment), _walk (Walk, simulate), _poincare (Poincare,
-# poincare), _reference (Reference, tune), _robot (RobotView, show_robot), _sweep (Sweep, sweep), _study
-# (SaturationStudy) and _common (the results' base class, the tables' helpers). This module re-exports them and reads any result file back (load).
-__all__ = ["ExperimentLike", "Poincare", "Reference", "RobotLike", "RobotView", "SaturationStudy", "Sweep", "Walk",
-           "load", "load_experiment", "poincare", "show_robot", "simulate", "sweep", "tune"]
+# poincare), _reference (Reference, tune), _robot (RobotView, show_robot), _gait (GaitView, show_gait), _sweep
+# (Sweep, sweep), _study (SaturationStudy) and _common (the results' base class, the tables' helpers). This module
+# re-exports them and reads any result file back (load).
+__all__ = ["ExperimentLike", "GaitView", "Poincare", "Reference", "RobotLike", "RobotView", "SaturationStudy", "Sweep",
+           "Walk", "load", "load_experiment", "poincare", "show_gait", "show_robot", "simulate", "sweep", "tune"]
 
 
 Result = Union[Walk, Poincare, Reference, Sweep, SaturationStudy]

@@ -19,6 +19,15 @@ if TYPE_CHECKING:
 
 
 # --------------------------------------------------------------------------- helpers
+def checked_suffix(path: str | os.PathLike[str], suffixes: Sequence[str], what: str) -> Path:
+    """``path`` when its suffix is one of ``suffixes`` (any case), else a ConfigError: ``<path>: <what>; got ...``,
+    ``what`` saying what each suffix writes."""
+    path = Path(path)
+    if path.suffix.lower() not in suffixes:
+        raise ConfigError(f"{path}: {what}; got the suffix {path.suffix or '(none)'!r}.")
+    return path
+
+
 def _optional(module: str, what: str) -> Any:
     """Import an optional dependency of the API, or say how to install it."""
     try:

@@ -14,6 +14,7 @@ import numpy as np
 from ..exceptions import ConfigError
 from ..io.experiment import LoadedExperiment
 from ..report.robot_sheet import RobotSheet, robot_figure, robot_page, robot_sheet, sheet_tables
+from ._common import checked_suffix
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -91,11 +92,8 @@ class RobotView:
 
 
 def _check_suffix(path: str | os.PathLike[str]) -> Path:
-    path = Path(path)
-    if path.suffix.lower() not in SAVE_SUFFIXES:
-        raise ConfigError(f"{path}: show-robot writes {', '.join(SAVE_SUFFIXES)} (the figure, or with .html the "
-                          f"page of tables and the figure); got the suffix {path.suffix or '(none)'!r}.")
-    return path
+    return checked_suffix(path, SAVE_SUFFIXES, f"show-robot writes {', '.join(SAVE_SUFFIXES)} (the figure, or with "
+                                               f".html the page of tables and the figure)")
 
 
 def _posture(robot: Robot, q: Sequence[float] | None, what: str) -> np.ndarray | None:

@@ -1,6 +1,7 @@
-"""``walkctl optimize-gait ROBOT|EXPERIMENT -o NAME``: an HZD gait designed within the robot's limits.
+"""``walkctl optimize-gait ROBOT|EXPERIMENT -o NAME``: an HZD gait designed within the robot's limits; ``walkctl
+show-gait GAIT``: a gait's page before any walk.
 
-A thin wrapper over :func:`walkctl.studies.gait_design.design_gait`. Registered by
+Thin wrappers over :func:`walkctl.studies.gait_design.design_gait` and :func:`walkctl.api.show_gait`. Registered by
 :func:`walkctl.cli.main._register_command_modules` through :func:`register`.
 """
 
@@ -64,15 +65,23 @@ def register(app: typer.Typer) -> None:
                                   "walkctl's zero dynamics confirm it: a walk that falls (exit 3) or is infeasible "
                                   "(exit 8) keeps the file."),
         overwrite: bool = typer.Option(False, "--overwrite", help="Replace an existing gait file."),
+        page: Optional[Path] = typer.Option(None, "--page", help="The gait's page (its numbers, joint curves, "
+                                            "torques against limits, zero dynamics and the confirming walks); "
+                                            "default: <NAME>_gait.html in the working directory."),
+        no_page: bool = typer.Option(False, "--no-page", help="Write no page."),
         quiet: bool = typer.Option(False, "--quiet", "-q", help="Without IPOPT's iteration table."),
     ) -> None:
         """Design an impact-invariant HZD gait (CasADi + IPOPT, the extra walkctl[opt]), re-verify it with walkctl's
         own zero dynamics, write it as a gait block, and walk it."""
         from ..exceptions import ConfigError
-        from ..studies.gait_design import design_gait
+        from ..io.outputs import check_output
+        from ..studies.gait_design import ENGINE_AGREEMENT, design_gait
         from . import exit_codes
 
         path = gait_path(output, overwrite)
+        page_path = None if no_page else check_output(page or Path(f"{path.stem}_gait.html"), what="page")
+        if page_path is not None and page_path.suffix.lower() != ".html":
+            raise ConfigError(f"--page {page_path}: the page is an .html file.")
         try:
             from ..trajectories.casadi_model import require_casadi
             from ..trajectories.gait_optimization import GaitProblem
@@ -99,10 +108,50 @@ def register(app: typer.Typer) -> None:
                    f"{v['friction_ratio']:.4g}, least normal force {v['min_normal_force']:.4g} N, clearance "
                    f"{v['clearance']:.4g} m")
         typer.echo(f"wrote {path}")
-        if d.walk is not None and d.feasibility is not None:
-            typer.echo(f"confirming walk: {d.walk.status}, {d.walk.steps_completed} steps; feasibility: "
-                       f"{d.feasibility.verdict()}")
-            if d.walk.status != "completed":
-                raise typer.Exit(exit_codes.FELL)
-            if not d.feasibility.feasible:
-                raise typer.Exit(exit_codes.INFEASIBLE)
+        for w in d.walks:
+            typer.echo(f"confirming walk ({w.engine} engine): {w.result.status}, {w.result.steps_completed} steps; "
+                       f"feasibility: {w.feasibility.verdict()}")
+        if len(d.walks) > 1 and d.engine_gap == d.engine_gap:  # both completed: nan otherwise
+            typer.echo(f"the engines' impact times agree within {d.engine_gap:.2g} s (accepted: "
+                       f"{ENGINE_AGREEMENT:g} s)")
+        if page_path is not None:
+            from ..io.experiment import load_gait
+            from ..report.gait_page import gait_page, gait_sheet
+
+            gait_page(gait_sheet(load_gait(str(path), robot), d.walks)).write(page_path)
+            typer.echo(f"wrote {page_path}")
+        if any(w.result.status != "completed" for w in d.walks):
+            raise typer.Exit(exit_codes.FELL)
+        if any(not w.feasibility.feasible for w in d.walks):
+            raise typer.Exit(exit_codes.INFEASIBLE)
+        if d.walks and not d.engine_gap <= ENGINE_AGREEMENT:
+            fail(f"{path}: the two engines' walks of the gait differ: impact times {d.engine_gap:.3g} s apart (accepted:"
+                 f" {ENGINE_AGREEMENT:g} s). This is a defect of walkctl, not of the gait; please report it with "
+                 f"the gait file.", exit_codes.INTERNAL_ERROR)
+
+    @app.command("show-gait")
+    @handled
+    def show_gait(
+        gait: str = typer.Argument(..., help="A gait block name (configs/gaits/), a gait file, or an experiment "
+                                             "whose trajectory is an HZD gait."),
+        output: Optional[Path] = typer.Option(None, "--output", "-o", help="gait.html (the page: numbers, design "
+                                              "record, joint curves, torques against limits, zero dynamics, stick "
+                                              "figures) or .png/.pdf/.svg (the torques-against-limits figure); "
+                                              "default: <name>_gait.html."),
+        robot: Optional[str] = typer.Option(None, "--robot", help="The model robot (block, robot file or experiment)"
+                                            "; default: the experiment's, or the robot block the gait names."),
+    ) -> None:
+        """Show an HZD gait before any walk: its periodic orbit by walkctl's own zero dynamics, against the
+        robot's limits."""
+        from ..api import show_gait as show
+        from ..api._gait import check_suffix
+        from ..io.outputs import check_output
+        from .display import print_table
+
+        path = check_output(check_suffix(output or Path(f"{Path(gait).stem}_gait.html")), inputs=(gait,))
+        view = show(gait, robot=robot, output=path)
+        from rich.markup import escape
+
+        print_table(["quantity", "the orbit", "limit"], [[escape(c) for c in r] for r in view.rows()],
+                    title=f"{view.sheet.name} on {view.sheet.block.robot}, by walkctl's zero dynamics")
+        typer.echo(f"wrote {path}")

@@ -16,9 +16,9 @@ import copy
 import difflib
 import os
 import re
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any, cast
 
 import yaml
@@ -461,3 +461,56 @@ def load_robot_section(name_or_path: str) -> Robot:
     if kind is None:
         raise ConfigError(f"robot {name_or_path!r}: the robot section has no kind:.")
     return registry.make("robot", str(kind), **value)
+
+
+def load_gait(source: str, robot: str | None = None) -> LoadedExperiment:
+    """An HZD gait on its model robot, as an experiment of ``trajectory: {kind: hzd}`` and ``controller: hzd``.
+
+    Parameters
+    ----------
+    source : str
+        A gait block name (``configs/gaits/<name>.yaml`` of a configs directory: :func:`config_dirs`), a gait
+        file, or an experiment file whose trajectory is an HZD gait.
+    robot : str, optional
+        The model robot (a block name, a robot file or an experiment file); default: the experiment's robot, or the
+        robot block the gait names (its ``robot:`` field).
+
+    Raises
+    ------
+    ConfigError
+        For an unknown gait (with a "did you mean"), a malformed gait file, an experiment without an HZD gait, or
+        a gait whose robot is no robot block and no ``robot`` is given.
+    """
+    path = Path(source)
+    here = Path.cwd() / "gait.yaml"
+    data = read_yaml(path, "the gait or experiment file") if path.suffix in (".yaml", ".yml") and path.is_file() \
+        else None
+    if isinstance(data, dict) and "trajectory" in data:  # an experiment: its gait and (unless given) its robot
+        loaded = load_experiment(path)
+        trajectory = loaded.config.trajectory.model_dump(mode="json")
+        if trajectory.get("kind") != "hzd":  # the section's own tag: which plugin, not a branch on behaviour
+            raise ConfigError(f"{path}: field 'trajectory': the experiment's trajectory is {trajectory.get('kind')!r}, "
+                              f"not an HZD gait (trajectory: {{kind: hzd, gait: NAME}}).")
+        if robot is None:
+            return loaded
+        block: dict[str, Any] = trajectory["gait"]
+    elif data is not None:
+        if not isinstance(data, dict):
+            raise ConfigError(f"{path}: a gait file is a mapping of fields (robot, fingerprint, phase, outputs, "
+                              f"alpha, theta_plus, theta_minus); got {type(data).__name__}.")
+        block = {"source": str(path), **data}
+    else:
+        block = _nested_blocks("trajectory", {"gait": source}, here, f"gait {source!r}")["gait"]
+    model = robot if robot is not None else block.get("robot")
+    if not isinstance(model, str) or not model:
+        raise ConfigError(f"{block.get('source') or source}: field 'robot': the gait names no robot block; give the "
+                          f"model robot (--robot NAME or a robot file).")
+    robot_section: Any = model
+    model_path = Path(model)
+    if model_path.suffix in (".yaml", ".yml") and model_path.is_file():
+        table = read_yaml(model_path, "the robot or experiment file")
+        robot_section = load_experiment(model_path).config.robot.model_dump(mode="json") \
+            if isinstance(table, dict) and "robot" in table else table
+    return load_experiment({"name": Path(str(block.get("source") or source)).stem, "robot": robot_section,
+                            "trajectory": {"kind": "hzd", "gait": block}, "controller": {"kind": "hzd"}},
+                           source=model_path if robot_section is not model else here)

@@ -5,14 +5,16 @@ The optimizer (:mod:`walkctl.trajectories.gait_optimization`, CasADi and IPOPT) 
 numbers are never the verdict.  The gait is kept only when walkctl itself confirms it
 (:func:`~walkctl.trajectories.gait_optimization.verify`: the zero dynamics' fixed point, the orbit's torques,
 rates, friction ratio, clearance and speed by :mod:`walkctl.trajectories.hzd_orbit`), and it is then walked
-``verify_steps`` steps by the ``hzd`` controller from a 5 % velocity error on the compiled engine, judged by the
-feasibility verdict (:mod:`walkctl.analysis.feasibility`), as ``walkctl simulate`` would.
+``verify_steps`` steps by the ``hzd`` controller from a 5 % velocity error on both engines (the compiled one and
+scipy's), each judged by the feasibility verdict (:mod:`walkctl.analysis.feasibility`) as ``walkctl simulate``
+would; the two walks' impact times must agree to :data:`ENGINE_AGREEMENT`.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import json
+import math
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -35,6 +37,21 @@ if TYPE_CHECKING:
 
 #: [rad] / relative: walkctl's re-verification must confirm the optimizer's limits to this
 VERIFY_SLACK = 1e-6
+#: the engines of the confirming walk, in order
+ENGINES = ("compiled", "scipy")
+#: [s] the largest difference of the two engines' impact times over the confirming walk (measured on the shipped
+#: gaits over 100 steps: 2.3e-13 s, docs/benchmarks.md; both integrate to rtol 1e-10 with event location, so a
+#: disagreement above this is a defect of one engine, not rounding)
+ENGINE_AGREEMENT = 1e-6
+
+
+@dataclass(frozen=True)
+class ConfirmingWalk:
+    """A walk of the gait and its feasibility verdict on one engine."""
+
+    engine: str
+    result: WalkResult
+    feasibility: Feasibility
 
 
 @dataclass
@@ -51,8 +68,10 @@ class GaitDesign:
         Limits walkctl's numbers do not confirm (empty: confirmed).
     block : GaitBlock
         The gait block (written to ``path`` when confirmed).
-    walk, feasibility
-        The ``verify_steps``-step walk and its verdict (None when the gait was not confirmed).
+    walks : tuple of ConfirmingWalk
+        The ``verify_steps``-step walk on each engine of :data:`ENGINES` and its verdict (empty when not walked).
+    engine_gap : float
+        The largest difference of the engines' impact times [s] (nan when not walked or a walk fell).
     """
 
     robot_name: str
@@ -61,13 +80,19 @@ class GaitDesign:
     violations: list[str]
     block: GaitBlock
     path: Path | None
-    walk: WalkResult | None = None
-    feasibility: Feasibility | None = None
+    walks: tuple[ConfirmingWalk, ...] = ()
+    engine_gap: float = math.nan
     timings: dict[str, float] = field(default_factory=dict)
 
     @property
     def confirmed(self) -> bool:
         return self.solution.success and not self.violations
+
+    @property
+    def walked(self) -> bool:
+        """Every confirming walk completed, feasibly, and the engines agree."""
+        return bool(self.walks) and all(w.result.status == "completed" and w.feasibility.feasible
+                                        for w in self.walks) and self.engine_gap <= ENGINE_AGREEMENT
 
 
 def robot_section(source: str) -> tuple[PlanarBiped, str, object]:
@@ -168,7 +193,7 @@ def design_gait(source: str, problem: GaitProblem, name: str, output: Path, *, v
                        + (f"{problem.speed:g} m/s" if problem.speed is not None else f"L = {problem.step_length:g} m")
                        + f", designed by walkctl optimize-gait on {robot_name}", json.loads(json.dumps(design)))
     result = GaitDesign(robot_name, solution, check, bad, block, None,
-                        timings={**solution.timings, "verification": 0.0})
+                        timings=dict(solution.timings))
     if bad:
         raise DesignError(f"{source}: the optimizer's gait is not confirmed by walkctl's own zero dynamics: "
                           f"{'; '.join(bad)}; nothing was written.")
@@ -178,17 +203,22 @@ def design_gait(source: str, problem: GaitProblem, name: str, output: Path, *, v
     output.parent.mkdir(parents=True, exist_ok=True)
     write_text_atomic(output, text)
     result.path = output
-    t1 = time.perf_counter()
-    if verify_steps > 0:
-        result.walk, result.feasibility = confirming_walk(section, block, name, verify_steps)
-    result.timings["verification"] = time.perf_counter() - t1
+    for engine in ENGINES if verify_steps > 0 else ():
+        t1 = time.perf_counter()
+        result.walks += (confirming_walk(section, block, name, verify_steps, engine),)
+        result.timings[f"walk ({engine})"] = time.perf_counter() - t1
+    if len(result.walks) == len(ENGINES) and all(w.result.status == "completed" for w in result.walks):
+        times = [w.result.impacts.t for w in result.walks]
+        result.engine_gap = float(max(abs(a - b) for a, b in zip(*times))) if len(times[0]) == len(times[1]) \
+            else math.inf
     result.timings["total"] = time.perf_counter() - t0
     return result
 
 
-def confirming_walk(robot: object, block: GaitBlock, name: str, steps: int) -> tuple[WalkResult, Feasibility]:
+def confirming_walk(robot: object, block: GaitBlock, name: str, steps: int, engine: str = "compiled"
+                    ) -> ConfirmingWalk:
     """``steps`` steps of the gait under the ``hzd`` controller (epsilon 0.1) from a 5 % velocity error, within the
-    robot's actuator limits, and the feasibility verdict."""
+    robot's actuator limits, on ``engine``, and the feasibility verdict."""
     from ..analysis import feasibility as feas
     from ..experiment import build
     from ..experiment.run import walk
@@ -197,7 +227,9 @@ def confirming_walk(robot: object, block: GaitBlock, name: str, steps: int) -> t
         "name": f"{name}_check", "description": f"the confirming walk of the gait {name}", "robot": robot,
         "trajectory": {"kind": "hzd", "gait": block.model_dump(mode="json")}, "controller": {"kind": "hzd"},
         "observer": "none", "saturation": "actuator",
-        "simulation": {"steps": steps, "max_step_time": 1.5, "initial_error": {"velocity": 0.05, "position": 0.0}}})
+        "simulation": {"steps": steps, "max_step_time": 1.5, "engine": engine,
+                       "initial_error": {"velocity": 0.05, "position": 0.0}}})
     built = build(loaded)
     result = walk(loaded, built, planned_steps=float(steps))
-    return result, feas.judge(built.plant, result, built.reference.period, loaded.config.feasibility)
+    return ConfirmingWalk(engine, result, feas.judge(built.plant, result, built.reference.period,
+                                                     loaded.config.feasibility))

@@ -50,14 +50,12 @@ import numpy as np
 
 from ..linearization.phase import PhaseVariable, virtual_leg_phase
 from ..numerics import Array
-from ..robots.motors import motor_torques
 from ..robots.planar_biped import PlanarBiped
 from ..robots.postures import symmetric_posture
 from .casadi_model import CasadiModel, casadi_model, require_casadi
 from .gait_nlp import GaitNLP, build_nlp
-from .hzd_orbit import periodic_orbit
+from .hzd_orbit import orbit_numbers
 from .virtual_constraints import VirtualConstraints
-from .zero_dynamics import ZeroDynamics
 
 OBJECTIVES = ("torque_squared", "cost_of_transport")
 
@@ -307,39 +305,12 @@ def optimize_gait(robot: PlanarBiped, problem: GaitProblem | None = None, initia
 
 
 def verify(robot: PlanarBiped, solution: GaitSolution, samples: int = 401) -> dict[str, float]:
-    """The solution's walk by walkctl's own numerics: :class:`.ZeroDynamics` and :func:`.periodic_orbit`.
-
-    Returns delta^2, zeta*, the existence/stability flags (1/0), the period, step length and speed, the largest
-    motor torque and rate, the friction ratio, the least normal force, the clearance at s = 1/2, the least swing
-    foot height inside the step (5 % to 95 % of the phase), the least margin to a joint range, and the largest
-    both objectives (trapezoid rule on the samples; the cost of transport with the exact |u w|).
-    """
-    vc = solution.constraints
-    rmap = ZeroDynamics(robot, vc).restricted_map()
-    orbit = periodic_orbit(robot, vc, samples)
-    u = motor_torques(robot, orbit.tau)
-    rates = orbit.qd @ np.asarray(robot.motor_map, dtype=float).T
-    q_minus = vc.surface(vc.theta_minus)[0]
-    length = robot.swing_foot_forward(q_minus)
-    s = (orbit.theta - vc.theta_plus) / vc.span
-    inside = (s > 0.05) & (s < 0.95)
-    margins = [min(np.min(orbit.q[:, j] - r[0]), np.min(r[1] - orbit.q[:, j]))
-               for j, r in enumerate(robot.topology.ranges) if r is not None]
-    return {"delta2": rmap.delta2, "zeta_star": rmap.zeta_star, "exists": float(rmap.exists),
-            "stable": float(rmap.stable), "step_time": orbit.period, "step_length": length,
-            "speed": length / orbit.period, "peak_torque": float(np.max(np.abs(u))),
-            "peak_rate": float(np.max(np.abs(rates))), "friction_ratio": orbit.friction_ratio,
-            "min_normal_force": float(np.min(orbit.force[:, 1])),
-            "clearance": robot.swing_foot_height(vc.surface(vc.theta_plus + 0.5 * vc.span)[0]),
-            "min_height_inside": float(np.min(orbit.clearance[inside])),
-            "range_margin": float(min(margins)) if margins else math.inf,
-            "objective_torque_squared": float(_trapezoid(np.sum(u * u, axis=1), orbit.t) / length),
-            "objective_cost_of_transport": float(_trapezoid(np.sum(np.abs(u * rates), axis=1), orbit.t)
-                                                 / (robot.total_mass * robot.gravity * length))}
-
-
-def _trapezoid(y: Array, t: Array) -> float:
-    return float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(t)))
+    """The solution's walk by walkctl's own numerics (:func:`.orbit_numbers`: :class:`.ZeroDynamics` and
+    :func:`.periodic_orbit`), never the optimizer's: delta^2, zeta*, the existence/stability flags (1/0), the
+    period, step length and speed, the largest motor torque and rate, the friction ratio, the least normal force,
+    the clearance at s = 1/2, the least swing-foot height inside the step, the least margin to a joint range, and
+    both objectives."""
+    return orbit_numbers(robot, solution.constraints, samples)
 
 
 __all__ = ["GaitProblem", "GaitSolution", "GaitNLP", "CasadiModel", "casadi_model", "optimize_gait", "initial_guess",

@@ -127,3 +127,59 @@ def _sigma(zd: ZeroDynamics, theta: Array, sigma_plus: float) -> Array:
     """sigma at N phases from sigma+ (:meth:`.ZeroDynamics.sigma`, vectorized; nan where the momentum vanishes)."""
     zeta = 0.5 * sigma_plus * sigma_plus - zd.potential_batch(theta)
     return np.where(zeta > 0.0, math.copysign(1.0, sigma_plus) * np.sqrt(np.maximum(2.0 * zeta, 0.0)), np.nan)
+
+
+def orbit_numbers(robot: Robot, constraints: VirtualConstraints, samples: int = 401, *,
+                  orbit: PeriodicOrbit | None = None, restricted: RestrictedMap | None = None) -> dict[str, float]:
+    """What a gait's design is judged on, by walkctl's own zero dynamics (never an optimizer's numbers).
+
+    Parameters
+    ----------
+    robot : Robot
+        The model robot (a table robot: its motors, limits, joint ranges, mass).
+    constraints : VirtualConstraints
+    samples : int
+        Phases of the orbit when ``orbit`` is not given.
+    orbit, restricted : optional
+        The gait's :func:`periodic_orbit` and :meth:`~.ZeroDynamics.restricted_map`, reused when known.
+
+    Returns
+    -------
+    dict
+        ``delta2``, ``zeta_star``, ``exists`` and ``stable`` (1/0), ``step_time`` [s], ``step_length`` [m],
+        ``speed`` [m/s], ``peak_torque`` (the motors', :func:`~walkctl.robots.motors.motor_torques`) [N m],
+        ``peak_rate`` (the motors') [rad/s], ``friction_ratio``, ``min_normal_force`` [N], ``clearance`` (the swing
+        foot's height at s = 1/2) [m], ``min_height_inside`` (its least height for s in (0.05, 0.95)) [m],
+        ``range_margin`` (the least distance to a joint range) [rad], and the two objectives by the trapezoid rule
+        on the samples: ``objective_torque_squared`` :math:`\\frac{1}{L}\\int_0^T|u|^2dt` and
+        ``objective_cost_of_transport`` :math:`\\frac{1}{m g L}\\int_0^T\\sum_i|u_i\\omega_i|dt`.
+    """
+    from ..robots.motors import motor_map, motor_torques
+
+    vc = constraints
+    rmap = restricted if restricted is not None else ZeroDynamics(robot, vc).restricted_map()
+    orbit = orbit if orbit is not None else periodic_orbit(robot, vc, samples, restricted=rmap)
+    u = motor_torques(robot, orbit.tau)
+    rates = orbit.qd @ motor_map(robot)[0].T
+    length = float(robot.swing_foot_forward(vc.surface(vc.theta_minus)[0]))
+    s = (orbit.theta - vc.theta_plus) / vc.span
+    inside = (s > 0.05) & (s < 0.95)
+    ranges = getattr(getattr(robot, "topology", None), "ranges", ())
+    margins = [min(np.min(orbit.q[:, j] - r[0]), np.min(r[1] - orbit.q[:, j]))
+               for j, r in enumerate(ranges) if r is not None]
+    weight = float(robot.total_mass) * float(robot.gravity)
+    return {"delta2": rmap.delta2, "zeta_star": rmap.zeta_star, "exists": float(rmap.exists),
+            "stable": float(rmap.stable), "step_time": orbit.period, "step_length": length,
+            "speed": length / orbit.period, "peak_torque": float(np.max(np.abs(u))),
+            "peak_rate": float(np.max(np.abs(rates))), "friction_ratio": orbit.friction_ratio,
+            "min_normal_force": float(np.min(orbit.force[:, 1])),
+            "clearance": float(robot.swing_foot_height(vc.surface(vc.theta_plus + 0.5 * vc.span)[0])),
+            "min_height_inside": float(np.min(orbit.clearance[inside])),
+            "range_margin": float(min(margins)) if margins else math.inf,
+            "objective_torque_squared": _trapezoid(np.sum(u * u, axis=1), orbit.t) / length,
+            "objective_cost_of_transport": _trapezoid(np.sum(np.abs(u * rates), axis=1), orbit.t)
+            / (weight * length)}
+
+
+def _trapezoid(y: Array, t: Array) -> float:
+    return float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(t)))
