@@ -33,7 +33,7 @@ from walkctl.report.walk import (
     mu_polytopes_figure,
     positions_velocities_figure,
     stick_figures_figure,
-    summary_lines,
+    summary_sections,
     torque_figure,
 )
 
@@ -147,7 +147,7 @@ def test_plot_helpers_accept_empty_impacts(robot) -> None:
     fig = F.plot_stick_figures(t, points, np.zeros(t.size, dtype=int), robot.segment_lines, [False, True],
                                swing_foot=2, hip=1)
     assert isinstance(fig, Figure)
-    fig = F.plot_summary(["x"], np.zeros(0), np.zeros((0, 4)), np.zeros((0, 4)), t, t, np.zeros(t.size, int))
+    fig = F.plot_summary(np.zeros(0), np.zeros((0, 4)), np.zeros((0, 4)), t, t, np.zeros(t.size, int))
     assert isinstance(fig, Figure)
 
 
@@ -290,10 +290,11 @@ def test_report_poincare_synthetic(short_walk: Path, tmp_path: Path, section: st
     assert data.poincare is not None and data.poincare.section == section
     np.testing.assert_allclose(data.poincare.fixed_point, x_star)
     assert data.poincare.states.shape == (3, 4)
-    text = "\n".join(summary_lines(data))
-    assert "spectral rad.  0.6" in text and "stable: yes" in text
+    rows = dict(row for _, section_rows in summary_sections(data) for row in section_rows)
+    assert rows["spectral rad."].startswith("0.6") and "stable: yes" in rows["spectral rad."]
     moduli = ", ".join(f"{m:.4g}" for m in np.linspace(0.6, 0.1, x_star.size))
-    assert f"|eigenvalues|  {moduli}" in text
+    assert rows["|eigenvalues|"] == moduli
+    text = "\n".join(rows.values())
     assert "time section t = 0 s" in text if section == "time" else "post-impact section" in text
     written = report_walk(path, out_dir=tmp_path / "fig", formats=PNG)
     assert set(written) == _expected(path, tmp_path / "fig", WITH_POINCARE)
@@ -411,7 +412,7 @@ def test_read_walk_mu_and_unsaturated(mu_walk: Path) -> None:
     assert free["q"].shape == (len(free["t"]), 2) and free["tau"].shape[0] == len(free["t"])
     # without the 20 N m limit the walk uses more torque than the saturated one applies
     assert np.abs(free["tau"]).max() > 20.0 >= np.abs(data.tau).max() - 1e-9
-    assert any(line.startswith("without sat.") for line in summary_lines(data))
+    assert any(label == "without sat." for _, rows in summary_sections(data) for label, _ in rows)
 
 
 @pytest.mark.slow
@@ -681,8 +682,8 @@ def test_style_presets_set_the_figure_width(walks: dict[str, Path], tmp_path: Pa
     written = report_any(walks["completed"], out_dir=tmp_path, formats=("png",), style=preset)
     assert {p.suffix for p in written} == {".png", ".html"}
     for p in written:
-        if p.name.endswith("_summary.png") or p.suffix == ".html":
-            continue  # a page of text keeps its size
+        if p.suffix == ".html":
+            continue
         assert imread(p).shape[1] == round(width * 300), p.name  # the preset's width at its 300 dpi
 
 

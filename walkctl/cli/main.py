@@ -19,7 +19,6 @@ import typer
 from ..exceptions import ConfigError, ResultFileError
 from ..io import yaml_input
 from ..numerics.atomic import write_text_atomic
-from ..simulation.result import count
 from . import exit_codes
 from .common import SetOption, fail, handled
 
@@ -159,6 +158,8 @@ def simulate(
     if isinstance(desc.get("design"), dict) and "worst_margin" in desc["design"]:
         typer.echo(f"LMI re-check: worst vertex eigenvalue {desc['design']['worst_margin']:.3g} "
                    f"({desc['design']['vertices']} vertices), K = {desc['gain']}")
+    from ..simulation.result import count  # here, not at the top: `walkctl list` and `--help` need no numba
+
     typer.echo(f"{res.status}: {res.message} ({count(res.steps_completed, 'impact')}, {res.nfev} RHS evaluations)")
     typer.echo(f"engine: {res.info.get('engine', 'scipy')}"
                + (f" ({res.info['engine_choice']})" if res.info.get("engine_choice") else ""))
@@ -285,6 +286,8 @@ def poincare(
             typer.echo(f"numeric Poincaré, |eigenvalues|: {fmt(r.eigenvalues)}")
         if run.restricted is not None:
             typer.echo(run.restricted.summary())
+        from ..simulation.result import count
+
         typer.echo(f"long walk: {run.walk.status}, {count(run.walk.steps_completed)}; fitted rate of "
                    f"||x_k - x*|| = {run.fitted_rate:.6g}")
     if run.feasibility is not None:
@@ -460,6 +463,7 @@ def report(
         with status(f"comparing {len(results)} walks"):
             files = report_comparison(results, out, chosen, style)
         from ..report.comparison import comparison_rows
+        from ..simulation.result import count
         from .display import print_table
 
         for w in files.walks:

@@ -21,7 +21,7 @@ Conditions of the theorem, checked against the reference rather than assumed
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING, ClassVar, Literal
 
 import numpy as np
 from pydantic import Field
@@ -34,6 +34,7 @@ from ..numerics.jit import entry_point
 from ..numerics.kernel_data import Slot, documented
 from ..numerics.kernel_types import CTRL, CTRL_ARGUMENTS, ControllerKernel, controller_layout
 from ..robots.base import Array, GeneralizedAcrobot
+from .base import TimeScale
 from .law import KernelTorque, linearizing_input, tracking_errors
 
 if TYPE_CHECKING:
@@ -44,6 +45,10 @@ class AnalyticalConfig(Strict):
     """Analytical design of Theorem 5.3.1 (section 5.3)."""
 
     kind: Literal["analytical"] = "analytical"
+    #: ``walkctl tune-gains``: Theta scales the chain's poles (Theta^1..Theta^4 on K~), the peak torque after an
+    #: impact grows about as Theta^3 (docs/choosing-gains.md)
+    time_scale: ClassVar[TimeScale] = TimeScale("theta", "larger", (2.0, 3.0, 5.0, 7.0, 10.0, 15.0, 20.0, 25.0, 30.0,
+                                                                   40.0, 50.0), "1/s")
     gains: tuple[float, float, float, float] | None = Field(
         None, description="normalized gains K~ = (K~1..K~4) of (5.18); null designs them from the reference: "
                           "K~2..K~4 from normalized_poles, K~1 so that (5.20) holds with k1_margin. "

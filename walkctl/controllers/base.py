@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Protocol, runtime_checkable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Literal, Protocol, runtime_checkable
 
 from ..numerics import Description
 from ..robots.base import Array
@@ -53,3 +54,32 @@ class DesignConditions(Protocol):
     def holds(self) -> bool: ...
     def summary(self) -> str: ...
     def as_dict(self) -> Description: ...
+
+
+@dataclass(frozen=True)
+class TimeScale:
+    """The one gain of a law that trades convergence within a step against torque at every step start
+    (``walkctl tune-gains``): a config model declares it as the class attribute ``time_scale``.
+
+    Attributes
+    ----------
+    field : str
+        The config field (``theta``, ``epsilon``, ``decay_rate``).
+    faster : {"larger", "smaller"}
+        Which way the law converges faster (and asks for more torque after an impact).
+    grid : tuple of float
+        The values ``walkctl tune-gains`` tries by default, from the gentlest to the most aggressive.
+    units : str
+        The field's units.
+    """
+
+    field: str
+    faster: Literal["larger", "smaller"]
+    grid: tuple[float, ...]
+    units: str
+
+    def __post_init__(self) -> None:
+        ordered = sorted(self.grid, reverse=self.faster == "smaller")
+        if list(self.grid) != ordered or len(set(self.grid)) != len(self.grid):
+            raise ValueError(f"the grid of {self.field} must run from the gentlest to the most aggressive value "
+                             f"({self.faster} is faster), without repeats: {self.grid}")

@@ -22,7 +22,7 @@ its ``g`` argument (:attr:`~walkctl.numerics.kernel_types.ControllerKernel.dynam
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Literal, cast
+from typing import TYPE_CHECKING, ClassVar, Literal, cast
 
 import numpy as np
 
@@ -32,6 +32,7 @@ from ..numerics import Array, Description
 from ..numerics.jit import entry_point, inlined
 from ..numerics.kernel_data import Slot, documented
 from ..numerics.kernel_types import CTRL, CTRL_ARGUMENTS, WORK, ControllerKernel, controller_layout
+from .base import TimeScale
 from .hzd_law import hzd_torque
 from .law import KernelTorque
 
@@ -48,6 +49,10 @@ class HZDConfig(Strict):
     """Input-output linearization of an HZD gait's outputs with an epsilon-scaled PD (Westervelt et al. 2007)."""
 
     kind: Literal["hzd"] = "hzd"
+    #: ``walkctl tune-gains``: the outputs' PD converges in about epsilon; a smaller one asks for more torque
+    #: after each impact (docs/hzd.md, "The largest epsilon")
+    time_scale: ClassVar[TimeScale] = TimeScale("epsilon", "smaller", (1.0, 0.7, 0.5, 0.4, 0.3, 0.2, 0.15, 0.1, 0.07,
+                                                                       0.05), "s")
     epsilon: float = quantity(0.1, "s", "Westervelt et al. (2007), section 6.6: epsilon = 0.1 for RABBIT",
                               "time scale of the outputs' PD: d2y/dt2 = -kp y/eps^2 - kd dy/dt/eps", gt=0, le=10)
     kp: float = quantity(1.0, "1", "Westervelt et al. (2007): a double pole at -1/epsilon with kd = 2",

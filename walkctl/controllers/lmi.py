@@ -21,7 +21,7 @@ from __future__ import annotations
 import itertools
 import warnings
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING, ClassVar, Literal
 
 import numpy as np
 from pydantic import Field
@@ -34,6 +34,7 @@ from ..numerics.jit import entry_point
 from ..numerics.kernel_data import Slot, documented
 from ..numerics.kernel_types import CTRL, CTRL_ARGUMENTS, ControllerKernel, controller_layout
 from ..robots.base import Array, GeneralizedAcrobot
+from .base import TimeScale
 from .error_dynamics import B, controllability_measure, error_coordinates, error_matrix, mu_summary
 from .law import KernelTorque, linearizing_input, tracking_errors
 
@@ -45,6 +46,8 @@ class LMIConfig(Strict):
     """LMI design of section 5.2: quadratic stability over a polytope containing mu(t)."""
 
     kind: Literal["lmi"] = "lmi"
+    #: ``walkctl tune-gains``: the guaranteed decay rate of the Lyapunov function
+    time_scale: ClassVar[TimeScale] = TimeScale("decay_rate", "larger", (0.0, 0.5, 1.0, 2.0, 3.0, 5.0), "1/s")
     polytope: Literal["box", "prism6", "hull", "prism"] = Field(
         "prism", description="box: 8 vertices from the bounds of mu (Fig. 5.1a); prism6: the 6-vertex triangular "
                              "prism of Fig. 5.1b (the smallest with a right-angled triangle at a box corner in two "

@@ -20,7 +20,7 @@ perturbation :math:`|\\tilde\\mu_1| \\le M_1`.  The theorem needs
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING, ClassVar, Literal
 
 import numpy as np
 from pydantic import Field
@@ -35,6 +35,7 @@ from ..numerics.kernel_data import Slot, documented
 from ..numerics.kernel_types import CTRL, CTRL_ARGUMENTS, ControllerKernel, controller_layout
 from ..numerics.kernels import spline_data, spline_scalar
 from ..robots.base import Array, GeneralizedAcrobot
+from .base import TimeScale
 from .error_dynamics import error_coordinates, mu_summary
 from .law import KernelTorque, linearizing_input, tracking_errors
 
@@ -47,6 +48,9 @@ class TildeAnalyticalConfig(Strict):
     """Theorem 5.6.1 (section 5.6): e~1 = (e1 - mu3 e2)/mu_bar2 and a pole-placed chain."""
 
     kind: Literal["tilde_analytical"] = "tilde_analytical"
+    #: ``walkctl tune-gains``: Theta scales the gains as in the analytical design
+    time_scale: ClassVar[TimeScale] = TimeScale("theta", "larger", (0.5, 1.0, 2.0, 3.0, 5.0, 7.0, 10.0, 15.0, 20.0),
+                                                "1")
     rate_factor: float = quantity(3.0, "1", "project choice", "poles at -max(min_rate, rate_factor * M1), M1 the "
                                   "bound of |mu~1| (5.58) over the reference", gt=0, le=1000)
     min_rate: float = quantity(8.0, "1/s", "project choice", "slowest allowed closed-loop rate", gt=0, le=1e4)

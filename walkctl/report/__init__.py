@@ -17,12 +17,11 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-
-from importlib import import_module
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from ..exceptions import ResultFileError
 from ..io.files.schema import file_kind
+from ..numerics.lazy import lazy_getattr
 from .formats import DEFAULT_FORMATS, FORMATS, normalize_formats
 
 if TYPE_CHECKING:
@@ -39,12 +38,7 @@ _LAZY = {"animate_walk": "animation", "report_comparison": "comparison", "PRESET
          "read_walk": "walk", "report_reference": "walk", "report_study": "walk", "report_walk": "walk"}
 
 
-def __getattr__(name: str) -> Any:
-    if name in _LAZY:
-        value = getattr(import_module(f".{_LAZY[name]}", __name__), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = lazy_getattr(__name__, {k: f".{v}" for k, v in _LAZY.items()}, globals())
 
 
 def is_sweep_file(path: str | Path) -> bool:

@@ -11,7 +11,7 @@ to be closed.  The figures follow the thesis (Anderle 2015):
 * :func:`plot_torque` -- Fig. 5.8a, requested and applied hip torque,
   optionally with the torque of the walk without saturation,
 * :func:`plot_stick_figures` -- Fig. 5.3b, stick-figure sequence of the walk,
-* :func:`plot_summary` -- one page of numbers and small per-step plots.
+* :func:`plot_summary` -- the walk step by step: durations, errors at the impacts, peak torques.
 
 The stick figures draw the points stored in the result file (``points``,
 relative to each step's stance foot), so they need no kinematics of their own
@@ -27,7 +27,6 @@ stored data are never changed.
 
 from __future__ import annotations
 
-import textwrap
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -35,9 +34,8 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
-from matplotlib.ticker import MaxNLocator
+from matplotlib.ticker import FuncFormatter, MaxNLocator
 
-from .style import mark_page
 
 #: sampling interval of the stick-figure sequence [s] (the thesis uses 0.08 s)
 STICK_INTERVAL = 0.08
@@ -705,9 +703,15 @@ def _bar_or_note(ax: Axes, values: np.ndarray, note: str = "no impacts") -> bool
     return True
 
 
+#: a tick at the 0-based step index k reads k + 1: steps are counted from 1 in every text (the stored indices
+#: stay 0-based)
+STEP_FORMATTER = FuncFormatter(lambda value, _: f"{int(round(value)) + 1}")
+
+
 def _step_axis(ax: Axes, n: int) -> None:
-    """Integer ticks for a per-step x axis of ``n`` steps."""
+    """Integer ticks for a per-step x axis of ``n`` steps, bars at the 0-based index, labelled from 1."""
     ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    ax.xaxis.set_major_formatter(STEP_FORMATTER)
     ax.set_xlim(-0.6, max(n, 1) - 0.4)
     ax.set_xlabel("step")
 
@@ -780,18 +784,15 @@ def _plot_peak_torque(ax: Axes, tau: np.ndarray, tau_requested: np.ndarray, step
         ax.legend(fontsize="x-small")
 
 
-def plot_summary(lines: Sequence[str], step_durations: np.ndarray, xi_error_after: np.ndarray,
-                 xi_error_before: np.ndarray, tau: np.ndarray, tau_requested: np.ndarray, step: np.ndarray,
-                 step_time: float | None = None, tau_max: float | Sequence[float] | None = None, title: str = "",
-                 error_symbol: str = r"\xi - \xi_{ref}"
-                 ) -> Figure:
-    """One-page summary: a text block and three small per-step plots.
+def plot_summary(step_durations: np.ndarray, xi_error_after: np.ndarray, xi_error_before: np.ndarray,
+                 tau: np.ndarray, tau_requested: np.ndarray, step: np.ndarray, step_time: float | None = None,
+                 tau_max: float | Sequence[float] | None = None, title: str = "",
+                 error_symbol: str = r"\xi - \xi_{ref}") -> Figure:
+    """The walk step by step: each step's duration, its errors after and before the impact, and its peak torques,
+    side by side (the numbers themselves are the page's tables, not an image of text).
 
     Parameters
     ----------
-    lines : sequence of str
-        Text lines (status, design numbers, provenance, ...), drawn in a
-        monospace font on the left.
     step_durations : ndarray, shape (K,)
         Duration of each completed step [s].
     xi_error_after, xi_error_before : ndarray, shape (K, 4)
@@ -811,17 +812,10 @@ def plot_summary(lines: Sequence[str], step_durations: np.ndarray, xi_error_afte
     -------
     Figure
     """
-    fig = Figure(figsize=(11.7, 8.3), layout="constrained")
-    left, right = fig.subfigures(1, 2, squeeze=False, width_ratios=(1.1, 1.0))[0]
-    ax_text = left.subplots()
-    ax_text.axis("off")
-    # long lines (an installed package's provenance) would squeeze the plots to nothing
-    wrapped = [w for line in lines for w in (textwrap.wrap(line, 78, subsequent_indent=" " * 17) or [""])]
-    ax_text.text(0.0, 1.0, "\n".join(wrapped), ha="left", va="top", family="monospace", fontsize=9.5,
-                 transform=ax_text.transAxes)
-    ax_d, ax_e, ax_t = right.subplots(3, 1)
+    fig = Figure(figsize=(13.0, 3.9), layout="constrained")
+    ax_d, ax_e, ax_t = fig.subplots(1, 3)
     _plot_step_durations(ax_d, np.asarray(step_durations), step_time)
     _plot_error_norms(ax_e, np.asarray(xi_error_after), np.asarray(xi_error_before), error_symbol)
     _plot_peak_torque(ax_t, tau, tau_requested, step, tau_max)
     fig.suptitle(title)
-    return mark_page(fig)
+    return fig

@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import math
 
-import textwrap
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
@@ -150,16 +149,6 @@ def _fmt(value: object) -> str:
     return str(value)
 
 
-#: width of the text block of the summary page [characters]
-SUMMARY_WIDTH = 64
-
-
-def _wrapped(head: str, text: str) -> list[str]:
-    """``head + text`` wrapped to :data:`SUMMARY_WIDTH`, continuation lines indented under the text."""
-    return textwrap.wrap(text, SUMMARY_WIDTH, initial_indent=head, subsequent_indent=" " * len(head),
-                         break_long_words=True) or [head.rstrip()]
-
-
 #: a section of the summary: its title ("" for the head) and its (label, value) rows
 SummarySection = tuple[str, list[tuple[str, str]]]
 
@@ -228,8 +217,8 @@ def _step_rows(data: WalkData) -> list[tuple[str, str]]:
 
 
 def summary_sections(data: WalkData) -> list[SummarySection]:
-    """The summary of a walk as sections of (label, value) rows: the summary page's text and the HTML page's
-    tables (:mod:`walkctl.report.run_page`)."""
+    """The summary of a walk as sections of (label, value) rows: the HTML page's tables
+    (:mod:`walkctl.report.run_page`)."""
     a, d = data.attrs, data.design
     head = [
         ("experiment", data.name or "?"),
@@ -302,23 +291,12 @@ def _feasibility_rows(stored: dict[str, Any]) -> list[SummarySection]:
     return [("feasibility", rows)]
 
 
-def summary_lines(data: WalkData) -> list[str]:
-    """The text block of the summary page: :func:`summary_sections` with aligned labels."""
-    lines: list[str] = []
-    for title, rows in summary_sections(data):
-        indent, width = ("", 17) if not title else ("  ", 15)
-        if title:
-            lines += ["", title]
-        for label, value in rows:
-            lines += _wrapped(indent + label.ljust(max(width, len(label) + 2)), value)
-    return lines
-
-
 def summary_figure(data: WalkData) -> Figure:
-    """One-page summary of a walk."""
+    """The walk step by step (:func:`~walkctl.report.figures.plot_summary`); its numbers are
+    :func:`summary_sections`, the page's tables."""
     after, before, symbol = gait_error_arrays(data)
     return F.plot_summary(
-        summary_lines(data), data.analysis["step_durations"], after, before, data.tau, data.tau_requested, data.step,
+        data.analysis["step_durations"], after, before, data.tau, data.tau_requested, data.step,
         step_time=data.step_time, tau_max=F.saturation_limit(data.saturation),
         title=walk_title(data, "summary"), error_symbol=symbol)
 
