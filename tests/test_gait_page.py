@@ -14,7 +14,8 @@ from walkctl.trajectories.hzd_orbit import orbit_numbers
 
 from .conftest import ROOT, run_cli
 
-SHIPPED_GAITS = ("rabbit_075", "four_link_05", "three_link_torso_05")
+#: every gait walkctl ships: each is re-checked within its robot's limits by walkctl's own zero dynamics
+SHIPPED_GAITS = tuple(sorted(p.stem for p in (ROOT / "configs" / "gaits").glob("*.yaml")))
 
 
 @pytest.fixture(scope="module", params=SHIPPED_GAITS)

@@ -59,6 +59,9 @@ def register(app: typer.Typer) -> None:
         friction_margin: float = typer.Option(0.1, min=0.0, max=0.9, help="The share of the friction cone the "
                                               "design keeps in reserve for the walk's errors (the optimum uses it "
                                               "to the last digit: a 5 % velocity error then slips)."),
+        range_margin: float = typer.Option(0.002, min=0.0, max=0.5, help="The joint ranges are narrowed by this "
+                                           "much [rad] (at the nodes, so that they hold between them; a larger one "
+                                           "keeps a margin for the walk's errors)."),
         samples: int = typer.Option(31, help="Phases at which the limits are imposed (odd)."),
         steps: int = typer.Option(100, help="Steps of the confirming walk (hzd controller, 5 % velocity error, "
                                   "the robot's actuator limits); 0: none. The gait is written before it, once "
@@ -94,7 +97,7 @@ def register(app: typer.Typer) -> None:
                                   step_time=step_time, degree=degree, torque_limit=torque_limit,
                                   rate_limit=rate_limit, friction=friction,
                                   clearance=None if clearance is not None and clearance < 0 else clearance,
-                                  samples=samples, objective=objective)
+                                  samples=samples, objective=objective, range_margin=range_margin)
         except ValueError as exc:
             raise ConfigError(f"optimize-gait: {exc}.") from None
         d = design_gait(robot, problem, path.stem, path, verify_steps=steps, log=not quiet,
