@@ -39,6 +39,10 @@ def test_a_variant_changes_only_the_gain_and_the_steps():
     assert v.config.trajectory.model_dump() == loaded.config.trajectory.model_dump()
     assert v.config.robot.model_dump() == loaded.config.robot.model_dump()
     assert v.source == loaded.source
+    # what the file left unset stays unset: the study's walks stop at every condition, as a sweep's do
+    from walkctl.experiment.run import study_stop_on
+
+    assert study_stop_on(v) == study_stop_on(loaded) and "torque" in study_stop_on(v)
     with pytest.raises(ConfigError, match="controller.epsilon"):
         variant(loaded, "epsilon", -1.0, 7)
 

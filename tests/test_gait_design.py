@@ -121,3 +121,19 @@ def test_an_impossible_gait_is_a_design_error(tmp_path, monkeypatch):
     assert code == 6, out
     assert "nothing was written" in out
     assert not (tmp_path / "configs").exists()
+
+
+def test_engines_that_end_differently_disagree_whatever_their_impact_times():
+    """optimize-gait's check of the two engines: impact times compared step by step; a walk that falls where the
+    other completes (or after another number of impacts) is a disagreement, not a fall of the gait."""
+    from types import SimpleNamespace
+
+    from walkctl.studies.gait_design import engine_gap
+
+    def walk(status, times):
+        return SimpleNamespace(status=status, impacts=SimpleNamespace(t=np.asarray(times, dtype=float)))
+
+    assert engine_gap(walk("completed", [0.5, 1.0]), walk("completed", [0.5, 1.0 + 3e-13])) == pytest.approx(3e-13)
+    assert engine_gap(walk("fell", [0.5]), walk("fell", [0.5])) == 0.0
+    assert engine_gap(walk("completed", [0.5, 1.0]), walk("fell", [0.5])) == float("inf")
+    assert engine_gap(walk("completed", []), walk("completed", [])) == 0.0

@@ -10,7 +10,6 @@ import pytest
 import walkctl
 import walkctl.exceptions
 from walkctl.robots.motors import actuator_limits, motor_torques
-from walkctl.trajectories.hzd_orbit import orbit_numbers
 
 from .conftest import ROOT, run_cli
 
@@ -23,15 +22,20 @@ def view(request):
     return walkctl.show_gait(request.param)
 
 
-def test_the_numbers_are_the_orbits(view):
-    """The page's numbers are orbit_numbers of the gait's orbit, and its peak torque is the motors' on the
-    orbit's samples (the model robot's, not a plant's)."""
-    g = view.sheet.gait
-    again = orbit_numbers(view.sheet.robot, g.constraints, orbit=g.orbit, restricted=g.rmap)
-    assert view.numbers == again
-    u = motor_torques(view.sheet.robot, g.orbit.tau)
-    assert view.numbers["peak_torque"] == pytest.approx(float(np.max(np.abs(u))), rel=1e-15)
-    assert view.numbers["delta2"] == g.rmap.delta2 and view.numbers["step_time"] == g.period
+def test_the_numbers_are_the_design_records(view):
+    """The page shows the numbers ``walkctl optimize-gait`` verified and recorded under ``design.verified`` when it
+    wrote the gait: one function (orbit_numbers) at one sampling. Tolerance 1e-8 relative: the same code on the
+    stored coefficients (alpha_0, alpha_1 re-derived on loading to 1e-15) leaves only the rounding of sums over 401
+    samples (about 1e-13 on any x86-64 CPU), while another sampling would differ by far more (the gait's own
+    201-sample orbit: 5e-3 in the least swing-foot height, 7e-5 in the objective, measured on rabbit_075_margin)."""
+    recorded = view.sheet.block.design.get("verified")
+    if not isinstance(recorded, dict):
+        pytest.skip(f"{view.sheet.name} has no design record of optimize-gait")
+    assert set(recorded) <= set(view.numbers)  # a gait written before the cost of transport was recorded has less
+    for key, value in recorded.items():
+        assert view.numbers[key] == pytest.approx(value, rel=1e-8, abs=1e-12), key
+    u = motor_torques(view.sheet.robot, view.sheet.gait.orbit.tau)  # the 201-sample orbit drawn: within 1e-3
+    assert float(np.max(np.abs(u))) == pytest.approx(view.numbers["peak_torque"], rel=1e-3)
 
 
 def test_every_shipped_gait_is_within_its_robots_limits(view):
@@ -71,8 +75,9 @@ def test_every_figure_draws_the_orbit(view):
     """Each figure plots the orbit's own samples (drawn, not rendered: rendering is the slow test below)."""
     o = view.sheet.gait.orbit
     joints = view.figure("joints").axes[0]
-    assert len(joints.lines) == view.sheet.robot.n_dof
-    assert np.array_equal(joints.lines[0].get_ydata(), o.q[:, 0])
+    curves = [line for line in joints.lines if not line.get_label().startswith("_")]  # the ranges are unlabelled
+    assert [c.get_label() for c in curves] == list(view.sheet.robot.joint_names)
+    assert np.array_equal(curves[0].get_ydata(), o.q[:, 0])
     portrait = view.figure("zero_dynamics").axes[1]
     assert any(np.array_equal(line.get_ydata(), o.sigma) for line in portrait.lines)
     assert view.figure("stick").axes and view.figure("limits").axes

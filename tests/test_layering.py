@@ -140,3 +140,16 @@ def test_the_cycle_search_names_a_cycle_and_resolves_package_imports():
     # ``from ..simulation import WalkResult`` takes a name from the package: its __init__
     assert PACKAGE / "simulation" / "__init__.py" in walkctl_imports(PACKAGE / "analysis" / "metrics.py",
                                                                        packages=False)
+
+
+def test_the_command_line_and_its_list_import_no_numba():
+    """``walkctl --help`` and ``walkctl list`` answer in a fraction of a second: the CLI's modules and the block
+    listing import neither numba nor the simulation's engines (``walkctl.simulation`` imports its names on first
+    use; measured: ``walkctl list`` 0.74 s, 2.9 s when it imported them)."""
+    import subprocess
+    import sys
+
+    code = ("import sys; import walkctl.cli.main; from walkctl.io import blocks; "
+            "bad = [m for m in ('numba', 'walkctl.simulation.driver') if m in sys.modules]; "
+            "assert not bad, bad")
+    subprocess.run([sys.executable, "-c", code], check=True)

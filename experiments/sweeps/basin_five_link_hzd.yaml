@@ -1,6 +1,6 @@
 # Basin of attraction of HZD gait rabbit_075, hzd controller
 # (../five_link_hzd.yaml), beside the other method on the same robot
-# (docs/hzd.md, "Basins"): the walk starts on the section t = T/2 at the
+# (docs/hzd.md, "Basins of attraction"): the walk starts on the section t = T/2 at the
 # gait's own state there, perturbed in the stance leg's angle and rate. Every walk runs its 30 steps (stop_on: [],
 # so that a walk beyond the robot's limits still shows whether the law brings it back) and is judged twice: walked
 # (30 steps, whatever the torque) and feasible (within the motors' limits, friction, joint ranges and clearance at

@@ -2,7 +2,7 @@
 # `walkctl optimize-gait five_link -o rabbit_075_margin --speed 0.75 --range-margin 0.05 --friction-margin 0.2`,
 # the joint ranges narrowed by 0.05 rad and a fifth of the friction cone kept in reserve), tracked by the hzd
 # controller of ../five_link_hzd.yaml: the same grid as basin_five_link_hzd.yaml, whose gait rides its stance knee's
-# range within 2 mrad (docs/hzd.md, "Basins"). The walk starts on the section t = T/2 at the gait's own state
+# range within 2 mrad (docs/hzd.md, "Basins of attraction"). The walk starts on the section t = T/2 at the gait's own state
 # there, perturbed in the stance leg's angle and rate, runs its 30 steps (stop_on: []) and is judged walked and
 # feasible (within the motors' limits, friction, joint ranges and clearance at every instant).
 name: basin_five_link_hzd_margin

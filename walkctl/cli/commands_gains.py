@@ -65,11 +65,15 @@ def register(app: typer.Typer) -> None:
             typer.echo(f"{trial.value:g}: {trial.status}, {trial.verdict}{radius}", err=True)
 
         found = tune(loaded, values=given, steps=steps, poincare=poincare, on_trial=progress)
+        def number(v: float, fmt: str = ".4g") -> str:
+            return "-" if math.isnan(v) else format(v, fmt)
+
         rows = [[f"{t.value:g}", f"{t.status} ({t.steps_completed} steps)", "yes" if t.feasible else "no",
-                 t.verdict, f"{t.peak_torque:.4g}", "-" if math.isnan(t.spectral_radius) else
-                 f"{t.spectral_radius:.4g}" + ("" if t.converged else " (not converged)")] for t in found.trials]
-        print_table([f"{found.gain} [{found.units}]", "walk", "feasible", "verdict", "peak |tau| [N m]",
-                     "spectral radius"], rows, numeric=(0, 4, 5),
+                 t.verdict, number(t.peak_requested), number(t.peak_torque) + (" (saturated)" if t.saturated else ""),
+                 number(t.spectral_radius) + ("" if t.converged is not False else " (not converged)")]
+                for t in found.trials]
+        print_table([f"{found.gain} [{found.units}]", "walk", "feasible", "verdict", "peak |tau| asked [N m]",
+                     "applied [N m]", "spectral radius"], rows, numeric=(0, 4, 5, 6),
                     title=f"{loaded.config.name}: {found.gain} from the gentlest ({found.faster} is faster), "
                           f"{steps} steps each")
         window = found.window
@@ -83,4 +87,6 @@ def register(app: typer.Typer) -> None:
                    "(docs/choosing-gains.md).", exit_codes.DESIGN_FAILED)
         c = found.chosen
         typer.echo(f"chosen: --set controller.{found.gain}={c.value:g} (the gentlest that walks {steps} steps "
-                   f"feasibly" + (f", spectral radius {c.spectral_radius:.4g}" if poincare else "") + ")")
+                   f"feasibly" + (" within the saturation" if not c.saturated else ", riding the saturation: no "
+                                  "value tried stays within it")
+                   + (f", spectral radius {c.spectral_radius:.4g}" if poincare else "") + ")")

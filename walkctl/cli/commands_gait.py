@@ -7,6 +7,7 @@ Thin wrappers over :func:`walkctl.studies.gait_design.design_gait` and :func:`wa
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Optional
 
@@ -114,7 +115,7 @@ def register(app: typer.Typer) -> None:
         for w in d.walks:
             typer.echo(f"confirming walk ({w.engine} engine): {w.result.status}, {w.result.steps_completed} steps; "
                        f"feasibility: {w.feasibility.verdict()}")
-        if len(d.walks) > 1 and d.engine_gap == d.engine_gap:  # both completed: nan otherwise
+        if len(d.walks) > 1 and math.isfinite(d.engine_gap):
             typer.echo(f"the engines' impact times agree within {d.engine_gap:.2g} s (accepted: "
                        f"{ENGINE_AGREEMENT:g} s)")
         if page_path is not None:
@@ -123,14 +124,17 @@ def register(app: typer.Typer) -> None:
 
             gait_page(gait_sheet(load_gait(str(path), robot), d.walks)).write(page_path)
             typer.echo(f"wrote {page_path}")
+        if d.walks and not d.engine_gap <= ENGINE_AGREEMENT:  # first: a disagreement is walkctl's, not the gait's
+            how = ("they end differently: " + "; ".join(f"{w.engine} {w.result.status} after "
+                                                       f"{w.result.steps_completed} steps" for w in d.walks)
+                   if math.isinf(d.engine_gap) else f"impact times {d.engine_gap:.3g} s apart")
+            fail(f"{path}: the two engines' walks of the gait differ: {how} (accepted: {ENGINE_AGREEMENT:g} s). "
+                 f"This is a defect of walkctl, not of the gait; please report it with the gait file.",
+                 exit_codes.INTERNAL_ERROR)
         if any(w.result.status != "completed" for w in d.walks):
             raise typer.Exit(exit_codes.FELL)
         if any(not w.feasibility.feasible for w in d.walks):
             raise typer.Exit(exit_codes.INFEASIBLE)
-        if d.walks and not d.engine_gap <= ENGINE_AGREEMENT:
-            fail(f"{path}: the two engines' walks of the gait differ: impact times {d.engine_gap:.3g} s apart (accepted:"
-                 f" {ENGINE_AGREEMENT:g} s). This is a defect of walkctl, not of the gait; please report it with "
-                 f"the gait file.", exit_codes.INTERNAL_ERROR)
 
     @app.command("show-gait")
     @handled

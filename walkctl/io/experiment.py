@@ -511,6 +511,10 @@ def load_gait(source: str, robot: str | None = None) -> LoadedExperiment:
         table = read_yaml(model_path, "the robot or experiment file")
         robot_section = load_experiment(model_path).config.robot.model_dump(mode="json") \
             if isinstance(table, dict) and "robot" in table else table
+    # blocks are looked up beside the file that names them: the robot file given, else the gait's own file (its
+    # configs directory: configs/gaits/<name>.yaml), else the working directory
+    gait_file = Path(str(block["source"])) if block.get("source") else None
+    origin = model_path if robot_section is not model else gait_file if gait_file is not None else here
     return load_experiment({"name": Path(str(block.get("source") or source)).stem, "robot": robot_section,
                             "trajectory": {"kind": "hzd", "gait": block}, "controller": {"kind": "hzd"}},
-                           source=model_path if robot_section is not model else here)
+                           source=origin)

@@ -34,8 +34,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
-from matplotlib.ticker import FuncFormatter, MaxNLocator
-
+from matplotlib.ticker import MaxNLocator
 
 #: sampling interval of the stick-figure sequence [s] (the thesis uses 0.08 s)
 STICK_INTERVAL = 0.08
@@ -703,23 +702,24 @@ def _bar_or_note(ax: Axes, values: np.ndarray, note: str = "no impacts") -> bool
     return True
 
 
-#: a tick at the 0-based step index k reads k + 1: steps are counted from 1 in every text (the stored indices
-#: stay 0-based)
-STEP_FORMATTER = FuncFormatter(lambda value, _: f"{int(round(value)) + 1}")
+def step_numbers(n: int) -> np.ndarray:
+    """The steps 1 .. n: steps are counted from 1 in every text and on every axis (stored indices stay 0-based)."""
+    return np.arange(1, n + 1)
 
 
 def _step_axis(ax: Axes, n: int) -> None:
-    """Integer ticks for a per-step x axis of ``n`` steps, bars at the 0-based index, labelled from 1."""
-    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
-    ax.xaxis.set_major_formatter(STEP_FORMATTER)
-    ax.set_xlim(-0.6, max(n, 1) - 0.4)
+    """Integer ticks for a per-step x axis of steps 1 .. n (at least one tick, the last step among them)."""
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True, min_n_ticks=1))
+    ax.set_xlim(0.4, max(n, 1) + 0.6)
+    if n <= 12:
+        ax.set_xticks(step_numbers(max(n, 1)))
     ax.set_xlabel("step")
 
 
 def _plot_step_durations(ax: Axes, durations: np.ndarray, step_time: float | None) -> None:
     ax.set_title("step durations", fontsize="medium")
     if _bar_or_note(ax, durations):
-        ax.bar(np.arange(len(durations)), durations, color="tab:blue")
+        ax.bar(step_numbers(len(durations)), durations, color="tab:blue")
         if step_time is not None:
             ax.axhline(step_time, color="k", linestyle="--", linewidth=0.9, label=f"reference T = {step_time:g} s")
             ax.legend(fontsize="x-small", loc="lower right")
@@ -731,10 +731,10 @@ def _plot_error_norms(ax: Axes, after: np.ndarray, before: np.ndarray, symbol: s
     ax.set_title(rf"tracking error $\|{symbol}\|$ per step", fontsize="medium")
     if _bar_or_note(ax, after):
         n_after = np.linalg.norm(np.asarray(after).reshape(len(after), -1), axis=1)
-        ax.semilogy(np.arange(len(n_after)), n_after, "o-", color="tab:red", label="after impact")
+        ax.semilogy(step_numbers(len(n_after)), n_after, "o-", color="tab:red", label="after impact")
         if np.asarray(before).size:
             n_before = np.linalg.norm(np.asarray(before).reshape(len(before), -1), axis=1)
-            ax.semilogy(np.arange(len(n_before)), n_before, "s--", color="tab:green", label="before impact")
+            ax.semilogy(step_numbers(len(n_before)), n_before, "s--", color="tab:green", label="before impact")
         ax.legend(fontsize="x-small")
         _step_axis(ax, len(n_after))
         ax.grid(True, which="both", alpha=0.3)
@@ -770,7 +770,7 @@ def _plot_peak_torque(ax: Axes, tau: np.ndarray, tau_requested: np.ndarray, step
         if not (req.any() or app.any()):
             _bar_or_note(ax, np.zeros(0), "zero torque throughout")
             return
-        x = np.arange(len(req))
+        x = step_numbers(len(req))
         ax.bar(x - 0.2, req, width=0.4, color="tab:orange", label="requested")
         ax.bar(x + 0.2, app, width=0.4, color="tab:blue", label="applied")
         # one line per distinct limit (per-joint limits; an actuator left out of them is unlimited)

@@ -96,7 +96,9 @@ def gait_sheet(loaded: LoadedExperiment, walks: Sequence[ConfirmingWalk] = ()) -
     robot = registry.make_from_config("robot", loaded.config.robot)
     gait = registry.make_from_config("trajectory", config, robot=robot)
     assert isinstance(gait, HZDGait)  # the hzd plugin's tune() returns one
-    numbers = orbit_numbers(robot, gait.constraints, orbit=gait.orbit, restricted=gait.rmap)
+    # the optimizer's verification's sampling (orbit_numbers' default, 401 phases), not the gait's 201-sample orbit:
+    # the page shows the numbers the design record holds
+    numbers = orbit_numbers(robot, gait.constraints, restricted=gait.rmap)
     name = gait.name or loaded.config.name
     return GaitSheet(name, robot, gait, config.gait, numbers, tuple(walks))
 
@@ -108,14 +110,33 @@ def _motors(sheet: GaitSheet) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
     return motor_torques(sheet.robot, o.tau), o.qd @ rows.T, names
 
 
+def _output_joints(sheet: GaitSheet) -> list[int | None]:
+    """The joint index of each output row of H0 where the row is one joint's angle, else None."""
+    out: list[int | None] = []
+    for row in np.asarray(sheet.gait.constraints.H0, dtype=float):
+        hot = np.flatnonzero(row)
+        out.append(int(hot[0]) if len(hot) == 1 and row[hot[0]] == 1.0 else None)
+    return out
+
+
 def _output_names(sheet: GaitSheet) -> list[str]:
     """Each output row of H0 named after its joint where it is one, else 'y_i'."""
     names = list(sheet.robot.joint_names)
-    out = []
-    for i, row in enumerate(np.asarray(sheet.gait.constraints.H0, dtype=float)):
-        hot = np.flatnonzero(row)
-        out.append(names[int(hot[0])] if len(hot) == 1 and row[hot[0]] == 1.0 else f"y{i + 1}")
-    return out
+    return [names[j] if j is not None else f"y{i + 1}" for i, j in enumerate(_output_joints(sheet))]
+
+
+def _ranges(sheet: GaitSheet) -> list[tuple[float, float] | None]:
+    """Each joint's range [rad] (None: unlimited), as the table gives it."""
+    ranges = getattr(getattr(sheet.robot, "topology", None), "ranges", None)
+    return list(ranges) if ranges is not None else [None] * sheet.robot.n_dof
+
+
+def nearest_range(sheet: GaitSheet) -> tuple[str, float] | None:
+    """(joint, margin [rad]) of the joint whose range the orbit comes nearest to (None: no joint has a range)."""
+    q = sheet.gait.orbit.q
+    margins = [(name, float(min(np.min(q[:, j] - r[0]), np.min(r[1] - q[:, j]))))
+               for j, (name, r) in enumerate(zip(sheet.robot.joint_names, _ranges(sheet))) if r is not None]
+    return min(margins, key=lambda m: m[1]) if margins else None
 
 
 def joints_figure(sheet: GaitSheet) -> Figure:
@@ -123,17 +144,24 @@ def joints_figure(sheet: GaitSheet) -> Figure:
     o, vc = sheet.gait.orbit, sheet.gait.constraints
     fig = Figure(figsize=(11.0, 4.2), layout="constrained")
     left, right = fig.subplots(1, 2)
+    ranges = _ranges(sheet)
     for j, name in enumerate(sheet.robot.joint_names):
-        left.plot(o.t, o.q[:, j], label=name)
+        left.plot(o.t, o.q[:, j], color=f"C{j}", label=name)
+        r = ranges[j]
+        for bound in r or ():
+            if np.min(np.abs(o.q[:, j] - bound)) < 0.25:  # a bound near the curve: the ones a design rides
+                left.axhline(bound, color=f"C{j}", linestyle=":", linewidth=0.9)
     left.set_xlabel("time since the impact [s]")
     left.set_ylabel("joint angle [rad]")
-    left.set_title(f"{sheet.name}: the joints over one step ({o.period:.3f} s)", fontsize="medium")
+    left.set_title(f"{sheet.name}: the joints over one step ({o.period:.3f} s); a range near a curve dotted",
+                   fontsize="medium")
     s = np.linspace(0.0, 1.0, 201)
     h = bezier(np.asarray(vc.alpha, dtype=float), s, 0)[0]
     knots = np.linspace(0.0, 1.0, vc.degree + 1)
-    for i, name in enumerate(_output_names(sheet)):
-        line, = right.plot(s, h[i], label=name)
-        right.plot(knots, vc.alpha[i], "o--", color=line.get_color(), markersize=4, linewidth=0.6, alpha=0.7)
+    for i, (name, joint) in enumerate(zip(_output_names(sheet), _output_joints(sheet))):
+        colour = f"C{joint}" if joint is not None else f"C{sheet.robot.n_dof + i}"  # a joint's colour in both panels
+        right.plot(s, h[i], color=colour, label=name)
+        right.plot(knots, vc.alpha[i], "o--", color=colour, markersize=4, linewidth=0.6, alpha=0.7)
     right.set_xlabel(r"normalized phase $s = (\theta - \theta^+)/(\theta^- - \theta^+)$")
     right.set_ylabel(r"output $H_0 q$ [rad]")
     right.set_title(f"outputs: Bézier polynomials of degree {vc.degree} (control points dashed)", fontsize="medium")
@@ -162,20 +190,28 @@ def limits_figure(sheet: GaitSheet) -> Figure:
         bound = f" (limit {float(np.min(finite)):g} {units}, dotted)" if finite.size else " (no limit stated)"
         ax.set_title(f"{what}: peak {peak:.3g} {units}{bound}", fontsize="medium")
         ax.set_ylabel(f"[{units}]")
-        ax.legend(fontsize="x-small", ncol=2)
+        if finite.size:  # room above the limit for the legend, which then covers neither curve nor limit
+            top = max(float(np.max(finite)), peak)
+            ax.set_ylim(-1.1 * top, 1.55 * top)
+        ax.legend(fontsize="x-small", ncol=len(names), loc="upper center")
     ratio = np.abs(o.force[:, 0]) / np.where(o.force[:, 1] > 0.0, o.force[:, 1], np.nan)
     ax = axes[1, 0]
     ax.plot(o.t, ratio, color="C0", label="|F_T| / F_N")
     mu = float(getattr(sheet.robot, "friction", np.nan))
     if np.isfinite(mu):
         ax.axhline(mu, color="k", linestyle=":", label=f"friction coefficient {mu:g}")
+    settings = sheet.block.design.get("settings", {}) if isinstance(sheet.block.design, dict) else {}
+    designed = settings.get("friction") if isinstance(settings, dict) else None
+    if isinstance(designed, (int, float)) and designed != mu:
+        ax.axhline(float(designed), color="0.4", linestyle="--", linewidth=0.8, label=f"the design's {designed:g}")
     ax.set_ylabel("friction ratio [1]")
     ax.set_title(f"friction ratio: peak {sheet.numbers['friction_ratio']:.3g}; least normal force "
                  f"{sheet.numbers['min_normal_force']:.4g} N", fontsize="medium")
     twin = ax.twinx()
     twin.plot(o.t, o.force[:, 1], color="C3", linewidth=0.8, label="F_N")
     twin.set_ylabel("normal force F_N [N]", color="C3")
-    ax.legend(fontsize="x-small", loc="upper left")
+    ax.set_ylim(0.0, 1.45 * max(float(np.nanmax(ratio)), mu if np.isfinite(mu) else 0.0))
+    ax.legend(fontsize="x-small", loc="upper left", ncol=3)
     ax = axes[1, 1]
     ax.plot(o.t, 100.0 * o.clearance, color="C2")
     ax.axhline(0.0, color="k", linewidth=0.8)
@@ -290,6 +326,15 @@ def number_rows(sheet: GaitSheet) -> list[list[str]]:
         finite = values[np.isfinite(values)]
         return f"{float(np.min(finite)):g} {units}" if finite.size else "not stated"
 
+    settings = sheet.block.design.get("settings", {}) if isinstance(sheet.block.design, dict) else {}
+    settings = settings if isinstance(settings, dict) else {}
+
+    def designed(key: str, fmt: str) -> str:
+        value = settings.get(key)
+        return f"; designed to {format(value, fmt)}" if isinstance(value, (int, float)) else ""
+
+    clearance = settings.get("clearance")
+    nearest = nearest_range(sheet)
     return [["step length", f"{v['step_length']:.4g} m", ""],
             ["step time", f"{v['step_time']:.4g} s", ""],
             ["average speed", f"{v['speed']:.4g} m/s", ""],
@@ -297,11 +342,14 @@ def number_rows(sheet: GaitSheet) -> list[list[str]]:
             ["zeta* (pre-impact sigma^2/2 at the fixed point)", f"{v['zeta_star']:.6g} (kg m^2/s)^2", ""],
             ["peak motor torque", f"{v['peak_torque']:.4g} N m", limit(torque_limit, "N m")],
             ["peak motor rate", f"{v['peak_rate']:.4g} rad/s", limit(rate_limit, "rad/s")],
-            ["friction ratio |F_T|/F_N", f"{v['friction_ratio']:.4g}", f"{mu:g}" if np.isfinite(mu) else ""],
+            ["friction ratio |F_T|/F_N", f"{v['friction_ratio']:.4g}",
+             (f"{mu:g}" if np.isfinite(mu) else "") + designed("friction", ".4g")],
             ["least normal force", f"{v['min_normal_force']:.4g} N", "> 0"],
-            ["swing-foot height at mid-step", f"{100.0 * v['clearance']:.3g} cm", ""],
+            ["swing-foot height at mid-step", f"{100.0 * v['clearance']:.3g} cm",
+             f">= {100.0 * clearance:.3g} cm (the design's)" if isinstance(clearance, (int, float)) else ""],
             ["least swing-foot height, s in (0.05, 0.95)", f"{100.0 * v['min_height_inside']:.3g} cm", ""],
-            ["least margin to a joint range", f"{v['range_margin']:.3g} rad", "> 0"],
+            ["least margin to a joint range" + (f" ({nearest[0]})" if nearest else ""), f"{v['range_margin']:.3g} rad",
+             "> 0" + designed("range_margin", ".3g")],
             ["integral of |u|^2 per distance", f"{v['objective_torque_squared']:.4g} N^2 m s", ""],
             ["cost of transport (motors' |u w|)", f"{v['objective_cost_of_transport']:.4g}", ""]]
 

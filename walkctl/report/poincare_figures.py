@@ -32,8 +32,6 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.ticker import MaxNLocator
 
-from .figures import STEP_FORMATTER
-
 #: colours of the steps: viridis without its pale yellow end, so late steps stay visible on white
 _CMAP = ListedColormap(colormaps["viridis"](np.linspace(0.0, 0.82, 256)), name="viridis_dark")
 _JUMP_STYLE: dict[str, Any] = {"color": "0.55", "linewidth": 0.5, "linestyle": ":", "zorder": 1}
@@ -183,7 +181,6 @@ def plot_phase_planes(q: np.ndarray, qd: np.ndarray, section_states: np.ndarray,
     if steps is not None and n_steps > 0:
         cbar = fig.colorbar(axes[0].collections[0], ax=list(axes[:n]), shrink=0.9, pad=0.01, label="step")
         cbar.locator = MaxNLocator(integer=True)
-        cbar.formatter = STEP_FORMATTER  # colours are the 0-based step index; the labels count from 1
         cbar.update_ticks()
     fig.suptitle(title)
     return fig

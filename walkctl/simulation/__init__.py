@@ -2,7 +2,8 @@
 
 The names below are imported on first use (PEP 562): :mod:`.result` (what a walk returns, read by the analysis
 and the input checks) stays light, while :mod:`.driver` and the engines bring numba and the compiled kernels,
-which ``walkctl list``, ``--help`` and the loading of an experiment do not need.
+which ``walkctl list`` and ``--help`` do not need (``tests/test_layering.py`` checks that they do not import
+numba; loading an experiment builds its plugins' config models, some of which do).
 """
 
 from __future__ import annotations

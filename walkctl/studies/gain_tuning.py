@@ -6,7 +6,9 @@ analytical designs' Theta, the hzd law's epsilon, the LMI design's decay rate). 
 the gentlest to the most aggressive, the experiment walks ``steps`` steps judged by the feasibility verdict at every
 instant (torques within the motors' limits, friction, joint ranges, clearance: :mod:`walkctl.analysis.feasibility`);
 then, from the gentlest value that walked feasibly on, the Poincaré map's fixed point is searched until one is
-stable (spectral radius below 1). That value is chosen. Every value is walked, so the table also shows the whole
+stable (spectral radius below 1). That value is chosen. Values whose law asked for more torque than the saturation
+applied (a walk that rides the motors' limit, feasible because the limit clips it) come after every value that
+stays within it: such a walk converges on the saturation's terms, not on its design's. Every value is walked, so the table also shows the whole
 window of values that walk feasibly.
 
 Nothing is written: the experiment file is the user's; the chosen value is printed as the ``--set`` that applies it.
@@ -37,6 +39,7 @@ class GainTrial:
     feasible: bool
     verdict: str
     peak_torque: float
+    peak_requested: float = math.nan
     spectral_radius: float = math.nan
     converged: bool | None = None
 
@@ -48,6 +51,11 @@ class GainTrial:
     @property
     def stable(self) -> bool:
         return bool(self.converged) and self.spectral_radius < 1.0
+
+    @property
+    def saturated(self) -> bool:
+        """The law asked for more than the saturation applied at some instant (its walk rides the limit)."""
+        return bool(self.peak_requested > self.peak_torque * (1.0 + 1e-9))
 
 
 @dataclass
@@ -87,10 +95,15 @@ def time_scale_of(loaded: LoadedExperiment) -> TimeScale:
 
 def variant(loaded: LoadedExperiment, name: str, value: float, steps: int) -> LoadedExperiment:
     """``loaded`` with ``controller.<name> = value`` and ``simulation.steps = steps``: the resolved experiment loaded
-    again with those two overrides, so a value out of the field's bounds is the loader's ConfigError naming it."""
+    again with those two overrides, so a value out of the field's bounds is the loader's ConfigError naming it.
+
+    Only the fields the experiment set are passed on (``exclude_unset``): what it left to its defaults stays
+    unset, so that choices made on what was set (a study's ``stop_on``, :func:`~walkctl.experiment.run.study_stop_on`)
+    are the experiment's own."""
     from ..io.experiment import load_experiment
 
-    again = load_experiment(loaded.config.model_dump(mode="json"), [f"controller.{name}={value!r}",
+    again = load_experiment(loaded.config.model_dump(mode="json", exclude_unset=True),
+                            [f"controller.{name}={value!r}",
                                                                      f"simulation.steps={steps}"],
                             source=loaded.source)
     return dataclasses.replace(again, overrides=(*loaded.overrides, *again.overrides), blocks=loaded.blocks,
@@ -144,15 +157,21 @@ def tune_gains(loaded: LoadedExperiment, *, values: Sequence[float] | None = Non
             result = walk(exp, built, planned_steps=float(steps * len(grid)), stop_on=study_stop_on(exp))
             verdict = feas.judge(built.plant, result, built.reference.period, exp.config.feasibility)
             peak = float(np.max(np.abs(result.tau))) if result.tau.size else math.nan
+            asked = float(np.max(np.abs(result.tau_requested))) if result.tau_requested.size else math.nan
             # a walk stop_on ended is infeasible at its stop, which its truncated samples no longer show
             feasible = bool(verdict.feasible) and result.status != "infeasible"
             trial = GainTrial(v, result.status, int(result.steps_completed), feasible,
-                              verdict.verdict() if result.status == "completed" else result.message[:200], peak)
+                              verdict.verdict() if result.status == "completed" else result.message[:200], peak,
+                              asked)
             built_of[v] = built
         out.trials.append(trial)
         if on_trial is not None:
             on_trial(trial)
-    for i, trial in enumerate(out.trials):
+    # the gentlest value whose law stays within the saturation first (one that rides the limit converges on the
+    # saturation's terms, not its design's), then the saturated ones, each in order from the gentlest
+    order = sorted(range(len(out.trials)), key=lambda i: (out.trials[i].saturated, i))
+    for i in order:
+        trial = out.trials[i]
         if not trial.walks:
             continue
         if not poincare:

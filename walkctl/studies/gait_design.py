@@ -71,7 +71,8 @@ class GaitDesign:
     walks : tuple of ConfirmingWalk
         The ``verify_steps``-step walk on each engine of :data:`ENGINES` and its verdict (empty when not walked).
     engine_gap : float
-        The largest difference of the engines' impact times [s] (nan when not walked or a walk fell).
+        The largest difference of the engines' impact times [s] (:func:`engine_gap`: inf when the two walks end
+        differently; nan when not walked).
     """
 
     robot_name: str
@@ -207,12 +208,18 @@ def design_gait(source: str, problem: GaitProblem, name: str, output: Path, *, v
         t1 = time.perf_counter()
         result.walks += (confirming_walk(section, block, name, verify_steps, engine),)
         result.timings[f"walk ({engine})"] = time.perf_counter() - t1
-    if len(result.walks) == len(ENGINES) and all(w.result.status == "completed" for w in result.walks):
-        times = [w.result.impacts.t for w in result.walks]
-        result.engine_gap = float(max(abs(a - b) for a, b in zip(*times))) if len(times[0]) == len(times[1]) \
-            else math.inf
+    if len(result.walks) == len(ENGINES):
+        result.engine_gap = engine_gap(*(w.result for w in result.walks))
     result.timings["total"] = time.perf_counter() - t0
     return result
+
+
+def engine_gap(a: WalkResult, b: WalkResult) -> float:
+    """The largest difference of two walks' impact times [s]; inf when they end differently (another status or
+    another number of impacts: one engine fell where the other did not)."""
+    if a.status != b.status or len(a.impacts.t) != len(b.impacts.t):
+        return math.inf
+    return float(max((abs(x - y) for x, y in zip(a.impacts.t, b.impacts.t)), default=0.0))
 
 
 def confirming_walk(robot: object, block: GaitBlock, name: str, steps: int, engine: str = "compiled"
