@@ -39,6 +39,7 @@ from matplotlib.figure import Figure
 from ..io.files.schema import points_of, robot_geometry
 from ..robots.motors import actuator_limits, motor_map, motor_torques
 from ..trajectories.bezier import bezier
+from ..trajectories.hzd_orbit import range_margins
 from . import figures as F
 from .page import Page, figure_png
 
@@ -132,11 +133,19 @@ def _ranges(sheet: GaitSheet) -> list[tuple[float, float] | None]:
 
 
 def nearest_range(sheet: GaitSheet) -> tuple[str, float] | None:
-    """(joint, margin [rad]) of the joint whose range the orbit comes nearest to (None: no joint has a range)."""
-    q = sheet.gait.orbit.q
-    margins = [(name, float(min(np.min(q[:, j] - r[0]), np.min(r[1] - q[:, j]))))
-               for j, (name, r) in enumerate(zip(sheet.robot.joint_names, _ranges(sheet))) if r is not None]
-    return min(margins, key=lambda m: m[1]) if margins else None
+    """(joint, margin [rad]) of the joint whose range the orbit comes nearest to (None: no joint has a range);
+    the margins of :func:`~walkctl.trajectories.hzd_orbit.range_margins`, as ``orbit_numbers`` takes them."""
+    margins = range_margins(sheet.robot, sheet.gait.orbit.q)
+    if not margins:
+        return None
+    j = min(margins, key=lambda k: margins[k])
+    return sheet.robot.joint_names[j], margins[j]
+
+
+def design_settings(sheet: GaitSheet) -> dict[str, object]:
+    """The optimizer's settings the gait records (``design.settings``), or {} for a gait made otherwise."""
+    settings = sheet.block.design.get("settings")
+    return settings if isinstance(settings, dict) else {}
 
 
 def joints_figure(sheet: GaitSheet) -> Figure:
@@ -200,8 +209,7 @@ def limits_figure(sheet: GaitSheet) -> Figure:
     mu = float(getattr(sheet.robot, "friction", np.nan))
     if np.isfinite(mu):
         ax.axhline(mu, color="k", linestyle=":", label=f"friction coefficient {mu:g}")
-    settings = sheet.block.design.get("settings", {}) if isinstance(sheet.block.design, dict) else {}
-    designed = settings.get("friction") if isinstance(settings, dict) else None
+    designed = design_settings(sheet).get("friction")
     if isinstance(designed, (int, float)) and designed != mu:
         ax.axhline(float(designed), color="0.4", linestyle="--", linewidth=0.8, label=f"the design's {designed:g}")
     ax.set_ylabel("friction ratio [1]")
@@ -326,8 +334,7 @@ def number_rows(sheet: GaitSheet) -> list[list[str]]:
         finite = values[np.isfinite(values)]
         return f"{float(np.min(finite)):g} {units}" if finite.size else "not stated"
 
-    settings = sheet.block.design.get("settings", {}) if isinstance(sheet.block.design, dict) else {}
-    settings = settings if isinstance(settings, dict) else {}
+    settings = design_settings(sheet)
 
     def designed(key: str, fmt: str) -> str:
         value = settings.get(key)

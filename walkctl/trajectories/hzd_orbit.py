@@ -164,9 +164,7 @@ def orbit_numbers(robot: Robot, constraints: VirtualConstraints, samples: int = 
     length = float(robot.swing_foot_forward(vc.surface(vc.theta_minus)[0]))
     s = (orbit.theta - vc.theta_plus) / vc.span
     inside = (s > 0.05) & (s < 0.95)
-    ranges = getattr(getattr(robot, "topology", None), "ranges", ())
-    margins = [min(np.min(orbit.q[:, j] - r[0]), np.min(r[1] - orbit.q[:, j]))
-               for j, r in enumerate(ranges) if r is not None]
+    margins = list(range_margins(robot, orbit.q).values())
     weight = float(robot.total_mass) * float(robot.gravity)
     return {"delta2": rmap.delta2, "zeta_star": rmap.zeta_star, "exists": float(rmap.exists),
             "stable": float(rmap.stable), "step_time": orbit.period, "step_length": length,
@@ -179,6 +177,14 @@ def orbit_numbers(robot: Robot, constraints: VirtualConstraints, samples: int = 
             "objective_torque_squared": _trapezoid(np.sum(u * u, axis=1), orbit.t) / length,
             "objective_cost_of_transport": _trapezoid(np.sum(np.abs(u * rates), axis=1), orbit.t)
             / (weight * length)}
+
+
+def range_margins(robot: Robot, q: Array) -> dict[int, float]:
+    """The least distance [rad] of samples ``q`` (N, n) to each joint's range, by joint index, for the joints the
+    table gives a range (a table robot's ``topology.ranges``; none for another robot)."""
+    ranges = getattr(getattr(robot, "topology", None), "ranges", ())
+    return {j: float(min(np.min(q[:, j] - r[0]), np.min(r[1] - q[:, j]))) for j, r in enumerate(ranges)
+            if r is not None}
 
 
 def _trapezoid(y: Array, t: Array) -> float:
